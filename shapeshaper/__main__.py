@@ -1,0 +1,5 @@
+import sys
+
+from shapeshaper.cli import main
+
+sys.exit(main())
