@@ -22,9 +22,18 @@ from shapeshaper.errors import (  # noqa: E402
     UnknownNameError,
     UserError,
 )
-from shapeshaper.world.model import load_model  # noqa: E402
 
 __version__ = "0.1.0"
+
+
+def __getattr__(name: str):
+    # Lazy: importing the package (e.g. for the CLI or the pure-numpy shape analysis) does not
+    # load MuJoCo until the drawing room is asked for.
+    if name == "load_model":
+        from shapeshaper.world.model import load_model
+
+        return load_model
+    raise AttributeError(f"module 'shapeshaper' has no attribute {name!r}")
 
 __all__ = [
     "load_model",
