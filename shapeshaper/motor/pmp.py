@@ -1,0 +1,279 @@
+"""PMP internal body model and mental simulation (Sect. 4.2.2, Appendix C, Fig. 9).
+
+The virtual trajectory (VTGS, Eq. 6, the master) pulls the brush tip of the internal body model
+(torso + left arm + brush, the slave) at every step; both are gated by the same TBGs:
+
+    F = Ke (x_virtual - x_tip)                                                       (Eq. C.1)
+    tau = J^T F                                                                      (Eq. C.2)
+    q_dot = gamma(t) A tau,  A = diag(A_T x 3, A_J x 7)                              (Eq. C.3)
+    x_tip = fk(q)   (forward model; Eqs. C.4-C.5 integrated exactly by the kinematics)
+
+with ``gamma`` the sum of the active TBG gains. Integration scheme (``h`` = integrated gain of the
+step, see :mod:`~shapeshaper.motor.tbg`): linearly implicit Euler in the TBG's own time,
+
+    (I + h A J^T Ke J) dq = h A J^T Ke e    <=>    dq = h A J^T Ke (I + h J A J^T Ke)^-1 e,
+
+which for small ``h`` is the explicit PMP step and for large ``h`` (the deadline) tends to the
+``A``-weighted minimum-norm (deadbeat) step. It is unconditionally stable for the linearised chain
+(the explicit Jacobian-transpose step diverges once ``h Ke A sigma_max^2 > 2``); ``h`` is capped at
+``gate_max`` at the deadline (the true integrated gain is infinite there), which keeps a damping
+floor ``1 / (gate_max Ke)`` near singularities. Joint limits: joints moving into the margin
+(``limit_margin`` x range) lose admittance (down to ``limit_weight_min``), a bounded repulsion pushes
+them back out, steps are capped at ``max_joint_step_rad`` and ``q`` is clamped to the limits.
+
+Drawing-plane constraint: with ``plane_constraint`` the critical points are put on the plane
+``y = board_y_m + press_depth_m`` (the paper's normal is -y, toward the robot), so the virtual
+trajectory - and the tip that tracks it - stays pressed that depth into the paper; the virtual
+start is the tip itself (a start off the plane relaxes onto it through ``Kyy``).
+
+Units: m, rad, N/m (Ke), rad/s/Nm (A), mental time units (TBG times); ``Ke`` and the time scale
+are ours (the paper leaves them to learning): ``Ke = PMP_KE_N_PER_M`` per axis.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from shapeshaper import config
+from shapeshaper.errors import UserError
+from shapeshaper.motor.chain import KinematicChain, chain_from_model
+
+__all__ = ["PmpConfig", "BodyModel", "ShapingParams", "MentalSimulation", "imagine", "time_grid"]
+
+
+@dataclass(frozen=True)
+class PmpConfig:
+    """Numbers of the PMP relaxation and the drawing-plane constraint.
+
+    Attributes:
+        ke_n_per_m: diagonal Ke (x, y, z) of the virtual-trajectory spring on the tip, N/m.
+        gate_max: cap of the integrated gain of one step (the deadline step's true value is inf).
+        limit_margin: fraction of each joint's range, near a limit, where the limit terms act.
+        limit_weight_min: smallest admittance factor of a joint moving into its limit margin.
+        limit_repulsion: rate (per unit integrated gain, step fraction <= 1 - exp(-rate)) of the
+            push out of the margin.
+        max_joint_step_rad: largest joint change of one sample, rad.
+        plane_constraint: put the critical points on the pressed drawing plane.
+        board_y_m: the paper's front surface, y = board_y_m, m.
+        press_depth_m: depth of the tip past the paper surface, m.
+    """
+
+    ke_n_per_m: tuple[float, float, float] = (config.PMP_KE_N_PER_M,) * 3
+    gate_max: float = 50.0
+    limit_margin: float = 0.05
+    limit_weight_min: float = 0.02
+    limit_repulsion: float = 0.05
+    max_joint_step_rad: float = 0.05
+    plane_constraint: bool = True
+    board_y_m: float = config.BOARD_Y_M
+    press_depth_m: float = config.PRESS_DEPTH_M
+
+    @property
+    def plane_y_m(self) -> float:
+        """y of the pressed drawing plane, m."""
+        return self.board_y_m + self.press_depth_m
+
+
+@dataclass(frozen=True, eq=False)
+class BodyModel:
+    """The internal body model: the kinematic chain and the joint admittances ``A`` (rad/s/Nm)."""
+
+    chain: KinematicChain
+    admittance: np.ndarray
+
+    @classmethod
+    def from_model(cls, model, site: str = "brush_tip") -> "BodyModel":
+        """Torso + left arm + brush read from ``model``, with the paper's ``A_T`` and ``A_J``."""
+        chain = chain_from_model(model, site=site, joints=config.DRIVEN_JOINTS)
+        adm = np.array(
+            [config.A_TRUNK if n in config.TRUNK_JOINTS else config.A_ARM for n in chain.joint_names]
+        )
+        return cls(chain=chain, admittance=adm)
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        return self.chain.joint_names
+
+
+@dataclass(frozen=True, eq=False)
+class ShapingParams:
+    """Stiffness and TBG timing of each critical point, for a batch of candidates.
+
+    Attributes:
+        stiffness: (B, n_cp, 3) diagonal (Kxx, Kyy, Kzz) per candidate and CP, >= 0.
+        t_start: (B, n_cp) TBG activation times ``t_i``, mental time units.
+        t_len: (B, n_cp) TBG durations ``T_i`` (> 0).
+    """
+
+    stiffness: np.ndarray
+    t_start: np.ndarray
+    t_len: np.ndarray
+
+    @classmethod
+    def of(cls, stiffness, t_start, t_len) -> "ShapingParams":
+        """Build from one candidate ((n_cp, 3), (n_cp,), (n_cp,)) or a batch (leading B)."""
+        k = np.asarray(stiffness, dtype=float)
+        t0 = np.asarray(t_start, dtype=float)
+        tl = np.asarray(t_len, dtype=float)
+        if k.ndim == 2:
+            k, t0, tl = k[None], t0[None], tl[None]
+        if k.ndim != 3 or k.shape[2] != 3:
+            raise UserError(f"stiffness must be (n_cp, 3) or (B, n_cp, 3), got {k.shape}")
+        if t0.shape != k.shape[:2] or tl.shape != k.shape[:2]:
+            raise UserError(f"t_start and t_len must be {k.shape[:2]}, got {t0.shape} and {tl.shape}")
+        if not (np.all(np.isfinite(k)) and np.all(np.isfinite(t0)) and np.all(np.isfinite(tl))):
+            raise UserError("stiffness and TBG timing must be finite")
+        if np.any(k < 0):
+            raise UserError("stiffness must be >= 0")
+        if np.any(tl <= 0):
+            raise UserError("TBG durations T_i must be > 0")
+        return cls(stiffness=k, t_start=t0, t_len=tl)
+
+    @property
+    def n_candidates(self) -> int:
+        return self.stiffness.shape[0]
+
+    @property
+    def n_cp(self) -> int:
+        return self.stiffness.shape[1]
+
+    def candidate(self, i: int) -> "ShapingParams":
+        """The batch of one: candidate ``i``."""
+        return ShapingParams(self.stiffness[i : i + 1], self.t_start[i : i + 1], self.t_len[i : i + 1])
+
+
+@dataclass(frozen=True, eq=False)
+class MentalSimulation:
+    """What a batch of mental simulations predicts (leading axis B = candidates).
+
+    Attributes:
+        t: (n,) sample times, mental time units.
+        p_virtual_world: (B, n, 3) virtual trajectory (VTGS output), m.
+        p_tip_world: (B, n, 3) brush tip predicted by the forward model (input to the AMP), m.
+        q: (B, n, nq) joint trajectory, rad (the motor command set), or None if not stored.
+        tbg_gain: (B, n, n_cp) bounded discrete TBG gain of the step ending at each sample
+            (``(1 - exp(-G)) / dt``, 1/time unit; sample 0 is 0), or None if not stored.
+        q_final: (B, nq) last joint configuration, rad.
+        joint_names: names of the ``q`` columns.
+        plane_y_m: y of the pressed drawing plane (nan if unconstrained), m.
+    """
+
+    t: np.ndarray
+    p_virtual_world: np.ndarray
+    p_tip_world: np.ndarray
+    q: np.ndarray | None
+    tbg_gain: np.ndarray | None
+    q_final: np.ndarray
+    joint_names: tuple[str, ...] = field(default=())
+    plane_y_m: float = float("nan")
+
+    @property
+    def n_candidates(self) -> int:
+        return self.p_tip_world.shape[0]
+
+    def tracking_rms_m(self) -> np.ndarray:
+        """(B,) RMS distance between the predicted tip and the virtual trajectory, m."""
+        d = np.linalg.norm(self.p_tip_world - self.p_virtual_world, axis=-1)
+        return np.sqrt(np.mean(d * d, axis=-1))
+
+    def normal_motion_m(self) -> np.ndarray:
+        """(B,) peak-to-peak motion of the predicted tip along y (normal to the paper), m."""
+        y = self.p_tip_world[..., 1]
+        return y.max(axis=-1) - y.min(axis=-1)
+
+
+def time_grid(n_samples: int, duration: float) -> np.ndarray:
+    """``n_samples`` equally spaced sample times from 0 to ``duration`` (inclusive)."""
+    if n_samples < 2:
+        raise UserError(f"n_samples must be >= 2, got {n_samples}")
+    if not (duration > 0 and np.isfinite(duration)):
+        raise UserError(f"duration must be > 0, got {duration}")
+    return np.linspace(0.0, float(duration), int(n_samples))
+
+
+def imagine(
+    body: BodyModel,
+    q0,
+    p_cp_world,
+    params: ShapingParams,
+    *,
+    n_samples: int = config.N_SAMPLES_S,
+    duration: float | None = None,
+    p_start_world=None,
+    pmp: PmpConfig = PmpConfig(),
+    store_joints: bool = True,
+    store_gains: bool = True,
+) -> MentalSimulation:
+    """Mentally simulate a batch of candidate shaping parameter sets (VTGS + PMP together).
+
+    Args:
+        body: the internal body model.
+        q0: start joint configuration (nq,) or one per candidate (B, nq), rad (clamped to limits).
+        p_cp_world: critical points in the world, m: (n_cp, 3) shared, or (B, n_cp, 3).
+        params: per candidate and CP stiffness and TBG timing.
+        n_samples: samples of the simulation (the paper's 'S': 7500).
+        duration: mental time spanned (default: the latest TBG deadline of the batch).
+        p_start_world: start of the virtual trajectory (default: the predicted tip at ``q0``).
+        pmp: relaxation and plane-constraint numbers.
+        store_joints, store_gains: keep the (B, n, nq) joint and (B, n, n_cp) gain trajectories.
+
+    Each candidate is integrated independently (one-at-a-time calls give identical results).
+    """
+    from shapeshaper.motor.kernels import simulate_batch
+
+    chain = body.chain
+    nq = chain.n_joints
+    nb, n_cp = params.n_candidates, params.n_cp
+    q0 = np.asarray(q0, dtype=float)
+    if q0.shape == (nq,):
+        q0 = np.broadcast_to(q0, (nb, nq))
+    if q0.shape != (nb, nq) or not np.all(np.isfinite(q0)):
+        raise UserError(f"q0 must be finite, ({nq},) or ({nb}, {nq}); got {q0.shape}")
+    q0 = np.ascontiguousarray(chain.clip(q0))
+    p_cp = np.asarray(p_cp_world, dtype=float)
+    if p_cp.shape == (n_cp, 3):
+        p_cp = np.broadcast_to(p_cp, (nb, n_cp, 3))
+    if p_cp.shape != (nb, n_cp, 3) or not np.all(np.isfinite(p_cp)):
+        raise UserError(f"critical points must be finite, ({n_cp}, 3) or ({nb}, {n_cp}, 3); got {p_cp.shape}")
+    p_cp = np.array(p_cp, dtype=float)
+    if pmp.plane_constraint:
+        p_cp[..., 1] = pmp.plane_y_m
+    if duration is None:
+        duration = float(np.max(params.t_start + params.t_len))
+    t = time_grid(n_samples, duration)
+    if p_start_world is None:
+        x0 = chain.fk(q0)
+    else:
+        x0 = np.asarray(p_start_world, dtype=float)
+        x0 = np.broadcast_to(x0, (nb, 3)) if x0.shape == (3,) else x0
+        if x0.shape != (nb, 3):
+            raise UserError(f"p_start_world must be (3,) or ({nb}, 3), got {x0.shape}")
+    x0 = np.ascontiguousarray(x0, dtype=float)
+
+    n = t.size
+    tip = np.empty((nb, n, 3))
+    virt = np.empty((nb, n, 3))
+    q_out = np.empty((nb, n if store_joints else 1, nq))
+    g_out = np.empty((nb, n if store_gains else 1, n_cp))
+    q_fin = np.empty((nb, nq))
+    simulate_batch(
+        chain.rot, chain.pos, chain.jtype, chain.qindex, chain.qref, chain.site_pos,
+        q0, x0, np.ascontiguousarray(p_cp), np.ascontiguousarray(params.stiffness),
+        np.ascontiguousarray(params.t_start), np.ascontiguousarray(params.t_len), t,
+        np.ascontiguousarray(body.admittance, dtype=float), chain.q_lower, chain.q_upper,
+        np.asarray(pmp.ke_n_per_m, dtype=float), float(pmp.gate_max), float(pmp.limit_margin),
+        float(pmp.limit_weight_min), float(pmp.limit_repulsion), float(pmp.max_joint_step_rad),
+        bool(store_joints), bool(store_gains), tip, virt, q_out, g_out, q_fin,
+    )  # fmt: skip
+    return MentalSimulation(
+        t=t,
+        p_virtual_world=virt,
+        p_tip_world=tip,
+        q=q_out if store_joints else None,
+        tbg_gain=g_out if store_gains else None,
+        q_final=q_fin,
+        joint_names=chain.joint_names,
+        plane_y_m=pmp.plane_y_m if pmp.plane_constraint else float("nan"),
+    )
