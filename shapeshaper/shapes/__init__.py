@@ -1,0 +1,26 @@
+"""The teacher's repertoire: built-in shapes, Hershey text, trace and SVG files, placement on
+the paper and the teacher's human-like timing."""
+
+from shapeshaper.shapes.library import BUILTIN_NAMES, CP_TYPES, Shape
+from shapeshaper.shapes.placement import DrawingArea, Placement, check_scale, place
+from shapeshaper.shapes.registry import get_shape, list_shapes, shape_from_file, shape_from_text
+from shapeshaper.shapes.timing import PenTimeline, TeacherTiming, demonstrate
+from shapeshaper.shapes.trace import Trace
+
+__all__ = [
+    "Trace",
+    "Shape",
+    "BUILTIN_NAMES",
+    "CP_TYPES",
+    "get_shape",
+    "list_shapes",
+    "shape_from_text",
+    "shape_from_file",
+    "DrawingArea",
+    "Placement",
+    "place",
+    "check_scale",
+    "TeacherTiming",
+    "PenTimeline",
+    "demonstrate",
+]

@@ -1,0 +1,145 @@
+"""Small polyline helpers shared by the shape sources (mm, y up unless said otherwise).
+
+A stroke is an ``(N, 2)`` float array. A *dot* is a stroke whose points all coincide (the trace
+format needs at least two points per stroke, so a dot is stored as two equal points).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = [
+    "arc_length",
+    "densify",
+    "dedupe",
+    "is_dot",
+    "dot_stroke",
+    "smooth_corners",
+    "turning_angles",
+    "spline_through",
+    "rotate",
+]
+
+_EPS_MM = 1e-9
+
+
+def arc_length(stroke: np.ndarray) -> np.ndarray:
+    """Cumulative arc length at each point of ``stroke`` (same units), starting at 0."""
+    p = np.asarray(stroke, dtype=float).reshape(-1, 2)
+    if len(p) < 2:
+        return np.zeros(len(p))
+    return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(p, axis=0), axis=1))])
+
+
+def dedupe(stroke: np.ndarray, tol: float = 1e-9) -> np.ndarray:
+    """Drop consecutive points closer than ``tol``; a stroke that collapses keeps one point."""
+    p = np.asarray(stroke, dtype=float).reshape(-1, 2)
+    if len(p) < 2:
+        return p.copy()
+    keep = np.concatenate([[True], np.linalg.norm(np.diff(p, axis=0), axis=1) > tol])
+    return p[keep]
+
+
+def is_dot(stroke: np.ndarray, tol_mm: float = 1e-6) -> bool:
+    """True when the stroke has zero length (all points within ``tol_mm`` of the first)."""
+    p = np.asarray(stroke, dtype=float).reshape(-1, 2)
+    return bool(len(p) == 0 or np.max(np.linalg.norm(p - p[0], axis=1)) <= tol_mm)
+
+
+def dot_stroke(x: float, y: float) -> np.ndarray:
+    """A dot at (x, y): two equal points (the trace format's smallest stroke)."""
+    return np.array([[x, y], [x, y]], dtype=float)
+
+
+def densify(stroke: np.ndarray, max_step: float = 0.5) -> np.ndarray:
+    """Subdivide segments longer than ``max_step``, keeping every original vertex exactly."""
+    p = dedupe(stroke)
+    if len(p) < 2:
+        return p
+    out = [p[:1]]
+    for a, b in zip(p[:-1], p[1:]):
+        n = max(1, int(np.ceil(np.linalg.norm(b - a) / max_step)))
+        t = np.arange(1, n + 1)[:, None] / n
+        out.append(a + t * (b - a))
+    return np.concatenate(out)
+
+
+def turning_angles(stroke: np.ndarray, window: float) -> np.ndarray:
+    """Turning angle (rad, 0..pi) at each vertex, between the chords to the points ``window``
+    of arc length before and after it (0 at the ends, where one chord is missing)."""
+    p = np.asarray(stroke, dtype=float).reshape(-1, 2)
+    n = len(p)
+    out = np.zeros(n)
+    if n < 3:
+        return out
+    s = arc_length(p)
+    inner = (s - window >= -_EPS_MM) & (s + window <= s[-1] + _EPS_MM)
+    idx = np.nonzero(inner)[0]
+    idx = idx[(idx > 0) & (idx < n - 1)]
+    if len(idx) == 0:
+        return out
+    sb = np.clip(s[idx] - window, 0.0, s[-1])
+    sa = np.clip(s[idx] + window, 0.0, s[-1])
+    before = np.column_stack([np.interp(sb, s, p[:, 0]), np.interp(sb, s, p[:, 1])])
+    after = np.column_stack([np.interp(sa, s, p[:, 0]), np.interp(sa, s, p[:, 1])])
+    d1 = p[idx] - before
+    d2 = after - p[idx]
+    n1 = np.linalg.norm(d1, axis=1)
+    n2 = np.linalg.norm(d2, axis=1)
+    ok = (n1 > _EPS_MM) & (n2 > _EPS_MM)
+    cos = np.ones(len(idx))
+    cos[ok] = np.einsum("ij,ij->i", d1[ok], d2[ok]) / (n1[ok] * n2[ok])
+    out[idx] = np.arccos(np.clip(cos, -1.0, 1.0))
+    return out
+
+
+def smooth_corners(stroke: np.ndarray, iterations: int = 3, keep_deg: float = 75.0) -> np.ndarray:
+    """Chaikin corner cutting that keeps the end points and every vertex turning more than
+    ``keep_deg`` (a sharp corner stays sharp: a cusp stays a cusp).
+
+    Each free interior vertex is replaced by the two points a quarter of the way along its two
+    segments; repeated ``iterations`` times this converges to a quadratic B-spline."""
+    p = dedupe(stroke)
+    if len(p) < 3:
+        return p
+    d = np.diff(p, axis=0)
+    ang = np.arctan2(d[:, 1], d[:, 0])
+    turn = np.abs((np.diff(ang) + np.pi) % (2 * np.pi) - np.pi)
+    fixed = np.concatenate([[True], turn > np.radians(keep_deg), [True]])
+    for _ in range(iterations):
+        pts, fx = [p[0]], [True]
+        for i in range(1, len(p) - 1):
+            if fixed[i]:
+                pts.append(p[i])
+                fx.append(True)
+            else:
+                pts.append(0.25 * p[i - 1] + 0.75 * p[i])
+                pts.append(0.75 * p[i] + 0.25 * p[i + 1])
+                fx.extend([False, False])
+        pts.append(p[-1])
+        fx.append(True)
+        pts_a, fx_a = np.array(pts), np.array(fx)
+        keep = np.concatenate([[True], np.linalg.norm(np.diff(pts_a, axis=0), axis=1) > 1e-9])
+        p, fixed = pts_a[keep], fx_a[keep]
+    return p
+
+
+def spline_through(points: np.ndarray, step: float = 0.5) -> np.ndarray:
+    """A smooth curve through ``points`` (natural cubic spline in chord length), sampled every
+    ``step`` of chord parameter or finer; passes through every given point exactly."""
+    from scipy.interpolate import CubicSpline
+
+    p = np.asarray(points, dtype=float).reshape(-1, 2)
+    s = arc_length(p)
+    cs = CubicSpline(s, p, bc_type="natural", axis=0)
+    n = max(2, int(np.ceil(s[-1] / step)) + 1)
+    t = np.union1d(np.linspace(0.0, s[-1], n), s)
+    return densify(cs(t), step)
+
+
+def rotate(points: np.ndarray, deg: float, about: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
+    """Rotate points counter-clockwise by ``deg`` degrees about ``about``."""
+    c, s = np.cos(np.radians(deg)), np.sin(np.radians(deg))
+    R = np.array([[c, -s], [s, c]])
+    a = np.asarray(about, dtype=float)
+    return (np.asarray(points, dtype=float) - a) @ R.T + a

@@ -1,0 +1,134 @@
+"""Where a shape lands on the paper (the placement rule).
+
+A trace point (x, y) in mm lands at world (cx + s*x/1000, y_paper, cz + s*y/1000): the robot sees
+the shape as written (trace x along world x, to the robot's right; trace y along world z, up).
+``(cx, cz)`` is chosen so that the trace's bounding box is centred on the drawing area; the scale
+``s`` is the user's (default 1), scaled down to fit the drawing area when needed (with a note).
+The world frame is the paper's egocentric frame: origin at the waist, x right, y forward, z up, m.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from shapeshaper.config import BOARD_Y_M
+from shapeshaper.errors import UserError
+from shapeshaper.shapes.trace import Trace
+
+__all__ = ["DrawingArea", "Placement", "place", "check_scale"]
+
+
+@dataclass(frozen=True)
+class DrawingArea:
+    """The rectangle of the paper the teacher may draw in (the scene's ``drawing_area`` site).
+
+    Attributes:
+        center_m: (x, z) of the area's centre in the world frame, m.
+        half_extents_m: (half width along x, half height along z), m.
+        y_m: the paper's front surface, world y, m.
+    """
+
+    center_m: tuple[float, float]
+    half_extents_m: tuple[float, float]
+    y_m: float = BOARD_Y_M
+
+    @property
+    def size_mm(self) -> tuple[float, float]:
+        return 2000.0 * self.half_extents_m[0], 2000.0 * self.half_extents_m[1]
+
+
+@dataclass(frozen=True)
+class Placement:
+    """The mapping trace mm -> world m on the paper plane.
+
+    Attributes:
+        center_m: (cx, cz): where the trace's origin (0, 0) lands, world x and z, m.
+        scale: s, the trace-to-paper scale factor (1 = drawn at the trace's own size).
+        y_paper_m: world y of the paper's front surface, m.
+        requested_scale: the scale asked for (differs from ``scale`` when scaled down to fit).
+        note: a one-line note (e.g. that the shape was scaled down to fit), or ``""``.
+    """
+
+    center_m: tuple[float, float]
+    scale: float
+    y_paper_m: float = BOARD_Y_M
+    requested_scale: float | None = None
+    note: str = ""
+
+    def to_world(self, xy_mm: np.ndarray, lift_m: np.ndarray | float | None = None) -> np.ndarray:
+        """World points (N, 3), m, of trace points ``xy_mm`` (N, 2).
+
+        Args:
+            xy_mm: trace points, mm, y up.
+            lift_m: optional distance of the pen off the paper, towards the robot (-y), m; not
+                scaled (a physical height, not part of the shape).
+        """
+        p = np.asarray(xy_mm, dtype=float).reshape(-1, 2)
+        cx, cz = self.center_m
+        out = np.empty((len(p), 3))
+        out[:, 0] = cx + self.scale * p[:, 0] / 1000.0
+        out[:, 1] = self.y_paper_m
+        out[:, 2] = cz + self.scale * p[:, 1] / 1000.0
+        if lift_m is not None:
+            out[:, 1] -= np.broadcast_to(np.asarray(lift_m, dtype=float), (len(p),))
+        return out
+
+    def to_trace_mm(self, p_world: np.ndarray) -> np.ndarray:
+        """The inverse on the paper plane: world points (N, 3) -> trace mm (N, 2) (y ignored)."""
+        p = np.asarray(p_world, dtype=float).reshape(-1, 3)
+        cx, cz = self.center_m
+        return np.column_stack([(p[:, 0] - cx) * 1000.0 / self.scale, (p[:, 2] - cz) * 1000.0 / self.scale])
+
+    def to_json(self) -> dict:
+        out = {"center": [float(self.center_m[0]), float(self.center_m[1])], "scale": float(self.scale),
+               "y_paper": float(self.y_paper_m)}
+        if self.note:
+            out["note"] = self.note
+        return out
+
+
+def check_scale(scale: float) -> float:
+    """``scale`` as a float; a non-positive or non-finite scale raises UserError."""
+    try:
+        s = float(scale)
+    except (TypeError, ValueError):
+        raise UserError(f"--scale must be a number, got {scale!r}") from None
+    if not math.isfinite(s) or s <= 0.0:
+        raise UserError(f"--scale must be a positive number, got {scale}")
+    return s
+
+
+def place(trace: Trace, area: DrawingArea, scale: float = 1.0, *, margin_mm: float = 5.0) -> Placement:
+    """Centre ``trace``'s bounding box on ``area`` at ``scale``, scaled down to fit if needed.
+
+    The shape fits when its scaled bounding box lies inside the area shrunk by ``margin_mm`` on
+    every side; otherwise the scale is reduced to the largest that fits and the placement's
+    ``note`` says so.
+
+    Raises:
+        UserError: a non-positive scale, a trace not in mm, an empty trace.
+    """
+    s_req = check_scale(scale)
+    if trace.units != "mm":
+        raise UserError(f"a demonstration needs a trace in mm, got units {trace.units!r}")
+    pts = trace.points
+    if len(pts) == 0:
+        raise UserError("the shape has no points")
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    w_mm, h_mm = float(hi[0] - lo[0]), float(hi[1] - lo[1])
+    avail_w, avail_h = (max(0.0, a - 2.0 * margin_mm) for a in area.size_mm)
+    s = s_req
+    note = ""
+    fit = min(avail_w / w_mm if w_mm > 0 else math.inf, avail_h / h_mm if h_mm > 0 else math.inf)
+    if s > fit:
+        s = fit
+        note = (f"scaled down from {s_req:g} to {s:.3g} to fit the {area.size_mm[0]:.0f} x "
+                f"{area.size_mm[1]:.0f} mm drawing area (shape {w_mm:.0f} x {h_mm:.0f} mm)")
+    mid = 0.5 * (lo + hi)
+    cx = area.center_m[0] - s * mid[0] / 1000.0
+    cz = area.center_m[1] - s * mid[1] / 1000.0
+    return Placement(center_m=(float(cx), float(cz)), scale=float(s), y_paper_m=float(area.y_m),
+                     requested_scale=s_req, note=note)

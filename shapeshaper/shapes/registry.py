@@ -1,0 +1,58 @@
+"""Finding a shape by name, text or file: the user-facing look-ups of the teacher's repertoire."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from shapeshaper.errors import InvalidTraceError, UnknownNameError
+from shapeshaper.shapes.library import BUILTIN_NAMES, Shape, builtin, builtin_shapes
+
+__all__ = ["get_shape", "list_shapes", "shape_from_text", "shape_from_file"]
+
+
+def get_shape(name: str) -> Shape:
+    """The built-in shape ``name``.
+
+    Raises:
+        UnknownNameError: not a built-in name (the message lists the closest ones).
+    """
+    if name not in BUILTIN_NAMES:
+        raise UnknownNameError("shape", name, BUILTIN_NAMES)
+    return builtin(name)
+
+
+def list_shapes() -> tuple[Shape, ...]:
+    """The built-in shapes, primitives first (``shapeshaper shapes`` lists them)."""
+    return builtin_shapes()
+
+
+def shape_from_text(text: str, *, font: str | None = None, height_mm: float = 25.0) -> Shape:
+    """A shape writing ``text`` in a Hershey single-stroke font (mm, capitals ``height_mm``)."""
+    from shapeshaper.shapes.hershey import DEFAULT_FONT, text_trace
+
+    tr = text_trace(text, font=font or DEFAULT_FONT, height_mm=height_mm)
+    return Shape(name=text, description=f"the text {text!r} ({font or DEFAULT_FONT})", trace=tr, source="text")
+
+
+def shape_from_file(path: str | os.PathLike) -> Shape:
+    """A shape from a trace file (JSON, the format of ``shapeshaper analyze``) or an SVG file
+    (``.svg``; its paths become strokes).
+
+    Raises:
+        InvalidTraceError: unreadable or invalid file, or a trace not in mm.
+    """
+    p = Path(path)
+    if p.suffix.lower() == ".svg":
+        from shapeshaper.shapes.svg import load_svg
+
+        tr = load_svg(p)
+        kind = "SVG drawing"
+    else:
+        from shapeshaper.shapes.trace_io import load_trace
+
+        tr = load_trace(p)
+        kind = "trace file"
+        if tr.units != "mm":
+            raise InvalidTraceError(f"{p}: a demonstration needs a trace in mm, this one is in {tr.units!r}")
+    return Shape(name=tr.name or p.stem, description=f"{kind} {p.name}", trace=tr, source="file")
