@@ -54,7 +54,7 @@ class TeacherTiming:
     min_move_s: float = 0.3
     corner_deg: float = 60.0
     corner_window_mm: float = 2.0
-    curvature_radius_mm: float = 20.0
+    curvature_radius_mm: float = 60.0
     lift_m: float = 0.03
     lift_s: float = 0.25
     travel_speed_mm_s: float = 150.0
