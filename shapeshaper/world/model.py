@@ -1,0 +1,88 @@
+"""Loading the drawing room: the scene MJCF, its robot, and the decimated official meshes.
+
+The model files ship inside the package (``shapeshaper/_data`` in a wheel; the repository's
+top-level ``assets/`` and ``scenes/`` in a source checkout) and are found with
+:mod:`importlib.resources`. The robot's visual meshes are the official iCub STL files, decimated
+into a cache folder on first use (:mod:`shapeshaper.world.meshes`).
+"""
+
+from __future__ import annotations
+
+import copy
+import functools
+import xml.etree.ElementTree as ET
+from importlib import resources
+from pathlib import Path
+
+import mujoco
+
+from shapeshaper.errors import ModelError
+from shapeshaper.world.meshes import ensure_mesh_cache
+
+__all__ = ["data_root", "scene_path", "robot_path", "load_model", "load_spec", "scene_fingerprint"]
+
+SCENE = "drawing_room"
+
+
+def data_root() -> Path:
+    """Folder holding ``assets/`` and ``scenes/`` (inside the wheel, or the source checkout)."""
+    packaged = resources.files("shapeshaper") / "_data"
+    if packaged.is_dir():
+        return Path(str(packaged))
+    source = Path(__file__).resolve().parents[2]
+    if (source / "scenes").is_dir() and (source / "assets").is_dir():
+        return source
+    raise ModelError("shapeshaper's model files (assets/, scenes/) are missing from the installation")
+
+
+def scene_path(name: str = SCENE) -> Path:
+    """Path of a scene MJCF file (default: the drawing room)."""
+    path = data_root() / "scenes" / f"{name}.xml"
+    if not path.exists():
+        raise ModelError(f"scene {name!r} not found at {path}")
+    return path
+
+
+def robot_path() -> Path:
+    """Path of the iCub upper-body MJCF derived from the official URDF."""
+    return data_root() / "assets" / "icub_mjcf" / "icub_upper_body.xml"
+
+
+def _mesh_files() -> list[str]:
+    root = ET.parse(robot_path()).getroot()
+    return sorted({m.get("file") for m in root.iter("mesh") if m.get("file")})
+
+
+def load_spec(name: str = SCENE) -> mujoco.MjSpec:
+    """The scene as an editable :class:`mujoco.MjSpec`, meshes resolved to the render cache."""
+    spec = mujoco.MjSpec.from_file(str(scene_path(name)))
+    cache = ensure_mesh_cache(_mesh_files())
+    for mesh in spec.meshes:
+        mesh.file = str(cache / Path(mesh.file).name)
+    return spec
+
+
+@functools.lru_cache(maxsize=4)
+def _compiled(name: str) -> mujoco.MjModel:
+    try:
+        return load_spec(name).compile()
+    except ValueError as exc:  # MuJoCo's compile errors
+        raise ModelError(f"could not compile scene {name!r}: {exc}") from exc
+
+
+def load_model(name: str = SCENE) -> mujoco.MjModel:
+    """The compiled :class:`mujoco.MjModel` of the drawing room (a fresh copy on every call).
+
+    The first call decimates the official meshes into the cache folder (a few seconds).
+    """
+    return copy.copy(_compiled(name))
+
+
+def scene_fingerprint(name: str = SCENE) -> str:
+    """A hash of the scene and robot files: calibration caches are valid while it is unchanged."""
+    import hashlib
+
+    h = hashlib.sha256()
+    for path in (scene_path(name), robot_path()):
+        h.update(path.read_bytes())
+    return h.hexdigest()[:16]

@@ -1,0 +1,134 @@
+"""Reaching with the simulator's own kinematics: damped least-squares IK on the brush tip.
+
+Used to build and check the drawing room (the home pose, the reachability of the drawing area);
+the learner itself reaches through the PMP internal body model (``shapeshaper.motor``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from shapeshaper import config
+
+__all__ = ["ReachResult", "solve_tip_ik", "brush_axis_world"]
+
+
+@dataclass(frozen=True)
+class ReachResult:
+    """Outcome of :func:`solve_tip_ik`.
+
+    Attributes:
+        q: driven joint angles (10,), rad, within the joint limits.
+        p_tip_world: brush-tip position reached, m.
+        position_error_m: distance from the target, m.
+        axis_angle_rad: angle between the brush axis and the wanted direction, rad.
+        iterations: iterations used.
+    """
+
+    q: np.ndarray
+    p_tip_world: np.ndarray
+    position_error_m: float
+    axis_angle_rad: float
+    iterations: int
+
+
+def _ids(model: mujoco.MjModel):
+    jids = [model.joint(n).id for n in config.DRIVEN_JOINTS]
+    qadr = np.array([model.jnt_qposadr[j] for j in jids])
+    dadr = np.array([model.jnt_dofadr[j] for j in jids])
+    lo = model.jnt_range[jids, 0].copy()
+    hi = model.jnt_range[jids, 1].copy()
+    return qadr, dadr, lo, hi
+
+
+def brush_axis_world(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+    """Unit vector of the brush axis (handle toward bristles) in the world, from ``data.xmat``."""
+    return data.body("brush").xmat.reshape(3, 3)[:, 2].copy()
+
+
+def solve_tip_ik(
+    model: mujoco.MjModel,
+    target_world: np.ndarray,
+    *,
+    axis_world: np.ndarray | None = (0.0, 1.0, 0.0),
+    q_init: np.ndarray | None = None,
+    axis_weight: float = 0.05,
+    trunk_weight: float = 0.3,
+    iterations: int = 300,
+    tol_m: float = 1e-4,
+    damping: float = 1e-3,
+    axis_tolerance_rad: float = 0.0,
+    posture_gain: float = 0.1,
+    q_posture: np.ndarray | None = None,
+) -> ReachResult:
+    """Damped least-squares IK of the ``brush_tip`` site over the 10 driven joints.
+
+    Args:
+        model: the drawing-room model.
+        target_world: wanted tip position (3,), m.
+        axis_world: wanted brush direction (handle to tip), or None to ignore orientation.
+        q_init: starting driven joint angles (10,), default the ``home`` keyframe.
+        axis_weight: metres of tip error worth one radian of brush-axis error.
+        trunk_weight: relative step size of the trunk joints (the trunk moves less).
+        iterations, tol_m, damping: solver settings.
+        axis_tolerance_rad: the brush axis may lie anywhere in a cone of this half angle around
+            ``axis_world`` at no cost (the brush "roughly normal" to the paper).
+        posture_gain: pull toward ``q_posture`` in the task's null space (per iteration).
+        q_posture: preferred posture, default trunk upright and arm joints mid-range.
+    """
+    data = mujoco.MjData(model)
+    qadr, dadr, lo, hi = _ids(model)
+    key = model.key("home").id
+    data.qpos[:] = model.key_qpos[key]
+    if q_init is not None:
+        data.qpos[qadr] = q_init
+    site = model.site("brush_tip").id
+    brush = model.body("brush").id
+    target = np.asarray(target_world, float)
+    want = None if axis_world is None else np.asarray(axis_world, float) / np.linalg.norm(axis_world)
+    jacp = np.zeros((3, model.nv))
+    jacr = np.zeros((3, model.nv))
+    scale = np.ones(len(qadr))
+    scale[:3] = trunk_weight
+    if q_posture is None:
+        q_posture = (lo + hi) / 2.0
+        q_posture[:3] = 0.0
+    it = 0
+    for it in range(1, iterations + 1):
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_comPos(model, data)
+        err_p = target - data.site_xpos[site]
+        mujoco.mj_jacSite(model, data, jacp, None, site)
+        rows = [jacp[:, dadr]]
+        errs = [err_p]
+        if want is not None:
+            axis = data.xmat[brush].reshape(3, 3)[:, 2]
+            err_r = np.cross(axis, want)  # rotation that turns the axis toward `want`
+            ang = np.arccos(np.clip(axis @ want, -1.0, 1.0))
+            if axis_tolerance_rad > 0.0:
+                err_r *= max(0.0, ang - axis_tolerance_rad) / max(ang, 1e-9)
+            mujoco.mj_jacBody(model, data, None, jacr, brush)
+            rows.append(axis_weight * jacr[:, dadr])
+            errs.append(axis_weight * err_r)
+        J = np.vstack(rows) * scale
+        e = np.concatenate(errs)
+        if np.linalg.norm(err_p) < tol_m and (want is None or np.linalg.norm(errs[-1]) < tol_m):
+            break
+        JJt = J @ J.T + damping * np.eye(len(e))
+        dq_task = J.T @ np.linalg.solve(JJt, e)
+        null = np.eye(len(qadr)) - J.T @ np.linalg.solve(JJt, J)
+        # the posture pull fades out over the first 70 % of the iterations, then the task converges
+        gain = posture_gain * max(0.0, 1.0 - it / (0.7 * iterations))
+        dq = scale * (dq_task + gain * null @ (q_posture - data.qpos[qadr]))
+        step = np.max(np.abs(dq))
+        if step > 0.2:
+            dq *= 0.2 / step
+        data.qpos[qadr] = np.clip(data.qpos[qadr] + dq, lo, hi)
+    mujoco.mj_kinematics(model, data)
+    axis = data.xmat[brush].reshape(3, 3)[:, 2]
+    ang = 0.0 if want is None else float(np.arccos(np.clip(axis @ want, -1.0, 1.0)))
+    p = data.site_xpos[site].copy()
+    return ReachResult(data.qpos[qadr].copy(), p, float(np.linalg.norm(p - target)), ang, it)

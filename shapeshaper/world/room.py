@@ -1,0 +1,144 @@
+"""The drawing room as one object: physics with named access, the eyes, the teacher's pen.
+
+:class:`DrawingRoom` wraps a :class:`dm_control.mujoco.Physics` of the scene (named access:
+``room.physics.named.data.qpos["l_elbow"]``) and adds what the loop needs: the robot's joint
+readings and position commands on its 10 driven joints, checked stepping (a diverging simulation
+raises instead of silently resetting), the stereo renderer, and the teacher's pen.
+
+Simulator ground truth (``p_tip_world_true``, ``true_camera``) is for evaluation and tests; the
+learner uses only joint readings, its commands and the eyes' images.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+from dm_control import mujoco as dm_mujoco
+
+from shapeshaper import config
+from shapeshaper.errors import SimulationError
+from shapeshaper.world.model import load_model
+from shapeshaper.world.render import EyeCamera, StereoRenderer, true_camera
+
+__all__ = ["DrawingRoom", "check_warnings"]
+
+_FATAL_WARNINGS = (
+    mujoco.mjtWarning.mjWARN_BADQACC,
+    mujoco.mjtWarning.mjWARN_BADQPOS,
+    mujoco.mjtWarning.mjWARN_BADQVEL,
+    mujoco.mjtWarning.mjWARN_BADCTRL,
+)
+
+
+def check_warnings(data: mujoco.MjData, *, strict: bool = False) -> None:
+    """Raise :class:`SimulationError` if MuJoCo flagged a divergence (or, if ``strict``, any warning).
+
+    MuJoCo resets a diverging simulation to qpos0 and only counts a warning; this turns it into
+    an error so that it is reported, never silently absorbed.
+    """
+    kinds = range(len(data.warning)) if strict else [int(w) for w in _FATAL_WARNINGS]
+    for k in kinds:
+        n = data.warning[k].number
+        if n:
+            name = mujoco.mjtWarning(k).name
+            raise SimulationError(f"MuJoCo warning {name} ({n}x) at t = {data.time:.3f} s: the simulation diverged")
+
+
+class DrawingRoom:
+    """The scene, ready to step and render.
+
+    Args:
+        model: a compiled drawing-room model (default: :func:`load_model`).
+    """
+
+    def __init__(self, model: mujoco.MjModel | None = None):
+        model = load_model() if model is None else model
+        self.physics = dm_mujoco.Physics.from_model(dm_mujoco.wrapper.MjModel(model))
+        self.model: mujoco.MjModel = self.physics.model.ptr
+        self.data: mujoco.MjData = self.physics.data.ptr
+        jids = [self.model.joint(n).id for n in config.DRIVEN_JOINTS]
+        self.joint_names = config.DRIVEN_JOINTS
+        self.qpos_adr = np.array([self.model.jnt_qposadr[j] for j in jids])
+        self.dof_adr = np.array([self.model.jnt_dofadr[j] for j in jids])
+        self.actuator_ids = np.array([self.model.actuator(n).id for n in config.DRIVEN_JOINTS])
+        self.q_min = self.model.jnt_range[jids, 0].copy()
+        self.q_max = self.model.jnt_range[jids, 1].copy()
+        self.ctrl_min = self.model.actuator_ctrlrange[self.actuator_ids, 0].copy()
+        self.ctrl_max = self.model.actuator_ctrlrange[self.actuator_ids, 1].copy()
+        self._pen_mocap = self.model.body_mocapid[self.model.body("teacher_pen").id]
+        self._pen_rest = self.model.body("teacher_pen").pos.copy()
+        self._renderer: StereoRenderer | None = None
+        self.reset()
+
+    # -- state ----------------------------------------------------------------------------------
+    def reset(self, keyframe: str = "home") -> None:
+        """Reset the full state (warm-start included) to a keyframe."""
+        mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key(keyframe).id)
+        self.data.mocap_pos[self._pen_mocap] = self._pen_rest
+        mujoco.mj_forward(self.model, self.data)
+
+    @property
+    def q_home(self) -> np.ndarray:
+        """Driven joint angles of the ``home`` keyframe (10,), rad."""
+        return self.model.key_qpos[self.model.key("home").id][self.qpos_adr].copy()
+
+    def joint_readings(self) -> np.ndarray:
+        """The robot's joint encoders: driven joint angles (10,), rad."""
+        return self.data.qpos[self.qpos_adr].copy()
+
+    def command(self, q_target: np.ndarray) -> None:
+        """Position targets for the 10 driven joints (clipped to the actuators' ctrl range), rad."""
+        q = np.asarray(q_target, float).reshape(len(self.joint_names))
+        if not np.all(np.isfinite(q)):
+            raise SimulationError("non-finite joint command")
+        self.data.ctrl[self.actuator_ids] = np.clip(q, self.ctrl_min, self.ctrl_max)
+
+    def step(self, n: int = 1) -> None:
+        """Advance the physics ``n`` steps; raise :class:`SimulationError` if it diverges."""
+        mujoco.mj_step(self.model, self.data, nstep=int(n))
+        check_warnings(self.data)
+
+    @property
+    def timestep(self) -> float:
+        """Physics timestep, s."""
+        return float(self.model.opt.timestep)
+
+    # -- ground truth (evaluation only) ----------------------------------------------------------
+    def p_tip_world_true(self) -> np.ndarray:
+        """The simulator's brush-tip position, m (evaluation and tests only)."""
+        return self.data.site("brush_tip").xpos.copy()
+
+    def true_camera(self, eye: str) -> EyeCamera:
+        """The simulator's eye camera as a pinhole model (evaluation and tests only)."""
+        mujoco.mj_camlight(self.model, self.data)
+        return true_camera(self.model, self.data, eye)
+
+    # -- the teacher ----------------------------------------------------------------------------
+    def set_pen(self, p_tip_world: np.ndarray | None) -> None:
+        """Place the teacher's pen tip at a world point (None: back to its rest place)."""
+        p = self._pen_rest if p_tip_world is None else np.asarray(p_tip_world, float)
+        self.data.mocap_pos[self._pen_mocap] = p
+        mujoco.mj_kinematics(self.model, self.data)
+
+    # -- the eyes -------------------------------------------------------------------------------
+    @property
+    def renderer(self) -> StereoRenderer:
+        if self._renderer is None:
+            self._renderer = StereoRenderer(self.model)
+        return self._renderer
+
+    def render_pair(self) -> tuple[np.ndarray, np.ndarray]:
+        """(left, right) RGB images (240, 320, 3) of the current state."""
+        return self.renderer.render_pair(self.data)
+
+    def close(self) -> None:
+        """Release the OpenGL context."""
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+    def __enter__(self) -> "DrawingRoom":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
