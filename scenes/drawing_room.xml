@@ -66,7 +66,7 @@
 
     <!-- the teacher's pen: moved by the teacher (mocap), a green marker at its tip, no ink -->
     <body name="teacher_pen" mocap="true" pos="0.45 0.2 0.45">
-      <geom name="teacher_pen_body" class="room_visual" type="capsule" fromto="0.004 -0.012 0.004 0.05 -0.13 0.06" size="0.006"
+      <geom name="teacher_pen_body" class="room_visual" type="capsule" fromto="0.006 -0.012 -0.005 0.08 -0.1 -0.07" size="0.006"
             material="pen_body"/>
       <geom name="teacher_pen_marker" class="room_visual" type="sphere" pos="0 -0.007 0" size="0.007"
             material="pen_green"/>

@@ -1,0 +1,107 @@
+"""Physics of the drawing room: stable under noisy commands, actuators, sponge, determinism."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from shapeshaper.errors import SimulationError
+from shapeshaper.world import layout, reach
+from shapeshaper.world.room import DrawingRoom, check_warnings
+
+STEP_TOL_RAD = 0.002
+STEP_TIME_S = 0.5
+
+
+def test_noisy_commands_around_home_raise_no_warning(room):
+    """2 s of noisy position commands (0.05 rad, changed every step): no MuJoCo warning at all."""
+    rng = np.random.default_rng(0)
+    q0 = room.q_home
+    for _ in range(int(2.0 / room.timestep)):
+        room.command(q0 + rng.normal(0.0, 0.05, q0.shape))
+        room.step(1)
+    assert all(room.data.warning[k].number == 0 for k in range(len(room.data.warning)))
+    check_warnings(room.data, strict=True)
+
+
+@pytest.mark.parametrize("j", range(10))
+def test_position_actuator_reaches_a_step(room, j):
+    """A 0.1 rad step on one joint is reached within 2 mrad in 0.5 s, and held."""
+    q = room.q_home
+    room.command(q)
+    room.step(100)
+    step = 0.1 if q[j] + 0.1 < room.q_max[j] else -0.1
+    q[j] += step
+    room.command(q)
+    room.step(int(STEP_TIME_S / room.timestep))
+    assert abs(room.joint_readings()[j] - q[j]) < STEP_TOL_RAD
+    room.step(100)
+    assert abs(room.joint_readings()[j] - q[j]) < STEP_TOL_RAD
+
+
+def test_divergence_is_reported_not_silently_reset(room):
+    room.data.qvel[room.dof_adr[6]] = 1e12  # an absurd elbow velocity: MuJoCo flags BADQACC/BADQVEL
+    with pytest.raises(SimulationError, match="diverged"):
+        room.step(5)
+
+
+def test_non_finite_command_is_refused(room):
+    q = room.q_home
+    q[3] = np.nan
+    with pytest.raises(SimulationError):
+        room.command(q)
+
+
+def _press(room: DrawingRoom, depth_m: float) -> tuple[int, float, float]:
+    """Bring the tip ``depth_m`` beyond the paper at the area centre; (contacts, force N, sponge m)."""
+    target = layout.DRAWING_AREA_CENTER_WORLD + np.array([0.0, depth_m, 0.0])
+    sol = reach.solve_tip_ik(room.model, target, q_init=room.q_home, axis_tolerance_rad=np.radians(15))
+    assert sol.position_error_m < 1e-3
+    for q in np.linspace(room.q_home, sol.q, 500):
+        room.command(q)
+        room.step(1)
+    room.step(500)
+    m, d = room.model, room.data
+    pair = {m.geom("paper").id, m.geom("brush_tip_geom").id}
+    n, force = 0, 0.0
+    f = np.zeros(6)
+    for i in range(d.ncon):
+        if {d.contact[i].geom1, d.contact[i].geom2} == pair:
+            mujoco.mj_contactForce(m, d, i, f)
+            n += 1
+            force += f[0]
+    return n, force, float(d.joint("sponge").qpos[0])
+
+
+def test_pressing_the_brush_compresses_the_sponge(room):
+    """6 mm of commanded press: a contact of about 1 N (0.5-2 N) compresses the sponge 1-3 mm."""
+    n, force, sponge = _press(room, 0.006)
+    assert n >= 1
+    assert 0.5 <= force <= 2.0
+    assert 0.001 <= sponge <= 0.003
+    # the bristles give too (the brush's compliant tip)
+    assert room.data.joint("brush_bristle_slide").qpos[0] < -0.001
+
+
+def test_brush_in_the_air_touches_nothing(room):
+    room.step(200)
+    m, d = room.model, room.data
+    tip = m.geom("brush_tip_geom").id
+    assert not any(tip in (d.contact[i].geom1, d.contact[i].geom2) for i in range(d.ncon))
+    assert abs(d.joint("sponge").qpos[0]) < 1e-4
+
+
+def test_same_commands_twice_give_identical_state_and_images():
+    rng = np.random.default_rng(7)
+    noise = rng.normal(0.0, 0.05, (400, 10))
+    runs = []
+    for _ in range(2):
+        with DrawingRoom() as room:
+            for k in range(400):
+                room.command(room.q_home + noise[k])
+                room.step(1)
+            room.set_pen(layout.DRAWING_AREA_CENTER_WORLD)
+            runs.append((room.data.qpos.copy(), room.data.qvel.copy(), *room.render_pair()))
+    for a, b in zip(*runs):
+        np.testing.assert_array_equal(a, b)
