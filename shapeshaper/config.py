@@ -80,5 +80,5 @@ DRIVEN_JOINTS = TRUNK_JOINTS + ARM_JOINTS
 # --- PMP mental simulation (shapeshaper.motor) ----------------------------------------------
 PRESS_DEPTH_M = 0.003
 """Depth the internal model keeps the brush tip pressed into the paper (past y = BOARD_Y_M), m."""
-PMP_KE_N_PER_M = 2.0e4
+PMP_KE_N_PER_M = 2.0e5
 """Stiffness Ke of the virtual spring pulling the brush tip to the virtual trajectory, N/m."""

@@ -17,7 +17,20 @@ from numba import njit, prange
 from shapeshaper.motor.tbg import step_log_gain
 from shapeshaper.motor.vtgs import vtgs_step
 
-__all__ = ["fk_jac", "fk_jac_batch", "pmp_step", "simulate_batch"]
+__all__ = ["fk_jac", "fk_jac_batch", "pmp_step", "simulate_batch", "GAIN_DOWN", "GAIN_UP"]
+
+GAIN_DOWN = 0.5
+"""Factor on the PMP gain bound after a step that did not reduce the (Ke-weighted) tip error."""
+GAIN_UP = 1.1
+"""Factor on the PMP gain bound after a step that did (up to ``rel_gain_max``)."""
+
+
+@njit(cache=True, inline="always")
+def _ke_err2(x, p, ke):
+    d0 = x[0] - p[0]
+    d1 = x[1] - p[1]
+    d2 = x[2] - p[2]
+    return ke[0] * d0 * d0 + ke[1] * d1 * d1 + ke[2] * d2 * d2
 
 
 @njit(cache=True)
@@ -123,7 +136,7 @@ def fk_jac_batch(q, rot, pos, jtype, qindex, qref, site_pos, p_out, jac_out):
 
 
 @njit(cache=True)
-def pmp_step(q, p, jac, x_target, h, adm, q_lo, q_hi, ke, margin, w_min, k_rep, dq_max, dq, aeff, bvec):
+def pmp_step(q, p, jac, x_target, h, adm, q_lo, q_hi, ke, rel_gain_max, margin, w_min, k_rep, dq_max, dq, aeff, bvec):
     """One linearly implicit PMP step (Appendix C) in the TBG's integrated time ``h``; in place.
 
     Solves ``(I + h A J^T Ke J) dq = h A (J^T Ke e) + b`` with ``e = x_target - p``, through the
@@ -180,6 +193,10 @@ def pmp_step(q, p, jac, x_target, h, adm, q_lo, q_hi, ke, margin, w_min, k_rep, 
         ex -= j0 * bj
         ey -= j1 * bj
         ez -= j2 * bj
+    # bounded gain: h Ke trace(J A J^T) <= rel_gain_max (a damping floor relative to the chain)
+    tr = ke[0] * m00 + ke[1] * m11 + ke[2] * m22
+    if h * tr > rel_gain_max:
+        h = rel_gain_max / tr
     k0 = ke[0] * h
     k1 = ke[1] * h
     k2 = ke[2] * h
@@ -246,6 +263,8 @@ def simulate_batch(
     q_lo,
     q_hi,
     ke,
+    rel_gain_max,
+    rel_gain_min,
     gate_max,
     margin,
     w_min,
@@ -283,6 +302,7 @@ def simulate_batch(
         aeff = np.empty(nq)
         bvec = np.empty(nq)
         pcp = p_cp[b]
+        rel_cur = rel_gain_max
         kk = stiffness[b]
         fk_jac(q, rot, pos, jtype, qindex, qref, site_pos, p, jac, wp, wa)
         out_tip[b, 0] = p
@@ -309,8 +329,15 @@ def simulate_batch(
             vtgs_step(x, pcp, kk, g)
             h = gate_max if dead else min(hsum, gate_max)
             if h > 0.0:
-                pmp_step(q, p, jac, x, h, adm, q_lo, q_hi, ke, margin, w_min, k_rep, dq_max, dq, aeff, bvec)
+                e_old = _ke_err2(x, p, ke)
+                pmp_step(q, p, jac, x, h, adm, q_lo, q_hi, ke, rel_cur, margin, w_min, k_rep, dq_max, dq, aeff, bvec)
                 fk_jac(q, rot, pos, jtype, qindex, qref, site_pos, p, jac, wp, wa)
+                # Levenberg-Marquardt-like trust: the step did not bring the tip closer to the
+                # target it aimed at (large residual, curved chain) -> halve the gain bound.
+                if _ke_err2(x, p, ke) > e_old:
+                    rel_cur = max(rel_cur * GAIN_DOWN, rel_gain_min)
+                else:
+                    rel_cur = min(rel_cur * GAIN_UP, rel_gain_max)
             out_tip[b, k + 1] = p
             out_virtual[b, k + 1] = x
             if store_q:

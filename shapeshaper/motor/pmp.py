@@ -13,13 +13,19 @@ step, see :mod:`~shapeshaper.motor.tbg`): linearly implicit Euler in the TBG's o
 
     (I + h A J^T Ke J) dq = h A J^T Ke e    <=>    dq = h A J^T Ke (I + h J A J^T Ke)^-1 e,
 
-which for small ``h`` is the explicit PMP step and for large ``h`` (the deadline) tends to the
-``A``-weighted minimum-norm (deadbeat) step. It is unconditionally stable for the linearised chain
-(the explicit Jacobian-transpose step diverges once ``h Ke A sigma_max^2 > 2``); ``h`` is capped at
-``gate_max`` at the deadline (the true integrated gain is infinite there), which keeps a damping
-floor ``1 / (gate_max Ke)`` near singularities. Joint limits: joints moving into the margin
-(``limit_margin`` x range) lose admittance (down to ``limit_weight_min``), a bounded repulsion pushes
-them back out, steps are capped at ``max_joint_step_rad`` and ``q`` is clamped to the limits.
+which for small ``h`` is the explicit PMP step and for large ``h`` tends to the ``A``-weighted
+minimum-norm (deadbeat) step. It is unconditionally stable for the linearised chain (the explicit
+Jacobian-transpose step diverges once ``h Ke A sigma_max^2 > 2``). The gain is bounded: ``h`` is
+capped at ``gate_max`` on a deadline step (the true integrated gain is infinite there) and so
+that ``h trace(J A J^T Ke) <= rel`` - a damping floor relative to the chain's own scale. ``rel``
+adapts per candidate like a Levenberg-Marquardt trust region: halved (down to ``rel_gain_min``)
+after a step that did not bring the tip closer to the target it aimed at (large residual, e.g. an
+unreachable target, where undamped Gauss-Newton steps oscillate), grown by 10 % (up to
+``rel_gain_max``) after one that did. So an unreachable target ends at the closest reachable point
+(a stationary point of the Ke-weighted distance, as the continuous PMP flow) with bounded steps.
+Joint limits: joints moving into the margin (``limit_margin`` x range) lose admittance (down to
+``limit_weight_min``), a bounded repulsion pushes them back out, steps are capped at
+``max_joint_step_rad`` and ``q`` is clamped to the limits.
 
 Drawing-plane constraint: with ``plane_constraint`` the critical points are put on the plane
 ``y = board_y_m + press_depth_m`` (the paper's normal is -y, toward the robot), so the virtual
@@ -50,6 +56,8 @@ class PmpConfig:
     Attributes:
         ke_n_per_m: diagonal Ke (x, y, z) of the virtual-trajectory spring on the tip, N/m.
         gate_max: cap of the integrated gain of one step (the deadline step's true value is inf).
+        rel_gain_max: largest ``h trace(J A J^T Ke)`` of a step (relative gain bound).
+        rel_gain_min: smallest value the adaptive relative gain bound may shrink to.
         limit_margin: fraction of each joint's range, near a limit, where the limit terms act.
         limit_weight_min: smallest admittance factor of a joint moving into its limit margin.
         limit_repulsion: rate (per unit integrated gain, step fraction <= 1 - exp(-rate)) of the
@@ -62,6 +70,8 @@ class PmpConfig:
 
     ke_n_per_m: tuple[float, float, float] = (config.PMP_KE_N_PER_M,) * 3
     gate_max: float = 50.0
+    rel_gain_max: float = 100.0
+    rel_gain_min: float = 1.0
     limit_margin: float = 0.05
     limit_weight_min: float = 0.02
     limit_repulsion: float = 0.05
@@ -263,7 +273,7 @@ def imagine(
         q0, x0, np.ascontiguousarray(p_cp), np.ascontiguousarray(params.stiffness),
         np.ascontiguousarray(params.t_start), np.ascontiguousarray(params.t_len), t,
         np.ascontiguousarray(body.admittance, dtype=float), chain.q_lower, chain.q_upper,
-        np.asarray(pmp.ke_n_per_m, dtype=float), float(pmp.gate_max), float(pmp.limit_margin),
+        np.asarray(pmp.ke_n_per_m, dtype=float), float(pmp.rel_gain_max), float(pmp.rel_gain_min), float(pmp.gate_max), float(pmp.limit_margin),
         float(pmp.limit_weight_min), float(pmp.limit_repulsion), float(pmp.max_joint_step_rad),
         bool(store_joints), bool(store_gains), tip, virt, q_out, g_out, q_fin,
     )  # fmt: skip

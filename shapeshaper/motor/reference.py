@@ -10,6 +10,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from shapeshaper.motor.kernels import GAIN_DOWN, GAIN_UP
 from shapeshaper.motor.pmp import BodyModel, PmpConfig, ShapingParams, time_grid
 from shapeshaper.motor.tbg import step_log_gain
 from shapeshaper.motor.vtgs import vtgs_step
@@ -17,7 +18,7 @@ from shapeshaper.motor.vtgs import vtgs_step
 __all__ = ["imagine_reference"]
 
 
-def _pmp_step_numpy(q, p, jac, x_target, h, body: BodyModel, pmp: PmpConfig, dq_prev):
+def _pmp_step_numpy(q, p, jac, x_target, h, rel_cur, body: BodyModel, pmp: PmpConfig, dq_prev):
     lo, hi = body.chain.q_lower, body.chain.q_upper
     adm = body.admittance.copy()
     b = np.zeros_like(q)
@@ -35,6 +36,8 @@ def _pmp_step_numpy(q, p, jac, x_target, h, body: BodyModel, pmp: PmpConfig, dq_
     b = np.where(near_lo, frac * (m - d_lo), np.where(near_hi, -frac * (m - d_hi), 0.0))
     ke = np.diag(np.asarray(pmp.ke_n_per_m, dtype=float))
     a = np.diag(adm)
+    tr = float(np.trace(jac @ a @ jac.T @ ke))
+    h = min(h, rel_cur / tr)
     # (I + h A J^T Ke J) dq = h A J^T Ke e + b, solved through the 3 x 3 system
     s = np.eye(3) + h * jac @ a @ jac.T @ ke
     y = np.linalg.solve(s, (x_target - p) - jac @ b)
@@ -95,6 +98,8 @@ def imagine_reference(
     out_v[0], out_p[0], out_q[0] = x, p, q
     g = np.empty(n_cp)
     dq = np.zeros_like(q)
+    ke = np.asarray(pmp.ke_n_per_m, dtype=float)
+    rel_cur = pmp.rel_gain_max
     for kk in range(t.size - 1):
         for i in range(n_cp):
             g[i] = step_log_gain(t[kk], t[kk + 1], t0[i], tl[i])
@@ -102,7 +107,12 @@ def imagine_reference(
         dead = bool(np.any(np.isinf(g)))
         h = pmp.gate_max if dead else min(float(np.sum(g)), pmp.gate_max)
         if h > 0.0:
-            q, dq = _pmp_step_numpy(q, p, jac, x, h, body, pmp, dq)
+            e_old = float(np.sum(ke * (x - p) ** 2))
+            q, dq = _pmp_step_numpy(q, p, jac, x, h, rel_cur, body, pmp, dq)
             p, jac = kinematics(q)
+            if float(np.sum(ke * (x - p) ** 2)) > e_old:
+                rel_cur = max(rel_cur * GAIN_DOWN, pmp.rel_gain_min)
+            else:
+                rel_cur = min(rel_cur * GAIN_UP, pmp.rel_gain_max)
         out_v[kk + 1], out_p[kk + 1], out_q[kk + 1] = x, p, q
     return t, out_v, out_p, out_q
