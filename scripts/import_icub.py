@@ -288,6 +288,9 @@ def add_brush(root_link: ET.Element, grasp_pos: np.ndarray, grasp_quat: np.ndarr
                   size="0.005 0.006", material="brush_metal", attrib={"class": "visual"})
     ET.SubElement(brush, "geom", name="brush_marker", type="sphere", pos=f"0 0 {L - bristle_len - 0.018:.4g}",
                   size="0.0065", material="marker_red", attrib={"class": "visual"})
+    # the marker's centre, for the internal body model's forward kinematics during calibration
+    ET.SubElement(brush, "site", name="brush_marker", pos=f"0 0 {L - bristle_len - 0.018:.4g}", size="0.001",
+                  group="5")
     bristles = ET.SubElement(brush, "body", name="brush_bristles", pos=f"0 0 {L - bristle_len:.4g}")
     ET.SubElement(bristles, "inertial", pos=f"0 0 {bristle_len / 2:.4g}", mass="0.002", diaginertia="1e-7 1e-7 1e-8")
     ET.SubElement(bristles, "joint", name="brush_bristle_slide", attrib={"class": "bristle"})

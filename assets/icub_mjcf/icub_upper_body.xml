@@ -194,6 +194,7 @@
                               <geom class="visual" name="brush_handle_visual" type="capsule" fromto="0 0 -0.03 0 0 0.102" size="0.0045" material="brush_wood" />
                               <geom class="visual" name="brush_ferrule" type="cylinder" pos="0 0 0.096" size="0.005 0.006" material="brush_metal" />
                               <geom class="visual" name="brush_marker" type="sphere" pos="0 0 0.084" size="0.0065" material="marker_red" />
+                              <site name="brush_marker" pos="0 0 0.084" size="0.001" group="5" />
                               <body name="brush_bristles" pos="0 0 0.102">
                                 <inertial pos="0 0 0.009" mass="0.002" diaginertia="1e-7 1e-7 1e-8" />
                                 <joint class="bristle" name="brush_bristle_slide" />
