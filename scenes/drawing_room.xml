@@ -73,6 +73,6 @@
       <site name="teacher_pen_tip" pos="0 0 0" size="0.001"/>
     </body>
 
-    <camera name="overview" pos="-0.85 0 0.2" xyaxes="0.264 -0.964 0 0.302 0.083 0.950" fovy="45"/>
+    <camera name="overview" pos="-0.95 -0.25 0.45" xyaxes="0.435 -0.901 0 0.380 0.184 0.906" fovy="45"/>
   </worldbody>
 </mujoco>
