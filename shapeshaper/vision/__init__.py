@@ -1,0 +1,34 @@
+"""The eyes: colour tracking of markers, DLT stereo calibration and reconstruction (Appendix A)."""
+
+from shapeshaper.vision.calib_io import (StereoCalibration, load_cached_calibration, load_calibration,
+                                         save_calibration, scene_fingerprint)
+from shapeshaper.vision.dlt import (DltFit, camera_center, dlt_from_pinhole, project, reconstruct,
+                                    reconstruct_in_plane, reprojection_errors, solve_dlt)
+from shapeshaper.vision.tracking import (GREEN_PEN, RED_MARKER, ColorSpec, Detection, Track, TrackPiece, locate,
+                                         segment, split_track, track)
+
+__all__ = [
+    "solve_dlt",
+    "DltFit",
+    "project",
+    "reprojection_errors",
+    "reconstruct",
+    "reconstruct_in_plane",
+    "dlt_from_pinhole",
+    "camera_center",
+    "StereoCalibration",
+    "save_calibration",
+    "load_calibration",
+    "load_cached_calibration",
+    "scene_fingerprint",
+    "ColorSpec",
+    "GREEN_PEN",
+    "RED_MARKER",
+    "Detection",
+    "Track",
+    "TrackPiece",
+    "locate",
+    "segment",
+    "track",
+    "split_track",
+]

@@ -1,0 +1,116 @@
+"""Colour tracking on synthetic images: discs drawn with cv2 at sub-pixel centres (shift)."""
+
+import cv2
+import numpy as np
+import pytest
+
+from shapeshaper.errors import UserError
+from shapeshaper.vision.tracking import (GREEN_PEN, RED_MARKER, Track, locate, runs, segment, split_track, track)
+
+GREEN = (13, 217, 31)  # rgb of the scene's pen marker, 0-255
+RED = (242, 13, 13)
+PAPER = (247, 247, 242)
+SHIFT = 8
+
+
+def frame(centres=(), colour=GREEN, r=4.0, aa=True, bg=PAPER, extra=None):
+    img = np.empty((240, 320, 3), np.uint8)
+    img[:] = bg
+    for cu, cv in centres:
+        c = (int(round(cu * 2**SHIFT)), int(round(cv * 2**SHIFT)))
+        cv2.circle(img, c, int(round(r * 2**SHIFT)), colour, -1, cv2.LINE_AA if aa else cv2.LINE_8, SHIFT)
+    if extra is not None:
+        extra(img)
+    return img
+
+
+@pytest.mark.parametrize("r", [3.0, 4.0, 6.0])
+def test_subpixel_centroid_error_below_a_tenth_of_a_pixel(r):
+    rng = np.random.default_rng(int(r))
+    errs = []
+    for _ in range(40):
+        c = rng.uniform([20, 20], [300, 220])
+        d = locate(frame([c], r=r))
+        assert not d.lost
+        errs.append(np.hypot(d.u - c[0], d.v - c[1]))
+    assert max(errs) < 0.1, max(errs)
+
+
+def test_pixel_convention_and_bgr():
+    img = frame([(100.0, 50.0)])
+    d = locate(img)
+    assert abs(d.u - 100.0) < 0.05 and abs(d.v - 50.0) < 0.05  # u = column, v = row
+    red = frame([(100.0, 50.0)], colour=RED)[..., ::-1].copy()  # a BGR frame of a red disc
+    assert locate(red, RED_MARKER).lost  # read as RGB it is blue ...
+    d2 = locate(red, RED_MARKER, bgr=True)  # ... unless told the frame is BGR
+    assert not d2.lost and abs(d2.u - 100.0) < 0.05
+
+
+def test_empty_frame_is_lost_without_nan_in_the_track():
+    d = locate(frame())
+    assert d.lost
+    frames = [frame([(50 + i, 60.0)]) for i in range(3)] + [frame()] * 2 + [frame([(55.0, 60.0)])]
+    tr = track(frames)
+    assert tr.lost.tolist() == [False, False, False, True, True, False]
+    assert np.all(np.isfinite(tr.u)) and np.all(np.isfinite(tr.v))
+    assert np.all(tr.area_px[tr.lost] == 0)
+    all_lost = track([frame()] * 4)
+    assert all_lost.lost.all() and np.all(np.isfinite(all_lost.uv)) and split_track(all_lost) == []
+
+
+def test_largest_blob_wins_and_speckle_is_removed():
+    def speckle(img):
+        img[10, 10] = GREEN
+        img[200, 300] = GREEN
+
+    d = locate(frame([(150.0, 100.0)], r=5.0, extra=lambda im: cv2.circle(im, (40, 40), 3, GREEN, -1)))
+    assert not d.lost and abs(d.u - 150.0) < 0.1  # the bigger disc at 150 (r 5) beats a small one
+    m = segment(frame([(150.0, 100.0)], extra=speckle), GREEN_PEN)
+    assert m[10, 10] == 0 and m[200, 300] == 0 and m[100, 150] == 255
+    only_speckle = frame(extra=speckle)
+    assert locate(only_speckle).lost or locate(only_speckle).area_px < 3
+
+
+def test_colours_are_kept_apart_and_red_wraps():
+    img = frame([(80.0, 80.0)], colour=GREEN)
+    cv2.circle(img, (200, 150), 5, RED, -1)
+    g, r = locate(img, GREEN_PEN), locate(img, RED_MARKER)
+    assert abs(g.u - 80) < 0.1 and abs(r.u - 200) < 0.1 and abs(r.v - 150) < 0.1
+    magenta_red = frame([(60.0, 60.0)], colour=(240, 10, 40))  # hue just below 180
+    assert not locate(magenta_red, RED_MARKER).lost
+    sponge = frame([(60.0, 60.0)], colour=(237, 209, 89), r=10)  # the yellow sponge is not red
+    assert locate(sponge, RED_MARKER).lost and locate(sponge, GREEN_PEN).lost
+
+
+def test_split_track_bridges_short_gaps_and_splits_long_ones():
+    n = 20
+    u = np.arange(n, dtype=float)
+    lost = np.zeros(n, bool)
+    lost[[0, 5, 6, 12, 13, 14, 15, 19]] = True
+    tr = Track(u=u.copy(), v=2 * u, lost=lost, area_px=np.where(lost, 0.0, 10.0))
+    pieces = split_track(tr, max_gap=2)
+    assert [(p.start, p.stop) for p in pieces] == [(1, 12), (16, 19)]
+    p = pieces[0]
+    assert p.bridged.tolist() == [i in (5, 6) for i in range(1, 12)]
+    assert np.allclose(p.uv[:, 0], np.arange(1, 12)) and np.allclose(p.uv[:, 1], 2 * np.arange(1, 12))
+    keep = np.ones(n, bool)
+    keep[8] = False  # e.g. the pen is off the paper there
+    assert [(q.start, q.stop) for q in split_track(tr, max_gap=2, keep=keep)] == [(1, 8), (9, 12), (16, 19)]
+    with pytest.raises(UserError):
+        split_track(tr, keep=np.ones(3, bool))
+
+
+def test_runs_and_frame_validation():
+    assert runs(np.array([0, 1, 1, 0, 1], bool)) == [(1, 3), (4, 5)]
+    with pytest.raises(UserError):
+        locate(np.zeros((10, 10), np.uint8))
+    with pytest.raises(UserError):
+        locate(np.zeros((10, 10, 3), np.float32))
+
+
+def test_moving_disc_track():
+    t = np.linspace(0, 1, 30)
+    path = np.column_stack([60 + 200 * t, 120 + 50 * np.sin(3 * t)])
+    tr = track(frame([c]) for c in path)
+    assert not tr.lost.any()
+    assert np.max(np.linalg.norm(tr.uv - path, axis=1)) < 0.1
