@@ -18,7 +18,7 @@ Output: ``assets/icub_mjcf/icub_upper_body.xml`` (committed). Steps (also in the
 5. The torso and left arm keep the URDF's names, axes, limits and inertias; each gets a
    position actuator through ``<default>`` classes (kp, damping, armature, forcerange).
 6. A 12 cm paint brush is welded into the left hand in a grasp pose, with a compliant tip
-   (a sprung slide of the bristles along the brush axis) and site ``brush_tip``; a red
+   (a sprung slide of the bristles along the brush axis) and site ``brush_tip``; a magenta
    calibration marker sits on the handle near the bristles.
 7. Two eye cameras (68 mm apart, 320x240, fovy 38.55 deg as the official Gazebo eyes) are placed
    on the head where the official visuomanip model has them and verged on the drawing area.
@@ -287,7 +287,7 @@ def add_brush(root_link: ET.Element, grasp_pos: np.ndarray, grasp_quat: np.ndarr
     ET.SubElement(brush, "geom", name="brush_ferrule", type="cylinder", pos=f"0 0 {L - bristle_len - 0.006:.4g}",
                   size="0.005 0.006", material="brush_metal", attrib={"class": "visual"})
     ET.SubElement(brush, "geom", name="brush_marker", type="sphere", pos=f"0 0 {L - bristle_len - 0.018:.4g}",
-                  size="0.0065", material="marker_red", attrib={"class": "visual"})
+                  size="0.0065", material="marker_magenta", attrib={"class": "visual"})
     # the marker's centre, for the internal body model's forward kinematics during calibration
     ET.SubElement(brush, "site", name="brush_marker", pos=f"0 0 {L - bristle_len - 0.018:.4g}", size="0.001",
                   group="5")
@@ -413,7 +413,7 @@ def _write(root_link: ET.Element, used: list[tuple[str, str]], home: dict[str, f
     ET.SubElement(asset, "material", name="brush_wood", rgba="0.55 0.32 0.12 1")
     ET.SubElement(asset, "material", name="brush_metal", rgba="0.7 0.7 0.72 1", specular="0.6")
     ET.SubElement(asset, "material", name="brush_ink", rgba="0.08 0.08 0.35 1")
-    ET.SubElement(asset, "material", name="marker_red", rgba="0.95 0.05 0.05 1", emission="0.3")
+    ET.SubElement(asset, "material", name="marker_magenta", rgba="0.92 0.08 0.82 1", emission="0.3")
     for short, fname in used:
         ET.SubElement(asset, "mesh", name=short, file=fname, scale="0.001 0.001 0.001")
     wb = ET.SubElement(m, "worldbody")

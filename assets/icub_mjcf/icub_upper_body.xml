@@ -47,7 +47,7 @@
     <material name="brush_wood" rgba="0.55 0.32 0.12 1" />
     <material name="brush_metal" rgba="0.7 0.7 0.72 1" specular="0.6" />
     <material name="brush_ink" rgba="0.08 0.08 0.35 1" />
-    <material name="marker_red" rgba="0.95 0.05 0.05 1" emission="0.3" />
+    <material name="marker_magenta" rgba="0.92 0.08 0.82 1" emission="0.3" />
     <mesh name="chest_bb" file="sim_sea_2-5_chest_bb_prt-binary.stl" scale="0.001 0.001 0.001" />
     <mesh name="head" file="sim_sea_2-5_head_prt-binary.stl" scale="0.001 0.001 0.001" />
     <mesh name="l_elbow" file="sim_sea_2-5_l_elbow_prt-binary.stl" scale="0.001 0.001 0.001" />
@@ -193,7 +193,7 @@
                               <geom class="collision" name="brush_handle" type="capsule" fromto="0 0 -0.03 0 0 0.102" size="0.0045" material="brush_wood" />
                               <geom class="visual" name="brush_handle_visual" type="capsule" fromto="0 0 -0.03 0 0 0.102" size="0.0045" material="brush_wood" />
                               <geom class="visual" name="brush_ferrule" type="cylinder" pos="0 0 0.096" size="0.005 0.006" material="brush_metal" />
-                              <geom class="visual" name="brush_marker" type="sphere" pos="0 0 0.084" size="0.0065" material="marker_red" />
+                              <geom class="visual" name="brush_marker" type="sphere" pos="0 0 0.084" size="0.0065" material="marker_magenta" />
                               <site name="brush_marker" pos="0 0 0.084" size="0.001" group="5" />
                               <body name="brush_bristles" pos="0 0 0.102">
                                 <inertial pos="0 0 0.009" mass="0.002" diaginertia="1e-7 1e-7 1e-8" />
