@@ -114,3 +114,16 @@ def test_moving_disc_track():
     tr = track(frame([c]) for c in path)
     assert not tr.lost.any()
     assert np.max(np.linalg.norm(tr.uv - path, axis=1)) < 0.1
+
+
+def test_mostly_hidden_marker_counts_as_lost():
+    def occlude(img):
+        img[:, :103] = (40, 40, 45)  # a dark stick hides all but a sliver of the disc at u = 100
+
+    frames = [frame([(100.0 + 0.1 * i, 80.0)], r=5) for i in range(5)]
+    frames.append(frame([(100.0, 80.0)], r=5, extra=occlude))
+    d = locate(frames[-1])
+    assert not d.lost and d.u > 100.5  # seen, but its centroid is biased ...
+    tr = track(frames)
+    assert tr.lost.tolist() == [False] * 5 + [True]  # ... so the track calls it lost
+    assert not track(frames, partial_fraction=0.0).lost[-1]

@@ -167,14 +167,20 @@ def locate(frame: np.ndarray, spec: ColorSpec = GREEN_PEN, *, bgr: bool = False)
     return Detection(xa + m["m10"] / m["m00"], ya + m["m01"] / m["m00"], area, False)
 
 
-def track(frames, spec: ColorSpec = GREEN_PEN, *, bgr: bool = False) -> Track:
+def track(frames, spec: ColorSpec = GREEN_PEN, *, bgr: bool = False, partial_fraction: float = 0.35) -> Track:
     """Track the marker through ``frames`` (an iterable of H x W x 3 uint8 images, or an
-    (N, H, W, 3) array). Lost samples hold the nearest seen value (see :class:`Track`)."""
+    (N, H, W, 3) array). Lost samples hold the nearest seen value (see :class:`Track`).
+
+    A blob smaller than ``partial_fraction`` times the track's median blob area is a marker
+    mostly hidden (e.g. behind the brush): its centroid would be biased, so it counts as lost."""
     dets = [locate(f, spec, bgr=bgr) for f in frames]
     n = len(dets)
     u = np.array([d.u for d in dets], dtype=float).reshape(n)
     v = np.array([d.v for d in dets], dtype=float).reshape(n)
     lost = np.array([d.lost for d in dets], dtype=bool).reshape(n)
+    areas = np.array([d.area_px for d in dets], dtype=float).reshape(n)
+    if partial_fraction > 0 and (~lost).any():
+        lost |= areas < partial_fraction * float(np.median(areas[~lost]))
     area = np.array([0.0 if d.lost else d.area_px for d in dets], dtype=float).reshape(n)
     return Track(u=_fill_nearest(u, lost), v=_fill_nearest(v, lost), lost=lost, area_px=area)
 
