@@ -1,0 +1,220 @@
+"""Stereo calibration learned from the robot's own arm babbling (paper Appendix A).
+
+The arm moves through random configurations around the home pose (trunk held, so the eyes stay
+where they will be during the demonstration); at each one the robot reads its joint encoders,
+predicts where the magenta marker on its brush is with its internal body model (the kinematic
+chain of its own MJCF, :mod:`shapeshaper.motor.chain`), and finds the marker in both eyes.
+Those (x, y, z) <-> (u, v) pairs give each eye's 11 DLT parameters (:func:`shapeshaper.vision.dlt.solve_dlt`).
+
+The simulator's truth (the marker's real position, the true cameras) is used only to *report*
+how good the learned calibration is (``eval_*`` fields), never to build it.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from shapeshaper import config
+from shapeshaper.errors import UserError
+from shapeshaper.lesson.home import CALIBRATION_FILE, resolve_home
+from shapeshaper.vision.calib_io import StereoCalibration, load_cached_calibration, save_calibration
+from shapeshaper.vision.calib_io import scene_fingerprint as _fingerprint
+from shapeshaper.vision.dlt import reconstruct, reprojection_errors, solve_dlt
+from shapeshaper.vision.tracking import ColorSpec, locate
+
+__all__ = ["BRUSH_MARKER", "BabbleConfig", "BabbleResult", "babble", "calibrate", "get_calibration"]
+
+BRUSH_MARKER = ColorSpec("magenta brush marker", ((140, 166),), s_min=120, v_min=60, min_area_px=4)
+"""The magenta ball on the brush handle (OpenCV hue ~153); nothing else in the room is magenta."""
+
+
+@dataclass(frozen=True)
+class BabbleConfig:
+    """How the robot babbles to calibrate its eyes.
+
+    Attributes:
+        n_poses: random arm configurations tried.
+        seed: random seed (same seed, same calibration).
+        spread_rad: half-width of the uniform joint perturbation around home, rad (arm joints).
+        move_s: duration of each smooth move between poses, s.
+        settle_s: time the arm is held still before looking, s.
+        board_clearance_m: reject poses whose predicted brush tip is closer than this to the paper.
+        outlier_px: after a first fit, samples reprojecting worse than this are dropped (a marker
+            half hidden by the hand biases its centroid).
+    """
+
+    n_poses: int = 80
+    seed: int = 0
+    spread_rad: float = 0.3
+    move_s: float = 0.25
+    settle_s: float = 0.15
+    board_clearance_m: float = 0.015
+    outlier_px: float = 1.5
+
+    def __post_init__(self) -> None:
+        if self.n_poses < 6:
+            raise UserError(f"calibration needs at least 6 poses (got {self.n_poses})")
+        if not (0.0 < self.spread_rad <= 1.5):
+            raise UserError(f"babbling spread must be in (0, 1.5] rad (got {self.spread_rad})")
+
+
+@dataclass(frozen=True)
+class BabbleResult:
+    """A learned calibration and how it was obtained.
+
+    Attributes:
+        calibration: the DLT parameters of both eyes.
+        xyz_model: (N, 3) marker positions predicted by the internal body model, m (used).
+        uv_left, uv_right: (N, 2) the marker's pixels (used).
+        n_tried: poses tried; ``len(xyz_model)`` were used.
+        seconds: wall time of babbling + fitting, s.
+        eval: evaluation against the simulator's truth (never used to calibrate).
+    """
+
+    calibration: StereoCalibration
+    xyz_model: np.ndarray
+    uv_left: np.ndarray
+    uv_right: np.ndarray
+    n_tried: int
+    seconds: float
+    eval: dict = field(default_factory=dict)
+
+
+def _sample_poses(room, chain, cfg: BabbleConfig) -> np.ndarray:
+    rng = np.random.default_rng(cfg.seed)
+    q_home = room.q_home
+    lo, hi = room.q_min, room.q_max
+    margin = 0.02 * (hi - lo)
+    poses = []
+    tries = 0
+    while len(poses) < cfg.n_poses and tries < 50 * cfg.n_poses:
+        tries += 1
+        q = q_home.copy()
+        q[3:] += rng.uniform(-cfg.spread_rad, cfg.spread_rad, size=7)  # the trunk holds the head still
+        q = np.clip(q, lo + margin, hi - margin)
+        if chain.fk(q)[1] > config.BOARD_Y_M - cfg.board_clearance_m:
+            continue  # the internal model predicts the brush would hit the board
+        poses.append(q)
+    return np.array(poses)
+
+
+def babble(room, cfg: BabbleConfig = BabbleConfig()) -> BabbleResult:
+    """Calibrate both eyes by babbling in ``room`` (a :class:`~shapeshaper.world.DrawingRoom`).
+
+    Raises:
+        UserError: too few usable views of the marker, or degenerate (e.g. coplanar) babbling.
+    """
+    from shapeshaper.motor.chain import chain_from_model
+
+    t0 = time.perf_counter()
+    marker_chain = chain_from_model(room.model, site="brush_marker")
+    tip_chain = chain_from_model(room.model, site="brush_tip")
+    poses = _sample_poses(room, tip_chain, cfg)
+    room.reset()
+    dt = room.timestep
+    n_move, n_settle = max(1, int(round(cfg.move_s / dt))), max(1, int(round(cfg.settle_s / dt)))
+    xyz, uvl, uvr, truth = [], [], [], []
+    q_prev = room.q_home
+    for q in poses:
+        s = np.linspace(0.0, 1.0, n_move + 1)[1:]
+        w = 10 * s**3 - 15 * s**4 + 6 * s**5  # minimum-jerk move
+        for wk in w:
+            room.command(q_prev + wk * (q - q_prev))
+            room.step(1)
+        room.step(n_settle)
+        q_prev = q
+        q_read = room.joint_readings()  # the encoders, not the command
+        left, right = room.render_pair()
+        dl, dr = locate(left, BRUSH_MARKER), locate(right, BRUSH_MARKER)
+        if dl.lost or dr.lost:
+            continue
+        xyz.append(marker_chain.fk(q_read))
+        uvl.append((dl.u, dl.v))
+        uvr.append((dr.u, dr.v))
+        truth.append(room.data.site("brush_marker").xpos.copy())  # evaluation only
+    room.reset()
+    if len(xyz) < 6:
+        raise UserError(f"calibration failed: the brush marker was seen by both eyes in only {len(xyz)} of "
+                        f"{len(poses)} poses (need 6)")
+    xyz, uvl, uvr, truth = (np.asarray(a, float) for a in (xyz, uvl, uvr, truth))
+    keep = np.ones(len(xyz), bool)
+    for _ in range(2):  # fit, drop the samples the fit cannot explain, refit
+        fl, fr = solve_dlt(xyz[keep], uvl[keep]), solve_dlt(xyz[keep], uvr[keep])
+        err = np.maximum(reprojection_errors(fl.L, xyz, uvl), reprojection_errors(fr.L, xyz, uvr))
+        new_keep = err < max(cfg.outlier_px, 3.0 * np.median(err))
+        if new_keep.sum() < 6 or np.array_equal(new_keep, keep):
+            break
+        keep = new_keep
+    fl, fr = solve_dlt(xyz[keep], uvl[keep]), solve_dlt(xyz[keep], uvr[keep])
+    seconds = time.perf_counter() - t0
+    calib = StereoCalibration(
+        left=fl.L,
+        right=fr.L,
+        scene_fingerprint=calibration_fingerprint(cfg),
+        n_points=int(keep.sum()),
+        reprojection_rms_px=(fl.rms_px, fr.rms_px),
+        meta={"seed": cfg.seed, "n_poses": cfg.n_poses, "n_seen": int(len(xyz)), "spread_rad": cfg.spread_rad},
+    )
+    ev = evaluate(room, calib, xyz[keep], truth[keep], uvl[keep], uvr[keep])
+    calib = StereoCalibration(calib.left, calib.right, calib.scene_fingerprint, calib.n_points,
+                              calib.reprojection_rms_px, meta={**calib.meta, "eval": ev})
+    return BabbleResult(calib, xyz[keep], uvl[keep], uvr[keep], len(poses), seconds, ev)
+
+
+def evaluate(room, calib: StereoCalibration, xyz_model, xyz_true, uvl, uvr) -> dict:
+    """Errors of a calibration against the simulator's truth (evaluation only).
+
+    ``model_vs_true_mm``: the internal model's marker prediction vs the real marker;
+    ``calib_points_3d_rms_mm``: stereo reconstruction of the calibration views vs the real marker;
+    ``area_grid_3d_rms_mm``: a 9 x 7 grid over the drawing area, projected by the true cameras and
+    reconstructed with the learned DLT.
+    """
+    from shapeshaper.world import layout
+
+    rec = reconstruct(calib.left, calib.right, uvl, uvr)
+    c, h = layout.DRAWING_AREA_CENTER_WORLD, layout.DRAWING_AREA_HALF_M
+    gx, gz = np.meshgrid(np.linspace(-h[0], h[0], 9), np.linspace(-h[1], h[1], 7))
+    grid = c + np.column_stack([gx.ravel(), np.zeros(gx.size), gz.ravel()])
+    cam_l, cam_r = room.true_camera("left_eye"), room.true_camera("right_eye")
+    grid_rec = reconstruct(calib.left, calib.right, cam_l.project(grid), cam_r.project(grid))
+    rms = lambda d: float(1000.0 * np.sqrt(np.mean(np.sum(np.square(d), axis=-1))))  # noqa: E731
+    return {
+        "model_vs_true_mm": rms(xyz_model - xyz_true),
+        "calib_points_3d_rms_mm": rms(rec - xyz_true),
+        "area_grid_3d_rms_mm": rms(grid_rec - grid),
+        "area_grid_in_plane_rms_mm": rms((grid_rec - grid)[:, [0, 2]]),
+    }
+
+
+def calibration_fingerprint(cfg: BabbleConfig) -> str:
+    """Identifies the scene and the babbling: a cached calibration is reused while it is unchanged."""
+    from shapeshaper.world.model import scene_fingerprint
+
+    return _fingerprint(scene_fingerprint(), cfg.n_poses, cfg.seed, cfg.spread_rad, cfg.move_s, cfg.settle_s)
+
+
+def calibrate(room=None, cfg: BabbleConfig = BabbleConfig()) -> BabbleResult:
+    """Babble in a fresh room (or ``room``) and return the result (nothing is saved)."""
+    from shapeshaper.world.room import DrawingRoom
+
+    if room is not None:
+        return babble(room, cfg)
+    with DrawingRoom() as r:
+        return babble(r, cfg)
+
+
+def get_calibration(home=None, *, room=None, cfg: BabbleConfig = BabbleConfig(), force: bool = False
+                    ) -> tuple[StereoCalibration, bool]:
+    """The calibration cached under the home folder, or a new one (then cached); (calib, was_cached)."""
+    path = Path(resolve_home(home)) / CALIBRATION_FILE
+    if not force:
+        cached = load_cached_calibration(path, calibration_fingerprint(cfg))
+        if cached is not None:
+            return cached, True
+    result = calibrate(room, cfg)
+    save_calibration(result.calibration, path)
+    return result.calibration, False
