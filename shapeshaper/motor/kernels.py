@@ -17,12 +17,14 @@ from numba import njit, prange
 from shapeshaper.motor.tbg import step_log_gain
 from shapeshaper.motor.vtgs import vtgs_step
 
-__all__ = ["fk_jac", "fk_jac_batch", "pmp_step", "simulate_batch", "GAIN_DOWN", "GAIN_UP"]
+__all__ = ["fk_jac", "fk_jac_batch", "pmp_step", "simulate_batch", "GAIN_DOWN", "GAIN_UP", "ERR_FLOOR_M"]
 
 GAIN_DOWN = 0.5
 """Factor on the PMP gain bound after a step that did not reduce the (Ke-weighted) tip error."""
 GAIN_UP = 1.1
 """Factor on the PMP gain bound after a step that did (up to ``rel_gain_max``)."""
+ERR_FLOOR_M = 1e-8
+"""Tip-error changes below this (m) are round-off, not a failed step."""
 
 
 @njit(cache=True, inline="always")
@@ -303,6 +305,7 @@ def simulate_batch(
         bvec = np.empty(nq)
         pcp = p_cp[b]
         rel_cur = rel_gain_max
+        err_floor = ERR_FLOOR_M * ERR_FLOOR_M * (ke[0] + ke[1] + ke[2])
         kk = stiffness[b]
         fk_jac(q, rot, pos, jtype, qindex, qref, site_pos, p, jac, wp, wa)
         out_tip[b, 0] = p
@@ -334,7 +337,7 @@ def simulate_batch(
                 fk_jac(q, rot, pos, jtype, qindex, qref, site_pos, p, jac, wp, wa)
                 # Levenberg-Marquardt-like trust: the step did not bring the tip closer to the
                 # target it aimed at (large residual, curved chain) -> halve the gain bound.
-                if _ke_err2(x, p, ke) > e_old:
+                if _ke_err2(x, p, ke) > e_old * (1.0 + 1e-9) + err_floor:
                     rel_cur = max(rel_cur * GAIN_DOWN, rel_gain_min)
                 else:
                     rel_cur = min(rel_cur * GAIN_UP, rel_gain_max)

@@ -10,7 +10,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from shapeshaper.motor.kernels import GAIN_DOWN, GAIN_UP
+from shapeshaper.motor.kernels import ERR_FLOOR_M, GAIN_DOWN, GAIN_UP
 from shapeshaper.motor.pmp import BodyModel, PmpConfig, ShapingParams, time_grid
 from shapeshaper.motor.tbg import step_log_gain
 from shapeshaper.motor.vtgs import vtgs_step
@@ -110,7 +110,7 @@ def imagine_reference(
             e_old = float(np.sum(ke * (x - p) ** 2))
             q, dq = _pmp_step_numpy(q, p, jac, x, h, rel_cur, body, pmp, dq)
             p, jac = kinematics(q)
-            if float(np.sum(ke * (x - p) ** 2)) > e_old:
+            if float(np.sum(ke * (x - p) ** 2)) > e_old * (1.0 + 1e-9) + ERR_FLOOR_M**2 * float(np.sum(ke)):
                 rel_cur = max(rel_cur * GAIN_DOWN, pmp.rel_gain_min)
             else:
                 rel_cur = min(rel_cur * GAIN_UP, pmp.rel_gain_max)
