@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from shapeshaper import config
-from shapeshaper.motor.pmp import BodyModel, PmpConfig, ShapingParams, imagine
+from shapeshaper.motor.pmp import BodyModel, ShapingParams, imagine
 
 __all__ = ["SScenario", "s_scenario", "mink_track", "mental_simulation_benchmark"]
 
@@ -164,7 +164,7 @@ def mental_simulation_benchmark(
         "n_candidates": n_candidates,
         "n_samples": n_samples,
         "n_critical_points": int(p.n_cp),
-        "first_call_s": compile_s,
+        "setup_s": compile_s,
         "batch_s": batch_s,
         "samples_per_s": n_candidates * n_samples / batch_s,
         "single_candidate_ms": single_s * 1e3,

@@ -273,8 +273,8 @@ def imagine(
         q0, x0, np.ascontiguousarray(p_cp), np.ascontiguousarray(params.stiffness),
         np.ascontiguousarray(params.t_start), np.ascontiguousarray(params.t_len), t,
         np.ascontiguousarray(body.admittance, dtype=float), chain.q_lower, chain.q_upper,
-        np.asarray(pmp.ke_n_per_m, dtype=float), float(pmp.rel_gain_max), float(pmp.rel_gain_min), float(pmp.gate_max), float(pmp.limit_margin),
-        float(pmp.limit_weight_min), float(pmp.limit_repulsion), float(pmp.max_joint_step_rad),
+        np.asarray(pmp.ke_n_per_m, dtype=float), float(pmp.rel_gain_max), float(pmp.rel_gain_min),
+        float(pmp.gate_max), float(pmp.limit_margin), float(pmp.limit_weight_min), float(pmp.limit_repulsion), float(pmp.max_joint_step_rad),
         bool(store_joints), bool(store_gains), tip, virt, q_out, g_out, q_fin,
     )  # fmt: skip
     return MentalSimulation(
