@@ -1,0 +1,25 @@
+"""Catastrophe-theory shape analysis: critical points, the AVP/AMP graph and the score (Eq. 7).
+
+Pure numpy; imports nothing of shapeshaper but :mod:`shapeshaper.config`. It perceives the
+teacher's shape (AVP) and the robot's own predicted path (AMP) alike.
+"""
+
+from __future__ import annotations
+
+from shapeshaper.ct.analysis import analyze, shape_size
+from shapeshaper.ct.graph import CP_TYPES, ORIENTATIONS, STABLE_TYPES, VALENCE, CriticalPoint, Edge, ShapeGraph
+from shapeshaper.ct.params import DEFAULT_PARAMS, CTParams
+
+__all__ = [
+    "analyze",
+    "shape_size",
+    "CP_TYPES",
+    "ORIENTATIONS",
+    "STABLE_TYPES",
+    "VALENCE",
+    "CriticalPoint",
+    "Edge",
+    "ShapeGraph",
+    "CTParams",
+    "DEFAULT_PARAMS",
+]

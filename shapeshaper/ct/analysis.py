@@ -1,0 +1,675 @@
+"""Catastrophe-theory analysis of a drawn shape: its critical points (Sect. 3, Figs. 3-5).
+
+Input: strokes of 2-D points sampled uniformly in time (a camera track, a trace file, or a predicted
+brush path). Output: a :class:`~shapeshaper.ct.graph.ShapeGraph`.
+
+How each type is found (all lengths are fractions of the shape size ``L``, see
+:class:`~shapeshaper.ct.params.CTParams`):
+
+* Every stroke is resampled uniformly in arc length (which removes the pen's uneven speed and
+  makes a 7500-sample brush path a few hundred points) and smoothed with a Gaussian along the arc
+  whose width scales with ``L`` (and with the input's sample spacing for sparse camera tracks).
+  Positions at which the pen rests collapse to one arc position, mapped back to the middle sample.
+* **B** (Eq. 2): U̇ = 0 with V̇ ≠ 0 means the tangent is vertical and U has an extremum along the
+  arc (likewise for V). Extrema of each coordinate are kept only when they persist: the coordinate
+  must rise and fall by ``prominence_frac`` around them (hysteresis by pairwise cancellation of the
+  least prominent neighbouring extrema, which removes tremor and pixel steps). A B sits at the middle
+  of its plateau; extrema whose plateau reaches a stroke end belong to the end point.
+* **C** (Eq. 4): U̇ = V̇ = 0 together: the path reverses; found as a turn of at least
+  ``cusp_turn_deg`` between chords of ``cusp_window_frac`` (speed-independent: the pen's stop at the
+  tip is a collapsed arc), or as a U and a V extremum at the same place. Bumps at a cusp are part
+  of it.
+* **W** (Eq. 3): U̇ = Ü = 0: an inflection (extremum of the tangent angle, with hysteresis
+  ``wiggle_turn_deg``) whose tangent is within ``wiggle_axis_deg`` of an axis, without a persistent
+  extremum of that coordinate beside it (a wiggle perturbed one way becomes two B, the other way
+  nothing: the tolerances set where the unstable W is still called W).
+* **E**: the ends of a stroke; **D**: a stroke whose extent is below ``dot_frac``.
+* Meetings, found on a coarse polyline (``coarse_resolution``) among parts of the drawing that are
+  non-local (different strokes, or ``nonlocal_frac`` apart along one stroke and not the two branches
+  of one cusp): an end point within ``meet_frac`` of another part's interior is a **T**, of another
+  end point an **A** (a stroke starting where another ends, or a closed stroke); a cusp tip on
+  another part is a **P**; interior crossings are **X**, or **Co** when the two parts meet at less
+  than ``contact_angle_deg`` (or touch without crossing); three or more branches through one point
+  are an **S**.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from shapeshaper.ct.graph import CriticalPoint, ShapeGraph
+from shapeshaper.ct.params import DEFAULT_PARAMS, CTParams
+
+__all__ = ["analyze", "shape_size"]
+
+
+def shape_size(strokes: Sequence[np.ndarray]) -> float:
+    """Size of a drawing: the diagonal of the bounding box of all its points (its units)."""
+    pts = np.concatenate([np.asarray(s, dtype=float).reshape(-1, 2) for s in strokes])
+    return float(np.hypot(*(pts.max(axis=0) - pts.min(axis=0))))
+
+
+@dataclass
+class _Stroke:
+    """One stroke after resampling: arc positions ``s``, resampled points ``q0`` (raw) and ``q``
+    (smoothed), original sample index ``idx`` of each resampled point, relative pen speed."""
+
+    k: int
+    raw: np.ndarray
+    s: np.ndarray
+    q0: np.ndarray
+    q: np.ndarray
+    idx: np.ndarray
+    length: float
+    sigma: float  # smoothing scale used for q, input units
+    spacing: float  # median distance between input samples
+    speed: np.ndarray  # pen speed at each input sample / median speed
+    cusps: list  # resampled indices of cusp tips
+
+
+def _gauss_smooth(q: np.ndarray, sigma_pts: float) -> np.ndarray:
+    if sigma_pts < 0.3 or len(q) < 3:
+        return q
+    r = int(math.ceil(3.0 * sigma_pts))
+    x = np.arange(-r, r + 1, dtype=float)
+    w = np.exp(-0.5 * (x / sigma_pts) ** 2)
+    w /= w.sum()
+    pad = np.pad(q, ((r, r), (0, 0)), mode="reflect", reflect_type="odd")
+    out = np.empty_like(q)
+    out[:, 0] = np.convolve(pad[:, 0], w, mode="valid")
+    out[:, 1] = np.convolve(pad[:, 1], w, mode="valid")
+    return out
+
+
+def _relative_speed(raw: np.ndarray) -> np.ndarray:
+    """Pen speed at every input sample (lightly smoothed in time) over its median."""
+    n = len(raw)
+    if n < 3:
+        return np.ones(n)
+    sm = _gauss_smooth(raw, 1.5)
+    v = np.empty(n)
+    v[1:-1] = 0.5 * np.hypot(*(sm[2:] - sm[:-2]).T)
+    v[0], v[-1] = v[1], v[-2]
+    med = float(np.median(v))
+    return v / med if med > 0 else np.ones(n)
+
+
+def _resample(k: int, raw: np.ndarray, L: float, p: CTParams) -> _Stroke:
+    """Uniform arc-length resampling and smoothing of one stroke."""
+    d = np.hypot(*np.diff(raw, axis=0).T)
+    moved = d > 1e-9 * L
+    # runs of samples at one position: map the collapsed arc point to the run's middle sample
+    starts = np.concatenate(([0], np.flatnonzero(moved) + 1))
+    ends = np.concatenate((starts[1:] - 1, [len(raw) - 1]))
+    mid = 0.5 * (starts + ends)
+    s_u = np.concatenate(([0.0], np.cumsum(d[moved])))
+    total = float(s_u[-1])
+    h = L / p.resolution
+    m = max(int(math.ceil(total / h)) + 1, 9)
+    s = np.linspace(0.0, total, m)
+    pts = raw[starts]
+    q0 = np.column_stack((np.interp(s, s_u, pts[:, 0]), np.interp(s, s_u, pts[:, 1])))
+    idx = np.interp(s, s_u, mid)
+    spacing = float(np.median(d[moved])) if moved.any() else 0.0
+    sigma = max(p.smooth_frac * L, p.smooth_spacing * spacing)
+    hh = s[1] - s[0] if total > 0 else 1.0
+    q = _gauss_smooth(q0, sigma / hh if total > 0 else 0.0)
+    return _Stroke(k, raw, s, q0, q, idx, total, sigma, spacing, _relative_speed(raw), [])
+
+
+def _max_filter(x: np.ndarray, r: int) -> np.ndarray:
+    """Running maximum over a window of +-r samples."""
+    from numpy.lib.stride_tricks import sliding_window_view
+
+    pad = np.pad(x, r, mode="edge")
+    return sliding_window_view(pad, 2 * r + 1).max(axis=1)
+
+
+def _persistent_extrema(f: np.ndarray, eps: float) -> list[tuple[int, int]]:
+    """Interior extrema of ``f`` that persist above ``eps``: list of (index, +1 max / -1 min)."""
+    n = len(f)
+    if n < 3:
+        return []
+    df = np.diff(f)
+    sg = np.sign(df)
+    nz = np.flatnonzero(sg)
+    if len(nz) == 0:
+        return []
+    # forward-fill zero slopes (flat runs) with the previous non-zero slope
+    fill = np.maximum.accumulate(np.where(sg != 0, np.arange(len(sg)), 0))
+    sg = sg[fill]
+    sg[: nz[0]] = sg[nz[0]]
+    ch = np.flatnonzero(sg[1:] != sg[:-1]) + 1
+    seq_i = [0] + ch.tolist() + [n - 1]
+    seq_k = [0] + [int(sg[i - 1]) for i in ch] + [0]  # slope + then - -> max (+1)
+    vals = [float(f[i]) for i in seq_i]
+    while len(seq_i) > 2:
+        v = np.asarray(vals)
+        dv = np.abs(np.diff(v))
+        j = int(np.argmin(dv))
+        if dv[j] >= eps:
+            break
+        if j == 0:  # interior extremum next to the start: not significant
+            del seq_i[1], seq_k[1], vals[1]
+        elif j == len(dv) - 1:
+            del seq_i[-2], seq_k[-2], vals[-2]
+        else:
+            del seq_i[j : j + 2], seq_k[j : j + 2], vals[j : j + 2]
+    return list(zip(seq_i[1:-1], seq_k[1:-1]))
+
+
+def _plateau(f: np.ndarray, i: int, kind: int, tol: float) -> tuple[int, int]:
+    """Contiguous index range around ``i`` within ``tol`` of the extremal value ``f[i]``."""
+    g = kind * (f - f[i]) >= -tol
+    lo = i
+    bad_left = np.flatnonzero(~g[:i])
+    lo = int(bad_left[-1] + 1) if len(bad_left) else 0
+    bad_right = np.flatnonzero(~g[i + 1 :])
+    hi = int(i + bad_right[0]) if len(bad_right) else len(f) - 1
+    return lo, hi
+
+
+def _single_stroke_cps(st: _Stroke, L: float, p: CTParams) -> list[tuple[str, int, str | None]]:
+    """B, C, W of one stroke: list of (type, resampled index, orientation).
+
+    A closed stroke (its ends within ``meet_frac``) is analysed periodically: the path continues
+    through the join, so extrema next to it are not cancelled against the end points.
+    """
+    m = len(st.q)
+    if st.length <= 0 or m < 5:
+        return []
+    h = st.s[1] - st.s[0]
+    closed = float(np.hypot(*(st.q0[0] - st.q0[-1]))) < p.meet_frac * L and st.length > 4 * p.meet_frac * L
+    w = m // 3 if closed else 0
+    if closed:
+        q0 = np.concatenate((st.q0[-w - 1 : -1], st.q0, st.q0[1 : w + 1]))
+        idx = np.concatenate((st.idx[-w - 1 : -1], st.idx, st.idx[1 : w + 1]))
+        q = _gauss_smooth(q0, st.sigma / h)
+    else:
+        q0, q, idx = st.q0, st.q, st.idx
+    light = max(p.cusp_smooth_frac * L, 0.25 * st.spacing)
+    q_light = _gauss_smooth(q0, light / h)
+    speed = st.speed[np.clip(np.round(idx).astype(int), 0, len(st.speed) - 1)]
+    # also away from the end points in space: a pen resting at an end with tremor makes arc length
+    ez = p.end_zone_frac * L
+    far = (np.hypot(*(q0 - st.q0[0]).T) > ez) & (np.hypot(*(q0 - st.q0[-1]).T) > ez)
+    found = _curve_cps(q, q_light, speed, far, h, L, p, w, m, st.sigma)
+    st.cusps = [c for t, c, _ in found if t == "C"]
+    return found
+
+
+def _curve_cps(
+    q: np.ndarray,
+    q_light: np.ndarray,
+    speed: np.ndarray,
+    far: np.ndarray,
+    h: float,
+    L: float,
+    p: CTParams,
+    off: int,
+    m: int,
+    sigma: float,
+) -> list[tuple[str, int, str | None]]:
+    """B, C, W of the curve ``q`` (``q_light``: less smoothed, for cusps; ``speed``: relative pen
+    speed at each point; ``far``: points away from the stroke's ends), reported for indices
+    ``off .. off + m - 1`` (minus ``off``)."""
+    mx = len(q)
+    ez = p.end_zone_frac * L / h
+
+    def inside(i: float) -> bool:
+        return ez < i - off < m - 1 - ez and bool(far[int(i)])
+
+    eps = p.prominence_frac * L
+    tol = p.plateau_frac * L
+    names = (("Umin", "Umax"), ("Vmin", "Vmax"))
+    bumps: list[list] = []  # [index, axis, orientation]
+    for ax in (0, 1):
+        f = q[:, ax]
+        for i, kind in _persistent_extrema(f, eps):
+            lo, hi = _plateau(f, i, kind, tol)
+            if not (inside(lo) and inside(hi)):
+                continue
+            bumps.append([(lo + hi) // 2, ax, names[ax][kind > 0]])
+    # cusps: a reversal of the path, or a sharp turn where the pen stops
+    cusps: list[int] = []
+    k = max(2, int(round(p.cusp_window_frac * L / h)))
+    if mx > 2 * k + 1:
+        a = q_light[k:-k] - q_light[: -2 * k]
+        b = q_light[2 * k :] - q_light[k:-k]
+        na = np.hypot(a[:, 0], a[:, 1])
+        nb = np.hypot(b[:, 0], b[:, 1])
+        den = na * nb
+        cosang = np.ones(mx)
+        cosang[k:-k] = np.where(den > 0, (a * b).sum(axis=1) / np.where(den > 0, den, 1.0), 1.0)
+        # slowest pen speed near each point (within the chord window)
+        slow = -_max_filter(-speed, k)
+        sharp = cosang < math.cos(math.radians(p.cusp_turn_deg))
+        stopped = (cosang < math.cos(math.radians(p.cusp_turn_slow_deg))) & (slow <= p.cusp_speed_ratio)
+        below = sharp | stopped
+        if below.any():
+            edges = np.diff(np.concatenate(([0], below.view(np.int8), [0])))
+            for r0, r1 in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)):
+                i = int(r0 + np.argmin(cosang[r0:r1]))
+                if inside(i):
+                    cusps.append(i)
+    merge = p.cusp_merge_frac * L / h
+    # a U and a V extremum at one place: both velocities vanish together
+    used = set()
+    ub = [b for b in bumps if b[1] == 0]
+    vb = [b for b in bumps if b[1] == 1]
+    for bu in ub:
+        for bv in vb:
+            if id(bv) in used:
+                continue
+            if abs(bu[0] - bv[0]) <= merge:
+                cusps.append((bu[0] + bv[0]) // 2)
+                used.add(id(bu))
+                used.add(id(bv))
+                break
+    cusps = sorted(set(cusps))
+    merged: list[int] = []
+    for c in cusps:
+        if merged and c - merged[-1] <= merge:
+            continue
+        merged.append(c)
+    cusps = merged
+    out: list[tuple[str, int, str | None]] = [("C", c, None) for c in cusps]
+    for b in bumps:
+        if id(b) in used or any(abs(b[0] - c) <= merge for c in cusps):
+            continue
+        out.append(("B", b[0], b[2]))
+    # wiggles: inflections with an axis-parallel tangent
+    extra = math.sqrt(max((p.wiggle_smooth_frac * L) ** 2 - sigma**2, 0.0))
+    qw = _gauss_smooth(q, extra / h)
+    g = np.gradient(qw, axis=0)
+    thw = np.unwrap(np.arctan2(g[:, 1], g[:, 0]))
+    read = math.sqrt(max((p.wiggle_read_frac * L) ** 2 - sigma**2, 0.0))
+    g = np.gradient(_gauss_smooth(q, read / h), axis=0)
+    th = np.unwrap(np.arctan2(g[:, 1], g[:, 0]))
+    th += 2 * math.pi * np.round((thw - th) / (2 * math.pi))  # same branch as the smooth angle
+    axis_tol = math.radians(p.wiggle_axis_deg)
+    wmerge = 2.0 * merge
+    rw = max(1, int(round(2 * p.wiggle_smooth_frac * L / h)))
+    for iw, kind in _persistent_extrema(thw, math.radians(p.wiggle_turn_deg)):
+        # the inflection exists at the shape's scale (thw); its tangent is read at the detail scale
+        lo, hi = max(0, iw - rw), min(mx, iw + rw + 1)
+        i = lo + int(np.argmax(kind * th[lo:hi]))
+        r = round(thw[iw] / (math.pi / 2))
+        axis_ang = r * math.pi / 2
+        # near an axis at the shape's scale (tremor) or at the detail scale (a sharp wiggle)
+        if min(abs(thw[iw] - axis_ang), abs(th[i] - axis_ang)) > axis_tol:
+            continue
+        if abs(thw[iw] - axis_ang) <= axis_tol and abs(th[i] - axis_ang) > axis_tol:
+            i = iw
+        if not inside(i):
+            continue
+        ax = 1 if r % 2 == 0 else 0  # tangent along x: V stationary
+        if any(b[1] == ax and abs(b[0] - i) <= wmerge for b in bumps):
+            continue
+        if any(abs(c - i) <= 0.15 * L / h for c in cusps):
+            continue
+        out.append(("W", i, None))
+    return [(t, i - off, o) for t, i, o in out]
+
+
+# --- meetings between parts of the drawing ---------------------------------------------------
+
+
+def _cross2(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+
+
+def _point_segment(pts: np.ndarray, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Distances (P, S) from points to segments and the segment parameter of the nearest point."""
+    ab = b - a
+    ll = (ab * ab).sum(axis=1)
+    ap = pts[:, None, :] - a[None, :, :]
+    t = np.clip((ap * ab[None]).sum(axis=2) / np.where(ll > 0, ll, 1.0)[None], 0.0, 1.0)
+    near = a[None] + t[..., None] * ab[None]
+    d = np.hypot(*(pts[:, None, :] - near).transpose(2, 0, 1))
+    return d, t
+
+
+class _Coarse:
+    """Coarse polyline of all non-dot strokes, with the arc position of every vertex."""
+
+    def __init__(self, strokes: list[_Stroke], L: float, p: CTParams):
+        pts, ss, ks, ri = [], [], [], []
+        for st in strokes:
+            m = len(st.q)
+            stride = max(1, int(round((L / p.coarse_resolution) / (st.s[1] - st.s[0])))) if m > 1 else 1
+            sel = np.arange(0, m, stride)
+            if sel[-1] != m - 1:
+                sel = np.append(sel, m - 1)
+            pts.append(st.q[sel])
+            ss.append(st.s[sel])
+            ks.append(np.full(len(sel), st.k))
+            ri.append(sel)
+        self.v = np.concatenate(pts)
+        self.s = np.concatenate(ss)
+        self.k = np.concatenate(ks)
+        self.ri = np.concatenate(ri)
+        seg = np.flatnonzero(self.k[1:] == self.k[:-1])
+        self.a = self.v[seg]
+        self.b = self.v[seg + 1]
+        self.sk = self.k[seg]
+        self.s0 = self.s[seg]
+        self.s1 = self.s[seg + 1]
+
+
+def analyze(
+    strokes,
+    *,
+    y_up: bool = True,
+    units: str = "mm",
+    params: CTParams | None = None,
+) -> ShapeGraph:
+    """Critical points of a drawing, in temporal order.
+
+    Args:
+        strokes: a sequence of ``(N_i, 2)`` arrays of points sampled uniformly in time (or anything
+            with a ``.strokes`` attribute, e.g. a :class:`~shapeshaper.shapes.trace.Trace`, whose
+            ``units`` are then used: ``"px"`` means image rows growing downwards).
+        y_up: whether the second coordinate grows upwards (recorded in the graph; bump
+            orientations are always stated in the input's own coordinates U, V).
+        units: units of the points, recorded in the graph (any: tolerances scale with the shape).
+        params: tolerances (fractions of the shape size); :data:`DEFAULT_PARAMS` if omitted.
+
+    Returns:
+        The shape's :class:`ShapeGraph`, positions in the input's units.
+    """
+    if hasattr(strokes, "strokes"):
+        units = getattr(strokes, "units", units)
+        y_up = units != "px"
+        strokes = strokes.strokes
+    p = params or DEFAULT_PARAMS
+    raws = [np.asarray(s, dtype=float).reshape(-1, 2) for s in strokes]
+    if not raws or any(len(r) == 0 for r in raws):
+        raise ValueError("analyze needs at least one stroke and at least one point per stroke")
+    if not all(np.all(np.isfinite(r)) for r in raws):
+        raise ValueError("analyze: strokes contain non-finite points")
+    L = shape_size(raws)
+    cps: list[CriticalPoint] = []
+    live: list[_Stroke] = []
+    for k, raw in enumerate(raws):
+        ext = float(np.hypot(*(raw.max(axis=0) - raw.min(axis=0))))
+        if L == 0 or ext <= p.dot_frac * L or len(raw) < 2:
+            cps.append(CriticalPoint("D", raw.mean(axis=0), k, (len(raw) - 1) // 2))
+            continue
+        live.append(_resample(k, raw, L, p))
+    for st in live:
+        for typ, i, orient in _single_stroke_cps(st, L, p):
+            cps.append(CriticalPoint(typ, st.q[i], st.k, int(round(st.idx[i])), orient))
+    if live:
+        cps.extend(_meetings(live, L, p, cps))
+    return ShapeGraph(tuple(cps), units=units, y_up=y_up, size=L, n_strokes=len(raws))
+
+
+def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoint]) -> list[CriticalPoint]:
+    """E, T, A, X, Co, S, P; converts cusps that lie on another part into P (edits ``cps``)."""
+    by_k = {st.k: st for st in live}
+    meet = p.meet_frac * L
+    nonloc = p.nonlocal_frac * L
+    ez = max(p.end_zone_frac * L, 2.0 * meet)
+    cz = 0.15 * L  # the two branches of a cusp are one part for this arc length
+    co = _Coarse(live, L, p)
+    length = {st.k: st.length for st in live}
+    cusp_s = {st.k: [st.s[c] for c in st.cusps] for st in live}
+
+    def nonlocal_mask(k: int, s_val, sk: np.ndarray, s0: np.ndarray, s1: np.ndarray) -> np.ndarray:
+        """Segments (sk, s0..s1) that are non-local to the arc point(s) (k, s_val)."""
+        s_val = np.asarray(s_val, dtype=float)
+        sm = 0.5 * (s0 + s1)
+        same = sk == k
+        far = np.abs(sm - s_val) > nonloc
+        ok = ~same | far
+        for c in cusp_s.get(k, ()):
+            straddle = same & (np.abs(s_val - c) < cz) & (np.abs(sm - c) < cz)
+            ok &= ~straddle
+        return ok
+
+    def visit(k: int, s_val: float) -> tuple[int, int]:
+        st = by_k[k]
+        return (k, int(round(float(np.interp(s_val, st.s, st.idx)))))
+
+    def near_end(k: int, s_val: float) -> int:
+        """0 (start), 1 (end) or -1 (interior)."""
+        if s_val <= ez:
+            return 0
+        if s_val >= length[k] - ez:
+            return 1
+        return -1
+
+    # 1) segment crossings
+    n = len(co.a)
+    events = []  # (kind_hint, point, (k1, s1), (k2, s2), angle_deg)
+    if n >= 2:
+        I, J = np.triu_indices(n, 1)
+        same = co.sk[I] == co.sk[J]
+        smI = 0.5 * (co.s0[I] + co.s1[I])
+        smJ = 0.5 * (co.s0[J] + co.s1[J])
+        ok = ~same | (np.abs(smI - smJ) > nonloc)
+        # quick bounding-box rejection
+        lo_i = np.minimum(co.a[I], co.b[I])
+        hi_i = np.maximum(co.a[I], co.b[I])
+        lo_j = np.minimum(co.a[J], co.b[J])
+        hi_j = np.maximum(co.a[J], co.b[J])
+        ok &= np.all((lo_i <= hi_j) & (lo_j <= hi_i), axis=1)
+        I, J = I[ok], J[ok]
+        if len(I):
+            r = co.b[I] - co.a[I]
+            sv = co.b[J] - co.a[J]
+            den = _cross2(r, sv)
+            qp = co.a[J] - co.a[I]
+            safe = np.where(den != 0, den, 1.0)
+            t = _cross2(qp, sv) / safe
+            u = _cross2(qp, r) / safe
+            hit = (den != 0) & (t >= 0) & (t < 1) & (u >= 0) & (u < 1)
+            for ii, jj, tt, uu in zip(I[hit], J[hit], t[hit], u[hit]):
+                k1, k2 = int(co.sk[ii]), int(co.sk[jj])
+                s1 = co.s0[ii] + tt * (co.s1[ii] - co.s0[ii])
+                s2 = co.s0[jj] + uu * (co.s1[jj] - co.s0[jj])
+                if k1 == k2:
+                    cz_hit = any(abs(s1 - c) < cz and abs(s2 - c) < cz for c in cusp_s[k1])
+                    if cz_hit:
+                        continue
+                pt = co.a[ii] + tt * (co.b[ii] - co.a[ii])
+                d1 = co.b[ii] - co.a[ii]
+                d2 = co.b[jj] - co.a[jj]
+                cosang = abs(float(d1 @ d2)) / max(float(np.hypot(*d1) * np.hypot(*d2)), 1e-300)
+                ang = math.degrees(math.acos(min(1.0, cosang)))
+                events.append(("cross", pt, (k1, float(s1)), (k2, float(s2)), ang))
+
+    # 2) end points near other parts (T, A)
+    ends = []  # (k, which, point, s)
+    for st in live:
+        ends.append((st.k, 0, st.q[0], 0.0))
+        ends.append((st.k, 1, st.q[-1], st.length))
+    end_hit: dict[tuple[int, int], tuple[float, tuple[int, float], np.ndarray]] = {}
+    if len(co.a):
+        epts = np.array([e[2] for e in ends])
+        dist, tpar = _point_segment(epts, co.a, co.b)
+        for ei, (k, which, pt, s_e) in enumerate(ends):
+            ok = nonlocal_mask(k, s_e, co.sk, co.s0, co.s1)
+            if not ok.any():
+                continue
+            dd = np.where(ok, dist[ei], np.inf)
+            j = int(np.argmin(dd))
+            if dd[j] < meet:
+                s_b = co.s0[j] + tpar[ei, j] * (co.s1[j] - co.s0[j])
+                end_hit[(k, which)] = (float(dd[j]), (int(co.sk[j]), float(s_b)), pt)
+    # crossings near an end are the end meeting the other part
+    keep_events = []
+    for ev in events:
+        _, pt, (k1, s1), (k2, s2), ang = ev
+        e1, e2 = near_end(k1, s1), near_end(k2, s2)
+        if e1 < 0 and e2 < 0:
+            keep_events.append(ev)
+            continue
+        for (kk, ss, ee, other) in ((k1, s1, e1, (k2, s2)), (k2, s2, e2, (k1, s1))):
+            if ee >= 0 and (kk, ee) not in end_hit:
+                end_hit[(kk, ee)] = (0.0, other, by_k[kk].q[0 if ee == 0 else -1])
+    # classify end meetings
+    out: list[CriticalPoint] = []
+    anchors: list[np.ndarray] = []  # places of T, A, P: crossings nearby are part of them
+    anchor_arcs: list[tuple[tuple[int, float], tuple[int, float]]] = []  # ... and their two branches
+    done_ends: set[tuple[int, int]] = set()
+    for key in sorted(end_hit):
+        if key in done_ends:
+            continue
+        _, (kb, sb), pt = end_hit[key]
+        k, which = key
+        eb = near_end(kb, sb)
+        st = by_k[k]
+        v_end = (k, 0 if which == 0 else len(st.raw) - 1)
+        if eb >= 0:
+            other_key = (kb, eb)
+            stb = by_k[kb]
+            v_other = (kb, 0 if eb == 0 else len(stb.raw) - 1)
+            if other_key == key:
+                continue
+            done_ends.update((key, other_key))
+            first, second = sorted((v_end, v_other))
+            pos = 0.5 * (st.raw[0 if which == 0 else -1] + stb.raw[0 if eb == 0 else -1])
+            out.append(CriticalPoint("A", pos, first[0], first[1], None, (second,)))
+            anchors.append(pos)
+            anchor_arcs.append(((k, 0.0 if which == 0 else st.length), (kb, 0.0 if eb == 0 else stb.length)))
+        else:
+            done_ends.add(key)
+            first, second = sorted((v_end, visit(kb, sb)))
+            pos = st.raw[0 if which == 0 else -1]
+            out.append(CriticalPoint("T", pos, first[0], first[1], None, (second,)))
+            anchors.append(pos)
+            anchor_arcs.append(((k, 0.0 if which == 0 else st.length), (kb, sb)))
+    for st in live:
+        for which in (0, 1):
+            if (st.k, which) not in done_ends:
+                i = 0 if which == 0 else len(st.raw) - 1
+                out.append(CriticalPoint("E", st.raw[i], st.k, i))
+
+    # 3) cusps on another part: P
+    for ci, cp in enumerate(list(cps)):
+        if cp.type != "C" or not len(co.a):
+            continue
+        st = by_k[cp.stroke]
+        c_idx = min(st.cusps, key=lambda c: abs(st.idx[c] - cp.index))
+        s_c = st.s[c_idx]
+        ok = nonlocal_mask(st.k, s_c, co.sk, co.s0, co.s1)
+        if not ok.any():
+            continue
+        dist, tpar = _point_segment(cp.pos[None], co.a, co.b)
+        dd = np.where(ok, dist[0], np.inf)
+        j = int(np.argmin(dd))
+        if dd[j] < meet:
+            s_b = co.s0[j] + tpar[0, j] * (co.s1[j] - co.s0[j])
+            first, second = sorted(((cp.stroke, cp.index), visit(int(co.sk[j]), float(s_b))))
+            cps[ci] = CriticalPoint("P", cp.pos, first[0], first[1], None, (second,))
+            anchors.append(cp.pos)
+            anchor_arcs.append(((st.k, float(s_c)), (int(co.sk[j]), float(s_b))))
+
+    # 4) tangential touches without a crossing: interior vertices close to a non-local part
+    contacts = []
+    if len(co.a):
+        interior = np.array([near_end(int(k), float(s)) < 0 for k, s in zip(co.k, co.s)])
+        vi = np.flatnonzero(interior)
+        if len(vi):
+            dist, tpar = _point_segment(co.v[vi], co.a, co.b)
+            for row, v in enumerate(vi):
+                k, s_v = int(co.k[v]), float(co.s[v])
+                ok = nonlocal_mask(k, s_v, co.sk, co.s0, co.s1)
+                dd = np.where(ok, dist[row], np.inf)
+                j = int(np.argmin(dd))
+                if not dd[j] < meet:
+                    continue
+                s_b = co.s0[j] + tpar[row, j] * (co.s1[j] - co.s0[j])
+                kb = int(co.sk[j])
+                if near_end(kb, s_b) >= 0:
+                    continue
+                contacts.append((float(dd[j]), v, (k, s_v), (kb, float(s_b)), j))
+    # keep the closest vertex of each run of close vertices
+    contact_events = []
+    contacts.sort(key=lambda c: c[1])
+    run: list = []
+    for c in contacts + [None]:
+        if c is not None and run and c[1] == run[-1][1] + 1 and co.k[c[1]] == co.k[run[-1][1]]:
+            run.append(c)
+            continue
+        if run:
+            best = min(run, key=lambda r: r[0])
+            _, v, va, vb, j = best
+            seg = co.b[j] - co.a[j]
+            st = by_k[va[0]]
+            ri = co.ri[v]
+            tg = st.q[min(ri + 1, len(st.q) - 1)] - st.q[max(ri - 1, 0)]
+            cosang = abs(float(tg @ seg)) / max(float(np.hypot(*tg) * np.hypot(*seg)), 1e-300)
+            ang = math.degrees(math.acos(min(1.0, cosang)))
+            pt = co.v[v]
+            contact_events.append(("touch", pt, va, vb, ang))
+        run = [c] if c is not None else []
+
+    # 5) cluster interior meetings into X / Co / S
+    reach = 0.2 * L  # two parts leaving a T, A or P at a small angle stay close for a while
+
+    def same_pair(u1, u2, w1, w2, r):
+        def near(x, y):
+            return x[0] == y[0] and abs(x[1] - y[1]) <= r
+
+        return (near(u1, w1) and near(u2, w2)) or (near(u1, w2) and near(u2, w1))
+
+    cand = [
+        ev
+        for ev in keep_events + contact_events
+        if all(np.hypot(*(ev[1] - a)) > 2 * meet for a in anchors)
+        and not any(same_pair(ev[2], ev[3], w1, w2, reach) for w1, w2 in anchor_arcs)
+    ]
+    crossing_places = [ev[1] for ev in keep_events]
+    cand = [
+        ev for ev in cand if ev[0] == "cross" or all(np.hypot(*(ev[1] - c)) > 2 * meet for c in crossing_places)
+    ] + []
+    parent = list(range(len(cand)))
+
+    def find(i: int) -> int:
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    def shallow(ev) -> bool:
+        return ev[0] == "touch" or ev[4] < 2 * p.contact_angle_deg
+
+    for i in range(len(cand)):
+        for j in range(i + 1, len(cand)):
+            ei, ej = cand[i], cand[j]
+            if np.hypot(*(ei[1] - ej[1])) <= 2 * meet or (
+                shallow(ei) and shallow(ej) and same_pair(ei[2], ei[3], ej[2], ej[3], nonloc)
+            ):
+                parent[find(i)] = find(j)
+    groups: dict[int, list] = {}
+    for i, ev in enumerate(cand):
+        groups.setdefault(find(i), []).append(ev)
+    for evs in groups.values():
+        branches: list[tuple[int, float]] = []
+        for ev in evs:
+            for kb, sb in (ev[2], ev[3]):
+                if not any(kb == k0 and abs(sb - s0) <= nonloc for k0, s0 in branches):
+                    branches.append((kb, sb))
+        pos = np.mean([ev[1] for ev in evs], axis=0)
+        visits = sorted(visit(k, s) for k, s in branches)
+        crosses = [ev for ev in evs if ev[0] == "cross"]
+        if len(branches) >= 3:
+            typ = "S"
+        elif any(ev[4] >= p.contact_angle_deg for ev in crosses):
+            typ = "X"
+        elif len(crosses) == 1 and not any(ev[0] == "touch" for ev in evs):
+            typ = "Co" if crosses[0][4] < p.contact_angle_deg else "X"
+        else:
+            typ = "Co"
+        # two crossings of the same two branches close together: a touch seen through noise
+        if typ == "X" and len(crosses) >= 2 and len(branches) == 2 and min(ev[4] for ev in crosses) < 2 * p.contact_angle_deg:
+            typ = "Co"
+        out.append(CriticalPoint(typ, pos, visits[0][0], visits[0][1], None, tuple(visits[1:])))
+    return out

@@ -1,0 +1,73 @@
+"""Tolerances of the critical-point analysis, as fractions of the shape's size.
+
+Every length is a fraction of the shape size ``L`` (the diagonal of the bounding box of all strokes),
+so the analysis is invariant to translation and scale and works in mm or pixels alike.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+__all__ = ["CTParams", "DEFAULT_PARAMS"]
+
+
+@dataclass(frozen=True)
+class CTParams:
+    """Tolerances of :func:`shapeshaper.ct.analyze`.
+
+    Attributes:
+        resolution: resampling points per shape size (arc-length spacing ``h = L / resolution``).
+        smooth_frac: Gaussian smoothing scale along the arc, fraction of ``L``.
+        smooth_spacing: the smoothing scale is at least this many times the median distance between
+            consecutive input samples (sparse camera tracks need more smoothing than dense paths).
+        prominence_frac: hysteresis of the coordinate extrema (B): an extremum counts only when the
+            coordinate rises and falls by at least this fraction of ``L`` around it.
+        plateau_frac: a B sits at the middle of the stretch within this fraction of ``L`` of the
+            extremal value (flat tops of drawn shapes).
+        end_zone_frac: arc length near a stroke end, fraction of ``L``, where no interior CP is
+            reported (the end point takes precedence).
+        cusp_turn_deg: a cusp (C) turns the path by at least this angle within ``cusp_window_frac``...
+        cusp_turn_slow_deg: ...or by at least this angle where the pen (nearly) stops: both
+            velocities vanish together (Eq. 4).
+        cusp_speed_ratio: "nearly stops": pen speed below this fraction of the stroke's median.
+        cusp_window_frac: arc length of the chords that measure the turn at a cusp, fraction of ``L``.
+        cusp_smooth_frac: the chords are taken on a path smoothed only this much (fraction of ``L``,
+            or a quarter of the input's sample spacing when larger).
+        cusp_merge_frac: a U and a V extremum closer than this (arc length, fraction of ``L``) are
+            one point where both velocities vanish, a cusp.
+        wiggle_axis_deg: a W is an inflection whose tangent is within this angle of an axis.
+        wiggle_turn_deg: hysteresis of the tangent-angle extrema (inflections), degrees.
+        wiggle_smooth_frac: inflections are found on the path smoothed at this scale (a wiggle is a
+            feature of the whole shape, tremor makes small ones everywhere).
+        wiggle_read_frac: ...and its tangent direction is read on the path smoothed at this scale.
+        meet_frac: two parts of the drawing meet (T, A, Co, P) when closer than this fraction of ``L``.
+        nonlocal_frac: two points of one stroke can meet only when this far apart along the arc.
+        contact_angle_deg: two parts meeting at less than this angle touch (Co) rather than cross (X).
+        dot_frac: a stroke whose extent is below this fraction of ``L`` is a dot (D).
+        coarse_resolution: points per ``L`` of the polyline used to find meetings.
+    """
+
+    resolution: int = 200
+    smooth_frac: float = 0.012
+    smooth_spacing: float = 0.6
+    prominence_frac: float = 0.04
+    plateau_frac: float = 0.008
+    end_zone_frac: float = 0.04
+    cusp_turn_deg: float = 150.0
+    cusp_turn_slow_deg: float = 100.0
+    cusp_speed_ratio: float = 0.2
+    cusp_window_frac: float = 0.03
+    cusp_smooth_frac: float = 0.004
+    cusp_merge_frac: float = 0.04
+    wiggle_axis_deg: float = 10.0
+    wiggle_turn_deg: float = 30.0
+    wiggle_smooth_frac: float = 0.03
+    wiggle_read_frac: float = 0.018
+    meet_frac: float = 0.03
+    nonlocal_frac: float = 0.15
+    contact_angle_deg: float = 25.0
+    dot_frac: float = 0.15
+    coarse_resolution: int = 80
+
+
+DEFAULT_PARAMS = CTParams()
