@@ -94,6 +94,14 @@ def test_batched_equals_one_at_a_time(scenario, s_batch):
         np.testing.assert_array_equal(one.tbg_gain[0], s_batch.tbg_gain[b])
 
 
+def test_per_candidate_critical_points_equal_the_shared_ones(scenario, s_batch):
+    sc = scenario
+    per = np.broadcast_to(sc.p_cp_world, (sc.params.n_candidates,) + sc.p_cp_world.shape)
+    r = imagine(sc.body, sc.q_start, per, sc.params, duration=sc.duration, store_joints=False)
+    np.testing.assert_array_equal(r.p_tip_world, s_batch.p_tip_world)
+    assert r.q is None
+
+
 def test_kernel_matches_the_mujoco_per_step_reference(model, scenario):
     sc = scenario
     one = sc.params.candidate(2)
