@@ -1,0 +1,371 @@
+"""Watching the teacher: demonstration → both eyes' tracks → AVPs → the Concrete Motor Goal.
+
+Paper Sect. 3 and 4.1. The teacher's pen moves over the paper with human-like timing
+(:func:`shapeshaper.shapes.timing.demonstrate`); both eyes render it at 30 fps. From then on the
+robot has only the pixels:
+
+1. **Tracking** — the green marker in each eye, sub-pixel centroids U(t), V(t), lost frames flagged.
+2. **Pen on paper** — the marker is reconstructed in 3-D with the learned DLT (Eq. A.4). The paper
+   plane is estimated from the reconstruction: the board stands in front of the robot (prior:
+   its normal is the robot's forward axis), so the frames farthest along that axis are the pen
+   touching it; a plane is fitted to them (its normal re-estimated when the points spread in 2-D,
+   kept at the prior for a line or a dot) and frames within ``down_tol_m`` of it are *pen down*.
+   The drawn point is the marker centre moved onto the paper by the marker's radius along the
+   plane normal (the pen is a known tool). Strokes are the pen-down runs.
+3. **AVP** — catastrophe-theory analysis (:func:`shapeshaper.ct.analyze`) of each eye's strokes in
+   pixels; both eyes should agree.
+4. **CMG** — the two eyes see the same pen at the same instants, so each frame of a stroke is
+   triangulated (Eq. A.4) and projected onto the paper plane; the critical points of these
+   rectified strokes, in mm on the paper, are the CMG (types and positions), put back in the
+   world frame. This goes beyond the paper, which triangulated each eye's CPs: an eye sees the
+   board in perspective, which moves a bump's extremum along a flat curve and can merge two close
+   bumps into a wiggle in one eye and not the other; the rectified view has neither problem. The
+   eyes' own AVPs are kept and compared. The CMG carries the task details of the paper: body
+   chain, tool, scale, joint limits.
+
+The simulator's truth is kept beside (``*_true``) for evaluation only.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from shapeshaper import config
+from shapeshaper.ct import ShapeGraph, analyze
+from shapeshaper.errors import UserError
+from shapeshaper.shapes.placement import DrawingArea, Placement, place
+from shapeshaper.shapes.timing import PenTimeline, demonstrate
+from shapeshaper.vision.calib_io import StereoCalibration
+from shapeshaper.vision.dlt import reconstruct
+from shapeshaper.vision.tracking import GREEN_PEN, Track, split_track, track
+
+__all__ = [
+    "PEN_MARKER_RADIUS_M",
+    "Demonstration",
+    "PaperPlane",
+    "MotorGoalPoint",
+    "MotorGoal",
+    "Observation",
+    "drawing_area",
+    "record_demonstration",
+    "observe",
+]
+
+PEN_MARKER_RADIUS_M = 0.007
+"""Radius of the green ball at the teacher's pen tip: its centre is this far off the paper, m."""
+DOT_MM = 3.0
+"""A pen-down stroke shorter than this on the paper is a dot (D), mm."""
+LIFT_TRIM_M = 0.001
+"""At a stroke's ends, frames already this far off the paper are the pen landing or leaving, m."""
+
+
+def drawing_area(model=None) -> DrawingArea:
+    """The scene's drawing area (site ``drawing_area``)."""
+    from shapeshaper.world import layout
+
+    c, h = layout.DRAWING_AREA_CENTER_WORLD, layout.DRAWING_AREA_HALF_M
+    return DrawingArea(center_m=(float(c[0]), float(c[2])), half_extents_m=(float(h[0]), float(h[1])),
+                       y_m=config.BOARD_Y_M)
+
+
+@dataclass(frozen=True)
+class Demonstration:
+    """What the eyes recorded while the teacher drew.
+
+    Attributes:
+        name: the shape's name.
+        placement: where on the paper the shape was drawn (trace mm -> world m).
+        timeline: the pen's timing (the teacher's side; evaluation only beyond ``rate_hz``).
+        frames_left, frames_right: (N, 240, 320, 3) uint8 RGB images.
+        p_pen_world_true: (N, 3) the pen tip, m (simulator truth, evaluation only).
+        seconds: wall time to render, s.
+    """
+
+    name: str
+    placement: Placement
+    timeline: PenTimeline
+    frames_left: np.ndarray
+    frames_right: np.ndarray
+    p_pen_world_true: np.ndarray
+    seconds: float = 0.0
+
+    @property
+    def n_frames(self) -> int:
+        return len(self.frames_left)
+
+    @property
+    def rate_hz(self) -> float:
+        return self.timeline.rate_hz
+
+
+def record_demonstration(room, shape, *, scale: float = 1.0, rate_hz: float = config.DEMO_FPS) -> Demonstration:
+    """The teacher draws ``shape`` (a :class:`~shapeshaper.shapes.library.Shape`) in ``room``.
+
+    The robot holds its home pose (its eyes still) and both eyes render every frame.
+    """
+    t0 = time.perf_counter()
+    placement = place(shape.trace, drawing_area(), scale)
+    timeline = demonstrate(shape.trace, rate_hz=rate_hz)
+    p = timeline.p_world(placement)
+    room.reset()
+    n = len(p)
+    left = np.empty((n, room.renderer.height, room.renderer.width, 3), np.uint8)
+    right = np.empty_like(left)
+    for i in range(n):
+        room.set_pen(p[i])
+        left[i], right[i] = room.render_pair()
+    room.set_pen(None)
+    return Demonstration(shape.name, placement, timeline, left, right, p, time.perf_counter() - t0)
+
+
+@dataclass(frozen=True)
+class PaperPlane:
+    """The paper's front surface as the robot estimated it: a point and a unit normal (toward
+    the board, away from the robot), world m."""
+
+    point: np.ndarray
+    normal: np.ndarray
+
+    def distance(self, p: np.ndarray) -> np.ndarray:
+        """Signed distance of points from the plane, m (negative: in front, toward the robot)."""
+        return (np.atleast_2d(p) - self.point) @ self.normal
+
+    def basis(self) -> np.ndarray:
+        """(2, 3) in-plane axes: e1 along the world x made perpendicular to the normal, e2 up."""
+        e1 = np.array([1.0, 0.0, 0.0]) - self.normal[0] * self.normal
+        e1 /= np.linalg.norm(e1)
+        e2 = np.cross(self.normal, e1)
+        if e2[2] < 0:
+            e2 = -e2
+        return np.vstack([e1, e2])
+
+    def to_mm(self, p_world: np.ndarray) -> np.ndarray:
+        """In-plane coordinates (N, 2), mm (x right, y up), of world points."""
+        return 1000.0 * (np.atleast_2d(p_world) - self.point) @ self.basis().T
+
+    def to_json(self) -> dict:
+        return {"point": [float(v) for v in self.point], "normal": [float(v) for v in self.normal]}
+
+
+@dataclass(frozen=True)
+class MotorGoalPoint:
+    """One critical point of the CMG: type (unchanged from the AVP), world position (m) on the
+    paper, stroke and frame index, and bump orientation if any."""
+
+    type: str
+    pos: np.ndarray
+    stroke: int
+    frame: int
+    orientation: str | None = None
+
+    def to_json(self) -> dict:
+        out = {"type": self.type, "pos": [float(v) for v in self.pos], "stroke": int(self.stroke),
+               "frame": int(self.frame)}
+        if self.orientation:
+            out["orientation"] = self.orientation
+        return out
+
+
+@dataclass(frozen=True)
+class MotorGoal:
+    """The Concrete Motor Goal (Sect. 4.1): the AVP's critical points in the robot's frame, plus
+    the task's details.
+
+    Attributes:
+        critical_points: in temporal order, positions in world m on the paper plane.
+        strokes_world: the demonstrated pen-down paths, reconstructed on the paper plane, m.
+        plane: the paper plane as estimated from the demonstration.
+        chain: the body chain to use (trunk + left arm joint names, J0-J9).
+        tool: the tool's geometry (the brush).
+        scale: size factor to draw at (1 = as demonstrated).
+        joint_limits: (10, 2) rad, from the robot's own model; mid-range is preferred.
+    """
+
+    critical_points: tuple[MotorGoalPoint, ...]
+    strokes_world: tuple[np.ndarray, ...]
+    plane: PaperPlane
+    chain: tuple[str, ...] = config.DRIVEN_JOINTS
+    tool: dict = field(default_factory=lambda: {"name": "brush", "length_m": config.BRUSH_LENGTH_M,
+                                                "tip_site": "brush_tip"})
+    scale: float = 1.0
+    joint_limits: np.ndarray | None = None
+
+    @property
+    def types(self) -> tuple[str, ...]:
+        return tuple(cp.type for cp in self.critical_points)
+
+    @property
+    def positions_world(self) -> np.ndarray:
+        return np.array([cp.pos for cp in self.critical_points]).reshape(-1, 3)
+
+    def graph_mm(self) -> ShapeGraph:
+        """The CMG as a ShapeGraph in paper-plane mm (for the score, Eq. 7)."""
+        from shapeshaper.ct import CriticalPoint
+
+        mm = self.plane.to_mm(self.positions_world)
+        cps = tuple(CriticalPoint(cp.type, mm[i], cp.stroke, cp.frame, cp.orientation)
+                    for i, cp in enumerate(self.critical_points))
+        size = float(np.hypot(*np.ptp(self.plane.to_mm(np.concatenate(self.strokes_world)), axis=0))) \
+            if self.strokes_world else 0.0
+        return ShapeGraph(cps, units="mm", y_up=True, size=size, n_strokes=len(self.strokes_world))
+
+    def to_json(self) -> dict:
+        out = {
+            "critical_points": [cp.to_json() for cp in self.critical_points],
+            "plane": self.plane.to_json(),
+            "chain": list(self.chain),
+            "tool": self.tool,
+            "scale": float(self.scale),
+        }
+        if self.joint_limits is not None:
+            out["joint_limits"] = [[float(a), float(b)] for a, b in self.joint_limits]
+        return out
+
+
+@dataclass(frozen=True)
+class Observation:
+    """Everything the robot perceived of one demonstration.
+
+    Attributes:
+        track_left, track_right: the green marker in each eye.
+        marker_world: (N, 3) the marker reconstructed in 3-D where both eyes saw it (else the
+            nearest such frame's value), m.
+        seen: (N,) bool, both eyes saw the marker.
+        pen_down: (N,) bool, the pen was judged on the paper.
+        strokes_left, strokes_right: each eye's pen-down strokes, px.
+        stroke_frames: the (start, stop) frame range of each stroke.
+        avp_left, avp_right: each eye's AVP (px, v down).
+        cmg: the Concrete Motor Goal.
+        seconds: wall time of the perception, s.
+    """
+
+    track_left: Track
+    track_right: Track
+    marker_world: np.ndarray
+    seen: np.ndarray
+    pen_down: np.ndarray
+    strokes_left: tuple[np.ndarray, ...]
+    strokes_right: tuple[np.ndarray, ...]
+    stroke_frames: tuple[tuple[int, int], ...]
+    avp_left: ShapeGraph
+    avp_right: ShapeGraph
+    cmg: MotorGoal
+    seconds: float = 0.0
+
+    @property
+    def eyes_agree(self) -> bool:
+        """Both eyes' AVPs have the same critical point types in the same order."""
+        return self.avp_left.types == self.avp_right.types
+
+
+def _estimate_plane(p: np.ndarray, *, down_tol_m: float, prior_normal=(0.0, 1.0, 0.0)) -> PaperPlane:
+    n0 = np.asarray(prior_normal, float)
+    n0 = n0 / np.linalg.norm(n0)
+    depth = p @ n0
+    far = depth > np.max(depth) - down_tol_m
+    normal = n0
+    for _ in range(3):
+        pts = p[far]
+        c = pts.mean(axis=0)
+        _, sv, vt = np.linalg.svd(pts - c, full_matrices=False)
+        if len(pts) >= 6 and sv[1] > 0.2 * sv[0] and sv[1] > 0.003 * np.sqrt(len(pts)):
+            cand = vt[2] if vt[2] @ n0 > 0 else -vt[2]
+            if cand @ n0 > np.cos(np.radians(30.0)):  # a board, not a wall beside the robot
+                normal = cand
+        d = (p - c) @ normal
+        far = d > -down_tol_m
+    return PaperPlane(c, normal)
+
+
+def observe(demo: Demonstration, calib: StereoCalibration, *, down_tol_m: float = 0.0025,
+            robot_model=None) -> Observation:
+    """Perceive a demonstration with a learned calibration; returns AVPs and the CMG.
+
+    Raises:
+        UserError: the pen was never seen by both eyes, or never on the paper.
+    """
+    t0 = time.perf_counter()
+    tl, tr = track(demo.frames_left, GREEN_PEN), track(demo.frames_right, GREEN_PEN)
+    seen = ~tl.lost & ~tr.lost
+    if seen.sum() < 2:
+        raise UserError("the teacher's pen was not seen by both eyes: cannot observe the demonstration")
+    marker = np.zeros((len(tl), 3))
+    marker[seen] = reconstruct(calib.left, calib.right, tl.uv[seen], tr.uv[seen])
+    idx = np.nonzero(seen)[0]
+    nearest = idx[np.clip(np.searchsorted(idx, np.arange(len(tl))), 0, len(idx) - 1)]
+    marker[~seen] = marker[nearest[~seen]]
+    plane_marker = _estimate_plane(marker[seen], down_tol_m=down_tol_m)
+    dist = plane_marker.distance(marker)
+    down = (dist > -down_tol_m) & seen
+    # bridge frames lost by an eye inside a pen-down stretch (a short occlusion)
+    down_b = down.copy()
+    for a, b in _runs(~seen):
+        if a > 0 and b < len(down) and down[a - 1] and down[b] and b - a <= 3:
+            down_b[a:b] = True
+    paper = PaperPlane(plane_marker.point + PEN_MARKER_RADIUS_M * plane_marker.normal, plane_marker.normal)
+    pieces_l = split_track(tl, keep=down_b, min_len=2)
+    frames = []
+    for piece in pieces_l:  # trim the pen landing / leaving (moving along the normal, not the paper)
+        a, b = piece.start, piece.stop
+        while b - a > 2 and dist[a] < -LIFT_TRIM_M:
+            a += 1
+        while b - a > 2 and dist[b - 1] < -LIFT_TRIM_M:
+            b -= 1
+        frames.append((a, b))
+    if not frames:
+        raise UserError("the teacher's pen was never seen on the paper")
+    strokes_l, strokes_r = [], []
+    for a, b in frames:
+        strokes_l.append(_bridge(tl, a, b))
+        strokes_r.append(_bridge(tr, a, b))
+    avp_l = analyze(strokes_l, y_up=False, units="px")
+    avp_r = analyze(strokes_r, y_up=False, units="px")
+    strokes_world = tuple(_onto_paper(reconstruct(calib.left, calib.right, sl, sr), paper)
+                          for sl, sr in zip(strokes_l, strokes_r))
+    avp_paper = analyze([_dot_if_tiny(paper.to_mm(sw)) for sw in strokes_world], y_up=True, units="mm")
+    e = paper.basis()
+    cps = [MotorGoalPoint(cp.type, paper.point + (np.asarray(cp.pos, float) / 1000.0) @ e, cp.stroke,
+                          frames[cp.stroke][0] + int(cp.index), cp.orientation) for cp in avp_paper.points]
+    limits = None
+    if robot_model is not None:
+        jids = [robot_model.joint(n).id for n in config.DRIVEN_JOINTS]
+        limits = robot_model.jnt_range[jids].copy()
+    cmg = MotorGoal(tuple(cps), strokes_world, paper, scale=1.0, joint_limits=limits)
+    return Observation(tl, tr, marker, seen, down_b, tuple(strokes_l), tuple(strokes_r), tuple(frames), avp_l,
+                       avp_r, cmg, time.perf_counter() - t0)
+
+
+def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    m = np.concatenate([[False], np.asarray(mask, bool), [False]])
+    d = np.diff(m.astype(np.int8))
+    return list(zip(np.nonzero(d == 1)[0], np.nonzero(d == -1)[0]))
+
+
+def _bridge(tr: Track, a: int, b: int) -> np.ndarray:
+    """Frames [a, b) of a track, lost samples interpolated from the seen ones (never NaN)."""
+    uv = tr.uv[a:b].copy()
+    lost = tr.lost[a:b]
+    if lost.any() and (~lost).sum() >= 1:
+        seen = np.nonzero(~lost)[0]
+        for c in (0, 1):
+            uv[lost, c] = np.interp(np.nonzero(lost)[0], seen, uv[seen, c])
+    return uv
+
+
+def _dot_if_tiny(stroke_mm: np.ndarray, dot_mm: float = DOT_MM) -> np.ndarray:
+    """A stroke whose extent on the paper is below ``dot_mm`` is a dot: its points collapse to their
+    mean (the stereo reconstruction knows the metric size; shape analysis alone is scale-free and
+    cannot tell a dot drawn alone from a tiny shape)."""
+    if np.hypot(*np.ptp(stroke_mm, axis=0)) < dot_mm:
+        return np.repeat(stroke_mm.mean(axis=0, keepdims=True), len(stroke_mm), axis=0)
+    return stroke_mm
+
+
+def _onto_paper(p_marker: np.ndarray, paper: PaperPlane) -> np.ndarray:
+    """The drawn point under each reconstructed marker centre: its orthogonal projection onto the
+    paper plane. (Forcing the stereo rays onto the plane instead would turn the pen's lift while
+    it lands or leaves into a shift along the paper, as the eyes look down at it.)"""
+    return p_marker - np.outer(paper.distance(p_marker), paper.normal)
