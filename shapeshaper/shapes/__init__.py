@@ -3,7 +3,7 @@ the paper and the teacher's human-like timing."""
 
 from shapeshaper.shapes.library import BUILTIN_NAMES, CP_TYPES, Shape
 from shapeshaper.shapes.placement import DrawingArea, Placement, check_scale, place
-from shapeshaper.shapes.registry import get_shape, list_shapes, shape_from_file, shape_from_text
+from shapeshaper.shapes.registry import choose_shape, get_shape, list_shapes, shape_from_file, shape_from_text
 from shapeshaper.shapes.timing import PenTimeline, TeacherTiming, demonstrate
 from shapeshaper.shapes.trace import Trace
 
@@ -16,6 +16,7 @@ __all__ = [
     "list_shapes",
     "shape_from_text",
     "shape_from_file",
+    "choose_shape",
     "DrawingArea",
     "Placement",
     "place",

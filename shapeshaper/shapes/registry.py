@@ -8,7 +8,7 @@ from pathlib import Path
 from shapeshaper.errors import InvalidTraceError, UnknownNameError
 from shapeshaper.shapes.library import BUILTIN_NAMES, Shape, builtin, builtin_shapes
 
-__all__ = ["get_shape", "list_shapes", "shape_from_text", "shape_from_file"]
+__all__ = ["get_shape", "list_shapes", "shape_from_text", "shape_from_file", "choose_shape"]
 
 
 def get_shape(name: str) -> Shape:
@@ -56,3 +56,24 @@ def shape_from_file(path: str | os.PathLike) -> Shape:
         if tr.units != "mm":
             raise InvalidTraceError(f"{p}: a demonstration needs a trace in mm, this one is in {tr.units!r}")
     return Shape(name=tr.name or p.stem, description=f"{kind} {p.name}", trace=tr, source="file")
+
+
+def choose_shape(shape: str | None = None, text: str | None = None, shape_file: str | os.PathLike | None = None) -> Shape:
+    """The shape named by exactly one of a built-in name, a text, or a file (the CLI's
+    ``--shape`` / ``--text`` / ``--shape-file``).
+
+    Raises:
+        UserError: none or several given, or the one given is invalid.
+    """
+    from shapeshaper.errors import UserError
+
+    given = [o for o in (shape, text, shape_file) if o is not None]
+    if len(given) != 1:
+        raise UserError("give exactly one of --shape NAME, --text STRING, --shape-file FILE")
+    if shape is not None:
+        return get_shape(shape)
+    if text is not None:
+        if not text.strip():
+            raise UserError("--text is empty")
+        return shape_from_text(text)
+    return shape_from_file(shape_file)

@@ -1,0 +1,67 @@
+"""``shapeshaper calibrate``: learn the stereo calibration by babbling the arm (Appendix A)."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from shapeshaper.errors import UserError
+
+__all__ = ["register"]
+
+
+def register(app: typer.Typer) -> None:
+    @app.command()
+    def calibrate(
+        out: Optional[Path] = typer.Option(None, "--out", help="Also write the calibration to this JSON file."),
+        as_json: bool = typer.Option(False, "--json", help="Print the result as JSON."),
+        home: Optional[Path] = typer.Option(None, "--home", help="Home folder (default $SHAPESHAPER_HOME or the "
+                                            "user data folder); the calibration is cached there."),
+        force: bool = typer.Option(False, "--force", help="Babble again even if a valid cached calibration exists."),
+        poses: int = typer.Option(80, "--poses", help="Arm configurations to babble through (>= 6)."),
+        seed: int = typer.Option(0, "--seed", help="Random seed of the babbling (>= 0)."),
+    ) -> None:
+        """Babble the arm, track the brush's marker in both eyes, fit each eye's 11 DLT parameters."""
+        from shapeshaper.lesson.calibrate import BabbleConfig, calibrate as run, calibration_fingerprint
+        from shapeshaper.lesson.home import CALIBRATION_FILE, resolve_home
+        from shapeshaper.vision.calib_io import load_cached_calibration, save_calibration
+
+        if seed < 0:
+            raise UserError(f"--seed must be >= 0, got {seed}")
+        cfg = BabbleConfig(n_poses=poses, seed=seed)
+        home_dir = resolve_home(home)
+        cache = home_dir / CALIBRATION_FILE
+        calib = None if force else load_cached_calibration(cache, calibration_fingerprint(cfg))
+        cached = calib is not None
+        seconds = 0.0
+        if calib is None:
+            print("babbling...", file=sys.stderr)
+            result = run(cfg=cfg)
+            calib, seconds = result.calibration, result.seconds
+            save_calibration(calib, cache)
+        if out is not None:
+            try:
+                save_calibration(calib, out)
+            except OSError as exc:
+                raise UserError(f"cannot write {out}: {exc.strerror}") from exc
+        ev = calib.meta.get("eval", {})
+        if as_json:
+            doc = calib.to_dict()
+            doc.update({"cached": cached, "path": str(cache), "seconds": seconds})
+            typer.echo(json.dumps(doc))
+            return
+        typer.echo(f"calibration {'(cached) ' if cached else ''}{cache}")
+        typer.echo(f"  points used        {calib.n_points} (of {calib.meta.get('n_poses')} poses)")
+        typer.echo(f"  reprojection RMS   left {calib.reprojection_rms_px[0]:.3f} px, right "
+                   f"{calib.reprojection_rms_px[1]:.3f} px")
+        if ev:
+            typer.echo("  evaluation vs the simulator's truth (not used to calibrate):")
+            typer.echo(f"    3-D RMS, calibration views   {ev['calib_points_3d_rms_mm']:.2f} mm")
+            typer.echo(f"    3-D RMS, drawing-area grid   {ev['area_grid_3d_rms_mm']:.2f} mm "
+                       f"(in the paper plane {ev['area_grid_in_plane_rms_mm']:.2f} mm)")
+        if not cached:
+            typer.echo(f"  babbling + fit     {seconds:.2f} s")

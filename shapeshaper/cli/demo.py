@@ -1,0 +1,115 @@
+"""``shapeshaper demo``: the teacher draws; the robot watches and forms its AVPs and CMG."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from shapeshaper.errors import UserError
+
+__all__ = ["register", "write_video", "demo_summary"]
+
+
+def write_video(path: Path, frames, fps: float) -> Path:
+    """Write RGB frames (N, H, W, 3) as an mp4 (mp4v) file; PNG frames if no codec is available."""
+    import cv2
+
+    h, w = frames.shape[1:3]
+    writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), float(fps), (w, h))
+    if not writer.isOpened():  # pragma: no cover - codec missing
+        folder = path.with_suffix("")
+        folder.mkdir(parents=True, exist_ok=True)
+        for i, f in enumerate(frames):
+            cv2.imwrite(str(folder / f"{i:04d}.png"), cv2.cvtColor(f, cv2.COLOR_RGB2BGR))
+        return folder
+    try:
+        for f in frames:
+            writer.write(cv2.cvtColor(f, cv2.COLOR_RGB2BGR))
+    finally:
+        writer.release()
+    return path
+
+
+def _avp_json(graph) -> list[dict]:
+    out = []
+    for cp in graph.points:
+        d = {"type": cp.type, "stroke": int(cp.stroke), "index": int(cp.index),
+             "pos": [round(float(cp.pos[0]), 3), round(float(cp.pos[1]), 3)]}
+        if cp.orientation:
+            d["orientation"] = cp.orientation
+        out.append(d)
+    return out
+
+
+def demo_summary(demo, obs) -> dict:
+    """The JSON summary of a demonstration and what the robot made of it."""
+    return {
+        "shape": demo.name,
+        "frames": int(demo.n_frames),
+        "rate_hz": float(demo.rate_hz),
+        "placement": demo.placement.to_json(),
+        "avp_left": _avp_json(obs.avp_left),
+        "avp_right": _avp_json(obs.avp_right),
+        "eyes_agree": bool(obs.eyes_agree),
+        "cmg": obs.cmg.to_json(),
+    }
+
+
+def register(app: typer.Typer) -> None:
+    @app.command()
+    def demo(
+        shape: Optional[str] = typer.Option(None, "--shape", help="A built-in shape (see `shapeshaper shapes`)."),
+        text: Optional[str] = typer.Option(None, "--text", help="Text in a Hershey single-stroke font."),
+        shape_file: Optional[Path] = typer.Option(None, "--shape-file", help="A trace (JSON) or SVG file."),
+        out: Path = typer.Option(..., "--out", help="Folder for the eyes' videos and the tracks."),
+        scale: float = typer.Option(1.0, "--scale", help="Size factor on the paper (> 0)."),
+        as_json: bool = typer.Option(False, "--json", help="Print the placement, both AVPs and the CMG as JSON."),
+        home: Optional[Path] = typer.Option(None, "--home", help="Home folder (calibration cache)."),
+    ) -> None:
+        """The teacher draws a shape; both eyes film it (30 fps); the robot extracts AVPs and the CMG."""
+        from shapeshaper.lesson.calibrate import get_calibration
+        from shapeshaper.lesson.home import atomic_write_json
+        from shapeshaper.lesson.observe import observe, record_demonstration
+        from shapeshaper.shapes import check_scale, choose_shape
+        from shapeshaper.world.room import DrawingRoom
+
+        sh = choose_shape(shape, text, shape_file)
+        scale = check_scale(scale)
+        try:
+            out.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise UserError(f"cannot create output folder {out}: {exc.strerror}") from exc
+        with DrawingRoom() as room:
+            calib, cached = get_calibration(home, room=room)
+            if not cached:
+                print("calibrated the eyes by babbling (cached for next time)", file=sys.stderr)
+            dem = record_demonstration(room, sh, scale=scale)
+            if dem.placement.note:
+                print(dem.placement.note, file=sys.stderr)
+            obs = observe(dem, calib, robot_model=room.model)
+        videos = {eye: str(write_video(out / f"{eye}_eye.mp4", frames, dem.rate_hz))
+                  for eye, frames in (("left", dem.frames_left), ("right", dem.frames_right))}
+        tracks = {
+            "rate_hz": dem.rate_hz,
+            "left": {"u": obs.track_left.u.tolist(), "v": obs.track_left.v.tolist(),
+                     "lost": obs.track_left.lost.tolist()},
+            "right": {"u": obs.track_right.u.tolist(), "v": obs.track_right.v.tolist(),
+                      "lost": obs.track_right.lost.tolist()},
+            "pen_down": obs.pen_down.tolist(),
+        }
+        atomic_write_json(out / "tracks.json", tracks)
+        summary = demo_summary(dem, obs)
+        summary["outputs"] = {"videos": videos, "tracks": str(out / "tracks.json")}
+        atomic_write_json(out / "demo.json", summary)
+        if as_json:
+            typer.echo(json.dumps(summary))
+            return
+        typer.echo(f"{dem.name}: {dem.n_frames} frames at {dem.rate_hz:g} fps; placement {summary['placement']}")
+        typer.echo(f"  AVP left  {' '.join(obs.avp_left.types)}")
+        typer.echo(f"  AVP right {' '.join(obs.avp_right.types)}")
+        typer.echo(f"  CMG       {' '.join(obs.cmg.types)}")
+        typer.echo(f"  wrote {out}")
