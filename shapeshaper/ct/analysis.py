@@ -69,6 +69,7 @@ class _Stroke:
     spacing: float  # median distance between input samples
     speed: np.ndarray  # pen speed at each input sample / median speed
     cusps: list  # resampled indices of cusp tips
+    cusp_tips: dict = None  # resampled index -> tip position (on the lightly smoothed path)
 
 
 def _gauss_smooth(q: np.ndarray, sigma_pts: float) -> np.ndarray:
@@ -90,7 +91,7 @@ def _relative_speed(raw: np.ndarray) -> np.ndarray:
     n = len(raw)
     if n < 3:
         return np.ones(n)
-    sm = _gauss_smooth(raw, 1.5)
+    sm = _gauss_smooth(raw, 0.7)
     v = np.empty(n)
     v[1:-1] = 0.5 * np.hypot(*(sm[2:] - sm[:-2]).T)
     v[0], v[-1] = v[1], v[-2]
@@ -119,14 +120,6 @@ def _resample(k: int, raw: np.ndarray, L: float, p: CTParams) -> _Stroke:
     hh = s[1] - s[0] if total > 0 else 1.0
     q = _gauss_smooth(q0, sigma / hh if total > 0 else 0.0)
     return _Stroke(k, raw, s, q0, q, idx, total, sigma, spacing, _relative_speed(raw), [])
-
-
-def _max_filter(x: np.ndarray, r: int) -> np.ndarray:
-    """Running maximum over a window of +-r samples."""
-    from numpy.lib.stride_tricks import sliding_window_view
-
-    pad = np.pad(x, r, mode="edge")
-    return sliding_window_view(pad, 2 * r + 1).max(axis=1)
 
 
 def _persistent_extrema(f: np.ndarray, eps: float) -> list[tuple[int, int]]:
@@ -193,12 +186,12 @@ def _single_stroke_cps(st: _Stroke, L: float, p: CTParams) -> list[tuple[str, in
         q0, q, idx = st.q0, st.q, st.idx
     light = max(p.cusp_smooth_frac * L, 0.25 * st.spacing)
     q_light = _gauss_smooth(q0, light / h)
-    speed = st.speed[np.clip(np.round(idx).astype(int), 0, len(st.speed) - 1)]
     # also away from the end points in space: a pen resting at an end with tremor makes arc length
     ez = p.end_zone_frac * L
     far = (np.hypot(*(q0 - st.q0[0]).T) > ez) & (np.hypot(*(q0 - st.q0[-1]).T) > ez)
-    found = _curve_cps(q, q_light, speed, far, h, L, p, w, m, st.sigma)
+    found = _curve_cps(q, q_light, st.speed, idx, far, h, L, p, w, m, st.sigma, st.spacing)
     st.cusps = [c for t, c, _ in found if t == "C"]
+    st.cusp_tips = {c: q_light[c + w].copy() for c in st.cusps}
     return found
 
 
@@ -206,6 +199,7 @@ def _curve_cps(
     q: np.ndarray,
     q_light: np.ndarray,
     speed: np.ndarray,
+    idx: np.ndarray,
     far: np.ndarray,
     h: float,
     L: float,
@@ -213,9 +207,11 @@ def _curve_cps(
     off: int,
     m: int,
     sigma: float,
+    spacing: float,
 ) -> list[tuple[str, int, str | None]]:
     """B, C, W of the curve ``q`` (``q_light``: less smoothed, for cusps; ``speed``: relative pen
-    speed at each point; ``far``: points away from the stroke's ends), reported for indices
+    speed at each input sample, ``idx``: input sample of each point; ``far``: points away from the
+    stroke's ends), reported for indices
     ``off .. off + m - 1`` (minus ``off``)."""
     mx = len(q)
     ez = p.end_zone_frac * L / h
@@ -236,7 +232,7 @@ def _curve_cps(
             bumps.append([(lo + hi) // 2, ax, names[ax][kind > 0]])
     # cusps: a reversal of the path, or a sharp turn where the pen stops
     cusps: list[int] = []
-    k = max(2, int(round(p.cusp_window_frac * L / h)))
+    k = max(2, int(round(max(p.cusp_window_frac * L, 1.5 * spacing) / h)))
     if mx > 2 * k + 1:
         a = q_light[k:-k] - q_light[: -2 * k]
         b = q_light[2 * k :] - q_light[k:-k]
@@ -245,11 +241,20 @@ def _curve_cps(
         den = na * nb
         cosang = np.ones(mx)
         cosang[k:-k] = np.where(den > 0, (a * b).sum(axis=1) / np.where(den > 0, den, 1.0), 1.0)
-        # slowest pen speed near each point (within the chord window)
-        slow = -_max_filter(-speed, k)
         sharp = cosang < math.cos(math.radians(p.cusp_turn_deg))
-        stopped = (cosang < math.cos(math.radians(p.cusp_turn_slow_deg))) & (slow <= p.cusp_speed_ratio)
-        below = sharp | stopped
+        turned = cosang < math.cos(math.radians(p.cusp_turn_slow_deg))
+        below = sharp.copy()
+        # where the path turns enough, is the pen (nearly) at rest? slowest input sample in the window
+        tiers = ((p.cusp_turn_slow_deg, p.cusp_speed_ratio), (p.cusp_turn_mid_deg, p.cusp_speed_mid_ratio))
+        for i in np.flatnonzero(turned & ~sharp):
+            a0 = int(math.floor(idx[max(i - k, 0)]))
+            a1 = int(math.ceil(idx[min(i + k, mx - 1)])) + 1
+            win = speed[a0:a1] if a0 < a1 else np.concatenate((speed[a0:], speed[:a1]))  # across a join
+            if win.size == 0:
+                continue
+            vmin = float(win.min())
+            ang = math.degrees(math.acos(max(-1.0, min(1.0, float(cosang[i])))))
+            below[i] = any(ang >= a and vmin <= r for a, r in tiers)
         if below.any():
             edges = np.diff(np.concatenate(([0], below.view(np.int8), [0])))
             for r0, r1 in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)):
@@ -273,13 +278,16 @@ def _curve_cps(
     cusps = sorted(set(cusps))
     merged: list[int] = []
     for c in cusps:
-        if merged and c - merged[-1] <= merge:
+        # one cusp: close along the path, or close in space (a pen resting at the tip with tremor)
+        if merged and (c - merged[-1] <= merge or np.hypot(*(q_light[c] - q_light[merged[-1]])) <= p.cusp_merge_frac * L):
             continue
         merged.append(c)
     cusps = merged
     out: list[tuple[str, int, str | None]] = [("C", c, None) for c in cusps]
     for b in bumps:
-        if id(b) in used or any(abs(b[0] - c) <= merge for c in cusps):
+        if id(b) in used or any(
+            abs(b[0] - c) <= merge or np.hypot(*(q[b[0]] - q_light[c])) <= p.cusp_merge_frac * L for c in cusps
+        ):
             continue
         out.append(("B", b[0], b[2]))
     # wiggles: inflections with an axis-parallel tangent
@@ -294,6 +302,7 @@ def _curve_cps(
     axis_tol = math.radians(p.wiggle_axis_deg)
     wmerge = 2.0 * merge
     rw = max(1, int(round(2 * p.wiggle_smooth_frac * L / h)))
+    reach = max(1, int(round(p.wiggle_reach_frac * L / h)))
     for iw, kind in _persistent_extrema(thw, math.radians(p.wiggle_turn_deg)):
         # the inflection exists at the shape's scale (thw); its tangent is read at the detail scale
         lo, hi = max(0, iw - rw), min(mx, iw + rw + 1)
@@ -309,6 +318,18 @@ def _curve_cps(
             continue
         ax = 1 if r % 2 == 0 else 0  # tangent along x: V stationary
         if any(b[1] == ax and abs(b[0] - i) <= wmerge for b in bumps):
+            continue
+        # ...and that coordinate keeps going the same way through it, by wiggle_move_frac on
+        # both sides (noise on a straight axis-parallel stretch has no such reach)
+        f = q[:, ax]
+        d1 = f[max(i - reach, 0)] - f[i]
+        d2 = f[min(i + reach, mx - 1)] - f[i]
+        if not (d1 * d2 < 0 and min(abs(d1), abs(d2)) >= p.wiggle_move_frac * L):
+            continue
+        # ...and the path really bends back on both sides (a straight stretch with noise does not)
+        turn = math.radians(p.wiggle_turn_deg)
+        j0, j1 = max(iw - reach, 0), min(iw + reach, mx - 1)
+        if min((kind * (thw[iw] - thw[j0 : iw + 1])).max(), (kind * (thw[iw] - thw[iw : j1 + 1])).max()) < turn:
             continue
         if any(abs(c - i) <= 0.15 * L / h for c in cusps):
             continue
@@ -354,11 +375,22 @@ class _Coarse:
         self.k = np.concatenate(ks)
         self.ri = np.concatenate(ri)
         seg = np.flatnonzero(self.k[1:] == self.k[:-1])
+        self.seg_v = seg
         self.a = self.v[seg]
         self.b = self.v[seg + 1]
         self.sk = self.k[seg]
         self.s0 = self.s[seg]
         self.s1 = self.s[seg + 1]
+        # excursion[v, w]: farthest the path between vertices v and w of one stroke goes from v
+        nv = len(self.v)
+        d = np.hypot(*(self.v[:, None, :] - self.v[None, :, :]).transpose(2, 0, 1))
+        d = np.where(self.k[:, None] == self.k[None, :], d, 0.0)
+        fwd = np.maximum.accumulate(np.triu(d), axis=1)
+        bwd = np.maximum.accumulate(np.tril(d)[:, ::-1], axis=1)[:, ::-1]
+        ar = np.arange(nv)
+        self.exc = np.where(ar[None, :] >= ar[:, None], fwd, bwd)
+        self.first = {int(k): int(np.flatnonzero(self.k == k)[0]) for k in np.unique(self.k)}
+        self.last = {int(k): int(np.flatnonzero(self.k == k)[-1]) for k in np.unique(self.k)}
 
 
 def analyze(
@@ -403,7 +435,8 @@ def analyze(
         live.append(_resample(k, raw, L, p))
     for st in live:
         for typ, i, orient in _single_stroke_cps(st, L, p):
-            cps.append(CriticalPoint(typ, st.q[i], st.k, int(round(st.idx[i])), orient))
+            pos = st.cusp_tips[i] if typ == "C" else st.q[i]
+            cps.append(CriticalPoint(typ, pos, st.k, int(round(st.idx[i])), orient))
     if live:
         cps.extend(_meetings(live, L, p, cps))
     return ShapeGraph(tuple(cps), units=units, y_up=y_up, size=L, n_strokes=len(raws))
@@ -420,16 +453,21 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
     length = {st.k: st.length for st in live}
     cusp_s = {st.k: [st.s[c] for c in st.cusps] for st in live}
 
-    def nonlocal_mask(k: int, s_val, sk: np.ndarray, s0: np.ndarray, s1: np.ndarray) -> np.ndarray:
-        """Segments (sk, s0..s1) that are non-local to the arc point(s) (k, s_val)."""
-        s_val = np.asarray(s_val, dtype=float)
-        sm = 0.5 * (s0 + s1)
-        same = sk == k
-        far = np.abs(sm - s_val) > nonloc
-        ok = ~same | far
+    away = 2.5 * meet  # one stroke meets itself only where the path in between went this far
+
+    def vertex_at(k: int, s_val: float) -> int:
+        v0, v1 = co.first[k], co.last[k]
+        return v0 + int(np.argmin(np.abs(co.s[v0 : v1 + 1] - s_val)))
+
+    def nonlocal_mask(k: int, s_val: float, v: int | None = None) -> np.ndarray:
+        """Segments that are non-local to the arc point (k, s_val) (coarse vertex ``v``)."""
+        if v is None:
+            v = vertex_at(k, s_val)
+        same = co.sk == k
+        ok = ~same | (co.exc[v, co.seg_v] > away)
+        sm = 0.5 * (co.s0 + co.s1)
         for c in cusp_s.get(k, ()):
-            straddle = same & (np.abs(s_val - c) < cz) & (np.abs(sm - c) < cz)
-            ok &= ~straddle
+            ok &= ~(same & (abs(s_val - c) < cz) & (np.abs(sm - c) < cz))
         return ok
 
     def visit(k: int, s_val: float) -> tuple[int, int]:
@@ -437,10 +475,12 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
         return (k, int(round(float(np.interp(s_val, st.s, st.idx)))))
 
     def near_end(k: int, s_val: float) -> int:
-        """0 (start), 1 (end) or -1 (interior)."""
-        if s_val <= ez:
+        """0 (start), 1 (end) or -1 (interior): near an end if the path from it stayed within ``ez``."""
+        v0, v1 = co.first[k], co.last[k]
+        ss = co.s[v0 : v1 + 1]
+        if float(np.interp(s_val, ss, co.exc[v0, v0 : v1 + 1])) <= ez:
             return 0
-        if s_val >= length[k] - ez:
+        if float(np.interp(s_val, ss, co.exc[v1, v0 : v1 + 1])) <= ez:
             return 1
         return -1
 
@@ -450,9 +490,7 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
     if n >= 2:
         I, J = np.triu_indices(n, 1)
         same = co.sk[I] == co.sk[J]
-        smI = 0.5 * (co.s0[I] + co.s1[I])
-        smJ = 0.5 * (co.s0[J] + co.s1[J])
-        ok = ~same | (np.abs(smI - smJ) > nonloc)
+        ok = ~same | (co.exc[co.seg_v[I], co.seg_v[J]] > away)
         # quick bounding-box rejection
         lo_i = np.minimum(co.a[I], co.b[I])
         hi_i = np.maximum(co.a[I], co.b[I])
@@ -494,7 +532,7 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
         epts = np.array([e[2] for e in ends])
         dist, tpar = _point_segment(epts, co.a, co.b)
         for ei, (k, which, pt, s_e) in enumerate(ends):
-            ok = nonlocal_mask(k, s_e, co.sk, co.s0, co.s1)
+            ok = nonlocal_mask(k, s_e, co.first[k] if which == 0 else co.last[k])
             if not ok.any():
                 continue
             dd = np.where(ok, dist[ei], np.inf)
@@ -558,10 +596,11 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
         st = by_k[cp.stroke]
         c_idx = min(st.cusps, key=lambda c: abs(st.idx[c] - cp.index))
         s_c = st.s[c_idx]
-        ok = nonlocal_mask(st.k, s_c, co.sk, co.s0, co.s1)
+        ok = nonlocal_mask(st.k, s_c)
         if not ok.any():
             continue
-        dist, tpar = _point_segment(cp.pos[None], co.a, co.b)
+        tip = st.cusp_tips.get(c_idx, cp.pos)
+        dist, tpar = _point_segment(tip[None], co.a, co.b)
         dd = np.where(ok, dist[0], np.inf)
         j = int(np.argmin(dd))
         if dd[j] < meet:
@@ -580,7 +619,7 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
             dist, tpar = _point_segment(co.v[vi], co.a, co.b)
             for row, v in enumerate(vi):
                 k, s_v = int(co.k[v]), float(co.s[v])
-                ok = nonlocal_mask(k, s_v, co.sk, co.s0, co.s1)
+                ok = nonlocal_mask(k, s_v, v)
                 dd = np.where(ok, dist[row], np.inf)
                 j = int(np.argmin(dd))
                 if not dd[j] < meet:

@@ -163,7 +163,7 @@ def fam_wave(rng):
     truth = [("E", 0, (c * th0, math.sin(th0)), None), ("E", 0, (c * th1, math.sin(th1)), None)]
     for k in range(n + 1):
         th = math.pi / 2 + k * math.pi
-        if th0 + 0.3 * math.pi < th < th1 - 0.3 * math.pi:
+        if th0 < th < th1:  # peaks lie at least 0.26 pi from the ends by construction
             truth.append(("B", 0, (c * th, math.sin(th)), "Vmax" if k % 2 == 0 else "Vmin"))
     return [f], truth
 

@@ -30,6 +30,8 @@ class CTParams:
         cusp_turn_slow_deg: ...or by at least this angle where the pen (nearly) stops: both
             velocities vanish together (Eq. 4).
         cusp_speed_ratio: "nearly stops": pen speed below this fraction of the stroke's median.
+        cusp_turn_mid_deg: ...or by at least this angle where the pen slows below
+            ``cusp_speed_mid_ratio`` of its median speed (sparse samples miss the full stop).
         cusp_window_frac: arc length of the chords that measure the turn at a cusp, fraction of ``L``.
         cusp_smooth_frac: the chords are taken on a path smoothed only this much (fraction of ``L``,
             or a quarter of the input's sample spacing when larger).
@@ -40,6 +42,8 @@ class CTParams:
         wiggle_smooth_frac: inflections are found on the path smoothed at this scale (a wiggle is a
             feature of the whole shape, tremor makes small ones everywhere).
         wiggle_read_frac: ...and its tangent direction is read on the path smoothed at this scale.
+        wiggle_reach_frac: the stationary coordinate must move on by ``wiggle_move_frac`` of ``L``
+            on both sides within this arc length (fraction of ``L``), the same way.
         meet_frac: two parts of the drawing meet (T, A, Co, P) when closer than this fraction of ``L``.
         nonlocal_frac: two points of one stroke can meet only when this far apart along the arc.
         contact_angle_deg: two parts meeting at less than this angle touch (Co) rather than cross (X).
@@ -55,7 +59,9 @@ class CTParams:
     end_zone_frac: float = 0.04
     cusp_turn_deg: float = 150.0
     cusp_turn_slow_deg: float = 100.0
-    cusp_speed_ratio: float = 0.2
+    cusp_speed_ratio: float = 0.35
+    cusp_turn_mid_deg: float = 138.0
+    cusp_speed_mid_ratio: float = 0.6
     cusp_window_frac: float = 0.03
     cusp_smooth_frac: float = 0.004
     cusp_merge_frac: float = 0.04
@@ -63,6 +69,8 @@ class CTParams:
     wiggle_turn_deg: float = 30.0
     wiggle_smooth_frac: float = 0.03
     wiggle_read_frac: float = 0.018
+    wiggle_reach_frac: float = 0.35
+    wiggle_move_frac: float = 0.02
     meet_frac: float = 0.03
     nonlocal_frac: float = 0.15
     contact_angle_deg: float = 25.0
