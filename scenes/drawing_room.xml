@@ -33,6 +33,10 @@
 
   <asset>
     <material name="paper_white" rgba="0.97 0.97 0.95 1" specular="0" shininess="0"/>
+    <!-- the paper's face as the eyes see it: a 2-D texture the ink is painted into
+         (shapeshaper.world.ink; 0.5 mm per texel over the 400 x 300 mm sheet) -->
+    <texture name="paper_ink" type="2d" builtin="flat" rgb1="1 1 1" rgb2="1 1 1" width="800" height="600"/>
+    <material name="paper_face" texture="paper_ink" rgba="0.97 0.97 0.95 1" specular="0" shininess="0"/>
     <material name="sponge_yellow" rgba="0.93 0.82 0.35 1" specular="0"/>
     <material name="board_grey" rgba="0.42 0.42 0.45 1" specular="0.1"/>
     <material name="floor_grey" rgba="0.72 0.72 0.70 1" specular="0"/>
@@ -59,6 +63,10 @@
         <!-- the paper: front surface at y = 0.32 m in the world at rest -->
         <geom name="paper" class="room" type="box" pos="0 -0.03025 0" size="0.2 0.00025 0.15"
               material="paper_white" friction="0.3 0.005 0.0001" solref="0.004 1" solimp="0.95 0.99 0.0005"/>
+        <!-- its visible face: a 0.1 mm film on the collision box, facing -y (toward the robot);
+             the texture runs along x (columns) and down z (rows): row 0 at the top edge -->
+        <geom name="paper_face" class="room_visual" type="box" pos="0 -0.03055 0"
+              size="0.2 0.00005 0.15" material="paper_face"/>
         <site name="drawing_area" type="box" pos="0 -0.0305 0" size="0.1 0.0002 0.075" rgba="0.2 0.4 1 0.15"
               group="5"/>
       </body>

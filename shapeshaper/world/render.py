@@ -99,6 +99,13 @@ class StereoRenderer:
         """(left, right) RGB images."""
         return self.render(data, self.eyes[0]), self.render(data, self.eyes[1])
 
+    def upload_texture(self, tex_id: int) -> None:
+        """Send ``model.tex_data`` of texture ``tex_id`` to this renderer's GL context (after the
+        texture was changed in place, e.g. ink painted into the paper)."""
+        r = self._renderer
+        r._gl_context.make_current()
+        mujoco.mjr_uploadTexture(self.model, r._mjr_context, int(tex_id))
+
     def close(self) -> None:
         if self._renderer is not None:
             self._renderer.close()
