@@ -17,6 +17,7 @@ BENCHMARKS: dict[str, tuple[str, str]] = {
     "mental_simulation": ("shapeshaper.motor.bench", "mental_simulation_benchmark"),
     "render": ("shapeshaper.world.bench", "render_benchmark"),
     "shape_analysis": ("shapeshaper.ct.bench", "corpus_benchmark"),
+    "perception": ("shapeshaper.lesson.bench", "perception_benchmark"),
 }
 """Section name -> (module, function returning a JSON-able dict)."""
 
