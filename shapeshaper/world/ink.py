@@ -121,7 +121,8 @@ def brush_paper_contact(model: mujoco.MjModel, data: mujoco.MjData, tip_id: int,
 
 
 class Ink:
-    """The ink on the paper of one drawing room.
+    """The ink on the paper of one drawing room. Creating one puts a fresh sheet on the board
+    (the texture is reset to blank; upload it for the eyes to see that).
 
     Args:
         model: the room's model (its ``tex_data`` is painted in place: give each room its own
@@ -149,7 +150,7 @@ class Ink:
         self._tex = model.tex_data[adr:adr + n].reshape(self.height_tx, self.width_tx, self.nchannel)
         if not np.shares_memory(self._tex, model.tex_data):  # pragma: no cover - binding change
             raise RuntimeError("model.tex_data slicing made a copy: cannot paint in place")
-        self._blank = self._tex.copy()
+        self._blank = np.full_like(self._tex, 255)  # a fresh sheet: white texels (the material tints them)
         face = model.geom(PAPER_FACE_GEOM)
         self.paper_size_mm = (2000.0 * float(face.size[0]), 2000.0 * float(face.size[2]))
         self.mm_per_texel = (self.paper_size_mm[0] / self.width_tx, self.paper_size_mm[1] / self.height_tx)

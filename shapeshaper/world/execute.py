@@ -1,0 +1,314 @@
+"""Execution: the robot drives its 10 joints through a motor command set, for real, in the room.
+
+The PMP's motor command set (:attr:`shapeshaper.motor.MentalSimulation.q`, e.g. 7500 x 10 samples)
+is a joint trajectory in mental time. :func:`execute` plays it in robot time: sample ``k`` is due
+at ``k * dt_traj`` seconds (or at ``dt_traj[k]`` when sample times are given), and the trajectory
+is linearly interpolated at the control ticks.
+
+**Time scaling.** :func:`sample_period` picks ``dt_traj`` so that the brush tip predicted by the
+internal model moves at ``DRAW_SPEED_M_S`` (60 mm/s) on average: a 100 mm 'S' (about 280 mm of
+path) takes ~4.7 s of robot time, a 100 mm line ~1.7 s. The minimum-jerk profiles of the TBGs peak
+at ~1.9x the mean, ~110 mm/s, which keeps the tracking error of the position servos to a few mm.
+
+**Control rate.** Commands are streamed at ``control_hz`` = 100 Hz by default and held between
+ticks, as iCub's ``positionDirect`` mode streams set-points over YARP at ~100 Hz to motor boards
+that close the position loop at 1 kHz. Here the motor boards are MuJoCo's position actuators,
+evaluated at every physics step (2 ms, 500 Hz). 100 Hz is what the real robot's interface
+sustains; the hold costs a half period of delay (5 ms), which the controller compensates by
+sending the reference due half a period later. Any rate that divides the physics rate is accepted
+(100-500 Hz: 5, 4, 2 or 1 physics steps per tick).
+
+**The controller** uses only its command set and its joint encoders (no simulator truth):
+
+    q_cmd(t_k) = q_ref(t_k + h/2) + (kv / kp) q_ref'(t_k + h/2) + Ki * sum_j (q_ref(t_j) - q_read(t_j)) h
+
+(``h`` = control period). The velocity lead cancels the lag of a PD position servo
+``tau = kp (q_cmd - q) - kv q'`` (the servo gains are the robot's own motor-board settings, read
+from its actuators); the encoder integral (anti-windup clamped) removes what is left (joint
+friction, contact loads). Each physics step is checked for divergence
+(:meth:`DrawingRoom.step` raises :class:`~shapeshaper.errors.SimulationError`) and, if an
+:class:`~shapeshaper.world.ink.Ink` is given, leaves ink (every physics step, not every tick).
+
+Recorded per control tick (:class:`Execution`): time, reference, command, joint readings, and
+for evaluation only the simulator's brush tip and the brush-paper contact force.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from shapeshaper.errors import SimulationError, UserError
+
+__all__ = [
+    "DEFAULT_CONTROL_HZ",
+    "DRAW_SPEED_M_S",
+    "ServoCompensation",
+    "Execution",
+    "execute",
+    "sample_period",
+    "PHASE_APPROACH",
+    "PHASE_DRAW",
+    "PHASE_HOLD",
+]
+
+DEFAULT_CONTROL_HZ = 100.0
+"""Rate at which joint commands are streamed to the servos, Hz (iCub's positionDirect rate)."""
+DRAW_SPEED_M_S = 0.06
+"""Mean brush-tip speed of the time scaling (:func:`sample_period`), m/s."""
+PHASE_APPROACH, PHASE_DRAW, PHASE_HOLD = 0, 1, 2
+"""Phases of an execution: moving to the first sample, playing the trajectory, holding the last."""
+
+
+@dataclass(frozen=True)
+class ServoCompensation:
+    """The controller's correction of the position servos' lag (encoders and commands only).
+
+    Attributes:
+        velocity_lead: add ``(kv / kp) q_ref'`` (the PD servo's steady lag) to the command.
+        hold_lead: evaluate the reference half a control period ahead (the hold's mean delay).
+        integral_per_s: gain of the encoder-error integral, 1/s (0 disables it).
+        integral_limit_rad: clamp of the integral correction per joint, rad (anti-windup).
+    """
+
+    velocity_lead: bool = True
+    hold_lead: bool = True
+    integral_per_s: float = 5.0
+    integral_limit_rad: float = 0.03
+
+    def __post_init__(self) -> None:
+        if not (self.integral_per_s >= 0.0 and self.integral_limit_rad >= 0.0):
+            raise UserError("servo compensation gains must be >= 0")
+
+
+@dataclass(frozen=True, eq=False)
+class Execution:
+    """What happened while a motor command set was executed (per control tick).
+
+    Attributes:
+        t: (K,) tick times from the start of the execution, s (robot time).
+        phase: (K,) ``PHASE_APPROACH`` / ``PHASE_DRAW`` / ``PHASE_HOLD``.
+        q_ref: (K, 10) the interpolated command set (the reference) at the tick, rad.
+        q_cmd: (K, 10) command sent at the tick (after compensation and clipping), rad.
+        q_read: (K, 10) joint readings at the tick, before its command, rad.
+        p_tip_world: (K, 3) the simulator's brush tip at the tick, m (evaluation only).
+        contact_force_n: (K,) largest brush-paper normal force over the tick's physics steps, N
+            (evaluation only).
+        control_hz: command rate, Hz.
+        physics_dt: physics timestep, s.
+        wall_s: wall-clock time of the execution, s.
+        t_draw: (n,) robot time of each command-set sample, from the start of the execution, s.
+    """
+
+    t: np.ndarray
+    phase: np.ndarray
+    q_ref: np.ndarray
+    q_cmd: np.ndarray
+    q_read: np.ndarray
+    p_tip_world: np.ndarray
+    contact_force_n: np.ndarray
+    control_hz: float
+    physics_dt: float
+    wall_s: float
+    t_draw: np.ndarray
+
+    @property
+    def duration_s(self) -> float:
+        """Robot time executed, s."""
+        return float(len(self.t) / self.control_hz)
+
+    @property
+    def wall_per_robot_s(self) -> float:
+        """Wall-clock seconds per second of robot motion."""
+        return self.wall_s / max(self.duration_s, 1e-12)
+
+    def drawing(self) -> np.ndarray:
+        """Boolean mask (K,) of the ticks that play the trajectory."""
+        return self.phase == PHASE_DRAW
+
+    def joint_error_rad(self) -> np.ndarray:
+        """(K, 10) reference minus joint readings, rad."""
+        return self.q_ref - self.q_read
+
+
+def sample_period(p_tip_world: np.ndarray, *, speed_m_s: float = DRAW_SPEED_M_S,
+                  min_duration_s: float = 0.5) -> float:
+    """Robot seconds per command-set sample so that the planned tip moves at ``speed_m_s`` on average.
+
+    Args:
+        p_tip_world: (n, 3) tip path predicted by the internal model for the command set, m.
+        speed_m_s: mean tip speed wanted, m/s.
+        min_duration_s: the whole trajectory takes at least this long, s.
+    """
+    p = np.asarray(p_tip_world, float).reshape(-1, 3)
+    if len(p) < 2 or not np.all(np.isfinite(p)):
+        raise UserError("the planned tip path needs >= 2 finite points")
+    if not speed_m_s > 0:
+        raise UserError(f"drawing speed must be > 0 m/s, got {speed_m_s}")
+    length = float(np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1)))
+    return max(length / speed_m_s, min_duration_s) / (len(p) - 1)
+
+
+def _interp(t_s: np.ndarray, q: np.ndarray, t: float) -> np.ndarray:
+    """Linear interpolation of the (n, nq) samples ``q`` at times ``t_s``, held outside."""
+    if t <= t_s[0]:
+        return q[0].copy()
+    if t >= t_s[-1]:
+        return q[-1].copy()
+    k = int(np.searchsorted(t_s, t, side="right")) - 1
+    w = (t - t_s[k]) / (t_s[k + 1] - t_s[k])
+    return (1.0 - w) * q[k] + w * q[k + 1]
+
+
+def _min_jerk(q0: np.ndarray, q1: np.ndarray, duration: float, n: int) -> tuple[np.ndarray, np.ndarray]:
+    s = np.linspace(0.0, 1.0, n)
+    w = 10 * s**3 - 15 * s**4 + 6 * s**5
+    return s * duration, q0 + w[:, None] * (q1 - q0)
+
+
+def execute(
+    room,
+    q_traj: np.ndarray,
+    dt_traj: float | np.ndarray,
+    *,
+    control_hz: float = DEFAULT_CONTROL_HZ,
+    on_step: Callable | None = None,
+    ink=None,
+    servo: ServoCompensation = ServoCompensation(),
+    approach_s: float | None = None,
+    approach_speed_rad_s: float = 0.6,
+    hold_s: float = 0.3,
+) -> Execution:
+    """Drive the room's 10 position actuators through the joint trajectory ``q_traj``.
+
+    Args:
+        room: a :class:`~shapeshaper.world.DrawingRoom` (its state is advanced, not reset).
+        q_traj: (n, 10) joint trajectory (the motor command set), rad, columns in
+            ``config.DRIVEN_JOINTS`` order.
+        dt_traj: robot seconds between samples (scalar; see :func:`sample_period`) or (n,)
+            increasing sample times, s.
+        control_hz: command rate, Hz; must divide the physics rate.
+        on_step: called as ``on_step(room)`` after every physics step.
+        ink: an :class:`~shapeshaper.world.ink.Ink` fed after every physics step (then finished).
+        servo: the lag compensation.
+        approach_s: duration of the minimum-jerk move from the current joint readings to
+            ``q_traj[0]`` (None: from the distance, at a peak speed ``approach_speed_rad_s``;
+            no move when already there).
+        hold_s: the last sample is held this long at the end, s.
+
+    Raises:
+        UserError: malformed trajectory or timing. SimulationError: the physics diverged.
+    """
+    q_traj = np.asarray(q_traj, float)
+    nq = len(room.joint_names)
+    if q_traj.ndim != 2 or q_traj.shape[1] != nq or len(q_traj) < 2:
+        raise UserError(f"the joint trajectory must be (n >= 2, {nq}), got {q_traj.shape}")
+    if not np.all(np.isfinite(q_traj)):
+        raise UserError("the joint trajectory contains NaN or infinite values")
+    dt_arr = np.asarray(dt_traj, float)
+    if dt_arr.ndim == 0:
+        if not (dt_arr > 0 and np.isfinite(dt_arr)):
+            raise UserError(f"dt_traj must be > 0 s, got {float(dt_arr)}")
+        t_s = np.arange(len(q_traj)) * float(dt_arr)
+    else:
+        t_s = dt_arr.reshape(-1) - dt_arr.reshape(-1)[0]
+        if len(t_s) != len(q_traj) or not np.all(np.diff(t_s) > 0):
+            raise UserError(f"sample times must be {len(q_traj)} increasing values")
+    dt = room.timestep
+    if not (control_hz > 0 and np.isfinite(control_hz)):
+        raise UserError(f"control rate must be > 0 Hz, got {control_hz}")
+    sub_f = 1.0 / (control_hz * dt)
+    n_sub = int(round(sub_f))
+    if n_sub < 1 or abs(sub_f - n_sub) > 1e-6:
+        raise UserError(f"control rate {control_hz:g} Hz must divide the physics rate {1.0 / dt:g} Hz "
+                        f"(e.g. {', '.join(f'{1.0 / (k * dt):g}' for k in (1, 2, 4, 5, 10))})")
+    h = n_sub * dt
+
+    # the approach: from where the joints are to the first sample
+    q_now = room.joint_readings()
+    dist = float(np.max(np.abs(q_traj[0] - q_now)))
+    if approach_s is None:
+        approach_s = 0.0 if dist < 2e-3 else max(0.2, 1.875 * dist / approach_speed_rad_s)
+    t_parts, q_parts = [], []
+    t0_draw = 0.0
+    if approach_s > 0.0:
+        n_app = max(2, int(np.ceil(approach_s / h)) + 1)
+        ta, qa = _min_jerk(q_now, q_traj[0], approach_s, n_app)
+        t_parts.append(ta[:-1])
+        q_parts.append(qa[:-1])
+        t0_draw = float(approach_s)
+    t_parts.append(t0_draw + t_s)
+    q_parts.append(q_traj)
+    t_all, q_all = np.concatenate(t_parts), np.concatenate(q_parts)
+    t_end_draw = t0_draw + float(t_s[-1])
+    n_ticks = int(np.ceil((t_end_draw + max(hold_s, 0.0)) / h - 1e-9)) + 1
+
+    ids = room.actuator_ids
+    kp = room.model.actuator_gainprm[ids, 0]
+    kv = -room.model.actuator_biasprm[ids, 2]
+    lead_v = kv / kp if servo.velocity_lead else np.zeros(nq)
+    lead_t = 0.5 * h if servo.hold_lead else 0.0
+
+    T = np.empty(n_ticks)
+    phase = np.empty(n_ticks, np.int8)
+    Q_ref, Q_cmd, Q_read = (np.empty((n_ticks, nq)) for _ in range(3))
+    P_tip = np.empty((n_ticks, 3))
+    F = np.zeros(n_ticks)
+    integ = np.zeros(nq)
+    m, d = room.model, room.data
+    tip_site = m.site("brush_tip").id
+    probe = ink if ink is not None else _ForceProbe(m)
+    wall0 = time.perf_counter()
+    for k in range(n_ticks):
+        t = k * h
+        q_read = room.joint_readings()
+        q_ref = _interp(t_all, q_all, t)
+        q_ahead = _interp(t_all, q_all, t + lead_t)
+        qd = (_interp(t_all, q_all, t + lead_t + 0.5 * h) - _interp(t_all, q_all, t + lead_t - 0.5 * h)) / h
+        if servo.integral_per_s > 0.0:
+            integ = np.clip(integ + servo.integral_per_s * h * (q_ref - q_read),
+                            -servo.integral_limit_rad, servo.integral_limit_rad)
+        q_cmd = np.clip(q_ahead + lead_v * qd + integ, room.ctrl_min, room.ctrl_max)
+        T[k] = t
+        phase[k] = PHASE_APPROACH if t < t0_draw - 1e-12 else (PHASE_DRAW if t <= t_end_draw + 1e-12 else PHASE_HOLD)
+        Q_ref[k], Q_cmd[k], Q_read[k] = q_ref, q_cmd, q_read
+        P_tip[k] = d.site_xpos[tip_site]
+        room.command(q_cmd)
+        fmax = 0.0
+        for _ in range(n_sub):
+            room.step(1)
+            f = probe.on_step(d)
+            if f > fmax:
+                fmax = f
+            if on_step is not None:
+                on_step(room)
+        F[k] = fmax
+    if ink is not None:
+        ink.finish()
+    if not np.all(np.isfinite(d.qpos)):  # pragma: no cover - room.step raises first
+        raise SimulationError("non-finite state after execution")
+    return Execution(
+        t=T, phase=phase, q_ref=Q_ref, q_cmd=Q_cmd, q_read=Q_read, p_tip_world=P_tip, contact_force_n=F,
+        control_hz=float(control_hz), physics_dt=float(dt), wall_s=time.perf_counter() - wall0,
+        t_draw=t0_draw + t_s,
+    )
+
+
+class _ForceProbe:
+    """Brush-paper normal force without recording ink."""
+
+    def __init__(self, model: mujoco.MjModel):
+        from shapeshaper.world.ink import brush_paper_contact
+
+        self._fn = brush_paper_contact
+        self.model = model
+        self._tip = model.geom("brush_tip_geom").id
+        self._paper = model.geom("paper").id
+        self._f6 = np.zeros(6)
+
+    def on_step(self, data: mujoco.MjData) -> float:
+        return self._fn(self.model, data, self._tip, self._paper, self._f6)[0]
