@@ -1,0 +1,293 @@
+"""Drawing metrics: how well the ink reproduces the demonstration (pure numpy + numba kernels).
+
+All lengths are in the units of the input (mm for paper coordinates). Curves are polylines:
+(N, d) arrays of points (d = 2 or 3); a drawing is a list of them (strokes).
+
+* :func:`frechet_distance` - the discrete Fréchet distance between two polylines (Eiter and
+  Mannila's coupling recursion, O(N M) time, O(M) memory, numba), optionally after resampling
+  both uniformly in arc length (the discrete distance depends on the sampling; at spacing ``s``
+  it exceeds the continuous one by at most ``s / 2``).
+* :func:`coverage` - the fraction of a reference drawing's arc length lying within a tolerance
+  of a candidate drawing (exact point-to-segment distances).
+* :func:`ink_gaps` - stretches of each reference stroke farther than a tolerance from the ink:
+  interior gaps (the brush lifted or skipped mid-stroke) and the missed start and end.
+* :func:`planarity` - the brush tip's signed distance from the paper plane while drawing.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+
+from shapeshaper.errors import UserError
+
+__all__ = [
+    "resample_polyline",
+    "frechet_distance",
+    "distances_to_polylines",
+    "coverage",
+    "GapReport",
+    "ink_gaps",
+    "PlanarityReport",
+    "planarity",
+]
+
+
+def _as_curve(p, name: str) -> np.ndarray:
+    a = np.asarray(p, dtype=float)
+    if a.ndim != 2 or a.shape[1] not in (2, 3) or len(a) == 0:
+        raise UserError(f"{name} must be a non-empty (N, 2) or (N, 3) array, got shape {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise UserError(f"{name} contains NaN or infinite values")
+    return np.ascontiguousarray(a)
+
+
+def _as_drawing(strokes, name: str) -> list[np.ndarray]:
+    if isinstance(strokes, np.ndarray):
+        strokes = [strokes]
+    out = [_as_curve(s, f"{name} stroke {i}") for i, s in enumerate(strokes)]
+    if not out:
+        raise UserError(f"{name} has no strokes")
+    if len({s.shape[1] for s in out}) != 1:
+        raise UserError(f"{name} mixes 2-D and 3-D strokes")
+    return out
+
+
+def resample_polyline(p: np.ndarray, step: float) -> np.ndarray:
+    """Points every ``step`` of arc length along the polyline ``p`` (both ends kept)."""
+    p = _as_curve(p, "polyline")
+    if not step > 0:
+        raise UserError(f"resampling step must be > 0, got {step}")
+    seg = np.linalg.norm(np.diff(p, axis=0), axis=1)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    if s[-1] == 0.0:
+        return p[:1].copy()
+    n = max(2, int(np.ceil(s[-1] / step)) + 1)
+    si = np.linspace(0.0, s[-1], n)
+    keep = np.concatenate([[True], seg > 0])  # drop repeated points (np.interp needs increasing s)
+    return np.column_stack([np.interp(si, s[keep], p[keep, j]) for j in range(p.shape[1])])
+
+
+@numba.njit(cache=True)
+def _frechet(P, Q):
+    n, m = P.shape[0], Q.shape[0]
+    d = P.shape[1]
+    prev = np.empty(m)
+    cur = np.empty(m)
+    for i in range(n):
+        for j in range(m):
+            acc = 0.0
+            for k in range(d):
+                t = P[i, k] - Q[j, k]
+                acc += t * t
+            dist = np.sqrt(acc)
+            if i == 0 and j == 0:
+                best = 0.0
+            elif i == 0:
+                best = cur[j - 1]
+            elif j == 0:
+                best = prev[0]
+            else:
+                best = min(prev[j], prev[j - 1], cur[j - 1])
+            cur[j] = dist if dist > best else best
+        prev, cur = cur, prev
+    return prev[m - 1]
+
+
+def frechet_distance(P: np.ndarray, Q: np.ndarray, *, resample: float | None = None) -> float:
+    """Discrete Fréchet distance between polylines ``P`` (N, d) and ``Q`` (M, d).
+
+    Args:
+        resample: if given, resample both uniformly at this arc-length step first (so that the
+            result measures the curves, not their sampling).
+    """
+    P, Q = _as_curve(P, "first curve"), _as_curve(Q, "second curve")
+    if P.shape[1] != Q.shape[1]:
+        raise UserError(f"curves of different dimension: {P.shape[1]} vs {Q.shape[1]}")
+    if resample is not None:
+        P, Q = resample_polyline(P, resample), resample_polyline(Q, resample)
+    return float(_frechet(P, Q))
+
+
+@numba.njit(cache=True)
+def _dist_to_segments(X, A, B):
+    n, m, d = X.shape[0], A.shape[0], X.shape[1]
+    out = np.full(n, np.inf)
+    for i in range(n):
+        best = np.inf
+        for j in range(m):
+            ab2 = 0.0
+            axab = 0.0
+            for k in range(d):
+                ab = B[j, k] - A[j, k]
+                ab2 += ab * ab
+                axab += (X[i, k] - A[j, k]) * ab
+            t = 0.0
+            if ab2 > 0.0:
+                t = min(1.0, max(0.0, axab / ab2))
+            acc = 0.0
+            for k in range(d):
+                e = X[i, k] - (A[j, k] + t * (B[j, k] - A[j, k]))
+                acc += e * e
+            if acc < best:
+                best = acc
+        out[i] = np.sqrt(best)
+    return out
+
+
+def _segments(strokes: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    A, B = [], []
+    for s in strokes:
+        if len(s) == 1:
+            A.append(s)
+            B.append(s)
+        else:
+            A.append(s[:-1])
+            B.append(s[1:])
+    return np.ascontiguousarray(np.concatenate(A)), np.ascontiguousarray(np.concatenate(B))
+
+
+def distances_to_polylines(points: np.ndarray, strokes: Sequence[np.ndarray] | np.ndarray) -> np.ndarray:
+    """Distance (N,) from each point to the nearest segment of any stroke (exact)."""
+    X = _as_curve(points, "points")
+    S = _as_drawing(strokes, "drawing")
+    if S[0].shape[1] != X.shape[1]:
+        raise UserError("points and drawing differ in dimension")
+    A, B = _segments(S)
+    return _dist_to_segments(X, A, B)
+
+
+def coverage(reference, candidate, tol: float, *, step: float | None = None) -> float:
+    """Fraction of the reference drawing's arc length within ``tol`` of the candidate drawing.
+
+    Args:
+        reference: the demonstration (strokes).
+        candidate: the ink (strokes); an empty list covers nothing.
+        tol: tolerance (e.g. half the brush width plus the accepted error), input units.
+        step: arc-length sampling of the reference (default ``tol / 4``).
+    """
+    ref = _as_drawing(reference, "reference")
+    if not tol > 0:
+        raise UserError(f"coverage tolerance must be > 0, got {tol}")
+    if isinstance(candidate, np.ndarray):
+        candidate = [candidate]
+    if len(candidate) == 0:
+        return 0.0
+    step = tol / 4.0 if step is None else step
+    pts = np.concatenate([resample_polyline(s, step) for s in ref])
+    return float(np.mean(distances_to_polylines(pts, candidate) <= tol))
+
+
+@dataclass(frozen=True)
+class GapReport:
+    """Where a reference drawing has no ink (input units).
+
+    Attributes:
+        longest: longest interior gap (a stretch of a stroke, not touching its ends, farther than
+            ``tol`` from the ink), 0 if none.
+        total: summed length of the interior gaps.
+        n_gaps: number of interior gaps.
+        start_miss, end_miss: summed over strokes, the uninked length at the strokes' starts / ends.
+        per_stroke: longest interior gap of each stroke.
+    """
+
+    longest: float
+    total: float
+    n_gaps: int
+    start_miss: float
+    end_miss: float
+    per_stroke: tuple[float, ...]
+
+
+def ink_gaps(reference, ink, tol: float, *, step: float | None = None) -> GapReport:
+    """Gaps in the ink along each reference stroke (e.g. the planned path or the demonstration).
+
+    A reference point is inked when it lies within ``tol`` of the ink; runs of uninked points
+    are gaps, measured in arc length. Runs touching a stroke's start or end are reported as
+    missed ends, not gaps.
+    """
+    ref = _as_drawing(reference, "reference")
+    if not tol > 0:
+        raise UserError(f"gap tolerance must be > 0, got {tol}")
+    ink_list = [ink] if isinstance(ink, np.ndarray) else list(ink)
+    step = tol / 4.0 if step is None else step
+    longest, total, n, start_miss, end_miss, per = 0.0, 0.0, 0, 0.0, 0.0, []
+    for s in ref:
+        pts = resample_polyline(s, step)
+        if len(pts) < 2:
+            per.append(0.0)
+            continue
+        seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+        arc = np.concatenate([[0.0], np.cumsum(seg)])
+        inked = (distances_to_polylines(pts, ink_list) <= tol) if ink_list else np.zeros(len(pts), bool)
+        best = 0.0
+        i = 0
+        while i < len(pts):
+            if inked[i]:
+                i += 1
+                continue
+            j = i
+            while j + 1 < len(pts) and not inked[j + 1]:
+                j += 1
+            # the gap spans from the last inked point before it to the first inked point after it
+            a = arc[i - 1] if i > 0 else 0.0
+            b = arc[j + 1] if j + 1 < len(pts) else arc[-1]
+            length = b - a
+            if i == 0 and j == len(pts) - 1:
+                start_miss += arc[-1]
+            elif i == 0:
+                start_miss += length
+            elif j == len(pts) - 1:
+                end_miss += length
+            else:
+                n += 1
+                total += length
+                best = max(best, length)
+            i = j + 1
+        per.append(best)
+        longest = max(longest, best)
+    return GapReport(float(longest), float(total), int(n), float(start_miss), float(end_miss), tuple(per))
+
+
+@dataclass(frozen=True)
+class PlanarityReport:
+    """Signed distance of the tip from the paper plane (positive = beyond the surface, into the
+    paper), input units (m in, mm out: see :func:`planarity`).
+
+    Attributes:
+        mean_mm, rms_mm, max_abs_mm: statistics of the signed distance, mm.
+        peak_to_peak_mm: range of the signed distance, mm (the paper's Fig. 10: ~5 mm).
+        n: samples used.
+    """
+
+    mean_mm: float
+    rms_mm: float
+    max_abs_mm: float
+    peak_to_peak_mm: float
+    n: int
+
+
+def planarity(p_tip_world: np.ndarray, plane_point: np.ndarray, plane_normal: np.ndarray,
+              mask: np.ndarray | None = None) -> PlanarityReport:
+    """How far the tip (N, 3), m, strays from the paper plane while drawing (``mask``: the samples
+    that count, e.g. those in contact), in mm. ``plane_normal`` points into the paper."""
+    p = _as_curve(p_tip_world, "tip path")
+    if p.shape[1] != 3:
+        raise UserError("the tip path must be (N, 3)")
+    n = np.asarray(plane_normal, float).reshape(3)
+    if not np.linalg.norm(n) > 0:
+        raise UserError("the plane normal must be non-zero")
+    n = n / np.linalg.norm(n)
+    d = 1000.0 * (p - np.asarray(plane_point, float).reshape(3)) @ n
+    if mask is not None:
+        m = np.asarray(mask, bool).reshape(-1)
+        if m.shape != (len(p),):
+            raise UserError(f"mask must have {len(p)} entries, got {m.shape}")
+        d = d[m]
+    if d.size == 0:
+        raise UserError("no tip samples to measure planarity on")
+    return PlanarityReport(float(d.mean()), float(np.sqrt(np.mean(d * d))), float(np.abs(d).max()),
+                           float(np.ptp(d)), int(d.size))

@@ -1,0 +1,136 @@
+"""Drawing metrics: discrete Fréchet (vs a brute-force reference and hand cases), coverage, gaps,
+planarity."""
+
+from __future__ import annotations
+
+import functools
+import time
+
+import numpy as np
+import pytest
+
+from shapeshaper.errors import UserError
+from shapeshaper.metrics import (
+    coverage,
+    distances_to_polylines,
+    frechet_distance,
+    ink_gaps,
+    planarity,
+    resample_polyline,
+)
+
+
+def _frechet_brute(P, Q):
+    """Eiter & Mannila's recursive definition, memoised (the textbook reference)."""
+    P, Q = np.asarray(P, float), np.asarray(Q, float)
+
+    @functools.lru_cache(maxsize=None)
+    def c(i, j):
+        d = float(np.linalg.norm(P[i] - Q[j]))
+        if i == 0 and j == 0:
+            return d
+        if i == 0:
+            return max(c(0, j - 1), d)
+        if j == 0:
+            return max(c(i - 1, 0), d)
+        return max(min(c(i - 1, j), c(i - 1, j - 1), c(i, j - 1)), d)
+
+    return c(len(P) - 1, len(Q) - 1)
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_frechet_matches_brute_force(seed):
+    rng = np.random.default_rng(seed)
+    d = 2 if seed % 2 == 0 else 3
+    P = np.cumsum(rng.normal(size=(rng.integers(1, 40), d)), axis=0)
+    Q = np.cumsum(rng.normal(size=(rng.integers(1, 40), d)), axis=0)
+    assert frechet_distance(P, Q) == pytest.approx(_frechet_brute(P, Q), abs=1e-12)
+    assert frechet_distance(Q, P) == pytest.approx(frechet_distance(P, Q), abs=1e-12)
+
+
+def test_frechet_hand_cases():
+    line = np.column_stack([np.linspace(0, 10, 11), np.zeros(11)])
+    assert frechet_distance(line, line) == 0.0
+    assert frechet_distance(line, line + [0.0, 3.0]) == pytest.approx(3.0)  # parallel, 3 apart
+    assert frechet_distance(line, line[::-1]) == pytest.approx(10.0)  # the ends must be matched
+    # a path that doubles back: within 0 of the line everywhere (Hausdorff 0), yet Fréchet > 0
+    x = np.r_[np.arange(0, 11), np.arange(9, 4, -1), np.arange(6, 11)].astype(float)
+    back = np.column_stack([x, np.zeros_like(x)])
+    assert distances_to_polylines(back, line).max() == 0.0
+    f = frechet_distance(line, back)
+    assert f == pytest.approx(_frechet_brute(line, back))
+    assert 2.0 <= f <= 3.0  # continuous value: half the 5-unit backtrack
+    assert frechet_distance(line, back, resample=0.01) == pytest.approx(2.5, abs=0.01)
+    # one point against a curve: its farthest point
+    assert frechet_distance(line[:1], line) == pytest.approx(10.0)
+
+
+def test_frechet_is_fast_for_5k_points():
+    rng = np.random.default_rng(0)
+    P = np.cumsum(rng.normal(size=(5000, 2)), axis=0)
+    Q = P + rng.normal(scale=0.1, size=P.shape)
+    frechet_distance(P[:10], Q[:10])  # compile
+    t0 = time.perf_counter()
+    f = frechet_distance(P, Q)
+    assert time.perf_counter() - t0 < 2.0
+    assert 0.0 < f < 1.0
+
+
+def test_resample_polyline_spacing_and_ends():
+    p = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 5.0], [10.0, 5.0]])
+    r = resample_polyline(p, 0.5)
+    assert np.allclose(r[0], p[0]) and np.allclose(r[-1], p[-1])
+    assert np.allclose(np.linalg.norm(np.diff(r, axis=0), axis=1), 0.5)
+    assert distances_to_polylines(r, p).max() < 1e-12
+
+
+def test_distances_to_polylines_exact():
+    seg = np.array([[0.0, 0.0], [10.0, 0.0]])
+    pts = np.array([[5.0, 2.0], [-3.0, 4.0], [12.0, 0.0]])
+    assert np.allclose(distances_to_polylines(pts, [seg]), [2.0, 5.0, 2.0])
+    assert np.allclose(distances_to_polylines(pts, [seg, np.array([[5.0, 2.5]])]), [0.5, 5.0, 2.0])
+
+
+def test_coverage():
+    demo = np.column_stack([np.linspace(0, 100, 201), np.zeros(201)])
+    half = demo[demo[:, 0] <= 50.0] + [0.0, 1.0]  # ink along the first half, 1 mm off
+    assert coverage(demo, [demo], 0.5) == 1.0
+    assert coverage(demo, [half], 1.5) == pytest.approx(0.5 + 1.5 / 100 * np.sqrt(1 - (1 / 1.5) ** 2), abs=0.01)
+    assert coverage(demo, [half], 0.9) == 0.0  # everything is 1 mm away: outside 0.9
+    assert coverage(demo, [], 1.0) == 0.0
+
+
+def test_ink_gaps_interior_and_ends():
+    demo = np.column_stack([np.linspace(0, 100, 201), np.zeros(201)])
+    ink = [demo[(demo[:, 0] >= 5) & (demo[:, 0] <= 40)], demo[(demo[:, 0] >= 52) & (demo[:, 0] <= 97)]]
+    g = ink_gaps(demo, ink, tol=1.0)
+    # a point is inked within 1 mm of the ink: the interior gap runs from 41 to 51 (10 mm between
+    # the last and first inked reference points: 41 - 1 mm ... 51 + 1 mm edges -> 12 - 2*1 = 10)
+    assert g.n_gaps == 1
+    assert g.longest == pytest.approx(10.0, abs=0.3)
+    assert g.start_miss == pytest.approx(4.0, abs=0.3)
+    assert g.end_miss == pytest.approx(2.0, abs=0.3)
+    full = ink_gaps(demo, [demo], tol=1.0)
+    assert full.longest == 0.0 and full.n_gaps == 0 and full.start_miss == 0.0 and full.end_miss == 0.0
+    none = ink_gaps(demo, [], tol=1.0)
+    assert none.start_miss == pytest.approx(100.0) and none.n_gaps == 0
+
+
+def test_planarity():
+    t = np.linspace(0, 1, 101)
+    p = np.column_stack([t * 0.1, 0.32 + 0.002 * np.sin(2 * np.pi * t), np.zeros_like(t)])
+    r = planarity(p, [0, 0.32, 0], [0, 1, 0])
+    assert r.mean_mm == pytest.approx(0.0, abs=1e-9)
+    assert r.max_abs_mm == pytest.approx(2.0, abs=1e-3)
+    assert r.peak_to_peak_mm == pytest.approx(4.0, abs=2e-3)
+    assert r.rms_mm == pytest.approx(2.0 / np.sqrt(2), rel=0.02)
+    front = planarity(p - [0, 0.003, 0], [0, 0.32, 0], [0, 2, 0], mask=t < 0.5)
+    want = 2.0 * np.sin(2 * np.pi * t[t < 0.5]) - 3.0  # in front of the paper: negative
+    assert front.n == 50 and front.mean_mm == pytest.approx(want.mean())
+    assert front.max_abs_mm == pytest.approx(3.0) and front.peak_to_peak_mm == pytest.approx(np.ptp(want))
+
+
+@pytest.mark.parametrize("bad", [np.zeros((0, 2)), np.zeros((3, 4)), np.full((3, 2), np.nan)])
+def test_bad_curves_are_refused(bad):
+    with pytest.raises(UserError):
+        frechet_distance(bad, np.zeros((2, 2)))
