@@ -188,8 +188,10 @@ def _single_stroke_cps(st: _Stroke, L: float, p: CTParams) -> list[tuple[str, in
     q_light = _gauss_smooth(q0, light / h)
     # also away from the end points in space: a pen resting at an end with tremor makes arc length
     ez = p.end_zone_frac * L
-    far = (np.hypot(*(q0 - st.q0[0]).T) > ez) & (np.hypot(*(q0 - st.q0[-1]).T) > ez)
-    found = _curve_cps(q, q_light, st.speed, idx, far, h, L, p, w, m, st.sigma, st.spacing)
+    d_end = np.minimum(np.hypot(*(q0 - st.q0[0]).T), np.hypot(*(q0 - st.q0[-1]).T))
+    far = d_end > ez
+    far_w = d_end > p.wiggle_end_frac * L  # a wiggle is a feature of the middle of a stroke
+    found = _curve_cps(q, q_light, st.speed, idx, far, h, L, p, w, m, st.sigma, st.spacing, far_w)
     st.cusps = [c for t, c, _ in found if t == "C"]
     st.cusp_tips = {c: q_light[c + w].copy() for c in st.cusps}
     return found
@@ -208,6 +210,7 @@ def _curve_cps(
     m: int,
     sigma: float,
     spacing: float,
+    far_w: np.ndarray | None = None,
 ) -> list[tuple[str, int, str | None]]:
     """B, C, W of the curve ``q`` (``q_light``: less smoothed, for cusps; ``speed``: relative pen
     speed at each input sample, ``idx``: input sample of each point; ``far``: points away from the
@@ -232,33 +235,46 @@ def _curve_cps(
             bumps.append([(lo + hi) // 2, ax, names[ax][kind > 0]])
     # cusps: a reversal of the path, or a sharp turn where the pen stops
     cusps: list[int] = []
-    k = max(2, int(round(max(p.cusp_window_frac * L, 1.5 * spacing) / h)))
+    wlen = max(p.cusp_window_frac * L, 1.5 * spacing)
+    k = max(2, int(round(wlen / h)))
     if mx > 2 * k + 1:
+        # cheap pre-filter on chords of a fixed arc length...
         a = q_light[k:-k] - q_light[: -2 * k]
         b = q_light[2 * k :] - q_light[k:-k]
-        na = np.hypot(a[:, 0], a[:, 1])
-        nb = np.hypot(b[:, 0], b[:, 1])
-        den = na * nb
+        den = np.hypot(a[:, 0], a[:, 1]) * np.hypot(b[:, 0], b[:, 1])
         cosang = np.ones(mx)
         cosang[k:-k] = np.where(den > 0, (a * b).sum(axis=1) / np.where(den > 0, den, 1.0), 1.0)
-        sharp = cosang < math.cos(math.radians(p.cusp_turn_deg))
-        turned = cosang < math.cos(math.radians(p.cusp_turn_slow_deg))
-        below = sharp.copy()
-        # where the path turns enough, is the pen (nearly) at rest? slowest input sample in the window
-        tiers = ((p.cusp_turn_slow_deg, p.cusp_speed_ratio), (p.cusp_turn_mid_deg, p.cusp_speed_mid_ratio))
-        for i in np.flatnonzero(turned & ~sharp):
-            a0 = int(math.floor(idx[max(i - k, 0)]))
-            a1 = int(math.ceil(idx[min(i + k, mx - 1)])) + 1
-            win = speed[a0:a1] if a0 < a1 else np.concatenate((speed[a0:], speed[:a1]))  # across a join
-            if win.size == 0:
+        cand = np.flatnonzero(cosang < math.cos(math.radians(p.cusp_prefilter_deg)))
+        # ...then the turn between chords of a fixed *length* (tremor while the pen is slow adds arc
+        # length without moving it), and the pen's slowest speed between their far ends
+        turn = np.zeros(mx)
+        ok = np.zeros(mx, dtype=bool)
+        tiers = ((p.cusp_turn_deg, math.inf), (p.cusp_turn_mid_deg, p.cusp_speed_mid_ratio), (p.cusp_turn_slow_deg, p.cusp_speed_ratio))
+        for i in cand:
+            lo = max(i - 8 * k, 0)
+            hi = min(i + 8 * k, mx - 1)
+            db = np.hypot(*(q_light[lo:i][::-1] - q_light[i]).T)
+            df = np.hypot(*(q_light[i + 1 : hi + 1] - q_light[i]).T)
+            jb = np.flatnonzero(db >= wlen)
+            jf = np.flatnonzero(df >= wlen)
+            ib = i - 1 - int(jb[0]) if len(jb) else lo
+            jf_ = i + 1 + int(jf[0]) if len(jf) else hi
+            u = q_light[i] - q_light[ib]
+            v = q_light[jf_] - q_light[i]
+            nu, nv = float(np.hypot(*u)), float(np.hypot(*v))
+            if nu < 0.5 * wlen or nv < 0.5 * wlen:
                 continue
-            vmin = float(win.min())
-            ang = math.degrees(math.acos(max(-1.0, min(1.0, float(cosang[i])))))
-            below[i] = any(ang >= a and vmin <= r for a, r in tiers)
-        if below.any():
-            edges = np.diff(np.concatenate(([0], below.view(np.int8), [0])))
+            ang = math.degrees(math.acos(max(-1.0, min(1.0, float(u @ v) / (nu * nv)))))
+            a0 = int(math.floor(idx[ib]))
+            a1 = int(math.ceil(idx[jf_])) + 1
+            win = speed[a0:a1] if a0 < a1 else np.concatenate((speed[a0:], speed[:a1]))  # across a join
+            vmin = float(win.min()) if win.size else math.inf
+            turn[i] = ang
+            ok[i] = any(ang >= t and vmin <= r for t, r in tiers)
+        if ok.any():
+            edges = np.diff(np.concatenate(([0], ok.view(np.int8), [0])))
             for r0, r1 in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)):
-                i = int(r0 + np.argmin(cosang[r0:r1]))
+                i = int(r0 + np.argmax(turn[r0:r1]))
                 if inside(i):
                     cusps.append(i)
     merge = p.cusp_merge_frac * L / h
@@ -295,26 +311,24 @@ def _curve_cps(
     qw = _gauss_smooth(q, extra / h)
     g = np.gradient(qw, axis=0)
     thw = np.unwrap(np.arctan2(g[:, 1], g[:, 0]))
-    read = math.sqrt(max((p.wiggle_read_frac * L) ** 2 - sigma**2, 0.0))
-    g = np.gradient(_gauss_smooth(q, read / h), axis=0)
-    th = np.unwrap(np.arctan2(g[:, 1], g[:, 0]))
-    th += 2 * math.pi * np.round((thw - th) / (2 * math.pi))  # same branch as the smooth angle
     axis_tol = math.radians(p.wiggle_axis_deg)
     wmerge = 2.0 * merge
-    rw = max(1, int(round(2 * p.wiggle_smooth_frac * L / h)))
+    kr = max(1, int(round(p.wiggle_read_frac * L / h)))
     reach = max(1, int(round(p.wiggle_reach_frac * L / h)))
     for iw, kind in _persistent_extrema(thw, math.radians(p.wiggle_turn_deg)):
         # the inflection exists at the shape's scale (thw); its tangent is read at the detail scale
-        lo, hi = max(0, iw - rw), min(mx, iw + rw + 1)
-        i = lo + int(np.argmax(kind * th[lo:hi]))
+        # a sharp wiggle's peak is lowered by that smoothing: read the tangent also as the chord
+        # across it (odd symmetry of a wiggle keeps the chord along its tangent; averages tremor)
+        c0, c1 = max(iw - kr, 0), min(iw + kr, mx - 1)
+        chv = q[c1] - q[c0]
+        th0 = math.atan2(chv[1], chv[0])
+        th0 += 2 * math.pi * round((thw[iw] - th0) / (2 * math.pi))
         r = round(thw[iw] / (math.pi / 2))
         axis_ang = r * math.pi / 2
-        # near an axis at the shape's scale (tremor) or at the detail scale (a sharp wiggle)
-        if min(abs(thw[iw] - axis_ang), abs(th[i] - axis_ang)) > axis_tol:
+        if min(abs(thw[iw] - axis_ang), abs(th0 - axis_ang)) > axis_tol:
             continue
-        if abs(thw[iw] - axis_ang) <= axis_tol and abs(th[i] - axis_ang) > axis_tol:
-            i = iw
-        if not inside(i):
+        i = iw
+        if not inside(i) or not (far_w[i] if far_w is not None else True):
             continue
         ax = 1 if r % 2 == 0 else 0  # tangent along x: V stationary
         if any(b[1] == ax and abs(b[0] - i) <= wmerge for b in bumps):
@@ -448,10 +462,11 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
     meet = p.meet_frac * L
     nonloc = p.nonlocal_frac * L
     ez = max(p.end_zone_frac * L, 2.0 * meet)
-    cz = 0.15 * L  # the two branches of a cusp are one part for this arc length
+    cz = 0.2 * L  # the two branches of a cusp are one part this close to its tip
     co = _Coarse(live, L, p)
     length = {st.k: st.length for st in live}
-    cusp_s = {st.k: [st.s[c] for c in st.cusps] for st in live}
+    cusp_tip = {st.k: [st.cusp_tips[c] for c in st.cusps] for st in live}
+    seg_mid = 0.5 * (co.a + co.b)
 
     away = 2.5 * meet  # one stroke meets itself only where the path in between went this far
 
@@ -465,9 +480,9 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
             v = vertex_at(k, s_val)
         same = co.sk == k
         ok = ~same | (co.exc[v, co.seg_v] > away)
-        sm = 0.5 * (co.s0 + co.s1)
-        for c in cusp_s.get(k, ()):
-            ok &= ~(same & (abs(s_val - c) < cz) & (np.abs(sm - c) < cz))
+        for tip in cusp_tip.get(k, ()):
+            if np.hypot(*(co.v[v] - tip)) < cz:
+                ok &= ~(same & (np.hypot(*(seg_mid - tip).T) < cz))
         return ok
 
     def visit(k: int, s_val: float) -> tuple[int, int]:
@@ -512,7 +527,8 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
                 s1 = co.s0[ii] + tt * (co.s1[ii] - co.s0[ii])
                 s2 = co.s0[jj] + uu * (co.s1[jj] - co.s0[jj])
                 if k1 == k2:
-                    cz_hit = any(abs(s1 - c) < cz and abs(s2 - c) < cz for c in cusp_s[k1])
+                    pt0 = co.a[ii] + tt * (co.b[ii] - co.a[ii])
+                    cz_hit = any(np.hypot(*(pt0 - tip)) < cz for tip in cusp_tip[k1])
                     if cz_hit:
                         continue
                 pt = co.a[ii] + tt * (co.b[ii] - co.a[ii])

@@ -32,6 +32,7 @@ class CTParams:
         cusp_speed_ratio: "nearly stops": pen speed below this fraction of the stroke's median.
         cusp_turn_mid_deg: ...or by at least this angle where the pen slows below
             ``cusp_speed_mid_ratio`` of its median speed (sparse samples miss the full stop).
+        cusp_prefilter_deg: points turning less than this over a fixed arc are not examined.
         cusp_window_frac: arc length of the chords that measure the turn at a cusp, fraction of ``L``.
         cusp_smooth_frac: the chords are taken on a path smoothed only this much (fraction of ``L``,
             or a quarter of the input's sample spacing when larger).
@@ -41,7 +42,9 @@ class CTParams:
         wiggle_turn_deg: hysteresis of the tangent-angle extrema (inflections), degrees.
         wiggle_smooth_frac: inflections are found on the path smoothed at this scale (a wiggle is a
             feature of the whole shape, tremor makes small ones everywhere).
-        wiggle_read_frac: ...and its tangent direction is read on the path smoothed at this scale.
+        wiggle_read_frac: ...and its tangent direction is also read as the chord from this far
+            before it to this far after it (arc length, fraction of ``L``).
+        wiggle_end_frac: no wiggle closer than this to a stroke end (fraction of ``L``).
         wiggle_reach_frac: the stationary coordinate must move on by ``wiggle_move_frac`` of ``L``
             on both sides within this arc length (fraction of ``L``), the same way.
         meet_frac: two parts of the drawing meet (T, A, Co, P) when closer than this fraction of ``L``.
@@ -61,6 +64,7 @@ class CTParams:
     cusp_turn_slow_deg: float = 100.0
     cusp_speed_ratio: float = 0.35
     cusp_turn_mid_deg: float = 138.0
+    cusp_prefilter_deg: float = 75.0
     cusp_speed_mid_ratio: float = 0.6
     cusp_window_frac: float = 0.03
     cusp_smooth_frac: float = 0.004
@@ -68,9 +72,10 @@ class CTParams:
     wiggle_axis_deg: float = 10.0
     wiggle_turn_deg: float = 30.0
     wiggle_smooth_frac: float = 0.03
-    wiggle_read_frac: float = 0.018
+    wiggle_read_frac: float = 0.03
     wiggle_reach_frac: float = 0.35
     wiggle_move_frac: float = 0.02
+    wiggle_end_frac: float = 0.15
     meet_frac: float = 0.03
     nonlocal_frac: float = 0.15
     contact_angle_deg: float = 25.0
