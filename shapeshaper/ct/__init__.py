@@ -9,6 +9,7 @@ from __future__ import annotations
 from shapeshaper.ct.analysis import analyze, shape_size
 from shapeshaper.ct.graph import CP_TYPES, ORIENTATIONS, STABLE_TYPES, VALENCE, CriticalPoint, Edge, ShapeGraph
 from shapeshaper.ct.params import DEFAULT_PARAMS, CTParams
+from shapeshaper.ct.score import ScoreDetail, score, score_detail
 
 __all__ = [
     "analyze",
@@ -22,4 +23,7 @@ __all__ = [
     "ShapeGraph",
     "CTParams",
     "DEFAULT_PARAMS",
+    "score",
+    "score_detail",
+    "ScoreDetail",
 ]

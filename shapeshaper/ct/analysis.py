@@ -49,8 +49,12 @@ __all__ = ["analyze", "shape_size"]
 
 def shape_size(strokes: Sequence[np.ndarray]) -> float:
     """Size of a drawing: the diagonal of the bounding box of all its points (its units)."""
-    pts = np.concatenate([np.asarray(s, dtype=float).reshape(-1, 2) for s in strokes])
-    return float(np.hypot(*(pts.max(axis=0) - pts.min(axis=0))))
+    arrs = [np.asarray(s, dtype=float).reshape(-1, 2) for s in strokes]
+    x0 = min(float(a[:, 0].min()) for a in arrs)
+    x1 = max(float(a[:, 0].max()) for a in arrs)
+    y0 = min(float(a[:, 1].min()) for a in arrs)
+    y1 = max(float(a[:, 1].max()) for a in arrs)
+    return float(math.hypot(x1 - x0, y1 - y0))
 
 
 @dataclass
@@ -67,23 +71,38 @@ class _Stroke:
     length: float
     sigma: float  # smoothing scale used for q, input units
     spacing: float  # median distance between input samples
-    speed: np.ndarray  # pen speed at each input sample / median speed
+    speed: "_LazySpeed"  # pen speed at the input samples / median speed
     cusps: list  # resampled indices of cusp tips
     cusp_tips: dict = None  # resampled index -> tip position (on the lightly smoothed path)
+
+
+def _gauss_kernel(sigma_pts: float) -> np.ndarray:
+    r = int(math.ceil(3.0 * sigma_pts))
+    x = np.arange(-r, r + 1, dtype=float)
+    w = np.exp(-0.5 * (x / sigma_pts) ** 2)
+    return w / w.sum()
+
+
+def _smooth1(f: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """Convolve with an odd reflection about both ends (keeps end points and end slopes)."""
+    r = len(w) // 2
+    n = len(f)
+    if n < 2:
+        return f.copy()
+    if r >= n:  # reflect repeatedly for very short inputs
+        pad = np.pad(f, r, mode="reflect", reflect_type="odd")
+    else:
+        left = 2 * f[0] - f[r:0:-1]
+        right = 2 * f[-1] - f[-2 : -r - 2 : -1]
+        pad = np.concatenate((left, f, right))
+    return np.convolve(pad, w, mode="valid")
 
 
 def _gauss_smooth(q: np.ndarray, sigma_pts: float) -> np.ndarray:
     if sigma_pts < 0.3 or len(q) < 3:
         return q
-    r = int(math.ceil(3.0 * sigma_pts))
-    x = np.arange(-r, r + 1, dtype=float)
-    w = np.exp(-0.5 * (x / sigma_pts) ** 2)
-    w /= w.sum()
-    pad = np.pad(q, ((r, r), (0, 0)), mode="reflect", reflect_type="odd")
-    out = np.empty_like(q)
-    out[:, 0] = np.convolve(pad[:, 0], w, mode="valid")
-    out[:, 1] = np.convolve(pad[:, 1], w, mode="valid")
-    return out
+    w = _gauss_kernel(sigma_pts)
+    return np.column_stack((_smooth1(q[:, 0], w), _smooth1(q[:, 1], w)))
 
 
 def _relative_speed(raw: np.ndarray) -> np.ndarray:
@@ -91,35 +110,55 @@ def _relative_speed(raw: np.ndarray) -> np.ndarray:
     n = len(raw)
     if n < 3:
         return np.ones(n)
-    sm = _gauss_smooth(raw, 0.7)
+    w = _gauss_kernel(0.7)
+    x, y = _smooth1(raw[:, 0], w), _smooth1(raw[:, 1], w)
     v = np.empty(n)
-    v[1:-1] = 0.5 * np.hypot(*(sm[2:] - sm[:-2]).T)
+    v[1:-1] = 0.5 * np.hypot(x[2:] - x[:-2], y[2:] - y[:-2])
     v[0], v[-1] = v[1], v[-2]
-    med = float(np.median(v))
+    med = float(np.median(v[:: max(1, n // 256)]))
     return v / med if med > 0 else np.ones(n)
 
 
 def _resample(k: int, raw: np.ndarray, L: float, p: CTParams) -> _Stroke:
     """Uniform arc-length resampling and smoothing of one stroke."""
-    d = np.hypot(*np.diff(raw, axis=0).T)
+    x, y = raw[:, 0], raw[:, 1]
+    d = np.hypot(np.diff(x), np.diff(y))
     moved = d > 1e-9 * L
+    nz = np.flatnonzero(moved)
     # runs of samples at one position: map the collapsed arc point to the run's middle sample
-    starts = np.concatenate(([0], np.flatnonzero(moved) + 1))
+    starts = np.concatenate(([0], nz + 1))
     ends = np.concatenate((starts[1:] - 1, [len(raw) - 1]))
     mid = 0.5 * (starts + ends)
-    s_u = np.concatenate(([0.0], np.cumsum(d[moved])))
+    dm = d[nz]
+    s_u = np.concatenate(([0.0], np.cumsum(dm)))
     total = float(s_u[-1])
     h = L / p.resolution
     m = max(int(math.ceil(total / h)) + 1, 9)
     s = np.linspace(0.0, total, m)
-    pts = raw[starts]
-    q0 = np.column_stack((np.interp(s, s_u, pts[:, 0]), np.interp(s, s_u, pts[:, 1])))
+    q0 = np.column_stack((np.interp(s, s_u, x[starts]), np.interp(s, s_u, y[starts])))
     idx = np.interp(s, s_u, mid)
-    spacing = float(np.median(d[moved])) if moved.any() else 0.0
+    sub = dm[:: max(1, len(dm) // 256)]  # the median of a subsample is plenty
+    spacing = float(np.median(sub)) if len(sub) else 0.0
     sigma = max(p.smooth_frac * L, p.smooth_spacing * spacing)
     hh = s[1] - s[0] if total > 0 else 1.0
     q = _gauss_smooth(q0, sigma / hh if total > 0 else 0.0)
-    return _Stroke(k, raw, s, q0, q, idx, total, sigma, spacing, _relative_speed(raw), [])
+    return _Stroke(k, raw, s, q0, q, idx, total, sigma, spacing, _LazySpeed(raw), [])
+
+
+class _LazySpeed:
+    """Relative pen speed at the input samples, computed only where it is asked for."""
+
+    def __init__(self, raw: np.ndarray):
+        self.raw = raw
+        self._full = None
+
+    def window_min(self, a0: int, a1: int) -> float:
+        """Slowest relative speed over input samples ``a0 .. a1 - 1`` (wrapping if a0 >= a1)."""
+        if self._full is None:
+            self._full = _relative_speed(self.raw)
+        v = self._full
+        win = v[a0:a1] if a0 < a1 else np.concatenate((v[a0:], v[:a1]))
+        return float(win.min()) if win.size else math.inf
 
 
 def _persistent_extrema(f: np.ndarray, eps: float) -> list[tuple[int, int]]:
@@ -200,7 +239,7 @@ def _single_stroke_cps(st: _Stroke, L: float, p: CTParams) -> list[tuple[str, in
 def _curve_cps(
     q: np.ndarray,
     q_light: np.ndarray,
-    speed: np.ndarray,
+    speed: "_LazySpeed",
     idx: np.ndarray,
     far: np.ndarray,
     h: float,
@@ -249,28 +288,31 @@ def _curve_cps(
         # length without moving it), and the pen's slowest speed between their far ends
         turn = np.zeros(mx)
         ok = np.zeros(mx, dtype=bool)
-        tiers = ((p.cusp_turn_deg, math.inf), (p.cusp_turn_mid_deg, p.cusp_speed_mid_ratio), (p.cusp_turn_slow_deg, p.cusp_speed_ratio))
-        for i in cand:
-            lo = max(i - 8 * k, 0)
-            hi = min(i + 8 * k, mx - 1)
-            db = np.hypot(*(q_light[lo:i][::-1] - q_light[i]).T)
-            df = np.hypot(*(q_light[i + 1 : hi + 1] - q_light[i]).T)
-            jb = np.flatnonzero(db >= wlen)
-            jf = np.flatnonzero(df >= wlen)
-            ib = i - 1 - int(jb[0]) if len(jb) else lo
-            jf_ = i + 1 + int(jf[0]) if len(jf) else hi
-            u = q_light[i] - q_light[ib]
-            v = q_light[jf_] - q_light[i]
-            nu, nv = float(np.hypot(*u)), float(np.hypot(*v))
-            if nu < 0.5 * wlen or nv < 0.5 * wlen:
-                continue
-            ang = math.degrees(math.acos(max(-1.0, min(1.0, float(u @ v) / (nu * nv)))))
-            a0 = int(math.floor(idx[ib]))
-            a1 = int(math.ceil(idx[jf_])) + 1
-            win = speed[a0:a1] if a0 < a1 else np.concatenate((speed[a0:], speed[:a1]))  # across a join
-            vmin = float(win.min()) if win.size else math.inf
-            turn[i] = ang
-            ok[i] = any(ang >= t and vmin <= r for t, r in tiers)
+        if len(cand):
+            kk = 8 * k
+            offs = np.arange(1, kk + 1)
+            qx, qy = q_light[:, 0], q_light[:, 1]
+
+            def chord_end(sign: int) -> np.ndarray:
+                j = np.clip(cand[:, None] + sign * offs[None, :], 0, mx - 1)
+                dist = np.hypot(qx[j] - qx[cand][:, None], qy[j] - qy[cand][:, None])
+                hit = dist >= wlen
+                first = np.argmax(hit, axis=1)
+                return np.where(hit.any(axis=1), j[np.arange(len(cand)), first], j[:, -1])
+
+            ib, jf = chord_end(-1), chord_end(1)
+            ux, uy = qx[cand] - qx[ib], qy[cand] - qy[ib]
+            vx, vy = qx[jf] - qx[cand], qy[jf] - qy[cand]
+            nu, nv = np.hypot(ux, uy), np.hypot(vx, vy)
+            good = (nu >= 0.5 * wlen) & (nv >= 0.5 * wlen)
+            cosv = np.where(good, (ux * vx + uy * vy) / np.where(good, nu * nv, 1.0), 1.0)
+            ang = np.degrees(np.arccos(np.clip(cosv, -1.0, 1.0)))
+            turn[cand] = ang
+            ok[cand] = good & (ang >= p.cusp_turn_deg)
+            tiers = ((p.cusp_turn_mid_deg, p.cusp_speed_mid_ratio), (p.cusp_turn_slow_deg, p.cusp_speed_ratio))
+            for c in np.flatnonzero(good & (ang >= p.cusp_turn_slow_deg) & (ang < p.cusp_turn_deg)):
+                vmin = speed.window_min(int(math.floor(idx[ib[c]])), int(math.ceil(idx[jf[c]])) + 1)
+                ok[cand[c]] = any(ang[c] >= t and vmin <= r for t, r in tiers)
         if ok.any():
             edges = np.diff(np.concatenate(([0], ok.view(np.int8), [0])))
             for r0, r1 in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)):
@@ -360,13 +402,15 @@ def _cross2(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def _point_segment(pts: np.ndarray, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Distances (P, S) from points to segments and the segment parameter of the nearest point."""
-    ab = b - a
-    ll = (ab * ab).sum(axis=1)
-    ap = pts[:, None, :] - a[None, :, :]
-    t = np.clip((ap * ab[None]).sum(axis=2) / np.where(ll > 0, ll, 1.0)[None], 0.0, 1.0)
-    near = a[None] + t[..., None] * ab[None]
-    d = np.hypot(*(pts[:, None, :] - near).transpose(2, 0, 1))
-    return d, t
+    abx, aby = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+    ll = abx * abx + aby * aby
+    inv = 1.0 / np.where(ll > 0, ll, 1.0)
+    apx = pts[:, 0:1] - a[None, :, 0]
+    apy = pts[:, 1:2] - a[None, :, 1]
+    t = np.clip((apx * abx + apy * aby) * inv, 0.0, 1.0)
+    dx = apx - t * abx
+    dy = apy - t * aby
+    return np.sqrt(dx * dx + dy * dy), t
 
 
 class _Coarse:
@@ -397,7 +441,8 @@ class _Coarse:
         self.s1 = self.s[seg + 1]
         # excursion[v, w]: farthest the path between vertices v and w of one stroke goes from v
         nv = len(self.v)
-        d = np.hypot(*(self.v[:, None, :] - self.v[None, :, :]).transpose(2, 0, 1))
+        vx, vy = self.v[:, 0], self.v[:, 1]
+        d = np.hypot(vx[:, None] - vx[None, :], vy[:, None] - vy[None, :])
         d = np.where(self.k[:, None] == self.k[None, :], d, 0.0)
         fwd = np.maximum.accumulate(np.triu(d), axis=1)
         bwd = np.maximum.accumulate(np.tril(d)[:, ::-1], axis=1)[:, ::-1]
@@ -436,20 +481,21 @@ def analyze(
     raws = [np.asarray(s, dtype=float).reshape(-1, 2) for s in strokes]
     if not raws or any(len(r) == 0 for r in raws):
         raise ValueError("analyze needs at least one stroke and at least one point per stroke")
-    if not all(np.all(np.isfinite(r)) for r in raws):
+    if not all(np.isfinite(r).all() for r in raws):
         raise ValueError("analyze: strokes contain non-finite points")
     L = shape_size(raws)
     cps: list[CriticalPoint] = []
     live: list[_Stroke] = []
     for k, raw in enumerate(raws):
-        ext = float(np.hypot(*(raw.max(axis=0) - raw.min(axis=0))))
+        ext = float(np.hypot(np.ptp(raw[:, 0]), np.ptp(raw[:, 1])))
         if L == 0 or ext <= p.dot_frac * L or len(raw) < 2:
             cps.append(CriticalPoint("D", raw.mean(axis=0), k, (len(raw) - 1) // 2))
             continue
         live.append(_resample(k, raw, L, p))
     for st in live:
         for typ, i, orient in _single_stroke_cps(st, L, p):
-            pos = st.cusp_tips[i] if typ == "C" else st.q[i]
+            # places on the unsmoothed path (the smoothing only decides where the CPs are)
+            pos = st.cusp_tips[i] if typ == "C" else st.q0[i]
             cps.append(CriticalPoint(typ, pos, st.k, int(round(st.idx[i])), orient))
     if live:
         cps.extend(_meetings(live, L, p, cps))
@@ -507,20 +553,19 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
         same = co.sk[I] == co.sk[J]
         ok = ~same | (co.exc[co.seg_v[I], co.seg_v[J]] > away)
         # quick bounding-box rejection
-        lo_i = np.minimum(co.a[I], co.b[I])
-        hi_i = np.maximum(co.a[I], co.b[I])
-        lo_j = np.minimum(co.a[J], co.b[J])
-        hi_j = np.maximum(co.a[J], co.b[J])
-        ok &= np.all((lo_i <= hi_j) & (lo_j <= hi_i), axis=1)
+        ax_, ay_, bx_, by_ = co.a[:, 0], co.a[:, 1], co.b[:, 0], co.b[:, 1]
+        x_lo, x_hi = np.minimum(ax_, bx_), np.maximum(ax_, bx_)
+        y_lo, y_hi = np.minimum(ay_, by_), np.maximum(ay_, by_)
+        ok &= (x_lo[I] <= x_hi[J]) & (x_lo[J] <= x_hi[I]) & (y_lo[I] <= y_hi[J]) & (y_lo[J] <= y_hi[I])
         I, J = I[ok], J[ok]
         if len(I):
-            r = co.b[I] - co.a[I]
-            sv = co.b[J] - co.a[J]
-            den = _cross2(r, sv)
-            qp = co.a[J] - co.a[I]
+            rx, ry = bx_[I] - ax_[I], by_[I] - ay_[I]
+            sx, sy = bx_[J] - ax_[J], by_[J] - ay_[J]
+            den = rx * sy - ry * sx
+            qx, qy = ax_[J] - ax_[I], ay_[J] - ay_[I]
             safe = np.where(den != 0, den, 1.0)
-            t = _cross2(qp, sv) / safe
-            u = _cross2(qp, r) / safe
+            t = (qx * sy - qy * sx) / safe
+            u = (qx * ry - qy * rx) / safe
             hit = (den != 0) & (t >= 0) & (t < 1) & (u >= 0) & (u < 1)
             for ii, jj, tt, uu in zip(I[hit], J[hit], t[hit], u[hit]):
                 k1, k2 = int(co.sk[ii]), int(co.sk[jj])
@@ -629,22 +674,33 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
     # 4) tangential touches without a crossing: interior vertices close to a non-local part
     contacts = []
     if len(co.a):
-        interior = np.array([near_end(int(k), float(s)) < 0 for k, s in zip(co.k, co.s)])
-        vi = np.flatnonzero(interior)
+        # vertices whose path from an end of their stroke stayed within ez are near that end
+        v_first = np.array([co.first[int(k)] for k in co.k])
+        v_last = np.array([co.last[int(k)] for k in co.k])
+        ar = np.arange(len(co.v))
+        near_any = (co.exc[v_first, ar] <= ez) | (co.exc[v_last, ar] <= ez)
+        vi = np.flatnonzero(~near_any)
         if len(vi):
             dist, tpar = _point_segment(co.v[vi], co.a, co.b)
-            for row, v in enumerate(vi):
-                k, s_v = int(co.k[v]), float(co.s[v])
-                ok = nonlocal_mask(k, s_v, v)
-                dd = np.where(ok, dist[row], np.inf)
-                j = int(np.argmin(dd))
-                if not dd[j] < meet:
-                    continue
+            same = co.k[vi][:, None] == co.sk[None, :]
+            okm = ~same | (co.exc[vi][:, co.seg_v] > away)
+            for k, tips in cusp_tip.items():
+                for tip in tips:
+                    row_near = (co.k[vi] == k) & (np.hypot(*(co.v[vi] - tip).T) < cz)
+                    col_near = (co.sk == k) & (np.hypot(*(seg_mid - tip).T) < cz)
+                    okm &= ~(row_near[:, None] & col_near[None, :])
+            # a segment next to an end of its stroke is the end's business (T, A)
+            okm &= ~(near_any[co.seg_v] & near_any[co.seg_v + 1])[None, :]
+            dd = np.where(okm, dist, np.inf)
+            jbest = np.argmin(dd, axis=1)
+            dbest = dd[np.arange(len(vi)), jbest]
+            for row in np.flatnonzero(dbest < meet):
+                v, j = int(vi[row]), int(jbest[row])
                 s_b = co.s0[j] + tpar[row, j] * (co.s1[j] - co.s0[j])
                 kb = int(co.sk[j])
                 if near_end(kb, s_b) >= 0:
                     continue
-                contacts.append((float(dd[j]), v, (k, s_v), (kb, float(s_b)), j))
+                contacts.append((float(dbest[row]), v, (int(co.k[v]), float(co.s[v])), (kb, float(s_b)), j))
     # keep the closest vertex of each run of close vertices
     contact_events = []
     contacts.sort(key=lambda c: c[1])
