@@ -1,0 +1,416 @@
+"""Composition (Sect. 5): learning a stroke with a FIFO of critical points, pen-up / pen-down
+reaches between strokes, and the whole drawing as one motor command set.
+
+**Single-stroke composition.** A stroke's targets are learned three CPs at a time - the *initial*
+CP, *target 1* and *target 2* - with a FIFO: once a window reaches ``S_TG`` (scored on the path
+between its initial CP and target 2, :meth:`~shapeshaper.learning.rehearsal.Rehearsal.evaluate`),
+target 1's parameters are committed (it leaves the FIFO), target 2 becomes target 1 and the
+stroke's next CP enters as target 2. Every window starts from what is known: the previous window's
+parameters for target 1, long-term memory for target 2 (else a coarse map), and is fine-tuned by
+the multi-resolution search (:func:`~shapeshaper.learning.search.multires_search`). When memory
+knows every target the whole stroke is tried first as recalled; the composed stroke is finally
+checked whole and fine-tuned if needed. A stroke of one or two targets is one window.
+
+**Multi-stroke composition.** Between strokes, a pen-up / pen-down (PUPD) movement: PMP reaches
+(:func:`shapeshaper.motor.imagine`, straight, equal stiffness) lifting the brush off the paper
+along the perceived normal by ``pen_lift_m``, across to above the next stroke's start, and down
+onto it. The first stroke is approached the same way from the posture the robot is in.
+
+The per-stroke learned joint trajectories and the reaches are concatenated into one
+:class:`MotorProgram` (joint trajectory, predicted tip path, pen state, mental time) for execution.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from shapeshaper import config
+from shapeshaper.learning.encoding import DEFAULT_BOX, ParamBox, to_shaping_params
+from shapeshaper.learning.memory import LongTermMemory
+from shapeshaper.learning.rehearsal import (Rehearsal, StrokeGoal, amp_of_path, drawing_template, path_mm,
+                                            score_graphs)
+from shapeshaper.learning.search import SearchConfig, multires_search
+from shapeshaper.motor.pmp import BodyModel, PmpConfig, ShapingParams, imagine
+
+__all__ = ["LearnConfig", "StrokeLearning", "MotorProgram", "LearnedDrawing", "pen_reach", "learn_stroke",
+           "learn_drawing", "assemble_program"]
+
+REACH_STIFFNESS = 3.0
+"""Equal stiffness of the PUPD reaches (straight virtual paths)."""
+
+
+@dataclass(frozen=True)
+class LearnConfig:
+    """How the robot learns a drawing.
+
+    Attributes:
+        search: the multi-resolution search (thresholds, map sizes, budget, seed).
+        box: bounds of the explored parameters.
+        samples_per_target: mental-simulation samples per target CP (5 targets of an 'S': 7500).
+        seed_width: half-width (fraction of the box) of the maps around a recalled gene.
+        carry_width: half-width around target 1's gene carried from the previous FIFO window.
+        pen_lift_m: how far the brush leaves the paper (toward the robot) between strokes, m.
+        reach_samples: samples of each PUPD reach.
+        use_memory: recall from long-term memory (False: learn from scratch, still store).
+    """
+
+    search: SearchConfig = SearchConfig()
+    box: ParamBox = DEFAULT_BOX
+    samples_per_target: int = config.N_SAMPLES_S // 5
+    seed_width: float = 0.08
+    carry_width: float = 0.25
+    pen_lift_m: float = 0.03
+    reach_samples: int = 1000
+    use_memory: bool = True
+
+
+@dataclass(frozen=True, eq=False)
+class StrokeLearning:
+    """What learning one stroke produced.
+
+    Attributes:
+        stroke: stroke index.
+        types: the stroke's AVP types.
+        genes: (n_targets, 4) learned parameters (empty for a dot).
+        score: Eq. 7 score of the whole stroke's AMP against its AVP.
+        n_sims: mental simulations spent on it.
+        first_score: score of the first mental simulation (the recalled stroke, if any).
+        recalled: targets whose starting gene came from memory (``"stroke"``, ``"cp"`` or None each).
+        windows: (initial CP, target 2 CP, sims, score) of each FIFO window learned.
+        t, q, p_tip_world: the learned stroke's mental time (n,), joint trajectory (n, 10) and
+            predicted tip path (n, 3).
+        seconds: wall time, s.
+    """
+
+    stroke: int
+    types: tuple[str, ...]
+    genes: np.ndarray
+    score: float
+    n_sims: int
+    first_score: float
+    recalled: tuple
+    windows: tuple
+    t: np.ndarray
+    q: np.ndarray
+    p_tip_world: np.ndarray
+    seconds: float = 0.0
+
+    def to_json(self) -> dict:
+        from shapeshaper.learning.encoding import gene_to_dict
+
+        return {"stroke": self.stroke, "types": list(self.types), "score": round(float(self.score), 4),
+                "mental_simulations": int(self.n_sims), "first_score": round(float(self.first_score), 4),
+                "recalled": [r for r in self.recalled], "windows": [list(w) for w in self.windows],
+                "params": [gene_to_dict(g) for g in self.genes], "seconds": round(self.seconds, 3)}
+
+
+@dataclass(frozen=True, eq=False)
+class MotorProgram:
+    """The motor command set of a whole drawing, ready for execution.
+
+    Attributes:
+        t: (N,) mental time of each sample (increasing; the spacing differs between segments).
+        q: (N, 10) joint trajectory (J0-J2 trunk, J3-J9 left arm), rad.
+        p_tip_world: (N, 3) brush tip predicted by the forward model, m.
+        pen_down: (N,) bool, the brush is meant to be on the paper (a stroke being drawn).
+        segments: ``(kind, stroke, start, stop)`` sample ranges; kind ``"reach"`` (pen up/down)
+            or ``"stroke"``.
+        joint_names: the ``q`` columns.
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    p_tip_world: np.ndarray
+    pen_down: np.ndarray
+    segments: tuple[tuple[str, int, int, int], ...]
+    joint_names: tuple[str, ...] = config.DRIVEN_JOINTS
+
+    @property
+    def n_samples(self) -> int:
+        return len(self.t)
+
+    @property
+    def n_pen_up_down(self) -> int:
+        """PUPD movements between strokes (reaches that are neither the first approach nor the final lift)."""
+        return max(0, sum(1 for s in self.segments if s[0] == "reach") - 2)
+
+    def to_json(self) -> dict:
+        return {"n_samples": self.n_samples, "duration": float(self.t[-1] - self.t[0]) if len(self.t) else 0.0,
+                "segments": [list(s) for s in self.segments], "joint_names": list(self.joint_names)}
+
+
+def pen_reach(body: BodyModel, q0, p_via_world: np.ndarray, *, n_samples: int = 1000, pmp: PmpConfig | None = None):
+    """A PMP reach through ``p_via_world`` (m, one TBG per point, in turn); returns the mental
+    simulation (joints stored). Used for pen-up / pen-down movements."""
+    p = np.atleast_2d(np.asarray(p_via_world, dtype=float))
+    n = len(p)
+    base = pmp or PmpConfig()
+    pmp_free = PmpConfig(**{**base.__dict__, "plane_constraint": False})
+    k = np.full((n, 3), REACH_STIFFNESS)
+    params = ShapingParams.of(k, np.arange(n, dtype=float), np.ones(n))
+    return imagine(body, q0, p, params, n_samples=n * n_samples + 1, pmp=pmp_free)
+
+
+def _recall(memory: LongTermMemory | None, goal: StrokeGoal):
+    """Recalled genes for a stroke's targets: (genes (n, 4) or None per row, source per target)."""
+    n = goal.n_targets
+    if memory is None or len(memory) == 0:
+        return [None] * n, (None,) * n
+    whole = memory.recall_stroke(goal.template)
+    if whole is not None:
+        return [g for g in whole.genes], ("stroke",) * n
+    genes, src = [], []
+    for j in range(1, n + 1):
+        r = memory.recall_cp(goal.template, j)
+        genes.append(None if r is None else r.genes[0])
+        src.append(None if r is None else "cp")
+    return genes, tuple(src)
+
+
+def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTermMemory | None = None,
+                 cfg: LearnConfig = LearnConfig(), pmp: PmpConfig | None = None, context=None,
+                 progress: Callable[[str], None] | None = None) -> StrokeLearning:
+    """Learn one stroke in mental space (FIFO composition, multi-resolution search, memory seeds).
+
+    ``context``: ``(template, prior_mm)`` of the drawing so far (see :class:`Rehearsal`)."""
+    t0 = time.perf_counter()
+    say = progress or (lambda s: None)
+    reh = Rehearsal(body, q_start, goal, pmp=pmp, samples_per_target=cfg.samples_per_target, context=context)
+    box = cfg.box
+    s_tg = cfg.search.s_tg
+    n = goal.n_targets
+    if goal.is_dot:  # a dab: press at the point and leave (one simulation to predict it)
+        g = box.neutral(1)
+        g[:, 3] = box.dur_min
+        sim = imagine(body, q_start, reh.p_start[None], to_shaping_params(g), n_samples=cfg.samples_per_target + 1,
+                      pmp=reh.pmp)
+        tmpl, prior = context if context is not None else (goal.template, ())
+        amp = amp_of_path(goal.plane, sim.p_tip_world[0], prior)
+        s = -np.inf if amp is None else score_graphs(tmpl, amp)
+        return StrokeLearning(goal.stroke, goal.template.types, np.zeros((0, 4)), s, 1, s, (), (), sim.t,
+                              sim.q[0], sim.p_tip_world[0], time.perf_counter() - t0)
+
+    seeds, sources = _recall(memory if cfg.use_memory else None, goal)
+    lo1, hi1 = box.lo, box.hi
+    sims0 = 0
+    first = np.nan
+    genes = None
+    windows = []
+    search_i = 0
+
+    def scfg() -> SearchConfig:
+        nonlocal search_i
+        search_i += 1
+        return SearchConfig(**{**cfg.search.__dict__, "seed": cfg.search.seed * 1000 + 17 * goal.stroke + search_i})
+
+    def bounds(m_free: int, first_target: int):
+        lo = np.tile(lo1, (m_free, 1))
+        hi = np.tile(hi1, (m_free, 1))
+        if first_target == 0:  # the first target's lead is unused
+            lo[0, 2] = hi[0, 2] = 0.0
+        return lo, hi
+
+    if all(s is not None for s in seeds):  # memory knows every target: try the stroke as recalled
+        trial = box.clip(np.array(seeds))
+        trial[0, 2] = 0.0
+        s = float(reh.evaluate(trial[None])[0])
+        first = s
+        say(f"stroke {goal.stroke}: recalled from memory, first mental simulation S = {s:.3f}")
+        if s >= s_tg:
+            genes = trial
+    if genes is None and n <= 2:
+        lo, hi = bounds(n, 0)
+        start, width = _start(seeds, box, cfg.seed_width)
+        res = multires_search(lambda x: reh.evaluate(x.reshape(len(x), n, 4)), lo.ravel(), hi.ravel(),
+                              start=start, start_width=width, cfg=scfg())
+        genes = res.best.reshape(n, 4)
+        windows.append((0, n, res.n_sims, round(res.best_score, 4)))
+        if np.isnan(first):
+            first = res.first_score
+    elif genes is None:
+        committed = np.zeros((0, 4))
+        carry = seeds[0]
+        for k in range(n - 1):  # window: initial CP k, targets k+1 and k+2 (genes k, k+1)
+            fixed = committed.copy()
+            lo, hi = bounds(2, k)
+            start, width = _start([carry, seeds[k + 1]], box, cfg.seed_width)
+            if start is not None and carry is not None and not (k == 0 and sources[0]):
+                # target 1 was the *end* of the previous window: its arrival was never judged
+                width[:4] = cfg.carry_width
+
+            def ev(x, fixed=fixed, k=k):
+                free = x.reshape(len(x), 2, 4)
+                full = np.concatenate([np.broadcast_to(fixed, (len(x),) + fixed.shape), free], axis=1)
+                return reh.evaluate(full, window=(k, k + 2))
+
+            res = multires_search(ev, lo.ravel(), hi.ravel(), start=start, start_width=width, cfg=scfg())
+            best = res.best.reshape(2, 4)
+            windows.append((k, k + 2, res.n_sims, round(res.best_score, 4)))
+            if np.isnan(first):
+                first = res.first_score
+            say(f"stroke {goal.stroke}: FIFO window CP {k}-{k + 2}: S = {res.best_score:.3f} "
+                f"({res.n_sims} mental simulations)")
+            committed = np.concatenate([committed, best[:1]])
+            carry = best[1]
+        genes = np.concatenate([committed, carry[None]])
+        s = float(reh.evaluate(genes[None])[0])
+        if s < s_tg:  # the composed stroke, fine-tuned whole
+            lo, hi = bounds(n, 0)
+            res = multires_search(lambda x: reh.evaluate(x.reshape(len(x), n, 4)), lo.ravel(), hi.ravel(),
+                                  start=genes.ravel(), start_width=np.full(lo.size, 0.5 * cfg.seed_width),
+                                  cfg=scfg())
+            genes = res.best.reshape(n, 4)
+            windows.append((0, n, res.n_sims, round(res.best_score, 4)))
+    genes = box.clip(genes)
+    genes[0, 2] = 0.0
+    sim = reh.simulate(genes[None], store=True)
+    reh.n_sims -= 1  # the same simulation as the best candidate's, re-run to keep its joints
+    score = float(reh.score_simulation(sim, genes[None])[0])
+    sims = reh.n_sims + sims0
+    say(f"stroke {goal.stroke}: learned {''.join(goal.template.types)}: S = {score:.3f} in {sims} mental simulations")
+    return StrokeLearning(goal.stroke, goal.template.types, genes, score, sims, float(first), sources,
+                          tuple(windows), sim.t, sim.q[0], sim.p_tip_world[0], time.perf_counter() - t0)
+
+
+def _start(seeds, box: ParamBox, seed_width: float):
+    """A starting vector and per-dimension widths from known / unknown genes (None: a coarse map)."""
+    if all(s is None for s in seeds):
+        return None, None
+    neutral = box.neutral(1)[0]
+    start = np.concatenate([box.clip(np.asarray(s)) if s is not None else neutral for s in seeds])
+    width = np.concatenate([np.full(4, seed_width if s is not None else 0.5) for s in seeds])
+    return start, width
+
+
+def assemble_program(pieces: list[tuple[str, int, np.ndarray, np.ndarray, np.ndarray]]) -> MotorProgram:
+    """Concatenate ``(kind, stroke, t, q, p_tip)`` pieces (reaches and strokes) into one program.
+    Each piece's first sample repeats the previous piece's last and is dropped."""
+    ts, qs, ps, pens, segs = [], [], [], [], []
+    t_off = 0.0
+    n = 0
+    for i, (kind, stroke, t, q, p) in enumerate(pieces):
+        a = 0 if i == 0 else 1
+        tt = np.asarray(t)[a:] - t[0] + t_off
+        ts.append(tt)
+        qs.append(np.asarray(q)[a:])
+        ps.append(np.asarray(p)[a:])
+        pens.append(np.full(len(tt), kind == "stroke"))
+        segs.append((kind, int(stroke), n, n + len(tt)))
+        n += len(tt)
+        t_off = float(tt[-1]) if len(tt) else t_off
+    return MotorProgram(np.concatenate(ts), np.concatenate(qs), np.concatenate(ps), np.concatenate(pens), tuple(segs))
+
+
+@dataclass(frozen=True, eq=False)
+class LearnedDrawing:
+    """A whole drawing learned in mental space.
+
+    Attributes:
+        strokes: per-stroke learning, in drawing order.
+        program: the motor command set of the whole drawing (reaches and strokes).
+        score: Eq. 7 score of the AMP of all predicted strokes against the CMG.
+        n_sims: mental simulations (exploration) in total.
+        n_reach_sims: PMP reaches simulated for the pen-up / pen-down movements.
+        offsets_mm: per stroke, the shift along the paper x applied by the word layout, mm.
+        characters: stroke groups (characters) when laid out as a word, else empty.
+        min_char_gap_mm: smallest gap between consecutive characters as predicted (words only).
+        memory_added: associations added or improved in long-term memory.
+        seconds: wall time, s.
+    """
+
+    strokes: tuple[StrokeLearning, ...]
+    program: MotorProgram
+    score: float
+    n_sims: int
+    n_reach_sims: int
+    offsets_mm: tuple[float, ...] = ()
+    characters: tuple[tuple[int, ...], ...] = ()
+    min_char_gap_mm: float | None = None
+    memory_added: int = 0
+    seconds: float = 0.0
+
+
+def learn_drawing(body: BodyModel, q_now, cmg, *, memory: LongTermMemory | None = None,
+                  cfg: LearnConfig = LearnConfig(), as_word: bool = False, shape_name: str = "",
+                  pmp: PmpConfig | None = None, progress: Callable[[str], None] | None = None) -> LearnedDrawing:
+    """Learn every stroke of a CMG in turn (from the posture ``q_now``, the joint readings), with
+    pen-up / pen-down reaches between them; store what reached ``S_TG`` in ``memory``.
+
+    ``as_word``: lay the strokes out as characters of a word (:mod:`~shapeshaper.learning.words`).
+    """
+    from shapeshaper.learning import words
+    from shapeshaper.learning.rehearsal import stroke_goals
+
+    t0 = time.perf_counter()
+    say = progress or (lambda s: None)
+    goals = list(stroke_goals(cmg))
+    plane = cmg.plane
+    nrm = np.asarray(plane.normal, dtype=float)
+    e1 = plane.basis()[0]
+    base = pmp or PmpConfig()
+    press = base.press_depth_m
+    demo_mm = [plane.to_mm(g.p_demo_world) for g in goals]
+    groups = words.group_characters(demo_mm) if as_word else [[k] for k in range(len(goals))]
+    char_of = {k: c for c, grp in enumerate(groups) for k in grp}
+    gap = words.even_gap_mm(demo_mm, groups) if as_word else 0.0
+    offsets = [0.0] * len(goals)
+    drawn_right: dict[int, float] = {}
+    q = np.asarray(q_now, dtype=float)
+    pen_down = False
+    p_tip = body.chain.fk(q[None])[0]
+    pieces = []
+    learned = []
+    n_reach = 0
+    for k, goal in enumerate(goals):
+        c = char_of[k]
+        if as_word and c > 0:
+            if k == groups[c][0]:  # a new character: the word module places it
+                dx = words.next_offset_mm(drawn_right[c - 1], [demo_mm[i] for i in groups[c]], gap)
+                for i in groups[c]:
+                    offsets[i] = dx
+            goal = goal.translated(offsets[k] / 1000.0 * e1)
+        start = goal.pressed(press)[0]
+        via = ([p_tip - cfg.pen_lift_m * nrm] if pen_down else []) + [start - cfg.pen_lift_m * nrm, start]
+        reach = pen_reach(body, q, np.array(via), n_samples=cfg.reach_samples, pmp=base)
+        n_reach += 1
+        pieces.append(("reach", k, reach.t, reach.q[0], reach.p_tip_world[0]))
+        say(f"stroke {k}: {'pen up, ' if pen_down else ''}reach to the start, pen down")
+        context = None
+        if len(goals) > 1:  # judged as the drawing so far: meetings with earlier strokes count
+            shifted = [demo_mm[i] + np.array([offsets[i], 0.0]) for i in range(k + 1)]
+            context = (drawing_template(shifted), [path_mm(plane, s.p_tip_world) for s in learned])
+        sl = learn_stroke(body, reach.q_final[0], goal, memory=memory, cfg=cfg, pmp=base, context=context,
+                          progress=progress)
+        learned.append(sl)
+        pieces.append(("stroke", k, sl.t, sl.q, sl.p_tip_world))
+        q = sl.q[-1]
+        p_tip = sl.p_tip_world[-1]
+        pen_down = True
+        x_mm = plane.to_mm(sl.p_tip_world)[:, 0]
+        drawn_right[c] = max(drawn_right.get(c, -np.inf), float(x_mm.max()))
+    lift = pen_reach(body, q, (p_tip - cfg.pen_lift_m * nrm)[None], n_samples=cfg.reach_samples, pmp=base)
+    n_reach += 1
+    pieces.append(("reach", len(goals) - 1, lift.t, lift.q[0], lift.p_tip_world[0]))
+    program = assemble_program(pieces)
+    # the whole drawing's AMP (all predicted strokes) against the CMG
+    from shapeshaper.ct import analyze
+
+    amp = analyze([path_mm(plane, s.p_tip_world) for s in learned], y_up=True, units="mm")
+    score = score_graphs(cmg.graph_mm(), amp)
+    min_gap = None
+    if as_word and len(groups) > 1:
+        pred_mm = [plane.to_mm(s.p_tip_world) for s in learned]
+        min_gap = float(min(words.gaps_mm(pred_mm, groups)))
+    added = 0
+    if memory is not None:  # keep what works
+        new = [a for goal_k, sl in zip(goals, learned) if len(sl.genes) and sl.score >= cfg.search.s_tg
+               for a in memory.associations(goal_k.template, sl.genes, sl.score, shape_name)]
+        if new:
+            added = memory.merge(new)
+    return LearnedDrawing(tuple(learned), program, float(score), int(sum(s.n_sims for s in learned)), n_reach,
+                          tuple(offsets), tuple(tuple(g) for g in groups) if as_word else (), min_gap, added,
+                          time.perf_counter() - t0)

@@ -1,0 +1,118 @@
+"""The shaping parameters the robot explores, as a search vector (Sect. 4.2.1, 4.2.3).
+
+Each target critical point ``j`` of a stroke (every CP after the stroke's start) has four
+explored numbers, the *gene* ``(log Kxx, log Kzz, lead, dur)``:
+
+* ``Kxx``, ``Kzz``: the in-plane diagonal stiffness of its field (Eq. 6); only their ratio and the
+  overlap with the neighbours' fields shape the curve (Fig. 12). ``Kyy`` (normal to the paper) is
+  not explored: it is held at :data:`KYY` and keeps the virtual point pressed on the paper.
+* ``dur``: the length of its segment in time units: its TBG deadline is
+  ``d_j = d_{j-1} + dur_j`` (``d_0 = 0``, the start).
+* ``lead``: how early, in segment units, its TBG starts before the previous deadline:
+  ``t_j = d_{j-1} - lead_j`` and ``T_j = d_j - t_j`` (the first target starts at 0; its lead
+  is unused). Overlapping windows blend the fields.
+
+So the timing ``(t_j, T_j)`` of Eq. 6's TBGs follows from ``(lead, dur)`` and every TBG still ends
+exactly on its CP (the terminal attractor, Appendix B).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from shapeshaper.errors import UserError
+from shapeshaper.motor.pmp import ShapingParams
+
+__all__ = ["GENE_SIZE", "GENE_NAMES", "KYY", "ParamBox", "DEFAULT_BOX", "to_shaping_params", "gene_to_dict",
+           "gene_from_dict", "total_duration"]
+
+GENE_SIZE = 4
+GENE_NAMES = ("log_kxx", "log_kzz", "lead", "dur")
+KYY = 3.0
+"""Stiffness along the paper's normal (not explored): keeps the virtual point on the paper."""
+
+
+@dataclass(frozen=True)
+class ParamBox:
+    """Bounds of the explored gene (the coarse map spans them).
+
+    Attributes:
+        k_min, k_max: stiffness range of Kxx and Kzz (explored in log); ratios from
+            ``k_min / k_max`` to ``k_max / k_min`` (the paper's Fig. 12: 1/9 to 9).
+        lead_max: largest lead of a TBG before the previous deadline, segment units.
+        dur_min, dur_max: range of a segment's duration, time units.
+    """
+
+    k_min: float = 0.3
+    k_max: float = 9.0
+    lead_max: float = 0.9
+    dur_min: float = 0.7
+    dur_max: float = 1.4
+
+    def __post_init__(self) -> None:
+        if not (0 < self.k_min < self.k_max):
+            raise UserError(f"stiffness range must satisfy 0 < k_min < k_max (got {self.k_min}, {self.k_max})")
+        if not (0 <= self.lead_max < 1.5):
+            raise UserError(f"lead_max must be in [0, 1.5) (got {self.lead_max})")
+        if not (0 < self.dur_min <= self.dur_max):
+            raise UserError(f"segment durations must satisfy 0 < dur_min <= dur_max (got {self.dur_min}, {self.dur_max})")
+
+    @property
+    def lo(self) -> np.ndarray:
+        """(4,) lower bounds of a gene."""
+        return np.array([np.log(self.k_min), np.log(self.k_min), 0.0, self.dur_min])
+
+    @property
+    def hi(self) -> np.ndarray:
+        """(4,) upper bounds of a gene."""
+        return np.array([np.log(self.k_max), np.log(self.k_max), self.lead_max, self.dur_max])
+
+    def clip(self, genes: np.ndarray) -> np.ndarray:
+        """Genes (..., 4) clipped into the box."""
+        return np.clip(genes, self.lo, self.hi)
+
+    def neutral(self, n_targets: int) -> np.ndarray:
+        """(n_targets, 4) the centre of the box (equal stiffness: straight segments)."""
+        return np.tile(0.5 * (self.lo + self.hi), (n_targets, 1))
+
+
+DEFAULT_BOX = ParamBox()
+
+
+def to_shaping_params(genes: np.ndarray) -> ShapingParams:
+    """Genes (B, n_targets, 4) -> :class:`ShapingParams` (stiffness, t_start, t_len) of Eq. 6."""
+    g = np.asarray(genes, dtype=float)
+    if g.ndim == 2:
+        g = g[None]
+    if g.ndim != 3 or g.shape[2] != GENE_SIZE:
+        raise UserError(f"genes must be (B, n_targets, {GENE_SIZE}), got {g.shape}")
+    nb, n, _ = g.shape
+    k = np.empty((nb, n, 3))
+    k[:, :, 0] = np.exp(g[:, :, 0])
+    k[:, :, 1] = KYY
+    k[:, :, 2] = np.exp(g[:, :, 1])
+    dur = g[:, :, 3]
+    deadline = np.cumsum(dur, axis=1)
+    prev = np.concatenate([np.zeros((nb, 1)), deadline[:, :-1]], axis=1)
+    lead = g[:, :, 2] * dur  # lead is in units of the target's own segment
+    lead[:, 0] = 0.0
+    t_start = np.maximum(prev - lead, 0.0)
+    return ShapingParams.of(k, t_start, deadline - t_start)
+
+
+def total_duration(genes: np.ndarray) -> np.ndarray:
+    """(B,) mental time spanned by genes (B, n_targets, 4): the last deadline."""
+    return np.sum(np.asarray(genes)[..., 3], axis=-1)
+
+
+def gene_to_dict(gene) -> dict:
+    """One gene as the JSON-able physical parameters {kxx, kzz, lead, dur}."""
+    g = np.asarray(gene, dtype=float)
+    return {"kxx": float(np.exp(g[0])), "kzz": float(np.exp(g[1])), "lead": float(g[2]), "dur": float(g[3])}
+
+
+def gene_from_dict(d: dict) -> np.ndarray:
+    """Inverse of :func:`gene_to_dict`."""
+    return np.array([np.log(float(d["kxx"])), np.log(float(d["kzz"])), float(d["lead"]), float(d["dur"])])

@@ -1,0 +1,232 @@
+"""Mental rehearsal of one stroke and its self-evaluation (Sect. 4.2.3, steps 2-4).
+
+A batch of candidate genes (:mod:`~shapeshaper.learning.encoding`) is turned into shaping
+parameters, mentally simulated by the PMP internal body model (VTGS and PMP together,
+:func:`shapeshaper.motor.imagine`), the predicted brush-tip path is analysed with the same
+catastrophe-theory analysis as the teacher's demonstration (the AMP, in paper-plane mm) and scored
+against the goal (Eq. 7, :func:`shapeshaper.ct.score`).
+
+Only what the robot knows enters: the CMG (perceived critical points, the perceived paper plane and
+the demonstrated strokes reconstructed by its eyes), its internal body model and its joint readings.
+
+A stroke's goal is the AVP of the demonstrated stroke alone (its CPs in temporal order, in mm on
+the perceived paper): the first CP is the stroke's start, the others are the *targets* that pull
+the virtual trajectory, one TBG each. A rehearsal can be restricted to a *window*
+(``initial``, ``target 1``, ``target 2`` of the FIFO, Sect. 5): the simulation runs up to the last
+target of the window and only the predicted path between the window's first and last CP is scored,
+against the window's CPs (its two ends counted as end points).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from shapeshaper import config
+from shapeshaper.ct import CriticalPoint, ShapeGraph, analyze
+from shapeshaper.lesson.observe import DOT_MM
+from shapeshaper.learning.encoding import to_shaping_params, total_duration
+from shapeshaper.motor.pmp import BodyModel, MentalSimulation, PmpConfig, imagine
+
+__all__ = ["LOCAL_TYPES", "AMP_MAX_POINTS", "StrokeGoal", "Rehearsal", "amp_of_path", "path_mm", "drawing_template",
+           "score_graphs", "stroke_goals"]
+
+LOCAL_TYPES = frozenset({"E", "B", "W", "C"})
+"""CP types a piece of one stroke shows by itself; meeting types (X, T, A, Co, P, S) need the
+rest of the drawing and are not scored inside a FIFO window."""
+
+AMP_MAX_POINTS = 1000
+"""The predicted path is subsampled uniformly in time to at most this many points for the AMP."""
+
+
+def score_graphs(template: ShapeGraph, candidate: ShapeGraph) -> float:
+    """Eq. 7 between two graphs in mm (:func:`shapeshaper.ct.score`, the paper's numbers)."""
+    from shapeshaper.ct import score  # the one place Eq. 7 lives
+
+    return float(score(template, candidate, region_mm=config.REGION_MM, d0_mm=config.D0_MM))
+
+
+def path_mm(plane, p_world: np.ndarray) -> np.ndarray:
+    """A predicted path (n, 3), world m, as the AMP sees it: in paper-plane mm, subsampled
+    uniformly in time to at most :data:`AMP_MAX_POINTS`, and collapsed to its mean if shorter
+    than a dot (the same rule the eyes apply to the teacher's strokes)."""
+    step = max(1, int(np.ceil(len(p_world) / AMP_MAX_POINTS)))
+    idx = np.r_[np.arange(0, len(p_world) - 1, step), len(p_world) - 1]
+    mm = plane.to_mm(np.asarray(p_world)[idx])
+    if np.hypot(*np.ptp(mm, axis=0)) < DOT_MM:
+        mm = np.repeat(mm.mean(axis=0, keepdims=True), len(mm), axis=0)
+    return mm
+
+
+def amp_of_path(plane, p_world: np.ndarray, prior_mm=()) -> ShapeGraph | None:
+    """The AMP of a predicted path (n, 3), world m, drawn after the strokes ``prior_mm`` (paper
+    mm): CT analysis in paper-plane mm (None if the analysis refuses the path)."""
+    try:
+        return analyze(list(prior_mm) + [path_mm(plane, p_world)], y_up=True, units="mm")
+    except ValueError:
+        return None
+
+
+def drawing_template(strokes_mm) -> ShapeGraph:
+    """The AVP of (part of) a drawing from its strokes in paper mm, as the eyes judge it."""
+    out = []
+    for mm in strokes_mm:
+        mm = np.asarray(mm, dtype=float)
+        if np.hypot(*np.ptp(mm, axis=0)) < DOT_MM:
+            mm = np.repeat(mm.mean(axis=0, keepdims=True), len(mm), axis=0)
+        out.append(mm)
+    return analyze(out, y_up=True, units="mm")
+
+
+@dataclass(frozen=True, eq=False)
+class StrokeGoal:
+    """What one stroke must look like and where its CPs are.
+
+    Attributes:
+        stroke: index of the stroke in the drawing.
+        template: the stroke's AVP in paper mm (y up); ``template.points[0]`` is the start.
+        p_cp_world: (n_cp, 3) its CPs in the world, on the perceived paper, m.
+        plane: the perceived paper plane (its ``normal`` points into the board).
+        p_demo_world: (N, 3) the demonstrated stroke on the paper, m.
+    """
+
+    stroke: int
+    template: ShapeGraph
+    p_cp_world: np.ndarray
+    plane: object
+    p_demo_world: np.ndarray
+
+    @property
+    def n_targets(self) -> int:
+        return len(self.template.points) - 1
+
+    @property
+    def is_dot(self) -> bool:
+        return len(self.template.points) == 1
+
+    def pressed(self, press_depth_m: float = config.PRESS_DEPTH_M) -> np.ndarray:
+        """(n_cp, 3) CPs pushed ``press_depth_m`` into the paper along its normal, m."""
+        return self.p_cp_world + press_depth_m * np.asarray(self.plane.normal)
+
+    def window_template(self, i0: int, i2: int) -> ShapeGraph:
+        """The CPs ``i0..i2`` of the stroke as a piece of stroke: ends are E, meeting types dropped."""
+        pts = []
+        for i in range(i0, i2 + 1):
+            cp = self.template.points[i]
+            if i in (i0, i2):
+                pts.append(CriticalPoint("E", cp.pos, 0, i))
+            elif cp.type in LOCAL_TYPES:
+                pts.append(CriticalPoint(cp.type, cp.pos, 0, i, cp.orientation))
+        return ShapeGraph(tuple(pts), units="mm", y_up=True, size=self.template.size, n_strokes=1)
+
+    def translated(self, offset_world: np.ndarray) -> "StrokeGoal":
+        """The same stroke moved by ``offset_world`` (m) along the paper (for word layout)."""
+        off = np.asarray(offset_world, dtype=float)
+        off_mm = self.plane.to_mm(self.plane.point + off)[0]
+        pts = tuple(CriticalPoint(cp.type, cp.pos + off_mm, cp.stroke, cp.index, cp.orientation, cp.others)
+                    for cp in self.template.points)
+        tmpl = ShapeGraph(pts, units="mm", y_up=True, size=self.template.size, n_strokes=1)
+        return StrokeGoal(self.stroke, tmpl, self.p_cp_world + off, self.plane, self.p_demo_world + off)
+
+
+def stroke_goals(cmg) -> tuple[StrokeGoal, ...]:
+    """One goal per demonstrated stroke of a CMG: the AVP of each stroke alone, in paper mm."""
+    plane = cmg.plane
+    e = plane.basis()
+    goals = []
+    for k, sw in enumerate(cmg.strokes_world):
+        mm = plane.to_mm(sw)
+        if np.hypot(*np.ptp(mm, axis=0)) < DOT_MM:  # as the eyes judged it: a dot
+            mm = np.repeat(mm.mean(axis=0, keepdims=True), len(mm), axis=0)
+        g = analyze([mm], y_up=True, units="mm")
+        if g.types and g.types[0] == "D":
+            pts = (CriticalPoint("D", g.points[0].pos, 0, 0),)
+        else:
+            pts = tuple(CriticalPoint(cp.type, cp.pos, 0, cp.index, cp.orientation) for cp in g.points)
+        g = ShapeGraph(pts, units="mm", y_up=True, size=g.size, n_strokes=1)
+        p_cp = np.array([plane.point + (cp.pos / 1000.0) @ e for cp in g.points])
+        goals.append(StrokeGoal(k, g, p_cp, plane, np.asarray(sw, dtype=float)))
+    return tuple(goals)
+
+
+class Rehearsal:
+    """Batched mental rehearsal and self-evaluation of one stroke from a start posture.
+
+    Args:
+        body: the internal body model.
+        q_start: (10,) joint configuration with the brush on the stroke's start, rad.
+        goal: the stroke.
+        pmp: PMP numbers (the CPs are pressed along the perceived normal, so the plane constraint
+            of :class:`PmpConfig` is switched off here).
+        context: for a stroke of a multi-stroke drawing, ``(template, prior_mm)``: the AVP of the
+            demonstrated strokes so far (this one included) and the paths (paper mm) predicted for
+            the strokes already learned. The whole stroke is then scored as the drawing so far
+            (meetings such as X, T, Co count); FIFO windows stay local.
+        samples_per_target: mental-simulation samples per target CP (the paper's 'S': 5 targets,
+            7500 samples).
+
+    ``n_sims`` counts the candidates simulated so far.
+    """
+
+    def __init__(self, body: BodyModel, q_start, goal: StrokeGoal, *, pmp: PmpConfig | None = None,
+                 samples_per_target: int = config.N_SAMPLES_S // 5, context=None):
+        self.context = context
+        self.body = body
+        self.q_start = np.asarray(q_start, dtype=float)
+        self.goal = goal
+        base = pmp or PmpConfig()
+        self.pmp = PmpConfig(**{**base.__dict__, "plane_constraint": False})
+        self.samples_per_target = int(samples_per_target)
+        self.p_targets = goal.pressed(self.pmp.press_depth_m)[1:]
+        self.p_start = goal.pressed(self.pmp.press_depth_m)[0]
+        self.n_sims = 0
+
+    def simulate(self, genes: np.ndarray, *, store: bool = False) -> MentalSimulation:
+        """Mentally simulate genes (B, m, 4) for the first ``m`` targets (counts ``B`` sims)."""
+        genes = np.asarray(genes, dtype=float)
+        if genes.ndim == 2:
+            genes = genes[None]
+        m = genes.shape[1]
+        sim = imagine(self.body, self.q_start, self.p_targets[:m], to_shaping_params(genes),
+                      n_samples=self.samples_per_target * m + 1, duration=None, p_start_world=self.p_start,
+                      pmp=self.pmp, store_joints=store, store_gains=store)
+        self.n_sims += genes.shape[0]
+        return sim
+
+    def evaluate(self, genes: np.ndarray, window: tuple[int, int] | None = None) -> np.ndarray:
+        """(B,) scores of genes (B, m, 4) for the first ``m`` targets.
+
+        ``window = (i0, i2)``: score only the path from CP ``i0`` to CP ``i2 = m`` (CP indices,
+        0 = the start) against :meth:`StrokeGoal.window_template`; ``None``: the whole stroke
+        (``m`` must be all the targets) against the stroke's AVP.
+        """
+        genes = np.asarray(genes, dtype=float)
+        if genes.ndim == 2:
+            genes = genes[None]
+        nb, m, _ = genes.shape
+        sim = self.simulate(genes)
+        return self.score_simulation(sim, genes, window)
+
+    def score_simulation(self, sim: MentalSimulation, genes: np.ndarray, window=None) -> np.ndarray:
+        """(B,) scores of an already run simulation of ``genes``."""
+        nb, m, _ = genes.shape
+        prior = ()
+        if window is None:
+            tmpl = self.goal.template
+            i0, i2 = 0, m
+            if self.context is not None:
+                tmpl, prior = self.context
+        else:
+            i0, i2 = window
+            tmpl = self.goal.window_template(i0, i2)
+        n = sim.p_tip_world.shape[1]
+        dead = np.cumsum(genes[:, :, 3], axis=1)
+        dur = total_duration(genes)
+        out = np.empty(nb)
+        for b in range(nb):
+            a = 0 if i0 == 0 else int(round(dead[b, i0 - 1] / dur[b] * (n - 1)))
+            z = int(round(dead[b, i2 - 1] / dur[b] * (n - 1)))
+            amp = amp_of_path(self.goal.plane, sim.p_tip_world[b, a: z + 1], prior)
+            out[b] = -np.inf if amp is None else score_graphs(tmpl, amp)
+        return out
