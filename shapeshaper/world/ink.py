@@ -192,6 +192,18 @@ class Ink:
                 self._end_stroke()
         return force
 
+    def add_stroke(self, xy_mm: np.ndarray, force_n: float = 1.0) -> None:
+        """Put a stroke of ink directly on the paper (paper mm, (N, 2)): a reference sheet or a
+        test pattern, no brush involved. Closes any stroke being drawn first."""
+        xy = np.asarray(xy_mm, float).reshape(-1, 2)
+        if len(xy) == 0 or not np.all(np.isfinite(xy)):
+            raise UserError("an ink stroke needs >= 1 finite (x, y) point in mm")
+        self.finish()
+        self.strokes.append(xy.copy())
+        self.strokes_force.append(np.full(len(xy), float(force_n)))
+        self.strokes_time.append(np.full(len(xy), np.nan))
+        self.strokes_world.append(np.full((len(xy), 3), np.nan))
+
     def finish(self) -> None:
         """Close the current stroke (end of a drawing)."""
         if self._cur is not None:

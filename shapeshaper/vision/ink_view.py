@@ -1,0 +1,574 @@
+"""The robot looks at its own drawing: ink segmented in both eyes, put back on the paper plane.
+
+The paper plane is known (``y = BOARD_Y_M``, the board the robot draws on); each eye's learned
+DLT (Appendix A) restricted to that plane is a homography: for a plane point (x, y0, z),
+
+    u = (L1 x + L3 z + (L2 y0 + L4)) / (L9 x + L11 z + (L10 y0 + 1)),  v likewise with L5..L8,
+
+i.e. the two DLT equations of one eye plus the plane equation, three equations in (x, y, z)
+(:func:`backproject_to_plane` solves them for given pixels). Instead of back-projecting the
+segmented ink pixels one by one, each eye's image is resampled onto a grid of the plane
+(``resolution_mm`` per cell, bilinear) through that homography - the same equations, evaluated
+densely and with sub-pixel interpolation. On the plane grid:
+
+1. *Darkness*: 1 - grey / local paper white (a max filter wider than the brush), so lighting
+   gradients do not matter; cells an eye does not see are left to the other eye.
+2. *Plane sweep*: a learned DLT is fitted where the arm babbled, in front of the paper, and
+   extrapolates to the paper plane with a drift along each eye's viewing ray (measured: ~3 mm
+   on the sheet). The plane (y near the paper's) on which the two eyes' back-projected ink agrees
+   best (normalised correlation) is where stereo puts the ink - a dense triangulation needing no
+   point correspondences; with exact cameras it is the paper plane itself. The strokes are
+   reported at their swept (x, z) and the known paper y.
+3. *Fusion*: the two eyes' darkness maps are averaged where both see the cell (a disagreement,
+   e.g. the arm in front of the paper in one eye, only lightens the cell).
+4. *Segmentation*: darkness above ``threshold``, tiny specks removed.
+5. *Skeleton*: Zhang-Suen thinning to a one-cell-wide centreline.
+6. *Polylines*: the skeleton's graph (8-neighbours) is cut at end points and junctions into
+   branches; spurs shorter than ``spur_mm`` are pruned; at each junction the branches are joined
+   pairwise by the straightest continuation (so an X gives two crossing strokes); each stroke is
+   smoothed along its length. Strokes are ordered and oriented from ``start_hint_mm`` (default
+   the top-left: how a writer starts), nearest end first, since the ink itself has no time.
+
+Output: :class:`SeenInk`, strokes in world metres on the plane and in mm in the plane frame
+(origin at ``origin_world``, default the drawing-area centre = the sheet's centre; x right,
+y up: the same frame as :class:`shapeshaper.world.ink.Ink`), ready for
+:func:`shapeshaper.ct.analyze`.
+
+Where to look from: at the home pose the hand and brush hide part of the lower-left drawing
+area from the eyes (and the dark bristles would read as ink). :func:`look_pose` gives an arm
+posture (trunk at home, so the eyes are where they were calibrated) with the brush 0.25 m to
+the left of the sheet's centre and 0.2 m in front of the paper, out of both eyes' view of the
+drawing area. From a pose with the brush on the paper, go through :func:`lift_pose` first (a
+pen-up), or the move drags the brush across the sheet.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numba
+import numpy as np
+
+from shapeshaper import config
+from shapeshaper.errors import UserError
+
+__all__ = [
+    "InkViewConfig",
+    "SeenInk",
+    "see_ink",
+    "plane_homography",
+    "backproject_to_plane",
+    "darkness_on_plane",
+    "thin",
+    "skeleton_polylines",
+    "look_pose",
+    "lift_pose",
+    "LOOK_TIP_WORLD",
+]
+
+LOOK_TIP_WORLD = np.array([-0.45, 0.10, -0.10])
+"""Where :func:`look_pose` puts the brush tip: out of the eyes' view of the drawing area, m."""
+
+
+@dataclass(frozen=True)
+class InkViewConfig:
+    """How the ink is found on the plane.
+
+    Attributes:
+        resolution_mm: plane grid cell, mm.
+        half_extent_mm: (half width, half height) of the plane region examined around the
+            origin, mm (default: the 200 x 150 mm drawing area plus 15 mm).
+        white_window_mm: width of the local paper-white max filter, mm (> 2 brush widths).
+        threshold: darkness (0 paper .. 1 black) above which a cell is ink.
+        min_blob_mm2: connected ink regions smaller than this are noise, mm^2.
+        spur_mm: skeleton branches ending free and shorter than this are pruned, mm.
+        smooth_mm: half-width of the moving average along each stroke, mm.
+        plane_y_m: the paper plane's world y, m.
+        depth_search_mm: half-range of the plane sweep around ``plane_y_m``, mm (0: no sweep).
+        depth_step_mm: final step of the (coarse-to-fine) sweep, mm.
+    """
+
+    resolution_mm: float = 0.5
+    half_extent_mm: tuple[float, float] = (115.0, 90.0)
+    white_window_mm: float = 12.0
+    threshold: float = 0.35
+    min_blob_mm2: float = 4.0
+    spur_mm: float = 4.0
+    smooth_mm: float = 1.5
+    plane_y_m: float = config.BOARD_Y_M
+    depth_search_mm: float = 20.0
+    depth_step_mm: float = 0.25
+
+    def __post_init__(self) -> None:
+        if not (self.resolution_mm > 0 and min(self.half_extent_mm) > 0):
+            raise UserError("ink view resolution and extent must be > 0")
+        if not (0.0 < self.threshold < 1.0):
+            raise UserError(f"ink darkness threshold must be in (0, 1), got {self.threshold}")
+
+
+@dataclass(frozen=True, eq=False)
+class SeenInk:
+    """The ink as the robot sees it.
+
+    Attributes:
+        strokes_mm: polylines (N_i, 2) in the plane frame, mm (x right, y up).
+        strokes_world: the same (N_i, 3) in the world, on the plane, m.
+        darkness: (H, W) fused darkness on the plane grid (row 0 at the top), 0..1.
+        mask: (H, W) the segmented ink.
+        skeleton: (H, W) its centreline.
+        coverage_px: (left, right) fraction of the examined region each eye sees.
+        plane_y_seen_m: the plane (world y) on which the two eyes' ink agrees best (the sweep), m.
+        agreement: normalised correlation of the two eyes' darkness there (1 = identical).
+    """
+
+    strokes_mm: list[np.ndarray]
+    strokes_world: list[np.ndarray]
+    darkness: np.ndarray
+    mask: np.ndarray
+    skeleton: np.ndarray
+    coverage_px: tuple[float, float]
+    plane_y_seen_m: float = float("nan")
+    agreement: float = float("nan")
+
+
+# -- geometry ------------------------------------------------------------------------------------
+def plane_homography(L: np.ndarray, plane_y_m: float) -> np.ndarray:
+    """3x3 H with (u w, v w, w) = H (x, z, 1) for world points (x, plane_y_m, z) (one eye's DLT)."""
+    L = np.asarray(L, float).reshape(11)
+    y = float(plane_y_m)
+    return np.array([
+        [L[0], L[2], L[1] * y + L[3]],
+        [L[4], L[6], L[5] * y + L[7]],
+        [L[8], L[10], L[9] * y + 1.0],
+    ])
+
+
+def backproject_to_plane(L: np.ndarray, uv: np.ndarray, plane_y_m: float) -> np.ndarray:
+    """World points (N, 3) on the plane y = ``plane_y_m`` seen at pixels ``uv`` (N, 2) by one eye:
+    the eye's two DLT equations (Eq. A.4) with y known, solved for (x, z)."""
+    L = np.asarray(L, float).reshape(11)
+    uv = np.atleast_2d(np.asarray(uv, float))
+    u, v = uv[:, 0], uv[:, 1]
+    y = float(plane_y_m)
+    a11, a12 = L[0] - u * L[8], L[2] - u * L[10]
+    a21, a22 = L[4] - v * L[8], L[6] - v * L[10]
+    b1 = u - L[3] - (L[1] - u * L[9]) * y
+    b2 = v - L[7] - (L[5] - v * L[9]) * y
+    det = a11 * a22 - a12 * a21
+    x = (b1 * a22 - a12 * b2) / det
+    z = (a11 * b2 - a21 * b1) / det
+    return np.column_stack([x, np.full_like(x, y), z])
+
+
+def _grid(cfg: InkViewConfig, origin_world: np.ndarray):
+    r = cfg.resolution_mm
+    w = int(round(2 * cfg.half_extent_mm[0] / r)) + 1
+    h = int(round(2 * cfg.half_extent_mm[1] / r)) + 1
+    x0, y1 = -cfg.half_extent_mm[0], cfg.half_extent_mm[1]
+    # (col i, row j) -> world (x, z, 1): x = ox + (x0 + r i) / 1000, z = oz + (y1 - r j) / 1000
+    A = np.array([[r / 1000.0, 0.0, origin_world[0] + x0 / 1000.0],
+                  [0.0, -r / 1000.0, origin_world[2] + y1 / 1000.0],
+                  [0.0, 0.0, 1.0]])
+    return w, h, x0, y1, A
+
+
+def _cells_to_mm(cells: np.ndarray, cfg: InkViewConfig, x0: float, y1: float) -> np.ndarray:
+    """(col, row) grid cells (N, 2) -> plane mm (N, 2)."""
+    return np.column_stack([x0 + cfg.resolution_mm * cells[:, 0], y1 - cfg.resolution_mm * cells[:, 1]])
+
+
+def darkness_on_plane(image: np.ndarray, L: np.ndarray, cfg: InkViewConfig = InkViewConfig(),
+                      origin_world: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """One eye's image resampled on the plane grid: (darkness (H, W) 0..1, seen (H, W) bool)."""
+    origin = _origin(origin_world)
+    w, h, _, _, A = _grid(cfg, origin)
+    H = plane_homography(L, cfg.plane_y_m) @ A
+    img = np.asarray(image)
+    if img.ndim != 3 or img.shape[2] != 3:
+        raise UserError(f"an eye image must be (H, W, 3) RGB, got shape {img.shape}")
+    grey = img.astype(np.float32).mean(axis=2)
+    warped = cv2.warpPerspective(grey, H, (w, h), flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
+                                 borderMode=cv2.BORDER_CONSTANT, borderValue=-1.0)
+    # a cell is seen when its bilinear footprint lies inside the image (no border value mixed in)
+    seen = warped >= 0.0
+    seen = cv2.erode(seen.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
+    k = max(3, int(round(cfg.white_window_mm / cfg.resolution_mm)) | 1)
+    white = cv2.dilate(np.where(seen, warped, 0.0).astype(np.float32), cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k)))
+    dark = np.where(seen & (white > 1.0), 1.0 - warped / np.maximum(white, 1.0), 0.0)
+    return np.clip(dark, 0.0, 1.0).astype(np.float32), seen
+
+
+def _origin(origin_world) -> np.ndarray:
+    if origin_world is None:
+        from shapeshaper.world.layout import DRAWING_AREA_CENTER_WORLD
+
+        return DRAWING_AREA_CENTER_WORLD.copy()
+    return np.asarray(origin_world, float).reshape(3)
+
+
+# -- skeleton ------------------------------------------------------------------------------------
+@numba.njit(cache=True)
+def _thin(img):
+    """Zhang-Suen thinning of a binary image (uint8 0/1), in place; border cells must be 0."""
+    h, w = img.shape
+    changed = True
+    marks = np.zeros((h * w, 2), np.int64)
+    while changed:
+        changed = False
+        for step in range(2):
+            n = 0
+            for i in range(1, h - 1):
+                for j in range(1, w - 1):
+                    if img[i, j] == 0:
+                        continue
+                    p2, p3, p4 = img[i - 1, j], img[i - 1, j + 1], img[i, j + 1]
+                    p5, p6, p7 = img[i + 1, j + 1], img[i + 1, j], img[i + 1, j - 1]
+                    p8, p9 = img[i, j - 1], img[i - 1, j - 1]
+                    b = p2 + p3 + p4 + p5 + p6 + p7 + p8 + p9
+                    if b < 2 or b > 6:
+                        continue
+                    a = ((p2 == 0 and p3 == 1) + (p3 == 0 and p4 == 1) + (p4 == 0 and p5 == 1)
+                         + (p5 == 0 and p6 == 1) + (p6 == 0 and p7 == 1) + (p7 == 0 and p8 == 1)
+                         + (p8 == 0 and p9 == 1) + (p9 == 0 and p2 == 1))
+                    if a != 1:
+                        continue
+                    if step == 0:
+                        if p2 * p4 * p6 != 0 or p4 * p6 * p8 != 0:
+                            continue
+                    else:
+                        if p2 * p4 * p8 != 0 or p2 * p6 * p8 != 0:
+                            continue
+                    marks[n, 0] = i
+                    marks[n, 1] = j
+                    n += 1
+            for k in range(n):
+                img[marks[k, 0], marks[k, 1]] = 0
+            if n > 0:
+                changed = True
+    return img
+
+
+def thin(mask: np.ndarray) -> np.ndarray:
+    """One-cell-wide skeleton (bool) of a binary mask (Zhang & Suen 1984)."""
+    m = np.zeros((mask.shape[0] + 2, mask.shape[1] + 2), np.uint8)
+    m[1:-1, 1:-1] = np.asarray(mask, bool)
+    return _thin(m)[1:-1, 1:-1].astype(bool)
+
+
+_NB = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]
+
+
+def _neighbours(sk: np.ndarray, p: tuple[int, int]) -> list[tuple[int, int]]:
+    """Skeleton cells m-adjacent to ``p``: 4-neighbours, and diagonal neighbours not already
+    joined through a shared 4-neighbour (so a staircase is a simple path, not a chain of triangles)."""
+    i, j = p
+    h, w = sk.shape
+
+    def on(a, b):
+        return 0 <= a < h and 0 <= b < w and bool(sk[a, b])
+
+    out = []
+    for di, dj in _NB:
+        a, b = i + di, j + dj
+        if not on(a, b):
+            continue
+        if di != 0 and dj != 0 and (on(i + di, j) or on(i, j + dj)):
+            continue
+        out.append((a, b))
+    return out
+
+
+def _branches(sk: np.ndarray) -> tuple[list[list[tuple[int, int]]], set]:
+    """Cut the skeleton at its nodes (degree != 2) into branches (lists of (row, col) cells, each
+    running node to node, or a closed loop)."""
+    pts = list(zip(*np.nonzero(sk)))
+    deg = {p: len(_neighbours(sk, p)) for p in pts}
+    nodes = {p for p, d in deg.items() if d != 2}
+    # clusters of adjacent junction cells act as one junction: keep them all as nodes
+    seen_edges: set = set()
+    branches = []
+    for n in nodes:
+        for q in _neighbours(sk, n):
+            if (n, q) in seen_edges:
+                continue
+            path = [n, q]
+            seen_edges.add((n, q))
+            seen_edges.add((q, n))
+            prev, cur = n, q
+            while cur not in nodes:
+                nxt = [r for r in _neighbours(sk, cur) if r != prev and (cur, r) not in seen_edges]
+                if not nxt:
+                    break
+                # prefer 4-neighbours (the staircase), then the straightest
+                nxt.sort(key=lambda r: abs(r[0] - cur[0]) + abs(r[1] - cur[1]))
+                r = nxt[0]
+                seen_edges.add((cur, r))
+                seen_edges.add((r, cur))
+                path.append(r)
+                prev, cur = cur, r
+            branches.append(path)
+    # closed loops without any node
+    visited = {p for b in branches for p in b}
+    for p in pts:
+        if p in visited or deg[p] != 2:
+            continue
+        path = [p]
+        visited.add(p)
+        prev, cur = None, p
+        while True:
+            nxt = [r for r in _neighbours(sk, cur) if r != prev and r not in visited]
+            if not nxt:
+                break
+            prev, cur = cur, nxt[0]
+            visited.add(cur)
+            path.append(cur)
+        path.append(p)
+        branches.append(path)
+    return branches, nodes
+
+
+def _length(path) -> float:
+    a = np.asarray(path, float)
+    return float(np.sum(np.linalg.norm(np.diff(a, axis=0), axis=1))) if len(a) > 1 else 0.0
+
+
+def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: float = 4.0) -> list[np.ndarray]:
+    """Polylines (N_i, 2) of (col, row) cells along a skeleton: branches cut at nodes, spurs
+    pruned, branches joined through junctions by the straightest continuation."""
+    sk = np.asarray(sk, bool).copy()
+    # prune free spurs (end point to junction, short), repeatedly
+    for _ in range(3):
+        branches, nodes = _branches(sk)
+        deg = {p: len(_neighbours(sk, p)) for p in nodes}
+        removed = False
+        for b in branches:
+            a, z = b[0], b[-1]
+            free = (deg.get(a, 2) == 1) != (deg.get(z, 2) == 1)  # one end free, the other a junction
+            if free and _length(b) < spur_cells:
+                for p in (b if deg.get(a) == 1 else b[::-1])[:-1]:  # keep the junction cell
+                    sk[p] = False
+                removed = True
+        if not removed:
+            break
+    branches, nodes = _branches(sk)
+    branches = [np.asarray(b, float) for b in branches if len(b) >= 2]
+    # join branches at junctions: group branch ends by the junction cluster they touch
+    junction = {p for p in nodes if len(_neighbours(sk, p)) >= 3}
+    clusters: dict = {}
+    for p in junction:  # union adjacent junction cells
+        clusters[p] = p
+    def find(p):
+        while clusters[p] != p:
+            clusters[p] = clusters[clusters[p]]
+            p = clusters[p]
+        return p
+    for p in junction:
+        for q in _neighbours(sk, p):
+            if q in junction:
+                clusters[find(p)] = find(q)
+    ends: dict = {}
+    for k, b in enumerate(branches):
+        for side in (0, 1):
+            cell = tuple(int(v) for v in (b[0] if side == 0 else b[-1]))
+            if cell in junction:
+                ends.setdefault(find(cell), []).append((k, side))
+    # direction leaving the junction along each branch (over ~6 cells)
+    def out_dir(k, side):
+        b = branches[k] if side == 0 else branches[k][::-1]
+        m = min(len(b) - 1, 6)
+        d = b[m] - b[0]
+        return d / max(np.linalg.norm(d), 1e-9)
+    link: dict = {}
+    for _, members in ends.items():
+        free = list(members)
+        while len(free) >= 2:
+            best, pair = 2.0, None
+            for i in range(len(free)):
+                for j in range(i + 1, len(free)):
+                    if free[i][0] == free[j][0] and len(free) > 2:
+                        continue
+                    c = float(out_dir(*free[i]) @ out_dir(*free[j]))  # -1 = straight through
+                    if c < best:
+                        best, pair = c, (free[i], free[j])
+            if pair is None or best > 0.5:  # sharper than 60 deg: not a continuation
+                break
+            link[pair[0]] = pair[1]
+            link[pair[1]] = pair[0]
+            free.remove(pair[0])
+            free.remove(pair[1])
+    # walk chains of linked branches
+    used = [False] * len(branches)
+    out = []
+    def walk(k, side):
+        """Start at branch k entering from its ``side`` end; follow links from the other end."""
+        pts = []
+        while k is not None and not used[k]:
+            used[k] = True
+            b = branches[k] if side == 0 else branches[k][::-1]
+            pts.append(b if not pts else b[1:])
+            nxt = link.get((k, 1 - side))
+            if nxt is None:
+                break
+            k, side = nxt
+        return np.concatenate(pts)
+    order = sorted(range(len(branches)), key=lambda k: ((k, 0) in link) + ((k, 1) in link))
+    for k in order:  # chain starts first (a branch with a free end)
+        if used[k]:
+            continue
+        side = 0 if (k, 0) not in link else 1
+        out.append(walk(k, side))
+    return [p[:, ::-1].copy() for p in out if _length(p) >= min_cells]  # (row, col) -> (col, row)
+
+
+def _smooth(p: np.ndarray, half: int) -> np.ndarray:
+    if half < 1 or len(p) < 3:
+        return p
+    closed = len(p) > 3 and np.allclose(p[0], p[-1])
+    if closed:
+        ext = np.concatenate([p[-half - 1:-1], p, p[1:half + 1]])
+    else:
+        ext = np.concatenate([np.repeat(p[:1], half, 0), p, np.repeat(p[-1:], half, 0)])
+    k = np.ones(2 * half + 1) / (2 * half + 1)
+    out = np.column_stack([np.convolve(ext[:, j], k, mode="valid") for j in range(p.shape[1])])
+    if not closed:
+        out[0], out[-1] = p[0], p[-1]
+    return out
+
+
+def _order(strokes: list[np.ndarray], start: np.ndarray) -> list[np.ndarray]:
+    """Nearest-end-first ordering from ``start``, each stroke oriented from its nearer end."""
+    left = list(strokes)
+    out = []
+    here = np.asarray(start, float)
+    while left:
+        d = [(min(np.linalg.norm(s[0] - here), np.linalg.norm(s[-1] - here)), i) for i, s in enumerate(left)]
+        _, i = min(d)
+        s = left.pop(i)
+        if np.linalg.norm(s[-1] - here) < np.linalg.norm(s[0] - here):
+            s = s[::-1].copy()
+        out.append(s)
+        here = s[-1]
+    return out
+
+
+# -- the whole view ------------------------------------------------------------------------------
+def see_ink(left: np.ndarray, right: np.ndarray, L_left: np.ndarray, L_right: np.ndarray,
+            cfg: InkViewConfig = InkViewConfig(), *, origin_world: np.ndarray | None = None,
+            start_hint_mm: tuple[float, float] | None = None) -> SeenInk:
+    """Find the ink in both eyes' images and reconstruct it on the paper plane.
+
+    Args:
+        left, right: (H, W, 3) RGB images of the eyes.
+        L_left, L_right: the eyes' (11,) DLT parameters (learned by babbling).
+        cfg: grid, thresholds.
+        origin_world: origin of the mm frame on the plane (default the drawing-area centre).
+        start_hint_mm: where the first stroke should start (default the region's top-left).
+    """
+    origin = _origin(origin_world)
+    origin = np.array([origin[0], cfg.plane_y_m, origin[2]])
+    y_seen, agreement, (dl, sl, dr, sr) = _sweep(left, right, L_left, L_right, cfg, origin)
+    both = sl & sr
+    dark = np.where(both, 0.5 * (dl + dr), np.where(sl, dl, dr)).astype(np.float32)
+    mask = (dark > cfg.threshold) & (sl | sr)
+    mask = cv2.morphologyEx(mask.astype(np.uint8), cv2.MORPH_CLOSE, np.ones((3, 3), np.uint8))
+    n, lab, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+    min_cells = cfg.min_blob_mm2 / cfg.resolution_mm**2
+    keep = np.zeros(n, bool)
+    keep[1:] = stats[1:, cv2.CC_STAT_AREA] >= min_cells
+    mask = keep[lab]
+    sk = thin(mask)
+    w, h, x0, y1, _ = _grid(cfg, origin)
+    cells = skeleton_polylines(sk, spur_cells=cfg.spur_mm / cfg.resolution_mm,
+                               min_cells=2.0 / cfg.resolution_mm)
+    half = int(round(cfg.smooth_mm / cfg.resolution_mm))
+    strokes_mm = [_smooth(_cells_to_mm(c, cfg, x0, y1), half) for c in cells]
+    hint = np.array([x0, y1]) if start_hint_mm is None else np.asarray(start_hint_mm, float)
+    strokes_mm = _order(strokes_mm, hint)
+    strokes_world = [np.column_stack([origin[0] + s[:, 0] / 1000.0, np.full(len(s), cfg.plane_y_m),
+                                      origin[2] + s[:, 1] / 1000.0]) for s in strokes_mm]
+    return SeenInk(strokes_mm, strokes_world, dark, mask, sk, (float(sl.mean()), float(sr.mean())),
+                   float(y_seen), float(agreement))
+
+
+def _agreement(dl, sl, dr, sr) -> float:
+    both = sl & sr
+    a, b = dl[both].astype(np.float64), dr[both].astype(np.float64)
+    den = np.sqrt(np.sum(a * a) * np.sum(b * b))
+    return float(np.sum(a * b) / den) if den > 0 else 0.0
+
+
+def _sweep(left, right, L_left, L_right, cfg: InkViewConfig, origin: np.ndarray):
+    """Plane sweep: the plane y (near the paper's) where the two eyes' darkness maps agree best.
+
+    A learned DLT is fitted where the arm babbled, in front of the paper; on the paper plane it
+    extrapolates, and each eye's back-projection drifts along its own viewing ray. Where the two
+    eyes' back-projected ink coincides is where stereo puts it (a dense, correspondence-free
+    triangulation); with exact cameras that is the paper plane itself.
+    """
+    from dataclasses import replace
+
+    def at(y):
+        c = replace(cfg, plane_y_m=float(y))
+        o = np.array([origin[0], y, origin[2]])
+        dl, sl = darkness_on_plane(left, L_left, c, o)
+        dr, sr = darkness_on_plane(right, L_right, c, o)
+        return _agreement(dl, sl, dr, sr), (dl, sl, dr, sr)
+
+    y0 = cfg.plane_y_m
+    if cfg.depth_search_mm <= 0:
+        a, maps = at(y0)
+        return y0, a, maps
+    best_y, best = y0, at(y0)
+    half, step = cfg.depth_search_mm / 1000.0, max(cfg.depth_search_mm / 10.0, cfg.depth_step_mm) / 1000.0
+    centre = y0
+    while True:
+        for y in centre + np.arange(-half, half + 1e-12, step):
+            r = at(y)
+            if r[0] > best[0]:
+                best_y, best = y, r
+        if step <= cfg.depth_step_mm / 1000.0 + 1e-12:
+            break
+        centre, half, step = best_y, step, max(step / 4.0, cfg.depth_step_mm / 1000.0)
+    return best_y, best[0], best[1]
+
+
+# -- where to look from --------------------------------------------------------------------------
+def look_pose(model) -> np.ndarray:
+    """Driven joint angles (10,) with the brush out of the eyes' view of the drawing area and the
+    trunk at the home posture - where the eyes were calibrated (the trunk carries the head: a
+    drawing that moved the trunk would otherwise leave the eyes where their DLT does not hold), rad.
+
+    Uses the robot's own kinematic model (damped least squares on the brush tip from the home
+    pose, trunk frozen) to put the tip at :data:`LOOK_TIP_WORLD`.
+    """
+    from shapeshaper.world import reach
+
+    home = model.key_qpos[model.key("home").id]
+    jids = [model.joint(n).id for n in config.DRIVEN_JOINTS]
+    q_home = home[[model.jnt_qposadr[j] for j in jids]]
+    sol = reach.solve_tip_ik(model, LOOK_TIP_WORLD, axis_world=None, q_init=q_home, iterations=500,
+                             trunk_weight=0.0)
+    q = sol.q.copy()
+    q[:3] = q_home[:3]
+    return q
+
+
+def lift_pose(model, q_from: np.ndarray, lift_m: float = 0.03) -> np.ndarray:
+    """Driven joint angles (10,) with the brush tip ``lift_m`` off the paper (toward the robot,
+    -y) from where it is at ``q_from``, trunk unchanged: the pen-up before moving away, rad."""
+    import mujoco
+
+    from shapeshaper.world import reach
+
+    q_from = np.asarray(q_from, float).reshape(len(config.DRIVEN_JOINTS))
+    data = mujoco.MjData(model)
+    data.qpos[:] = model.key_qpos[model.key("home").id]
+    jids = [model.joint(n).id for n in config.DRIVEN_JOINTS]
+    data.qpos[[model.jnt_qposadr[j] for j in jids]] = q_from
+    mujoco.mj_kinematics(model, data)
+    target = data.site("brush_tip").xpos - np.array([0.0, float(lift_m), 0.0])
+    sol = reach.solve_tip_ik(model, target, axis_world=None, q_init=q_from, trunk_weight=0.0, posture_gain=0.0)
+    q = sol.q.copy()
+    q[:3] = q_from[:3]
+    return q

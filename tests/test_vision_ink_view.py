@@ -1,0 +1,208 @@
+"""The robot sees its own ink: plane back-projection, thinning, polylines, look pose, reconstruction."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from shapeshaper.metrics import distances_to_polylines, frechet_distance
+from shapeshaper.vision.dlt import dlt_from_pinhole, project
+from shapeshaper.vision.ink_view import (
+    InkViewConfig,
+    backproject_to_plane,
+    lift_pose,
+    look_pose,
+    plane_homography,
+    see_ink,
+    skeleton_polylines,
+    thin,
+)
+from shapeshaper.world import layout
+from shapeshaper.world.execute import execute
+from shapeshaper.world.ink import Ink
+
+TOL_MM = 1.5
+
+
+def _true_dlts(room):
+    """The DLT of the true cameras (for unit tests; the robot learns its own by babbling)."""
+    out = []
+    for eye in ("left_eye", "right_eye"):
+        cam = room.true_camera(eye)
+        R_mj = cam.R_world_cam @ np.diag([1.0, -1.0, -1.0])
+        out.append(dlt_from_pinhole(cam.K[0, 0], cam.K[1, 1], cam.K[0, 2], cam.K[1, 2], R_mj, cam.p_cam_world))
+    return out
+
+
+def _go(room, q):
+    execute(room, np.array([q, q]), 0.01, hold_s=0.2)
+
+
+def _look_at(room, ink):
+    q = look_pose(room.model)
+    _go(room, q)
+    ink.upload(room.renderer)
+    return room.render_pair()
+
+
+def _curve_mm():
+    """A known curve on the paper (mm): a wave across the drawing area."""
+    x = np.linspace(-70.0, 70.0, 400)
+    return np.column_stack([x, 25.0 * np.sin(x / 30.0) - 10.0])
+
+
+def test_plane_backprojection_inverts_the_dlt(room):
+    """Pixels of plane points, back-projected with one eye's DLT and the plane, return the points;
+    the plane homography maps them to the same pixels."""
+    L, _ = _true_dlts(room)
+    rng = np.random.default_rng(0)
+    c = layout.DRAWING_AREA_CENTER_WORLD
+    X = c + np.column_stack([rng.uniform(-0.1, 0.1, 50), np.zeros(50), rng.uniform(-0.07, 0.07, 50)])
+    uv = project(L, X)
+    assert np.allclose(uv, room.true_camera("left_eye").project(X), atol=1e-9)
+    assert np.allclose(backproject_to_plane(L, uv, c[1]), X, atol=1e-12)
+    h = np.column_stack([X[:, 0], X[:, 2], np.ones(50)]) @ plane_homography(L, c[1]).T
+    assert np.allclose(h[:, :2] / h[:, 2:], uv, atol=1e-9)
+
+
+def test_thinning_gives_a_one_cell_centreline():
+    mask = np.zeros((40, 80), bool)
+    mask[15:22, 10:70] = True  # a 7-cell-thick bar
+    sk = thin(mask)
+    rows = np.nonzero(sk)[0]
+    assert np.all(np.abs(rows - 18) <= 1)
+    assert sk.sum(axis=0)[14:66].max() == 1 and sk.sum(axis=0)[14:66].min() == 1
+    lines = skeleton_polylines(sk)
+    assert len(lines) == 1
+    assert np.ptp(lines[0][:, 0]) > 50
+
+
+def test_a_cross_gives_two_crossing_strokes():
+    mask = np.zeros((101, 101), bool)
+    i = np.arange(10, 91)
+    for d in (-1, 0, 1):
+        mask[i, np.clip(i + d, 0, 100)] = True
+        mask[i, np.clip(100 - i + d, 0, 100)] = True
+    lines = skeleton_polylines(thin(mask))
+    assert len(lines) == 2
+    for ln in lines:  # each runs corner to corner, straight
+        assert np.linalg.norm(ln[0] - ln[-1]) > 100
+        d = ln[-1] - ln[0]
+        assert abs(abs(d[0]) - abs(d[1])) < 6
+
+
+def test_a_blank_sheet_shows_no_ink(room):
+    ink = Ink(room.model)
+    left, right = _look_at(room, ink)
+    seen = see_ink(left, right, *_true_dlts(room))
+    assert seen.strokes_mm == [] and not seen.mask.any()
+
+
+def test_the_look_pose_hides_nothing_of_the_drawing_area(room):
+    """At the look pose the robot's body covers no pixel of the drawing area (+ margin) in either
+    eye: its images there equal those rendered without the robot; the trunk (the eyes) did not move."""
+    q_look = look_pose(room.model)
+    assert np.allclose(q_look[:3], room.q_home[:3])
+    _go(room, q_look)
+    assert np.abs(room.joint_readings() - q_look).max() < 5e-3
+    with_robot = room.render_pair()
+    opt = room.renderer._option
+    opt.geomgroup[2] = 0  # hide the robot's visual geoms (evaluation only)
+    try:
+        without = room.render_pair()
+    finally:
+        opt.geomgroup[2] = 1
+    c, h = layout.DRAWING_AREA_CENTER_WORLD, layout.DRAWING_AREA_HALF_M + 0.015
+    gx, gz = np.meshgrid(np.linspace(-h[0], h[0], 80), np.linspace(-h[1], h[1], 60))
+    grid = c + np.column_stack([gx.ravel(), np.zeros(gx.size), gz.ravel()])
+    for eye, a, b in zip(("left_eye", "right_eye"), with_robot, without):
+        uv = np.round(room.true_camera(eye).project(grid)).astype(int)
+        inside = (uv[:, 0] >= 0) & (uv[:, 0] < 320) & (uv[:, 1] >= 0) & (uv[:, 1] < 240)
+        assert inside.all()
+        assert np.array_equal(a[uv[:, 1], uv[:, 0]], b[uv[:, 1], uv[:, 0]])
+
+
+def test_a_known_curve_of_ink_is_reconstructed_within_tolerance(room):
+    """A wave painted on the paper, seen from the look pose with the true cameras' DLT: every seen
+    point within 1.5 mm of the ink, every ink point within 1.5 mm of the seen stroke (ends
+    excepted: the skeleton stops half a brush width short), one stroke, Fréchet < 3 mm."""
+    ink = Ink(room.model)
+    curve = _curve_mm()
+    ink.add_stroke(curve)
+    left, right = _look_at(room, ink)
+    seen = see_ink(left, right, *_true_dlts(room))
+    assert len(seen.strokes_mm) == 1
+    s = seen.strokes_mm[0]
+    assert distances_to_polylines(s, [curve]).max() < TOL_MM
+    inner = curve[(curve[:, 0] > -67) & (curve[:, 0] < 67)]
+    assert distances_to_polylines(inner, seen.strokes_mm).max() < TOL_MM
+    assert frechet_distance(s, curve, resample=0.5) < 3.0
+    # oriented from the top-left: starts at the left end
+    assert s[0, 0] < s[-1, 0]
+    # world coordinates on the paper plane, consistent with the mm
+    w = seen.strokes_world[0]
+    assert np.allclose(w[:, 1], InkViewConfig().plane_y_m)
+    assert np.allclose(1000 * (w[:, [0, 2]] - layout.DRAWING_AREA_CENTER_WORLD[[0, 2]]), s, atol=1e-9)
+
+
+def test_drawn_ink_seen_with_the_learned_calibration(room):
+    """The real loop: the robot calibrates its eyes by babbling, draws a line on the paper (pen
+    down from a lifted start), lifts, looks, and reconstructs the ink as one stroke whose error is
+    that of the learned calibration on the paper plane: mean < 3 mm, max < 4 mm. (The babbling
+    marker never comes nearer than ~45 mm to the paper, and the DLTs extrapolate there with a
+    ~3 mm drift; with exact cameras the same view gives < 1.5 mm, see the test above.)"""
+    from shapeshaper.lesson.calibrate import calibrate
+    from shapeshaper.world import reach
+
+    calib = calibrate(room).calibration
+    room.reset()
+    c = layout.DRAWING_AREA_CENTER_WORLD
+    knots = [c + np.array([-0.06, -0.005, 0.02])]
+    knots += [c + np.array([x, 0.005, 0.02 - 0.5 * (x + 0.06)]) for x in np.linspace(-0.06, 0.06, 25)]
+    qs, qi = [], room.q_home
+    for p in knots:
+        sol = reach.solve_tip_ik(room.model, p, q_init=qi, axis_tolerance_rad=np.radians(15))
+        qs.append(sol.q)
+        qi = sol.q
+    qs = np.asarray(qs)
+    s = np.linspace(0, 1, 1200)
+    u = (10 * s**3 - 15 * s**4 + 6 * s**5) * (len(qs) - 1)
+    q = np.column_stack([np.interp(u, np.arange(len(qs)), qs[:, j]) for j in range(10)])
+    ink = Ink(room.model)
+    execute(room, q, 2.5 / 1199, ink=ink)
+    _go(room, lift_pose(room.model, room.joint_readings()))
+    assert len(ink.strokes) == 1
+    left, right = _look_at(room, ink)
+    assert len(ink.strokes) == 1  # looking left no new ink
+    seen = see_ink(left, right, calib.left, calib.right)
+    assert len(seen.strokes_mm) == 1
+    drawn = ink.strokes[0]
+    d = distances_to_polylines(seen.strokes_mm[0], [drawn])
+    assert d.mean() < 3.0 and d.max() < 4.0
+    inner = np.linalg.norm(drawn - drawn[0], axis=1) > 3.0
+    inner &= np.linalg.norm(drawn - drawn[-1], axis=1) > 3.0
+    assert distances_to_polylines(drawn[inner], seen.strokes_mm).max() < 4.0
+    # and with the true cameras the same images give the ink within 1.5 mm
+    exact = see_ink(left, right, *_true_dlts(room))
+    assert len(exact.strokes_mm) == 1
+    assert distances_to_polylines(exact.strokes_mm[0], [drawn]).max() < TOL_MM
+    assert distances_to_polylines(drawn[inner], exact.strokes_mm).max() < TOL_MM
+
+
+def test_seen_ink_feeds_ct_analysis(room):
+    """A seen line is an E-E shape for the CT analysis."""
+    from shapeshaper.ct import analyze
+
+    ink = Ink(room.model)
+    ink.add_stroke(np.column_stack([np.linspace(-50, 50, 200), np.full(200, 20.0)]))
+    left, right = _look_at(room, ink)
+    seen = see_ink(left, right, *_true_dlts(room))
+    g = analyze(seen.strokes_mm)
+    assert g.types.count("E") == 2 and len(g) == 2
+
+
+def test_bad_config_is_refused():
+    from shapeshaper.errors import UserError
+
+    with pytest.raises(UserError):
+        InkViewConfig(threshold=1.5)
