@@ -74,6 +74,7 @@ class _Stroke:
     speed: "_LazySpeed"  # pen speed at the input samples / median speed
     cusps: list  # resampled indices of cusp tips
     cusp_tips: dict = None  # resampled index -> tip position (on the lightly smoothed path)
+    cusp_dirs: dict = None  # resampled index -> direction the tip points to (or None)
 
 
 def _gauss_kernel(sigma_pts: float) -> np.ndarray:
@@ -230,8 +231,10 @@ def _single_stroke_cps(st: _Stroke, L: float, p: CTParams) -> list[tuple[str, in
     d_end = np.minimum(np.hypot(*(q0 - st.q0[0]).T), np.hypot(*(q0 - st.q0[-1]).T))
     far = d_end > ez
     far_w = d_end > p.wiggle_end_frac * L  # a wiggle is a feature of the middle of a stroke
-    found = _curve_cps(q, q_light, st.speed, idx, far, h, L, p, w, m, st.sigma, st.spacing, far_w)
+    dirs: dict = {}
+    found = _curve_cps(q, q_light, st.speed, idx, far, h, L, p, w, m, st.sigma, st.spacing, far_w, dirs)
     st.cusps = [c for t, c, _ in found if t == "C"]
+    st.cusp_dirs = {c: dirs.get(c) for c in st.cusps}
     st.cusp_tips = {c: q_light[c + w].copy() for c in st.cusps}
     return found
 
@@ -250,6 +253,7 @@ def _curve_cps(
     sigma: float,
     spacing: float,
     far_w: np.ndarray | None = None,
+    cusp_dir: dict | None = None,
 ) -> list[tuple[str, int, str | None]]:
     """B, C, W of the curve ``q`` (``q_light``: less smoothed, for cusps; ``speed``: relative pen
     speed at each input sample, ``idx``: input sample of each point; ``far``: points away from the
@@ -257,6 +261,8 @@ def _curve_cps(
     ``off .. off + m - 1`` (minus ``off``)."""
     mx = len(q)
     ez = p.end_zone_frac * L / h
+    if cusp_dir is None:
+        cusp_dir = {}
 
     def inside(i: float) -> bool:
         return ez < i - off < m - 1 - ez and bool(far[int(i)])
@@ -274,6 +280,7 @@ def _curve_cps(
             bumps.append([(lo + hi) // 2, ax, names[ax][kind > 0]])
     # cusps: a reversal of the path, or a sharp turn where the pen stops
     cusps: list[int] = []
+    cusp_dir.clear()
     wlen = max(p.cusp_window_frac * L, 1.5 * spacing)
     k = max(2, int(round(wlen / h)))
     if mx > 2 * k + 1:
@@ -309,6 +316,10 @@ def _curve_cps(
             ang = np.degrees(np.arccos(np.clip(cosv, -1.0, 1.0)))
             turn[cand] = ang
             ok[cand] = good & (ang >= p.cusp_turn_deg)
+            # direction in which the path points at the tip: in along u, back out along -v
+            tipdir = np.zeros((mx, 2))
+            tipdir[cand, 0] = ux / np.where(good, nu, 1.0) - vx / np.where(good, nv, 1.0)
+            tipdir[cand, 1] = uy / np.where(good, nu, 1.0) - vy / np.where(good, nv, 1.0)
             tiers = ((p.cusp_turn_mid_deg, p.cusp_speed_mid_ratio), (p.cusp_turn_slow_deg, p.cusp_speed_ratio))
             for c in np.flatnonzero(good & (ang >= p.cusp_turn_slow_deg) & (ang < p.cusp_turn_deg)):
                 vmin = speed.window_min(int(math.floor(idx[ib[c]])), int(math.ceil(idx[jf[c]])) + 1)
@@ -316,9 +327,12 @@ def _curve_cps(
         if ok.any():
             edges = np.diff(np.concatenate(([0], ok.view(np.int8), [0])))
             for r0, r1 in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)):
-                i = int(r0 + np.argmax(turn[r0:r1]))
+                c = int(r0 + np.argmax(turn[r0:r1]))
+                # the tip: the point of the run farthest along the cusp's direction
+                i = int(r0 + np.argmax(q_light[r0:r1] @ tipdir[c]))
                 if inside(i):
                     cusps.append(i)
+                    cusp_dir[i - off] = tipdir[c].copy()
     merge = p.cusp_merge_frac * L / h
     # a U and a V extremum at one place: both velocities vanish together
     used = set()
@@ -452,6 +466,23 @@ class _Coarse:
         self.last = {int(k): int(np.flatnonzero(self.k == k)[-1]) for k in np.unique(self.k)}
 
 
+def _nearest_sample(st: _Stroke, i: int, pos: np.ndarray, tipdir: np.ndarray | None = None) -> int:
+    """Input sample nearest to ``pos`` around resampled point ``i`` (middle one of a resting run);
+    for a cusp, the sample farthest along the direction its tip points to."""
+    m = len(st.idx)
+    a0 = int(math.floor(st.idx[max(i - 2, 0)]))
+    a1 = int(math.ceil(st.idx[min(i + 2, m - 1)])) + 1
+    seg = st.raw[a0:a1]
+    if len(seg) == 0:
+        return int(round(st.idx[i]))
+    if tipdir is not None and np.any(tipdir):
+        d = -(seg @ tipdir)
+    else:
+        d = np.hypot(seg[:, 0] - pos[0], seg[:, 1] - pos[1])
+    best = np.flatnonzero(d <= d.min() + 1e-9 * (1.0 + abs(float(d.min()))))
+    return int(a0 + best[len(best) // 2])
+
+
 def analyze(
     strokes,
     *,
@@ -496,7 +527,8 @@ def analyze(
         for typ, i, orient in _single_stroke_cps(st, L, p):
             # places on the unsmoothed path (the smoothing only decides where the CPs are)
             pos = st.cusp_tips[i] if typ == "C" else st.q0[i]
-            cps.append(CriticalPoint(typ, pos, st.k, int(round(st.idx[i])), orient))
+            tipdir = st.cusp_dirs.get(i) if typ == "C" else None
+            cps.append(CriticalPoint(typ, pos, st.k, _nearest_sample(st, i, pos, tipdir), orient))
     if live:
         cps.extend(_meetings(live, L, p, cps))
     return ShapeGraph(tuple(cps), units=units, y_up=y_up, size=L, n_strokes=len(raws))

@@ -121,7 +121,19 @@ class Edge:
 
 
 def _edges_from_visits(points: tuple[CriticalPoint, ...]) -> tuple[Edge, ...]:
-    visits = sorted((v, i) for i, cp in enumerate(points) for v in cp.visits)
+    visits = [(v, i) for i, cp in enumerate(points) for v in cp.visits]
+    last = {}
+    for (k, idx), _ in visits:
+        last[k] = max(last.get(k, idx), idx)
+    ends = ("E", "A", "T")
+
+    def key(item):
+        (k, idx), i = item
+        t = points[i].type
+        rank = -1 if (idx == 0 and t in ends) else (1 if (idx == last[k] and t in ends) else 0)
+        return (k, idx, rank, i)
+
+    visits.sort(key=key)
     edges: list[Edge] = []
     for (v0, i0), (v1, i1) in zip(visits, visits[1:]):
         edges.append(Edge(i0, i1, "stroke" if v0[0] == v1[0] else "pen"))
@@ -175,9 +187,10 @@ class ShapeGraph:
             raise ValueError(f"this graph is in {self.units!r}, not mm: convert it with .scaled(mm_per_unit, 'mm')")
         return self.positions
 
-    def degree(self, i: int) -> int:
-        """Number of edge ends at node ``i``."""
-        return sum((e.src == i) + (e.dst == i) for e in self.edges)
+    def degree(self, i: int, *, pen: bool = False) -> int:
+        """Number of drawn edge ends at node ``i`` (its valence in the drawing, e.g. 4 for an X
+        crossed by two strokes); with ``pen``, pen-up edges count too."""
+        return sum((e.src == i) + (e.dst == i) for e in self.edges if pen or e.kind == "stroke")
 
     def scaled(self, factor: float, units: str, *, flip_y: bool = False) -> "ShapeGraph":
         """The same graph with positions multiplied by ``factor`` (and the second axis negated if
