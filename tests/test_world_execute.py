@@ -14,7 +14,9 @@ from shapeshaper.world.execute import (
     PHASE_HOLD,
     ServoCompensation,
     execute,
+    lifted_pose,
     sample_period,
+    sample_times,
 )
 from shapeshaper.world.ink import Ink
 
@@ -182,3 +184,57 @@ def test_sample_period_scales_to_the_drawing_speed():
     assert sample_period(p[:2] * 0.0 + [[0, 0, 0], [1e-4, 0, 0]], min_duration_s=0.5) == pytest.approx(0.5)
     with pytest.raises(UserError):
         sample_period(p[:1])
+
+
+def test_sample_times_cap_the_tip_speed():
+    """A path with one 20x step: uniform elsewhere (60 mm/s mean), never above the cap."""
+    step = np.full(999, 1e-4)
+    step[500] = 2e-3
+    x = np.concatenate([[0.0], np.cumsum(step)])
+    p = np.column_stack([x, np.zeros_like(x), np.zeros_like(x)])
+    t = sample_times(p, speed_m_s=0.06, max_speed_m_s=0.12)
+    assert t.shape == (1000,) and t[0] == 0.0 and np.all(np.diff(t) > 0)
+    v = np.diff(x) / np.diff(t)
+    assert v.max() <= 0.12 * (1 + 1e-9)
+    dt0 = sample_period(p, speed_m_s=0.06)
+    assert np.allclose(np.diff(t)[:400], dt0)  # far from the step: the uniform scaling
+    with pytest.raises(UserError):
+        sample_times(p, np.zeros((5, 10)))
+
+
+def test_pen_down_lands_on_the_first_sample(room, plan):
+    """From home, the approach comes down onto the first sample from above: the first ink is
+    within 2 mm of the planned start (no stroke drawn on the way in)."""
+    q, p = plan
+    ink = Ink(room.model)
+    execute(room, q, sample_period(p), ink=ink)
+    start_mm = 1000.0 * (p[0, [0, 2]] - layout.DRAWING_AREA_CENTER_WORLD[[0, 2]])
+    assert np.linalg.norm(ink.strokes[0][0] - start_mm) < 2.0
+    assert lifted_pose(room.model, q[0], 0.01)[:3] == pytest.approx(q[0][:3])
+
+
+def test_a_pmp_command_set_draws_its_predicted_path(room):
+    """The benchmark 'S' of the PMP (7500 x 10 samples), time-scaled by sample_times and executed:
+    the ink follows the forward model's predicted path (Fréchet < 2.5 mm, full coverage at 2 mm,
+    no gap), the tip within 1 mm on average; it runs > 10x faster than real time."""
+    from shapeshaper.metrics import coverage, frechet_distance, ink_gaps
+    from shapeshaper.motor import imagine
+    from shapeshaper.motor.bench import s_scenario
+
+    sc = s_scenario(room.model, n_candidates=1)
+    sim = imagine(sc.body, sc.q_start, sc.p_cp_world, sc.params.candidate(0), duration=sc.duration)
+    q, p = sim.q[0], sim.p_tip_world[0]
+    t = sample_times(p, q)
+    assert 3.0 < t[-1] < 10.0  # a few seconds of robot time
+    ink = Ink(room.model)
+    ex = execute(room, q, t, ink=ink)
+    dr = ex.drawing()
+    plan = np.column_stack([np.interp(ex.t[dr], ex.t_draw, p[:, j]) for j in range(3)])
+    err_mm = 1000.0 * np.linalg.norm((ex.p_tip_world[dr] - plan)[:, [0, 2]], axis=1)
+    assert err_mm.mean() < 1.0 and err_mm.max() < 3.0
+    ref = 1000.0 * (p[:, [0, 2]] - layout.DRAWING_AREA_CENTER_WORLD[[0, 2]])
+    assert len(ink.strokes) == 1
+    assert frechet_distance(ink.strokes[0], ref, resample=0.5) < 2.5
+    assert coverage(ref, ink.strokes, 2.0) == 1.0
+    assert ink_gaps(ref, ink.strokes, 2.0).n_gaps == 0
+    assert ex.wall_per_robot_s < 0.1

@@ -557,18 +557,6 @@ def look_pose(model) -> np.ndarray:
 def lift_pose(model, q_from: np.ndarray, lift_m: float = 0.03) -> np.ndarray:
     """Driven joint angles (10,) with the brush tip ``lift_m`` off the paper (toward the robot,
     -y) from where it is at ``q_from``, trunk unchanged: the pen-up before moving away, rad."""
-    import mujoco
+    from shapeshaper.world.execute import lifted_pose
 
-    from shapeshaper.world import reach
-
-    q_from = np.asarray(q_from, float).reshape(len(config.DRIVEN_JOINTS))
-    data = mujoco.MjData(model)
-    data.qpos[:] = model.key_qpos[model.key("home").id]
-    jids = [model.joint(n).id for n in config.DRIVEN_JOINTS]
-    data.qpos[[model.jnt_qposadr[j] for j in jids]] = q_from
-    mujoco.mj_kinematics(model, data)
-    target = data.site("brush_tip").xpos - np.array([0.0, float(lift_m), 0.0])
-    sol = reach.solve_tip_ik(model, target, axis_world=None, q_init=q_from, trunk_weight=0.0, posture_gain=0.0)
-    q = sol.q.copy()
-    q[:3] = q_from[:3]
-    return q
+    return lifted_pose(model, q_from, lift_m)

@@ -6,9 +6,13 @@ at ``k * dt_traj`` seconds (or at ``dt_traj[k]`` when sample times are given), a
 is linearly interpolated at the control ticks.
 
 **Time scaling.** :func:`sample_period` picks ``dt_traj`` so that the brush tip predicted by the
-internal model moves at ``DRAW_SPEED_M_S`` (60 mm/s) on average: a 100 mm 'S' (about 280 mm of
-path) takes ~4.7 s of robot time, a 100 mm line ~1.7 s. The minimum-jerk profiles of the TBGs peak
-at ~1.9x the mean, ~110 mm/s, which keeps the tracking error of the position servos to a few mm.
+internal model moves at ``DRAW_SPEED_M_S`` (60 mm/s) on average: a 100 mm line takes ~1.7 s of
+robot time, the benchmark 'S' (~100 mm tall, 256 mm of path) 4.3 s. A minimum-jerk profile peaks
+at 1.9x the mean (~110 mm/s), which keeps the tracking error of the position servos to ~1 mm. The
+PMP's command sets are not minimum-jerk: each TBG deadline ends in a steep step (one sample
+moving the tip 20x the mean), so :func:`sample_times` (use it for PMP output) also stretches the
+timing wherever the tip would exceed ``MAX_TIP_SPEED_M_S`` (120 mm/s) or a joint
+``MAX_JOINT_SPEED_RAD_S``: the benchmark 'S' then takes ~6 s.
 
 **Control rate.** Commands are streamed at ``control_hz`` = 100 Hz by default and held between
 ticks, as iCub's ``positionDirect`` mode streams set-points over YARP at ~100 Hz to motor boards
@@ -51,6 +55,10 @@ __all__ = [
     "Execution",
     "execute",
     "sample_period",
+    "sample_times",
+    "lifted_pose",
+    "MAX_TIP_SPEED_M_S",
+    "MAX_JOINT_SPEED_RAD_S",
     "PHASE_APPROACH",
     "PHASE_DRAW",
     "PHASE_HOLD",
@@ -60,6 +68,10 @@ DEFAULT_CONTROL_HZ = 100.0
 """Rate at which joint commands are streamed to the servos, Hz (iCub's positionDirect rate)."""
 DRAW_SPEED_M_S = 0.06
 """Mean brush-tip speed of the time scaling (:func:`sample_period`), m/s."""
+MAX_TIP_SPEED_M_S = 0.12
+"""Brush-tip speed :func:`sample_times` slows the command set down to, m/s."""
+MAX_JOINT_SPEED_RAD_S = 1.0
+"""Joint speed :func:`sample_times` slows the command set down to, rad/s."""
 PHASE_APPROACH, PHASE_DRAW, PHASE_HOLD = 0, 1, 2
 """Phases of an execution: moving to the first sample, playing the trajectory, holding the last."""
 
@@ -153,6 +165,66 @@ def sample_period(p_tip_world: np.ndarray, *, speed_m_s: float = DRAW_SPEED_M_S,
     return max(length / speed_m_s, min_duration_s) / (len(p) - 1)
 
 
+def sample_times(p_tip_world: np.ndarray, q_traj: np.ndarray | None = None, *,
+                 speed_m_s: float = DRAW_SPEED_M_S, max_speed_m_s: float = MAX_TIP_SPEED_M_S,
+                 max_joint_speed_rad_s: float = MAX_JOINT_SPEED_RAD_S, min_duration_s: float = 0.5,
+                 smooth_frac: float = 0.01) -> np.ndarray:
+    """Robot time (n,) of each command-set sample, s: uniform at :func:`sample_period`, slowed down
+    wherever the planned tip would exceed ``max_speed_m_s`` (or a joint ``max_joint_speed_rad_s``).
+
+    The PMP's TBG gates end with steep deadline steps (a sample moving the tip 20x the mean): a
+    uniform time scaling would ask the arm for ~1 m/s there. The path is kept, only its timing
+    is stretched; the stretch is spread (max filter, then moving average, over ``smooth_frac`` of
+    the samples) so the speed changes smoothly.
+    """
+    dt0 = sample_period(p_tip_world, speed_m_s=speed_m_s, min_duration_s=min_duration_s)
+    p = np.asarray(p_tip_world, float).reshape(-1, 3)
+    need = np.linalg.norm(np.diff(p, axis=0), axis=1) / max_speed_m_s
+    if q_traj is not None:
+        q = np.asarray(q_traj, float)
+        if q.shape[0] != len(p):
+            raise UserError(f"q_traj has {q.shape[0]} samples, the tip path {len(p)}")
+        need = np.maximum(need, np.abs(np.diff(q, axis=0)).max(axis=1) / max_joint_speed_rad_s)
+    dt = np.maximum(dt0, need)
+    w = max(1, int(round(smooth_frac * len(dt))) | 1)
+    if w > 1 and len(dt) > w:
+        pad = np.pad(dt, w // 2, mode="edge")
+        win = np.lib.stride_tricks.sliding_window_view(pad, w).max(axis=1)
+        pad = np.pad(win, w // 2, mode="edge")
+        dt = np.convolve(pad, np.ones(w) / w, mode="valid")
+    return np.concatenate([[0.0], np.cumsum(dt)])
+
+
+def lifted_pose(model: mujoco.MjModel, q: np.ndarray, lift_m: float = 0.01) -> np.ndarray:
+    """Driven joint angles (10,) with the brush tip ``lift_m`` nearer the robot (-y, off the paper)
+    than at ``q``, trunk unchanged (damped least squares on the robot's own kinematics), rad."""
+    from shapeshaper import config
+    from shapeshaper.world import reach
+
+    q = np.asarray(q, float).reshape(len(config.DRIVEN_JOINTS))
+    data = mujoco.MjData(model)
+    data.qpos[:] = model.key_qpos[model.key("home").id]
+    jids = [model.joint(n).id for n in config.DRIVEN_JOINTS]
+    data.qpos[[model.jnt_qposadr[j] for j in jids]] = q
+    mujoco.mj_kinematics(model, data)
+    target = data.site("brush_tip").xpos - np.array([0.0, float(lift_m), 0.0])
+    sol = reach.solve_tip_ik(model, target, axis_world=None, q_init=q, trunk_weight=0.0, posture_gain=0.0)
+    out = sol.q.copy()
+    out[:3] = q[:3]
+    return out
+
+
+def _tip_y(model: mujoco.MjModel, q: np.ndarray) -> float:
+    from shapeshaper import config
+
+    data = mujoco.MjData(model)
+    data.qpos[:] = model.key_qpos[model.key("home").id]
+    jids = [model.joint(n).id for n in config.DRIVEN_JOINTS]
+    data.qpos[[model.jnt_qposadr[j] for j in jids]] = q
+    mujoco.mj_kinematics(model, data)
+    return float(data.site("brush_tip").xpos[1])
+
+
 def _interp(t_s: np.ndarray, q: np.ndarray, t: float) -> np.ndarray:
     """Linear interpolation of the (n, nq) samples ``q`` at times ``t_s``, held outside."""
     if t <= t_s[0]:
@@ -181,6 +253,8 @@ def execute(
     servo: ServoCompensation = ServoCompensation(),
     approach_s: float | None = None,
     approach_speed_rad_s: float = 0.6,
+    pen_down_s: float = 0.4,
+    pen_down_lift_m: float = 0.01,
     hold_s: float = 0.3,
 ) -> Execution:
     """Drive the room's 10 position actuators through the joint trajectory ``q_traj``.
@@ -198,6 +272,9 @@ def execute(
         approach_s: duration of the minimum-jerk move from the current joint readings to
             ``q_traj[0]`` (None: from the distance, at a peak speed ``approach_speed_rad_s``;
             no move when already there).
+        pen_down_s, pen_down_lift_m: when the first sample has the tip on the paper (by the
+            robot's own kinematics), the approach goes to a pose ``pen_down_lift_m`` above it
+            and comes down in ``pen_down_s`` - a pen-down, instead of landing on the way.
         hold_s: the last sample is held this long at the end, s.
 
     Raises:
@@ -230,17 +307,32 @@ def execute(
 
     # the approach: from where the joints are to the first sample
     q_now = room.joint_readings()
+    auto = approach_s is None
     dist = float(np.max(np.abs(q_traj[0] - q_now)))
-    if approach_s is None:
+    if auto:
         approach_s = 0.0 if dist < 2e-3 else max(0.2, 1.875 * dist / approach_speed_rad_s)
     t_parts, q_parts = [], []
     t0_draw = 0.0
     if approach_s > 0.0:
-        n_app = max(2, int(np.ceil(approach_s / h)) + 1)
-        ta, qa = _min_jerk(q_now, q_traj[0], approach_s, n_app)
-        t_parts.append(ta[:-1])
-        q_parts.append(qa[:-1])
-        t0_draw = float(approach_s)
+        from shapeshaper import config
+
+        waypoints = [q_now]
+        durations = []
+        if pen_down_lift_m > 0 and _tip_y(room.model, q_traj[0]) > config.BOARD_Y_M - pen_down_lift_m:
+            q_up = lifted_pose(room.model, q_traj[0], pen_down_lift_m)
+            waypoints.append(q_up)
+            d_up = float(np.max(np.abs(q_up - q_now)))
+            durations.append(max(0.2, 1.875 * d_up / approach_speed_rad_s) if auto else approach_s)
+            durations.append(pen_down_s)
+        else:
+            durations.append(approach_s)
+        waypoints.append(q_traj[0])
+        for qa0, qa1, dur in zip(waypoints[:-1], waypoints[1:], durations):
+            n_app = max(2, int(np.ceil(dur / h)) + 1)
+            ta, qa = _min_jerk(qa0, qa1, dur, n_app)
+            t_parts.append(t0_draw + ta[:-1])
+            q_parts.append(qa[:-1])
+            t0_draw += float(dur)
     t_parts.append(t0_draw + t_s)
     q_parts.append(q_traj)
     t_all, q_all = np.concatenate(t_parts), np.concatenate(q_parts)
