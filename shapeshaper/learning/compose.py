@@ -3,7 +3,9 @@ reaches between strokes, and the whole drawing as one motor command set.
 
 **Single-stroke composition.** A stroke's targets are learned three CPs at a time - the *initial*
 CP, *target 1* and *target 2* - with a FIFO: once a window reaches ``S_TG`` (scored on the path
-between its initial CP and target 2, :meth:`~shapeshaper.learning.rehearsal.Rehearsal.evaluate`),
+from the CP before its initial CP to target 2, so that the initial CP - a bump or a cusp - is
+judged as an interior point and is not spoilt by target 1's timing and stiffness,
+:meth:`~shapeshaper.learning.rehearsal.Rehearsal.evaluate`),
 target 1's parameters are committed (it leaves the FIFO), target 2 becomes target 1 and the
 stroke's next CP enters as target 2. Every window starts from what is known: the previous window's
 parameters for target 1, long-term memory for target 2 (else a coarse map), and is fine-tuned by
@@ -56,6 +58,8 @@ class LearnConfig:
         pen_lift_m: how far the brush leaves the paper (toward the robot) between strokes, m.
         reach_samples: samples of each PUPD reach.
         use_memory: recall from long-term memory (False: learn from scratch, still store).
+        judge_later: judge a stroke within the whole drawing, the strokes still to learn taken as
+            the teacher drew them (default: within the drawing so far).
     """
 
     search: SearchConfig = SearchConfig()
@@ -66,6 +70,7 @@ class LearnConfig:
     pen_lift_m: float = 0.03
     reach_samples: int = 1000
     use_memory: bool = True
+    judge_later: bool = False
 
 
 @dataclass(frozen=True, eq=False)
@@ -188,9 +193,7 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
         g[:, 3] = box.dur_min
         sim = imagine(body, q_start, reh.p_start[None], to_shaping_params(g), n_samples=cfg.samples_per_target + 1,
                       pmp=reh.pmp)
-        tmpl, prior = context if context is not None else (goal.template, ())
-        amp = amp_of_path(goal.plane, sim.p_tip_world[0], prior)
-        s = -np.inf if amp is None else score_graphs(tmpl, amp)
+        s = float(reh.score_simulation(sim, g[None])[0])
         return StrokeLearning(goal.stroke, goal.template.types, np.zeros((0, 4)), s, 1, s, (), (), sim.t,
                               sim.q[0], sim.p_tip_world[0], time.perf_counter() - t0)
 
@@ -245,7 +248,7 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
             def ev(x, fixed=fixed, k=k):
                 free = x.reshape(len(x), 2, 4)
                 full = np.concatenate([np.broadcast_to(fixed, (len(x),) + fixed.shape), free], axis=1)
-                return reh.evaluate(full, window=(k, k + 2))
+                return reh.evaluate(full, window=(max(k - 1, 0), k + 2))
 
             res = multires_search(ev, lo.ravel(), hi.ravel(), start=start, start_width=width, cfg=scfg())
             best = res.best.reshape(2, 4)
@@ -380,9 +383,11 @@ def learn_drawing(body: BodyModel, q_now, cmg, *, memory: LongTermMemory | None 
         pieces.append(("reach", k, reach.t, reach.q[0], reach.p_tip_world[0]))
         say(f"stroke {k}: {'pen up, ' if pen_down else ''}reach to the start, pen down")
         context = None
-        if len(goals) > 1:  # judged as the drawing so far: meetings with earlier strokes count
-            shifted = [demo_mm[i] + np.array([offsets[i], 0.0]) for i in range(k + 1)]
-            context = (drawing_template(shifted), [path_mm(plane, s.p_tip_world) for s in learned])
+        if len(goals) > 1:  # judged within the drawing: its meetings with the other strokes count
+            shifted = [demo_mm[i] + np.array([offsets[i] if i <= k else offsets[k], 0.0]) for i in range(len(goals))]
+            if not cfg.judge_later:  # the drawing so far
+                shifted = shifted[: k + 1]
+            context = (drawing_template(shifted), [path_mm(plane, s.p_tip_world) for s in learned], shifted[k + 1:])
         sl = learn_stroke(body, reach.q_final[0], goal, memory=memory, cfg=cfg, pmp=base, context=context,
                           progress=progress)
         learned.append(sl)

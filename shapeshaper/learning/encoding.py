@@ -6,8 +6,8 @@ explored numbers, the *gene* ``(log Kxx, log Kzz, lead, dur)``:
 * ``Kxx``, ``Kzz``: the in-plane diagonal stiffness of its field (Eq. 6); only their ratio and the
   overlap with the neighbours' fields shape the curve (Fig. 12). ``Kyy`` (normal to the paper) is
   not explored: it is held at :data:`KYY` and keeps the virtual point pressed on the paper.
-* ``dur``: the length of its segment in time units: its TBG deadline is
-  ``d_j = d_{j-1} + dur_j`` (``d_0 = 0``, the start).
+* ``dur``: the relative length of its segment: its TBG deadline is ``d_j = d_{j-1} + dur_j``
+  (``d_0 = 0``, the start), the whole stroke then rescaled to one time unit per target.
 * ``lead``: how early, in segment units, its TBG starts before the previous deadline:
   ``t_j = d_{j-1} - lead_j`` and ``T_j = d_j - t_j`` (the first target starts at 0; its lead
   is unused). Overlapping windows blend the fields.
@@ -81,8 +81,14 @@ class ParamBox:
 DEFAULT_BOX = ParamBox()
 
 
-def to_shaping_params(genes: np.ndarray) -> ShapingParams:
-    """Genes (B, n_targets, 4) -> :class:`ShapingParams` (stiffness, t_start, t_len) of Eq. 6."""
+def to_shaping_params(genes: np.ndarray, total: float | None = None) -> ShapingParams:
+    """Genes (B, n_targets, 4) -> :class:`ShapingParams` (stiffness, t_start, t_len) of Eq. 6.
+
+    ``total``: rescale each candidate's timing so that its last deadline is ``total`` time units.
+    Eq. 6 and the PMP relaxation are invariant to a uniform scaling of time (the TBG gains scale
+    inversely), so this changes only the pace, not the path; it lets a batch of candidates share
+    one time grid (a batch is simulated over one grid), each then sampled exactly as it would be
+    alone."""
     g = np.asarray(genes, dtype=float)
     if g.ndim == 2:
         g = g[None]
@@ -99,6 +105,9 @@ def to_shaping_params(genes: np.ndarray) -> ShapingParams:
     lead = g[:, :, 2] * dur  # lead is in units of the target's own segment
     lead[:, 0] = 0.0
     t_start = np.maximum(prev - lead, 0.0)
+    if total is not None:
+        f = float(total) / deadline[:, -1:]
+        t_start, deadline = t_start * f, deadline * f
     return ShapingParams.of(k, t_start, deadline - t_start)
 
 

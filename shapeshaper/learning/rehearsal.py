@@ -30,7 +30,7 @@ from shapeshaper.learning.encoding import to_shaping_params, total_duration
 from shapeshaper.motor.pmp import BodyModel, MentalSimulation, PmpConfig, imagine
 
 __all__ = ["LOCAL_TYPES", "AMP_MAX_POINTS", "StrokeGoal", "Rehearsal", "amp_of_path", "path_mm", "drawing_template",
-           "score_graphs", "stroke_goals"]
+           "strokes_part",            "score_graphs", "stroke_goals"]
 
 LOCAL_TYPES = frozenset({"E", "B", "W", "C"})
 """CP types a piece of one stroke shows by itself; meeting types (X, T, A, Co, P, S) need the
@@ -59,13 +59,25 @@ def path_mm(plane, p_world: np.ndarray) -> np.ndarray:
     return mm
 
 
-def amp_of_path(plane, p_world: np.ndarray, prior_mm=()) -> ShapeGraph | None:
-    """The AMP of a predicted path (n, 3), world m, drawn after the strokes ``prior_mm`` (paper
-    mm): CT analysis in paper-plane mm (None if the analysis refuses the path)."""
+def amp_of_path(plane, p_world: np.ndarray, prior_mm=(), later_mm=()) -> ShapeGraph | None:
+    """The AMP of a predicted path (n, 3), world m, drawn after the strokes ``prior_mm`` and
+    before ``later_mm`` (paper mm): CT analysis in paper-plane mm (None if the analysis refuses
+    the path)."""
     try:
-        return analyze(list(prior_mm) + [path_mm(plane, p_world)], y_up=True, units="mm")
+        return analyze(list(prior_mm) + [path_mm(plane, p_world)] + list(later_mm), y_up=True, units="mm")
     except ValueError:
         return None
+
+
+def strokes_part(graph: ShapeGraph, stroke: int) -> ShapeGraph:
+    """The CPs of a drawing's graph that the pen visits on stroke ``stroke`` (its own CPs and its
+    meetings with earlier strokes): what that stroke contributes to the drawing."""
+    pts = []
+    for cp in graph.points:
+        on = [v[1] for v in cp.visits if v[0] == stroke]
+        if on:  # ordered along this stroke: its start is the initial point Eq. 7 overlaps
+            pts.append(CriticalPoint(cp.type, cp.pos, stroke, min(on), cp.orientation))
+    return ShapeGraph(tuple(pts), units=graph.units, y_up=graph.y_up, size=graph.size, n_strokes=graph.n_strokes)
 
 
 def drawing_template(strokes_mm) -> ShapeGraph:
@@ -159,10 +171,13 @@ class Rehearsal:
         goal: the stroke.
         pmp: PMP numbers (the CPs are pressed along the perceived normal, so the plane constraint
             of :class:`PmpConfig` is switched off here).
-        context: for a stroke of a multi-stroke drawing, ``(template, prior_mm)``: the AVP of the
-            demonstrated strokes so far (this one included) and the paths (paper mm) predicted for
-            the strokes already learned. The whole stroke is then scored as the drawing so far
-            (meetings such as X, T, Co count); FIFO windows stay local.
+        context: for a stroke of a multi-stroke drawing, ``(template, prior_mm, later_mm)``: the
+            AVP of the whole demonstrated drawing, the paths (paper mm) predicted for the strokes
+            already learned and the strokes still to learn as the teacher drew them. The whole
+            stroke is then scored by what it contributes to the drawing: the CPs the pen visits on
+            it, its meetings with the other strokes (X, T, Co, A...) included
+            (:func:`strokes_part`); a stroke that strays onto another stroke, or misses a meeting,
+            loses score. FIFO windows stay local.
         samples_per_target: mental-simulation samples per target CP (the paper's 'S': 5 targets,
             7500 samples).
 
@@ -172,6 +187,7 @@ class Rehearsal:
     def __init__(self, body: BodyModel, q_start, goal: StrokeGoal, *, pmp: PmpConfig | None = None,
                  samples_per_target: int = config.N_SAMPLES_S // 5, context=None):
         self.context = context
+        self._context_template = None if context is None else strokes_part(context[0], len(context[1]))
         self.body = body
         self.q_start = np.asarray(q_start, dtype=float)
         self.goal = goal
@@ -188,8 +204,8 @@ class Rehearsal:
         if genes.ndim == 2:
             genes = genes[None]
         m = genes.shape[1]
-        sim = imagine(self.body, self.q_start, self.p_targets[:m], to_shaping_params(genes),
-                      n_samples=self.samples_per_target * m + 1, duration=None, p_start_world=self.p_start,
+        sim = imagine(self.body, self.q_start, self.p_targets[:m], to_shaping_params(genes, total=float(m)),
+                      n_samples=self.samples_per_target * m + 1, duration=float(m), p_start_world=self.p_start,
                       pmp=self.pmp, store_joints=store, store_gains=store)
         self.n_sims += genes.shape[0]
         return sim
@@ -212,11 +228,16 @@ class Rehearsal:
         """(B,) scores of an already run simulation of ``genes``."""
         nb, m, _ = genes.shape
         prior = ()
+        later = ()
+        own = None
         if window is None:
             tmpl = self.goal.template
             i0, i2 = 0, m
             if self.context is not None:
-                tmpl, prior = self.context
+                prior = self.context[1]
+                own = len(prior)
+                later = self.context[2] if len(self.context) > 2 else ()
+                tmpl = self._context_template
         else:
             i0, i2 = window
             tmpl = self.goal.window_template(i0, i2)
@@ -227,6 +248,8 @@ class Rehearsal:
         for b in range(nb):
             a = 0 if i0 == 0 else int(round(dead[b, i0 - 1] / dur[b] * (n - 1)))
             z = int(round(dead[b, i2 - 1] / dur[b] * (n - 1)))
-            amp = amp_of_path(self.goal.plane, sim.p_tip_world[b, a: z + 1], prior)
+            amp = amp_of_path(self.goal.plane, sim.p_tip_world[b, a: z + 1], prior, later)
+            if amp is not None and own is not None:
+                amp = strokes_part(amp, own)
             out[b] = -np.inf if amp is None else score_graphs(tmpl, amp)
         return out
