@@ -16,7 +16,7 @@ from shapeshaper.errors import UserError
 
 __all__ = ["app", "main", "COMMAND_MODULES"]
 
-COMMAND_MODULES: tuple[str, ...] = ("shapes", "render", "analyze", "calibrate", "demo", "bench")
+COMMAND_MODULES: tuple[str, ...] = ("shapes", "render", "analyze", "calibrate", "demo", "teach", "bench")
 
 app = typer.Typer(
     name="shapeshaper",

@@ -1,0 +1,55 @@
+"""``shapeshaper teach``: watch the teacher draw a shape, then learn to draw it (mental space)."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from shapeshaper.errors import UserError
+
+__all__ = ["register"]
+
+
+def register(app: typer.Typer) -> None:
+    @app.command("teach")
+    def teach_cmd(
+        shape: Optional[str] = typer.Option(None, "--shape", help="A built-in shape (see `shapeshaper shapes`)."),
+        text: Optional[str] = typer.Option(None, "--text", help="A text to write (Hershey single-stroke font)."),
+        shape_file: Optional[Path] = typer.Option(None, "--shape-file", help="A trace (JSON) or SVG file."),
+        seed: int = typer.Option(0, "--seed", help="Random seed of the search (same seed, same result)."),
+        scale: float = typer.Option(1.0, "--scale", help="Size factor of the demonstration."),
+        home: Optional[Path] = typer.Option(None, "--home", help="Home folder (calibration, long-term memory)."),
+        as_json: bool = typer.Option(False, "--json", help="Print the lesson summary as JSON."),
+        mental_only: bool = typer.Option(False, "--mental-only", help="Stop after learning in mental space."),
+    ) -> None:
+        """Teach the robot a shape: demonstration, perception, learning (and, soon, drawing)."""
+        from shapeshaper.lesson.teach import teach
+
+        given = [o for o in (shape, text, shape_file) if o is not None]
+        if len(given) != 1:
+            raise UserError("give exactly one of --shape, --text, --shape-file")
+        if not mental_only:
+            # EXECUTION: the lead replaces this when execution exists.
+            raise UserError("execution on the simulated robot is not available yet: use --mental-only")
+
+        def progress(line: str) -> None:
+            print(f"teach: {line}", file=sys.stderr, flush=True)
+
+        summary = teach(shape, text=text, shape_file=shape_file, home=home, seed=seed, scale=scale,
+                        mental_only=True, progress=progress)
+        out = summary.to_json()
+        if as_json:
+            typer.echo(json.dumps(out))
+            return
+        typer.echo(f"{out['shape']}: AVP {' '.join(out['avp'])}")
+        for s in out["strokes"]:
+            rec = "memory" if any(s["recalled"]) else "scratch"
+            typer.echo(f"  stroke {s['stroke']}: {''.join(s['types']):<12} S = {s['score']:.3f}  "
+                       f"{s['mental_simulations']:>5} mental simulations ({rec})")
+        typer.echo(f"best mental score {out['best_mental_score']:.3f}, {out['mental_simulations']} mental simulations, "
+                   f"{out['pen_up_down']} pen-up/down, {out['wall_s']:.1f} s; memory {out['memory']['path']} "
+                   f"({out['memory']['entries_after']} associations)")

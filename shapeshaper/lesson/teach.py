@@ -1,0 +1,177 @@
+"""A lesson: watch the teacher, then learn to draw the shape in mental space (Fig. 1).
+
+observe the demonstration (both eyes render it, the room at its home pose) -> calibration (cached
+under the home folder) -> AVPs and the CMG -> learning with long-term memory (multi-resolution
+search, FIFO composition, pen-up / pen-down, words; :mod:`shapeshaper.learning`) -> a
+:class:`LessonSummary` and the motor program.
+
+Execution on the simulated robot (and the ink it leaves) comes next: see ``EXECUTION`` below.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Callable
+
+from shapeshaper import config
+from shapeshaper.errors import UserError
+
+__all__ = ["LessonSummary", "teach", "resolve_shape"]
+
+
+@dataclass(frozen=True, eq=False)
+class LessonSummary:
+    """What a lesson did (``to_json()`` is what ``shapeshaper teach --json`` prints).
+
+    Attributes:
+        shape: the shape's name.
+        avp: the CMG's critical point types (the AVP as triangulated), in temporal order.
+        eyes_agree: both eyes' AVPs had the same types.
+        mental_simulations: explorative mental simulations run while learning.
+        best_mental_score: Eq. 7 score of the learned drawing's AMP against the CMG.
+        strokes: per stroke: types, score, mental simulations, recalled from memory, parameters.
+        pen_up_down: PUPD movements between strokes.
+        memory: long-term memory file, entries before and after, associations added.
+        timings: seconds per stage.
+        wall_s: wall time of the lesson, s.
+        seed, scale, mental_only: the lesson's settings.
+        motor_program: the learned motor command set (:class:`~shapeshaper.learning.MotorProgram`)
+            for execution.
+        drawing: the full learning result (:class:`~shapeshaper.learning.LearnedDrawing`).
+        observation: what the robot perceived.
+    """
+
+    shape: str
+    avp: tuple[str, ...]
+    eyes_agree: bool
+    mental_simulations: int
+    best_mental_score: float
+    strokes: tuple[dict, ...]
+    pen_up_down: int
+    memory: dict
+    timings: dict
+    wall_s: float
+    seed: int
+    scale: float
+    mental_only: bool
+    motor_program: object = field(repr=False, default=None)
+    drawing: object = field(repr=False, default=None)
+    observation: object = field(repr=False, default=None)
+
+    def to_json(self) -> dict:
+        out = {
+            "shape": self.shape,
+            "avp": list(self.avp),
+            "eyes_agree": bool(self.eyes_agree),
+            "mental_simulations": int(self.mental_simulations),
+            "best_mental_score": round(float(self.best_mental_score), 4),
+            "strokes": list(self.strokes),
+            "pen_up_down": int(self.pen_up_down),
+            "memory": self.memory,
+            "timings": {k: round(float(v), 3) for k, v in self.timings.items()},
+            "wall_s": round(float(self.wall_s), 3),
+            "seed": int(self.seed),
+            "scale": float(self.scale),
+            "mental_only": bool(self.mental_only),
+        }
+        if self.motor_program is not None:
+            out["motor_program"] = self.motor_program.to_json()
+        # EXECUTION: the ink fields (drawn strokes, ink score vs the CMG, ...) go here.
+        return out
+
+
+def resolve_shape(shape=None, *, text: str | None = None, shape_file=None):
+    """A :class:`~shapeshaper.shapes.Shape` from a name / Shape, a text, or a file (exactly one)."""
+    from shapeshaper.shapes import Shape, get_shape, shape_from_file, shape_from_text
+
+    given = [o for o in (shape, text, shape_file) if o is not None]
+    if len(given) != 1:
+        raise UserError("give exactly one of a shape name, a text or a shape file")
+    if isinstance(shape, Shape):
+        return shape
+    if shape is not None:
+        return get_shape(str(shape))
+    if text is not None:
+        if not text.strip():
+            raise UserError("the text to write is empty")
+        return shape_from_text(text)
+    return shape_from_file(shape_file)
+
+
+def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, seed: int = 0, scale: float = 1.0,
+          mental_only: bool = False, learn_cfg=None, room=None,
+          progress: Callable[[str], None] | None = None) -> LessonSummary:
+    """Teach the robot a shape: demonstration, perception, learning in mental space.
+
+    Args:
+        shape: a built-in name or a :class:`~shapeshaper.shapes.Shape` (or give ``text`` /
+            ``shape_file``).
+        home: the robot's home folder (calibration, long-term memory); see
+            :func:`shapeshaper.lesson.home.resolve_home`.
+        seed: random seed of the search (same seed, same parameters).
+        scale: size factor of the demonstration on the paper.
+        mental_only: stop after learning (no execution). Execution is not available yet.
+        learn_cfg: a :class:`~shapeshaper.learning.LearnConfig` (its search seed is replaced by
+            ``seed``).
+        room: a :class:`~shapeshaper.world.room.DrawingRoom` to reuse.
+        progress: called with one line per stage.
+    """
+    from shapeshaper.learning import LearnConfig, LongTermMemory, learn_drawing
+    from shapeshaper.lesson.calibrate import get_calibration
+    from shapeshaper.lesson.home import resolve_home
+    from shapeshaper.lesson.observe import observe, record_demonstration
+    from shapeshaper.motor import BodyModel
+    from shapeshaper.shapes import check_scale
+
+    if not mental_only:
+        # EXECUTION: the lead replaces this with running the motor program on the robot.
+        raise UserError("execution on the simulated robot is not available yet: use mental_only=True (--mental-only)")
+    say = progress or (lambda s: None)
+    t_all = time.perf_counter()
+    sh = resolve_shape(shape, text=text, shape_file=shape_file)
+    check_scale(scale)
+    home_dir = resolve_home(home)
+    memory = LongTermMemory.open(home_dir)
+    n_before = len(memory)
+    timings = {}
+    if room is None:
+        from shapeshaper.world.room import DrawingRoom
+
+        room = DrawingRoom()
+    t = time.perf_counter()
+    calib, cached = get_calibration(home_dir, room=room)
+    timings["calibration_s"] = time.perf_counter() - t
+    say(f"calibration: {'cached' if cached else 'learned from arm babbling'}")
+    t = time.perf_counter()
+    room.reset()
+    demo = record_demonstration(room, sh, scale=scale)
+    timings["demonstration_s"] = time.perf_counter() - t
+    say(f"demonstration: {demo.n_frames} frames seen by both eyes")
+    t = time.perf_counter()
+    obs = observe(demo, calib, robot_model=room.model)
+    timings["observation_s"] = time.perf_counter() - t
+    cmg = obs.cmg
+    say(f"AVP (CMG): {' '.join(cmg.types)}")
+    room.reset()
+    q_now = room.joint_readings()
+    body = BodyModel.from_model(room.model)
+    cfg = learn_cfg or LearnConfig()
+    cfg = LearnConfig(**{**cfg.__dict__, "search": type(cfg.search)(**{**cfg.search.__dict__, "seed": int(seed)})})
+    as_word = sh.source == "text" or sh.name == "iCub"
+    t = time.perf_counter()
+    drawing = learn_drawing(body, q_now, cmg, memory=memory, cfg=cfg, as_word=as_word, shape_name=sh.name,
+                            progress=say)
+    timings["learning_s"] = time.perf_counter() - t
+    say(f"learned: S = {drawing.score:.3f} in {drawing.n_sims} mental simulations")
+    strokes = tuple(s.to_json() for s in drawing.strokes)
+    mem = {"path": str(memory.path), "entries_before": n_before, "entries_after": len(memory),
+           "associations_added": int(drawing.memory_added),
+           "recalled_targets": int(sum(1 for s in drawing.strokes for r in s.recalled if r))}
+    summary = LessonSummary(
+        shape=sh.name, avp=cmg.types, eyes_agree=obs.eyes_agree, mental_simulations=drawing.n_sims,
+        best_mental_score=drawing.score, strokes=strokes, pen_up_down=drawing.program.n_pen_up_down, memory=mem,
+        timings=timings, wall_s=time.perf_counter() - t_all, seed=int(seed), scale=float(scale),
+        mental_only=True, motor_program=drawing.program, drawing=drawing, observation=obs)
+    # EXECUTION: run ``drawing.program`` (q, t, pen_down) on the robot here and add the ink fields.
+    return summary
