@@ -1,0 +1,107 @@
+"""Learning strokes and drawings in mental space: targets reached, determinism, memory reuse,
+pen-up / pen-down, the motor program, word layout."""
+
+import numpy as np
+import pytest
+
+from shapeshaper import config, load_model
+from shapeshaper.ct import analyze
+from shapeshaper.learning import LearnConfig, LongTermMemory, learn_drawing, stroke_goals
+from shapeshaper.learning.words import even_gap_mm, gaps_mm, group_characters, next_offset_mm
+from shapeshaper.lesson.observe import MotorGoal, MotorGoalPoint, PaperPlane
+from shapeshaper.motor import BodyModel
+from shapeshaper.shapes import get_shape
+
+CENTRE = np.array([-0.20, config.BOARD_Y_M, -0.06])
+
+
+def goal_of(name: str) -> MotorGoal:
+    """A CMG made directly from a built-in trace on the paper (test input, not perception)."""
+    plane = PaperPlane(CENTRE.copy(), np.array([0.0, 1.0, 0.0]))
+    strokes = tuple(np.column_stack([CENTRE[0] + s[:, 0] / 1000, np.full(len(s), CENTRE[1]), CENTRE[2] + s[:, 1] / 1000])
+                    for s in get_shape(name).trace.strokes)
+    g = analyze([plane.to_mm(s) for s in strokes])
+    e = plane.basis()
+    cps = tuple(MotorGoalPoint(cp.type, plane.point + cp.pos / 1000 @ e, cp.stroke, cp.index, cp.orientation)
+                for cp in g.points)
+    return MotorGoal(cps, strokes, plane)
+
+
+@pytest.fixture(scope="module")
+def body_q():
+    import mujoco
+
+    model = load_model()
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+    body = BodyModel.from_model(model)
+    return body, body.chain.q_from_qpos(data.qpos)
+
+
+FAST = LearnConfig(samples_per_target=300, reach_samples=300)
+
+
+def test_bump_from_scratch_reaches_target_and_is_deterministic(body_q):
+    body, q = body_q
+    a = learn_drawing(body, q, goal_of("bump-up"), cfg=FAST)
+    b = learn_drawing(body, q, goal_of("bump-up"), cfg=FAST)
+    assert a.strokes[0].score >= config.S_TG and a.score >= config.S_TG
+    assert np.array_equal(a.strokes[0].genes, b.strokes[0].genes) and a.n_sims == b.n_sims
+    assert a.n_sims >= 1
+
+
+def test_memory_reuse_needs_fewer_simulations(body_q, tmp_path):
+    body, q = body_q
+    mem = LongTermMemory.open(tmp_path)
+    first = learn_drawing(body, q, goal_of("bump-up"), cfg=FAST, memory=mem, shape_name="bump-up")
+    assert first.memory_added > 0
+    again = learn_drawing(body, q, goal_of("bump-up"), cfg=FAST, memory=LongTermMemory.open(tmp_path))
+    assert again.strokes[0].recalled[0] == "stroke"
+    assert again.n_sims < first.n_sims and again.strokes[0].score >= config.S_TG
+
+
+def test_S_composed_from_bump_knowledge(body_q, tmp_path):
+    body, q = body_q
+    mem = LongTermMemory.open(tmp_path)
+    learn_drawing(body, q, goal_of("bump-up"), cfg=FAST, memory=mem)
+    s = learn_drawing(body, q, goal_of("S"), cfg=FAST, memory=mem)
+    assert all(r == "cp" for r in s.strokes[0].recalled)  # sub-shape knowledge, not the whole S
+    assert s.strokes[0].score >= config.S_TG and s.n_sims <= 9
+
+
+def test_S_from_scratch_uses_fifo_windows(body_q):
+    body, q = body_q
+    s = learn_drawing(body, q, goal_of("S"), cfg=FAST)
+    w = s.strokes[0].windows
+    assert [x[:2] for x in w[:4]] == [(0, 2), (1, 3), (2, 4), (3, 5)]
+    assert s.strokes[0].score >= config.S_TG
+
+
+def test_multi_stroke_program_has_pen_up_down(body_q):
+    body, q = body_q
+    d = learn_drawing(body, q, goal_of("cross"), cfg=FAST)
+    p = d.program
+    kinds = [s[0] for s in p.segments]
+    assert kinds == ["reach", "stroke", "reach", "stroke", "reach"] and p.n_pen_up_down == 1
+    assert p.q.shape == (p.n_samples, 10) and np.all(np.diff(p.t) > 0)
+    # pen down exactly on the strokes; during the pen-up the tip leaves the paper toward the robot
+    _, _, a, b = p.segments[2]
+    assert not p.pen_down[a:b].any() and p.pen_down[p.segments[1][2]:p.segments[1][3]].all()
+    assert p.p_tip_world[a:b, 1].min() < config.BOARD_Y_M - 0.02
+    assert all(s.score >= config.S_TG for s in d.strokes)
+
+
+def test_word_layout_even_spacing_no_overlap():
+    strokes = [np.array([[0.0, 0], [0, 10]]), np.array([[-1.0, 12], [1, 12]]), np.array([[4.0, 0], [9, 10]]),
+               np.array([[15.0, 0], [20, 10]])]
+    groups = group_characters(strokes)
+    assert groups == [[0, 1], [2], [3]]
+    gap = even_gap_mm(strokes, groups)
+    assert gap == pytest.approx(np.mean(gaps_mm(strokes, groups)))
+    dx = next_offset_mm(12.0, [strokes[2]], gap)
+    assert 4.0 + dx == pytest.approx(12.0 + gap)
+
+
+def test_stroke_goals_split_the_cmg():
+    goals = stroke_goals(goal_of("tee"))
+    assert len(goals) == 2 and goals[0].template.types == ("E", "E")

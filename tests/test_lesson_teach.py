@@ -1,0 +1,38 @@
+"""The lesson end to end in mental space: perception -> learning with memory -> summary."""
+
+import json
+
+import pytest
+
+from shapeshaper import config
+from shapeshaper.errors import UserError
+from shapeshaper.learning import LearnConfig
+from shapeshaper.lesson.teach import teach
+
+FAST = LearnConfig(samples_per_target=400, reach_samples=300)
+
+
+@pytest.fixture(scope="module")
+def home(tmp_path_factory):
+    return tmp_path_factory.mktemp("home")
+
+
+def test_teach_bump_then_reuse(home):
+    a = teach("bump-up", home=home, mental_only=True, learn_cfg=FAST)
+    j = a.to_json()
+    json.dumps(j)
+    assert j["avp"] == ["E", "B", "E"] and j["best_mental_score"] >= config.S_TG
+    assert "ink" not in json.dumps(j) and j["memory"]["associations_added"] > 0
+    assert a.motor_program.q.shape[1] == 10
+    b = teach("bump-up", home=home, mental_only=True, learn_cfg=FAST)
+    assert b.mental_simulations < a.mental_simulations
+
+
+def test_execution_not_available_yet(home):
+    with pytest.raises(UserError, match="mental"):
+        teach("line", home=home)
+
+
+def test_bad_shape_is_a_user_error(home):
+    with pytest.raises(UserError):
+        teach("no-such-shape", home=home, mental_only=True)
