@@ -41,7 +41,7 @@
     <material name="board_grey" rgba="0.42 0.42 0.45 1" specular="0.1"/>
     <material name="floor_grey" rgba="0.72 0.72 0.70 1" specular="0"/>
     <material name="pen_body" rgba="0.15 0.15 0.18 1"/>
-    <material name="pen_green" rgba="0.05 0.85 0.12 1" emission="0.35"/>
+    <material name="pen_green" rgba="0.05 0.85 0.12 1" emission="1"/>
   </asset>
 
   <worldbody>

@@ -413,7 +413,7 @@ def _write(root_link: ET.Element, used: list[tuple[str, str]], home: dict[str, f
     ET.SubElement(asset, "material", name="brush_wood", rgba="0.55 0.32 0.12 1")
     ET.SubElement(asset, "material", name="brush_metal", rgba="0.7 0.7 0.72 1", specular="0.6")
     ET.SubElement(asset, "material", name="brush_ink", rgba="0.08 0.08 0.35 1")
-    ET.SubElement(asset, "material", name="marker_magenta", rgba="0.92 0.08 0.82 1", emission="0.3")
+    ET.SubElement(asset, "material", name="marker_magenta", rgba="0.92 0.08 0.82 1", emission="1")
     for short, fname in used:
         ET.SubElement(asset, "mesh", name=short, file=fname, scale="0.001 0.001 0.001")
     wb = ET.SubElement(m, "worldbody")

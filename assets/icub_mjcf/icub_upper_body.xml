@@ -47,7 +47,7 @@
     <material name="brush_wood" rgba="0.55 0.32 0.12 1" />
     <material name="brush_metal" rgba="0.7 0.7 0.72 1" specular="0.6" />
     <material name="brush_ink" rgba="0.08 0.08 0.35 1" />
-    <material name="marker_magenta" rgba="0.92 0.08 0.82 1" emission="0.3" />
+    <material name="marker_magenta" rgba="0.92 0.08 0.82 1" emission="1" />
     <mesh name="chest_bb" file="sim_sea_2-5_chest_bb_prt-binary.stl" scale="0.001 0.001 0.001" />
     <mesh name="head" file="sim_sea_2-5_head_prt-binary.stl" scale="0.001 0.001 0.001" />
     <mesh name="l_elbow" file="sim_sea_2-5_l_elbow_prt-binary.stl" scale="0.001 0.001 0.001" />

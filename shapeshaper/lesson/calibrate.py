@@ -24,12 +24,9 @@ from shapeshaper.lesson.home import CALIBRATION_FILE, resolve_home
 from shapeshaper.vision.calib_io import StereoCalibration, load_cached_calibration, save_calibration
 from shapeshaper.vision.calib_io import scene_fingerprint as _fingerprint
 from shapeshaper.vision.dlt import reconstruct, reprojection_errors, solve_dlt
-from shapeshaper.vision.tracking import ColorSpec, locate
+from shapeshaper.vision.tracking import BRUSH_MARKER, locate
 
-__all__ = ["BRUSH_MARKER", "BabbleConfig", "BabbleResult", "babble", "calibrate", "get_calibration"]
-
-BRUSH_MARKER = ColorSpec("magenta brush marker", ((140, 166),), s_min=120, v_min=60, min_area_px=4)
-"""The magenta ball on the brush handle (OpenCV hue ~153); nothing else in the room is magenta."""
+__all__ = ["BabbleConfig", "BabbleResult", "babble", "calibrate", "get_calibration"]
 
 
 @dataclass(frozen=True)

@@ -28,6 +28,7 @@ __all__ = [
     "ColorSpec",
     "GREEN_PEN",
     "RED_MARKER",
+    "BRUSH_MARKER",
     "Detection",
     "Track",
     "TrackPiece",
@@ -63,6 +64,9 @@ GREEN_PEN = ColorSpec("green pen", ((40, 85),))
 """The teacher's green marker (rgb ~ (0.05, 0.85, 0.12): OpenCV hue ~ 62)."""
 RED_MARKER = ColorSpec("red marker", ((0, 8), (172, 179)))
 """The red ball on the robot's brush, tracked while babbling (calibration)."""
+BRUSH_MARKER = ColorSpec("magenta brush marker", ((140, 166),), s_min=120, v_min=60, min_area_px=4)
+"""The magenta ball on the robot's brush handle (OpenCV hue ~153), tracked while babbling to
+calibrate; nothing else in the room is magenta (the robot's own shells are red)."""
 
 
 @dataclass(frozen=True)

@@ -3,6 +3,15 @@
 Knows neither learning nor scoring.
 """
 
+from shapeshaper.world.execute import (
+    Execution,
+    ServoCompensation,
+    execute,
+    lifted_pose,
+    sample_period,
+    sample_times,
+)
+from shapeshaper.world.ink import Ink, InkConfig
 from shapeshaper.world.layout import (
     DRAWING_AREA_CENTER_WORLD,
     DRAWING_AREA_HALF_M,
@@ -17,6 +26,14 @@ from shapeshaper.world.render import EYES, EyeCamera, StereoRenderer, project, t
 from shapeshaper.world.room import DrawingRoom, check_warnings
 
 __all__ = [
+    "execute",
+    "Execution",
+    "ServoCompensation",
+    "sample_period",
+    "sample_times",
+    "lifted_pose",
+    "Ink",
+    "InkConfig",
     "DRAWING_AREA_CENTER_WORLD",
     "DRAWING_AREA_HALF_M",
     "GAZE_TARGET_WORLD",
