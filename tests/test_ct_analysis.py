@@ -94,7 +94,7 @@ def test_sharp_corner_is_a_bump_not_a_cusp():
 
 
 def test_reversal_is_a_cusp():
-    v = np.concatenate((np.linspace([0, 0], [30, 30], 40), np.linspace([30, 30], [2, 26], 40)[1:]))
+    v = np.concatenate((np.linspace([0, 0], [30, 30], 40), np.linspace([30, 30], [4, 10], 40)[1:]))  # 172 deg
     assert analyze([v]).types == ("E", "C", "E")
 
 

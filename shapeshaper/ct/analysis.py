@@ -113,9 +113,10 @@ def _relative_speed(raw: np.ndarray) -> np.ndarray:
         return np.ones(n)
     w = _gauss_kernel(0.7)
     x, y = _smooth1(raw[:, 0], w), _smooth1(raw[:, 1], w)
+    step = np.hypot(np.diff(x), np.diff(y))  # path per sample (a displacement would shrink at corners)
     v = np.empty(n)
-    v[1:-1] = 0.5 * np.hypot(x[2:] - x[:-2], y[2:] - y[:-2])
-    v[0], v[-1] = v[1], v[-2]
+    v[1:-1] = 0.5 * (step[1:] + step[:-1])
+    v[0], v[-1] = step[0], step[-1]
     med = float(np.median(v[:: max(1, n // 256)]))
     return v / med if med > 0 else np.ones(n)
 
@@ -300,20 +301,27 @@ def _curve_cps(
             offs = np.arange(1, kk + 1)
             qx, qy = q_light[:, 0], q_light[:, 1]
 
-            def chord_end(sign: int) -> np.ndarray:
+            def chord_end(sign: int, length: float) -> np.ndarray:
                 j = np.clip(cand[:, None] + sign * offs[None, :], 0, mx - 1)
                 dist = np.hypot(qx[j] - qx[cand][:, None], qy[j] - qy[cand][:, None])
-                hit = dist >= wlen
+                hit = dist >= length
                 first = np.argmax(hit, axis=1)
                 return np.where(hit.any(axis=1), j[np.arange(len(cand)), first], j[:, -1])
 
-            ib, jf = chord_end(-1), chord_end(1)
-            ux, uy = qx[cand] - qx[ib], qy[cand] - qy[ib]
-            vx, vy = qx[jf] - qx[cand], qy[jf] - qy[cand]
-            nu, nv = np.hypot(ux, uy), np.hypot(vx, vy)
-            good = (nu >= 0.5 * wlen) & (nv >= 0.5 * wlen)
-            cosv = np.where(good, (ux * vx + uy * vy) / np.where(good, nu * nv, 1.0), 1.0)
-            ang = np.degrees(np.arccos(np.clip(cosv, -1.0, 1.0)))
+            def turn_at(length: float):
+                ib, jf = chord_end(-1, length), chord_end(1, length)
+                ux, uy = qx[cand] - qx[ib], qy[cand] - qy[ib]
+                vx, vy = qx[jf] - qx[cand], qy[jf] - qy[cand]
+                nu, nv = np.hypot(ux, uy), np.hypot(vx, vy)
+                good = (nu >= 0.5 * length) & (nv >= 0.5 * length)
+                cosv = np.where(good, (ux * vx + uy * vy) / np.where(good, nu * nv, 1.0), 1.0)
+                return np.degrees(np.arccos(np.clip(cosv, -1.0, 1.0))), good, ib, jf, (ux, uy, nu), (vx, vy, nv)
+
+            ang, good, ib, jf, (ux, uy, nu), (vx, vy, nv) = turn_at(wlen)
+            # a weak cusp (branches opening fast) shows its reversal on shorter chords; only
+            # trusted where the pen stops
+            ang2, good2, *_ = turn_at(max(0.7 * wlen, 0.5 * spacing))
+            slow_ang = np.where(good2, np.maximum(ang, ang2), ang)
             turn[cand] = ang
             ok[cand] = good & (ang >= p.cusp_turn_deg)
             # direction in which the path points at the tip: in along u, back out along -v
@@ -321,9 +329,9 @@ def _curve_cps(
             tipdir[cand, 0] = ux / np.where(good, nu, 1.0) - vx / np.where(good, nv, 1.0)
             tipdir[cand, 1] = uy / np.where(good, nu, 1.0) - vy / np.where(good, nv, 1.0)
             tiers = ((p.cusp_turn_mid_deg, p.cusp_speed_mid_ratio), (p.cusp_turn_slow_deg, p.cusp_speed_ratio))
-            for c in np.flatnonzero(good & (ang >= p.cusp_turn_slow_deg) & (ang < p.cusp_turn_deg)):
+            for c in np.flatnonzero(good & (slow_ang >= p.cusp_turn_slow_deg) & (ang < p.cusp_turn_deg)):
                 vmin = speed.window_min(int(math.floor(idx[ib[c]])), int(math.ceil(idx[jf[c]])) + 1)
-                ok[cand[c]] = any(ang[c] >= t and vmin <= r for t, r in tiers)
+                ok[cand[c]] = any(slow_ang[c] >= t and vmin <= r for t, r in tiers)
         if ok.any():
             edges = np.diff(np.concatenate(([0], ok.view(np.int8), [0])))
             for r0, r1 in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)):
@@ -543,7 +551,23 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
     cz = 0.2 * L  # the two branches of a cusp are one part this close to its tip
     co = _Coarse(live, L, p)
     length = {st.k: st.length for st in live}
-    cusp_tip = {st.k: [st.cusp_tips[c] for c in st.cusps] for st in live}
+    cusp_tip = {st.k: [(st.s[c], st.cusp_tips[c]) for c in st.cusps] for st in live}
+
+    def cusp_branches(v: np.ndarray, w: np.ndarray) -> np.ndarray:
+        """Vertex pairs (v, w) of one stroke on the two branches of one of its cusps: the cusp lies
+        between them and the path from v to w goes no farther than to the tip and back."""
+        v = np.asarray(v)
+        w = np.asarray(w)
+        out = np.zeros(np.broadcast(v, w).shape, dtype=bool)
+        n_between = np.zeros(out.shape, dtype=int)
+        for k, tips in cusp_tip.items():
+            for s_c, tip in tips:
+                dv = np.hypot(co.v[v, 0] - tip[0], co.v[v, 1] - tip[1])
+                between = (co.k[v] == k) & (co.k[w] == k) & ((co.s[v] - s_c) * (co.s[w] - s_c) <= 0)
+                n_between += between
+                out |= between & (co.exc[v, w] <= 1.25 * dv + 2 * meet)
+        out &= n_between == 1  # only one cusp on the way
+        return out
     seg_mid = 0.5 * (co.a + co.b)
 
     away = 2.5 * meet  # one stroke meets itself only where the path in between went this far
@@ -558,9 +582,8 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
             v = vertex_at(k, s_val)
         same = co.sk == k
         ok = ~same | (co.exc[v, co.seg_v] > away)
-        for tip in cusp_tip.get(k, ()):
-            if np.hypot(*(co.v[v] - tip)) < cz:
-                ok &= ~(same & (np.hypot(*(seg_mid - tip).T) < cz))
+        if cusp_tip.get(k):
+            ok &= ~cusp_branches(np.full(len(co.seg_v), v), co.seg_v)
         return ok
 
     def visit(k: int, s_val: float) -> tuple[int, int]:
@@ -604,9 +627,7 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
                 s1 = co.s0[ii] + tt * (co.s1[ii] - co.s0[ii])
                 s2 = co.s0[jj] + uu * (co.s1[jj] - co.s0[jj])
                 if k1 == k2:
-                    pt0 = co.a[ii] + tt * (co.b[ii] - co.a[ii])
-                    cz_hit = any(np.hypot(*(pt0 - tip)) < cz for tip in cusp_tip[k1])
-                    if cz_hit:
+                    if cusp_tip.get(k1) and bool(cusp_branches(co.seg_v[ii], co.seg_v[jj])):
                         continue
                 pt = co.a[ii] + tt * (co.b[ii] - co.a[ii])
                 d1 = co.b[ii] - co.a[ii]
@@ -630,7 +651,7 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
                 continue
             dd = np.where(ok, dist[ei], np.inf)
             j = int(np.argmin(dd))
-            if dd[j] < meet:
+            if dd[j] < p.end_meet_frac * L:
                 s_b = co.s0[j] + tpar[ei, j] * (co.s1[j] - co.s0[j])
                 end_hit[(k, which)] = (float(dd[j]), (int(co.sk[j]), float(s_b)), pt)
     # crossings near an end are the end meeting the other part
@@ -716,11 +737,8 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
             dist, tpar = _point_segment(co.v[vi], co.a, co.b)
             same = co.k[vi][:, None] == co.sk[None, :]
             okm = ~same | (co.exc[vi][:, co.seg_v] > away)
-            for k, tips in cusp_tip.items():
-                for tip in tips:
-                    row_near = (co.k[vi] == k) & (np.hypot(*(co.v[vi] - tip).T) < cz)
-                    col_near = (co.sk == k) & (np.hypot(*(seg_mid - tip).T) < cz)
-                    okm &= ~(row_near[:, None] & col_near[None, :])
+            if any(cusp_tip.values()):
+                okm &= ~cusp_branches(vi[:, None], co.seg_v[None, :])
             # a segment next to an end of its stroke is the end's business (T, A)
             okm &= ~(near_any[co.seg_v] & near_any[co.seg_v + 1])[None, :]
             dd = np.where(okm, dist, np.inf)

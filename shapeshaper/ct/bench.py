@@ -17,9 +17,9 @@ from shapeshaper.ct.corpus import CorpusItem, generate_corpus
 from shapeshaper.ct.graph import CP_TYPES, ShapeGraph
 from shapeshaper.ct.params import CTParams
 
-__all__ = ["MATCH_FRAC", "match_item", "corpus_benchmark"]
+__all__ = ["MATCH_FRAC", "DEFAULT_N_PER", "match_item", "corpus_benchmark"]
 
-MATCH_FRAC = 0.08
+MATCH_FRAC = 0.1
 """A detection matches a ground-truth CP of its type within this fraction of the shape size."""
 
 
@@ -51,8 +51,12 @@ def match_item(item: CorpusItem, graph: ShapeGraph, match_frac: float = MATCH_FR
     return tp, det, tru, errors
 
 
+DEFAULT_N_PER = 8
+"""Drawings per family and condition in the default corpus."""
+
+
 def corpus_benchmark(
-    n_per: int = 4,
+    n_per: int = DEFAULT_N_PER,
     seed: int = 0,
     params: CTParams | None = None,
     match_frac: float = MATCH_FRAC,

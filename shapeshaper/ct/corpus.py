@@ -13,9 +13,10 @@ and a noise condition:
   30 fps, 0.2 mm tremor, then rounded to whole pixels (the paper's camera tracks).
 * ``dense``: a predicted brush path: 7500 samples, no noise.
 
-The shapes are chosen so that their critical points are well separated at the analysis'
-tolerances (a bump rises at least a few percent of the size; a cusp really reverses; a wiggle's
-tangent is exactly axis-parallel), which is what "stable under small perturbations" requires.
+The shapes are chosen so that their critical points are unambiguous at the analysis' tolerances:
+a bump rises at least several percent of the size; a cusp really reverses; a wiggle's tangent is
+exactly axis-parallel while other inflections are at least 20 degrees off the axes; parts that
+meet touch within about 1 % of the size and parts that do not meet stay at least 10 % apart.
 Hershey glyphs with hand-derived AVPs are in :mod:`shapeshaper.ct.corpus_hershey`.
 """
 
@@ -362,7 +363,7 @@ def fam_contact(rng):
     gap = rng.uniform(-0.0015, 0.006)
     pc = (1.0 + gap) * _unit(phc)
     tg = _unit(phc + math.pi / 2)
-    l0, l1 = rng.uniform(0.5, 0.9), rng.uniform(0.5, 0.9)
+    l0, l1 = rng.uniform(0.8, 1.2), rng.uniform(0.8, 1.2)  # its ends stay >= 0.28 R off the circle
     line = _segment(pc - l0 * tg, pc + l1 * tg)
     strokes = [arc, line] if rng.random() < 0.5 else [line, arc]
     ka, kl = strokes.index(arc), strokes.index(line)

@@ -48,6 +48,8 @@ class CTParams:
         wiggle_reach_frac: the stationary coordinate must move on by ``wiggle_move_frac`` of ``L``
             on both sides within this arc length (fraction of ``L``), the same way.
         meet_frac: two parts of the drawing meet (T, A, Co, P) when closer than this fraction of ``L``.
+        end_meet_frac: an end point meets another part (T, A) when closer than this fraction of
+            ``L`` (an end is a single noisy sample, so it gets a wider margin).
         nonlocal_frac: two points of one stroke can meet only when this far apart along the arc.
         contact_angle_deg: two parts meeting at less than this angle touch (Co) rather than cross (X).
         dot_frac: a stroke whose extent is below this fraction of ``L`` is a dot (D).
@@ -58,14 +60,14 @@ class CTParams:
     smooth_frac: float = 0.012
     smooth_spacing: float = 0.6
     prominence_frac: float = 0.04
-    plateau_frac: float = 0.008
+    plateau_frac: float = 0.015
     end_zone_frac: float = 0.04
-    cusp_turn_deg: float = 150.0
+    cusp_turn_deg: float = 142.0
     cusp_turn_slow_deg: float = 100.0
     cusp_speed_ratio: float = 0.35
-    cusp_turn_mid_deg: float = 138.0
+    cusp_turn_mid_deg: float = 128.0
     cusp_prefilter_deg: float = 75.0
-    cusp_speed_mid_ratio: float = 0.6
+    cusp_speed_mid_ratio: float = 0.45
     cusp_window_frac: float = 0.03
     cusp_smooth_frac: float = 0.004
     cusp_merge_frac: float = 0.04
@@ -77,6 +79,7 @@ class CTParams:
     wiggle_move_frac: float = 0.02
     wiggle_end_frac: float = 0.15
     meet_frac: float = 0.03
+    end_meet_frac: float = 0.05
     nonlocal_frac: float = 0.15
     contact_angle_deg: float = 25.0
     dot_frac: float = 0.15
