@@ -51,7 +51,7 @@ def match_item(item: CorpusItem, graph: ShapeGraph, match_frac: float = MATCH_FR
     return tp, det, tru, errors
 
 
-DEFAULT_N_PER = 8
+DEFAULT_N_PER = 16
 """Drawings per family and condition in the default corpus."""
 
 
