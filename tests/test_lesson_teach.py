@@ -28,9 +28,16 @@ def test_teach_bump_then_reuse(home):
     assert b.mental_simulations < a.mental_simulations
 
 
-def test_execution_not_available_yet(home):
-    with pytest.raises(UserError, match="mental"):
-        teach("line", home=home)
+def test_lesson_draws_for_real(home):
+    """The full loop on a line: ink on the paper, scored by its AMP and by the eyes."""
+    s = teach("line", home=home, learn_cfg=FAST)
+    assert s.real is not None and not s.mental_only
+    j = s.to_json()
+    assert j["ink_strokes"] == 1
+    assert j["ink_score"] >= 0.86 and j["visual_score"] >= 0.86
+    assert j["amp_ink"] == ["E", "E"]
+    assert j["planarity_mm"] <= 2.0
+    assert j["longest_gap_mm"] is not None
 
 
 def test_bad_shape_is_a_user_error(home):

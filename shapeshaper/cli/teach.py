@@ -25,23 +25,35 @@ def register(app: typer.Typer) -> None:
         home: Optional[Path] = typer.Option(None, "--home", help="Home folder (calibration, long-term memory)."),
         as_json: bool = typer.Option(False, "--json", help="Print the lesson summary as JSON."),
         mental_only: bool = typer.Option(False, "--mental-only", help="Stop after learning in mental space."),
+        out: Optional[Path] = typer.Option(None, "--out", help="Folder for the ink PNG, ink.json, the eyes' "
+                                           "views, the demonstration videos and summary.json."),
     ) -> None:
-        """Teach the robot a shape: demonstration, perception, learning (and, soon, drawing)."""
+        """Teach the robot a shape: it watches the teacher, learns in mental space, and draws it."""
         from shapeshaper.lesson.teach import teach
 
         given = [o for o in (shape, text, shape_file) if o is not None]
         if len(given) != 1:
             raise UserError("give exactly one of --shape, --text, --shape-file")
-        if not mental_only:
-            # EXECUTION: the lead replaces this when execution exists.
-            raise UserError("execution on the simulated robot is not available yet: use --mental-only")
+        if out is not None:
+            try:
+                out.mkdir(parents=True, exist_ok=True)
+            except OSError as exc:
+                raise UserError(f"cannot create output folder {out}: {exc.strerror}") from exc
 
         def progress(line: str) -> None:
             print(f"teach: {line}", file=sys.stderr, flush=True)
 
         summary = teach(shape, text=text, shape_file=shape_file, home=home, seed=seed, scale=scale,
-                        mental_only=True, progress=progress)
+                        mental_only=mental_only, progress=progress)
+        outputs = {}
+        if out is not None:
+            from shapeshaper.lesson.teach import write_outputs
+
+            outputs = write_outputs(summary, out)
+        folder = out
         out = summary.to_json()
+        if outputs:
+            out["outputs"] = outputs
         if as_json:
             typer.echo(json.dumps(out))
             return
@@ -53,3 +65,12 @@ def register(app: typer.Typer) -> None:
         typer.echo(f"best mental score {out['best_mental_score']:.3f}, {out['mental_simulations']} mental simulations, "
                    f"{out['pen_up_down']} pen-up/down, {out['wall_s']:.1f} s; memory {out['memory']['path']} "
                    f"({out['memory']['entries_after']} associations)")
+        if "ink_score" in out:
+            vs = "n/a" if out["visual_score"] is None else f"{out['visual_score']:.3f}"
+            typer.echo(f"drawn: ink score {out['ink_score']:.3f}, seen by the eyes {vs}; Frechet "
+                       f"{out['frechet_mm']} mm, planarity {out['planarity_mm']} mm, {out['ink_strokes']} ink "
+                       f"stroke(s), {out['robot_time_s']} s of robot time")
+            for c in out["corrections"]:
+                typer.echo(f"  correction: {c}")
+        if folder is not None:
+            typer.echo(f"wrote {folder}")

@@ -1,11 +1,10 @@
-"""A lesson: watch the teacher, then learn to draw the shape in mental space (Fig. 1).
+"""A lesson, the whole loop of the paper's Fig. 1: watch the teacher, learn, draw for real.
 
 observe the demonstration (both eyes render it, the room at its home pose) -> calibration (cached
 under the home folder) -> AVPs and the CMG -> learning with long-term memory (multi-resolution
-search, FIFO composition, pen-up / pen-down, words; :mod:`shapeshaper.learning`) -> a
-:class:`LessonSummary` and the motor program.
-
-Execution on the simulated robot (and the ink it leaves) comes next: see ``EXECUTION`` below.
+search, FIFO composition, pen-up / pen-down, words; :mod:`shapeshaper.learning`) -> execution of
+the motor program on the actuators, ink, and the robot looking at its own drawing
+(:mod:`shapeshaper.lesson.draw`) -> a :class:`LessonSummary`; :func:`write_outputs` saves it.
 """
 
 from __future__ import annotations
@@ -17,7 +16,7 @@ from typing import Callable
 from shapeshaper import config
 from shapeshaper.errors import UserError
 
-__all__ = ["LessonSummary", "teach", "resolve_shape"]
+__all__ = ["LessonSummary", "teach", "resolve_shape", "write_outputs"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -58,6 +57,8 @@ class LessonSummary:
     motor_program: object = field(repr=False, default=None)
     drawing: object = field(repr=False, default=None)
     observation: object = field(repr=False, default=None)
+    demonstration: object = field(repr=False, default=None)
+    real: object = field(repr=False, default=None)
 
     def to_json(self) -> dict:
         out = {
@@ -77,7 +78,24 @@ class LessonSummary:
         }
         if self.motor_program is not None:
             out["motor_program"] = self.motor_program.to_json()
-        # EXECUTION: the ink fields (drawn strokes, ink score vs the CMG, ...) go here.
+        if self.real is not None:
+            r = self.real
+            m = r.metrics
+            out.update({
+                "ink_score": round(float(r.ink_score), 4),
+                "visual_score": None if r.visual_score is None else round(float(r.visual_score), 4),
+                "amp_ink": list(r.amp_ink_types),
+                "amp_seen": list(r.amp_seen_types),
+                "frechet_mm": _num(m.get("frechet_mm")),
+                "planarity_mm": _num(m.get("planarity_mm")),
+                "planarity_max_mm": _num(m.get("planarity_max_mm")),
+                "coverage": _num(m.get("coverage")),
+                "longest_gap_mm": _num(m.get("longest_gap_mm")),
+                "ink_strokes": int(m.get("ink_strokes", 0)),
+                "attempts": int(r.attempts),
+                "corrections": list(r.corrections),
+                "robot_time_s": round(float(r.execution.duration_s), 3),
+            })
         return out
 
 
@@ -99,6 +117,15 @@ def resolve_shape(shape=None, *, text: str | None = None, shape_file=None):
     return shape_from_file(shape_file)
 
 
+def _num(v):
+    """A JSON-safe rounded float (None for NaN / inf)."""
+    import math
+
+    if v is None or not math.isfinite(float(v)):
+        return None
+    return round(float(v), 4)
+
+
 def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, seed: int = 0, scale: float = 1.0,
           mental_only: bool = False, learn_cfg=None, room=None,
           progress: Callable[[str], None] | None = None) -> LessonSummary:
@@ -111,7 +138,7 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
             :func:`shapeshaper.lesson.home.resolve_home`.
         seed: random seed of the search (same seed, same parameters).
         scale: size factor of the demonstration on the paper.
-        mental_only: stop after learning (no execution). Execution is not available yet.
+        mental_only: stop after learning (no execution on the robot, no ink).
         learn_cfg: a :class:`~shapeshaper.learning.LearnConfig` (its search seed is replaced by
             ``seed``).
         room: a :class:`~shapeshaper.world.room.DrawingRoom` to reuse.
@@ -124,9 +151,6 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     from shapeshaper.motor import BodyModel
     from shapeshaper.shapes import check_scale
 
-    if not mental_only:
-        # EXECUTION: the lead replaces this with running the motor program on the robot.
-        raise UserError("execution on the simulated robot is not available yet: use mental_only=True (--mental-only)")
     say = progress or (lambda s: None)
     t_all = time.perf_counter()
     sh = resolve_shape(shape, text=text, shape_file=shape_file)
@@ -168,10 +192,82 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     mem = {"path": str(memory.path), "entries_before": n_before, "entries_after": len(memory),
            "associations_added": int(drawing.memory_added),
            "recalled_targets": int(sum(1 for s in drawing.strokes for r in s.recalled if r))}
+    _check_reach(drawing.program, cmg)
+    real = None
+    if not mental_only:
+        from shapeshaper.lesson.draw import draw
+
+        t = time.perf_counter()
+        real = draw(room, drawing.program, cmg, demo.placement, sh.trace, calib, mental_score=drawing.score,
+                    log=say)
+        timings["drawing_s"] = time.perf_counter() - t
+        seen = "n/a" if real.visual_score is None else f"{real.visual_score:.3f}"
+        say(f"drew it: ink score {real.ink_score:.3f}, as seen by the eyes {seen}"
+            + (f" after {len(real.corrections)} correction(s)" if real.corrections else ""))
     summary = LessonSummary(
         shape=sh.name, avp=cmg.types, eyes_agree=obs.eyes_agree, mental_simulations=drawing.n_sims,
         best_mental_score=drawing.score, strokes=strokes, pen_up_down=drawing.program.n_pen_up_down, memory=mem,
         timings=timings, wall_s=time.perf_counter() - t_all, seed=int(seed), scale=float(scale),
-        mental_only=True, motor_program=drawing.program, drawing=drawing, observation=obs)
-    # EXECUTION: run ``drawing.program`` (q, t, pen_down) on the robot here and add the ink fields.
+        mental_only=bool(mental_only), motor_program=drawing.program, drawing=drawing, observation=obs,
+        demonstration=demo, real=real)
     return summary
+
+
+REACH_TOL_M = 0.005
+"""A CMG critical point farther than this from the learned tip path counts as out of reach, m."""
+
+
+def _check_reach(program, cmg) -> None:
+    """Refuse a shape whose critical points the arm's learned path cannot reach (UserError)."""
+    import numpy as np
+
+    path = program.p_tip_world[program.pen_down] if program.pen_down.any() else program.p_tip_world
+    for cp in cmg.critical_points:
+        d = np.linalg.norm(cmg.plane.to_mm(path) - cmg.plane.to_mm(cp.pos[None])[0], axis=1).min() / 1000.0
+        if d > REACH_TOL_M:
+            raise UserError(f"the arm cannot reach the shape: its {cp.type} point at "
+                            f"({cp.pos[0]:.3f}, {cp.pos[2]:.3f}) m is {d * 1000:.0f} mm from the closest "
+                            "reachable path; draw it smaller (--scale) or nearer the drawing area's centre")
+
+
+def write_outputs(summary: LessonSummary, out) -> dict:
+    """Save a lesson in folder ``out``: the inked paper (``ink.png``), the ink as a trace file in the
+    shape's own mm (``ink.json``, through the placement), the eyes' views of the drawing, the
+    demonstration videos and ``summary.json``. Returns {name: path}."""
+    from pathlib import Path
+
+    import cv2
+    import numpy as np
+
+    from shapeshaper.cli.demo import write_video
+    from shapeshaper.lesson.draw import ink_trace_mm
+    from shapeshaper.lesson.home import atomic_write_json
+    from shapeshaper.shapes.trace import Trace
+    from shapeshaper.shapes.trace_io import save_trace
+
+    out = Path(out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UserError(f"cannot create output folder {out}: {exc.strerror}") from exc
+    paths: dict = {}
+    demo = summary.demonstration
+    if demo is not None:
+        for eye, frames in (("left", demo.frames_left), ("right", demo.frames_right)):
+            paths[f"demo_{eye}"] = str(write_video(out / f"demo_{eye}_eye.mp4", frames, demo.rate_hz))
+    real = summary.real
+    if real is not None:
+        paths["ink_png"] = str(real.ink.save_png(out / "ink.png"))
+        strokes = [s for s in ink_trace_mm(real.ink_strokes_world, demo.placement) if len(s) >= 2]
+        if strokes:
+            save_trace(Trace(tuple(strokes), units="mm", name=f"{summary.shape} (ink)"), out / "ink.json")
+            paths["ink_json"] = str(out / "ink.json")
+        if real.left is not None:
+            img = cv2.cvtColor(np.hstack([real.left, real.right]), cv2.COLOR_RGB2BGR)
+            cv2.imwrite(str(out / "seen.png"), img)
+            paths["seen_png"] = str(out / "seen.png")
+    doc = summary.to_json()
+    doc["outputs"] = {**paths, "summary": str(out / "summary.json")}
+    atomic_write_json(out / "summary.json", doc)
+    paths["summary"] = str(out / "summary.json")
+    return paths

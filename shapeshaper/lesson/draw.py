@@ -1,0 +1,243 @@
+"""Drawing for real: execute the learned motor program, ink the paper, look at it, score it.
+
+The motor program (:class:`~shapeshaper.learning.MotorProgram`) drives the position actuators
+(:func:`shapeshaper.world.execute`, 100 Hz, commands and encoders only); every physics step the
+brush-paper contact leaves ink (:class:`shapeshaper.world.Ink`). Then the robot lifts the brush,
+moves it out of sight and looks at the paper with both eyes (:func:`shapeshaper.vision.see_ink`).
+
+Scores:
+
+- ``ink_score``: the AMP of the ink (catastrophe-theory analysis in the paper plane, mm) against
+  the CMG (Eq. 7) — what the paper would score had it seen the real drawing;
+- ``visual_score``: the same for the ink *as the eyes see it* (beyond the paper, which scored only
+  the forward model's prediction);
+- evaluation against the demonstration as placed on the paper (simulator truth, never used by
+  the robot): discrete Fréchet distance, coverage and gaps of the ink, and planarity (the tip's
+  distance from the paper while drawing).
+
+Correction (beyond the paper): when the drawing the eyes see falls short of ``S_TG`` while the
+mental one did not, the robot compares what it sees with what it imagined and re-plans once or
+twice: where its imagined pen-down path left no ink it presses deeper (a press-depth correction
+applied through its internal model's Jacobian), and where the ink strayed from the imagined path
+it draws slower. What it did is reported.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from shapeshaper import config
+from shapeshaper.ct import analyze, score
+
+__all__ = ["DrawingResult", "draw", "draw_once", "ink_trace_mm"]
+
+PRESS_STEP_M = 0.0015
+"""Extra press depth per correction, m."""
+SLOW_FACTOR = 0.7
+"""Speed factor per timing correction."""
+MAX_CORRECTIONS = 2
+
+
+@dataclass(frozen=True, eq=False)
+class DrawingResult:
+    """A real drawing and its scores.
+
+    Attributes:
+        ink: the :class:`~shapeshaper.world.Ink` on the paper (strokes, texture, PNG).
+        ink_strokes_world: ink strokes in the world, m.
+        ink_score: Eq. 7 of the ink's AMP against the CMG.
+        visual_score: Eq. 7 of the ink as seen by the eyes against the CMG (None if not looked).
+        amp_ink_types, amp_seen_types: the CP types of those AMPs.
+        seen_strokes_world: the ink as reconstructed from the eyes, m.
+        metrics: evaluation against the placed demonstration (simulator truth): ``frechet_mm``
+            (largest over strokes), ``coverage``, ``longest_gap_mm``, ``planarity_mm`` (RMS
+            distance of the tip from the paper while drawing), ``planarity_max_mm``.
+        execution: the last :class:`~shapeshaper.world.Execution`.
+        corrections: what the robot changed between attempts (empty: drawn once).
+        attempts: drawings made (1 + corrections).
+        seconds: wall time, s.
+        left, right: the eyes' images of the inked paper (None if not looked).
+    """
+
+    ink: object
+    ink_strokes_world: tuple[np.ndarray, ...]
+    ink_score: float
+    visual_score: float | None
+    amp_ink_types: tuple[str, ...]
+    amp_seen_types: tuple[str, ...]
+    seen_strokes_world: tuple[np.ndarray, ...]
+    metrics: dict
+    execution: object
+    corrections: tuple[str, ...] = ()
+    attempts: int = 1
+    seconds: float = 0.0
+    left: np.ndarray | None = field(default=None, repr=False)
+    right: np.ndarray | None = field(default=None, repr=False)
+
+
+def _amp(strokes_world, plane) -> tuple:
+    strokes = [plane.to_mm(s) for s in strokes_world if len(s) >= 2]
+    if not strokes:
+        return None
+    return analyze(strokes, y_up=True, units="mm")
+
+
+def _score(cmg, strokes_world) -> tuple[float, tuple[str, ...]]:
+    amp = _amp(strokes_world, cmg.plane)
+    if amp is None:
+        return -float(len(cmg.critical_points)), ()
+    return float(score(cmg.graph_mm(), amp)), amp.types
+
+
+def ink_trace_mm(strokes_world, placement) -> list[np.ndarray]:
+    """Ink strokes (world m) mapped back through the placement, so that they overlay the shape as
+    given: world (X, y, Z) -> ((X - cx)·1000/s, (Z - cz)·1000/s)."""
+    return [placement.to_trace_mm(s) for s in strokes_world]
+
+
+def _evaluate(room, execution, ink_world, placement, shape_trace) -> dict:
+    """Metrics against the demonstration as placed on the paper (simulator truth)."""
+    from shapeshaper.metrics import coverage, frechet_distance, ink_gaps
+
+    ref = [placement.to_world(s)[:, [0, 2]] * 1000.0 for s in shape_trace.strokes]
+    ink = [s[:, [0, 2]] * 1000.0 for s in ink_world if len(s) >= 2]
+    out: dict = {"ink_strokes": len(ink), "demo_strokes": len(ref)}
+    if ink:
+        fr = []
+        for r in ref:  # each demonstrated stroke against the ink stroke nearest to it
+            if len(r) < 2:
+                continue
+            d = [np.mean(np.min(np.linalg.norm(r[:, None] - s[None, ::4], axis=2), axis=1)) for s in ink]
+            fr.append(frechet_distance(r, ink[int(np.argmin(d))], resample=0.5))
+        out["frechet_mm"] = float(max(fr)) if fr else float("nan")
+        out["coverage"] = float(coverage(ref, ink, 2.0))
+        gaps = ink_gaps(ref, ink, 2.0)
+        out["longest_gap_mm"] = float(gaps.longest)
+    else:
+        out.update({"frechet_mm": float("inf"), "coverage": 0.0, "longest_gap_mm": float("inf")})
+    drawing = execution.drawing() & (execution.contact_force_n > 0.0)
+    if drawing.any():
+        d = (execution.p_tip_world[drawing][:, 1] - placement.y_paper_m) * 1000.0
+        out["planarity_mm"] = float(np.sqrt(np.mean(d**2)))
+        out["planarity_max_mm"] = float(np.max(np.abs(d)))
+    else:
+        out["planarity_mm"] = out["planarity_max_mm"] = float("nan")
+    return out
+
+
+def _look(room, ink, calib, cmg):
+    """Lift, move the brush out of sight, look at the paper with both eyes, see the ink."""
+    from shapeshaper.vision.ink_view import InkViewConfig, lift_pose, look_pose, see_ink
+    from shapeshaper.world.execute import execute
+
+    q = room.joint_readings()
+    lift = lift_pose(room.model, q)
+    look = look_pose(room.model)
+    execute(room, np.vstack([q, lift, look]), np.array([0.0, 0.4, 1.4]), hold_s=0.2)
+    ink.paint()
+    ink.upload(room.renderer)
+    left, right = room.render_pair()
+    cfg = InkViewConfig(plane_y_m=float(cmg.plane.point[1]))
+    seen = see_ink(left, right, calib.left, calib.right, cfg)
+    return seen, left, right
+
+
+def draw_once(room, program, *, speed_factor: float = 1.0, press_extra_m: float = 0.0, on_step=None):
+    """Execute a motor program once on a fresh sheet; returns (execution, ink)."""
+    from shapeshaper.world.execute import execute, sample_times
+    from shapeshaper.world.ink import Ink
+
+    q = program.q
+    if press_extra_m > 0.0:
+        q = _press_deeper(room.model, q, program.pen_down, press_extra_m)
+    t = sample_times(program.p_tip_world, q) / speed_factor
+    room.reset()
+    ink = Ink(room.model)
+    ex = execute(room, q, t, ink=ink, on_step=on_step)
+    return ex, ink
+
+
+def _press_deeper(model, q: np.ndarray, pen_down: np.ndarray, extra_m: float, blend: int = 31) -> np.ndarray:
+    """The joint trajectory with the pen-down samples' tip moved ``extra_m`` further into the
+    paper (+y), through the internal model's Jacobian (damped least squares: the robot's own
+    kinematics), blended in and out over ``blend`` samples so the press does not jump."""
+    from shapeshaper.motor.chain import chain_from_model
+
+    w = np.convolve(np.asarray(pen_down, float), np.ones(blend) / blend, mode="same")
+    idx = np.nonzero(w > 1e-9)[0]
+    q = np.array(q, float)
+    if not len(idx):
+        return q
+    _, J = chain_from_model(model).fk_jacobian(q[idx])
+    dx = np.array([0.0, extra_m, 0.0])
+    for k, i in enumerate(idx):
+        q[i] += w[i] * (J[k].T @ np.linalg.solve(J[k] @ J[k].T + 1e-4 * np.eye(3), dx))
+    return q
+
+
+def draw(room, program, cmg, placement, shape_trace, calib, *, mental_score: float | None = None,
+         look: bool = True, correct: bool = True, on_step=None, log=None) -> DrawingResult:
+    """Draw the learned program for real, look at the ink, score it, correct if needed.
+
+    Args:
+        room: the :class:`~shapeshaper.world.DrawingRoom`.
+        program: the learned motor command set.
+        cmg: the Concrete Motor Goal the drawing is scored against.
+        placement, shape_trace: the demonstration as placed (evaluation only).
+        calib: the eyes' calibration (to see the ink).
+        mental_score: the mental simulation's score (corrections only when it reached S_TG).
+        look: look at the drawing with the eyes (visual score).
+        correct: allow the corrections described in the module docstring.
+        on_step: called after every physics step (e.g. a recording).
+        log: optional ``log(message)`` for progress.
+    """
+    t0 = time.perf_counter()
+    speed, press = 1.0, 0.0
+    corrections: list[str] = []
+    best = None
+    for attempt in range(1 + (MAX_CORRECTIONS if correct else 0)):
+        ex, ink = draw_once(room, program, speed_factor=speed, press_extra_m=press, on_step=on_step)
+        ink_world = tuple(s for s in ink.strokes_world if len(s) >= 2)
+        ink_score, ink_types = _score(cmg, ink_world)
+        seen_world, seen_score, seen_types, left, right = (), None, (), None, None
+        if look:
+            seen, left, right = _look(room, ink, calib, cmg)
+            seen_world = tuple(s for s in seen.strokes_world if len(s) >= 2)
+            seen_score, seen_types = _score(cmg, seen_world)
+        metrics = _evaluate(room, ex, ink_world, placement, shape_trace)
+        result = DrawingResult(ink, ink_world, ink_score, seen_score, ink_types, seen_types, seen_world, metrics,
+                               ex, tuple(corrections), attempt + 1, time.perf_counter() - t0, left, right)
+        judged = seen_score if seen_score is not None else ink_score
+        if best is None or judged > (best.visual_score if best.visual_score is not None else best.ink_score):
+            best = result
+        if not correct or judged >= config.S_TG or (mental_score is not None and mental_score < config.S_TG):
+            break
+        if attempt == MAX_CORRECTIONS:
+            break
+        # what the robot can compare: its imagined pen-down path vs the ink it sees
+        change = _diagnose(program, seen_world if look else ink_world, cmg)
+        if change == "press":
+            press += PRESS_STEP_M
+            corrections.append(f"pressed {press * 1000:.1f} mm deeper: part of the imagined path left no ink")
+        else:
+            speed *= SLOW_FACTOR
+            corrections.append(f"drew at {speed:.2f}x speed: the ink strayed from the imagined path")
+        if log:
+            log(corrections[-1])
+    return DrawingResult(best.ink, best.ink_strokes_world, best.ink_score, best.visual_score, best.amp_ink_types,
+                         best.amp_seen_types, best.seen_strokes_world, best.metrics, best.execution,
+                         tuple(corrections), len(corrections) + 1, time.perf_counter() - t0, best.left, best.right)
+
+
+def _diagnose(program, ink_world, cmg) -> str:
+    """``"press"`` if much of the imagined pen-down path has no ink within 2 mm, else ``"slow"``."""
+    planned = program.p_tip_world[program.pen_down]
+    if not len(planned) or not ink_world:
+        return "press"
+    pm = cmg.plane.to_mm(planned)[::10]
+    ink = np.concatenate([cmg.plane.to_mm(s) for s in ink_world])
+    d = np.min(np.linalg.norm(pm[:, None] - ink[None, ::3], axis=2), axis=1)
+    return "press" if np.mean(d > 2.0) > 0.05 else "slow"
