@@ -440,6 +440,9 @@ class _Coarse:
 
     def __init__(self, strokes: list[_Stroke], L: float, p: CTParams):
         pts, ss, ks, ri = [], [], [], []
+        self.first: dict[int, int] = {}
+        self.last: dict[int, int] = {}
+        n = 0
         for st in strokes:
             m = len(st.q)
             stride = max(1, int(round((L / p.coarse_resolution) / (st.s[1] - st.s[0])))) if m > 1 else 1
@@ -450,10 +453,12 @@ class _Coarse:
             ss.append(st.s[sel])
             ks.append(np.full(len(sel), st.k))
             ri.append(sel)
-        self.v = np.concatenate(pts)
-        self.s = np.concatenate(ss)
-        self.k = np.concatenate(ks)
-        self.ri = np.concatenate(ri)
+            self.first[st.k], self.last[st.k] = n, n + len(sel) - 1
+            n += len(sel)
+        self.v = np.concatenate(pts) if len(pts) > 1 else pts[0]
+        self.s = np.concatenate(ss) if len(ss) > 1 else ss[0]
+        self.k = np.concatenate(ks) if len(ks) > 1 else ks[0]
+        self.ri = np.concatenate(ri) if len(ri) > 1 else ri[0]
         seg = np.flatnonzero(self.k[1:] == self.k[:-1])
         self.seg_v = seg
         self.a = self.v[seg]
@@ -462,16 +467,22 @@ class _Coarse:
         self.s0 = self.s[seg]
         self.s1 = self.s[seg + 1]
         # excursion[v, w]: farthest the path between vertices v and w of one stroke goes from v
-        nv = len(self.v)
-        vx, vy = self.v[:, 0], self.v[:, 1]
-        d = np.hypot(vx[:, None] - vx[None, :], vy[:, None] - vy[None, :])
-        d = np.where(self.k[:, None] == self.k[None, :], d, 0.0)
-        fwd = np.maximum.accumulate(np.triu(d), axis=1)
-        bwd = np.maximum.accumulate(np.tril(d)[:, ::-1], axis=1)[:, ::-1]
-        ar = np.arange(nv)
-        self.exc = np.where(ar[None, :] >= ar[:, None], fwd, bwd)
-        self.first = {int(k): int(np.flatnonzero(self.k == k)[0]) for k in np.unique(self.k)}
-        self.last = {int(k): int(np.flatnonzero(self.k == k)[-1]) for k in np.unique(self.k)}
+        # (block diagonal: zero between strokes, where it is never used)
+        self.exc = np.zeros((n, n))
+        for k in self.first:
+            a0, a1 = self.first[k], self.last[k] + 1
+            vx, vy = self.v[a0:a1, 0], self.v[a0:a1, 1]
+            dx = vx[:, None] - vx[None, :]
+            dy = vy[:, None] - vy[None, :]
+            d = np.sqrt(dx * dx + dy * dy)
+            up = np.triu(d)
+            np.maximum.accumulate(up, axis=1, out=up)
+            lo = np.ascontiguousarray(np.tril(d)[:, ::-1])
+            np.maximum.accumulate(lo, axis=1, out=lo)
+            blk = up
+            low = np.tril_indices(a1 - a0, -1)
+            blk[low] = lo[:, ::-1][low]
+            self.exc[a0:a1, a0:a1] = blk
 
 
 def _nearest_sample(st: _Stroke, i: int, pos: np.ndarray, tipdir: np.ndarray | None = None) -> int:

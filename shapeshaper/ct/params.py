@@ -83,7 +83,7 @@ class CTParams:
     nonlocal_frac: float = 0.15
     contact_angle_deg: float = 25.0
     dot_frac: float = 0.15
-    coarse_resolution: int = 80
+    coarse_resolution: int = 60
 
 
 DEFAULT_PARAMS = CTParams()

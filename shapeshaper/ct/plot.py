@@ -91,6 +91,9 @@ def save_avp_png(path: str | os.PathLike, strokes, graph: ShapeGraph, **kw) -> P
     try:
         with os.fdopen(fd, "wb") as fh:
             fh.write(buf.tobytes())
+        _umask = os.umask(0)
+        os.umask(_umask)
+        os.chmod(tmp, 0o666 & ~_umask)  # mkstemp makes it private; a saved file is an ordinary file
         os.replace(tmp, p)
     except BaseException:
         try:

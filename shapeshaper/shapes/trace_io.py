@@ -159,6 +159,9 @@ def save_trace(trace: Trace, path: str | os.PathLike, *, indent: int | None = No
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(text)
             fh.write("\n")
+        _umask = os.umask(0)
+        os.umask(_umask)
+        os.chmod(tmp, 0o666 & ~_umask)  # mkstemp makes it private; a saved file is an ordinary file
         os.replace(tmp, p)
     except BaseException:
         try:
