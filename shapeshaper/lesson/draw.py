@@ -98,13 +98,35 @@ def ink_trace_mm(strokes_world, placement) -> list[np.ndarray]:
     return [placement.to_trace_mm(s) for s in strokes_world]
 
 
-def _evaluate(room, execution, ink_world, placement, shape_trace) -> dict:
-    """Metrics against the demonstration as placed on the paper (simulator truth)."""
+COVERAGE_TOL_MM = 3.0
+"""A point of the demonstration counts as drawn when ink lies within this distance, mm."""
+GAP_TOL_MM = 1.5
+"""A stretch of the planned pen-down path with no ink within this distance is a gap, mm."""
+
+
+def _planned_strokes_mm(program) -> list[np.ndarray]:
+    """The imagined pen-down path, one polyline per pen-down run, world x-z in mm."""
+    down = np.asarray(program.pen_down, bool)
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], down.astype(int), [0]])))
+    return [program.p_tip_world[a:b][:, [0, 2]] * 1000.0 for a, b in zip(edges[::2], edges[1::2]) if b - a >= 2]
+
+
+def _evaluate(room, execution, ink_world, placement, shape_trace, program=None) -> dict:
+    """Metrics of a real drawing.
+
+    Against the demonstration as placed on the paper (simulator truth, evaluation only):
+    ``frechet_mm`` (largest over the demonstrated strokes, each against its nearest ink stroke),
+    ``coverage`` (fraction of the demonstration with ink within 3 mm), ``planarity_mm`` (RMS of the
+    tip's distance from the paper while drawing). Of the execution: ``longest_gap_mm``, the longest
+    stretch of the robot's own planned pen-down path with no ink within 1.5 mm (the brush lost the
+    paper), and ``ink_vs_plan_frechet_mm``.
+    """
     from shapeshaper.metrics import coverage, frechet_distance, ink_gaps
 
     ref = [placement.to_world(s)[:, [0, 2]] * 1000.0 for s in shape_trace.strokes]
     ink = [s[:, [0, 2]] * 1000.0 for s in ink_world if len(s) >= 2]
     out: dict = {"ink_strokes": len(ink), "demo_strokes": len(ref)}
+    planned = _planned_strokes_mm(program) if program is not None else []
     if ink:
         fr = []
         for r in ref:  # each demonstrated stroke against the ink stroke nearest to it
@@ -113,9 +135,12 @@ def _evaluate(room, execution, ink_world, placement, shape_trace) -> dict:
             d = [np.mean(np.min(np.linalg.norm(r[:, None] - s[None, ::4], axis=2), axis=1)) for s in ink]
             fr.append(frechet_distance(r, ink[int(np.argmin(d))], resample=0.5))
         out["frechet_mm"] = float(max(fr)) if fr else float("nan")
-        out["coverage"] = float(coverage(ref, ink, 2.0))
-        gaps = ink_gaps(ref, ink, 2.0)
-        out["longest_gap_mm"] = float(gaps.longest)
+        out["coverage"] = float(coverage(ref, ink, COVERAGE_TOL_MM))
+        if planned:
+            out["longest_gap_mm"] = float(ink_gaps(planned, ink, GAP_TOL_MM).longest)
+            out["ink_vs_plan_frechet_mm"] = float(max(frechet_distance(p, ink[int(np.argmin(
+                [np.mean(np.min(np.linalg.norm(p[::8, None] - s[None, ::4], axis=2), axis=1)) for s in ink]))],
+                resample=0.5) for p in planned))
     else:
         out.update({"frechet_mm": float("inf"), "coverage": 0.0, "longest_gap_mm": float("inf")})
     drawing = execution.drawing() & (execution.contact_force_n > 0.0)
@@ -207,7 +232,7 @@ def draw(room, program, cmg, placement, shape_trace, calib, *, mental_score: flo
             seen, left, right = _look(room, ink, calib, cmg)
             seen_world = tuple(s for s in seen.strokes_world if len(s) >= 2)
             seen_score, seen_types = _score(cmg, seen_world)
-        metrics = _evaluate(room, ex, ink_world, placement, shape_trace)
+        metrics = _evaluate(room, ex, ink_world, placement, shape_trace, program)
         result = DrawingResult(ink, ink_world, ink_score, seen_score, ink_types, seen_types, seen_world, metrics,
                                ex, tuple(corrections), attempt + 1, time.perf_counter() - t0, left, right)
         judged = seen_score if seen_score is not None else ink_score

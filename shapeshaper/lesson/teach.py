@@ -91,6 +91,7 @@ class LessonSummary:
                 "planarity_max_mm": _num(m.get("planarity_max_mm")),
                 "coverage": _num(m.get("coverage")),
                 "longest_gap_mm": _num(m.get("longest_gap_mm")),
+                "ink_vs_plan_frechet_mm": _num(m.get("ink_vs_plan_frechet_mm")),
                 "ink_strokes": int(m.get("ink_strokes", 0)),
                 "attempts": int(r.attempts),
                 "corrections": list(r.corrections),

@@ -1,0 +1,87 @@
+#!/usr/bin/env python
+"""End-to-end benchmark of `teach` over every built-in shape (issue 7's results table).
+
+For each shape: a fresh long-term memory (calibration cached in a shared home), the whole lesson —
+demonstration, perception, learning, execution on the actuators, ink, the eyes looking at the
+drawing — and its figures: mental simulations and score, ink score (AMP of the ink vs the CMG,
+Eq. 7), visual score (the ink as the eyes see it), and against the demonstration as placed on the
+paper (simulator truth): discrete Fréchet distance, coverage, longest gap, planarity. Then the
+`S` at 100 mm tall, and `teach --shape S` wall times from a cold and a warm home.
+
+Usage: python scripts/bench_teach.py [--shapes S,line,...] [--json FILE]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+
+def row(name, j):
+    return (f"| {name} | {' '.join(j['avp'])} | {j['mental_simulations']} | {j['best_mental_score']:.3f} | "
+            f"{j['ink_score']:.3f} | {j['visual_score'] if j['visual_score'] is None else format(j['visual_score'], '.3f')} | "
+            f"{j['ink_strokes']} | {j['frechet_mm']} | {j['coverage']} | {j['longest_gap_mm']} | {j['planarity_mm']} | "
+            f"{j['wall_s']:.1f} |")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--shapes", default=None)
+    ap.add_argument("--json", default=None)
+    args = ap.parse_args()
+    from shapeshaper.lesson.teach import teach
+    from shapeshaper.shapes import get_shape, list_shapes
+    from shapeshaper.world.room import DrawingRoom
+
+    names = args.shapes.split(",") if args.shapes else [s.name for s in list_shapes()]
+    base = Path(tempfile.mkdtemp(prefix="ss_bench_"))
+    calib_home = base / "calib"
+    results = {}
+    print("| shape | CMG | mental sims | mental S | ink S | visual S | ink strokes | Fréchet mm | coverage | "
+          "longest gap mm | planarity mm | wall s |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    with DrawingRoom() as room:
+        for name in names + ["S@100mm"]:
+            home = base / name.replace("@", "_")
+            home.mkdir()
+            if (calib_home / "calibration.json").exists():
+                shutil.copy(calib_home / "calibration.json", home / "calibration.json")
+            if name == "S@100mm":
+                lo, hi = get_shape("S").trace.bbox()
+                s = teach("S", home=home, room=room, scale=100.0 / float(hi[1] - lo[1]))
+            else:
+                s = teach(name, home=home, room=room)
+            if not (calib_home / "calibration.json").exists():
+                calib_home.mkdir(exist_ok=True)
+                shutil.copy(home / "calibration.json", calib_home / "calibration.json")
+            j = s.to_json()
+            results[name] = j
+            print(row(name, j), flush=True)
+    # wall time of the command itself, cold (empty home, empty mesh/numba caches kept) and warm
+    env = dict(os.environ)
+    cold_home = base / "cold"
+    t = time.perf_counter()
+    subprocess.run([sys.executable, "-m", "shapeshaper", "teach", "--shape", "S", "--home", str(cold_home)],
+                   check=True, env=env, capture_output=True)
+    cold = time.perf_counter() - t
+    t = time.perf_counter()
+    subprocess.run([sys.executable, "-m", "shapeshaper", "teach", "--shape", "S", "--home", str(cold_home)],
+                   check=True, env=env, capture_output=True)
+    warm = time.perf_counter() - t
+    print(f"\nteach --shape S wall time: {cold:.1f} s with an empty home (calibration, learning from "
+          f"scratch), {warm:.1f} s with calibration and memory cached")
+    results["wall_s"] = {"cold_home": cold, "warm_home": warm}
+    if args.json:
+        Path(args.json).write_text(json.dumps(results, indent=1))
+    shutil.rmtree(base, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()
