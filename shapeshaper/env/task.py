@@ -23,7 +23,7 @@
    kept incrementally and equal to it), minus ``stray_weight`` times the length of new ink farther
    than ``stray_mm`` from it (relative to the demonstration's length). At the end, in addition,
    ``score_weight`` times the Eq. 7 score (:func:`shapeshaper.ct.score`) of the ink's critical
-   points against the CMG (:func:`ink_score`).
+   points against the CMG (:func:`ink_score`, the score ``teach`` reports for a real drawing).
 
 **Tip control** (``control="tip"``): the commanded joint targets ``q_c`` move by one step of the
 PMP's admittance-weighted relaxation (Appendix C: ``q' = A J^T F``), solved so that the internal
@@ -137,15 +137,18 @@ class EnvConfig:
             raise UserError(f"max_cps must be >= 1, got {self.max_cps}")
 
 
-def ink_score(cmg, strokes_mm) -> float:
-    """Eq. 7 score of ink strokes (paper mm, y up) against the CMG (its critical points in mm on
-    the estimated paper plane). The score overlaps the initial CPs, so the two frames' origins
-    need not agree. No ink: ``-n`` (no template CP matched)."""
-    template = cmg.graph_mm()
-    strokes = [np.asarray(s, float).reshape(-1, 2) for s in strokes_mm if len(s)]
+def ink_score(cmg, strokes_world) -> float:
+    """Eq. 7 score of the ink against the CMG, as ``teach`` scores a real drawing: the ink strokes
+    (world m, at least 2 points) in the CMG's paper-plane mm, a stroke smaller than a dot
+    collapsed to a dot, catastrophe-theory analysis, then :func:`shapeshaper.ct.score` against the
+    CMG's critical points. No ink: ``-n`` (no template CP matched)."""
+    from shapeshaper.lesson.observe import dot_if_tiny
+
+    strokes = [dot_if_tiny(cmg.plane.to_mm(np.asarray(s, float).reshape(-1, 3)))
+               for s in strokes_world if len(s) >= 2]
     if not strokes:
-        return float(score(template, []))
-    return float(score(template, analyze(strokes, y_up=True, units="mm")))
+        return -float(len(cmg.critical_points))
+    return float(score(cmg.graph_mm(), analyze(strokes, y_up=True, units="mm")))
 
 
 class InkProgress:
@@ -401,9 +404,9 @@ class DrawTask(control.Task):
         }
         obs = self.cfg.observations
         if "avp" in obs:
-            out["demo_cp_type"] = self.lesson.cp_type
-            out["demo_cp_pos"] = self.lesson.cp_pos
-        if "demo_frames" in obs:
+            out["demo_cp_type"] = self.lesson.cp_type.copy()
+            out["demo_cp_pos"] = self.lesson.cp_pos.copy()
+        if "demo_frames" in obs:  # constant over the task: shared read-only arrays, not copied
             out["demo_left"] = self.lesson.frames_left
             out["demo_right"] = self.lesson.frames_right
         if "eyes" in obs:
@@ -430,8 +433,10 @@ class DrawTask(control.Task):
         return float(gained - self.cfg.stray_weight * stray / max(self.progress.length_mm, 1.0))
 
     def final_score(self) -> float:
-        """Eq. 7 score of the ink so far against the CMG."""
-        return ink_score(self.cmg, self.ink.all_strokes())
+        """Eq. 7 score of the ink against the CMG (:func:`ink_score`); closes the stroke being
+        drawn (the drawing is over)."""
+        self.ink.finish()
+        return ink_score(self.cmg, self.ink.strokes_world)
 
     def get_termination(self, physics):
         """0.0 (terminal) once the robot signalled done, else None."""
