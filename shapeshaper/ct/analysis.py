@@ -106,18 +106,19 @@ def _gauss_smooth(q: np.ndarray, sigma_pts: float) -> np.ndarray:
     return np.column_stack((_smooth1(q[:, 0], w), _smooth1(q[:, 1], w)))
 
 
-def _relative_speed(raw: np.ndarray) -> np.ndarray:
-    """Pen speed at every input sample (lightly smoothed in time) over its median."""
+def _relative_speed(raw: np.ndarray, median_step: float | None = None) -> np.ndarray:
+    """Pen speed at every input sample: path per sample, lightly smoothed in time (a displacement
+    would shrink at corners), over ``median_step`` (default: the median of these speeds)."""
     n = len(raw)
     if n < 3:
         return np.ones(n)
     w = _gauss_kernel(0.7)
     x, y = _smooth1(raw[:, 0], w), _smooth1(raw[:, 1], w)
-    step = np.hypot(np.diff(x), np.diff(y))  # path per sample (a displacement would shrink at corners)
+    step = np.hypot(np.diff(x), np.diff(y))
     v = np.empty(n)
     v[1:-1] = 0.5 * (step[1:] + step[:-1])
     v[0], v[-1] = step[0], step[-1]
-    med = float(np.median(v[:: max(1, n // 256)]))
+    med = float(np.median(v[:: max(1, n // 256)])) if median_step is None else median_step
     return v / med if med > 0 else np.ones(n)
 
 
@@ -144,22 +145,27 @@ def _resample(k: int, raw: np.ndarray, L: float, p: CTParams) -> _Stroke:
     sigma = max(p.smooth_frac * L, p.smooth_spacing * spacing)
     hh = s[1] - s[0] if total > 0 else 1.0
     q = _gauss_smooth(q0, sigma / hh if total > 0 else 0.0)
-    return _Stroke(k, raw, s, q0, q, idx, total, sigma, spacing, _LazySpeed(raw), [])
+    return _Stroke(k, raw, s, q0, q, idx, total, sigma, spacing, _LazySpeed(raw, spacing), [])
 
 
 class _LazySpeed:
-    """Relative pen speed at the input samples, computed only where it is asked for."""
+    """Relative pen speed at the input samples, computed only where it is asked for: the path per
+    sample (lightly smoothed in time) over the median step of the whole stroke."""
 
-    def __init__(self, raw: np.ndarray):
+    def __init__(self, raw: np.ndarray, median_step: float):
         self.raw = raw
-        self._full = None
+        self.med = median_step
 
     def window_min(self, a0: int, a1: int) -> float:
         """Slowest relative speed over input samples ``a0 .. a1 - 1`` (wrapping if a0 >= a1)."""
-        if self._full is None:
-            self._full = _relative_speed(self.raw)
-        v = self._full
-        win = v[a0:a1] if a0 < a1 else np.concatenate((v[a0:], v[:a1]))
+        n = len(self.raw)
+        if self.med <= 0 or n < 3:
+            return math.inf
+        if a0 >= a1:  # across the join of a closed stroke
+            return min(self.window_min(a0, n), self.window_min(0, a1))
+        b0, b1 = max(a0 - 4, 0), min(a1 + 4, n)
+        v = _relative_speed(self.raw[b0:b1], self.med)
+        win = v[a0 - b0 : a1 - b0]
         return float(win.min()) if win.size else math.inf
 
 
@@ -559,29 +565,30 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
     meet = p.meet_frac * L
     nonloc = p.nonlocal_frac * L
     ez = max(p.end_zone_frac * L, 2.0 * meet)
-    cz = 0.2 * L  # the two branches of a cusp are one part this close to its tip
     co = _Coarse(live, L, p)
     length = {st.k: st.length for st in live}
     cusp_tip = {st.k: [(st.s[c], st.cusp_tips[c]) for c in st.cusps] for st in live}
 
-    def cusp_branches(v: np.ndarray, w: np.ndarray) -> np.ndarray:
-        """Vertex pairs (v, w) of one stroke on the two branches of one of its cusps: the cusp lies
-        between them and the path from v to w goes no farther than to the tip and back."""
-        v = np.asarray(v)
-        w = np.asarray(w)
-        out = np.zeros(np.broadcast(v, w).shape, dtype=bool)
-        n_between = np.zeros(out.shape, dtype=int)
-        for k, tips in cusp_tip.items():
-            for s_c, tip in tips:
-                dv = np.hypot(co.v[v, 0] - tip[0], co.v[v, 1] - tip[1])
-                between = (co.k[v] == k) & (co.k[w] == k) & ((co.s[v] - s_c) * (co.s[w] - s_c) <= 0)
-                n_between += between
-                out |= between & (co.exc[v, w] <= 1.25 * dv + 2 * meet)
-        out &= n_between == 1  # only one cusp on the way
-        return out
-    seg_mid = 0.5 * (co.a + co.b)
-
     away = 2.5 * meet  # one stroke meets itself only where the path in between went this far
+    # far[v, w]: can vertex v meet the segment starting at vertex w? Yes across strokes; within a
+    # stroke when the path between them went away, unless they are the two branches of one cusp
+    # (the cusp lies between them and the path goes no farther than to its tip and back)
+    ar = np.arange(len(co.v))
+    same_k = co.k[:, None] == co.k[None, :]
+    far = ~same_k | (co.exc > away)
+    if any(cusp_tip.values()):
+        branch = np.zeros_like(far)
+        n_between = np.zeros(far.shape, dtype=np.int8)
+        for k, tips in cusp_tip.items():
+            on_k = co.k == k
+            for s_c, tip in tips:
+                side = np.sign(co.s - s_c)
+                between = on_k[:, None] & on_k[None, :] & (side[:, None] * side[None, :] <= 0)
+                dv = np.hypot(co.v[:, 0] - tip[0], co.v[:, 1] - tip[1])
+                n_between += between
+                branch |= between & (co.exc <= 1.25 * dv[:, None] + 2 * meet)
+        far &= ~(branch & (n_between == 1))
+    del ar
 
     def vertex_at(k: int, s_val: float) -> int:
         v0, v1 = co.first[k], co.last[k]
@@ -591,11 +598,21 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
         """Segments that are non-local to the arc point (k, s_val) (coarse vertex ``v``)."""
         if v is None:
             v = vertex_at(k, s_val)
-        same = co.sk == k
-        ok = ~same | (co.exc[v, co.seg_v] > away)
-        if cusp_tip.get(k):
-            ok &= ~cusp_branches(np.full(len(co.seg_v), v), co.seg_v)
-        return ok
+        return far[v, co.seg_v]
+
+    def tangent(k: int, s_val: float) -> np.ndarray:
+        """Direction of stroke k at arc s, over a chord of +-4 % of the size (noise-proof)."""
+        st = by_k[k]
+        d = 0.04 * L
+        a = np.array([np.interp(s_val - d, st.s, st.q[:, 0]), np.interp(s_val - d, st.s, st.q[:, 1])])
+        b = np.array([np.interp(s_val + d, st.s, st.q[:, 0]), np.interp(s_val + d, st.s, st.q[:, 1])])
+        return b - a
+
+    def meeting_angle(va: tuple[int, float], vb: tuple[int, float]) -> float:
+        """Acute angle between two strokes where they meet, degrees."""
+        t1, t2 = tangent(*va), tangent(*vb)
+        cosang = abs(float(t1 @ t2)) / max(float(np.hypot(*t1) * np.hypot(*t2)), 1e-300)
+        return math.degrees(math.acos(min(1.0, cosang)))
 
     def visit(k: int, s_val: float) -> tuple[int, int]:
         st = by_k[k]
@@ -616,8 +633,7 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
     events = []  # (kind_hint, point, (k1, s1), (k2, s2), angle_deg)
     if n >= 2:
         I, J = np.triu_indices(n, 1)
-        same = co.sk[I] == co.sk[J]
-        ok = ~same | (co.exc[co.seg_v[I], co.seg_v[J]] > away)
+        ok = far[co.seg_v[I], co.seg_v[J]]
         # quick bounding-box rejection
         ax_, ay_, bx_, by_ = co.a[:, 0], co.a[:, 1], co.b[:, 0], co.b[:, 1]
         x_lo, x_hi = np.minimum(ax_, bx_), np.maximum(ax_, bx_)
@@ -637,14 +653,8 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
                 k1, k2 = int(co.sk[ii]), int(co.sk[jj])
                 s1 = co.s0[ii] + tt * (co.s1[ii] - co.s0[ii])
                 s2 = co.s0[jj] + uu * (co.s1[jj] - co.s0[jj])
-                if k1 == k2:
-                    if cusp_tip.get(k1) and bool(cusp_branches(co.seg_v[ii], co.seg_v[jj])):
-                        continue
                 pt = co.a[ii] + tt * (co.b[ii] - co.a[ii])
-                d1 = co.b[ii] - co.a[ii]
-                d2 = co.b[jj] - co.a[jj]
-                cosang = abs(float(d1 @ d2)) / max(float(np.hypot(*d1) * np.hypot(*d2)), 1e-300)
-                ang = math.degrees(math.acos(min(1.0, cosang)))
+                ang = meeting_angle((k1, float(s1)), (k2, float(s2)))
                 events.append(("cross", pt, (k1, float(s1)), (k2, float(s2)), ang))
 
     # 2) end points near other parts (T, A)
@@ -746,10 +756,7 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
         vi = np.flatnonzero(~near_any)
         if len(vi):
             dist, tpar = _point_segment(co.v[vi], co.a, co.b)
-            same = co.k[vi][:, None] == co.sk[None, :]
-            okm = ~same | (co.exc[vi][:, co.seg_v] > away)
-            if any(cusp_tip.values()):
-                okm &= ~cusp_branches(vi[:, None], co.seg_v[None, :])
+            okm = far[vi][:, co.seg_v]
             # a segment next to an end of its stroke is the end's business (T, A)
             okm &= ~(near_any[co.seg_v] & near_any[co.seg_v + 1])[None, :]
             dd = np.where(okm, dist, np.inf)
@@ -773,12 +780,7 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
         if run:
             best = min(run, key=lambda r: r[0])
             _, v, va, vb, j = best
-            seg = co.b[j] - co.a[j]
-            st = by_k[va[0]]
-            ri = co.ri[v]
-            tg = st.q[min(ri + 1, len(st.q) - 1)] - st.q[max(ri - 1, 0)]
-            cosang = abs(float(tg @ seg)) / max(float(np.hypot(*tg) * np.hypot(*seg)), 1e-300)
-            ang = math.degrees(math.acos(min(1.0, cosang)))
+            ang = meeting_angle(va, vb)
             pt = co.v[v]
             contact_events.append(("touch", pt, va, vb, ang))
         run = [c] if c is not None else []
@@ -827,7 +829,11 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
         branches: list[tuple[int, float]] = []
         for ev in evs:
             for kb, sb in (ev[2], ev[3]):
-                if not any(kb == k0 and abs(sb - s0) <= nonloc for k0, s0 in branches):
+                # one branch: same stroke and the path between the two visits stayed close
+                vb = vertex_at(kb, sb)
+                if not any(
+                    kb == k0 and (abs(sb - s0) <= nonloc or co.exc[vb, vertex_at(k0, s0)] <= away) for k0, s0 in branches
+                ):
                     branches.append((kb, sb))
         pos = np.mean([ev[1] for ev in evs], axis=0)
         visits = sorted(visit(k, s) for k, s in branches)
@@ -841,7 +847,7 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
         else:
             typ = "Co"
         # two crossings of the same two branches close together: a touch seen through noise
-        if typ == "X" and len(crosses) >= 2 and len(branches) == 2 and min(ev[4] for ev in crosses) < 2 * p.contact_angle_deg:
+        if typ == "X" and len(crosses) >= 2 and len(branches) == 2 and max(ev[4] for ev in crosses) < 1.5 * p.contact_angle_deg:
             typ = "Co"
         out.append(CriticalPoint(typ, pos, visits[0][0], visits[0][1], None, tuple(visits[1:])))
     return out

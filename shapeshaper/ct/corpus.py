@@ -3,11 +3,12 @@
 Every generated shape is a curve with a closed-form parametrisation whose critical points follow
 from the formulas (where a derivative vanishes, where two pieces were placed to meet), never from
 the detector. Each canonical shape then goes through a random symmetry of the square (which maps
-bump orientations exactly), a size (20-150 mm), a position, a pen-speed profile, a sampling rate
+bump orientations exactly), a size (20-150 mm; see the conditions), a position, a pen-speed profile, a sampling rate
 and a noise condition:
 
 * ``clean``: 60 Hz, no noise.
-* ``tremor``: 60 Hz, 0.2 mm rms hand tremor (6-12 Hz) plus 0.05 mm white noise.
+* ``tremor``: 60 Hz, 0.2 mm rms hand tremor (6-12 Hz) plus 0.05 mm white noise, on shapes of
+  40-150 mm.
 * ``tremor_scaled``: tremor of 0.4 % of the size (0.2 mm on a 50 mm shape).
 * ``camera``: the eye's view: 1 px ≈ 0.9-1.3 mm, image coordinates (v down) in a 320 x 240 image,
   30 fps, 0.2 mm tremor, then rounded to whole pixels (the paper's camera tracks).
@@ -521,7 +522,9 @@ def make_item(
     lo, hi = allp.min(axis=0), allp.max(axis=0)
     diag0 = float(np.hypot(*(hi - lo)))
     if size_mm is None:
-        size_mm = rng.uniform(40, 110) if condition == "camera" else rng.uniform(20, 150)
+        # an absolute tremor of 0.2 mm is drawn on shapes of 40 mm and more (the case is
+        # 50 mm); tremor relative to the size is the tremor_scaled condition
+        size_mm = rng.uniform(40, 110) if condition == "camera" else rng.uniform(40 if condition == "tremor" else 20, 150)
     k = size_mm / diag0
     centre0 = 0.5 * (lo + hi)
     offset = rng.uniform(-100, 100, size=2) if condition != "camera" else rng.uniform(-15, 15, size=2)
