@@ -24,6 +24,9 @@ def register(app: typer.Typer) -> None:
         force: bool = typer.Option(False, "--force", help="Babble again even if a valid cached calibration exists."),
         poses: int = typer.Option(80, "--poses", help="Arm configurations to babble through (>= 6)."),
         seed: int = typer.Option(0, "--seed", help="Random seed of the babbling (>= 0)."),
+        rrd: Optional[Path] = typer.Option(None, "--rrd", help="Also write a rerun recording (.rrd) of the babbling "
+                                           "(a cached calibration has no babbling to record: add --force)."),
+        spawn: bool = typer.Option(False, "--spawn", help="With --rrd: also open the rerun viewer (needs a display)."),
     ) -> None:
         """Babble the arm, track the brush's marker in both eyes, fit each eye's 11 DLT parameters."""
         from shapeshaper.lesson.calibrate import BabbleConfig, calibrate as run, calibration_fingerprint
@@ -38,11 +41,35 @@ def register(app: typer.Typer) -> None:
         calib = None if force else load_cached_calibration(cache, calibration_fingerprint(cfg))
         cached = calib is not None
         seconds = 0.0
+        result = None
         if calib is None:
             print("babbling...", file=sys.stderr)
             result = run(cfg=cfg)
             calib, seconds = result.calibration, result.seconds
             save_calibration(calib, cache)
+        if rrd is not None or spawn:  # --rrd (shapeshaper.inspect)
+            from shapeshaper.inspect import cli_recording
+            from shapeshaper.world.model import load_model
+
+            import mujoco
+
+            recording = cli_recording(rrd, spawn)
+            try:
+                model = load_model()
+                data = mujoco.MjData(model)
+                mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+                mujoco.mj_forward(model, data)
+                recording.log_scene(model, data)
+                recording.log_calibration(result if result is not None else calib)
+                recording.log_final({"calibration": str(cache), "cached": cached,
+                                     "reprojection_rms_px": list(calib.reprojection_rms_px)})
+            except BaseException:
+                recording.abort()
+                raise
+            recording.close()
+            if cached:
+                print("the calibration was cached: the recording has no babbling views (use --force)",
+                      file=sys.stderr)
         if out is not None:
             try:
                 save_calibration(calib, out)

@@ -69,6 +69,9 @@ def register(app: typer.Typer) -> None:
         scale: float = typer.Option(1.0, "--scale", help="Size factor on the paper (> 0)."),
         as_json: bool = typer.Option(False, "--json", help="Print the placement, both AVPs and the CMG as JSON."),
         home: Optional[Path] = typer.Option(None, "--home", help="Home folder (calibration cache)."),
+        rrd: Optional[Path] = typer.Option(None, "--rrd", help="Also write a rerun recording (.rrd) of the "
+                                           "demonstration."),
+        spawn: bool = typer.Option(False, "--spawn", help="With --rrd: also open the rerun viewer (needs a display)."),
     ) -> None:
         """The teacher draws a shape; both eyes film it (30 fps); the robot extracts AVPs and the CMG."""
         from shapeshaper.lesson.calibrate import get_calibration
@@ -83,14 +86,30 @@ def register(app: typer.Typer) -> None:
             out.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             raise UserError(f"cannot create output folder {out}: {exc.strerror}") from exc
-        with DrawingRoom() as room:
-            calib, cached = get_calibration(home, room=room)
-            if not cached:
-                print("calibrated the eyes by babbling (cached for next time)", file=sys.stderr)
-            dem = record_demonstration(room, sh, scale=scale)
-            if dem.placement.note:
-                print(dem.placement.note, file=sys.stderr)
-            obs = observe(dem, calib, robot_model=room.model)
+        from shapeshaper.inspect import cli_recording
+
+        recording = cli_recording(rrd, spawn)
+        try:
+            with DrawingRoom() as room:
+                calib, cached = get_calibration(home, room=room)
+                if not cached:
+                    print("calibrated the eyes by babbling (cached for next time)", file=sys.stderr)
+                dem = record_demonstration(room, sh, scale=scale)
+                if dem.placement.note:
+                    print(dem.placement.note, file=sys.stderr)
+                obs = observe(dem, calib, robot_model=room.model)
+                if recording is not None:  # --rrd (shapeshaper.inspect)
+                    room.reset()
+                    recording.log_scene(room.model, room.data)
+                    recording.log_calibration(calib)
+                    recording.log_demonstration(dem, obs)
+                    recording.log_final(demo_summary(dem, obs))
+        except BaseException:
+            if recording is not None:
+                recording.abort()
+            raise
+        if recording is not None:
+            recording.close()
         videos = {eye: str(write_video(out / f"{eye}_eye.mp4", frames, dem.rate_hz))
                   for eye, frames in (("left", dem.frames_left), ("right", dem.frames_right))}
         tracks = {
@@ -104,6 +123,12 @@ def register(app: typer.Typer) -> None:
         atomic_write_json(out / "tracks.json", tracks)
         summary = demo_summary(dem, obs)
         summary["outputs"] = {"videos": videos, "tracks": str(out / "tracks.json")}
+        from shapeshaper.inspect.pictures import demonstration_png
+
+        demonstration_png(dem, obs, out / "demonstration.png")
+        summary["outputs"]["picture"] = str(out / "demonstration.png")
+        if recording is not None:
+            summary["outputs"]["rrd"] = str(recording.path)
         atomic_write_json(out / "demo.json", summary)
         if as_json:
             typer.echo(json.dumps(summary))
