@@ -129,7 +129,7 @@ def _num(v):
 
 def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, seed: int = 0, scale: float = 1.0,
           mental_only: bool = False, learn_cfg=None, room=None,
-          progress: Callable[[str], None] | None = None) -> LessonSummary:
+          progress: Callable[[str], None] | None = None, on_step: Callable | None = None) -> LessonSummary:
     """Teach the robot a shape: demonstration, perception, learning in mental space.
 
     Args:
@@ -144,6 +144,8 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
             ``seed``).
         room: a :class:`~shapeshaper.world.room.DrawingRoom` to reuse.
         progress: called with one line per stage.
+        on_step: called as ``on_step(room)`` after every physics step of the real drawing (e.g.
+            :meth:`shapeshaper.inspect.LessonRecording.on_step`).
     """
     from shapeshaper.learning import LearnConfig, LongTermMemory, learn_drawing
     from shapeshaper.lesson.calibrate import get_calibration
@@ -200,7 +202,7 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
 
         t = time.perf_counter()
         real = draw(room, drawing.program, cmg, demo.placement, sh.trace, calib, mental_score=drawing.score,
-                    log=say)
+                    log=say, on_step=on_step)
         timings["drawing_s"] = time.perf_counter() - t
         seen = "n/a" if real.visual_score is None else f"{real.visual_score:.3f}"
         say(f"drew it: ink score {real.ink_score:.3f}, as seen by the eyes {seen}"
