@@ -39,6 +39,10 @@ PRESS_STEP_M = 0.0015
 SLOW_FACTOR = 0.7
 """Speed factor per timing correction."""
 MAX_CORRECTIONS = 2
+SLIVER_M = 0.005
+"""A seen piece shorter than this lying on a longer stroke is a skeleton artefact, m."""
+JOIN_M = 0.008
+"""Seen pieces of one planned stroke closer than this end to start are one stroke, m."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -79,7 +83,9 @@ class DrawingResult:
 
 
 def _amp(strokes_world, plane) -> tuple:
-    strokes = [plane.to_mm(s) for s in strokes_world if len(s) >= 2]
+    from shapeshaper.lesson.observe import dot_if_tiny
+
+    strokes = [dot_if_tiny(plane.to_mm(s)) for s in strokes_world if len(s) >= 2]
     if not strokes:
         return None
     return analyze(strokes, y_up=True, units="mm")
@@ -230,7 +236,7 @@ def draw(room, program, cmg, placement, shape_trace, calib, *, mental_score: flo
         seen_world, seen_score, seen_types, left, right = (), None, (), None, None
         if look:
             seen, left, right = _look(room, ink, calib, cmg)
-            seen_world = tuple(s for s in seen.strokes_world if len(s) >= 2)
+            seen_world = _order_like_plan([s for s in seen.strokes_world if len(s) >= 2], program)
             seen_score, seen_types = _score(cmg, seen_world)
         metrics = _evaluate(room, ex, ink_world, placement, shape_trace, program)
         result = DrawingResult(ink, ink_world, ink_score, seen_score, ink_types, seen_types, seen_world, metrics,
@@ -255,6 +261,53 @@ def draw(room, program, cmg, placement, shape_trace, calib, *, mental_score: flo
     return DrawingResult(best.ink, best.ink_strokes_world, best.ink_score, best.visual_score, best.amp_ink_types,
                          best.amp_seen_types, best.seen_strokes_world, best.metrics, best.execution,
                          tuple(corrections), len(corrections) + 1, time.perf_counter() - t0, best.left, best.right)
+
+
+def _order_like_plan(seen_world: list[np.ndarray], program) -> tuple[np.ndarray, ...]:
+    """Give the strokes seen on the paper the order and direction the robot drew them in.
+
+    A picture of ink has no time: the robot knows its own plan, so each seen stroke is matched to
+    the planned pen-down stroke it lies along (mean distance), put in that stroke's place, and
+    turned to start at the end nearer the planned stroke's start.
+    """
+    planned = [p / 1000.0 for p in _planned_strokes_mm(program)]
+    if not planned or not seen_world:
+        return tuple(seen_world)
+    # a sliver of skeleton lying on another stroke (at a junction) is not a stroke of its own
+    def length(s):
+        return float(np.sum(np.linalg.norm(np.diff(s, axis=0), axis=1)))
+
+    kept = []
+    for i, sw in enumerate(seen_world):
+        others = [o for j, o in enumerate(seen_world) if j != i and length(o) > length(sw)]
+        if length(sw) < SLIVER_M and others:
+            pts = np.concatenate(others)
+            if np.min(np.linalg.norm(pts[None, :, :] - sw[:, None, :], axis=2), axis=1).max() < 0.003:
+                continue
+        kept.append(sw)
+    seen_world = kept
+    keyed = []
+    for sw in seen_world:
+        xz = sw[:, [0, 2]]
+        d = [np.mean(np.min(np.linalg.norm(xz[::4, None] - p[None, ::8], axis=2), axis=1)) for p in planned]
+        k = int(np.argmin(d))
+        p = planned[k]
+        # position along the planned stroke of the seen stroke's two ends
+        ia = int(np.argmin(np.linalg.norm(p - xz[0], axis=1)))
+        ib = int(np.argmin(np.linalg.norm(p - xz[-1], axis=1)))
+        if ib < ia:
+            sw, ia = sw[::-1], ib
+        keyed.append((k, ia, sw))
+    keyed.sort(key=lambda t: (t[0], t[1]))
+    # a crossing can cut one drawn stroke in two in the picture: join pieces of the same planned
+    # stroke that follow each other end to start
+    out: list[list] = []
+    for k, _, sw in keyed:
+        if out and out[-1][0] == k and np.linalg.norm(out[-1][1][-1] - sw[0]) < JOIN_M:
+            out[-1][1] = np.vstack([out[-1][1], sw])
+        else:
+            out.append([k, sw])
+    return tuple(sw for _, sw in out)
 
 
 def _diagnose(program, ink_world, cmg) -> str:

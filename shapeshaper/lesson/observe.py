@@ -50,6 +50,7 @@ __all__ = [
     "MotorGoal",
     "Observation",
     "drawing_area",
+    "dot_if_tiny",
     "record_demonstration",
     "observe",
 ]
@@ -325,7 +326,7 @@ def observe(demo: Demonstration, calib: StereoCalibration, *, down_tol_m: float 
     avp_r = analyze(strokes_r, y_up=False, units="px")
     strokes_world = tuple(_onto_paper(reconstruct(calib.left, calib.right, sl, sr), paper)
                           for sl, sr in zip(strokes_l, strokes_r))
-    avp_paper = analyze([_dot_if_tiny(paper.to_mm(sw)) for sw in strokes_world], y_up=True, units="mm")
+    avp_paper = analyze([dot_if_tiny(paper.to_mm(sw)) for sw in strokes_world], y_up=True, units="mm")
     e = paper.basis()
     cps = [MotorGoalPoint(cp.type, paper.point + (np.asarray(cp.pos, float) / 1000.0) @ e, cp.stroke,
                           frames[cp.stroke][0] + int(cp.index), cp.orientation) for cp in avp_paper.points]
@@ -355,7 +356,7 @@ def _bridge(tr: Track, a: int, b: int) -> np.ndarray:
     return uv
 
 
-def _dot_if_tiny(stroke_mm: np.ndarray, dot_mm: float = DOT_MM) -> np.ndarray:
+def dot_if_tiny(stroke_mm: np.ndarray, dot_mm: float = DOT_MM) -> np.ndarray:
     """A stroke whose extent on the paper is below ``dot_mm`` is a dot: its points collapse to their
     mean (the stereo reconstruction knows the metric size; shape analysis alone is scale-free and
     cannot tell a dot drawn alone from a tiny shape)."""

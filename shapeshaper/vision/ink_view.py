@@ -483,12 +483,31 @@ def see_ink(left: np.ndarray, right: np.ndarray, L_left: np.ndarray, L_right: np
                                min_cells=2.0 / cfg.resolution_mm)
     half = int(round(cfg.smooth_mm / cfg.resolution_mm))
     strokes_mm = [_smooth(_cells_to_mm(c, cfg, x0, y1), half) for c in cells]
+    strokes_mm += _dots(mask, cells, cfg, x0, y1)
     hint = np.array([x0, y1]) if start_hint_mm is None else np.asarray(start_hint_mm, float)
     strokes_mm = _order(strokes_mm, hint)
     strokes_world = [np.column_stack([origin[0] + s[:, 0] / 1000.0, np.full(len(s), cfg.plane_y_m),
                                       origin[2] + s[:, 1] / 1000.0]) for s in strokes_mm]
     return SeenInk(strokes_mm, strokes_world, dark, mask, sk, (float(sl.mean()), float(sr.mean())),
                    float(y_seen), float(agreement))
+
+
+def _dots(mask: np.ndarray, cells: list[np.ndarray], cfg: InkViewConfig, x0: float, y1: float) -> list[np.ndarray]:
+    """Blobs of ink that no skeleton polyline passes through (too small to thin into a line): a
+    dot, returned as a two-point stroke at the blob's centroid (mm)."""
+    n, lab, _, cents = cv2.connectedComponentsWithStats(mask.astype(np.uint8), connectivity=8)
+    covered = set()
+    for c in cells:
+        cr = np.rint(np.asarray(c, float)).astype(int).reshape(-1, 2)  # (col, row)
+        covered.update(int(v) for v in lab[cr[:, 1], cr[:, 0]])
+    out = []
+    for k in range(1, n):
+        if k in covered:
+            continue
+        col, row = cents[k]
+        p = _cells_to_mm(np.array([[col, row], [col, row]], float), cfg, x0, y1)
+        out.append(p)
+    return out
 
 
 def _agreement(dl, sl, dr, sr) -> float:
