@@ -30,17 +30,27 @@ def _timing(repeat: int = 7, number: int = 50) -> dict:
     L = A.shape_size([s])
 
     def best(fn) -> float:
+        # CPU time of this process, best of several runs (the machine is shared: wall time is noisier)
         runs = []
         for _ in range(repeat):
-            t0 = time.perf_counter()
+            t0 = time.process_time()
             for _ in range(number):
                 fn()
-            runs.append((time.perf_counter() - t0) / number)
+            runs.append((time.process_time() - t0) / number)
         return 1e3 * min(runs)
 
     total = best(lambda: analyze([s]))
     resample = best(lambda: A._resample(0, s, L, DEFAULT_PARAMS))
-    return {"stroke_samples": 7500, "avp": str(analyze([s])), "total_ms": total, "resampling_ms": resample, "after_resampling_ms": total - resample}
+    short = s[::25]  # the same path decimated to 300 samples: the cost hardly depends on the length
+    total_300 = best(lambda: analyze([short]))
+    return {
+        "stroke_samples": 7500,
+        "avp": str(analyze([s])),
+        "total_ms": total,
+        "resampling_ms": resample,
+        "after_resampling_ms": total - resample,
+        "total_ms_300_samples": total_300,
+    }
 
 
 def main() -> int:
@@ -69,8 +79,8 @@ def main() -> int:
     print(f"| all | | | {100 * o['precision']:.1f} % | {100 * o['recall']:.1f} % |")
     tm = r["timing"]
     print(f"\n7500-sample stroke ({tm['avp']}): {tm['total_ms']:.2f} ms "
-          f"(resampling {tm['resampling_ms']:.2f} ms + analysis {tm['after_resampling_ms']:.2f} ms); "
-          f"corpus mean {r['ms_per_item']:.2f} ms per drawing")
+          f"(resampling {tm['resampling_ms']:.2f} ms + analysis {tm['after_resampling_ms']:.2f} ms; "
+          f"{tm['total_ms_300_samples']:.2f} ms at 300 samples) CPU; corpus mean {r['ms_per_item']:.2f} ms per drawing (wall)")
     if a.failures:
         for f in r["failures"]:
             print(f"  {f['name']}: got {f['got']}, want {f['want']}  {f['errors']}")

@@ -3,34 +3,39 @@
 Input: strokes of 2-D points sampled uniformly in time (a camera track, a trace file, or a predicted
 brush path). Output: a :class:`~shapeshaper.ct.graph.ShapeGraph`.
 
-How each type is found (all lengths are fractions of the shape size ``L``, see
-:class:`~shapeshaper.ct.params.CTParams`):
+How each type is found (all lengths are fractions of the shape size ``L``, the diagonal of the
+bounding box of all strokes, see :class:`~shapeshaper.ct.params.CTParams`; nothing is in pixels):
 
 * Every stroke is resampled uniformly in arc length (which removes the pen's uneven speed and
-  makes a 7500-sample brush path a few hundred points) and smoothed with a Gaussian along the arc
-  whose width scales with ``L`` (and with the input's sample spacing for sparse camera tracks).
-  Positions at which the pen rests collapse to one arc position, mapped back to the middle sample.
-* **B** (Eq. 2): U̇ = 0 with V̇ ≠ 0 means the tangent is vertical and U has an extremum along the
-  arc (likewise for V). Extrema of each coordinate are kept only when they persist: the coordinate
-  must rise and fall by ``prominence_frac`` around them (hysteresis by pairwise cancellation of the
-  least prominent neighbouring extrema, which removes tremor and pixel steps). A B sits at the middle
-  of its plateau; extrema whose plateau reaches a stroke end belong to the end point.
-* **C** (Eq. 4): U̇ = V̇ = 0 together: the path reverses; found as a turn of at least
-  ``cusp_turn_deg`` between chords of ``cusp_window_frac`` (speed-independent: the pen's stop at the
-  tip is a collapsed arc), or as a U and a V extremum at the same place. Bumps at a cusp are part
-  of it.
-* **W** (Eq. 3): U̇ = Ü = 0: an inflection (extremum of the tangent angle, with hysteresis
-  ``wiggle_turn_deg``) whose tangent is within ``wiggle_axis_deg`` of an axis, without a persistent
-  extremum of that coordinate beside it (a wiggle perturbed one way becomes two B, the other way
-  nothing: the tolerances set where the unstable W is still called W).
+  makes a 7500-sample brush path a couple of hundred points) and smoothed along the arc with a
+  Gaussian of ``smooth_frac`` (at least ``smooth_spacing`` input sample steps, for sparse camera
+  tracks). Samples at which the pen rests collapse to one arc position, mapped back to the middle
+  sample. A stroke whose ends meet is analysed periodically.
+* **B** (Eq. 2): U̇ = 0 with V̇ ≠ 0 means U has an extremum along the path (likewise V).
+  Extrema of each coordinate count only when they persist: the coordinate rises and falls by
+  ``prominence_frac`` around them (hysteresis by cancelling the least prominent pairs first, which
+  removes tremor and pixel steps). A B sits at the middle of its plateau (``plateau_frac``);
+  extrema whose plateau reaches a stroke end belong to the end point.
+* **C** (Eq. 4): U̇ = V̇ = 0 together: the path reverses. The turn between two chords of fixed
+  *length* (``cusp_window_frac``, so tremor at a slow tip adds no false turns) is at least
+  ``cusp_turn_deg``; or smaller turns where the pen (nearly) stops (``cusp_turn_slow_deg`` /
+  ``cusp_speed_ratio``, path per sample over its median); or a U and a V extremum at one place.
+  Bumps at a cusp are part of it; the tip's sample is the one farthest along the cusp.
+* **W** (Eq. 3): U̇ = Ü = 0: an inflection (a persistent extremum of the tangent angle at the
+  shape's scale ``wiggle_smooth_frac``) whose tangent (read also as the chord across it) is within
+  ``wiggle_axis_deg`` of an axis, where the stationary coordinate goes on the same way on both
+  sides (``wiggle_move_frac`` within ``wiggle_reach_frac``), the path bends back on both sides, no
+  persistent extremum of that coordinate is beside it and no stroke end is near. A W perturbed one
+  way becomes two B, the other way nothing: the tolerances set where the unstable W is still W.
 * **E**: the ends of a stroke; **D**: a stroke whose extent is below ``dot_frac``.
-* Meetings, found on a coarse polyline (``coarse_resolution``) among parts of the drawing that are
-  non-local (different strokes, or ``nonlocal_frac`` apart along one stroke and not the two branches
-  of one cusp): an end point within ``meet_frac`` of another part's interior is a **T**, of another
-  end point an **A** (a stroke starting where another ends, or a closed stroke); a cusp tip on
-  another part is a **P**; interior crossings are **X**, or **Co** when the two parts meet at less
-  than ``contact_angle_deg`` (or touch without crossing); three or more branches through one point
-  are an **S**.
+* Meetings, on a coarse polyline (``coarse_resolution``), between parts that are non-local: other
+  strokes, or parts of one stroke joined by a path that went at least 2.5 ``meet_frac`` away from
+  them (arc length is no measure: a resting pen's tremor adds arc without moving), and never the
+  two branches of one cusp. An end point within ``end_meet_frac`` of another part's interior is a
+  **T**, of another end point an **A** (a stroke starting where another ends, or a closed stroke);
+  a cusp tip on another part is a **P**; interior crossings are **X**, or **Co** when the two parts
+  meet at less than ``contact_angle_deg`` (angles on chords of 8 % of ``L``) or touch within
+  ``meet_frac`` without crossing; three or more branches through one place are an **S**.
 """
 
 from __future__ import annotations
@@ -155,6 +160,21 @@ class _LazySpeed:
     def __init__(self, raw: np.ndarray, median_step: float):
         self.raw = raw
         self.med = median_step
+
+    def window_mins(self, a0s, a1s) -> list[float]:
+        """:meth:`window_min` for many windows, computing the speed once over all of them."""
+        n = len(self.raw)
+        if not len(a0s):
+            return []
+        if self.med <= 0 or n < 3 or any(a0 >= a1 for a0, a1 in zip(a0s, a1s)):
+            return [self.window_min(a0, a1) for a0, a1 in zip(a0s, a1s)]
+        b0, b1 = max(min(a0s) - 4, 0), min(max(a1s) + 4, n)
+        v = _relative_speed(self.raw[b0:b1], self.med)
+        out = []
+        for a0, a1 in zip(a0s, a1s):
+            win = v[a0 - b0 : a1 - b0]
+            out.append(float(win.min()) if win.size else math.inf)
+        return out
 
     def window_min(self, a0: int, a1: int) -> float:
         """Slowest relative speed over input samples ``a0 .. a1 - 1`` (wrapping if a0 >= a1)."""
@@ -335,8 +355,10 @@ def _curve_cps(
             tipdir[cand, 0] = ux / np.where(good, nu, 1.0) - vx / np.where(good, nv, 1.0)
             tipdir[cand, 1] = uy / np.where(good, nu, 1.0) - vy / np.where(good, nv, 1.0)
             tiers = ((p.cusp_turn_mid_deg, p.cusp_speed_mid_ratio), (p.cusp_turn_slow_deg, p.cusp_speed_ratio))
-            for c in np.flatnonzero(good & (slow_ang >= p.cusp_turn_slow_deg) & (ang < p.cusp_turn_deg)):
-                vmin = speed.window_min(int(math.floor(idx[ib[c]])), int(math.ceil(idx[jf[c]])) + 1)
+            ask = np.flatnonzero(good & (slow_ang >= p.cusp_turn_slow_deg) & (ang < p.cusp_turn_deg))
+            a0s = np.floor(idx[ib[ask]]).astype(int).tolist()
+            a1s = (np.ceil(idx[jf[ask]]).astype(int) + 1).tolist()
+            for c, vmin in zip(ask, speed.window_mins(a0s, a1s)):
                 ok[cand[c]] = any(slow_ang[c] >= t and vmin <= r for t, r in tiers)
         if ok.any():
             edges = np.diff(np.concatenate(([0], ok.view(np.int8), [0])))
@@ -472,23 +494,24 @@ class _Coarse:
         self.sk = self.k[seg]
         self.s0 = self.s[seg]
         self.s1 = self.s[seg + 1]
-        # excursion[v, w]: farthest the path between vertices v and w of one stroke goes from v
-        # (block diagonal: zero between strokes, where it is never used)
+        # d[v, w]: distance between vertices; excursion[v, w]: farthest the path between vertices
+        # v and w of one stroke goes from v (block diagonal: zero between strokes, never used)
+        vx, vy = self.v[:, 0], self.v[:, 1]
+        dx = vx[:, None] - vx[None, :]
+        dy = vy[:, None] - vy[None, :]
+        self.d = np.sqrt(dx * dx + dy * dy)
+        self.seg_len = float(np.hypot(self.b[:, 0] - self.a[:, 0], self.b[:, 1] - self.a[:, 1]).max()) if len(seg) else 0.0
         self.exc = np.zeros((n, n))
         for k in self.first:
             a0, a1 = self.first[k], self.last[k] + 1
-            vx, vy = self.v[a0:a1, 0], self.v[a0:a1, 1]
-            dx = vx[:, None] - vx[None, :]
-            dy = vy[:, None] - vy[None, :]
-            d = np.sqrt(dx * dx + dy * dy)
+            d = self.d[a0:a1, a0:a1]
             up = np.triu(d)
             np.maximum.accumulate(up, axis=1, out=up)
             lo = np.ascontiguousarray(np.tril(d)[:, ::-1])
             np.maximum.accumulate(lo, axis=1, out=lo)
-            blk = up
             low = np.tril_indices(a1 - a0, -1)
-            blk[low] = lo[:, ::-1][low]
-            self.exc[a0:a1, a0:a1] = blk
+            up[low] = lo[:, ::-1][low]
+            self.exc[a0:a1, a0:a1] = up
 
 
 def _nearest_sample(st: _Stroke, i: int, pos: np.ndarray, tipdir: np.ndarray | None = None) -> int:
@@ -628,10 +651,16 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
             return 1
         return -1
 
+    # can any two non-local parts come close at all? (a segment crossing another has a vertex
+    # within a segment length of it) -- most single strokes never do: skip the pairwise work
+    reach_d = max(meet, co.seg_len) * 1.01
+    seg_far = far[:, co.seg_v] if len(co.seg_v) else np.zeros((len(co.v), 0), dtype=bool)
+    close_any = bool(np.any(far & (co.d <= reach_d)))
+
     # 1) segment crossings
     n = len(co.a)
     events = []  # (kind_hint, point, (k1, s1), (k2, s2), angle_deg)
-    if n >= 2:
+    if n >= 2 and close_any:
         I, J = np.triu_indices(n, 1)
         ok = far[co.seg_v[I], co.seg_v[J]]
         # quick bounding-box rejection
@@ -747,7 +776,7 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
 
     # 4) tangential touches without a crossing: interior vertices close to a non-local part
     contacts = []
-    if len(co.a):
+    if len(co.a) and close_any:
         # vertices whose path from an end of their stroke stayed within ez are near that end
         v_first = np.array([co.first[int(k)] for k in co.k])
         v_last = np.array([co.last[int(k)] for k in co.k])
@@ -756,7 +785,7 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
         vi = np.flatnonzero(~near_any)
         if len(vi):
             dist, tpar = _point_segment(co.v[vi], co.a, co.b)
-            okm = far[vi][:, co.seg_v]
+            okm = seg_far[vi]
             # a segment next to an end of its stroke is the end's business (T, A)
             okm &= ~(near_any[co.seg_v] & near_any[co.seg_v + 1])[None, :]
             dd = np.where(okm, dist, np.inf)

@@ -120,22 +120,30 @@ class Edge:
     kind: str = "stroke"
 
 
+_ENDS = ("E", "A", "T", "D")
+
+
+def _visit_keys(points) -> dict[tuple[int, int], tuple]:
+    """Sort key of every (point, visit): (stroke, sample, rank); an end point sorts before an
+    interior CP at the same first sample and after one at the same last sample."""
+    last: dict[int, int] = {}
+    for cp in points:
+        for k, idx in cp.visits:
+            last[k] = max(last.get(k, idx), idx)
+    keys = {}
+    for i, cp in enumerate(points):
+        for j, (k, idx) in enumerate(cp.visits):
+            end = cp.type in _ENDS
+            rank = -1 if (idx == 0 and end) else (1 if (idx == last[k] and end) else 0)
+            keys[(i, j)] = (k, idx, rank)
+    return keys
+
+
 def _edges_from_visits(points: tuple[CriticalPoint, ...]) -> tuple[Edge, ...]:
-    visits = [(v, i) for i, cp in enumerate(points) for v in cp.visits]
-    last = {}
-    for (k, idx), _ in visits:
-        last[k] = max(last.get(k, idx), idx)
-    ends = ("E", "A", "T")
-
-    def key(item):
-        (k, idx), i = item
-        t = points[i].type
-        rank = -1 if (idx == 0 and t in ends) else (1 if (idx == last[k] and t in ends) else 0)
-        return (k, idx, rank, i)
-
-    visits.sort(key=key)
+    keys = _visit_keys(points)
+    visits = sorted(((keys[(i, j)], i, v) for i, cp in enumerate(points) for j, v in enumerate(cp.visits)))
     edges: list[Edge] = []
-    for (v0, i0), (v1, i1) in zip(visits, visits[1:]):
+    for (_, i0, v0), (_, i1, v1) in zip(visits, visits[1:]):
         edges.append(Edge(i0, i1, "stroke" if v0[0] == v1[0] else "pen"))
     return tuple(edges)
 
@@ -162,7 +170,9 @@ class ShapeGraph:
     edges: tuple[Edge, ...] = field(default=None)  # type: ignore[assignment]
 
     def __post_init__(self) -> None:
-        pts = tuple(sorted(self.points, key=lambda cp: (cp.stroke, cp.index)))
+        keys = _visit_keys(self.points)
+        order = sorted(range(len(self.points)), key=lambda i: (keys[(i, 0)], i))
+        pts = tuple(self.points[i] for i in order)
         object.__setattr__(self, "points", pts)
         if self.edges is None:
             object.__setattr__(self, "edges", _edges_from_visits(pts))

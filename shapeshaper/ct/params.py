@@ -50,7 +50,9 @@ class CTParams:
         meet_frac: two parts of the drawing meet (T, A, Co, P) when closer than this fraction of ``L``.
         end_meet_frac: an end point meets another part (T, A) when closer than this fraction of
             ``L`` (an end is a single noisy sample, so it gets a wider margin).
-        nonlocal_frac: two points of one stroke can meet only when this far apart along the arc.
+        nonlocal_frac: two visits of one stroke to a meeting closer than this along the arc are one
+            branch (whether two parts of one stroke can meet at all is decided by the path between
+            them: it must go 2.5 ``meet_frac`` away).
         contact_angle_deg: two parts meeting at less than this angle touch (Co) rather than cross (X).
         dot_frac: a stroke whose extent is below this fraction of ``L`` is a dot (D).
         coarse_resolution: points per ``L`` of the polyline used to find meetings.
