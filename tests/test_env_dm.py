@@ -139,6 +139,20 @@ def test_bad_settings_are_refused(kw, msg):
         _env(**kw)
 
 
+def test_without_the_done_flag_only_the_time_limit_ends_an_episode():
+    e = _env(done_action=False, time_limit_s=0.05)
+    try:
+        assert e.action_spec().shape == (10,)
+        ts = e.reset()
+        steps = 0
+        while not ts.last():
+            ts = e.step(np.ones(10) * e.action_spec().maximum)  # no flag to raise
+            steps += 1
+        assert steps == 5 and ts.discount == 1.0
+    finally:
+        e.close()
+
+
 def test_first_step_of_a_fresh_env_is_first():
     e = _env()
     try:

@@ -6,7 +6,7 @@ linearly interpolated at the control ticks, the servo-lag feed-forward and the e
 then a hold), reading only the environment's ``joint_angles`` observation, and signals done on
 the tick where ``execute`` would stop. Given the same start state it sends the same commands at
 the same ticks as ``execute``, so the ink - and its Eq. 7 score - is the one ``execute`` leaves
-(bit-identical on one machine and MuMoCo version; the tests allow 1e-9).
+(bit-identical on one machine and MuJoCo version; the tests allow 1e-9).
 
 The reference schedule is built with ``execute``'s own helpers so that both stay one algorithm.
 """
@@ -65,7 +65,7 @@ def replay(env, q_traj: np.ndarray, dt_traj, *, servo: ServoCompensation = Servo
     """Reset ``env`` and play the joint trajectory ``q_traj`` through it; returns the ink's score.
 
     Args:
-        env: a :class:`~shapeshaper.env.DrawingEnv` with ``control="joints"``.
+        env: a :class:`~shapeshaper.env.DrawingEnv` with ``control="joints"`` (and the done flag).
         q_traj: (n, 10) joint trajectory (the motor command set), rad.
         dt_traj: robot seconds between samples, or (n,) increasing sample times, s.
         servo, approach_s, approach_speed_rad_s, pen_down_s, pen_down_lift_m, hold_s: as
@@ -76,8 +76,8 @@ def replay(env, q_traj: np.ndarray, dt_traj, *, servo: ServoCompensation = Servo
             than the episode's time limit.
     """
     task = env.task
-    if task.cfg.control != "joints":
-        raise UserError("replay needs an environment with control='joints'")
+    if task.cfg.control != "joints" or not task.cfg.done_action:
+        raise UserError("replay needs an environment with control='joints' and done_action=True")
     q_traj = np.asarray(q_traj, float)
     nq = len(config.DRIVEN_JOINTS)
     if q_traj.ndim != 2 or q_traj.shape[1] != nq or len(q_traj) < 2:

@@ -12,7 +12,7 @@
    task's random state: same seed, same episode) on a fresh sheet of paper. An action is either
    the 10 joint position targets (``control="joints"``) or a brush-tip displacement
    (``control="tip"``) turned into joint targets by the robot's internal model (below), plus a
-   *done* flag (last entry, >= 0.5 ends the episode).
+   *done* flag (last entry, >= 0.5 ends the episode; ``done_action=False`` drops it).
 3. **Observations**: the joint encoders, the brush tip from the robot's forward model (the
    kinematic chain of its own MJCF, never the simulator's site), the robot time, and by option the
    demonstration (its CMG critical points ``"avp"`` and/or both eyes' frames ``"demo_frames"``), the
@@ -36,7 +36,7 @@ steady lag.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import cv2
 import numpy as np
@@ -90,6 +90,9 @@ class EnvConfig:
         score_weight: weight of the final Eq. 7 score.
         home: the robot's home folder (its cached calibration), see
             :func:`shapeshaper.lesson.home.resolve_home`.
+        done_action: the action ends with the done flag (False: no flag, episodes end only at
+            the time limit - e.g. for random exploration, which would otherwise signal done
+            half the time).
     """
 
     shape: object = "line"
@@ -110,6 +113,7 @@ class EnvConfig:
     stray_weight: float = 0.5
     score_weight: float = 1.0
     home: object = None
+    done_action: bool = True
 
     def __post_init__(self) -> None:
         obs = (self.observations,) if isinstance(self.observations, str) else tuple(self.observations)
@@ -208,7 +212,6 @@ class _Lesson:
     cp_pos: np.ndarray
     frames_left: np.ndarray | None = None
     frames_right: np.ndarray | None = None
-    extra: dict = field(default_factory=dict)
 
 
 def _resize(img: np.ndarray, hw: tuple[int, int] | None) -> np.ndarray:
@@ -330,9 +333,9 @@ class DrawTask(control.Task):
         if not np.all(np.isfinite(a)):
             raise UserError("the action contains NaN or infinite values")
         a = np.clip(a, spec.minimum, spec.maximum)
-        self._done_flag = bool(a[-1] >= 0.5)
+        self._done_flag = bool(self.cfg.done_action and a[-1] >= 0.5)
         if self.cfg.control == "joints":
-            self.q_cmd = a[:-1].copy()
+            self.q_cmd = a[:10].copy()
         else:
             self.q_cmd = self.tip_step(self.q_cmd, a[:3])
         room.command(self.q_cmd)
@@ -358,11 +361,12 @@ class DrawTask(control.Task):
     # -- specs ----------------------------------------------------------------------------------
     def action_spec(self, physics) -> specs.BoundedArray:
         if self.cfg.control == "joints":
-            lo = np.concatenate([self.room.ctrl_min, [0.0]])
-            hi = np.concatenate([self.room.ctrl_max, [1.0]])
+            lo, hi = self.room.ctrl_min, self.room.ctrl_max
         else:
             d = float(self.cfg.max_tip_step_m)
-            lo, hi = np.array([-d, -d, -d, 0.0]), np.array([d, d, d, 1.0])
+            lo, hi = np.full(3, -d), np.full(3, d)
+        if self.cfg.done_action:
+            lo, hi = np.concatenate([lo, [0.0]]), np.concatenate([hi, [1.0]])
         return specs.BoundedArray(lo.shape, np.float64, lo, hi, name="action")
 
     def observation_spec(self, physics) -> dict:
