@@ -60,6 +60,16 @@ def test_eye_observations_are_the_eyes_downsampled(env):
     assert not np.array_equal(obs["left_eye"], obs["right_eye"])
 
 
+def test_the_eyes_see_new_ink_on_the_paper(env):
+    ts = env.reset()
+    hold = np.concatenate([env.task.q_cmd, [0.0]])
+    before = env.step(hold).observation["left_eye"].astype(int)
+    env.task.ink.add_stroke(env.task.reference_mm[0])
+    after = env.step(hold).observation["left_eye"].astype(int)
+    assert np.abs(after - before).sum(axis=2).max() > 100  # dark ink on white paper
+    assert ts.observation["left_eye"].shape == (60, 80, 3)
+
+
 def test_ink_raster_shows_ink_where_it_is(env):
     """A stroke put on the paper at paper x in [-40, 40] mm, y = 20 mm appears at raster row
     (150 - 20) / 2 = 65, columns (x + 200) / 2; elsewhere the raster is blank."""

@@ -355,8 +355,8 @@ class DrawTask(control.Task):
 
     def after_step(self, physics) -> None:
         self.step_count += 1
-        if "eyes" in self.cfg.observations:
-            self.ink.upload(self._room_of(physics).renderer)
+        if "eyes" in self.cfg.observations and self.ink.paint():  # new ink: the eyes' copy of the paper
+            self._room_of(physics).renderer.upload_texture(self.ink.tex_id)
 
     # -- specs ----------------------------------------------------------------------------------
     def action_spec(self, physics) -> specs.BoundedArray:
