@@ -27,6 +27,9 @@ def register(app: typer.Typer) -> None:
         mental_only: bool = typer.Option(False, "--mental-only", help="Stop after learning in mental space."),
         out: Optional[Path] = typer.Option(None, "--out", help="Folder for the ink PNG, ink.json, the eyes' "
                                            "views, the demonstration videos and summary.json."),
+        rrd: Optional[Path] = typer.Option(None, "--rrd", help="Also write a rerun recording (.rrd) of the whole "
+                                           "lesson (`rerun FILE` opens it)."),
+        spawn: bool = typer.Option(False, "--spawn", help="With --rrd: also open the rerun viewer (needs a display)."),
     ) -> None:
         """Teach the robot a shape: it watches the teacher, learns in mental space, and draws it."""
         from shapeshaper.lesson.teach import teach
@@ -43,13 +46,33 @@ def register(app: typer.Typer) -> None:
         def progress(line: str) -> None:
             print(f"teach: {line}", file=sys.stderr, flush=True)
 
-        summary = teach(shape, text=text, shape_file=shape_file, home=home, seed=seed, scale=scale,
-                        mental_only=mental_only, progress=progress)
+        # -- inspect (--rrd, --spawn; pictures in --out): shapeshaper.inspect --------------------
+        from shapeshaper.inspect import cli_recording, record_lesson
+
+        recording = cli_recording(rrd, spawn)
+        try:
+            summary = teach(shape, text=text, shape_file=shape_file, home=home, seed=seed, scale=scale,
+                            mental_only=mental_only, progress=progress,
+                            on_step=None if recording is None else recording.on_step)
+            if recording is not None:
+                record_lesson(recording, summary)
+        except BaseException:
+            if recording is not None:
+                recording.abort()
+            raise
+        if recording is not None:
+            recording.close()
+        # -- end inspect ---------------------------------------------------------------------------
         outputs = {}
         if out is not None:
             from shapeshaper.lesson.teach import write_outputs
 
             outputs = write_outputs(summary, out)
+            from shapeshaper.inspect.pictures import lesson_pictures  # inspect: the lesson's pictures
+
+            outputs.update(lesson_pictures(summary, out))
+        if recording is not None:
+            outputs["rrd"] = str(recording.path)
         folder = out
         out = summary.to_json()
         if outputs:

@@ -9,12 +9,22 @@ from shapeshaper.inspect.recording import (
     TIMELINES,
     LessonRecording,
     MentalSnapshot,
+    MentalTap,
     cli_recording,
     default_blueprint,
+    explore_stroke,
+    geom_entity,
     has_display,
     learned_simulations,
     open_recording,
     record_lesson,
+)
+from shapeshaper.inspect.pictures import (
+    demonstration_png,
+    ink_over_demo_png,
+    joints_and_gains_png,
+    lesson_pictures,
+    mental_montage_png,
 )
 
 __all__ = [
@@ -23,10 +33,18 @@ __all__ = [
     "TIMELINES",
     "LessonRecording",
     "MentalSnapshot",
+    "MentalTap",
     "cli_recording",
     "default_blueprint",
+    "explore_stroke",
+    "geom_entity",
     "has_display",
     "learned_simulations",
     "open_recording",
     "record_lesson",
+    "demonstration_png",
+    "ink_over_demo_png",
+    "joints_and_gains_png",
+    "lesson_pictures",
+    "mental_montage_png",
 ]

@@ -27,6 +27,7 @@ __all__ = [
     "mental_montage_png",
     "joints_and_gains_png",
     "ink_over_demo_png",
+    "lesson_pictures",
     "save_png",
     "PALETTE",
 ]
@@ -204,8 +205,8 @@ def _mental_panel(snap, plane, size: int, index_label: str) -> np.ndarray:
     cps = plane.to_mm(np.asarray(snap.p_cp_world)) if snap.p_cp_world is not None else np.zeros((0, 2))
     c, k = _fit([tip, cps] if len(cps) else [tip], size, 34)
     to_px = lambda p: np.column_stack([(p[:, 0] - c[0]) * k + size / 2, size / 2 - (p[:, 1] - c[1]) * k])  # noqa: E731
-    _polyline(img, to_px(virt), (150, 150, 255), 1, dashed=True)
     _polyline(img, to_px(tip), (20, 20, 120), 2)
+    _polyline(img, to_px(virt), (255, 140, 0), 1, dashed=True)  # on top: the tip tracks it closely
     for j, p in enumerate(to_px(cps)):
         _star(img, p, 7, _START_RGB if j == 0 else _TARGET_RGB, 2)
     ok = np.isfinite(snap.score) and snap.score >= config.S_TG
@@ -224,7 +225,7 @@ def _mental_panel(snap, plane, size: int, index_label: str) -> np.ndarray:
 def mental_montage_png(snapshots, plane, path=None, *, cols: int = 4, panel_px: int = 260,
                        title: str = "mental simulations") -> np.ndarray:
     """A grid of mental simulations (Figs. 13, 15), in paper-plane mm (x right, y up): the CPs
-    aimed at (start: green star, targets: blue stars), the virtual trajectory (dashed), the
+    aimed at (start: green star, targets: blue stars), the virtual trajectory (dashed orange), the
     predicted tip path (solid) and the score (green when it reaches S_TG).
 
     Args:
@@ -245,8 +246,8 @@ def mental_montage_png(snapshots, plane, path=None, *, cols: int = 4, panel_px: 
         r, c = divmod(n, cols)
         y0, x0 = gap + r * (panel_px + gap), gap + c * (panel_px + gap)
         grid[y0:y0 + panel_px, x0:x0 + panel_px] = _mental_panel(s, plane, panel_px, f"{n + 1}. {s.label}")
-    legend = _title_strip(W, f"{title}: start * green, targets * blue, virtual trajectory dashed, predicted tip "
-                             f"solid; S_TG = {config.S_TG}", 30)
+    legend = _title_strip(W, f"{title}: start * green, targets * blue, virtual trajectory dashed orange, "
+                             f"predicted tip solid; S_TG = {config.S_TG}", 30)
     return _out(np.vstack([legend, grid]), path)
 
 
@@ -343,17 +344,25 @@ def joints_and_gains_png(snapshot, path=None, *, width: int = 1200, time_label: 
 
 
 # -- 4. the ink over the demonstration ------------------------------------------------------------
-def ink_over_demo_png(ink, demo, data, path=None, *, cmg=None, margin_mm: float = 15.0, zoom: float = 2.0
+def ink_over_demo_png(ink, demo, data=None, path=None, *, cmg=None, margin_mm: float = 15.0, zoom: float | None = None
                       ) -> np.ndarray:
     """The paper as the ink left it, under the teacher's placed demonstration (pen-down samples of
     the demonstration mapped onto the paper, translucent green) and, given ``cmg``, its labelled
-    critical points; cropped to the drawing plus ``margin_mm``.
+    critical points; cropped to the drawing plus ``margin_mm`` and zoomed ``zoom`` times (None:
+    the longer side about 600 px).
 
     Args:
         ink: the :class:`~shapeshaper.world.Ink` of the drawing.
         demo: the :class:`~shapeshaper.lesson.observe.Demonstration` (its placement and timeline).
-        data: the room's ``MjData`` (the paper's pose, to map world points onto it).
+        data: the room's ``MjData`` (the paper's pose, to map world points onto it; None: the
+            sheet at rest, at the home keyframe).
     """
+    if data is None:  # the sheet at rest: the home keyframe
+        import mujoco
+
+        data = mujoco.MjData(ink.model)
+        mujoco.mj_resetDataKeyframe(ink.model, data, ink.model.key("home").id)
+        mujoco.mj_kinematics(ink.model, data)
     tex = ink.texture_image().copy()
     tl = demo.timeline
     p_world = tl.p_world(demo.placement)
@@ -371,7 +380,11 @@ def ink_over_demo_png(ink, demo, data, path=None, *, cmg=None, margin_mm: float 
     for s in demo_tx:
         _polyline(overlay, s, (40, 200, 40), max(2, int(round(1.2 / ink.mm_per_texel[0]))))
     out = cv2.addWeighted(overlay, 0.55, tex, 0.45, 0)
+    inked = tex.astype(np.int16).sum(axis=2) < 3 * 128  # the ink stays on top of the demonstration
+    out[inked] = tex[inked]
     crop = out[r0:r1 + 1, c0:c1 + 1]
+    if zoom is None:  # the longer side ~600 px
+        zoom = float(np.clip(600.0 / max(crop.shape[:2]), 1.0, 8.0))
     img = cv2.resize(crop, (int(crop.shape[1] * zoom), int(crop.shape[0] * zoom)), interpolation=cv2.INTER_AREA
                      if zoom < 1 else cv2.INTER_LINEAR).copy()
     if cmg is not None and len(cmg.critical_points):
@@ -389,3 +402,43 @@ def ink_over_demo_png(ink, demo, data, path=None, *, cmg=None, margin_mm: float 
     title = _title_strip(max(img.shape[1], 520), f"ink ({len(ink.all_strokes())} strokes, {n_pts} points) over the "
                                                  f"demonstration '{demo.name}' (green)")
     return _out(np.vstack([title, _pad_to(img, title.shape[1])]), path)
+
+
+# -- all of a lesson ----------------------------------------------------------------------------
+def lesson_pictures(summary, out, *, snapshots=None, body=None) -> dict:
+    """Write the pictures of a lesson (a :class:`~shapeshaper.lesson.teach.LessonSummary`) into
+    folder ``out``: ``demonstration.png``, ``mental_montage.png``, ``joints_gains.png`` (the learned
+    simulation of the stroke with the most TBGs) and, if it drew, ``ink_over_demo.png``. Returns name -> path.
+
+    ``snapshots``: the mental simulations to show (default: each stroke's learned one, replayed
+    by :func:`~shapeshaper.inspect.recording.learned_simulations`)."""
+    from shapeshaper.inspect.recording import learned_simulations
+
+    out = Path(out)
+    paths = {}
+    demo, obs = getattr(summary, "demonstration", None), summary.observation
+    if demo is not None:
+        demonstration_png(demo, obs, out / "demonstration.png")
+        paths["demonstration_png"] = str(out / "demonstration.png")
+    if snapshots is None and summary.drawing is not None:
+        if body is None:
+            from shapeshaper.motor import BodyModel
+            from shapeshaper.world.model import load_model
+
+            body = BodyModel.from_model(load_model())
+        snapshots = learned_simulations(summary.drawing, obs.cmg, body)
+    snapshots = list(snapshots or [])
+    if snapshots:
+        mental_montage_png(snapshots, obs.cmg.plane, out / "mental_montage.png",
+                           title=f"'{summary.shape}': mental simulations")
+        paths["mental_montage_png"] = str(out / "mental_montage.png")
+        with_q = [s for s in snapshots if s.q is not None and s.t is not None]
+        if with_q:
+            most = max(with_q, key=lambda s: 0 if s.tbg_gain is None else s.tbg_gain.shape[1])  # most TBGs
+            joints_and_gains_png(most, out / "joints_gains.png")
+            paths["joints_gains_png"] = str(out / "joints_gains.png")
+    real = getattr(summary, "real", None)
+    if real is not None and demo is not None:
+        ink_over_demo_png(real.ink, demo, None, out / "ink_over_demo.png", cmg=obs.cmg)
+        paths["ink_over_demo_png"] = str(out / "ink_over_demo.png")
+    return paths

@@ -62,7 +62,10 @@ __all__ = [
     "cli_recording",
     "default_blueprint",
     "has_display",
+    "geom_entity",
     "learned_simulations",
+    "MentalTap",
+    "explore_stroke",
     "record_lesson",
 ]
 
@@ -93,6 +96,18 @@ _CP_COLORS = {  # RGB, as in shapeshaper.ct.plot (which is BGR)
     "A": (0, 120, 120),
 }
 _GEOM_GROUPS_SHOWN = (0, 2, 3)  # room, robot visual, head (group 4 = collision capsules, 1 = hidden)
+
+
+def geom_entity(model: mujoco.MjModel, g: int) -> str:
+    """Entity path of geom ``g``: ``world/bodies/<body>/<geom name>`` (an unnamed mesh geom is
+    named after its mesh, ``<mesh>_g<id>``; any other unnamed geom ``geom<id>``)."""
+    b = int(model.geom_bodyid[g])
+    name = model.geom(g).name
+    if not name:
+        t = int(model.geom_type[g])
+        name = (f"{model.mesh(int(model.geom_dataid[g])).name}_g{g}" if t == mujoco.mjtGeom.mjGEOM_MESH
+                else f"geom{g}")
+    return f"world/bodies/{model.body(b).name or f'body{b}'}/{name}"
 
 
 def has_display() -> bool:
@@ -249,8 +264,7 @@ class LessonRecording:
             if int(model.geom_group[g]) not in _GEOM_GROUPS_SHOWN:
                 continue
             b = int(model.geom_bodyid[g])
-            name = model.geom(g).name or f"geom{g}"
-            path = f"world/bodies/{self._body_name(model, b)}/{name}"
+            path = geom_entity(model, g)
             arch = self._geom_archetype(model, g)
             if arch is None:
                 continue
@@ -751,6 +765,87 @@ def cli_recording(rrd, spawn: bool = False):
     if spawn and not has_display():
         print("--spawn: no display here; open the recording later with `rerun FILE`", file=sys.stderr)
     return open_recording(rrd, spawn=spawn)
+
+
+class MentalTap:
+    """An observer of mental simulations: each batch it is given (a ``MentalSimulation`` and its
+    scores) is logged to ``recording`` (if any; paths and scores, no per-sample series) and kept,
+    subsampled, as :class:`MentalSnapshot` s for a montage.
+
+    Call it as ``tap(sim, scores, p_cp_world=..., label=...)`` from wherever simulations are scored
+    (see :func:`explore_stroke`; a learning loop can take it as its observer).
+
+    Args:
+        recording: where to log (None: only keep).
+        keep: how many snapshots to keep (every ``stride``-th simulation, stride doubling when
+            full, so that they spread over the whole search; the best so far is always kept).
+    """
+
+    def __init__(self, recording: LessonRecording | None = None, *, keep: int = 12):
+        self.recording = recording
+        self.keep = max(2, int(keep))
+        self.n_seen = 0
+        self._stride = 1
+        self._kept: list[tuple[int, MentalSnapshot]] = []
+        self.best: tuple[int, MentalSnapshot] | None = None
+
+    def __call__(self, sim, scores, *, p_cp_world=None, label: str = "") -> None:
+        scores = np.asarray(scores, float).reshape(sim.p_tip_world.shape[0])
+        if self.recording is not None:
+            self.recording.log_mental_simulation(None, sim, scores, p_cp_world=p_cp_world, label=label, series=False)
+        for b in range(len(scores)):
+            n = self.n_seen
+            self.n_seen += 1
+            is_best = self.best is None or scores[b] > self.best[1].score
+            if n % self._stride and not is_best:
+                continue
+            snap = MentalSnapshot(f"#{n + 1}{' ' + label if label else ''}", None if p_cp_world is None else
+                                  np.asarray(p_cp_world, float), sim.p_virtual_world[b].copy(),
+                                  sim.p_tip_world[b].copy(), float(scores[b]))
+            if is_best:
+                self.best = (n, snap)
+            if n % self._stride == 0:
+                self._kept.append((n, snap))
+            while len(self._kept) > self.keep - 1:  # room for the best
+                self._stride *= 2
+                self._kept = [(i, s) for i, s in self._kept if i % self._stride == 0]
+
+    @property
+    def snapshots(self) -> list[MentalSnapshot]:
+        """The kept simulations in the order they were run (the best included)."""
+        items = dict(self._kept)
+        if self.best is not None:
+            items[self.best[0]] = self.best[1]
+        return [items[i] for i in sorted(items)]
+
+
+def explore_stroke(body, q_start, goal, *, tap: MentalTap | None = None, search=None,
+                   samples_per_target: int = config.N_SAMPLES_S // 5):
+    """Learn one stroke of at most two targets from scratch with the multi-resolution search
+    (:func:`shapeshaper.learning.multires_search` over :class:`~shapeshaper.learning.Rehearsal`,
+    as learning does for a one-window stroke without memory), every mental simulation going
+    through ``tap``. Returns (SearchResult, tap). For pictures like Figs. 13 and 15."""
+    from shapeshaper.errors import UserError
+    from shapeshaper.learning import DEFAULT_BOX, Rehearsal, SearchConfig, multires_search
+
+    if goal.n_targets < 1 or goal.n_targets > 2:
+        raise UserError(f"explore_stroke takes a stroke of 1 or 2 targets, this one has {goal.n_targets}")
+    tap = tap if tap is not None else MentalTap()
+    reh = Rehearsal(body, q_start, goal, samples_per_target=samples_per_target)
+    n = goal.n_targets
+    cps = np.vstack([reh.p_start[None], reh.p_targets])
+    lo, hi = np.tile(DEFAULT_BOX.lo, (n, 1)), np.tile(DEFAULT_BOX.hi, (n, 1))
+    lo[0, 2] = hi[0, 2] = 0.0  # the first target's lead is unused
+
+    def evaluate(x: np.ndarray) -> np.ndarray:
+        genes = x.reshape(len(x), n, 4)
+        sim = reh.simulate(genes)
+        s = reh.score_simulation(sim, genes)
+        tap(sim, s, p_cp_world=cps)
+        return s
+
+    res = multires_search(evaluate, lo.ravel(), hi.ravel(), cfg=search or SearchConfig())
+    return res, tap
 
 
 def learned_simulations(drawing, cmg, body, *, samples_per_target: int = config.N_SAMPLES_S // 5) -> list[MentalSnapshot]:
