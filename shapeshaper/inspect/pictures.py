@@ -30,6 +30,8 @@ __all__ = [
     "lesson_pictures",
     "save_png",
     "PALETTE",
+    "DEMO_RGB",
+    "DEMO_ALPHA",
 ]
 
 FONT = cv2.FONT_HERSHEY_SIMPLEX
@@ -41,6 +43,9 @@ PALETTE = [  # RGB, one per joint / TBG (10 distinguishable colours)
 _CP_RGB = {"E": (200, 40, 40), "B": (20, 90, 200), "W": (160, 40, 160), "D": (140, 140, 0), "X": (0, 130, 0),
            "C": (230, 100, 0), "T": (0, 70, 130), "S": (90, 0, 90), "Co": (90, 160, 0), "P": (120, 30, 30),
            "A": (0, 120, 120)}
+DEMO_RGB = (40, 200, 40)
+"""Colour of the demonstration under the ink (:func:`ink_over_demo_png`), blended with ``DEMO_ALPHA``."""
+DEMO_ALPHA = 0.7
 _START_RGB = (0, 170, 0)
 _TARGET_RGB = (0, 90, 255)
 
@@ -290,7 +295,7 @@ def _plot(size, t, series, *, colors, labels=None, title="", ylabel="", dashed=N
     cv2.rectangle(img, (x0, y0), (x1, y1), (120, 120, 120), 1)
     for k, y in enumerate(ys):
         good = np.isfinite(y)
-        _polyline(img, np.column_stack([X(t[good]), Y(y[good])]), colors[k % len(colors)], 2 if len(ys) < 4 else 1,
+        _polyline(img, np.column_stack([X(t[good]), Y(y[good])]), colors[k % len(colors)], 2,
                   dashed=bool(dashed and dashed[k]))
     _text(img, title, (x0, 18), 0.5, (30, 30, 30))
     if ylabel:
@@ -378,8 +383,8 @@ def ink_over_demo_png(ink, demo, data=None, path=None, *, cmg=None, margin_mm: f
     c1, r1 = np.minimum(np.ceil(pts.max(axis=0) + m).astype(int), [tex.shape[1] - 1, tex.shape[0] - 1])
     overlay = tex.copy()
     for s in demo_tx:
-        _polyline(overlay, s, (40, 200, 40), max(2, int(round(1.2 / ink.mm_per_texel[0]))))
-    out = cv2.addWeighted(overlay, 0.55, tex, 0.45, 0)
+        _polyline(overlay, s, DEMO_RGB, max(2, int(round(1.2 / ink.mm_per_texel[0]))))
+    out = cv2.addWeighted(overlay, DEMO_ALPHA, tex, 1.0 - DEMO_ALPHA, 0)
     inked = tex.astype(np.int16).sum(axis=2) < 3 * 128  # the ink stays on top of the demonstration
     out[inked] = tex[inked]
     crop = out[r0:r1 + 1, c0:c1 + 1]
