@@ -20,7 +20,8 @@ robot has only the pixels:
    world frame. This goes beyond the paper, which triangulated each eye's CPs: an eye sees the
    board in perspective, which moves a bump's extremum along a flat curve and can merge two close
    bumps into a wiggle in one eye and not the other; the rectified view has neither problem. The
-   eyes' own AVPs are kept and compared. The CMG carries the task details of the paper: body
+   eyes' own AVPs are kept and compared; when both eyes agree with each other and not with the
+   rectified view (its noise where an eye lost the pen), the eyes' types are kept. The CMG carries the task details of the paper: body
    chain, tool, scale, joint limits.
 
 The simulator's truth is kept beside (``*_true``) for evaluation only.
@@ -40,7 +41,7 @@ from shapeshaper.shapes.placement import DrawingArea, Placement, place
 from shapeshaper.shapes.timing import PenTimeline, demonstrate
 from shapeshaper.vision.calib_io import StereoCalibration
 from shapeshaper.vision.dlt import reconstruct
-from shapeshaper.vision.tracking import GREEN_PEN, Track, split_track, track
+from shapeshaper.vision.tracking import GREEN_PEN, Track, track
 
 __all__ = [
     "PEN_MARKER_RADIUS_M",
@@ -59,6 +60,10 @@ PEN_MARKER_RADIUS_M = 0.007
 """Radius of the green ball at the teacher's pen tip: its centre is this far off the paper, m."""
 DOT_MM = 3.0
 """A pen-down stroke shorter than this on the paper is a dot (D), mm."""
+RELIABLE_AREA_FRAC = 0.7
+"""A marker blob smaller than this fraction of the track's median is half hidden: not trusted."""
+MAX_BRIDGE_FRAMES = 12
+"""Frames an eye may miss inside a pen-down stretch and still be bridged (0.4 s at 30 fps)."""
 LIFT_TRIM_M = 0.001
 """At a stroke's ends, frames already this far off the paper are the pen landing or leaving, m."""
 
@@ -262,22 +267,34 @@ class Observation:
         return self.avp_left.types == self.avp_right.types
 
 
+PLANE_SEED_M = 0.012
+"""First guess of the pen on the paper: frames within this of the farthest ones (the pen lifts 3 cm), m."""
+
+
 def _estimate_plane(p: np.ndarray, *, down_tol_m: float, prior_normal=(0.0, 1.0, 0.0)) -> PaperPlane:
+    """The plane the pen-down marker centres lie on (robust to the lifted frames).
+
+    The board is in front of the robot (prior normal: its forward axis); the frames farthest along
+    it are the pen on the paper. A plane is fitted to them (its normal re-estimated when they
+    spread in 2-D, kept at the prior for a line or a dot) and the selection narrowed around it.
+    """
     n0 = np.asarray(prior_normal, float)
     n0 = n0 / np.linalg.norm(n0)
     depth = p @ n0
-    far = depth > np.max(depth) - down_tol_m
-    normal = n0
-    for _ in range(3):
+    far = depth > np.percentile(depth, 95) - PLANE_SEED_M
+    normal, c = n0, p[far].mean(axis=0)
+    for tol in (0.008, 0.005, down_tol_m, down_tol_m):
         pts = p[far]
+        if len(pts) < 2:
+            break
         c = pts.mean(axis=0)
         _, sv, vt = np.linalg.svd(pts - c, full_matrices=False)
         if len(pts) >= 6 and sv[1] > 0.2 * sv[0] and sv[1] > 0.003 * np.sqrt(len(pts)):
             cand = vt[2] if vt[2] @ n0 > 0 else -vt[2]
             if cand @ n0 > np.cos(np.radians(30.0)):  # a board, not a wall beside the robot
                 normal = cand
-        d = (p - c) @ normal
-        far = d > -down_tol_m
+        c = c + float(np.median((pts - c) @ normal)) * normal
+        far = (p - c) @ normal > -tol
     return PaperPlane(c, normal)
 
 
@@ -290,46 +307,50 @@ def observe(demo: Demonstration, calib: StereoCalibration, *, down_tol_m: float 
     """
     t0 = time.perf_counter()
     tl, tr = track(demo.frames_left, GREEN_PEN), track(demo.frames_right, GREEN_PEN)
-    seen = ~tl.lost & ~tr.lost
+    rel_l, rel_r = _reliable(tl), _reliable(tr)
+    seen = rel_l & rel_r
     if seen.sum() < 2:
         raise UserError("the teacher's pen was not seen by both eyes: cannot observe the demonstration")
-    marker = np.zeros((len(tl), 3))
+    n = len(tl)
+    frames_all = np.arange(n)
+    marker = np.zeros((n, 3))
     marker[seen] = reconstruct(calib.left, calib.right, tl.uv[seen], tr.uv[seen])
-    idx = np.nonzero(seen)[0]
-    nearest = idx[np.clip(np.searchsorted(idx, np.arange(len(tl))), 0, len(idx) - 1)]
-    marker[~seen] = marker[nearest[~seen]]
+    for c in range(3):  # frames an eye missed (or saw half hidden): interpolated in time
+        marker[~seen, c] = np.interp(frames_all[~seen], frames_all[seen], marker[seen, c])
     plane_marker = _estimate_plane(marker[seen], down_tol_m=down_tol_m)
     dist = plane_marker.distance(marker)
     down = (dist > -down_tol_m) & seen
-    # bridge frames lost by an eye inside a pen-down stretch (a short occlusion)
+    # bridge frames an eye missed inside a pen-down stretch (a short occlusion, e.g. by the hand)
     down_b = down.copy()
     for a, b in _runs(~seen):
-        if a > 0 and b < len(down) and down[a - 1] and down[b] and b - a <= 3:
+        if a > 0 and b < n and down[a - 1] and down[b] and b - a <= MAX_BRIDGE_FRAMES:
             down_b[a:b] = True
     paper = PaperPlane(plane_marker.point + PEN_MARKER_RADIUS_M * plane_marker.normal, plane_marker.normal)
-    pieces_l = split_track(tl, keep=down_b, min_len=2)
     frames = []
-    for piece in pieces_l:  # trim the pen landing / leaving (moving along the normal, not the paper)
-        a, b = piece.start, piece.stop
+    for a, b in _runs(down_b):  # trim the pen landing / leaving (moving along the normal, not the paper)
+        if b - a < 2:
+            continue
         while b - a > 2 and dist[a] < -LIFT_TRIM_M:
             a += 1
         while b - a > 2 and dist[b - 1] < -LIFT_TRIM_M:
             b -= 1
-        frames.append((a, b))
+        frames.append((int(a), int(b)))
     if not frames:
         raise UserError("the teacher's pen was never seen on the paper")
-    strokes_l, strokes_r = [], []
-    for a, b in frames:
-        strokes_l.append(_bridge(tl, a, b))
-        strokes_r.append(_bridge(tr, a, b))
+    uv_l, uv_r = _interp_unreliable(tl.uv, rel_l), _interp_unreliable(tr.uv, rel_r)
+    strokes_l = [uv_l[a:b] for a, b in frames]
+    strokes_r = [uv_r[a:b] for a, b in frames]
     avp_l = analyze(strokes_l, y_up=False, units="px")
     avp_r = analyze(strokes_r, y_up=False, units="px")
-    strokes_world = tuple(_onto_paper(reconstruct(calib.left, calib.right, sl, sr), paper)
-                          for sl, sr in zip(strokes_l, strokes_r))
+    strokes_world = tuple(_onto_paper(marker[a:b], paper) for a, b in frames)
     avp_paper = analyze([dot_if_tiny(paper.to_mm(sw)) for sw in strokes_world], y_up=True, units="mm")
     e = paper.basis()
     cps = [MotorGoalPoint(cp.type, paper.point + (np.asarray(cp.pos, float) / 1000.0) @ e, cp.stroke,
                           frames[cp.stroke][0] + int(cp.index), cp.orientation) for cp in avp_paper.points]
+    if avp_l.types == avp_r.types and avp_l.types != avp_paper.types and "D" not in avp_paper.types:
+        # both eyes agree and the rectified view does not (noise where an eye lost the pen): the
+        # eyes' CPs are kept, each placed where the pen was, on the paper, at that instant
+        cps = _eyes_cps(avp_l, avp_paper, frames, marker, paper)
     limits = None
     if robot_model is not None:
         jids = [robot_model.joint(n).id for n in config.DRIVEN_JOINTS]
@@ -343,6 +364,46 @@ def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
     m = np.concatenate([[False], np.asarray(mask, bool), [False]])
     d = np.diff(m.astype(np.int8))
     return list(zip(np.nonzero(d == 1)[0], np.nonzero(d == -1)[0]))
+
+
+def _eyes_cps(avp_eye: ShapeGraph, avp_paper: ShapeGraph, frames, marker: np.ndarray, paper: PaperPlane
+              ) -> list[MotorGoalPoint]:
+    """CMG points with the eyes' types: each at the rectified CP of the same type within 4 frames,
+    else where the reconstructed pen was on the paper at the eye CP's frame."""
+    e = paper.basis()
+    out = []
+    for cp in avp_eye.points:
+        near = [g for g in avp_paper.points if g.type == cp.type and g.stroke == cp.stroke
+                and abs(g.index - cp.index) <= 4]
+        if near:
+            g = min(near, key=lambda g: abs(g.index - cp.index))
+            pos = paper.point + (np.asarray(g.pos, float) / 1000.0) @ e
+        else:
+            f = int(np.clip(frames[cp.stroke][0] + cp.index, 0, len(marker) - 1))
+            pos = _onto_paper(marker[f:f + 1], paper)[0]
+        out.append(MotorGoalPoint(cp.type, pos, cp.stroke, frames[cp.stroke][0] + int(cp.index), cp.orientation))
+    return out
+
+
+def _reliable(tr: Track) -> np.ndarray:
+    """Frames where an eye saw the whole marker: seen, with a blob at least
+    :data:`RELIABLE_AREA_FRAC` of the track's median (a half-hidden ball's centroid is biased)."""
+    ok = ~tr.lost
+    if not ok.any():
+        return ok
+    med = float(np.median(tr.area_px[ok]))
+    return ok & (tr.area_px >= RELIABLE_AREA_FRAC * med)
+
+
+def _interp_unreliable(uv: np.ndarray, reliable: np.ndarray) -> np.ndarray:
+    """Pixels with the unreliable frames interpolated in time from the reliable ones (never NaN)."""
+    out = np.array(uv, float)
+    if reliable.all() or not reliable.any():
+        return out
+    f = np.arange(len(out))
+    for c in (0, 1):
+        out[~reliable, c] = np.interp(f[~reliable], f[reliable], out[reliable, c])
+    return out
 
 
 def _bridge(tr: Track, a: int, b: int) -> np.ndarray:
