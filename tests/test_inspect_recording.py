@@ -185,6 +185,21 @@ def test_logged_geometry_is_where_mujoco_has_it(lesson):
             np.testing.assert_allclose(R_b @ R_g, gxmat[g].reshape(3, 3), atol=1e-5)
             checked += 1
     assert checked >= 4
+    # the poses streamed as columns during execution: the first one (one physics step after the
+    # home pose the drawing starts from) is the home pose, quaternion order included
+    hand = ents["world/bodies/l_hand"]
+    for rb in hand["chunks"]:
+        if "physics_time" in rb.schema.names and "demo_frame" not in rb.schema.names:
+            t = rb.column("physics_time").to_numpy()
+            k = int(np.argmin(t))
+            q = np.array(rb.column("Transform3D:quaternion").to_pylist()[k][0])
+            x = np.array(rb.column("Transform3D:translation").to_pylist()[k][0])
+            b = m.body("l_hand").id
+            np.testing.assert_allclose(x, lesson["home_xpos"][b], atol=2e-3)
+            np.testing.assert_allclose(np.abs(q @ lesson["home_xquat"][b][[1, 2, 3, 0]]), 1.0, atol=1e-3)
+            break
+    else:
+        raise AssertionError("no streamed pose")
 
 
 def test_2d_points_use_rerun_pixel_centres(lesson):

@@ -131,17 +131,16 @@ def _px(uv: np.ndarray) -> np.ndarray:
 
 
 def _thin(points: np.ndarray, min_step: float) -> np.ndarray:
-    """Keep points at least ``min_step`` apart along the polyline (first and last kept)."""
+    """Points of a polyline about ``min_step`` apart along it (one per ``min_step`` of arc length;
+    first and last kept)."""
     p = np.asarray(points, float)
     if len(p) <= 2 or min_step <= 0:
         return p
-    keep = [0]
-    last = p[0]
-    for i in range(1, len(p) - 1):
-        if np.linalg.norm(p[i] - last) >= min_step:
-            keep.append(i)
-            last = p[i]
-    keep.append(len(p) - 1)
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(p, axis=0), axis=1))])
+    bins = np.floor(s / min_step).astype(np.int64)
+    keep = np.flatnonzero(np.diff(bins, prepend=-1) > 0)
+    if keep[-1] != len(p) - 1:
+        keep = np.append(keep, len(p) - 1)
     return p[keep]
 
 
@@ -225,6 +224,8 @@ class LessonRecording:
         self._ink = None
         self._shadow = None
         self._pen_body = None
+        self._buf: list = []
+        self._thin_cache: dict = {}
         self._last_raw_t: float | None = None
         self._last_t: float | None = None
         self._time_offset = 0.0
@@ -538,6 +539,8 @@ class LessonRecording:
         self.log_execution_step(t, d, room.joint_readings(), ink=self._ink if self._ink is not None else self._shadow)
 
     def _new_episode(self, room, t_raw: float) -> None:
+        self._flush_scalars()
+        self._thin_cache = {}
         if self.episodes:
             self._time_offset = self.episodes[-1][1] + 0.5 - t_raw if self._last_t is not None else 0.0
         self.episodes.append((t_raw + self._time_offset - float(room.model.opt.timestep), t_raw + self._time_offset))
@@ -558,24 +561,51 @@ class LessonRecording:
     @_timed
     def log_execution_step(self, t: float, data: mujoco.MjData, q: np.ndarray, *, ink=None) -> None:
         """One logged instant of the robot drawing (timeline ``physics_time`` = ``t``, s): body
-        and eye poses, brush tip, joint angles (readings, rad), brush-paper force, the ink so far."""
+        and eye poses, brush tip, joint angles (readings, rad), brush-paper force, the ink so far.
+        Poses and scalars are buffered and sent as columns about once per second of physics
+        (``physics_hz`` instants; also on a new episode, :meth:`log_execution`, :meth:`log_final`
+        and ``close``)."""
         if self._model is None:
             raise RuntimeError("log_scene(model, data) must come first")
         self._at(physics_time=t)
         self._last_t = t
         if self.episodes:
             self.episodes[-1] = (self.episodes[-1][0], t)
-        self._log_poses(data)
         self._log("world/brush/tip", rr.Points3D([data.site_xpos[self._tip_site]], radii=0.003, colors=[(255, 0, 0)]))
-        for j, name in enumerate(config.DRIVEN_JOINTS):
-            self._log(f"robot/joints/J{j}_{name}", rr.Scalars(float(q[j])))
         from shapeshaper.world.ink import brush_paper_contact
 
         f, _ = brush_paper_contact(self._model, data, *self._contact_geoms)
-        self._log("robot/contact_force", rr.Scalars(float(f)))
+        ids = [b for b, _ in self._bodies]
+        cams = [self._model.camera(e).id for e in EYE_NAMES]
+        self._buf.append((t, np.array(q, float), float(f), data.xpos[ids].copy(), data.xquat[ids].copy(),
+                          data.cam_xpos[cams].copy(), data.cam_xmat[cams].copy()))  # sent as columns, ~1 s at a time
+        if len(self._buf) >= self.physics_hz:
+            self._flush_scalars()
         if ink is not None:
             self._log_ink(ink, data)
         self.rec.reset_time()
+
+    def _flush_scalars(self) -> None:
+        """Send what the execution buffered as columns on ``physics_time``: body and eye poses,
+        joint readings (``robot/joints/<J>``) and contact forces (``robot/contact_force``)."""
+        if not self._buf:
+            return
+        t = np.array([b[0] for b in self._buf])
+        q = np.array([b[1] for b in self._buf])
+        f = np.array([b[2] for b in self._buf])
+        xpos, xquat = np.array([b[3] for b in self._buf]), np.array([b[4] for b in self._buf])
+        cpos, cmat = np.array([b[5] for b in self._buf]), np.array([b[6] for b in self._buf])
+        self._buf = []
+        idx = [rr.TimeColumn("physics_time", duration=t)]
+        for k, (_, name) in enumerate(self._bodies):
+            self.rec.send_columns(f"world/bodies/{name}", indexes=idx, columns=rr.Transform3D.columns(
+                translation=xpos[:, k], quaternion=xquat[:, k][:, [1, 2, 3, 0]]))
+        for k, eye in enumerate(EYE_NAMES):
+            self.rec.send_columns(f"world/eyes/{eye}", indexes=idx, columns=rr.Transform3D.columns(
+                translation=cpos[:, k], mat3x3=cmat[:, k].reshape(-1, 3, 3)))
+        for j, name in enumerate(config.DRIVEN_JOINTS):
+            self.rec.send_columns(f"robot/joints/J{j}_{name}", indexes=idx, columns=rr.Scalars.columns(scalars=q[:, j]))
+        self.rec.send_columns("robot/contact_force", indexes=idx, columns=rr.Scalars.columns(scalars=f))
 
     def _log_ink(self, ink, data) -> None:
         """The ink so far: ``paper/ink`` in texels of the paper's texture (``paper/texture``), and
@@ -592,21 +622,33 @@ class LessonRecording:
                     cps, radii=4.0, labels=[f"{i}:{cp.type}" for i, cp in enumerate(self._cmg.critical_points)],
                     colors=[_CP_COLORS.get(cp.type, (0, 0, 0)) for cp in self._cmg.critical_points],
                     show_labels=True), static=True)
-        strokes_tx = [_px(ink.paper_mm_to_texel(_thin(s, self.ink_step_mm))) for s in ink.all_strokes()]
+        strokes_tx = [_px(ink.paper_mm_to_texel(self._thinned(("mm", k), s, self.ink_step_mm)))
+                      for k, s in enumerate(ink.all_strokes())]
         self._log("paper/ink", rr.LineStrips2D(strokes_tx, radii=0.5 * ink.cfg.brush_width_mm / ink.mm_per_texel[0],
                                                colors=[(18, 18, 28)]))
         world = list(ink.strokes_world)
         if ink._cur:  # the stroke being drawn
             world.append(np.asarray(ink._cur, float)[:, 4:7])
-        world = [_thin(w, self.ink_step_mm / 1000.0) for w in world if len(w) and np.all(np.isfinite(w))]
+        world = [self._thinned(("world", k), w, self.ink_step_mm / 1000.0) for k, w in enumerate(world)
+                 if len(w) and np.all(np.isfinite(w))]
         self._log("world/ink/strokes", rr.LineStrips3D(world, radii=0.5e-3 * ink.cfg.brush_width_mm,
                                                        colors=[(18, 18, 28)]))
+
+    def _thinned(self, key, points: np.ndarray, step: float) -> np.ndarray:
+        """:func:`_thin`, remembered while the stroke does not grow (finished strokes: once)."""
+        hit = self._thin_cache.get(key)
+        if hit is not None and hit[0] == len(points):
+            return hit[1]
+        out = _thin(points, step)
+        self._thin_cache[key] = (len(points), out)
+        return out
 
     @_timed
     def log_execution(self, execution, *, t0_s: float | None = None) -> None:
         """The per-tick record of an :class:`~shapeshaper.world.Execution` (timeline
         ``physics_time``, from ``t0_s``, default: the start of the last episode :meth:`on_step` saw):
         the reference joints ``robot/q_ref/<J>`` and the peak force ``robot/contact_force_max``."""
+        self._flush_scalars()
         t0 = (self.episodes[-1][0] if self.episodes else 0.0) if t0_s is None else float(t0_s)
         t = t0 + np.asarray(execution.t, float)
         idx = [rr.TimeColumn("physics_time", duration=t)]
@@ -636,6 +678,7 @@ class LessonRecording:
     def log_final(self, summary) -> None:
         """The lesson's summary (a ``LessonSummary``, or a dict) as a markdown document, and its
         scores as ``scores/final/<name>`` scalars at the end of every timeline."""
+        self._flush_scalars()
         doc = summary.to_json() if hasattr(summary, "to_json") else dict(summary)
         scores = {k: float(v) for k, v in doc.items() if "score" in k and isinstance(v, (int, float))}
         ends = {"mental_sim": max(self.mental_index - 1, 0)}
@@ -691,6 +734,7 @@ class _FileRecording(LessonRecording):
         if self._closed:
             return self.path
         self._closed = True
+        self._flush_scalars()
         self.rec.flush()
         self.rec.disconnect()
         mask = os.umask(0)
