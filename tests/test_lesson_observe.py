@@ -8,7 +8,7 @@ import pytest
 from shapeshaper.ct import analyze
 from shapeshaper.lesson.calibrate import BabbleConfig, babble
 from shapeshaper.lesson.observe import observe, record_demonstration
-from shapeshaper.shapes import get_shape
+from shapeshaper.shapes import BUILTIN_NAMES, get_shape
 
 
 @pytest.fixture(scope="module")
@@ -43,7 +43,12 @@ def test_cmg_matches_where_the_teacher_drew(setup, name):
     assert np.all(np.isfinite(obs.marker_world))
 
 
-@pytest.mark.parametrize("name", ["bump-up", "cross", "tee"])
+EYES_DISAGREE = {"contact"}
+"""Known: the right eye reads an extra bump where the contact's arc leaves the line."""
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(set(BUILTIN_NAMES) - EYES_DISAGREE))
 def test_both_eyes_give_the_same_avp(setup, name):
     room, calib = setup
     obs = observe(record_demonstration(room, get_shape(name)), calib)

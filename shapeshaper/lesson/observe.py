@@ -340,6 +340,12 @@ def observe(demo: Demonstration, calib: StereoCalibration, *, down_tol_m: float 
     uv_l, uv_r = _interp_unreliable(tl.uv, rel_l), _interp_unreliable(tr.uv, rel_r)
     strokes_l = [uv_l[a:b] for a, b in frames]
     strokes_r = [uv_r[a:b] for a, b in frames]
+    # a stroke the stereo reconstruction finds dot-sized on the paper is a dot in each eye too
+    # (an eye alone cannot tell a dab from a tiny shape: shape analysis is scale-free)
+    for k, (a, b) in enumerate(frames):
+        if np.hypot(*np.ptp(paper.to_mm(_onto_paper(marker[a:b], paper)), axis=0)) < DOT_MM:
+            strokes_l[k] = np.repeat(strokes_l[k].mean(axis=0, keepdims=True), len(strokes_l[k]), axis=0)
+            strokes_r[k] = np.repeat(strokes_r[k].mean(axis=0, keepdims=True), len(strokes_r[k]), axis=0)
     avp_l = analyze(strokes_l, y_up=False, units="px")
     avp_r = analyze(strokes_r, y_up=False, units="px")
     strokes_world = tuple(_onto_paper(marker[a:b], paper) for a, b in frames)
