@@ -133,7 +133,7 @@ def test_recording_holds_the_listed_entities(lesson):
         assert any(e.startswith("robot/joints/J") and e.endswith(name) for e in ents), name
         assert any(e.startswith("robot/q_ref/J") and e.endswith(name) for e in ents), name
     m = lesson["model"]
-    assert f"world/bodies/l_hand" in ents and ents["world/bodies/l_hand"]["timelines"] >= {
+    assert "world/bodies/l_hand" in ents and ents["world/bodies/l_hand"]["timelines"] >= {
         "demo_frame", "mental_sim", "physics_time", "babble_pose"}
     meshes = [e for e, v in ents.items() if any("Mesh3D:vertex_positions" in rb.schema.names for rb in v["chunks"])]
     n_mesh_geoms = sum(1 for g in range(m.ngeom) if m.geom_type[g] == 7 and m.geom_group[g] in (2, 3))

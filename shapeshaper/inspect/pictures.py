@@ -189,8 +189,10 @@ def demonstration_png(demo, obs, path=None, *, frame: int | None = None) -> np.n
     for k, s in enumerate(lines):
         _text(info, s, (20, 40 + 28 * k), 0.6, (40, 40, 40))
     row3 = np.hstack([cmg_img, info])
-    out = np.vstack([_title_strip(width, f"what the eyes saw (frame {i}, zoomed on the pen's track): pen-down track, each eye's AVP"), row1,
-                     _title_strip(width, "left eye: trace | AVP (px)          right eye: trace | AVP (px)"), row2,
+    mid = _title_strip(width, "left eye: trace | AVP (px)")
+    _text(mid, "right eye: trace | AVP (px)", (width - 2 * avp_r.shape[1] // 2 + 10, 21), 0.6, (30, 30, 30))
+    out = np.vstack([_title_strip(width, f"what the eyes saw (frame {i}, zoomed on the pen's track): pen-down "
+                                         "track, each eye's AVP"), row1, mid, row2,
                      _title_strip(width, "the CMG: the strokes rectified onto the perceived paper plane (mm)"), row3])
     return _out(out, path)
 
@@ -267,7 +269,8 @@ def _nice_ticks(lo: float, hi: float, n: int = 5) -> np.ndarray:
     return np.arange(np.ceil(lo / step) * step, hi + 1e-9 * span, step)
 
 
-def _plot(size, t, series, *, colors, labels=None, title="", ylabel="", dashed=None, legend_cols=5) -> np.ndarray:
+def _plot(size, t, series, *, colors, labels=None, title="", ylabel="", dashed=None, legend_cols=5,
+          ylim=None) -> np.ndarray:
     """A line plot (RGB) with axes, ticks, title and legend."""
     w, h = size
     img = np.full((h, w, 3), 255, np.uint8)
@@ -276,6 +279,9 @@ def _plot(size, t, series, *, colors, labels=None, title="", ylabel="", dashed=N
     ys = [np.asarray(s, float) for s in series]
     finite = np.concatenate([y[np.isfinite(y)] for y in ys]) if ys else np.zeros(0)
     lo, hi = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 1.0)
+    if ylim is not None:
+        lo, hi = float(ylim[0]), float(ylim[1])
+        ys = [np.clip(y, lo, hi) for y in ys]
     if hi - lo < 1e-9:
         lo, hi = lo - 0.5, hi + 0.5
     pad = 0.05 * (hi - lo)
@@ -342,8 +348,12 @@ def joints_and_gains_png(snapshot, path=None, *, width: int = 1200, time_label: 
                           else snapshot.label), top, joints]
     if snapshot.tbg_gain is not None:
         g = np.asarray(snapshot.tbg_gain, float)[::step]
+        top_g = float(np.percentile(g[np.isfinite(g)], 99.0)) * 1.5 if np.isfinite(g).any() else 1.0
+        clipped = bool(np.nanmax(g) > top_g) if np.isfinite(g).any() else False
         gains = _plot((width, 250), t, list(g.T), colors=PALETTE, labels=[f"TBG {k + 1}" for k in range(g.shape[1])],
-                      title=f"TBG gains (1/time unit) over {time_label}")
+                      title=f"TBG gains (1/time unit) over {time_label}"
+                            + (f" - clipped at {top_g:.3g}: each gain peaks at its deadline" if clipped else ""),
+                      ylim=(0.0, top_g) if clipped else None)
         parts.append(gains)
     return _out(np.vstack(parts), path)
 
@@ -404,8 +414,9 @@ def ink_over_demo_png(ink, demo, data=None, path=None, *, cmg=None, margin_mm: f
     cv2.line(img, (10, h - 12), (int(10 + bar), h - 12), (60, 60, 60), 2)
     _text(img, "10 mm", (10, h - 18), 0.4, (60, 60, 60))
     n_pts = sum(len(s) for s in ink.all_strokes())
-    title = _title_strip(max(img.shape[1], 520), f"ink ({len(ink.all_strokes())} strokes, {n_pts} points) over the "
-                                                 f"demonstration '{demo.name}' (green)")
+    text = f"ink ({len(ink.all_strokes())} strokes, {n_pts} points) over the demonstration '{demo.name}' (green)"
+    (tw, _), _ = cv2.getTextSize(text, FONT, 0.6, 1)
+    title = _title_strip(max(img.shape[1], tw + 20), text)
     return _out(np.vstack([title, _pad_to(img, title.shape[1])]), path)
 
 

@@ -27,7 +27,8 @@ file replaced on :meth:`LessonRecording.close`) and, with ``spawn``, also stream
 - ``world/mental/virtual``, ``world/mental/predicted``, ``world/mental/targets`` per mental sim;
   ``scores/mental`` and ``scores/best_mental``; ``mental/sim_<i>/joints/<J>`` and
   ``mental/sim_<i>/tbg/cp<k>`` over ``mental_time`` for simulations that stored them.
-- ``world/brush/tip``, ``world/ink/strokes``, ``paper/ink`` and ``paper/cmg`` (texels of the paper), ``robot/joints/<J>``,
+- ``world/brush/tip``, ``world/ink/strokes``, ``paper/ink`` and ``paper/cmg`` (texels of the paper),
+  ``robot/joints/<J>``,
   ``robot/q_ref/<J>``, ``robot/contact_force``, during execution; ``paper/texture`` at the end.
 - ``summary`` (markdown) and ``scores/final/<name>``.
 
@@ -892,7 +893,8 @@ def explore_stroke(body, q_start, goal, *, tap: MentalTap | None = None, search=
     return res, tap
 
 
-def learned_simulations(drawing, cmg, body, *, samples_per_target: int = config.N_SAMPLES_S // 5) -> list[MentalSnapshot]:
+def learned_simulations(drawing, cmg, body, *,
+                        samples_per_target: int = config.N_SAMPLES_S // 5) -> list[MentalSnapshot]:
     """The learned mental simulation of each stroke of a
     :class:`~shapeshaper.learning.LearnedDrawing`, replayed with its learned parameters so that
     the virtual trajectory and the TBG gains (which learning does not keep) can be shown.
