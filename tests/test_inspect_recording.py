@@ -161,6 +161,36 @@ def test_timelines_follow_the_lesson(lesson):
     assert ents["robot/q_ref/J6_l_elbow"]["rows"] == len(lesson["ex"].t)
 
 
+def _times(entity: dict, timeline: str) -> np.ndarray:
+    """The (non-null) times of an entity's rows on a duration timeline, s."""
+    import pyarrow as pa
+
+    out = []
+    for rb in entity["chunks"]:
+        if timeline in rb.schema.names:
+            col = rb.column(timeline).drop_null().cast(pa.int64())
+            out.extend(col.to_pylist())
+    return np.array(out, float) * 1e-9
+
+
+def test_lesson_time_runs_from_the_first_frame_to_the_last_ink(lesson):
+    """One clock for the whole lesson: babbling, then the demonstration in real time, then the
+    mental simulations, then the drawing (both attempts), then the final scores."""
+    ents, demo = lesson["entities"], lesson["demo"]
+    babble = _times(ents["world/calibration/marker_model"], "lesson_time")
+    frames = _times(ents["world/eyes/left_eye/image"], "lesson_time")
+    sims = _times(ents["world/mental/predicted"], "lesson_time")
+    tip = _times(ents["world/brush/tip"], "lesson_time")
+    ink = _times(ents["world/ink/strokes"], "lesson_time")
+    final = _times(ents["scores/final/ink_score"], "lesson_time")
+    assert len(frames) == demo.n_frames and len(tip) == ents["world/brush/tip"]["rows"]
+    assert babble.max() < frames.min() < frames.max() < sims.min() < sims.max() < tip.min() <= tip.max() < final.min()
+    np.testing.assert_allclose(np.diff(np.sort(frames)), 1.0 / demo.rate_hz, atol=1e-6)  # the teacher's real time
+    phys = _times(ents["world/brush/tip"], "physics_time")
+    np.testing.assert_allclose(np.sort(tip) - np.sort(phys), (np.sort(tip) - np.sort(phys))[0], atol=1e-6)
+    assert ink.max() <= tip.max() + 1e-9
+
+
 def test_logged_geometry_is_where_mujoco_has_it(lesson):
     """Body pose (logged at the scene's start) composed with the geom's static pose = MuJoCo's geom pose."""
     from scipy.spatial.transform import Rotation
@@ -300,3 +330,22 @@ def test_demo_and_calibrate_commands_write_rrd(tmp_path, capsys):
     assert demo["world/eyes/left_eye/image"]["rows"] == doc["frames"]
     assert main(["demo", "--shape", "line", "--out", str(tmp_path / "d"), "--spawn"]) == 2
     assert "--spawn needs --rrd" in capsys.readouterr().err
+
+
+def test_live_recording_streams_the_same_drawing(lesson, tmp_path):
+    """live=True (a viewer watching) sends the drawing about once a second: same instants, same ink."""
+    from shapeshaper.lesson.draw import draw_once
+    from shapeshaper.world.room import DrawingRoom
+
+    with DrawingRoom() as room, open_recording(tmp_path / "live.rrd", live=True) as rec:
+        ex, ink = draw_once(room, lesson["drawing"].program, on_step=rec.on_step)
+        sent_before_end = len(rec._buf) < rec.physics_hz  # all but the last second already sent
+        rec.log_execution(ex)
+    assert sent_before_end
+    ents = _read(tmp_path / "live.rrd")
+    (a0, a1), = rec.episodes
+    assert abs(ents["world/brush/tip"]["rows"] - 30.0 * (a1 - a0)) <= 2
+    last = _column(ents["paper/ink"], "LineStrips2D:strips")
+    assert len(last[-1]) == len(ink.strokes) >= 1
+    if RERUN is not None:
+        assert _verify(tmp_path / "live.rrd").returncode == 0

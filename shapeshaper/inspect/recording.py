@@ -7,6 +7,10 @@ file replaced on :meth:`LessonRecording.close`) and, with ``spawn``, also stream
 
 **Timelines**
 
+- ``lesson_time`` (duration, s): the whole lesson on one clock, stage after stage in the order
+  logged (babbling 0.1 s per view, the demonstration in real time, 0.25 s per mental simulation,
+  the drawing in physics time; 0.5 s between stages): play it from the teacher's first frame to
+  the last drop of ink.
 - ``babble_pose`` (sequence): the calibration views of the arm's babbling.
 - ``demo_frame`` (sequence): the teacher's demonstration, one step per camera frame (30 fps).
 - ``mental_sim`` (sequence): one step per mental simulation logged.
@@ -73,7 +77,7 @@ __all__ = [
 APPLICATION_ID = "shapeshaper"
 """rerun application id of every shapeshaper recording."""
 
-TIMELINES = ("babble_pose", "demo_frame", "mental_sim", "mental_time", "physics_time")
+TIMELINES = ("lesson_time", "babble_pose", "demo_frame", "mental_sim", "mental_time", "physics_time")
 """The timelines of a lesson recording."""
 
 ENTITIES = {
@@ -90,6 +94,13 @@ ENTITIES = {
 """Entity paths each stage logs (prefixes; per-body, per-joint and per-simulation children too)."""
 
 EYE_NAMES = ("left_eye", "right_eye")
+
+STAGE_GAP_S = 0.5
+"""Gap between two stages on ``lesson_time``, s."""
+BABBLE_STEP_S = 0.1
+"""``lesson_time`` per babbling view, s."""
+MENTAL_STEP_S = 0.25
+"""``lesson_time`` per mental simulation, s (imagination is shown compressed)."""
 
 _CP_COLORS = {  # RGB, as in shapeshaper.ct.plot (which is BGR)
     "E": (200, 40, 40), "B": (20, 90, 200), "W": (160, 40, 160), "D": (140, 140, 0), "X": (0, 130, 0),
@@ -202,11 +213,15 @@ class LessonRecording:
         jpeg_quality: JPEG quality of the eyes' images (1-100).
         physics_hz: rate at which the robot's bodies, tip, joints and ink are logged during
             execution, Hz (the physics runs at 500 Hz).
-        ink_step_mm: ink strokes are thinned to points this far apart for the live view, mm.
+        ink_step_mm: ink strokes are thinned to points this far apart, mm.
+        live: a viewer watches while it runs: execution is sent about once a second of physics
+            (else it is kept and sent whole when the drawing ends - :meth:`log_execution`,
+            :meth:`log_final` or ``close`` - so that on ``lesson_time`` it follows whatever stages
+            were logged before it, e.g. a demonstration logged after the fact).
     """
 
     def __init__(self, rec: rr.RecordingStream, *, jpeg_quality: int = 80, physics_hz: float = 30.0,
-                 ink_step_mm: float = 0.5):
+                 ink_step_mm: float = 0.5, live: bool = False):
         if not isinstance(rec, rr.RecordingStream):
             raise TypeError("LessonRecording needs a rerun.RecordingStream")
         if not 1 <= int(jpeg_quality) <= 100:
@@ -214,6 +229,11 @@ class LessonRecording:
         if not physics_hz > 0:
             raise ValueError(f"physics_hz must be > 0, got {physics_hz}")
         self.rec = rec
+        self.live = bool(live)
+        self._kind: str | None = None  # the stage being logged on lesson_time, its cursor and end
+        self._cursor = 0.0
+        self._stage_end = 0.0
+        self._exec_lesson0: float | None = None
         self.jpeg_quality = int(jpeg_quality)
         self.physics_hz = float(physics_hz)
         self.ink_step_mm = float(ink_step_mm)
@@ -226,6 +246,7 @@ class LessonRecording:
         self._shadow = None
         self._pen_body = None
         self._buf: list = []
+        self._episode_marks: list[tuple[int, float]] = []
         self._thin_cache: dict = {}
         self._last_raw_t: float | None = None
         self._last_t: float | None = None
@@ -243,10 +264,21 @@ class LessonRecording:
         """Make the following logs carry exactly these timelines."""
         self.rec.reset_time()
         for name, value in times.items():
-            if name in ("mental_time", "physics_time"):
+            if name in ("mental_time", "physics_time", "lesson_time"):
                 self.rec.set_time(name, duration=float(value))
             else:
                 self.rec.set_time(name, sequence=int(value))
+
+    def _advance(self, kind: str, dt: float) -> float:
+        """The ``lesson_time`` of the next item of stage ``kind``: ``dt`` after the previous item of
+        the same stage, or :data:`STAGE_GAP_S` after the end of the previous stage."""
+        if kind != self._kind:
+            self._kind = kind
+            self._cursor = self._stage_end + (STAGE_GAP_S if self._stage_end > 0 else 0.0)
+        else:
+            self._cursor += dt
+        self._stage_end = max(self._stage_end, self._cursor)
+        return self._cursor
 
     def _log(self, path: str, *archetypes, static: bool = False) -> None:
         self.rec.log(path, *archetypes, static=static)
@@ -287,7 +319,8 @@ class LessonRecording:
                                                       principal_point=[w / 2.0, h / 2.0],
                                                       camera_xyz=rr.ViewCoordinates.RUB, image_plane_distance=0.08),
                       static=True)
-        self._at(**{k: 0 for k in ("babble_pose", "demo_frame", "mental_sim")}, physics_time=float(data.time))
+        self._at(**{k: 0 for k in ("babble_pose", "demo_frame", "mental_sim")}, physics_time=float(data.time),
+                 lesson_time=0.0)
         self._log_poses(data)
         self.rec.reset_time()
 
@@ -357,7 +390,7 @@ class LessonRecording:
         xyz = np.asarray(result.xyz_model, float)
         uv = {"left_eye": np.asarray(result.uv_left, float), "right_eye": np.asarray(result.uv_right, float)}
         for k in range(len(xyz)):
-            self._at(babble_pose=k)
+            self._at(babble_pose=k, lesson_time=self._advance("babble", BABBLE_STEP_S))
             self._log("world/calibration/marker_model", rr.Points3D(xyz[: k + 1], radii=0.003,
                                                                     colors=[(230, 0, 200)]))
             for eye in EYE_NAMES:
@@ -381,7 +414,7 @@ class LessonRecording:
         down = np.asarray(obs.pen_down, bool)
         rate = float(demo.rate_hz)
         for i in range(demo.n_frames):
-            self._at(demo_frame=i)
+            self._at(demo_frame=i, lesson_time=self._advance("demonstration", 1.0 / rate))
             for eye in EYE_NAMES:
                 self._log(f"world/eyes/{eye}/image", rr.Image(frames[eye][i]).compress(jpeg_quality=self.jpeg_quality))
                 tr = tracks[eye]
@@ -450,7 +483,7 @@ class LessonRecording:
         snaps = self._snapshots(sim, scores, p_cp_world, label)
         i = self.mental_index if index is None else int(index)
         for s in snaps:
-            self._at(mental_sim=i)
+            self._at(mental_sim=i, lesson_time=self._advance("mental", MENTAL_STEP_S))
             tip = np.asarray(s.p_tip_world, float)
             step = max(1, len(tip) // 1500)  # at most ~1500 points per line strip
             self._log("world/mental/virtual", rr.LineStrips3D([s.p_virtual_world[::step]], radii=0.0008,
@@ -540,7 +573,7 @@ class LessonRecording:
         self.log_execution_step(t, d, room.joint_readings(), ink=self._ink if self._ink is not None else self._shadow)
 
     def _new_episode(self, room, t_raw: float) -> None:
-        self._flush_scalars()
+        self._flush_execution()
         self._thin_cache = {}
         if self.episodes:
             self._time_offset = self.episodes[-1][1] + 0.5 - t_raw if self._last_t is not None else 0.0
@@ -555,49 +588,58 @@ class LessonRecording:
                 self._shadow = Ink(copy.deepcopy(room.model))
             else:
                 self._shadow.clear()
-        self._at(physics_time=self.episodes[-1][0])
-        self._log("robot/episode", rr.TextLog(f"drawing attempt {len(self.episodes)} starts"))
-        self.rec.reset_time()
+        self._episode_marks.append((len(self.episodes), self.episodes[-1][0]))
+
+    def _lesson0(self) -> float:
+        """``lesson_time`` minus ``physics_time`` for the execution (fixed when it is first needed:
+        the execution follows the stages logged before it)."""
+        if self._exec_lesson0 is None:
+            t0 = self.episodes[0][0] if self.episodes else 0.0
+            self._exec_lesson0 = self._advance("execution", 0.0) - t0
+        return self._exec_lesson0
 
     @_timed
     def log_execution_step(self, t: float, data: mujoco.MjData, q: np.ndarray, *, ink=None) -> None:
-        """One logged instant of the robot drawing (timeline ``physics_time`` = ``t``, s): body
-        and eye poses, brush tip, joint angles (readings, rad), brush-paper force, the ink so far.
-        Poses and scalars are buffered and sent as columns about once per second of physics
-        (``physics_hz`` instants; also on a new episode, :meth:`log_execution`, :meth:`log_final`
-        and ``close``)."""
+        """One logged instant of the robot drawing at ``physics_time`` ``t`` (s): body and eye
+        poses, brush tip, joint angles (readings, rad), brush-paper force, the ink so far (what
+        ``ink`` holds now). Kept and sent as columns (see ``live``)."""
         if self._model is None:
             raise RuntimeError("log_scene(model, data) must come first")
-        self._at(physics_time=t)
         self._last_t = t
         if self.episodes:
             self.episodes[-1] = (self.episodes[-1][0], t)
-        self._log("world/brush/tip", rr.Points3D([data.site_xpos[self._tip_site]], radii=0.003, colors=[(255, 0, 0)]))
         from shapeshaper.world.ink import brush_paper_contact
 
         f, _ = brush_paper_contact(self._model, data, *self._contact_geoms)
         ids = [b for b, _ in self._bodies]
         cams = [self._model.camera(e).id for e in EYE_NAMES]
-        self._buf.append((t, np.array(q, float), float(f), data.xpos[ids].copy(), data.xquat[ids].copy(),
-                          data.cam_xpos[cams].copy(), data.cam_xmat[cams].copy()))  # sent as columns, ~1 s at a time
-        if len(self._buf) >= self.physics_hz:
-            self._flush_scalars()
+        ink_state = None
         if ink is not None:
-            self._log_ink(ink, data)
-        self.rec.reset_time()
+            if not self._paper_cmg_logged:
+                self._log_paper_cmg(ink, data)
+            ink_state = (ink, len(ink.strokes), len(ink._cur) if ink._cur else 0)
+        self._buf.append((t, np.array(q, float), float(f), data.xpos[ids].copy(), data.xquat[ids].copy(),
+                          data.cam_xpos[cams].copy(), data.cam_xmat[cams].copy(),
+                          data.site_xpos[self._tip_site].copy(), ink_state))
+        if self.live and len(self._buf) >= self.physics_hz:
+            self._flush_execution()
 
-    def _flush_scalars(self) -> None:
-        """Send what the execution buffered as columns on ``physics_time``: body and eye poses,
-        joint readings (``robot/joints/<J>``) and contact forces (``robot/contact_force``)."""
+    def _flush_execution(self) -> None:
+        """Send the kept execution instants: poses, joint readings (``robot/joints/<J>``) and
+        contact forces (``robot/contact_force``) as columns, then the brush tip and the ink of
+        each instant, on ``physics_time`` and ``lesson_time``."""
         if not self._buf:
             return
-        t = np.array([b[0] for b in self._buf])
-        q = np.array([b[1] for b in self._buf])
-        f = np.array([b[2] for b in self._buf])
-        xpos, xquat = np.array([b[3] for b in self._buf]), np.array([b[4] for b in self._buf])
-        cpos, cmat = np.array([b[5] for b in self._buf]), np.array([b[6] for b in self._buf])
-        self._buf = []
-        idx = [rr.TimeColumn("physics_time", duration=t)]
+        if self._shadow is not None and not self.live:
+            self._shadow.finish()  # the episode is over: its last stroke is complete
+        rows, self._buf = self._buf, []
+        t = np.array([r[0] for r in rows])
+        q = np.array([r[1] for r in rows])
+        f = np.array([r[2] for r in rows])
+        xpos, xquat = np.array([r[3] for r in rows]), np.array([r[4] for r in rows])
+        cpos, cmat = np.array([r[5] for r in rows]), np.array([r[6] for r in rows])
+        off = self._lesson0()
+        idx = [rr.TimeColumn("physics_time", duration=t), rr.TimeColumn("lesson_time", duration=off + t)]
         for k, (_, name) in enumerate(self._bodies):
             self.rec.send_columns(f"world/bodies/{name}", indexes=idx, columns=rr.Transform3D.columns(
                 translation=xpos[:, k], quaternion=xquat[:, k][:, [1, 2, 3, 0]]))
@@ -607,29 +649,50 @@ class LessonRecording:
         for j, name in enumerate(config.DRIVEN_JOINTS):
             self.rec.send_columns(f"robot/joints/J{j}_{name}", indexes=idx, columns=rr.Scalars.columns(scalars=q[:, j]))
         self.rec.send_columns("robot/contact_force", indexes=idx, columns=rr.Scalars.columns(scalars=f))
+        for n, mark in self._episode_marks:
+            self._at(physics_time=mark, lesson_time=off + mark)
+            self._log("robot/episode", rr.TextLog(f"drawing attempt {n} starts"))
+        self._episode_marks = []
+        for r in rows:
+            self._at(physics_time=r[0], lesson_time=off + r[0])
+            self._log("world/brush/tip", rr.Points3D([r[7]], radii=0.003, colors=[(255, 0, 0)]))
+            if r[8] is not None:
+                self._log_ink(*r[8])
+        self._cursor = self._stage_end = max(self._stage_end, off + float(t[-1]))
+        self.rec.reset_time()
 
-    def _log_ink(self, ink, data) -> None:
-        """The ink so far: ``paper/ink`` in texels of the paper's texture (``paper/texture``), and
-        ``world/ink/strokes`` in 3-D; the first time also the CMG on the paper (``paper/cmg``)."""
-        if not self._paper_cmg_logged and self._cmg is not None:
-            self._paper_cmg_logged = True
-            tx = [_px(ink.paper_mm_to_texel(ink.world_to_paper_mm(data, np.asarray(sw))))
-                  for sw in self._cmg.strokes_world]
-            self._log("paper/cmg", rr.LineStrips2D(tx, radii=1.0, colors=[(60, 180, 60)]), static=True)
-            p = self._cmg.positions_world
-            if len(p):
-                cps = _px(ink.paper_mm_to_texel(ink.world_to_paper_mm(data, p)))
-                self._log("paper/cmg_points", rr.Points2D(
-                    cps, radii=4.0, labels=[f"{i}:{cp.type}" for i, cp in enumerate(self._cmg.critical_points)],
-                    colors=[_CP_COLORS.get(cp.type, (0, 0, 0)) for cp in self._cmg.critical_points],
-                    show_labels=True), static=True)
+    def _log_paper_cmg(self, ink, data) -> None:
+        """The CMG on the paper (``paper/cmg``, ``paper/cmg_points``, texels), static."""
+        self._paper_cmg_logged = True
+        if self._cmg is None:
+            return
+        tx = [_px(ink.paper_mm_to_texel(ink.world_to_paper_mm(data, np.asarray(sw)))) for sw in self._cmg.strokes_world]
+        self._log("paper/cmg", rr.LineStrips2D(tx, radii=1.0, colors=[(60, 180, 60)]), static=True)
+        p = self._cmg.positions_world
+        if len(p):
+            cps = _px(ink.paper_mm_to_texel(ink.world_to_paper_mm(data, p)))
+            self._log("paper/cmg_points", rr.Points2D(
+                cps, radii=4.0, labels=[f"{i}:{cp.type}" for i, cp in enumerate(self._cmg.critical_points)],
+                colors=[_CP_COLORS.get(cp.type, (0, 0, 0)) for cp in self._cmg.critical_points],
+                show_labels=True), static=True)
+
+    def _log_ink(self, ink, n_done: int, n_cur: int) -> None:
+        """The ink of an instant: the first ``n_done`` strokes of ``ink`` and ``n_cur`` points of
+        the one being drawn; ``paper/ink`` in texels of the paper's texture (``paper/texture``)
+        and ``world/ink/strokes`` in 3-D."""
+        mm, world = list(ink.strokes[:n_done]), list(ink.strokes_world[:n_done])
+        if n_cur:
+            if len(ink.strokes) > n_done:  # that stroke has finished since
+                mm.append(ink.strokes[n_done][:n_cur])
+                world.append(ink.strokes_world[n_done][:n_cur])
+            elif ink._cur:
+                cur = np.asarray(ink._cur[:n_cur], float)
+                mm.append(cur[:, 0:2])
+                world.append(cur[:, 4:7])
         strokes_tx = [_px(ink.paper_mm_to_texel(self._thinned(("mm", k), s, self.ink_step_mm)))
-                      for k, s in enumerate(ink.all_strokes())]
+                      for k, s in enumerate(mm)]
         self._log("paper/ink", rr.LineStrips2D(strokes_tx, radii=0.5 * ink.cfg.brush_width_mm / ink.mm_per_texel[0],
                                                colors=[(18, 18, 28)]))
-        world = list(ink.strokes_world)
-        if ink._cur:  # the stroke being drawn
-            world.append(np.asarray(ink._cur, float)[:, 4:7])
         world = [self._thinned(("world", k), w, self.ink_step_mm / 1000.0) for k, w in enumerate(world)
                  if len(w) and np.all(np.isfinite(w))]
         self._log("world/ink/strokes", rr.LineStrips3D(world, radii=0.5e-3 * ink.cfg.brush_width_mm,
@@ -649,10 +712,10 @@ class LessonRecording:
         """The per-tick record of an :class:`~shapeshaper.world.Execution` (timeline
         ``physics_time``, from ``t0_s``, default: the start of the last episode :meth:`on_step` saw):
         the reference joints ``robot/q_ref/<J>`` and the peak force ``robot/contact_force_max``."""
-        self._flush_scalars()
+        self._flush_execution()
         t0 = (self.episodes[-1][0] if self.episodes else 0.0) if t0_s is None else float(t0_s)
         t = t0 + np.asarray(execution.t, float)
-        idx = [rr.TimeColumn("physics_time", duration=t)]
+        idx = [rr.TimeColumn("physics_time", duration=t), rr.TimeColumn("lesson_time", duration=self._lesson0() + t)]
         for j, name in enumerate(config.DRIVEN_JOINTS):
             self.rec.send_columns(f"robot/q_ref/J{j}_{name}", indexes=idx,
                                   columns=rr.Scalars.columns(scalars=execution.q_ref[:, j]))
@@ -679,12 +742,13 @@ class LessonRecording:
     def log_final(self, summary) -> None:
         """The lesson's summary (a ``LessonSummary``, or a dict) as a markdown document, and its
         scores as ``scores/final/<name>`` scalars at the end of every timeline."""
-        self._flush_scalars()
+        self._flush_execution()
         doc = summary.to_json() if hasattr(summary, "to_json") else dict(summary)
         scores = {k: float(v) for k, v in doc.items() if "score" in k and isinstance(v, (int, float))}
         ends = {"mental_sim": max(self.mental_index - 1, 0)}
         if self._last_t is not None:
             ends["physics_time"] = self._last_t
+        ends["lesson_time"] = self._advance("final", 0.0)
         for name, v in scores.items():
             self._at(**ends)
             self._log(f"scores/final/{name}", rr.Scalars(v))
@@ -716,7 +780,7 @@ def default_blueprint() -> rrb.Blueprint:
             ),
             column_shares=[3, 2],
         ),
-        rrb.TimePanel(state="expanded"),
+        rrb.TimePanel(state="expanded", timeline="lesson_time"),
         collapse_panels=False,
     )
 
@@ -735,7 +799,7 @@ class _FileRecording(LessonRecording):
         if self._closed:
             return self.path
         self._closed = True
-        self._flush_scalars()
+        self._flush_execution()
         self.rec.flush()
         self.rec.disconnect()
         mask = os.umask(0)
@@ -793,6 +857,7 @@ def open_recording(path, *, spawn: bool = False, recording_id: str | None = None
         rec.set_sinks(rr.FileSink(tmp), rr.GrpcSink(), default_blueprint=bp)
     else:
         rec.save(tmp, default_blueprint=bp)
+    kw.setdefault("live", bool(spawn and has_display()))
     return _FileRecording(rec, path, tmp, **kw)
 
 
