@@ -349,3 +349,21 @@ def test_live_recording_streams_the_same_drawing(lesson, tmp_path):
     assert len(last[-1]) == len(ink.strokes) >= 1
     if RERUN is not None:
         assert _verify(tmp_path / "live.rrd").returncode == 0
+
+
+@pytest.mark.skipif(RERUN is None, reason="the rerun CLI is not installed")
+def test_teach_command_writes_rrd_and_pictures(tmp_path, capsys):
+    from shapeshaper.cli import main
+
+    out = tmp_path / "out"
+    assert main(["teach", "--shape", "line", "--mental-only", "--home", str(tmp_path / "home"), "--json",
+                 "--out", str(out), "--rrd", str(out / "lesson.rrd")]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["outputs"]["rrd"] == str(out / "lesson.rrd")
+    for name in ("demonstration", "mental_montage", "joints_gains"):
+        assert doc["outputs"][f"{name}_png"] == str(out / f"{name}.png")
+        assert (out / f"{name}.png").stat().st_size > 5_000
+    assert _verify(out / "lesson.rrd").returncode == 0
+    ents = _read(out / "lesson.rrd")
+    assert ents["world/mental/predicted"]["rows"] == len(doc["strokes"])
+    assert "summary" in ents and "world/cmg/points" in ents
