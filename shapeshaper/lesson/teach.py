@@ -182,6 +182,7 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     say(f"AVP (CMG): {' '.join(cmg.types)}")
     room.reset()
     q_now = room.joint_readings()
+    _check_reach(room.model, q_now, cmg)
     body = BodyModel.from_model(room.model)
     cfg = learn_cfg or LearnConfig()
     cfg = LearnConfig(**{**cfg.__dict__, "search": type(cfg.search)(**{**cfg.search.__dict__, "seed": int(seed)})})
@@ -195,7 +196,6 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     mem = {"path": str(memory.path), "entries_before": n_before, "entries_after": len(memory),
            "associations_added": int(drawing.memory_added),
            "recalled_targets": int(sum(1 for s in drawing.strokes for r in s.recalled if r))}
-    _check_reach(drawing.program, cmg)
     real = None
     if not mental_only:
         from shapeshaper.lesson.draw import draw
@@ -216,21 +216,30 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     return summary
 
 
-REACH_TOL_M = 0.005
-"""A CMG critical point farther than this from the learned tip path counts as out of reach, m."""
+REACH_TOL_M = 0.003
+"""A CMG critical point the internal body model cannot bring the brush tip nearer than this to is
+out of reach, m."""
 
 
-def _check_reach(program, cmg) -> None:
-    """Refuse a shape whose critical points the arm's learned path cannot reach (UserError)."""
+def _check_reach(model, q_start, cmg) -> None:
+    """Refuse a shape whose critical points the arm cannot reach (UserError), before learning.
+
+    Each point is reached with the robot's own kinematic model (damped least squares from the
+    start posture, brush within 30 deg of the perceived paper normal, joints within limits).
+    """
     import numpy as np
 
-    path = program.p_tip_world[program.pen_down] if program.pen_down.any() else program.p_tip_world
+    from shapeshaper.world.reach import solve_tip_ik
+
+    q = np.asarray(q_start, float)
     for cp in cmg.critical_points:
-        d = np.linalg.norm(cmg.plane.to_mm(path) - cmg.plane.to_mm(cp.pos[None])[0], axis=1).min() / 1000.0
-        if d > REACH_TOL_M:
-            raise UserError(f"the arm cannot reach the shape: its {cp.type} point at "
-                            f"({cp.pos[0]:.3f}, {cp.pos[2]:.3f}) m is {d * 1000:.0f} mm from the closest "
-                            "reachable path; draw it smaller (--scale) or nearer the drawing area's centre")
+        sol = solve_tip_ik(model, cp.pos, axis_world=cmg.plane.normal, q_init=q,
+                           axis_tolerance_rad=np.radians(30.0), iterations=300)
+        if sol.position_error_m > REACH_TOL_M:
+            raise UserError(f"the arm cannot reach the shape: its {cp.type} point at ({cp.pos[0]:.3f}, "
+                            f"{cp.pos[2]:.3f}) m stays {sol.position_error_m * 1000:.0f} mm out of reach; "
+                            "draw it smaller (--scale) or nearer the drawing area's centre")
+        q = sol.q
 
 
 def write_outputs(summary: LessonSummary, out) -> dict:

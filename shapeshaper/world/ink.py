@@ -307,6 +307,9 @@ class Ink:
         try:
             with os.fdopen(fd, "wb") as f:
                 f.write(buf.tobytes())
+            mask = os.umask(0)
+            os.umask(mask)
+            os.chmod(tmp, 0o666 & ~mask)  # mkstemp makes 0600; give the file the usual mode
             os.replace(tmp, path)
         except BaseException:
             if os.path.exists(tmp):

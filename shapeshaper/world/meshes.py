@@ -104,6 +104,9 @@ def write_stl(path: str | os.PathLike, verts: np.ndarray, faces: np.ndarray) -> 
             fh.write(b"shapeshaper decimated iCub mesh".ljust(80, b" "))
             fh.write(np.uint32(len(tri)).tobytes())
             fh.write(rec.tobytes())
+        mask = os.umask(0)
+        os.umask(mask)
+        os.chmod(tmp, 0o666 & ~mask)  # mkstemp makes 0600
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
