@@ -60,6 +60,10 @@ class LearnConfig:
         use_memory: recall from long-term memory (False: learn from scratch, still store).
         judge_later: judge a stroke within the whole drawing, the strokes still to learn taken as
             the teacher drew them (default: within the drawing so far).
+        path_d0_mm: beyond the paper: also judge how faithfully the imagined path follows the
+            demonstrated stroke between the CPs: the Eq. 7 score is multiplied by
+            exp(-(d / path_d0_mm)^2), d the mean distance between the two paths (mm); None: Eq. 7
+            alone, as in the paper.
     """
 
     search: SearchConfig = SearchConfig()
@@ -71,6 +75,7 @@ class LearnConfig:
     reach_samples: int = 1000
     use_memory: bool = True
     judge_later: bool = False
+    path_d0_mm: float | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -184,7 +189,8 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
     ``context``: ``(template, prior_mm)`` of the drawing so far (see :class:`Rehearsal`)."""
     t0 = time.perf_counter()
     say = progress or (lambda s: None)
-    reh = Rehearsal(body, q_start, goal, pmp=pmp, samples_per_target=cfg.samples_per_target, context=context)
+    reh = Rehearsal(body, q_start, goal, pmp=pmp, samples_per_target=cfg.samples_per_target, context=context,
+                    path_d0_mm=cfg.path_d0_mm)
     box = cfg.box
     s_tg = cfg.search.s_tg
     n = goal.n_targets

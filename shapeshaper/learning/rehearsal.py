@@ -185,7 +185,8 @@ class Rehearsal:
     """
 
     def __init__(self, body: BodyModel, q_start, goal: StrokeGoal, *, pmp: PmpConfig | None = None,
-                 samples_per_target: int = config.N_SAMPLES_S // 5, context=None):
+                 samples_per_target: int = config.N_SAMPLES_S // 5, context=None, path_d0_mm: float | None = None):
+        self.path_d0_mm = path_d0_mm
         self.context = context
         self._context_template = None if context is None else strokes_part(context[0], len(context[1]))
         self.body = body
@@ -252,4 +253,23 @@ class Rehearsal:
             if amp is not None and own is not None:
                 amp = strokes_part(amp, own)
             out[b] = -np.inf if amp is None else score_graphs(tmpl, amp)
+            if self.path_d0_mm and np.isfinite(out[b]) and out[b] > 0:
+                d = self.path_deviation_mm(sim.p_tip_world[b, a: z + 1], i0, i2)
+                out[b] *= float(np.exp(-((d / self.path_d0_mm) ** 2)))
         return out
+
+    def path_deviation_mm(self, p_world: np.ndarray, i0: int, i2: int) -> float:
+        """Symmetric mean distance (mm, in the paper plane) between an imagined path and the
+        demonstrated stroke between the same CPs (as the eyes reconstructed it): how faithfully the
+        drawing follows the teacher's line between the critical points, which Eq. 7 ignores."""
+        from shapeshaper.metrics import distances_to_polylines
+
+        plane = self.goal.plane
+        pts = self.goal.template.points
+        a, z = sorted((int(pts[i0].index), int(pts[i2].index)))
+        demo = plane.to_mm(self.goal.p_demo_world[a: z + 1])
+        pred = plane.to_mm(p_world[:: max(1, len(p_world) // 150)])
+        if len(demo) < 2 or len(pred) < 2:
+            return 0.0
+        return 0.5 * (float(np.mean(distances_to_polylines(pred, [demo])))
+                      + float(np.mean(distances_to_polylines(demo, [pred]))))
