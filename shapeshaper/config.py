@@ -82,3 +82,7 @@ PRESS_DEPTH_M = 0.003
 """Depth the internal model keeps the brush tip pressed into the paper (past y = BOARD_Y_M), m."""
 PMP_KE_N_PER_M = 2.0e5
 """Stiffness Ke of the virtual spring pulling the brush tip to the virtual trajectory, N/m."""
+
+DEMO_MAX_S = 120.0
+"""The longest demonstration the teacher gives, s: both eyes' frames are kept (30 fps, ~460 kB a
+pair), so 120 s is ~1.7 GB; a longer one (a long text, a huge or many-stroke file) is refused."""

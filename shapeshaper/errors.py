@@ -14,6 +14,7 @@ __all__ = [
     "UnknownNameError",
     "ModelError",
     "SimulationError",
+    "Interrupted",
 ]
 
 
@@ -51,3 +52,9 @@ class ModelError(ShapeshaperError):
 
 class SimulationError(ShapeshaperError):
     """The physics simulation failed (e.g. diverged: MuJoCo's BADQACC warning)."""
+
+
+class Interrupted(ShapeshaperError):
+    """The user stopped a command (Ctrl-C); the message says what was kept. CLI exit code 130."""
+
+    exit_code = 130

@@ -2,7 +2,11 @@
 
 Each subcommand lives in its own module of this package and registers itself on :data:`app`
 through a ``register(app)`` function; :data:`COMMAND_MODULES` lists them in help order.
-A :class:`~shapeshaper.errors.UserError` anywhere below exits with code 2 and one line.
+A :class:`~shapeshaper.errors.UserError` anywhere below exits with code 2 and one line; a
+detected simulation failure (:class:`~shapeshaper.errors.SimulationError`, e.g. MuJoCo's BADQACC)
+with code 1 and one line; Ctrl-C with code 130 and one line saying what was kept
+(:class:`~shapeshaper.errors.Interrupted`, raised by a command that knows; files are always written
+atomically, so nothing is half-written).
 """
 
 from __future__ import annotations
@@ -12,7 +16,7 @@ import sys
 
 import typer
 
-from shapeshaper.errors import UserError
+from shapeshaper.errors import Interrupted, ShapeshaperError, UserError
 
 __all__ = ["app", "main", "COMMAND_MODULES"]
 
@@ -43,28 +47,65 @@ for _name in COMMAND_MODULES:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the CLI; return the process exit code (0 ok, 2 user error)."""
+    """Run the CLI; return the process exit code (0 ok, 1 simulation failure, 2 user error,
+    130 interrupted)."""
     try:
-        app(args=argv, standalone_mode=False)
+        rv = app(args=argv, standalone_mode=False)
     except UserError as exc:
         print(f"shapeshaper: error: {exc}", file=sys.stderr)
         return 2
+    except Interrupted as exc:
+        print(f"shapeshaper: interrupted: {exc}", file=sys.stderr)
+        return 130
+    except KeyboardInterrupt:
+        print(f"shapeshaper: interrupted: {_NOTHING_HALF_WRITTEN}", file=sys.stderr)
+        return 130
+    except ShapeshaperError as exc:  # detected and explained (e.g. the simulation diverged)
+        print(f"shapeshaper: {exc.__class__.__name__}: {exc}", file=sys.stderr)
+        return 1
     except typer.Exit as exc:
         return exc.exit_code
     except typer.Abort:
         print("shapeshaper: aborted", file=sys.stderr)
         return 130
-    except Exception as exc:  # click usage errors
-        import click
-
-        if isinstance(exc, click.exceptions.UsageError):
-            print(f"shapeshaper: error: {exc.format_message()}", file=sys.stderr)
-            return 2
-        if isinstance(exc, click.exceptions.ClickException):
-            print(f"shapeshaper: error: {exc.format_message()}", file=sys.stderr)
-            return exc.exit_code
+    except Exception as exc:  # click usage errors (typer vendors its own click)
+        if _is_click_error(exc):
+            msg = exc.format_message() if hasattr(exc, "format_message") else str(exc)
+            print(f"shapeshaper: error: {msg}", file=sys.stderr)
+            return 2 if _is_usage_error(exc) else int(getattr(exc, "exit_code", 1) or 1)
         raise
-    return 0
+    if rv == 130:  # typer turns a Ctrl-C it catches into exit code 130
+        print(f"shapeshaper: interrupted: {_NOTHING_HALF_WRITTEN}", file=sys.stderr)
+        return 130
+    return int(rv) if isinstance(rv, int) and not isinstance(rv, bool) else 0
+
+
+_NOTHING_HALF_WRITTEN = "nothing half-written (every file is written atomically)"
+
+
+def _is_click_error(exc: BaseException) -> bool:
+    """A click exception, from click itself or from the copy typer vendors."""
+    import click
+
+    if isinstance(exc, click.exceptions.ClickException):
+        return True
+    try:
+        from typer._click import exceptions as tce  # typer >= 0.20 vendors click
+    except ImportError:  # pragma: no cover
+        return False
+    return isinstance(exc, tce.ClickException)
+
+
+def _is_usage_error(exc: BaseException) -> bool:
+    import click
+
+    if isinstance(exc, click.exceptions.UsageError):
+        return True
+    try:
+        from typer._click import exceptions as tce
+    except ImportError:  # pragma: no cover
+        return False
+    return isinstance(exc, tce.UsageError)
 
 
 if __name__ == "__main__":  # pragma: no cover

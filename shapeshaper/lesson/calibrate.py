@@ -29,6 +29,10 @@ from shapeshaper.vision.tracking import BRUSH_MARKER, locate
 __all__ = ["BabbleConfig", "BabbleResult", "babble", "calibrate", "get_calibration"]
 
 
+MAX_POSES = 2000
+"""The most arm configurations a calibration babbles through (~25 s of babbling)."""
+
+
 @dataclass(frozen=True)
 class BabbleConfig:
     """How the robot babbles to calibrate its eyes.
@@ -55,6 +59,10 @@ class BabbleConfig:
     def __post_init__(self) -> None:
         if self.n_poses < 6:
             raise UserError(f"calibration needs at least 6 poses (got {self.n_poses})")
+        if self.n_poses > MAX_POSES:
+            raise UserError(f"calibration babbles through at most {MAX_POSES} poses (got {self.n_poses})")
+        if self.seed < 0:
+            raise UserError(f"the babbling seed must be >= 0 (got {self.seed})")
         if not (0.0 < self.spread_rad <= 1.5):
             raise UserError(f"babbling spread must be in (0, 1.5] rad (got {self.spread_rad})")
 

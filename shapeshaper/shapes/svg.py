@@ -36,6 +36,18 @@ _SKIP = {"defs", "clipPath", "mask", "symbol", "pattern", "marker", "metadata", 
 _NUM = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
 _TOKEN = re.compile(r"([MmLlHhVvCcSsQqTtAaZz])|([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)|([\s,]+)|(.)")
 _STEP_MM = 0.5
+MAX_LENGTH_MM = 1.0e5
+"""A drawing (all its strokes together, or any one curve) longer than this is refused: sampled at
+0.5 mm it would need millions of points, and no teacher draws 100 m, mm."""
+
+
+def _n_steps(length_mm: float, minimum: int) -> int:
+    """Samples for a curve ``length_mm`` long (at <= 0.5 mm); refuses non-finite or huge curves."""
+    if not math.isfinite(length_mm):
+        raise InvalidTraceError("a curve has non-finite coordinates")
+    if length_mm > MAX_LENGTH_MM:
+        raise InvalidTraceError(f"a curve is {length_mm:.3g} mm long (more than {MAX_LENGTH_MM:g} mm): too large")
+    return max(minimum, int(math.ceil(length_mm / _STEP_MM)))
 
 
 def _local(tag: str) -> str:
@@ -105,7 +117,7 @@ def _bezier(ctrl: np.ndarray, M: np.ndarray, mm_per_unit: float) -> np.ndarray:
     commute with Bezier evaluation, so the control points are transformed first."""
     c = _apply(M, ctrl)
     length_mm = float(np.sum(np.linalg.norm(np.diff(c, axis=0), axis=1))) * mm_per_unit
-    n = max(8, int(math.ceil(length_mm / _STEP_MM)))
+    n = _n_steps(length_mm, 8)
     t = np.linspace(0.0, 1.0, n + 1)[:, None]
     if len(c) == 3:
         return (1 - t) ** 2 * c[0] + 2 * (1 - t) * t * c[1] + t**2 * c[2]
@@ -147,7 +159,7 @@ def _arc(p0, rx, ry, phi_deg, large, sweep, p1, M, mm_per_unit) -> np.ndarray:
     elif sweep and dth < 0:
         dth += 2 * math.pi
     scale = math.sqrt(abs(np.linalg.det(M[:2, :2]))) * mm_per_unit
-    n = max(8, int(math.ceil(abs(dth) * max(rx, ry) * scale / _STEP_MM)))
+    n = _n_steps(abs(dth) * max(rx, ry) * scale, 8)
     th = th1 + dth * np.linspace(0.0, 1.0, n + 1)
     x = cx + rx * np.cos(th) * c - ry * np.sin(th) * s
     y = cy + rx * np.cos(th) * s + ry * np.sin(th) * c
@@ -298,7 +310,7 @@ def _floats(el, *names, where: str) -> list[float]:
     for n in names:
         v = el.get(n, "0")
         lm = _length_mm(v)
-        if lm is None:
+        if lm is None or not math.isfinite(lm[0]):
             raise InvalidTraceError(f"{where}: cannot read {n}={v!r}")
         out.append(lm[0])
     return out
@@ -334,7 +346,7 @@ def _element_strokes(el, M: np.ndarray, mmu: float, where: str) -> list[np.ndarr
         if rx <= 0 or ry <= 0:
             return []
         scale = math.sqrt(abs(np.linalg.det(M[:2, :2]))) * mmu
-        n = max(16, int(math.ceil(2 * math.pi * max(rx, ry) * scale / _STEP_MM)))
+        n = _n_steps(2 * math.pi * max(rx, ry) * scale, 16)
         th = np.linspace(0.0, 2 * math.pi, n + 1)
         p = np.column_stack([cx + rx * np.cos(th), cy + ry * np.sin(th)])
         p[-1] = p[0]
@@ -352,7 +364,12 @@ def svg_trace(text: str, *, where: str = "svg", name: str = "") -> Trace:
         raise InvalidTraceError(f"{where}: not a readable SVG file ({exc})") from None
     if _local(root.tag) != "svg":
         raise InvalidTraceError(f"{where}: the root element is <{_local(root.tag)}>, not <svg>")
-    mmu = _mm_per_user_unit(root)
+    try:
+        mmu = _mm_per_user_unit(root)
+    except InvalidTraceError as exc:
+        raise InvalidTraceError(f"{where}: {exc}") from None
+    if not (math.isfinite(mmu) and mmu > 0):
+        raise InvalidTraceError(f"{where}: cannot read the size of a user unit (width {root.get('width')!r})")
     vb = root.get("viewBox")
     M0 = np.eye(3)
     if vb:
@@ -368,6 +385,10 @@ def svg_trace(text: str, *, where: str = "svg", name: str = "") -> Trace:
         counter["n"] += 1
         here = f"{where}: <{tag}> #{counter['n']}" + (f" id={el.get('id')!r}" if el.get("id") else "")
         Mi = M @ parse_transform(el.get("transform"))
+        if not np.all(np.isfinite(Mi)):
+            raise InvalidTraceError(f"{here}: the transform has non-finite numbers")
+        if np.linalg.det(Mi[:2, :2]) == 0.0:
+            return  # a singular transform (e.g. scale(0)) draws nothing, as SVG renders nothing
         for s in _element_strokes(el, Mi, mmu, here):
             strokes.append(s)
         for child in el:
@@ -379,10 +400,15 @@ def svg_trace(text: str, *, where: str = "svg", name: str = "") -> Trace:
         msg = str(exc)
         raise InvalidTraceError(msg if msg.startswith(where) else f"{where}: {msg}") from None
     out = []
+    total_mm = 0.0
     for s in strokes:
-        p = dedupe(s * mmu * np.array([1.0, -1.0]), 1e-9)
+        p = s * mmu * np.array([1.0, -1.0])
         if not np.all(np.isfinite(p)):
             raise InvalidTraceError(f"{where}: a path has non-finite coordinates")
+        p = dedupe(p, 1e-9)
+        total_mm += float(np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1)))
+        if not total_mm <= MAX_LENGTH_MM:
+            raise InvalidTraceError(f"{where}: the drawing is more than {MAX_LENGTH_MM:g} mm of line: too large")
         out.append(np.vstack([p, p]) if len(p) == 1 else densify(p, _STEP_MM))  # one point: a dot
     if not out:
         raise InvalidTraceError(f"{where}: no drawable paths (path, line, polyline, polygon, rect, circle, ellipse)")

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shapeshaper.config import DEMO_FPS
+from shapeshaper.config import DEMO_FPS, DEMO_MAX_S
 from shapeshaper.errors import UserError
 from shapeshaper.shapes.geometry import arc_length, densify, is_dot, turning_angles
 from shapeshaper.shapes.trace import Trace
@@ -248,6 +248,10 @@ def demonstrate(trace: Trace, rate_hz: float = DEMO_FPS, timing: TeacherTiming =
         prev_end = p[-1]
     if timing.approach:
         segs.append(_vertical(prev_end, 0.0, lift, timing.lift_s))
+    total = float(sum(s.duration for s in segs))
+    if not total <= DEMO_MAX_S:  # also NaN / inf
+        raise UserError(f"the teacher would take {total:.3g} s to draw this shape (at most {DEMO_MAX_S:g} s): "
+                        "give fewer or shorter strokes, or a shorter text")
     return _sample(segs, float(rate_hz))
 
 

@@ -27,11 +27,24 @@ import numpy as np
 from shapeshaper.errors import InvalidTraceError
 from shapeshaper.shapes.trace import UNITS, Trace
 
-__all__ = ["load_trace", "save_trace", "trace_from_dict", "trace_to_dict", "trace_from_json", "trace_to_json"]
+__all__ = ["load_trace", "save_trace", "trace_from_dict", "trace_to_dict", "trace_from_json", "trace_to_json",
+           "MAX_COORD"]
+
+MAX_COORD = 1.0e6
+"""The largest coordinate a trace may have (1 km in mm, a million pixels): beyond it sizes and
+timings overflow."""
 
 
 def _is_number(v: Any) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _finite(v: int | float) -> bool:
+    """A finite number (an int too large for a float is not)."""
+    try:
+        return math.isfinite(v)
+    except OverflowError:
+        return False
 
 
 def _parse_strokes(raw: Any, where: str) -> tuple[np.ndarray, ...]:
@@ -51,8 +64,14 @@ def _parse_strokes(raw: Any, where: str) -> tuple[np.ndarray, ...]:
             for c in p:
                 if not _is_number(c):
                     raise InvalidTraceError(f"{where}: stroke {k} point {i} has a non-number {json.dumps(c)[:40]}")
+                if isinstance(c, int) and abs(c) > MAX_COORD:  # an int too large for a float
+                    raise InvalidTraceError(f"{where}: stroke {k} point {i} is out of range "
+                                            f"(|coordinates| <= {MAX_COORD:g})")
                 if not math.isfinite(c):
                     raise InvalidTraceError(f"{where}: stroke {k} point {i} is not finite ({c})")
+                if abs(c) > MAX_COORD:
+                    raise InvalidTraceError(f"{where}: stroke {k} point {i} is out of range ({c:g}; "
+                                            f"|coordinates| <= {MAX_COORD:g})")
         strokes.append(np.asarray(stroke, dtype=float))
     return tuple(strokes)
 
@@ -76,7 +95,7 @@ def trace_from_dict(obj: Any, *, where: str = "trace") -> Trace:
         raise InvalidTraceError(f"{where}: unknown units {units!r} (valid: {', '.join(UNITS)})")
     rate = obj.get("rate_hz")
     if rate is not None:
-        if not _is_number(rate) or not math.isfinite(rate) or rate <= 0:
+        if not _is_number(rate) or not _finite(rate) or rate <= 0:
             raise InvalidTraceError(f"{where}: 'rate_hz' must be a positive number or null, got {json.dumps(rate)[:40]}")
         rate = float(rate)
     name = obj.get("name", "")
@@ -109,6 +128,8 @@ def trace_from_json(text: str, *, where: str = "trace") -> Trace:
         raise InvalidTraceError(f"{where}: {exc}") from None
     except json.JSONDecodeError as exc:
         raise InvalidTraceError(f"{where}: not JSON ({exc.msg} at line {exc.lineno} column {exc.colno})") from None
+    except RecursionError:
+        raise InvalidTraceError(f"{where}: not a trace (JSON nested too deeply)") from None
     return trace_from_dict(obj, where=where)
 
 
