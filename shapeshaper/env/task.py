@@ -43,7 +43,6 @@ import numpy as np
 from dm_control.rl import control
 from dm_env import specs
 
-from shapeshaper import config
 from shapeshaper.ct import CP_TYPES, analyze, score
 from shapeshaper.errors import UserError
 from shapeshaper.metrics import distances_to_polylines, resample_polyline

@@ -13,8 +13,6 @@ Each returns an RGB image (H, W, 3) uint8 and, given ``path``, writes it as a PN
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import cv2
@@ -52,27 +50,14 @@ _TARGET_RGB = (0, 90, 255)
 
 def save_png(path, rgb: np.ndarray) -> Path:
     """Write an RGB image as a PNG, atomically (temp file + replace), with the usual file mode."""
+    from shapeshaper.atomic import write_bytes
     from shapeshaper.errors import UserError
 
     p = Path(path)
     ok, buf = cv2.imencode(".png", np.ascontiguousarray(rgb[:, :, ::-1]))
     if not ok:  # pragma: no cover
         raise UserError(f"could not encode {p} as PNG")
-    try:
-        p.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
-    except OSError as exc:
-        raise UserError(f"cannot write {p}: {exc.strerror}") from exc
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(buf.tobytes())
-        mask = os.umask(0)
-        os.umask(mask)
-        os.chmod(tmp, 0o666 & ~mask)
-        os.replace(tmp, p)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    write_bytes(p, buf.tobytes())
     return p
 
 

@@ -25,7 +25,7 @@ The per-stroke learned joint trajectories and the reaches are concatenated into 
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
@@ -33,7 +33,7 @@ import numpy as np
 from shapeshaper import config
 from shapeshaper.learning.encoding import DEFAULT_BOX, ParamBox, to_shaping_params
 from shapeshaper.learning.memory import LongTermMemory
-from shapeshaper.learning.rehearsal import (Rehearsal, StrokeGoal, amp_of_path, drawing_template, path_mm,
+from shapeshaper.learning.rehearsal import (Rehearsal, StrokeGoal, drawing_template, path_mm,
                                             score_graphs)
 from shapeshaper.learning.search import SearchConfig, multires_search
 from shapeshaper.motor.pmp import BodyModel, PmpConfig, ShapingParams, imagine

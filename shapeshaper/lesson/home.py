@@ -7,14 +7,14 @@ is written atomically (a temporary file in the same folder, then ``os.replace``)
 
 from __future__ import annotations
 
-import json
 import os
 import tempfile
 from pathlib import Path
 
+from shapeshaper.atomic import write_json, write_text
 from shapeshaper.errors import UserError
 
-__all__ = ["resolve_home", "atomic_write_text", "atomic_write_json", "CALIBRATION_FILE"]
+__all__ = ["resolve_home", "ensure_writable", "atomic_write_text", "atomic_write_json", "CALIBRATION_FILE"]
 
 CALIBRATION_FILE = "calibration.json"
 
@@ -40,36 +40,40 @@ def resolve_home(home: str | os.PathLike | None = None, *, create: bool = True) 
     return path
 
 
-def atomic_write_text(path: str | os.PathLike, text: str) -> Path:
-    """Write ``text`` to ``path`` atomically; a crash leaves the old file or the new, never half."""
-    p = Path(path)
+def ensure_writable(folder: str | os.PathLike, reserve_bytes: int = 1 << 20, *, what: str = "folder") -> Path:
+    """Check, before any work, that ``folder`` takes a file of ``reserve_bytes``: write, fsync and
+    delete one (a permission check alone misses a full disk or a read-only mount).
+
+    Raises:
+        UserError: the folder cannot be created or written (naming it and why).
+    """
+    p = Path(folder)
     try:
-        p.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
+        p.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=".write-probe.", suffix=".tmp", dir=p)
     except OSError as exc:
-        raise UserError(f"cannot write {p}: {exc.strerror}") from exc
+        raise UserError(f"{what} {p} is not writable: {exc.strerror}") from exc
     try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
+        with os.fdopen(fd, "wb") as fh:
+            block = b"\0" * min(reserve_bytes, 1 << 16)
+            left = reserve_bytes
+            while left > 0:
+                fh.write(block[: min(left, len(block))])
+                left -= len(block)
             fh.flush()
             os.fsync(fh.fileno())
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the file the usual mode
-        os.replace(tmp, p)
     except OSError as exc:
+        raise UserError(f"{what} {p} is not writable: {exc.strerror}") from exc
+    finally:
         Path(tmp).unlink(missing_ok=True)
-        raise UserError(f"cannot write {p}: {exc.strerror}") from exc
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
     return p
 
 
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
+def atomic_write_text(path: str | os.PathLike, text: str) -> Path:
+    """Write ``text`` to ``path`` atomically; a crash leaves the old file or the new, never half."""
+    return write_text(path, text)
 
 
 def atomic_write_json(path: str | os.PathLike, obj) -> Path:
-    """:func:`atomic_write_text` of ``obj`` as indented JSON (no NaN allowed)."""
-    return atomic_write_text(path, json.dumps(obj, indent=1, allow_nan=False) + "\n")
+    """``obj`` as indented JSON (no NaN allowed), written atomically."""
+    return write_json(path, obj)

@@ -25,7 +25,6 @@ only ever sees it through its eyes (:mod:`shapeshaper.vision.ink_view`).
 from __future__ import annotations
 
 import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -303,16 +302,7 @@ class Ink:
         ok, buf = cv2.imencode(".png", img)
         if not ok:  # pragma: no cover
             raise UserError(f"could not encode the paper as PNG for {path}")
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-        try:
-            with os.fdopen(fd, "wb") as f:
-                f.write(buf.tobytes())
-            mask = os.umask(0)
-            os.umask(mask)
-            os.chmod(tmp, 0o666 & ~mask)  # mkstemp makes 0600; give the file the usual mode
-            os.replace(tmp, path)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
+        from shapeshaper.atomic import write_bytes
+
+        write_bytes(path, buf.tobytes())
         return path

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import hashlib
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -97,20 +96,10 @@ def write_stl(path: str | os.PathLike, verts: np.ndarray, faces: np.ndarray) -> 
     rec = np.zeros(len(tri), np.dtype([("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")]))
     rec["n"] = normals
     rec["v"] = tri
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(b"shapeshaper decimated iCub mesh".ljust(80, b" "))
-            fh.write(np.uint32(len(tri)).tobytes())
-            fh.write(rec.tobytes())
-        mask = os.umask(0)
-        os.umask(mask)
-        os.chmod(tmp, 0o666 & ~mask)  # mkstemp makes 0600
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    from shapeshaper.atomic import write_bytes
+
+    header = b"shapeshaper decimated iCub mesh".ljust(80, b" ")
+    write_bytes(path, header + np.uint32(len(tri)).tobytes() + rec.tobytes())
 
 
 def decimate(verts: np.ndarray, faces: np.ndarray, target_faces: int) -> tuple[np.ndarray, np.ndarray]:
