@@ -82,10 +82,12 @@ def register(app: typer.Typer) -> None:
 
         sh = choose_shape(shape, text, shape_file)
         scale = check_scale(scale)
-        try:
-            out.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise UserError(f"cannot create output folder {out}: {exc.strerror}") from exc
+        from shapeshaper.shapes.timing import demonstrate
+
+        demonstrate(sh.trace)  # a demonstration too long to give is refused before any work
+        from shapeshaper.lesson.home import ensure_writable
+
+        ensure_writable(out, 4 << 20, what="output folder")  # before any work
         from shapeshaper.inspect import cli_recording
 
         recording = cli_recording(rrd, spawn)

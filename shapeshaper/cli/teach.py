@@ -9,9 +9,38 @@ from typing import Optional
 
 import typer
 
-from shapeshaper.errors import UserError
+from shapeshaper.errors import Interrupted, UserError
 
 __all__ = ["register"]
+
+OUT_RESERVE_BYTES = 4 << 20
+"""Room the output folder must have before a lesson starts (videos, pictures, ink), bytes."""
+
+
+def _kept_state(home_dir: Path) -> int | None:
+    """Associations in the home folder's long-term memory now (None: unreadable)."""
+    from shapeshaper.learning.memory import LongTermMemory
+
+    try:
+        return len(LongTermMemory.open(home_dir))
+    except UserError:
+        return None
+
+
+def _kept_message(home_dir: Path, before: int | None) -> str:
+    """What an interrupted lesson leaves behind: the memory (loadable, written atomically) and the
+    calibration cache."""
+    from shapeshaper.learning.memory import MEMORY_FILE
+    from shapeshaper.lesson.home import CALIBRATION_FILE
+
+    after = _kept_state(home_dir)
+    if after is None:
+        mem = f"long-term memory {home_dir / MEMORY_FILE} unreadable"
+    else:
+        new = "" if before is None else f", {max(0, after - before)} new from this lesson"
+        mem = f"long-term memory {home_dir / MEMORY_FILE} kept with {after} associations{new}"
+    cal = "calibration cached" if (home_dir / CALIBRATION_FILE).is_file() else "no calibration cached yet"
+    return f"{mem}; {cal}; nothing half-written"
 
 
 def register(app: typer.Typer) -> None:
@@ -37,11 +66,12 @@ def register(app: typer.Typer) -> None:
         given = [o for o in (shape, text, shape_file) if o is not None]
         if len(given) != 1:
             raise UserError("give exactly one of --shape, --text, --shape-file")
-        if out is not None:
-            try:
-                out.mkdir(parents=True, exist_ok=True)
-            except OSError as exc:
-                raise UserError(f"cannot create output folder {out}: {exc.strerror}") from exc
+        from shapeshaper.lesson.home import ensure_writable, resolve_home
+
+        if out is not None:  # before any work: a full or read-only output folder is a clear error now
+            ensure_writable(out, OUT_RESERVE_BYTES, what="output folder")
+        home_dir = resolve_home(home)
+        kept_before = _kept_state(home_dir)
 
         def progress(line: str) -> None:
             print(f"teach: {line}", file=sys.stderr, flush=True)
@@ -51,11 +81,15 @@ def register(app: typer.Typer) -> None:
 
         recording = cli_recording(rrd, spawn)
         try:
-            summary = teach(shape, text=text, shape_file=shape_file, home=home, seed=seed, scale=scale,
+            summary = teach(shape, text=text, shape_file=shape_file, home=home_dir, seed=seed, scale=scale,
                             mental_only=mental_only, progress=progress,
                             on_step=None if recording is None else recording.on_step)
             if recording is not None:
                 record_lesson(recording, summary)
+        except KeyboardInterrupt:
+            if recording is not None:
+                recording.abort()
+            raise Interrupted(_kept_message(home_dir, kept_before)) from None
         except BaseException:
             if recording is not None:
                 recording.abort()
@@ -67,10 +101,13 @@ def register(app: typer.Typer) -> None:
         if out is not None:
             from shapeshaper.lesson.teach import write_outputs
 
-            outputs = write_outputs(summary, out)
-            from shapeshaper.inspect.pictures import lesson_pictures  # inspect: the lesson's pictures
+            try:
+                outputs = write_outputs(summary, out)
+                from shapeshaper.inspect.pictures import lesson_pictures  # inspect: the lesson's pictures
 
-            outputs.update(lesson_pictures(summary, out))
+                outputs.update(lesson_pictures(summary, out))
+            except KeyboardInterrupt:
+                raise Interrupted(_kept_message(home_dir, kept_before) + f"; {out} may lack some outputs") from None
         if recording is not None:
             outputs["rrd"] = str(recording.path)
         folder = out

@@ -13,6 +13,8 @@ import time
 from dataclasses import dataclass, field
 from typing import Callable
 
+import numpy as np
+
 from shapeshaper import config
 from shapeshaper.errors import UserError
 
@@ -118,6 +120,15 @@ def resolve_shape(shape=None, *, text: str | None = None, shape_file=None):
     return shape_from_file(shape_file)
 
 
+def _home_reserve_bytes(home_dir) -> int:
+    """Room the home folder must have for a lesson: the calibration and twice the memory (the new
+    memory is written beside the old before it replaces it), plus a margin, bytes."""
+    from shapeshaper.learning.memory import MEMORY_FILE
+
+    mem = home_dir / MEMORY_FILE
+    return (256 << 10) + 2 * (mem.stat().st_size if mem.is_file() else 0)
+
+
 def _num(v):
     """A JSON-safe rounded float (None for NaN / inf)."""
     import math
@@ -149,7 +160,7 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     """
     from shapeshaper.learning import LearnConfig, LongTermMemory, learn_drawing
     from shapeshaper.lesson.calibrate import get_calibration
-    from shapeshaper.lesson.home import resolve_home
+    from shapeshaper.lesson.home import ensure_writable, resolve_home
     from shapeshaper.lesson.observe import observe, record_demonstration
     from shapeshaper.motor import BodyModel
     from shapeshaper.shapes import check_scale
@@ -158,7 +169,13 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     t_all = time.perf_counter()
     sh = resolve_shape(shape, text=text, shape_file=shape_file)
     check_scale(scale)
+    from shapeshaper.shapes.timing import demonstrate
+
+    demonstrate(sh.trace)  # a demonstration too long to give is refused before any work
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= int(seed) < 2**63:
+        raise UserError(f"--seed must be an integer in [0, 2**63), got {seed!r}")
     home_dir = resolve_home(home)
+    ensure_writable(home_dir, _home_reserve_bytes(home_dir), what="home folder")  # before any work
     memory = LongTermMemory.open(home_dir)
     n_before = len(memory)
     timings = {}

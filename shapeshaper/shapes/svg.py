@@ -27,6 +27,7 @@ import numpy as np
 from shapeshaper.errors import InvalidTraceError
 from shapeshaper.shapes.geometry import dedupe, densify
 from shapeshaper.shapes.trace import Trace
+from shapeshaper.shapes.trace_io import MAX_COORD
 
 __all__ = ["load_svg", "svg_trace", "parse_path", "parse_transform"]
 
@@ -387,7 +388,9 @@ def svg_trace(text: str, *, where: str = "svg", name: str = "") -> Trace:
         Mi = M @ parse_transform(el.get("transform"))
         if not np.all(np.isfinite(Mi)):
             raise InvalidTraceError(f"{here}: the transform has non-finite numbers")
-        if np.linalg.det(Mi[:2, :2]) == 0.0:
+        with np.errstate(over="ignore", under="ignore", invalid="ignore"):
+            det = Mi[0, 0] * Mi[1, 1] - Mi[0, 1] * Mi[1, 0]
+        if det == 0.0:
             return  # a singular transform (e.g. scale(0)) draws nothing, as SVG renders nothing
         for s in _element_strokes(el, Mi, mmu, here):
             strokes.append(s)
@@ -395,16 +398,28 @@ def svg_trace(text: str, *, where: str = "svg", name: str = "") -> Trace:
             walk(child, Mi)
 
     try:
-        walk(root, M0)
+        with np.errstate(all="ignore"):  # huge numbers: refused below by explicit checks, not warned about
+            walk(root, M0)
     except InvalidTraceError as exc:
         msg = str(exc)
         raise InvalidTraceError(msg if msg.startswith(where) else f"{where}: {msg}") from None
+    except (OverflowError, ZeroDivisionError) as exc:
+        raise InvalidTraceError(f"{where}: numbers out of range ({exc})") from None
+    with np.errstate(all="ignore"):
+        return _finish(strokes, mmu, where, name)
+
+
+def _finish(strokes: list[np.ndarray], mmu: float, where: str, name: str) -> Trace:
+    """The parsed strokes in mm, y up, checked finite and not too long, sampled at <= 0.5 mm."""
     out = []
     total_mm = 0.0
     for s in strokes:
         p = s * mmu * np.array([1.0, -1.0])
         if not np.all(np.isfinite(p)):
             raise InvalidTraceError(f"{where}: a path has non-finite coordinates")
+        if len(p) and np.abs(p).max() > MAX_COORD:
+            raise InvalidTraceError(f"{where}: a path lies {np.abs(p).max():.3g} mm away (|coordinates| <= "
+                                    f"{MAX_COORD:g} mm)")
         p = dedupe(p, 1e-9)
         total_mm += float(np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1)))
         if not total_mm <= MAX_LENGTH_MM:
