@@ -52,6 +52,10 @@ __all__ = [
     "DEFAULT_CONTROL_HZ",
     "DRAW_SPEED_M_S",
     "ServoCompensation",
+    "ServoController",
+    "Schedule",
+    "plan_schedule",
+    "trajectory_times",
     "Execution",
     "execute",
     "sample_period",
@@ -242,6 +246,126 @@ def _min_jerk(q0: np.ndarray, q1: np.ndarray, duration: float, n: int) -> tuple[
     return s * duration, q0 + w[:, None] * (q1 - q0)
 
 
+def trajectory_times(q_traj: np.ndarray, dt_traj: float | np.ndarray, nq: int) -> np.ndarray:
+    """Validated sample times (n,) of a joint trajectory, from 0, s (``dt_traj``: a period or times).
+
+    Raises:
+        UserError: a malformed trajectory or timing.
+    """
+    q_traj = np.asarray(q_traj, float)
+    if q_traj.ndim != 2 or q_traj.shape[1] != nq or len(q_traj) < 2:
+        raise UserError(f"the joint trajectory must be (n >= 2, {nq}), got {q_traj.shape}")
+    if not np.all(np.isfinite(q_traj)):
+        raise UserError("the joint trajectory contains NaN or infinite values")
+    dt_arr = np.asarray(dt_traj, float)
+    if dt_arr.ndim == 0:
+        if not (dt_arr > 0 and np.isfinite(dt_arr)):
+            raise UserError(f"dt_traj must be > 0 s, got {float(dt_arr)}")
+        return np.arange(len(q_traj)) * float(dt_arr)
+    t_s = dt_arr.reshape(-1) - dt_arr.reshape(-1)[0]
+    if len(t_s) != len(q_traj) or not np.all(np.diff(t_s) > 0):
+        raise UserError(f"sample times must be {len(q_traj)} increasing values")
+    return t_s
+
+
+@dataclass(frozen=True, eq=False)
+class Schedule:
+    """The reference an execution follows, tick by tick.
+
+    Attributes:
+        t, q: (m,) times from the start of the execution, s, and (m, 10) joint reference, rad:
+            the minimum-jerk approach (with a pen-down when the first sample is on the paper),
+            then the trajectory.
+        t0_draw, t_end_draw: when the trajectory starts and ends, s.
+        n_ticks: control ticks of the whole execution (approach, trajectory, hold).
+        h: control period, s.
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    t0_draw: float
+    t_end_draw: float
+    n_ticks: int
+    h: float
+
+    def phase(self, k: int) -> int:
+        t = k * self.h
+        if t < self.t0_draw - 1e-12:
+            return PHASE_APPROACH
+        return PHASE_DRAW if t <= self.t_end_draw + 1e-12 else PHASE_HOLD
+
+
+def plan_schedule(model: mujoco.MjModel, q_now: np.ndarray, q_traj: np.ndarray, t_s: np.ndarray, h: float, *,
+                  approach_s: float | None = None, approach_speed_rad_s: float = 0.6, pen_down_s: float = 0.4,
+                  pen_down_lift_m: float = 0.01, hold_s: float = 0.3) -> Schedule:
+    """The reference of an execution from the joint readings ``q_now`` (see :func:`execute`)."""
+    from shapeshaper import config
+
+    q_now = np.asarray(q_now, float)
+    auto = approach_s is None
+    dist = float(np.max(np.abs(q_traj[0] - q_now)))
+    if auto:
+        approach_s = 0.0 if dist < 2e-3 else max(0.2, 1.875 * dist / approach_speed_rad_s)
+    t_parts, q_parts = [], []
+    t0_draw = 0.0
+    if approach_s > 0.0:
+        waypoints = [q_now]
+        durations = []
+        if pen_down_lift_m > 0 and _tip_y(model, q_traj[0]) > config.BOARD_Y_M - pen_down_lift_m:
+            q_up = lifted_pose(model, q_traj[0], pen_down_lift_m)
+            waypoints.append(q_up)
+            d_up = float(np.max(np.abs(q_up - q_now)))
+            durations.append(max(0.2, 1.875 * d_up / approach_speed_rad_s) if auto else approach_s)
+            durations.append(pen_down_s)
+        else:
+            durations.append(approach_s)
+        waypoints.append(q_traj[0])
+        for qa0, qa1, dur in zip(waypoints[:-1], waypoints[1:], durations):
+            n_app = max(2, int(np.ceil(dur / h)) + 1)
+            ta, qa = _min_jerk(qa0, qa1, dur, n_app)
+            t_parts.append(t0_draw + ta[:-1])
+            q_parts.append(qa[:-1])
+            t0_draw += float(dur)
+    t_parts.append(t0_draw + t_s)
+    q_parts.append(q_traj)
+    t_end_draw = t0_draw + float(t_s[-1])
+    n_ticks = int(np.ceil((t_end_draw + max(hold_s, 0.0)) / h - 1e-9)) + 1
+    return Schedule(np.concatenate(t_parts), np.concatenate(q_parts), t0_draw, t_end_draw, n_ticks, h)
+
+
+class ServoController:
+    """The robot's joint controller: commands from the schedule and the encoders only.
+
+    ``q_cmd = q_ref(t + h/2) + (kv/kp) q_ref'(t + h/2) + Ki * integral(q_ref - q_read)``, clipped
+    to the actuators' ranges (the module docstring explains each term). The servo gains are the
+    robot's own motor-board settings, read from its actuators.
+    """
+
+    def __init__(self, model: mujoco.MjModel, actuator_ids, ctrl_min, ctrl_max, schedule: Schedule,
+                 servo: ServoCompensation = ServoCompensation()):
+        ids = np.asarray(actuator_ids)
+        kp = model.actuator_gainprm[ids, 0]
+        kv = -model.actuator_biasprm[ids, 2]
+        self.schedule = schedule
+        self.servo = servo
+        self.lead_v = kv / kp if servo.velocity_lead else np.zeros(len(ids))
+        self.lead_t = 0.5 * schedule.h if servo.hold_lead else 0.0
+        self.lo, self.hi = np.asarray(ctrl_min, float), np.asarray(ctrl_max, float)
+        self.integ = np.zeros(len(ids))
+
+    def command(self, k: int, q_read: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(reference, command) at tick ``k`` given the joint readings, rad."""
+        sch, h, lt = self.schedule, self.schedule.h, self.lead_t
+        t = k * h
+        q_ref = _interp(sch.t, sch.q, t)
+        q_ahead = _interp(sch.t, sch.q, t + lt)
+        qd = (_interp(sch.t, sch.q, t + lt + 0.5 * h) - _interp(sch.t, sch.q, t + lt - 0.5 * h)) / h
+        if self.servo.integral_per_s > 0.0:
+            self.integ = np.clip(self.integ + self.servo.integral_per_s * h * (q_ref - q_read),
+                                 -self.servo.integral_limit_rad, self.servo.integral_limit_rad)
+        return q_ref, np.clip(q_ahead + self.lead_v * qd + self.integ, self.lo, self.hi)
+
+
 def execute(
     room,
     q_traj: np.ndarray,
@@ -282,19 +406,7 @@ def execute(
     """
     q_traj = np.asarray(q_traj, float)
     nq = len(room.joint_names)
-    if q_traj.ndim != 2 or q_traj.shape[1] != nq or len(q_traj) < 2:
-        raise UserError(f"the joint trajectory must be (n >= 2, {nq}), got {q_traj.shape}")
-    if not np.all(np.isfinite(q_traj)):
-        raise UserError("the joint trajectory contains NaN or infinite values")
-    dt_arr = np.asarray(dt_traj, float)
-    if dt_arr.ndim == 0:
-        if not (dt_arr > 0 and np.isfinite(dt_arr)):
-            raise UserError(f"dt_traj must be > 0 s, got {float(dt_arr)}")
-        t_s = np.arange(len(q_traj)) * float(dt_arr)
-    else:
-        t_s = dt_arr.reshape(-1) - dt_arr.reshape(-1)[0]
-        if len(t_s) != len(q_traj) or not np.all(np.diff(t_s) > 0):
-            raise UserError(f"sample times must be {len(q_traj)} increasing values")
+    t_s = trajectory_times(q_traj, dt_traj, nq)
     dt = room.timestep
     if not (control_hz > 0 and np.isfinite(control_hz)):
         raise UserError(f"control rate must be > 0 Hz, got {control_hz}")
@@ -304,69 +416,26 @@ def execute(
         raise UserError(f"control rate {control_hz:g} Hz must divide the physics rate {1.0 / dt:g} Hz "
                         f"(e.g. {', '.join(f'{1.0 / (k * dt):g}' for k in (1, 2, 4, 5, 10))})")
     h = n_sub * dt
-
-    # the approach: from where the joints are to the first sample
-    q_now = room.joint_readings()
-    auto = approach_s is None
-    dist = float(np.max(np.abs(q_traj[0] - q_now)))
-    if auto:
-        approach_s = 0.0 if dist < 2e-3 else max(0.2, 1.875 * dist / approach_speed_rad_s)
-    t_parts, q_parts = [], []
-    t0_draw = 0.0
-    if approach_s > 0.0:
-        from shapeshaper import config
-
-        waypoints = [q_now]
-        durations = []
-        if pen_down_lift_m > 0 and _tip_y(room.model, q_traj[0]) > config.BOARD_Y_M - pen_down_lift_m:
-            q_up = lifted_pose(room.model, q_traj[0], pen_down_lift_m)
-            waypoints.append(q_up)
-            d_up = float(np.max(np.abs(q_up - q_now)))
-            durations.append(max(0.2, 1.875 * d_up / approach_speed_rad_s) if auto else approach_s)
-            durations.append(pen_down_s)
-        else:
-            durations.append(approach_s)
-        waypoints.append(q_traj[0])
-        for qa0, qa1, dur in zip(waypoints[:-1], waypoints[1:], durations):
-            n_app = max(2, int(np.ceil(dur / h)) + 1)
-            ta, qa = _min_jerk(qa0, qa1, dur, n_app)
-            t_parts.append(t0_draw + ta[:-1])
-            q_parts.append(qa[:-1])
-            t0_draw += float(dur)
-    t_parts.append(t0_draw + t_s)
-    q_parts.append(q_traj)
-    t_all, q_all = np.concatenate(t_parts), np.concatenate(q_parts)
-    t_end_draw = t0_draw + float(t_s[-1])
-    n_ticks = int(np.ceil((t_end_draw + max(hold_s, 0.0)) / h - 1e-9)) + 1
-
-    ids = room.actuator_ids
-    kp = room.model.actuator_gainprm[ids, 0]
-    kv = -room.model.actuator_biasprm[ids, 2]
-    lead_v = kv / kp if servo.velocity_lead else np.zeros(nq)
-    lead_t = 0.5 * h if servo.hold_lead else 0.0
+    sched = plan_schedule(room.model, room.joint_readings(), q_traj, t_s, h, approach_s=approach_s,
+                          approach_speed_rad_s=approach_speed_rad_s, pen_down_s=pen_down_s,
+                          pen_down_lift_m=pen_down_lift_m, hold_s=hold_s)
+    ctrl = ServoController(room.model, room.actuator_ids, room.ctrl_min, room.ctrl_max, sched, servo)
+    n_ticks, t0_draw = sched.n_ticks, sched.t0_draw
 
     T = np.empty(n_ticks)
     phase = np.empty(n_ticks, np.int8)
     Q_ref, Q_cmd, Q_read = (np.empty((n_ticks, nq)) for _ in range(3))
     P_tip = np.empty((n_ticks, 3))
     F = np.zeros(n_ticks)
-    integ = np.zeros(nq)
     m, d = room.model, room.data
     tip_site = m.site("brush_tip").id
     probe = ink if ink is not None else _ForceProbe(m)
     wall0 = time.perf_counter()
     for k in range(n_ticks):
-        t = k * h
         q_read = room.joint_readings()
-        q_ref = _interp(t_all, q_all, t)
-        q_ahead = _interp(t_all, q_all, t + lead_t)
-        qd = (_interp(t_all, q_all, t + lead_t + 0.5 * h) - _interp(t_all, q_all, t + lead_t - 0.5 * h)) / h
-        if servo.integral_per_s > 0.0:
-            integ = np.clip(integ + servo.integral_per_s * h * (q_ref - q_read),
-                            -servo.integral_limit_rad, servo.integral_limit_rad)
-        q_cmd = np.clip(q_ahead + lead_v * qd + integ, room.ctrl_min, room.ctrl_max)
-        T[k] = t
-        phase[k] = PHASE_APPROACH if t < t0_draw - 1e-12 else (PHASE_DRAW if t <= t_end_draw + 1e-12 else PHASE_HOLD)
+        q_ref, q_cmd = ctrl.command(k, q_read)
+        T[k] = k * h
+        phase[k] = sched.phase(k)
         Q_ref[k], Q_cmd[k], Q_read[k] = q_ref, q_cmd, q_read
         P_tip[k] = d.site_xpos[tip_site]
         room.command(q_cmd)
