@@ -73,64 +73,68 @@ def register(app: typer.Typer) -> None:
         home_dir = resolve_home(home)
         kept_before = _kept_state(home_dir)
 
-        def progress(line: str) -> None:
-            print(f"teach: {line}", file=sys.stderr, flush=True)
+        def lesson() -> None:
+            nonlocal out
 
-        # -- inspect (--rrd, --spawn; pictures in --out): shapeshaper.inspect --------------------
-        from shapeshaper.inspect import cli_recording, record_lesson
+            def progress(line: str) -> None:
+                print(f"teach: {line}", file=sys.stderr, flush=True)
 
-        recording = cli_recording(rrd, spawn)
-        try:
-            summary = teach(shape, text=text, shape_file=shape_file, home=home_dir, seed=seed, scale=scale,
-                            mental_only=mental_only, progress=progress,
-                            on_step=None if recording is None else recording.on_step)
-            if recording is not None:
-                record_lesson(recording, summary)
-        except KeyboardInterrupt:
-            if recording is not None:
-                recording.abort()
-            raise Interrupted(_kept_message(home_dir, kept_before)) from None
-        except BaseException:
-            if recording is not None:
-                recording.abort()
-            raise
-        if recording is not None:
-            recording.close()
-        # -- end inspect ---------------------------------------------------------------------------
-        outputs = {}
-        if out is not None:
-            from shapeshaper.lesson.teach import write_outputs
+            # -- inspect (--rrd, --spawn; pictures in --out): shapeshaper.inspect --------------------
+            from shapeshaper.inspect import cli_recording, record_lesson
 
+            recording = cli_recording(rrd, spawn)
             try:
-                outputs = write_outputs(summary, out)
-                from shapeshaper.inspect.pictures import lesson_pictures  # inspect: the lesson's pictures
+                summary = teach(shape, text=text, shape_file=shape_file, home=home_dir, seed=seed, scale=scale,
+                                mental_only=mental_only, progress=progress,
+                                on_step=None if recording is None else recording.on_step)
+                if recording is not None:
+                    record_lesson(recording, summary)
+            except BaseException:
+                if recording is not None:
+                    recording.abort()
+                raise
+            if recording is not None:
+                recording.close()
+            # -- end inspect ---------------------------------------------------------------------------
+            outputs = {}
+            if out is not None:
+                from shapeshaper.lesson.teach import write_outputs
 
-                outputs.update(lesson_pictures(summary, out))
-            except KeyboardInterrupt:
-                raise Interrupted(_kept_message(home_dir, kept_before) + f"; {out} may lack some outputs") from None
-        if recording is not None:
-            outputs["rrd"] = str(recording.path)
-        folder = out
-        out = summary.to_json()
-        if outputs:
-            out["outputs"] = outputs
-        if as_json:
-            typer.echo(json.dumps(out))
-            return
-        typer.echo(f"{out['shape']}: AVP {' '.join(out['avp'])}")
-        for s in out["strokes"]:
-            rec = "memory" if any(s["recalled"]) else "scratch"
-            typer.echo(f"  stroke {s['stroke']}: {''.join(s['types']):<12} S = {s['score']:.3f}  "
-                       f"{s['mental_simulations']:>5} mental simulations ({rec})")
-        typer.echo(f"best mental score {out['best_mental_score']:.3f}, {out['mental_simulations']} mental simulations, "
-                   f"{out['pen_up_down']} pen-up/down, {out['wall_s']:.1f} s; memory {out['memory']['path']} "
-                   f"({out['memory']['entries_after']} associations)")
-        if "ink_score" in out:
-            vs = "n/a" if out["visual_score"] is None else f"{out['visual_score']:.3f}"
-            typer.echo(f"drawn: ink score {out['ink_score']:.3f}, seen by the eyes {vs}; Frechet "
-                       f"{out['frechet_mm']} mm, planarity {out['planarity_mm']} mm, {out['ink_strokes']} ink "
-                       f"stroke(s), {out['robot_time_s']} s of robot time")
-            for c in out["corrections"]:
-                typer.echo(f"  correction: {c}")
-        if folder is not None:
-            typer.echo(f"wrote {folder}")
+                try:
+                    outputs = write_outputs(summary, out)
+                    from shapeshaper.inspect.pictures import lesson_pictures  # inspect: the lesson's pictures
+
+                    outputs.update(lesson_pictures(summary, out))
+                except KeyboardInterrupt:
+                    raise Interrupted(_kept_message(home_dir, kept_before) + f"; {out} may lack some outputs") from None
+            if recording is not None:
+                outputs["rrd"] = str(recording.path)
+            folder = out
+            out = summary.to_json()
+            if outputs:
+                out["outputs"] = outputs
+            if as_json:
+                typer.echo(json.dumps(out))
+                return
+            typer.echo(f"{out['shape']}: AVP {' '.join(out['avp'])}")
+            for s in out["strokes"]:
+                rec = "memory" if any(s["recalled"]) else "scratch"
+                typer.echo(f"  stroke {s['stroke']}: {''.join(s['types']):<12} S = {s['score']:.3f}  "
+                           f"{s['mental_simulations']:>5} mental simulations ({rec})")
+            typer.echo(f"best mental score {out['best_mental_score']:.3f}, {out['mental_simulations']} mental simulations, "
+                       f"{out['pen_up_down']} pen-up/down, {out['wall_s']:.1f} s; memory {out['memory']['path']} "
+                       f"({out['memory']['entries_after']} associations)")
+            if "ink_score" in out:
+                vs = "n/a" if out["visual_score"] is None else f"{out['visual_score']:.3f}"
+                typer.echo(f"drawn: ink score {out['ink_score']:.3f}, seen by the eyes {vs}; Frechet "
+                           f"{out['frechet_mm']} mm, planarity {out['planarity_mm']} mm, {out['ink_strokes']} ink "
+                           f"stroke(s), {out['robot_time_s']} s of robot time")
+                for c in out["corrections"]:
+                    typer.echo(f"  correction: {c}")
+            if folder is not None:
+                typer.echo(f"wrote {folder}")
+
+        try:
+            lesson()
+        except KeyboardInterrupt:  # Ctrl-C anywhere in the lesson: one line saying what was kept
+            raise Interrupted(_kept_message(home_dir, kept_before)) from None
