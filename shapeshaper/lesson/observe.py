@@ -40,7 +40,7 @@ from shapeshaper.errors import UserError
 from shapeshaper.shapes.placement import DrawingArea, Placement, place
 from shapeshaper.shapes.timing import PenTimeline, demonstrate
 from shapeshaper.vision.calib_io import StereoCalibration
-from shapeshaper.vision.dlt import reconstruct
+from shapeshaper.vision.dlt import project, reconstruct
 from shapeshaper.vision.tracking import GREEN_PEN, Track, track
 
 __all__ = [
@@ -246,6 +246,8 @@ class Observation:
         avp_left, avp_right: each eye's AVP (px, v down).
         cmg: the Concrete Motor Goal.
         seconds: wall time of the perception, s.
+        notes: what the robot could not see well and what it did about it (e.g. an eye that lost
+            the pen for longer than can be bridged while it was on the paper).
     """
 
     track_left: Track
@@ -260,6 +262,7 @@ class Observation:
     avp_right: ShapeGraph
     cmg: MotorGoal
     seconds: float = 0.0
+    notes: tuple[str, ...] = ()
 
     @property
     def eyes_agree(self) -> bool:
@@ -302,16 +305,33 @@ def observe(demo: Demonstration, calib: StereoCalibration, *, down_tol_m: float 
             robot_model=None) -> Observation:
     """Perceive a demonstration with a learned calibration; returns AVPs and the CMG.
 
+    Faults (the paper's "pathological conditions"): frames where one eye lost the pen (or saw it
+    half hidden) inside a pen-down stretch of at most :data:`MAX_BRIDGE_FRAMES` are bridged with
+    the other eye: its ray is intersected with the paper plane estimated from the stereo frames,
+    and the point is projected back into the eye that missed it. A longer gap is taken as the
+    pen lifted and said in ``notes``. An eye that saw nothing is refused: one eye cannot tell
+    when the pen touches the paper (the pen lifts toward the robot, along the eye's line of
+    sight), so the robot does not guess.
+
     Raises:
-        UserError: the pen was never seen by both eyes, or never on the paper.
+        UserError: an eye (naming it) or both never saw the pen, or the pen was never on the paper.
     """
     t0 = time.perf_counter()
     tl, tr = track(demo.frames_left, GREEN_PEN), track(demo.frames_right, GREEN_PEN)
     rel_l, rel_r = _reliable(tl), _reliable(tr)
-    seen = rel_l & rel_r
-    if seen.sum() < 2:
-        raise UserError("the teacher's pen was not seen by both eyes: cannot observe the demonstration")
     n = len(tl)
+    seen = rel_l & rel_r
+    if rel_l.sum() < 2 and rel_r.sum() < 2:
+        raise UserError(f"neither eye saw the teacher's pen (left {int(rel_l.sum())}, right {int(rel_r.sum())} of "
+                        f"{n} frames): cannot observe the demonstration")
+    for eye, rel, other, rel_o in (("left", rel_l, "right", rel_r), ("right", rel_r, "left", rel_l)):
+        if seen.sum() < 2 and rel.sum() < rel_o.sum():
+            raise UserError(f"the {eye} eye saw the teacher's pen in only {int(rel.sum())} of {n} frames (the {other} "
+                            f"eye in {int(rel_o.sum())}): with one eye the robot cannot tell when the pen touches the "
+                            f"paper (it lifts along that eye's line of sight), so it does not guess; clear the {eye} "
+                            "eye's view and show the shape again")
+    if seen.sum() < 2:
+        raise UserError("the teacher's pen was not seen by both eyes at the same time: cannot observe the demonstration")
     frames_all = np.arange(n)
     marker = np.zeros((n, 3))
     marker[seen] = reconstruct(calib.left, calib.right, tl.uv[seen], tr.uv[seen])
@@ -322,9 +342,26 @@ def observe(demo: Demonstration, calib: StereoCalibration, *, down_tol_m: float 
     down = (dist > -down_tol_m) & seen
     # bridge frames an eye missed inside a pen-down stretch (a short occlusion, e.g. by the hand)
     down_b = down.copy()
+    notes = []
     for a, b in _runs(~seen):
-        if a > 0 and b < n and down[a - 1] and down[b] and b - a <= MAX_BRIDGE_FRAMES:
-            down_b[a:b] = True
+        if a > 0 and b < n and down[a - 1] and down[b]:
+            if b - a <= MAX_BRIDGE_FRAMES:
+                down_b[a:b] = True
+            else:
+                lost = [e for e, r in (("left", rel_l), ("right", rel_r)) if not r[a:b].all()]
+                who = "both eyes" if len(lost) == 2 else f"the {lost[0]} eye" if lost else "an eye"
+                notes.append(f"{who} lost the pen for {b - a} frames ({(b - a) / demo.rate_hz:.2f} s, frames "
+                             f"{a}-{b - 1}) while it was on the paper: longer than can be bridged, taken as the pen "
+                             "lifted")
+    # bridged frames one eye saw: its ray meets the marker's plane (not a chord in time), and the
+    # eye that missed the pen gets that point's projection
+    uv_l, uv_r = _interp_unreliable(tl.uv, rel_l), _interp_unreliable(tr.uv, rel_r)
+    mono = down_b & ~seen
+    for L, rel, L_o, uv_o in ((calib.left, rel_l, calib.right, uv_r), (calib.right, rel_r, calib.left, uv_l)):
+        m = mono & rel
+        if m.any():
+            marker[m] = _back_project(L, (tl if L is calib.left else tr).uv[m], plane_marker)
+            uv_o[m] = project(L_o, marker[m])
     paper = PaperPlane(plane_marker.point + PEN_MARKER_RADIUS_M * plane_marker.normal, plane_marker.normal)
     frames = []
     for a, b in _runs(down_b):  # trim the pen landing / leaving (moving along the normal, not the paper)
@@ -337,7 +374,6 @@ def observe(demo: Demonstration, calib: StereoCalibration, *, down_tol_m: float 
         frames.append((int(a), int(b)))
     if not frames:
         raise UserError("the teacher's pen was never seen on the paper")
-    uv_l, uv_r = _interp_unreliable(tl.uv, rel_l), _interp_unreliable(tr.uv, rel_r)
     strokes_l = [uv_l[a:b] for a, b in frames]
     strokes_r = [uv_r[a:b] for a, b in frames]
     # a stroke the stereo reconstruction finds dot-sized on the paper is a dot in each eye too
@@ -363,7 +399,18 @@ def observe(demo: Demonstration, calib: StereoCalibration, *, down_tol_m: float 
         limits = robot_model.jnt_range[jids].copy()
     cmg = MotorGoal(tuple(cps), strokes_world, paper, scale=1.0, joint_limits=limits)
     return Observation(tl, tr, marker, seen, down_b, tuple(strokes_l), tuple(strokes_r), tuple(frames), avp_l,
-                       avp_r, cmg, time.perf_counter() - t0)
+                       avp_r, cmg, time.perf_counter() - t0, tuple(notes))
+
+
+def _back_project(L: np.ndarray, uv: np.ndarray, plane: PaperPlane) -> np.ndarray:
+    """World points (N, 3) where one eye's rays through pixels ``uv`` meet ``plane``: the two DLT
+    equations of that eye (Eq. A.4, one camera) and the plane's, solved together."""
+    L = np.asarray(L, float).reshape(11)
+    uv = np.asarray(uv, float).reshape(-1, 2)
+    u, v = uv[:, :1], uv[:, 1:2]
+    A = np.stack([L[0:3] - u * L[8:11], L[4:7] - v * L[8:11], np.broadcast_to(plane.normal, (len(uv), 3))], axis=1)
+    b = np.stack([u[:, 0] - L[3], v[:, 0] - L[7], np.full(len(uv), float(plane.normal @ plane.point))], axis=1)
+    return np.linalg.solve(A, b[..., None])[..., 0]
 
 
 def _runs(mask: np.ndarray) -> list[tuple[int, int]]:

@@ -195,6 +195,8 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     t = time.perf_counter()
     obs = observe(demo, calib, robot_model=room.model)
     timings["observation_s"] = time.perf_counter() - t
+    for note in obs.notes:  # what the eyes could not see well (a lost pen, an occluded eye)
+        say(f"observation: {note}")
     cmg = obs.cmg
     say(f"AVP (CMG): {' '.join(cmg.types)}")
     room.reset()
