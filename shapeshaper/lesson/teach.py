@@ -179,10 +179,12 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     memory = LongTermMemory.open(home_dir)
     n_before = len(memory)
     timings = {}
-    if room is None:
+    if room is None:  # the lesson's own room: its renderer (GL context) is closed whatever happens
         from shapeshaper.world.room import DrawingRoom
 
-        room = DrawingRoom()
+        with DrawingRoom() as own:
+            return teach(sh, home=home_dir, seed=seed, scale=scale, mental_only=mental_only, learn_cfg=learn_cfg,
+                         room=own, progress=progress, on_step=on_step)
     t = time.perf_counter()
     calib, cached = get_calibration(home_dir, room=room)
     timings["calibration_s"] = time.perf_counter() - t
