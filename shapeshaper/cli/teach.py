@@ -71,7 +71,7 @@ def register(app: typer.Typer) -> None:
         if out is not None:  # before any work: a full or read-only output folder is a clear error now
             ensure_writable(out, OUT_RESERVE_BYTES, what="output folder")
         home_dir = resolve_home(home)
-        kept_before = _kept_state(home_dir)
+        kept_before = None
 
         def lesson() -> None:
             nonlocal out
@@ -135,6 +135,7 @@ def register(app: typer.Typer) -> None:
                 typer.echo(f"wrote {folder}")
 
         try:
+            kept_before = _kept_state(home_dir)
             lesson()
         except KeyboardInterrupt:  # Ctrl-C anywhere in the lesson: one line saying what was kept
             raise Interrupted(_kept_message(home_dir, kept_before)) from None
