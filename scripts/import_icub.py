@@ -65,6 +65,19 @@ RIGHT_ARM_PARK = {
 
 DROP_BODIES = ("r_hip_1", "l_hip_1", "base_link")
 
+EYE_HIDDEN_BODIES = (
+    # the eyes sit inside the head
+    "head", "neck_1", "neck_2",
+    # behind and below the eyes' view of the board in every pose of babbling and drawing (a test,
+    # tests/test_world_render.py, checks that none of their vertices ever enters an eye's image):
+    # not drawing them is frustum culling, and a third of the eyes' rendering time
+    "torso_1", "torso_2", "chest",
+    "l_shoulder_1", "l_shoulder_2", "l_shoulder_3", "l_upper_arm", "l_elbow_1",
+    "r_shoulder_1", "r_shoulder_2", "r_shoulder_3", "r_upper_arm", "r_elbow_1", "r_forearm", "r_wrist_1",
+    "r_hand",
+)
+"""Bodies whose visual geoms are in group 3, which the eye cameras do not render (the overview does)."""
+
 # Position-actuator gains per joint group (torque limits of the real iCub's joints, N m).
 ACTUATOR_CLASSES = {
     "torso": dict(kp=400.0, kv=40.0, armature=0.2, forcerange=(-60.0, 60.0)),
@@ -218,8 +231,8 @@ def convert_geoms(root: ET.Element, root_link: ET.Element) -> list[str]:
             new.set("quat", g.get("quat", "1 0 0 0"))
             if g.get("rgba"):
                 new.set("material", _material_for(g.get("rgba")))
-            if body.get("name") in ("head", "neck_1", "neck_2"):
-                new.set("group", "3")  # the eyes sit inside the head: hidden from the eye cameras
+            if body.get("name") in EYE_HIDDEN_BODIES:
+                new.set("group", "3")  # not drawn by the eye cameras (see EYE_HIDDEN_BODIES)
             body.insert(insert_at, new)
             insert_at += 1
             used.append((short, fname))

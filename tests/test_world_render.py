@@ -79,3 +79,37 @@ def test_renderer_closes_cleanly(model):
     r.close()
     r.close()  # idempotent
     assert true_camera(model, data, "left_eye").width == 320
+
+
+def test_bodies_the_eyes_do_not_draw_are_never_in_their_view(model):
+    """The visual geoms in group 3 (besides the head the eyes sit in) are culled from the eyes'
+    renders: check that no vertex of theirs enters either eye's image over 60 random arm poses
+    around home (±0.35 rad: wider than babbling and drawing), so culling changes no pixel."""
+    from shapeshaper import config
+    from shapeshaper.world.room import DrawingRoom
+
+    head = {model.body(n).id for n in ("head", "neck_1", "neck_2")}
+    culled = [g for g in range(model.ngeom) if model.geom_group[g] == 3
+              and model.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH and model.geom_bodyid[g] not in head]
+    assert len(culled) >= 10
+    with DrawingRoom(model) as room:
+        cams = [room.true_camera(e) for e in EYES]
+        rng = np.random.default_rng(0)
+        d = room.data
+        for _ in range(60):
+            q = room.q_home.copy()
+            q[3:] += rng.uniform(-0.35, 0.35, len(config.ARM_JOINTS))
+            d.qpos[room.qpos_adr] = np.clip(q, room.q_min, room.q_max)
+            mujoco.mj_kinematics(room.model, d)
+            for g in culled:
+                mid = model.geom_dataid[g]
+                a, n = model.mesh_vertadr[mid], model.mesh_vertnum[mid]
+                v = model.mesh_vert[a:a + n] @ d.geom_xmat[g].reshape(3, 3).T + d.geom_xpos[g]
+                for cam in cams:
+                    z = cam.depth(v)
+                    front = z > 0.01
+                    if not front.any():
+                        continue
+                    uv = cam.project(v[front])
+                    inside = (uv[:, 0] > -0.5) & (uv[:, 0] < cam.width - 0.5) & (uv[:, 1] > -0.5) & (uv[:, 1] < cam.height - 0.5)
+                    assert not inside.any(), model.body(model.geom_bodyid[g]).name

@@ -80,17 +80,17 @@
       <body name="torso_1" pos="0 0.0270463 0" quat="0.5 0.5 -0.5 -0.5" gravcomp="1">
         <inertial pos="0.0270921 0.029148 -0.0004398" quat="0.99901 0.0379433 0.00514218 -0.0226347" mass="0.67144" diaginertia="0.000409169 0.000384587 0.00029894" />
         <joint name="torso_pitch" range="-0.349066 1.22173" damping="1" axis="1 0 0" class="torso" />
-        <geom class="visual" mesh="lap_belt_1" pos="0.0270463 0.032 0.0364" quat="1 0 0 0" material="icub_white" />
+        <geom class="visual" mesh="lap_belt_1" pos="0.0270463 0.032 0.0364" quat="1 0 0 0" material="icub_white" group="3" />
         <geom class="collision" name="torso_1_collision" type="capsule" fromto="0.0267314 0.0298958 -0.0224064 0.0263439 0.0261877 0.00450781" size="0.03038" />
         <body name="torso_2" pos="0.0270463 0.032 -0.0573446" gravcomp="1">
           <inertial pos="-0.000113508 0.0361525 0.0570963" quat="0.706739 0.707474 -0.000124378 0.000167074" mass="0.425685" diaginertia="0.000829234 0.000604802 0.000436517" />
           <joint name="torso_roll" range="-0.523599 0.523599" damping="1" axis="0 0 -1" class="torso" />
-          <geom class="visual" mesh="lap_belt_2" pos="0 0.1433 0.0386531" quat="1 0 0 0" material="icub_white" />
+          <geom class="visual" mesh="lap_belt_2" pos="0 0.1433 0.0386531" quat="1 0 0 0" material="icub_white" group="3" />
           <geom class="collision" name="torso_2_collision" type="capsule" fromto="-0.000578095 0.0134106 0.0535728 -0.00129311 0.0636814 0.0459924" size="0.04754" />
           <body name="chest" pos="0 0.05 0.0628421" gravcomp="1">
             <inertial pos="0.000188619 0.073091 -0.0472381" quat="0.715214 -0.0122676 0.00447094 0.698784" mass="7.638" diaginertia="0.0440944 0.0430339 0.0260442" />
             <joint name="torso_yaw" range="-0.872665 0.872665" damping="1" axis="0 -1 0" class="torso" />
-            <geom class="visual" mesh="chest_bb" pos="0 0.0928 -0.024189" quat="1 0 0 0" material="icub_red" />
+            <geom class="visual" mesh="chest_bb" pos="0 0.0928 -0.024189" quat="1 0 0 0" material="icub_red" group="3" />
             <geom class="collision" name="chest_collision" type="capsule" fromto="0.00103613 0.0695667 -0.0243145 4.30575e-07 0.0744919 -0.0911709" size="0.1018" />
             <body name="neck_1" pos="-0.0143 0.172797 0.0053118" quat="0.96639 0.257081 0 0" gravcomp="1">
               <inertial pos="0.0143706 0.006567 -0.0063842" quat="0.653136 0.273947 -0.267243 0.653412" mass="0.125793" diaginertia="0.0100094 0.01 0.0099906" />
@@ -111,35 +111,35 @@
             </body>
             <body name="r_shoulder_1" pos="-0.120016 0.0928 0.0079693" quat="0 0.258496 -0.0499792 0.964719" gravcomp="1">
               <inertial pos="-0.0122656 3.2e-05 -0.00321064" quat="0.923843 -0.00544345 0.382668 0.00707757" mass="0.114862" diaginertia="0.0100036 0.01 0.00999644" />
-              <geom class="visual" mesh="r_shoulder_1" pos="0.0990079 0 -0.0265292" quat="1 0 0 0" material="icub_white" />
+              <geom class="visual" mesh="r_shoulder_1" pos="0.0990079 0 -0.0265292" quat="1 0 0 0" material="icub_white" group="3" />
               <geom class="collision" name="r_shoulder_1_collision" type="capsule" fromto="-0.0143827 -3.14282e-05 -0.0109815 -0.00912039 0.000116441 0.00722837" size="0.01727" />
               <body name="r_shoulder_2" pos="-0.00758047 0 0.0142102" quat="0.573194 -0.212082 5.17091e-08 -0.791499" gravcomp="1">
                 <inertial pos="-0.0214142 0.000271725 -0.0194402" quat="-0.0271128 0.922305 0.0516326 0.382037" mass="0.238162" diaginertia="0.0100103 0.01 0.00998966" />
-                <geom class="visual" mesh="r_shoulder_2" pos="0.106588 2.31915e-07 -0.0407392" quat="1 0 0 0" material="icub_white" />
+                <geom class="visual" mesh="r_shoulder_2" pos="0.106588 2.31915e-07 -0.0407392" quat="1 0 0 0" material="icub_white" group="3" />
                 <geom class="collision" name="r_shoulder_2_collision" type="capsule" fromto="-0.0201264 0.000812367 -0.0138166 -0.0177117 0.00154988 -0.0251748" size="0.03006" />
                 <body name="r_shoulder_3" pos="-0.0253461 2.3275e-07 -0.00538765" quat="0.991445 -0.126079 -9.78946e-09 0.0337826" gravcomp="1">
                   <inertial pos="-0.0267621 -7e-06 0.0146999" quat="0.00233749 0.92387 0.00387844 0.38268" mass="0.35913" diaginertia="0.0100494 0.01 0.00995056" />
-                  <geom class="visual" mesh="r_upper_arm" pos="0.131934 0 -0.0353516" quat="1 0 0 0" material="icub_white" />
+                  <geom class="visual" mesh="r_upper_arm" pos="0.131934 0 -0.0353516" quat="1 0 0 0" material="icub_white" group="3" />
                   <geom class="collision" name="r_shoulder_3_collision" type="capsule" fromto="-0.033002 -0.000128481 0.0210891 -0.0187996 -4.23311e-05 0.0033123" size="0.02635" />
                   <body name="r_upper_arm" pos="-0.0508973 0 0.029167" quat="0.793353 0 -0.608761 0" gravcomp="1">
                     <inertial pos="-0.006087 0.000126 0.0293121" quat="0.699228 -0.138877 -0.135102 0.688143" mass="0.745104" diaginertia="0.000668512 0.000600751 0.000508005" />
-                    <geom class="visual" mesh="r_elbow" pos="-0.015 0 -0.1933" quat="0.793353 0 0.608761 0" material="icub_red" />
+                    <geom class="visual" mesh="r_elbow" pos="-0.015 0 -0.1933" quat="0.793353 0 0.608761 0" material="icub_red" group="3" />
                     <geom class="collision" name="r_upper_arm_collision" type="capsule" fromto="-0.0235033 3.96556e-05 0.047951 -0.0147536 -0.000305654 0.00952263" size="0.04791" />
                     <body name="r_elbow_1" pos="0 -0.0224999 0.07926" quat="0.637538 0 0.770419 0" gravcomp="1">
                       <inertial pos="-0.00673913 0.0188019 -0.00465769" quat="0.889627 0.287374 0.352074 0.0449803" mass="0.267903" diaginertia="0.0100112 0.0100037 0.00998517" />
-                      <geom class="visual" mesh="r_elbow_prosup" pos="0.25939 0.0224999 -0.0850326" quat="1 0 0 0" material="icub_red" />
+                      <geom class="visual" mesh="r_elbow_prosup" pos="0.25939 0.0224999 -0.0850326" quat="1 0 0 0" material="icub_red" group="3" />
                       <geom class="collision" name="r_elbow_1_collision" type="capsule" fromto="-0.0214821 0.022662 -0.00628048 -0.00240392 0.0133044 -0.00181302" size="0.02537" />
                       <body name="r_forearm" pos="-0.0384624 0.0224999 -0.00522317" quat="1 0 0 0" gravcomp="1">
                         <inertial pos="-0.0404391 -0.000328 0.00532733" quat="0.380022 0.595027 0.594184 0.385319" mass="0.6347" diaginertia="0.000672292 0.000601594 0.000322074" />
-                        <geom class="visual" mesh="r_forearm" pos="0.296887 0 -0.0795506" quat="1 0 0 0" material="icub_red" />
+                        <geom class="visual" mesh="r_forearm" pos="0.296887 0 -0.0795506" quat="1 0 0 0" material="icub_red" group="3" />
                         <geom class="collision" name="r_forearm_collision" type="capsule" fromto="-0.0695967 -0.000449628 0.0153672 -0.0143061 -0.000418841 -0.00322263" size="0.0413" />
                         <body name="r_wrist_1" pos="-0.103505 7e-06 0.0251977" quat="1 0 0 0" gravcomp="1">
                           <inertial pos="0.000986102 -0.001176 0.00410133" quat="0.920531 -0.046124 0.381345 0.0712175" mass="0.0362615" diaginertia="0.010001 0.01 0.00999904" />
-                          <geom class="visual" mesh="r_wrist_pitch" pos="0.400392 -7e-06 -0.104748" quat="1 0 0 0" material="icub_white" />
+                          <geom class="visual" mesh="r_wrist_pitch" pos="0.400392 -7e-06 -0.104748" quat="1 0 0 0" material="icub_white" group="3" />
                           <geom class="collision" name="r_wrist_1_collision" type="capsule" fromto="-0.0016223 -0.00132757 -0.00698536 0.00321926 -0.000781092 0.0115897" size="0.01139" />
                           <body name="r_hand" pos="0.000634106 -0.0194999 0.00236652" quat="1 0 0 0" gravcomp="1">
                             <inertial pos="-0.0646682 0.0056002 0.0226813" quat="-0.112385 0.892031 0.231018 0.37186" mass="0.248289" diaginertia="0.0100407 0.010002 0.00995729" />
-                            <geom class="visual" mesh="r_hand" pos="0.399758 0.0194929 -0.107115" quat="1 0 0 0" material="icub_white" />
+                            <geom class="visual" mesh="r_hand" pos="0.399758 0.0194929 -0.107115" quat="1 0 0 0" material="icub_white" group="3" />
                             <geom class="collision" name="r_hand_collision" type="capsule" fromto="-0.102603 0.00389117 0.038944 -0.0319176 0.00582811 0.0135845" size="0.04305" />
                           </body>
                         </body>
@@ -152,26 +152,26 @@
             <body name="l_shoulder_1" pos="0.120016 0.0928 0.0079693" gravcomp="1">
               <inertial pos="-0.008985 -3.3e-05 -0.0088998" quat="-0.00583024 0.923837 0.00758142 0.382666" mass="0.114882" diaginertia="0.0100036 0.01 0.00999644" />
               <joint name="l_shoulder_pitch" range="-1.66679 0.174533" damping="1" axis="0.965926 0 0.258819" class="shoulder" />
-              <geom class="visual" mesh="l_shoulder_1" pos="-0.120257 0 -0.032223" quat="1 0 0 0" material="icub_white" />
+              <geom class="visual" mesh="l_shoulder_1" pos="-0.120257 0 -0.032223" quat="1 0 0 0" material="icub_white" group="3" />
               <geom class="collision" name="l_shoulder_1_collision" type="capsule" fromto="-0.0125908 -0.00020897 0.00301653 -0.00674845 -6.83841e-05 -0.0182991" size="0.01575" />
               <body name="l_shoulder_2" pos="-0.013671 0 0.0085204" quat="0.707107 0.183013 0 -0.683013" gravcomp="1">
                 <inertial pos="0.0214746 0.000268958 -0.0194107" quat="0.922885 0.0218391 0.382274 -0.0409077" mass="0.238162" diaginertia="0.010013 0.01 0.00998696" />
                 <joint name="l_shoulder_roll" range="0 2.80649" damping="1" axis="-0.258819 0 0.965926" class="shoulder" />
-                <geom class="visual" mesh="l_shoulder_2" pos="-0.106587 1.10801e-07 -0.0407434" quat="1 0 0 0" material="icub_white" />
+                <geom class="visual" mesh="l_shoulder_2" pos="-0.106587 1.10801e-07 -0.0407434" quat="1 0 0 0" material="icub_white" group="3" />
                 <geom class="collision" name="l_shoulder_2_collision" type="capsule" fromto="0.0152464 -6.49564e-05 -0.0260449 0.019703 -0.000155748 -0.0117918" size="0.03025" />
                 <body name="l_shoulder_3" pos="0.0253143 1.11636e-07 -0.00540062" quat="0.991445 -0.126079 9.78946e-09 -0.0337826" gravcomp="1">
                   <inertial pos="0.0267984 -1.6e-05 0.0146957" quat="0.923877 -0.00165731 0.382682 -0.00186016" mass="0.35913" diaginertia="0.0100496 0.01 0.00995042" />
                   <joint name="l_shoulder_yaw" range="-0.645772 1.39626" damping="1" axis="0.965926 0 0.258819" class="shoulder" />
-                  <geom class="visual" mesh="l_upper_arm" pos="-0.131901 0 -0.0353428" quat="1 0 0 0" material="icub_white" />
+                  <geom class="visual" mesh="l_upper_arm" pos="-0.131901 0 -0.0353428" quat="1 0 0 0" material="icub_white" group="3" />
                   <geom class="collision" name="l_shoulder_3_collision" type="capsule" fromto="0.0149621 0.000211641 0.00266293 0.0328829 0.00183434 0.0178587" size="0.02333" />
                   <body name="l_upper_arm" pos="0.0509301 0 0.0291758" quat="0 0.608761 0 0.793353" gravcomp="1">
                     <inertial pos="-0.006121 -0.000189 0.0293684" quat="0.677786 -0.137858 -0.136451 0.709212" mass="0.746799" diaginertia="0.000670999 0.000602619 0.000508174" />
-                    <geom class="visual" mesh="l_elbow" pos="-0.015 0 -0.1933" quat="0 -0.608761 0 -0.793353" material="icub_red" />
+                    <geom class="visual" mesh="l_elbow" pos="-0.015 0 -0.1933" quat="0 -0.608761 0 -0.793353" material="icub_red" group="3" />
                     <geom class="collision" name="l_upper_arm_collision" type="capsule" fromto="-0.0147487 0.000392243 0.0095477 -0.0235851 6.8992e-05 0.0480648" size="0.04786" />
                     <body name="l_elbow_1" pos="0 0.0339999 0.07926" quat="0 -0.608761 0 -0.793353" gravcomp="1">
                       <inertial pos="0.00673913 0.0303019 -0.00465769" quat="-0.287465 0.889618 -0.0449192 0.35203" mass="0.267903" diaginertia="0.0100112 0.0100037 0.00998517" />
                       <joint name="l_elbow" range="0.261799 1.85005" damping="1" axis="0 -1 0" class="elbow" />
-                      <geom class="visual" mesh="l_elbow_prosup" pos="-0.25939 0.0339999 -0.0850326" quat="1 0 0 0" material="icub_red" />
+                      <geom class="visual" mesh="l_elbow_prosup" pos="-0.25939 0.0339999 -0.0850326" quat="1 0 0 0" material="icub_red" group="3" />
                       <geom class="collision" name="l_elbow_1_collision" type="capsule" fromto="0.0037382 0.027026 -0.00206955 0.0209552 0.033457 -0.00537529" size="0.02697" />
                       <body name="l_forearm" pos="0.0384624 0.0339999 -0.00522317" gravcomp="1">
                         <inertial pos="0.0404512 -0.000686 0.00532363" quat="0.589221 0.393032 0.373008 0.599341" mass="0.636185" diaginertia="0.000674371 0.000605037 0.000323383" />
