@@ -24,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
+from shapeshaper.atomic import read_text
 from shapeshaper.errors import InvalidTraceError
 from shapeshaper.shapes.geometry import dedupe, densify
 from shapeshaper.shapes.trace import Trace
@@ -437,14 +438,5 @@ def load_svg(path: str | os.PathLike) -> Trace:
         InvalidTraceError: missing/unreadable file or anything :func:`svg_trace` refuses.
     """
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InvalidTraceError(f"{p}: no such file") from None
-    except IsADirectoryError:
-        raise InvalidTraceError(f"{p}: is a directory, not an SVG file") from None
-    except UnicodeDecodeError:
-        raise InvalidTraceError(f"{p}: not an SVG file (not UTF-8 text)") from None
-    except OSError as exc:
-        raise InvalidTraceError(f"{p}: cannot read ({exc.strerror})") from None
+    text = read_text(p, "an SVG file", InvalidTraceError)
     return svg_trace(text, where=str(p), name=p.stem)

@@ -18,12 +18,12 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from shapeshaper.atomic import read_text, write_text
 from shapeshaper.errors import InvalidTraceError
 from shapeshaper.shapes.trace import UNITS, Trace
 
@@ -150,16 +150,7 @@ def load_trace(path: str | os.PathLike) -> Trace:
         InvalidTraceError: the file is missing, unreadable, not JSON, or not a valid trace.
     """
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InvalidTraceError(f"{p}: no such file") from None
-    except IsADirectoryError:
-        raise InvalidTraceError(f"{p}: is a directory, not a trace file") from None
-    except UnicodeDecodeError:
-        raise InvalidTraceError(f"{p}: not JSON (not UTF-8 text)") from None
-    except OSError as exc:
-        raise InvalidTraceError(f"{p}: cannot read ({exc.strerror})") from None
+    text = read_text(p, "JSON", InvalidTraceError)
     tr = trace_from_json(text, where=str(p))
     if not tr.name:
         tr = Trace(strokes=tr.strokes, units=tr.units, rate_hz=tr.rate_hz, name=p.stem)
@@ -172,22 +163,4 @@ def save_trace(trace: Trace, path: str | os.PathLike, *, indent: int | None = No
     Returns:
         The path written.
     """
-    p = Path(path)
-    text = trace_to_json(trace, indent=indent)
-    folder = p.parent if str(p.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=folder)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-            fh.write("\n")
-        _umask = os.umask(0)
-        os.umask(_umask)
-        os.chmod(tmp, 0o666 & ~_umask)  # mkstemp makes it private; a saved file is an ordinary file
-        os.replace(tmp, p)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
-    return p
+    return write_text(path, trace_to_json(trace, indent=indent) + "\n")

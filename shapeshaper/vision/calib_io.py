@@ -20,13 +20,13 @@ import hashlib
 import json
 import math
 import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from shapeshaper.atomic import write_text
 from shapeshaper.errors import UserError
 
 __all__ = [
@@ -108,31 +108,7 @@ def scene_fingerprint(*parts: Any) -> str:
 
 def save_calibration(calib: StereoCalibration, path: str | os.PathLike) -> Path:
     """Write ``calib`` to ``path`` atomically (temporary file + ``os.replace``); makes parents."""
-    p = Path(path)
-    text = json.dumps(calib.to_dict(), indent=1, allow_nan=False)
-    try:
-        p.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
-    except OSError as exc:
-        raise UserError(f"cannot write {p}: {exc.strerror}") from exc
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text + "\n")
-            fh.flush()
-            os.fsync(fh.fileno())
-        mask = os.umask(0)
-        os.umask(mask)
-        os.chmod(tmp, 0o666 & ~mask)  # mkstemp makes 0600; give the file the usual mode
-        os.replace(tmp, p)
-    except BaseException as exc:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        if isinstance(exc, OSError):
-            raise UserError(f"cannot write {p}: {exc.strerror}") from exc
-        raise
-    return p
+    return write_text(path, json.dumps(calib.to_dict(), indent=1, allow_nan=False) + "\n")
 
 
 def _params(obj: dict, key: str, where: str) -> list[float]:
