@@ -9,7 +9,6 @@ from typing import Optional
 
 import typer
 
-from shapeshaper.errors import UserError
 
 __all__ = ["register", "write_video", "demo_summary"]
 

@@ -589,7 +589,6 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
     nonloc = p.nonlocal_frac * L
     ez = max(p.end_zone_frac * L, 2.0 * meet)
     co = _Coarse(live, L, p)
-    length = {st.k: st.length for st in live}
     cusp_tip = {st.k: [(st.s[c], st.cusp_tips[c]) for c in st.cusps] for st in live}
 
     away = 2.5 * meet  # one stroke meets itself only where the path in between went this far

@@ -15,7 +15,6 @@ from typing import Callable
 
 import numpy as np
 
-from shapeshaper import config
 from shapeshaper.errors import UserError
 
 __all__ = ["LessonSummary", "teach", "resolve_shape", "write_outputs"]
