@@ -365,5 +365,36 @@ def test_teach_command_writes_rrd_and_pictures(tmp_path, capsys):
         assert (out / f"{name}.png").stat().st_size > 5_000
     assert _verify(out / "lesson.rrd").returncode == 0
     ents = _read(out / "lesson.rrd")
-    assert ents["world/mental/predicted"]["rows"] == len(doc["strokes"])
+    # every explored mental simulation, then each stroke's learned one (with its series)
+    assert ents["world/mental/predicted"]["rows"] == doc["mental_simulations"] + len(doc["strokes"])
     assert "summary" in ents and "world/cmg/points" in ents
+
+
+def test_teach_recording_holds_every_explored_simulation_in_lesson_order(tmp_path):
+    """With a LessonObserver, teach logs the demonstration when seen, then every mental
+    simulation learning explores (not only the learned one), then the drawing: on lesson_time
+    the first mental simulation follows the last demonstration frame."""
+    from shapeshaper.inspect import LessonObserver, open_recording, record_lesson
+    from shapeshaper.lesson.teach import teach
+
+    path = tmp_path / "lesson.rrd"
+    with open_recording(path) as rec:
+        obs = LessonObserver(rec)
+        s = teach("bump-up", home=tmp_path / "home", mental_only=True, observer=obs)
+        record_lesson(rec, s, observer=obs)
+    assert obs.n_logged >= s.mental_simulations  # every explored one (below the cap) was logged
+    assert _verify(path).returncode == 0
+    data = _read(path)
+    mental = data["world/mental/predicted"]
+    assert mental["rows"] >= s.mental_simulations
+    import pyarrow as pa
+
+    def times(entity):
+        return [v for rb in entity["chunks"] if "lesson_time" in rb.schema.names
+                for v in rb.column("lesson_time").cast(pa.int64()).to_pylist() if v is not None]
+
+    t_mental = times(mental)
+    frames = [e for k, e in data.items() if k.startswith("world/eyes/") and "demo_frame" in e["timelines"]]
+    t_demo = [v for e in frames for v in times(e)]
+    assert t_mental and t_demo
+    assert min(t_mental) > max(t_demo)

@@ -988,7 +988,7 @@ def learned_simulations(drawing, cmg, body, *,
 
 
 def record_lesson(recording: LessonRecording, summary, *, model=None, data=None, demo=None, babble=None,
-                  body=None, snapshots: Iterable[MentalSnapshot] | None = None) -> None:
+                  body=None, snapshots: Iterable[MentalSnapshot] | None = None, observer=None) -> None:
     """Log a lesson (a :class:`~shapeshaper.lesson.teach.LessonSummary`) after the fact: the
     scene (if not logged yet), the calibration (a ``BabbleResult``, if one is given), the
     demonstration (``demo``, default ``summary.demonstration``, with ``summary.observation``),
@@ -1003,9 +1003,12 @@ def record_lesson(recording: LessonRecording, summary, *, model=None, data=None,
         recording.log_calibration(babble)
     obs = getattr(summary, "observation", None)
     demo = demo if demo is not None else getattr(summary, "demonstration", None)
-    if demo is not None and obs is not None:
+    live = observer if isinstance(observer, LessonObserver) else None
+    if demo is not None and obs is not None and not (live and live.logged_demonstration):
         recording.log_demonstration(demo, obs)
     drawing = getattr(summary, "drawing", None)
+    if live is not None and live.logged_learned:
+        snapshots = ()
     if snapshots is None and drawing is not None and obs is not None:
         if body is None:
             from shapeshaper.motor import BodyModel
@@ -1021,3 +1024,53 @@ def record_lesson(recording: LessonRecording, summary, *, model=None, data=None,
             recording.log_execution(real.execution)
         recording.log_paper(real.ink)
     recording.log_final(summary)
+
+
+class LessonObserver:
+    """Logs a lesson into a recording while ``teach`` runs it (pass it as ``teach(observer=...)``
+    and then to :func:`record_lesson`), so that ``lesson_time`` follows the lesson: the
+    demonstration when the robot has seen it, every mental simulation as learning explores it
+    (through a :class:`MentalTap`; past ``max_logged`` only those that improve on the best), the
+    learned ones (with joints and TBG gains) when learning ends, then the drawing (``on_step``).
+
+    Args:
+        recording: the lesson's recording.
+        model: the robot model for replaying the learned simulations (default: the drawing room).
+        max_logged: explored simulations logged in full before only improvements are.
+    """
+
+    def __init__(self, recording: LessonRecording, *, model=None, max_logged: int = 400, keep: int = 12):
+        self.recording = recording
+        self.model = model
+        self.max_logged = int(max_logged)
+        self.tap = MentalTap(None, keep=keep)
+        self.n_logged = 0
+        self.best = -np.inf
+        self.logged_demonstration = False
+        self.logged_learned = False
+
+    def observed(self, demo, obs) -> None:
+        self.recording.log_demonstration(demo, obs)
+        self.logged_demonstration = True
+
+    def mental(self, sim, scores, *, p_cp_world=None, label: str = "") -> None:
+        scores = np.asarray(scores, float).reshape(sim.p_tip_world.shape[0])
+        self.tap(sim, scores, p_cp_world=p_cp_world, label=label)  # kept for montages
+        for b in range(len(scores)):
+            better = bool(np.isfinite(scores[b]) and scores[b] > self.best)
+            if self.n_logged < self.max_logged or better:
+                one = MentalSnapshot(label, None if p_cp_world is None else np.asarray(p_cp_world, float),
+                                     sim.p_virtual_world[b], sim.p_tip_world[b], float(scores[b]))
+                self.recording.log_mental_simulation(None, one, series=False)
+                self.n_logged += 1
+            if better:
+                self.best = float(scores[b])
+
+    def learned(self, drawing, obs) -> None:
+        from shapeshaper.motor import BodyModel
+        from shapeshaper.world.model import load_model
+
+        body = BodyModel.from_model(self.model if self.model is not None else load_model())
+        for snap in learned_simulations(drawing, obs.cmg, body):
+            self.recording.log_mental_simulation(None, snap)
+        self.logged_learned = True

@@ -183,14 +183,14 @@ def _recall(memory: LongTermMemory | None, goal: StrokeGoal):
 
 def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTermMemory | None = None,
                  cfg: LearnConfig = LearnConfig(), pmp: PmpConfig | None = None, context=None,
-                 progress: Callable[[str], None] | None = None) -> StrokeLearning:
+                 progress: Callable[[str], None] | None = None, observer=None) -> StrokeLearning:
     """Learn one stroke in mental space (FIFO composition, multi-resolution search, memory seeds).
 
     ``context``: ``(template, prior_mm)`` of the drawing so far (see :class:`Rehearsal`)."""
     t0 = time.perf_counter()
     say = progress or (lambda s: None)
     reh = Rehearsal(body, q_start, goal, pmp=pmp, samples_per_target=cfg.samples_per_target, context=context,
-                    path_d0_mm=cfg.path_d0_mm)
+                    path_d0_mm=cfg.path_d0_mm, observer=observer)
     box = cfg.box
     s_tg = cfg.search.s_tg
     n = goal.n_targets
@@ -345,11 +345,13 @@ class LearnedDrawing:
 
 def learn_drawing(body: BodyModel, q_now, cmg, *, memory: LongTermMemory | None = None,
                   cfg: LearnConfig = LearnConfig(), as_word: bool = False, shape_name: str = "",
-                  pmp: PmpConfig | None = None, progress: Callable[[str], None] | None = None) -> LearnedDrawing:
+                  pmp: PmpConfig | None = None, progress: Callable[[str], None] | None = None,
+                  observer=None) -> LearnedDrawing:
     """Learn every stroke of a CMG in turn (from the posture ``q_now``, the joint readings), with
     pen-up / pen-down reaches between them; store what reached ``S_TG`` in ``memory``.
 
     ``as_word``: lay the strokes out as characters of a word (:mod:`~shapeshaper.learning.words`).
+    ``observer``: sees every batch of mental simulations (see :class:`~shapeshaper.learning.Rehearsal`).
     """
     from shapeshaper.learning import words
     from shapeshaper.learning.rehearsal import stroke_goals
@@ -395,7 +397,7 @@ def learn_drawing(body: BodyModel, q_now, cmg, *, memory: LongTermMemory | None 
                 shifted = shifted[: k + 1]
             context = (drawing_template(shifted), [path_mm(plane, s.p_tip_world) for s in learned], shifted[k + 1:])
         sl = learn_stroke(body, reach.q_final[0], goal, memory=memory, cfg=cfg, pmp=base, context=context,
-                          progress=progress)
+                          progress=progress, observer=observer)
         learned.append(sl)
         pieces.append(("stroke", k, sl.t, sl.q, sl.p_tip_world))
         q = sl.q[-1]

@@ -180,13 +180,18 @@ class Rehearsal:
             loses score. FIFO windows stay local.
         samples_per_target: mental-simulation samples per target CP (the paper's 'S': 5 targets,
             7500 samples).
+        path_d0_mm: optional path-fidelity term (see :class:`~shapeshaper.learning.LearnConfig`).
+        observer: called as ``observer(sim, scores, p_cp_world=..., label=...)`` after every batch
+            :meth:`evaluate` scores (e.g. :class:`shapeshaper.inspect.MentalTap`).
 
     ``n_sims`` counts the candidates simulated so far.
     """
 
     def __init__(self, body: BodyModel, q_start, goal: StrokeGoal, *, pmp: PmpConfig | None = None,
-                 samples_per_target: int = config.N_SAMPLES_S // 5, context=None, path_d0_mm: float | None = None):
+                 samples_per_target: int = config.N_SAMPLES_S // 5, context=None, path_d0_mm: float | None = None,
+                 observer=None):
         self.path_d0_mm = path_d0_mm
+        self.observer = observer
         self.context = context
         self._context_template = None if context is None else strokes_part(context[0], len(context[1]))
         self.body = body
@@ -223,7 +228,11 @@ class Rehearsal:
             genes = genes[None]
         nb, m, _ = genes.shape
         sim = self.simulate(genes)
-        return self.score_simulation(sim, genes, window)
+        scores = self.score_simulation(sim, genes, window)
+        if self.observer is not None:  # e.g. a recording (shapeshaper.inspect.MentalTap)
+            self.observer(sim, scores, p_cp_world=np.vstack([self.p_start[None], self.p_targets[:m]]),
+                          label=f"stroke {self.goal.stroke}")
+        return scores
 
     def score_simulation(self, sim: MentalSimulation, genes: np.ndarray, window=None) -> np.ndarray:
         """(B,) scores of an already run simulation of ``genes``."""

@@ -139,7 +139,8 @@ def _num(v):
 
 def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, seed: int = 0, scale: float = 1.0,
           mental_only: bool = False, learn_cfg=None, room=None,
-          progress: Callable[[str], None] | None = None, on_step: Callable | None = None) -> LessonSummary:
+          progress: Callable[[str], None] | None = None, on_step: Callable | None = None,
+          observer=None) -> LessonSummary:
     """Teach the robot a shape: demonstration, perception, learning in mental space.
 
     Args:
@@ -156,6 +157,10 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
         progress: called with one line per stage.
         on_step: called as ``on_step(room)`` after every physics step of the real drawing (e.g.
             :meth:`shapeshaper.inspect.LessonRecording.on_step`).
+        observer: an object told about the stages as they happen, through whichever of these
+            methods it has: ``observed(demo, obs)`` after perception, ``mental(sim, scores,
+            p_cp_world=..., label=...)`` for every batch of mental simulations, ``learned(drawing,
+            obs)`` after learning (e.g. :class:`shapeshaper.inspect.LessonObserver`).
     """
     from shapeshaper.learning import LearnConfig, LongTermMemory, learn_drawing
     from shapeshaper.lesson.calibrate import get_calibration
@@ -183,7 +188,7 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
 
         with DrawingRoom() as own:
             return teach(sh, home=home_dir, seed=seed, scale=scale, mental_only=mental_only, learn_cfg=learn_cfg,
-                         room=own, progress=progress, on_step=on_step)
+                         room=own, progress=progress, on_step=on_step, observer=observer)
     t = time.perf_counter()
     calib, cached = get_calibration(home_dir, room=room)
     timings["calibration_s"] = time.perf_counter() - t
@@ -198,6 +203,8 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     timings["observation_s"] = time.perf_counter() - t
     for note in obs.notes:  # what the eyes could not see well (a lost pen, an occluded eye)
         say(f"observation: {note}")
+    if hasattr(observer, "observed"):
+        observer.observed(demo, obs)
     cmg = obs.cmg
     say(f"AVP (CMG): {' '.join(cmg.types)}")
     room.reset()
@@ -209,7 +216,9 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     as_word = sh.source == "text" or sh.name == "iCub"
     t = time.perf_counter()
     drawing = learn_drawing(body, q_now, cmg, memory=memory, cfg=cfg, as_word=as_word, shape_name=sh.name,
-                            progress=say)
+                            progress=say, observer=getattr(observer, "mental", None))
+    if hasattr(observer, "learned"):
+        observer.learned(drawing, obs)
     timings["learning_s"] = time.perf_counter() - t
     say(f"learned: S = {drawing.score:.3f} in {drawing.n_sims} mental simulations")
     strokes = tuple(s.to_json() for s in drawing.strokes)
