@@ -83,29 +83,31 @@ def main(argv: list[str] | None = None) -> int:
 _NOTHING_HALF_WRITTEN = "nothing half-written (every file is written atomically)"
 
 
-def _is_click_error(exc: BaseException) -> bool:
-    """A click exception, from click itself or from the copy typer vendors."""
-    import click
+def _click_exception_modules() -> list:
+    """The ``exceptions`` modules of click itself (if installed) and of the copy typer vendors."""
+    mods = []
+    try:
+        import click.exceptions as ce
 
-    if isinstance(exc, click.exceptions.ClickException):
-        return True
+        mods.append(ce)
+    except ImportError:  # a typer that vendors click needs no click installed
+        pass
     try:
         from typer._click import exceptions as tce  # typer >= 0.20 vendors click
     except ImportError:  # pragma: no cover
-        return False
-    return isinstance(exc, tce.ClickException)
+        pass
+    else:
+        mods.append(tce)
+    return mods
+
+
+def _is_click_error(exc: BaseException) -> bool:
+    """A click exception, from click itself or from the copy typer vendors."""
+    return any(isinstance(exc, m.ClickException) for m in _click_exception_modules())
 
 
 def _is_usage_error(exc: BaseException) -> bool:
-    import click
-
-    if isinstance(exc, click.exceptions.UsageError):
-        return True
-    try:
-        from typer._click import exceptions as tce
-    except ImportError:  # pragma: no cover
-        return False
-    return isinstance(exc, tce.UsageError)
+    return any(isinstance(exc, m.UsageError) for m in _click_exception_modules())
 
 
 if __name__ == "__main__":  # pragma: no cover
