@@ -26,17 +26,33 @@ from shapeshaper.errors import (  # noqa: E402
 __version__ = "0.1.0"
 
 
-def __getattr__(name: str):
-    # Lazy: importing the package (e.g. for the CLI or the pure-numpy shape analysis) does not
-    # load MuJoCo until the drawing room is asked for.
-    if name == "load_model":
-        from shapeshaper.world.model import load_model
+_LAZY = {
+    "load_model": ("shapeshaper.world.model", "load_model"),
+    "DrawingRoom": ("shapeshaper.world.room", "DrawingRoom"),
+    "get_shape": ("shapeshaper.shapes", "get_shape"),
+    "analyze": ("shapeshaper.ct", "analyze"),
+    "score": ("shapeshaper.ct", "score"),
+    "calibrate": ("shapeshaper.lesson.calibrate", "calibrate"),
+    "observe": ("shapeshaper.lesson.observe", "observe"),
+    "record_demonstration": ("shapeshaper.lesson.observe", "record_demonstration"),
+    "teach": ("shapeshaper.lesson.teach", "teach"),
+    "drawing_env": ("shapeshaper.env", "drawing_env"),
+}
+"""The public API, imported on first use: importing the package (e.g. for the CLI or the pure-numpy
+shape analysis) does not load MuJoCo until the drawing room is asked for."""
 
-        return load_model
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        import importlib
+
+        module, attr = _LAZY[name]
+        return getattr(importlib.import_module(module), attr)
     raise AttributeError(f"module 'shapeshaper' has no attribute {name!r}")
 
+
 __all__ = [
-    "load_model",
+    *_LAZY,
     "ShapeshaperError",
     "UserError",
     "InvalidTraceError",

@@ -169,3 +169,14 @@ def test_load_model_returns_independent_copies():
     a, b = load_model(), load_model()
     a.opt.timestep = 0.01
     assert b.opt.timestep == pytest.approx(0.002)
+
+
+def test_public_api_is_lazy_and_complete():
+    """`import shapeshaper` does not import MuJoCo; every name of __all__ resolves."""
+    import subprocess
+    import sys
+
+    code = ("import sys, shapeshaper; assert 'mujoco' not in sys.modules; "
+            "[getattr(shapeshaper, n) for n in shapeshaper.__all__]; print('ok')")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr
