@@ -52,3 +52,15 @@ def test_the_straight_chord_of_a_bump_deviates_by_millimetres():
     chord = np.linspace(reh.goal.p_demo_world[0], reh.goal.p_demo_world[30], 50)
     chord = np.vstack([chord, np.linspace(reh.goal.p_demo_world[30], reh.goal.p_demo_world[60], 50)])
     assert reh.path_deviation_mm(chord, 0, 2) > 1.0
+
+
+def test_tiebreak_prefers_the_faithful_path_among_equal_scores():
+    """With the tie-break, of two paths Eq. 7 scores alike the one nearer the demonstrated stroke
+    scores higher, by 0.01 per mm of mean deviation."""
+    reh = _rehearsal(None)
+    reh.path_tiebreak_per_mm = 0.01
+    demo = reh.goal.p_demo_world
+    chord = np.vstack([np.linspace(demo[0], demo[30], 50), np.linspace(demo[30], demo[60], 50)])
+    d_demo = reh.path_deviation_mm(demo, 0, 2)
+    d_chord = reh.path_deviation_mm(chord, 0, 2)
+    assert 1.0 - 0.01 * d_demo > 1.0 - 0.01 * d_chord

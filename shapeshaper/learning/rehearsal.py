@@ -189,8 +189,9 @@ class Rehearsal:
 
     def __init__(self, body: BodyModel, q_start, goal: StrokeGoal, *, pmp: PmpConfig | None = None,
                  samples_per_target: int = config.N_SAMPLES_S // 5, context=None, path_d0_mm: float | None = None,
-                 observer=None):
+                 observer=None, path_tiebreak_per_mm: float = 0.0):
         self.path_d0_mm = path_d0_mm
+        self.path_tiebreak_per_mm = float(path_tiebreak_per_mm)
         self.observer = observer
         self.context = context
         self._context_template = None if context is None else strokes_part(context[0], len(context[1]))
@@ -262,9 +263,11 @@ class Rehearsal:
             if amp is not None and own is not None:
                 amp = strokes_part(amp, own)
             out[b] = -np.inf if amp is None else score_graphs(tmpl, amp)
-            if self.path_d0_mm and np.isfinite(out[b]) and out[b] > 0:
+            if (self.path_d0_mm or self.path_tiebreak_per_mm) and np.isfinite(out[b]) and out[b] > 0:
                 d = self.path_deviation_mm(sim.p_tip_world[b, a: z + 1], i0, i2)
-                out[b] *= float(np.exp(-((d / self.path_d0_mm) ** 2)))
+                if self.path_d0_mm:
+                    out[b] *= float(np.exp(-((d / self.path_d0_mm) ** 2)))
+                out[b] -= self.path_tiebreak_per_mm * d
         return out
 
     def path_deviation_mm(self, p_world: np.ndarray, i0: int, i2: int) -> float:
