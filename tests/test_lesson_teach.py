@@ -43,3 +43,16 @@ def test_lesson_draws_for_real(home):
 def test_bad_shape_is_a_user_error(home):
     with pytest.raises(UserError):
         teach("no-such-shape", home=home, mental_only=True)
+
+
+PRIMITIVES = ("line", "bump-up", "bump-down", "bump-left", "bump-right", "cusp", "wiggle", "dot", "cross",
+              "tee", "star", "peck", "angle")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", PRIMITIVES)
+def test_every_primitive_is_learned_in_mental_space(home, name):
+    """Each built-in primitive (contact aside: its learning takes ~2000 simulations, in the
+    benchmark) reaches S_TG from scratch in mental space."""
+    s = teach(name, home=home, mental_only=True, learn_cfg=LearnConfig(use_memory=False))
+    assert s.best_mental_score >= 0.86, (name, s.best_mental_score)

@@ -278,6 +278,8 @@ class Rehearsal:
 
         plane = self.goal.plane
         pts = self.goal.template.points
+        if i2 >= len(pts) or i0 >= len(pts):  # a dot: no path between CPs to compare
+            return 0.0
         a, z = sorted((int(pts[i0].index), int(pts[i2].index)))
         demo = plane.to_mm(self.goal.p_demo_world[a: z + 1])
         pred = plane.to_mm(p_world[:: max(1, len(p_world) // 150)])
