@@ -61,3 +61,21 @@ def test_a_fresh_interpreter_gives_the_same_lesson(twice, tmp_path):
     assert p.returncode == 0, p.stderr
     doc = json.loads(p.stdout)
     assert _stable(doc) == _stable(json.loads(json.dumps(twice[0].to_json())))
+
+
+@pytest.mark.slow
+def test_a_lesson_is_not_changed_by_the_lesson_before_it_in_the_same_room(tmp_path):
+    """The eyes must not see an earlier lesson's ink: a lesson gives the same result alone or
+    after another one in the same room (each lesson starts on a blank sheet)."""
+    from shapeshaper.lesson.teach import teach
+    from shapeshaper.world.room import DrawingRoom
+
+    def home(name):
+        return tmp_path / name
+
+    with DrawingRoom() as room:
+        alone = teach("bump-up", home=home("a"), room=room).to_json()
+        teach("cusp", home=home("b"), room=room)
+        after = teach("bump-up", home=home("c"), room=room).to_json()
+    for key in ("avp", "mental_simulations", "best_mental_score", "ink_score", "visual_score", "frechet_mm"):
+        assert alone[key] == after[key], key

@@ -189,6 +189,7 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
         with DrawingRoom() as own:
             return teach(sh, home=home_dir, seed=seed, scale=scale, mental_only=mental_only, learn_cfg=learn_cfg,
                          room=own, progress=progress, on_step=on_step, observer=observer)
+    room.reset(fresh_paper=True)  # a new lesson, a new sheet: an earlier drawing's ink is gone
     t = time.perf_counter()
     calib, cached = get_calibration(home_dir, room=room)
     timings["calibration_s"] = time.perf_counter() - t

@@ -68,12 +68,22 @@ class DrawingRoom:
         self._pen_mocap = self.model.body_mocapid[self.model.body("teacher_pen").id]
         self._pen_rest = self.model.body("teacher_pen").pos.copy()
         self._renderer: StereoRenderer | None = None
+        self._tex_blank = self.model.tex_data.copy()  # the paper as it came: no ink
         self.reset()
 
     # -- state ----------------------------------------------------------------------------------
-    def reset(self, keyframe: str = "home") -> None:
-        """Reset the full state (warm-start included) to a keyframe."""
+    def reset(self, keyframe: str = "home", *, fresh_paper: bool = False) -> None:
+        """Reset the full state (warm-start included) to a keyframe.
+
+        ``fresh_paper``: also put a blank sheet on the board (the paper's texture as it came, in
+        the model and in the eyes' renderer), so that an earlier drawing's ink is gone.
+        """
         mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key(keyframe).id)
+        if fresh_paper and not np.array_equal(self.model.tex_data, self._tex_blank):
+            self.model.tex_data[:] = self._tex_blank
+            if self._renderer is not None:
+                for tex_id in range(self.model.ntex):
+                    self._renderer.upload_texture(tex_id)
         self.data.mocap_pos[self._pen_mocap] = self._pen_rest
         mujoco.mj_forward(self.model, self.data)
 
