@@ -37,7 +37,7 @@ def test_lesson_draws_for_real(home):
     assert j["ink_score"] >= 0.86 and j["visual_score"] >= 0.86
     assert j["amp_ink"] == ["E", "E"]
     assert j["planarity_mm"] <= 2.0
-    assert j["longest_gap_mm"] is not None
+    assert j["longest_gap_mm"] <= 2.0  # no gap in the ink along the robot's own pen-down plan
 
 
 def test_bad_shape_is_a_user_error(home):

@@ -14,7 +14,7 @@ import time
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
 from shapeshaper.cli import main
@@ -221,7 +221,8 @@ def _json_text(obj) -> str:
     return json.dumps(obj, allow_nan=True)  # NaN / Infinity literals on purpose
 
 
-@settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow], database=None,
+          phases=[Phase.explicit, Phase.generate, Phase.shrink])  # no 'explain': its tracer takes minutes
 @given(st.one_of(JSON_VALUE.map(_json_text), TRACE_LIKE.map(_json_text), st.text(max_size=60)))
 def test_fuzz_trace_reader(text):
     t = time.perf_counter()
@@ -236,7 +237,7 @@ def test_fuzz_trace_reader(text):
     assert time.perf_counter() - t < 2.0
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=60, deadline=None, database=None, phases=[Phase.explicit, Phase.generate, Phase.shrink])
 @given(st.binary(max_size=200))
 def test_fuzz_trace_and_svg_files_of_random_bytes(tmp_path_factory, data):
     from shapeshaper.shapes.svg import load_svg
@@ -287,7 +288,8 @@ SVG_DOC = st.builds(lambda attrs, kids: f'<svg xmlns="http://www.w3.org/2000/svg
                     f"{''.join(kids)}</svg>", ROOT_ATTRS, st.lists(ELEMENT | GROUP, max_size=4))
 
 
-@settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow], database=None,
+          phases=[Phase.explicit, Phase.generate, Phase.shrink])  # no 'explain': its tracer takes minutes
 @given(st.one_of(SVG_DOC, st.text(max_size=80)))
 def test_fuzz_svg_reader(text):
     t = time.perf_counter()

@@ -53,8 +53,7 @@ def register(app: typer.Typer) -> None:
 
             import mujoco
 
-            recording = cli_recording(rrd, spawn)
-            try:
+            with cli_recording(rrd, spawn) as recording:
                 model = load_model()
                 data = mujoco.MjData(model)
                 mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
@@ -63,10 +62,6 @@ def register(app: typer.Typer) -> None:
                 recording.log_calibration(result if result is not None else calib)
                 recording.log_final({"calibration": str(cache), "cached": cached,
                                      "reprojection_rms_px": list(calib.reprojection_rms_px)})
-            except BaseException:
-                recording.abort()
-                raise
-            recording.close()
             if cached:
                 print("the calibration was cached: the recording has no babbling views (use --force)",
                       file=sys.stderr)

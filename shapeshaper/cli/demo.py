@@ -89,28 +89,20 @@ def register(app: typer.Typer) -> None:
         ensure_writable(out, 4 << 20, what="output folder")  # before any work
         from shapeshaper.inspect import cli_recording
 
-        recording = cli_recording(rrd, spawn)
-        try:
-            with DrawingRoom() as room:
-                calib, cached = get_calibration(home, room=room)
-                if not cached:
-                    print("calibrated the eyes by babbling (cached for next time)", file=sys.stderr)
-                dem = record_demonstration(room, sh, scale=scale)
-                if dem.placement.note:
-                    print(dem.placement.note, file=sys.stderr)
-                obs = observe(dem, calib, robot_model=room.model)
-                if recording is not None:  # --rrd (shapeshaper.inspect)
-                    room.reset()
-                    recording.log_scene(room.model, room.data)
-                    recording.log_calibration(calib)
-                    recording.log_demonstration(dem, obs)
-                    recording.log_final(demo_summary(dem, obs))
-        except BaseException:
-            if recording is not None:
-                recording.abort()
-            raise
-        if recording is not None:
-            recording.close()
+        with cli_recording(rrd, spawn) as recording, DrawingRoom() as room:
+            calib, cached = get_calibration(home, room=room)
+            if not cached:
+                print("calibrated the eyes by babbling (cached for next time)", file=sys.stderr)
+            dem = record_demonstration(room, sh, scale=scale)
+            if dem.placement.note:
+                print(dem.placement.note, file=sys.stderr)
+            obs = observe(dem, calib, robot_model=room.model)
+            if recording is not None:  # --rrd (shapeshaper.inspect)
+                room.reset()
+                recording.log_scene(room.model, room.data)
+                recording.log_calibration(calib)
+                recording.log_demonstration(dem, obs)
+                recording.log_final(demo_summary(dem, obs))
         videos = {eye: str(write_video(out / f"{eye}_eye.mp4", frames, dem.rate_hz))
                   for eye, frames in (("left", dem.frames_left), ("right", dem.frames_right))}
         tracks = {

@@ -82,20 +82,13 @@ def register(app: typer.Typer) -> None:
             # -- inspect (--rrd, --spawn; pictures in --out): shapeshaper.inspect --------------------
             from shapeshaper.inspect import LessonObserver, cli_recording, record_lesson
 
-            recording = cli_recording(rrd, spawn)
-            observer = None if recording is None else LessonObserver(recording)
-            try:
+            with cli_recording(rrd, spawn) as recording:
+                observer = None if recording is None else LessonObserver(recording)
                 summary = teach(shape, text=text, shape_file=shape_file, home=home_dir, seed=seed, scale=scale,
                                 mental_only=mental_only, progress=progress,
                                 on_step=None if recording is None else recording.on_step, observer=observer)
                 if recording is not None:
                     record_lesson(recording, summary, observer=observer)
-            except BaseException:
-                if recording is not None:
-                    recording.abort()
-                raise
-            if recording is not None:
-                recording.close()
             # -- end inspect ---------------------------------------------------------------------------
             outputs = {}
             if out is not None:

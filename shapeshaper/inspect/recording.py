@@ -862,8 +862,11 @@ def open_recording(path, *, spawn: bool = False, recording_id: str | None = None
 
 
 def cli_recording(rrd, spawn: bool = False):
-    """The recording of a command's ``--rrd FILE`` / ``--spawn`` options: None without ``--rrd``;
-    ``--spawn`` without a display is noted on stderr (the file is still written)."""
+    """The recording of a command's ``--rrd FILE`` / ``--spawn`` options, as a context manager:
+    ``with cli_recording(rrd, spawn) as rec:`` gives None without ``--rrd``, else a
+    :class:`LessonRecording` written when the block ends (dropped if it raises). ``--spawn``
+    without a display is noted on stderr (the file is still written)."""
+    import contextlib
     import sys
 
     from shapeshaper.errors import UserError
@@ -871,7 +874,7 @@ def cli_recording(rrd, spawn: bool = False):
     if rrd is None:
         if spawn:
             raise UserError("--spawn needs --rrd FILE")
-        return None
+        return contextlib.nullcontext()
     if spawn and not has_display():
         print("--spawn: no display here; open the recording later with `rerun FILE`", file=sys.stderr)
     return open_recording(rrd, spawn=spawn)

@@ -60,10 +60,6 @@ class LearnConfig:
         use_memory: recall from long-term memory (False: learn from scratch, still store).
         judge_later: judge a stroke within the whole drawing, the strokes still to learn taken as
             the teacher drew them (default: within the drawing so far).
-        path_d0_mm: beyond the paper: also judge how faithfully the imagined path follows the
-            demonstrated stroke between the CPs: the Eq. 7 score is multiplied by
-            exp(-(d / path_d0_mm)^2), d the mean distance between the two paths (mm); None: Eq. 7
-            alone, as in the paper.
         path_tiebreak_per_mm: beyond the paper, at no cost in simulations: among candidates that
             Eq. 7 scores alike, prefer the one whose imagined path keeps closer to the
             demonstrated stroke: the score minus this much per mm of mean deviation (0: Eq. 7
@@ -79,7 +75,6 @@ class LearnConfig:
     reach_samples: int = 1000
     use_memory: bool = True
     judge_later: bool = False
-    path_d0_mm: float | None = None
     path_tiebreak_per_mm: float = 0.01
 
 
@@ -195,7 +190,7 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
     t0 = time.perf_counter()
     say = progress or (lambda s: None)
     reh = Rehearsal(body, q_start, goal, pmp=pmp, samples_per_target=cfg.samples_per_target, context=context,
-                    path_d0_mm=cfg.path_d0_mm, observer=observer, path_tiebreak_per_mm=cfg.path_tiebreak_per_mm)
+                    observer=observer, path_tiebreak_per_mm=cfg.path_tiebreak_per_mm)
     box = cfg.box
     s_tg = cfg.search.s_tg
     n = goal.n_targets

@@ -25,7 +25,7 @@ import numpy as np
 
 from shapeshaper import config
 from shapeshaper.ct import CriticalPoint, ShapeGraph, analyze
-from shapeshaper.lesson.observe import DOT_MM
+from shapeshaper.lesson.observe import dot_if_tiny
 from shapeshaper.learning.encoding import to_shaping_params, total_duration
 from shapeshaper.motor.pmp import BodyModel, MentalSimulation, PmpConfig, imagine
 
@@ -53,10 +53,7 @@ def path_mm(plane, p_world: np.ndarray) -> np.ndarray:
     than a dot (the same rule the eyes apply to the teacher's strokes)."""
     step = max(1, int(np.ceil(len(p_world) / AMP_MAX_POINTS)))
     idx = np.r_[np.arange(0, len(p_world) - 1, step), len(p_world) - 1]
-    mm = plane.to_mm(np.asarray(p_world)[idx])
-    if np.hypot(*np.ptp(mm, axis=0)) < DOT_MM:
-        mm = np.repeat(mm.mean(axis=0, keepdims=True), len(mm), axis=0)
-    return mm
+    return dot_if_tiny(plane.to_mm(np.asarray(p_world)[idx]))
 
 
 def amp_of_path(plane, p_world: np.ndarray, prior_mm=(), later_mm=()) -> ShapeGraph | None:
@@ -84,10 +81,7 @@ def drawing_template(strokes_mm) -> ShapeGraph:
     """The AVP of (part of) a drawing from its strokes in paper mm, as the eyes judge it."""
     out = []
     for mm in strokes_mm:
-        mm = np.asarray(mm, dtype=float)
-        if np.hypot(*np.ptp(mm, axis=0)) < DOT_MM:
-            mm = np.repeat(mm.mean(axis=0, keepdims=True), len(mm), axis=0)
-        out.append(mm)
+        out.append(dot_if_tiny(np.asarray(mm, dtype=float)))
     return analyze(out, y_up=True, units="mm")
 
 
@@ -148,9 +142,7 @@ def stroke_goals(cmg) -> tuple[StrokeGoal, ...]:
     e = plane.basis()
     goals = []
     for k, sw in enumerate(cmg.strokes_world):
-        mm = plane.to_mm(sw)
-        if np.hypot(*np.ptp(mm, axis=0)) < DOT_MM:  # as the eyes judged it: a dot
-            mm = np.repeat(mm.mean(axis=0, keepdims=True), len(mm), axis=0)
+        mm = dot_if_tiny(plane.to_mm(sw))  # as the eyes judged it: a dot
         g = analyze([mm], y_up=True, units="mm")
         if g.types and g.types[0] == "D":
             pts = (CriticalPoint("D", g.points[0].pos, 0, 0),)
@@ -180,7 +172,8 @@ class Rehearsal:
             loses score. FIFO windows stay local.
         samples_per_target: mental-simulation samples per target CP (the paper's 'S': 5 targets,
             7500 samples).
-        path_d0_mm: optional path-fidelity term (see :class:`~shapeshaper.learning.LearnConfig`).
+        path_tiebreak_per_mm: score lost per mm of mean deviation of the imagined path from the
+            demonstrated stroke (see :class:`~shapeshaper.learning.LearnConfig`).
         observer: called as ``observer(sim, scores, p_cp_world=..., label=...)`` after every batch
             :meth:`evaluate` scores (e.g. :class:`shapeshaper.inspect.MentalTap`).
 
@@ -188,9 +181,8 @@ class Rehearsal:
     """
 
     def __init__(self, body: BodyModel, q_start, goal: StrokeGoal, *, pmp: PmpConfig | None = None,
-                 samples_per_target: int = config.N_SAMPLES_S // 5, context=None, path_d0_mm: float | None = None,
-                 observer=None, path_tiebreak_per_mm: float = 0.0):
-        self.path_d0_mm = path_d0_mm
+                 samples_per_target: int = config.N_SAMPLES_S // 5, context=None, observer=None,
+                 path_tiebreak_per_mm: float = 0.0):
         self.path_tiebreak_per_mm = float(path_tiebreak_per_mm)
         self.observer = observer
         self.context = context
@@ -263,11 +255,8 @@ class Rehearsal:
             if amp is not None and own is not None:
                 amp = strokes_part(amp, own)
             out[b] = -np.inf if amp is None else score_graphs(tmpl, amp)
-            if (self.path_d0_mm or self.path_tiebreak_per_mm) and np.isfinite(out[b]) and out[b] > 0:
-                d = self.path_deviation_mm(sim.p_tip_world[b, a: z + 1], i0, i2)
-                if self.path_d0_mm:
-                    out[b] *= float(np.exp(-((d / self.path_d0_mm) ** 2)))
-                out[b] -= self.path_tiebreak_per_mm * d
+            if self.path_tiebreak_per_mm and np.isfinite(out[b]) and out[b] > 0:
+                out[b] -= self.path_tiebreak_per_mm * self.path_deviation_mm(sim.p_tip_world[b, a: z + 1], i0, i2)
         return out
 
     def path_deviation_mm(self, p_world: np.ndarray, i0: int, i2: int) -> float:

@@ -117,7 +117,7 @@ def _planned_strokes_mm(program) -> list[np.ndarray]:
     return [program.p_tip_world[a:b][:, [0, 2]] * 1000.0 for a, b in zip(edges[::2], edges[1::2]) if b - a >= 2]
 
 
-def _evaluate(room, execution, ink_world, placement, shape_trace, program=None) -> dict:
+def _evaluate(execution, ink_world, placement, shape_trace, program=None) -> dict:
     """Metrics of a real drawing.
 
     Against the demonstration as placed on the paper (simulator truth, evaluation only):
@@ -221,7 +221,8 @@ def draw(room, program, cmg, placement, shape_trace, calib, *, mental_score: flo
         calib: the eyes' calibration (to see the ink).
         mental_score: the mental simulation's score (corrections only when it reached S_TG).
         look: look at the drawing with the eyes (visual score).
-        correct: allow the corrections described in the module docstring.
+        correct: allow the corrections described in the module docstring (only when looking:
+            the ink record itself is the simulator's, which the robot does not have).
         on_step: called after every physics step (e.g. a recording).
         log: optional ``log(message)`` for progress.
     """
@@ -229,6 +230,7 @@ def draw(room, program, cmg, placement, shape_trace, calib, *, mental_score: flo
     speed, press = 1.0, 0.0
     corrections: list[str] = []
     best = None
+    correct = correct and look  # the robot judges its drawing by what its eyes see, nothing else
     for attempt in range(1 + (MAX_CORRECTIONS if correct else 0)):
         ex, ink = draw_once(room, program, speed_factor=speed, press_extra_m=press, on_step=on_step)
         ink_world = tuple(s for s in ink.strokes_world if len(s) >= 2)
@@ -238,18 +240,17 @@ def draw(room, program, cmg, placement, shape_trace, calib, *, mental_score: flo
             seen, left, right = _look(room, ink, calib, cmg)
             seen_world = _order_like_plan([s for s in seen.strokes_world if len(s) >= 2], program)
             seen_score, seen_types = _score(cmg, seen_world)
-        metrics = _evaluate(room, ex, ink_world, placement, shape_trace, program)
+        metrics = _evaluate(ex, ink_world, placement, shape_trace, program)
         result = DrawingResult(ink, ink_world, ink_score, seen_score, ink_types, seen_types, seen_world, metrics,
                                ex, tuple(corrections), attempt + 1, time.perf_counter() - t0, left, right)
-        judged = seen_score if seen_score is not None else ink_score
-        if best is None or judged > (best.visual_score if best.visual_score is not None else best.ink_score):
+        if best is None or (look and seen_score > best.visual_score):  # the best drawing the eyes saw
             best = result
-        if not correct or judged >= config.S_TG or (mental_score is not None and mental_score < config.S_TG):
+        if not correct or seen_score >= config.S_TG or (mental_score is not None and mental_score < config.S_TG):
             break
         if attempt == MAX_CORRECTIONS:
             break
         # what the robot can compare: its imagined pen-down path vs the ink it sees
-        change = _diagnose(program, seen_world if look else ink_world, cmg)
+        change = _diagnose(program, seen_world, cmg)
         if change == "press":
             press += PRESS_STEP_M
             corrections.append(f"pressed {press * 1000:.1f} mm deeper: part of the imagined path left no ink")

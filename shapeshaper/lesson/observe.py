@@ -459,17 +459,6 @@ def _interp_unreliable(uv: np.ndarray, reliable: np.ndarray) -> np.ndarray:
     return out
 
 
-def _bridge(tr: Track, a: int, b: int) -> np.ndarray:
-    """Frames [a, b) of a track, lost samples interpolated from the seen ones (never NaN)."""
-    uv = tr.uv[a:b].copy()
-    lost = tr.lost[a:b]
-    if lost.any() and (~lost).sum() >= 1:
-        seen = np.nonzero(~lost)[0]
-        for c in (0, 1):
-            uv[lost, c] = np.interp(np.nonzero(lost)[0], seen, uv[seen, c])
-    return uv
-
-
 def dot_if_tiny(stroke_mm: np.ndarray, dot_mm: float = DOT_MM) -> np.ndarray:
     """A stroke whose extent on the paper is below ``dot_mm`` is a dot: its points collapse to their
     mean (the stereo reconstruction knows the metric size; shape analysis alone is scale-free and
