@@ -114,7 +114,7 @@ def babble(room, cfg: BabbleConfig = BabbleConfig()) -> BabbleResult:
         UserError: too few usable views of the marker, or degenerate (e.g. coplanar) babbling.
     """
     from shapeshaper.motor.chain import chain_from_model
-    from shapeshaper.motor.tbg import minimum_jerk
+    from shapeshaper.shapes.timing import min_jerk
 
     t0 = time.perf_counter()
     marker_chain = chain_from_model(room.model, site="brush_marker")
@@ -127,7 +127,7 @@ def babble(room, cfg: BabbleConfig = BabbleConfig()) -> BabbleResult:
     q_prev = room.q_home
     for q in poses:
         s = np.linspace(0.0, 1.0, n_move + 1)[1:]
-        w = minimum_jerk(s)  # a minimum-jerk move
+        w = min_jerk(s)  # a minimum-jerk move (the teacher's profile; pure numpy, no compiled code)
         for wk in w:
             room.command(q_prev + wk * (q - q_prev))
             room.step(1)
