@@ -120,5 +120,5 @@ class StereoRenderer:
     def __del__(self) -> None:  # pragma: no cover - best effort
         try:
             self.close()
-        except Exception:
+        except BaseException:  # a Ctrl-C landing here must not make the interpreter exit by SIGINT
             pass
