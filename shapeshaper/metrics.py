@@ -26,6 +26,7 @@ from shapeshaper.errors import UserError
 
 __all__ = [
     "resample_polyline",
+    "centreline",
     "frechet_distance",
     "distances_to_polylines",
     "coverage",
@@ -69,6 +70,30 @@ def resample_polyline(p: np.ndarray, step: float) -> np.ndarray:
     si = np.linspace(0.0, s[-1], n)
     keep = np.concatenate([[True], seg > 0])  # drop repeated points (np.interp needs increasing s)
     return np.column_stack([np.interp(si, s[keep], p[keep, j]) for j in range(p.shape[1])])
+
+
+def centreline(p: np.ndarray, scale: float, *, step: float | None = None) -> np.ndarray:
+    """The centre line of a drawn line traced by the points ``p`` (n, d), at the detail a line of
+    width ``3 * scale`` shows: resampled along its arc length, averaged over a moving window
+    ``scale`` long, resampled every ``step`` (default ``scale / 2``). A brush's contact point
+    jitters by a fraction of a millimetre while the brush slows (tiny back-steps that no 3.5 mm
+    wide line shows, yet each one is a cusp to a derivative-based analysis); the ends stay put."""
+    p = _as_curve(p, "polyline")
+    if not scale > 0:
+        raise UserError(f"centreline scale must be > 0, got {scale}")
+    fine = resample_polyline(p, scale / 8.0)
+    if len(fine) < 3:
+        return fine
+    w = min(9, len(fine) - (1 - len(fine) % 2))  # 9 samples = one scale, odd, at most the line
+    if w >= 3:
+        k = np.ones(w) / w
+        h = w // 2
+        pad = np.concatenate([np.repeat(fine[:1], h, 0), fine, np.repeat(fine[-1:], h, 0)])
+        smooth = np.column_stack([np.convolve(pad[:, j], k, mode="valid") for j in range(p.shape[1])])
+        smooth[0], smooth[-1] = fine[0], fine[-1]
+    else:
+        smooth = fine
+    return resample_polyline(smooth, step if step is not None else scale / 2.0)
 
 
 @numba.njit(cache=True)

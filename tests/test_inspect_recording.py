@@ -365,8 +365,11 @@ def test_teach_command_writes_rrd_and_pictures(tmp_path, capsys):
         assert (out / f"{name}.png").stat().st_size > 5_000
     assert _verify(out / "lesson.rrd").returncode == 0
     ents = _read(out / "lesson.rrd")
-    # every explored mental simulation, then each stroke's learned one (with its series)
-    assert ents["world/mental/predicted"]["rows"] == doc["mental_simulations"] + len(doc["strokes"])
+    # every explored mental simulation, those following the teacher's line, then each stroke's
+    # learned one (with its series)
+    assert doc["line_simulations"] > 0
+    assert ents["world/mental/predicted"]["rows"] == (doc["mental_simulations"] + doc["line_simulations"]
+                                                      + len(doc["strokes"]))
     assert "summary" in ents and "world/cmg/points" in ents
 
 

@@ -134,3 +134,40 @@ def test_planarity():
 def test_bad_curves_are_refused(bad):
     with pytest.raises(UserError):
         frechet_distance(bad, np.zeros((2, 2)))
+
+
+def test_centreline_removes_sub_width_back_steps_and_keeps_the_shape():
+    """A bump traced the way a brush's contact point moves: tiny back-steps (0.05 mm) along the way.
+    Its centre line at 1 mm detail never steps back, has exactly the bump, at the same place, with
+    the ends where they were, evenly spaced."""
+    from shapeshaper.ct import analyze
+    from shapeshaper.metrics import centreline
+
+    t = np.linspace(0.0, 1.0, 1500)
+    x = 60.0 * t - 30.0
+    y = 20.0 * (1.0 - (x / 30.0) ** 2)
+    p = np.column_stack([x, y])
+    tangent = np.gradient(p, axis=0)
+    tangent /= np.linalg.norm(tangent, axis=1, keepdims=True)
+    wobble = 0.05 * np.sign(np.sin(np.arange(len(t)) * 0.9))  # forward / back along the path
+    jittered = p + wobble[:, None] * tangent
+    line = centreline(jittered, 1.0)
+    clean = analyze([line], y_up=True, units="mm")
+    assert clean.types == ("E", "B", "E"), clean.types
+
+    def back_steps(q):
+        d = np.diff(q, axis=0)
+        return int(np.sum(np.sum(d[1:] * d[:-1], axis=1) < 0))
+
+    assert back_steps(jittered) > 100 and back_steps(line) == 0
+    np.testing.assert_allclose(line[0], jittered[0]) and np.testing.assert_allclose(line[-1], jittered[-1])
+    assert np.linalg.norm(clean.points[1].pos - np.array([0.0, 20.0])) < 0.3
+    assert np.max(np.abs(np.diff(np.linalg.norm(np.diff(line, axis=0), axis=1)))) < 1e-4  # even spacing (0.5 mm)
+
+
+def test_centreline_refuses_a_bad_scale():
+    from shapeshaper.errors import UserError
+    from shapeshaper.metrics import centreline
+
+    with pytest.raises(UserError):
+        centreline(np.array([[0.0, 0.0], [1.0, 0.0]]), 0.0)

@@ -43,7 +43,7 @@ import numpy as np
 from dm_control.rl import control
 from dm_env import specs
 
-from shapeshaper.ct import CP_TYPES, analyze, score
+from shapeshaper.ct import CP_TYPES, score
 from shapeshaper.errors import UserError
 from shapeshaper.metrics import distances_to_polylines, resample_polyline
 
@@ -141,17 +141,17 @@ class EnvConfig:
 
 
 def ink_score(cmg, strokes_world) -> float:
-    """Eq. 7 score of the ink against the CMG, as ``teach`` scores a real drawing: the ink strokes
-    (world m, at least 2 points) in the CMG's paper-plane mm, a stroke smaller than a dot
-    collapsed to a dot, catastrophe-theory analysis, then :func:`shapeshaper.ct.score` against the
-    CMG's critical points. No ink: ``-n`` (no template CP matched)."""
-    from shapeshaper.lesson.observe import dot_if_tiny
+    """Eq. 7 score of the ink against the CMG, exactly as ``teach`` scores a real drawing
+    (:func:`shapeshaper.lesson.draw.ink_amp`: the ink strokes, world m, at least 2 points, as centre
+    lines in the CMG's paper-plane mm, a stroke smaller than a dot collapsed to a dot,
+    catastrophe-theory analysis), against the CMG's critical points. No ink: ``-n`` (no template CP
+    matched)."""
+    from shapeshaper.lesson.draw import ink_amp
 
-    strokes = [dot_if_tiny(cmg.plane.to_mm(np.asarray(s, float).reshape(-1, 3)))
-               for s in strokes_world if len(s) >= 2]
-    if not strokes:
+    amp = ink_amp([np.asarray(s, float).reshape(-1, 3) for s in strokes_world], cmg.plane)
+    if amp is None:
         return -float(len(cmg.critical_points))
-    return float(score(cmg.graph_mm(), analyze(strokes, y_up=True, units="mm")))
+    return float(score(cmg.graph_mm(), amp))
 
 
 class InkProgress:

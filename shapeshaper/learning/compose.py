@@ -32,6 +32,7 @@ import numpy as np
 
 from shapeshaper import config
 from shapeshaper.learning.encoding import DEFAULT_BOX, ParamBox, to_shaping_params
+from shapeshaper.learning.fidelity import FidelityConfig, follow_the_line
 from shapeshaper.learning.memory import LongTermMemory
 from shapeshaper.learning.rehearsal import (Rehearsal, StrokeGoal, drawing_template, path_mm,
                                             score_graphs)
@@ -64,6 +65,10 @@ class LearnConfig:
             Eq. 7 scores alike, prefer the one whose imagined path keeps closer to the
             demonstrated stroke: the score minus this much per mm of mean deviation (0: Eq. 7
             alone). It turns near-ties only (1 mm costs 0.01).
+        fidelity: beyond the paper: once the search is done, each stroke is fine-tuned to follow
+            the perceived line between its CPs without losing Eq. 7 score
+            (:mod:`~shapeshaper.learning.fidelity`); its mental simulations are counted apart
+            (``sims_per_target=0``: Eq. 7 alone, as in the paper).
     """
 
     search: SearchConfig = SearchConfig()
@@ -76,6 +81,7 @@ class LearnConfig:
     use_memory: bool = True
     judge_later: bool = False
     path_tiebreak_per_mm: float = 0.01
+    fidelity: FidelityConfig = FidelityConfig()
 
 
 @dataclass(frozen=True, eq=False)
@@ -94,6 +100,9 @@ class StrokeLearning:
         t, q, p_tip_world: the learned stroke's mental time (n,), joint trajectory (n, 10) and
             predicted tip path (n, 3).
         seconds: wall time, s.
+        line_sims: mental simulations of the line-following fine-tuning (not in ``n_sims``).
+        line_error0_mm, line_error_mm: the imagined path's error from the perceived stroke before
+            and after it (:meth:`~shapeshaper.learning.rehearsal.Rehearsal.path_error_mm`), mm.
     """
 
     stroke: int
@@ -108,6 +117,9 @@ class StrokeLearning:
     q: np.ndarray
     p_tip_world: np.ndarray
     seconds: float = 0.0
+    line_sims: int = 0
+    line_error0_mm: float = float("nan")
+    line_error_mm: float = float("nan")
 
     def to_json(self) -> dict:
         from shapeshaper.learning.encoding import gene_to_dict
@@ -115,7 +127,16 @@ class StrokeLearning:
         return {"stroke": self.stroke, "types": list(self.types), "score": round(float(self.score), 4),
                 "mental_simulations": int(self.n_sims), "first_score": round(float(self.first_score), 4),
                 "recalled": [r for r in self.recalled], "windows": [list(w) for w in self.windows],
-                "params": [gene_to_dict(g) for g in self.genes], "seconds": round(self.seconds, 3)}
+                "params": [gene_to_dict(g) for g in self.genes], "seconds": round(self.seconds, 3),
+                "line_simulations": int(self.line_sims),
+                "line_error_mm": _rounded(self.line_error0_mm, self.line_error_mm)}
+
+
+def _rounded(*v) -> list | None:
+    """[before, after] rounded to 0.01, or None when not measured."""
+    if not all(np.isfinite(x) for x in v):
+        return None
+    return [round(float(x), 2) for x in v]
 
 
 @dataclass(frozen=True, eq=False)
@@ -276,13 +297,21 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
             windows.append((0, n, res.n_sims, round(res.best_score, 4)))
     genes = box.clip(genes)
     genes[0, 2] = 0.0
-    sim = reh.simulate(genes[None], store=True)
-    reh.n_sims -= 1  # the same simulation as the best candidate's, re-run to keep its joints
-    score = float(reh.score_simulation(sim, genes[None])[0])
     sims = reh.n_sims + sims0
+    line = None
+    if cfg.fidelity.sims_per_target > 0:
+        line = follow_the_line(reh, genes, box, s_tg=s_tg, cfg=cfg.fidelity,
+                               seed=cfg.search.seed * 1000 + 17 * goal.stroke + 7)
+        genes = line.genes
+        say(f"stroke {goal.stroke}: following the teacher's line: path error {line.error0_mm:.2f} -> "
+            f"{line.error_mm:.2f} mm ({line.n_sims} mental simulations)")
+    sim = reh.simulate(genes[None], store=True)
+    score = float(reh.score_simulation(sim, genes[None])[0])
     say(f"stroke {goal.stroke}: learned {''.join(goal.template.types)}: S = {score:.3f} in {sims} mental simulations")
+    extra = {} if line is None else {"line_sims": line.n_sims, "line_error0_mm": line.error0_mm,
+                                     "line_error_mm": line.error_mm}
     return StrokeLearning(goal.stroke, goal.template.types, genes, score, sims, float(first), sources,
-                          tuple(windows), sim.t, sim.q[0], sim.p_tip_world[0], time.perf_counter() - t0)
+                          tuple(windows), sim.t, sim.q[0], sim.p_tip_world[0], time.perf_counter() - t0, **extra)
 
 
 def _start(seeds, box: ParamBox, seed_width: float):
@@ -341,6 +370,11 @@ class LearnedDrawing:
     min_char_gap_mm: float | None = None
     memory_added: int = 0
     seconds: float = 0.0
+
+    @property
+    def line_sims(self) -> int:
+        """Mental simulations of the line-following fine-tuning, all strokes (not in ``n_sims``)."""
+        return int(sum(s.line_sims for s in self.strokes))
 
 
 def learn_drawing(body: BodyModel, q_now, cmg, *, memory: LongTermMemory | None = None,

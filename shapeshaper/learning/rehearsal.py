@@ -149,9 +149,32 @@ def stroke_goals(cmg) -> tuple[StrokeGoal, ...]:
         else:
             pts = tuple(CriticalPoint(cp.type, cp.pos, 0, cp.index, cp.orientation) for cp in g.points)
         g = ShapeGraph(pts, units="mm", y_up=True, size=g.size, n_strokes=1)
+        g = _as_the_eyes_saw(g, cmg, k, mm)
         p_cp = np.array([plane.point + (cp.pos / 1000.0) @ e for cp in g.points])
         goals.append(StrokeGoal(k, g, p_cp, plane, np.asarray(sw, dtype=float)))
     return tuple(goals)
+
+
+def _as_the_eyes_saw(g: ShapeGraph, cmg, k: int, stroke_mm: np.ndarray) -> ShapeGraph:
+    """Stroke ``k``'s goal with the CMG's own critical points where they differ from the analysis of
+    the reconstructed stroke alone: when both eyes agreed on an AVP the rectified stroke does not show
+    (e.g. an unstable W at an S's inflection, seen by neither eye), the CMG keeps the eyes' points
+    (:func:`~shapeshaper.lesson.observe.observe`) and the stroke must be learned against the same
+    goal the drawing is finally judged by. Only single-stroke drawings whose CMG runs from end
+    point to end point are replaced; each point is indexed at the nearest sample of the stroke."""
+    if len(cmg.strokes_world) != 1:  # a multi-stroke CMG files meeting points under one stroke only
+        return g
+    mine = list(cmg.critical_points)
+    types = tuple(cp.type for cp in mine)
+    if (len(mine) < 2 or types == g.types or not set(types) <= LOCAL_TYPES or "D" in g.types
+            or types[0] != "E" or types[-1] != "E"):
+        return g
+    pos_mm = cmg.plane.to_mm(np.array([cp.pos for cp in mine]))
+    d = np.linalg.norm(stroke_mm[None, :, :] - pos_mm[:, None, :], axis=2)
+    idx = np.maximum.accumulate(np.argmin(d, axis=1))
+    idx[0], idx[-1] = 0, len(stroke_mm) - 1
+    pts = tuple(CriticalPoint(cp.type, pos_mm[i], 0, int(idx[i]), cp.orientation) for i, cp in enumerate(mine))
+    return ShapeGraph(pts, units="mm", y_up=True, size=g.size, n_strokes=1)
 
 
 class Rehearsal:
@@ -227,8 +250,27 @@ class Rehearsal:
                           label=f"stroke {self.goal.stroke}")
         return scores
 
-    def score_simulation(self, sim: MentalSimulation, genes: np.ndarray, window=None) -> np.ndarray:
-        """(B,) scores of an already run simulation of ``genes``."""
+    def fidelity(self, genes: np.ndarray, *, max_weight: float = 0.25) -> tuple[np.ndarray, np.ndarray]:
+        """Whole-stroke genes (B, n_targets, 4) -> (Eq. 7 scores (B,), path errors (B,) mm) of their
+        mental simulations (:meth:`path_error_mm`; no tie-break in the score). Counts ``B`` sims."""
+        genes = np.asarray(genes, dtype=float)
+        if genes.ndim == 2:
+            genes = genes[None]
+        sim = self.simulate(genes)
+        scores = self.score_simulation(sim, genes, tiebreak=False)
+        if self.observer is not None:
+            m = genes.shape[1]
+            self.observer(sim, scores, p_cp_world=np.vstack([self.p_start[None], self.p_targets[:m]]),
+                          label=f"stroke {self.goal.stroke} (following the line)")
+        i2 = len(self.goal.template.points) - 1
+        err = np.array([self.path_error_mm(sim.p_tip_world[b], 0, i2, max_weight=max_weight)
+                        for b in range(len(genes))])
+        return scores, err
+
+    def score_simulation(self, sim: MentalSimulation, genes: np.ndarray, window=None, *,
+                         tiebreak: bool = True) -> np.ndarray:
+        """(B,) scores of an already run simulation of ``genes`` (``tiebreak``: with the path
+        tie-break, if this rehearsal has one)."""
         nb, m, _ = genes.shape
         prior = ()
         later = ()
@@ -255,7 +297,7 @@ class Rehearsal:
             if amp is not None and own is not None:
                 amp = strokes_part(amp, own)
             out[b] = -np.inf if amp is None else score_graphs(tmpl, amp)
-            if self.path_tiebreak_per_mm and np.isfinite(out[b]) and out[b] > 0:
+            if tiebreak and self.path_tiebreak_per_mm and np.isfinite(out[b]) and out[b] > 0:
                 out[b] -= self.path_tiebreak_per_mm * self.path_deviation_mm(sim.p_tip_world[b, a: z + 1], i0, i2)
         return out
 
@@ -263,6 +305,11 @@ class Rehearsal:
         """Symmetric mean distance (mm, in the paper plane) between an imagined path and the
         demonstrated stroke between the same CPs (as the eyes reconstructed it): how faithfully the
         drawing follows the teacher's line between the critical points, which Eq. 7 ignores."""
+        return self.path_error_mm(p_world, i0, i2, max_weight=0.0)
+
+    def path_error_mm(self, p_world: np.ndarray, i0: int, i2: int, *, max_weight: float = 0.0) -> float:
+        """:meth:`path_deviation_mm` plus ``max_weight`` times the largest distance of either line
+        from the other, mm."""
         from shapeshaper.metrics import distances_to_polylines
 
         plane = self.goal.plane
@@ -274,5 +321,9 @@ class Rehearsal:
         pred = plane.to_mm(p_world[:: max(1, len(p_world) // 150)])
         if len(demo) < 2 or len(pred) < 2:
             return 0.0
-        return 0.5 * (float(np.mean(distances_to_polylines(pred, [demo])))
-                      + float(np.mean(distances_to_polylines(demo, [pred]))))
+        d1 = distances_to_polylines(pred, [demo])
+        d2 = distances_to_polylines(demo, [pred])
+        err = 0.5 * (float(np.mean(d1)) + float(np.mean(d2)))
+        if max_weight:
+            err += float(max_weight) * max(float(np.max(d1)), float(np.max(d2)))
+        return err

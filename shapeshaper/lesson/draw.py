@@ -8,7 +8,10 @@ moves it out of sight and looks at the paper with both eyes (:func:`shapeshaper.
 Scores:
 
 - ``ink_score``: the AMP of the ink (catastrophe-theory analysis in the paper plane, mm) against
-  the CMG (Eq. 7) — what the paper would score had it seen the real drawing;
+  the CMG (Eq. 7) — what the paper would score had it seen the real drawing; the ink is analysed
+  as the line the paper shows, its centre line at 1 mm detail (the brush's contact point jitters
+  by hundredths of a millimetre while it slows, invisible in a 3.5 mm line, a cusp to the
+  analysis);
 - ``visual_score``: the same for the ink *as the eyes see it* (beyond the paper, which scored only
   the forward model's prediction);
 - evaluation against the demonstration as placed on the paper (simulator truth, never used by
@@ -32,7 +35,7 @@ import numpy as np
 from shapeshaper import config
 from shapeshaper.ct import analyze, score
 
-__all__ = ["DrawingResult", "draw", "draw_once", "ink_trace_mm"]
+__all__ = ["DrawingResult", "draw", "draw_once", "ink_amp", "ink_trace_mm"]
 
 PRESS_STEP_M = 0.0015
 """Extra press depth per correction, m."""
@@ -82,17 +85,26 @@ class DrawingResult:
     right: np.ndarray | None = field(default=None, repr=False)
 
 
-def _amp(strokes_world, plane) -> tuple:
-    from shapeshaper.lesson.observe import dot_if_tiny
+INK_DETAIL_MM = 1.0
+"""Detail of the ink line the AMP of the ink is taken at (:func:`shapeshaper.metrics.centreline`),
+mm: about a third of the painted line's width."""
 
-    strokes = [dot_if_tiny(plane.to_mm(s)) for s in strokes_world if len(s) >= 2]
+
+def ink_amp(strokes_world, plane):
+    """The AMP of ink strokes (world m; strokes under 2 points ignored): their centre lines at
+    :data:`INK_DETAIL_MM` in the paper plane's mm, a stroke smaller than a dot collapsed to a dot,
+    catastrophe-theory analysis (None when there is no ink)."""
+    from shapeshaper.lesson.observe import dot_if_tiny
+    from shapeshaper.metrics import centreline
+
+    strokes = [dot_if_tiny(centreline(plane.to_mm(s), INK_DETAIL_MM)) for s in strokes_world if len(s) >= 2]
     if not strokes:
         return None
     return analyze(strokes, y_up=True, units="mm")
 
 
 def _score(cmg, strokes_world) -> tuple[float, tuple[str, ...]]:
-    amp = _amp(strokes_world, cmg.plane)
+    amp = ink_amp(strokes_world, cmg.plane)
     if amp is None:
         return -float(len(cmg.critical_points)), ()
     return float(score(cmg.graph_mm(), amp)), amp.types

@@ -1,0 +1,111 @@
+"""Following the teacher's line (beyond Eq. 7, :mod:`shapeshaper.learning.fidelity`): the imagined
+path comes nearer the perceived stroke, the Eq. 7 score is kept, the same seed gives the same genes,
+and the simulations are counted apart from the exploration."""
+
+import numpy as np
+import pytest
+
+from shapeshaper import config
+from shapeshaper.errors import UserError
+from shapeshaper.learning import LearnConfig, learn_drawing, stroke_goals
+from shapeshaper.learning.encoding import DEFAULT_BOX
+from shapeshaper.learning.fidelity import FidelityConfig, follow_the_line
+from shapeshaper.learning.rehearsal import Rehearsal
+from shapeshaper.metrics import frechet_distance
+
+from test_learning_compose import FAST, body_q, goal_of  # noqa: F401  (fixture)
+
+OFF = LearnConfig(**{**FAST.__dict__, "fidelity": FidelityConfig(sims_per_target=0)})
+ON = LearnConfig(**{**FAST.__dict__, "fidelity": FidelityConfig(sims_per_target=160)})
+
+
+def _frechet_to_demo(goal, p_tip_world):
+    plane = goal.plane
+    return frechet_distance(plane.to_mm(p_tip_world[::3]), plane.to_mm(goal.p_demo_world), resample=0.5)
+
+
+@pytest.fixture(scope="module")
+def bump_both(body_q):  # noqa: F811
+    body, q = body_q
+    cmg = goal_of("bump-right")
+    return cmg, learn_drawing(body, q, cmg, cfg=OFF), learn_drawing(body, q, cmg, cfg=ON)
+
+
+def test_following_the_line_brings_the_imagined_path_nearer_the_stroke(bump_both):
+    cmg, off, on = bump_both
+    goal = stroke_goals(cmg)[0]
+    f_off = _frechet_to_demo(goal, off.strokes[0].p_tip_world)
+    f_on = _frechet_to_demo(goal, on.strokes[0].p_tip_world)
+    s = on.strokes[0]
+    assert s.line_error_mm < s.line_error0_mm - 0.3
+    assert f_on < f_off - 0.5, (f_off, f_on)
+
+
+def test_following_the_line_keeps_the_eq7_score(bump_both):
+    _, off, on = bump_both
+    assert on.strokes[0].score >= config.S_TG
+    assert on.strokes[0].score >= off.strokes[0].score - FidelityConfig().max_loss - 0.01  # + tie-break
+
+
+def test_line_simulations_are_counted_apart_from_the_exploration(bump_both):
+    _, off, on = bump_both
+    assert off.n_sims == on.n_sims  # the paper's exploration count is untouched
+    assert off.line_sims == 0 and 0 < on.line_sims <= 2 * 160 + 1
+    assert on.strokes[0].to_json()["line_simulations"] == on.line_sims
+
+
+def test_follow_the_line_is_deterministic_and_off_when_its_budget_is_zero(body_q, bump_both):  # noqa: F811
+    body, q = body_q
+    cmg, off, _ = bump_both
+    goal = stroke_goals(cmg)[0]
+    q0 = off.strokes[0].q[0]
+    reh = Rehearsal(body, q0, goal, samples_per_target=FAST.samples_per_target)
+    g = off.strokes[0].genes
+    a = follow_the_line(reh, g, DEFAULT_BOX, s_tg=config.S_TG, cfg=FidelityConfig(sims_per_target=48), seed=3)
+    b = follow_the_line(reh, g, DEFAULT_BOX, s_tg=config.S_TG, cfg=FidelityConfig(sims_per_target=48), seed=3)
+    assert np.array_equal(a.genes, b.genes) and a.n_sims == b.n_sims <= 2 * 48 + 1
+    z = follow_the_line(reh, g, DEFAULT_BOX, s_tg=config.S_TG, cfg=FidelityConfig(sims_per_target=0))
+    assert np.array_equal(z.genes, DEFAULT_BOX.clip(g)) and z.error_mm == z.error0_mm and z.n_sims == 1
+
+
+def test_the_error_it_minimises_is_mean_plus_a_share_of_the_largest(body_q, bump_both):  # noqa: F811
+    body, q = body_q
+    cmg, off, _ = bump_both
+    goal = stroke_goals(cmg)[0]
+    reh = Rehearsal(body, off.strokes[0].q[0], goal, samples_per_target=FAST.samples_per_target)
+    up = goal.p_demo_world + np.array([0.0, 0.0, 0.002])  # the stroke moved 2 mm up the paper
+    mean = reh.path_error_mm(up, 0, 2)
+    both = reh.path_error_mm(up, 0, 2, max_weight=0.5)
+    assert both == pytest.approx(mean + 0.5 * 2.0, abs=0.05)
+
+
+@pytest.mark.parametrize("bad", [dict(sims_per_target=-1), dict(elite=0), dict(elite=32, population=32), dict(sigma=0.0),
+                                 dict(max_loss=-0.1), dict(patience=0)])
+def test_bad_fidelity_numbers_are_refused(bad):
+    with pytest.raises(UserError):
+        FidelityConfig(**bad)
+
+
+def test_a_single_stroke_is_learned_against_the_cmg_the_eyes_agreed_on():
+    """When the CMG (the eyes' agreed AVP) differs from the analysis of the reconstructed stroke
+    alone, the stroke's goal is the CMG's points, indexed along the stroke in order."""
+    from shapeshaper.lesson.observe import MotorGoal, MotorGoalPoint
+
+    cmg = goal_of("bump-up")
+    s = cmg.strokes_world[0]
+    n = len(s)
+    assert stroke_goals(cmg)[0].template.types == ("E", "B", "E")
+    seen = (MotorGoalPoint("E", s[0], 0, 0), MotorGoalPoint("B", s[n // 3], 0, n // 3, "Vmax"),
+            MotorGoalPoint("B", s[2 * n // 3], 0, 2 * n // 3, "Vmax"), MotorGoalPoint("E", s[-1], 0, n - 1))
+    goal = stroke_goals(MotorGoal(seen, cmg.strokes_world, cmg.plane))[0]
+    assert goal.template.types == ("E", "B", "B", "E")
+    assert [cp.index for cp in goal.template.points] == [0, n // 3, 2 * n // 3, n - 1]
+    np.testing.assert_allclose(goal.p_cp_world, np.array([cp.pos for cp in seen]), atol=1e-12)
+
+
+def test_a_multi_stroke_goal_keeps_each_strokes_own_analysis():
+    from shapeshaper.lesson.observe import MotorGoal
+
+    cmg = goal_of("cross")
+    odd = MotorGoal(cmg.critical_points[:2] + cmg.critical_points[3:], cmg.strokes_world, cmg.plane)
+    assert [g.template.types for g in stroke_goals(odd)] == [g.template.types for g in stroke_goals(cmg)]
