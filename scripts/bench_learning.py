@@ -37,6 +37,7 @@ def run() -> dict:
 
         def row(label, s):
             return {"case": label, "avp": "".join(s.avp), "mental_simulations": s.mental_simulations,
+                    "line_simulations": s.drawing.line_sims,
                     "learning_s": round(s.timings["learning_s"], 3), "best_mental_score": round(s.best_mental_score, 4),
                     "strokes": [(st["score"], st["mental_simulations"]) for st in s.strokes]}
 
@@ -63,10 +64,11 @@ def main() -> None:
     if "--json" in sys.argv:
         print(json.dumps(out))
         return
-    print(f"{'case':<22} {'AVP':<22} {'sims':>6} {'learn s':>8} {'S':>6}  per stroke (S, sims)")
+    print(f"{'case':<22} {'AVP':<22} {'sims':>6} {'line':>6} {'learn s':>8} {'S':>6}  per stroke (S, sims)")
     for r in out["rows"]:
         per = " ".join(f"{a:.2f}/{b}" for a, b in r["strokes"]) if len(r["strokes"]) > 1 else ""
-        print(f"{r['case']:<22} {r['avp'][:22]:<22} {r['mental_simulations']:>6} {r['learning_s']:>8.2f} "
+        print(f"{r['case']:<22} {r['avp'][:22]:<22} {r['mental_simulations']:>6} {r['line_simulations']:>6} "
+              f"{r['learning_s']:>8.2f} "
               f"{r['best_mental_score']:>6.3f}  {per}")
     print(f"machine: {out['machine']}, total {out['total_s']} s")
 

@@ -25,7 +25,8 @@ from pathlib import Path
 
 
 def row(name, j):
-    return (f"| {name} | {' '.join(j['avp'])} | {j['mental_simulations']} | {j['best_mental_score']:.3f} | "
+    return (f"| {name} | {' '.join(j['avp'])} | {j['mental_simulations']} | {j['line_simulations']} | "
+            f"{j['best_mental_score']:.3f} | "
             f"{j['ink_score']:.3f} | {j['visual_score'] if j['visual_score'] is None else format(j['visual_score'], '.3f')} | "
             f"{j['ink_strokes']} | {j['frechet_mm']} | {j['coverage']} | {j['longest_gap_mm']} | {j['planarity_mm']} | "
             f"{j['wall_s']:.1f} |")
@@ -44,9 +45,9 @@ def main() -> None:
     base = Path(tempfile.mkdtemp(prefix="ss_bench_"))
     calib_home = base / "calib"
     results = {}
-    print("| shape | CMG | mental sims | mental S | ink S | visual S | ink strokes | Fréchet mm | coverage | "
+    print("| shape | CMG | mental sims | line sims | mental S | ink S | visual S | ink strokes | Fréchet mm | coverage | "
           "longest gap mm | planarity mm | wall s |")
-    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     with DrawingRoom() as room:
         for name in names + ["S@100mm"]:
             home = base / name.replace("@", "_")
