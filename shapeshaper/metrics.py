@@ -82,18 +82,12 @@ def centreline(p: np.ndarray, scale: float, *, step: float | None = None) -> np.
     if not scale > 0:
         raise UserError(f"centreline scale must be > 0, got {scale}")
     fine = resample_polyline(p, scale / 8.0)
-    if len(fine) < 3:
-        return fine
-    w = min(9, len(fine) - (1 - len(fine) % 2))  # 9 samples = one scale, odd, at most the line
-    if w >= 3:
-        k = np.ones(w) / w
-        h = w // 2
-        pad = np.concatenate([np.repeat(fine[:1], h, 0), fine, np.repeat(fine[-1:], h, 0)])
-        smooth = np.column_stack([np.convolve(pad[:, j], k, mode="valid") for j in range(p.shape[1])])
+    if len(fine) >= 9:  # a window of 9 samples spans one scale (a shorter line is left as it is)
+        pad = np.concatenate([np.repeat(fine[:1], 4, 0), fine, np.repeat(fine[-1:], 4, 0)])
+        smooth = np.column_stack([np.convolve(pad[:, j], np.ones(9) / 9, mode="valid") for j in range(p.shape[1])])
         smooth[0], smooth[-1] = fine[0], fine[-1]
-    else:
-        smooth = fine
-    return resample_polyline(smooth, step if step is not None else scale / 2.0)
+        fine = smooth
+    return resample_polyline(fine, step if step is not None else scale / 2.0)
 
 
 @numba.njit(cache=True)

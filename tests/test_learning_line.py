@@ -41,10 +41,14 @@ def test_following_the_line_brings_the_imagined_path_nearer_the_stroke(bump_both
     assert f_on < f_off - 0.5, (f_off, f_on)
 
 
-def test_following_the_line_keeps_the_eq7_score(bump_both):
-    _, off, on = bump_both
-    assert on.strokes[0].score >= config.S_TG
-    assert on.strokes[0].score >= off.strokes[0].score - FidelityConfig().max_loss - 0.01  # + tie-break
+def test_following_the_line_keeps_the_eq7_score(body_q, bump_both):  # noqa: F811
+    body, _ = body_q
+    cmg, off, on = bump_both
+    reh = Rehearsal(body, off.strokes[0].q[0], stroke_goals(cmg)[0], samples_per_target=FAST.samples_per_target)
+    s_off, _ = reh.fidelity(off.strokes[0].genes, max_weight=0.0)  # Eq. 7 alone, no tie-break
+    s_on, _ = reh.fidelity(on.strokes[0].genes, max_weight=0.0)
+    assert s_on[0] >= config.S_TG
+    assert s_on[0] >= s_off[0] - FidelityConfig().max_loss - 1e-9
 
 
 def test_line_simulations_are_counted_apart_from_the_exploration(bump_both):

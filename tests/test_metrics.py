@@ -160,7 +160,8 @@ def test_centreline_removes_sub_width_back_steps_and_keeps_the_shape():
         return int(np.sum(np.sum(d[1:] * d[:-1], axis=1) < 0))
 
     assert back_steps(jittered) > 100 and back_steps(line) == 0
-    np.testing.assert_allclose(line[0], jittered[0]) and np.testing.assert_allclose(line[-1], jittered[-1])
+    np.testing.assert_allclose(line[0], jittered[0])
+    np.testing.assert_allclose(line[-1], jittered[-1])
     assert np.linalg.norm(clean.points[1].pos - np.array([0.0, 20.0])) < 0.3
     assert np.max(np.abs(np.diff(np.linalg.norm(np.diff(line, axis=0), axis=1)))) < 1e-4  # even spacing (0.5 mm)
 

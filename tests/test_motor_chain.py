@@ -75,17 +75,22 @@ def room():
     return model, mujoco.MjData(model), chain_from_model(model)
 
 
-def test_small_arm_fk_and_jacobian_match_mujoco_and_finite_differences(arm):
-    model, data, chain = arm
-    assert chain.passive_joint_names == ("p0", "pb")
-    rng = np.random.default_rng(0)
-    for _ in range(20):
+def _matches_mujoco_and_finite_differences(model, data, chain, site, *, seed, n=20):
+    """FK and Jacobian at ``n`` random postures equal MuJoCo's (mj_jacSite) and finite differences."""
+    rng = np.random.default_rng(seed)
+    for _ in range(n):
         q = rng.uniform(chain.q_lower, chain.q_upper)
-        p_mj, j_mj = _mujoco_tip_and_jac(model, data, chain, q, "tip")
+        p_mj, j_mj = _mujoco_tip_and_jac(model, data, chain, q, site)
         p, jac = chain.fk_jacobian(q)
         np.testing.assert_allclose(p, p_mj, atol=1e-12)
         np.testing.assert_allclose(jac, j_mj, atol=1e-12)
         np.testing.assert_allclose(jac, _fd_jacobian(chain, q), atol=1e-8)
+
+
+def test_small_arm_fk_and_jacobian_match_mujoco_and_finite_differences(arm):
+    model, data, chain = arm
+    assert chain.passive_joint_names == ("p0", "pb")
+    _matches_mujoco_and_finite_differences(model, data, chain, "tip", seed=0)
 
 
 def test_batched_fk_equals_rowwise(arm):
@@ -101,14 +106,7 @@ def test_drawing_room_chain_matches_mj_jacsite_and_finite_differences(room):
     model, data, chain = room
     assert chain.joint_names == config.DRIVEN_JOINTS
     assert "brush_bristle_slide" in chain.passive_joint_names
-    rng = np.random.default_rng(2)
-    for _ in range(20):
-        q = rng.uniform(chain.q_lower, chain.q_upper)
-        p_mj, j_mj = _mujoco_tip_and_jac(model, data, chain, q, "brush_tip")
-        p, jac = chain.fk_jacobian(q)
-        np.testing.assert_allclose(p, p_mj, atol=1e-12)
-        np.testing.assert_allclose(jac, j_mj, atol=1e-12)
-        np.testing.assert_allclose(jac, _fd_jacobian(chain, q), atol=1e-8)
+    _matches_mujoco_and_finite_differences(model, data, chain, "brush_tip", seed=2)
 
 
 def test_limits_come_from_the_model(room):

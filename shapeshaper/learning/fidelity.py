@@ -2,8 +2,8 @@
 
 Eq. 7 scores only where the critical points of the imagined path fall: two candidates with the same
 CPs score alike however the path runs between them, and the multi-resolution search stops at the
-first that passes ``S_TG``: usually a path that runs nearly straight between the CPs (a 100 mm
-'S' drawn that way is 12 mm from the teacher's line). The robot saw the whole stroke, not only its
+first that passes ``S_TG``: usually a path that runs nearly straight between the CPs (the bumps
+drawn that way were 3.5-5.5 mm from the teacher's line, discrete Fréchet distance of the ink). The robot saw the whole stroke, not only its
 CPs (the CMG keeps the demonstrated strokes as its eyes reconstructed them), so it can judge that
 too, in mental space, with the same internal body model.
 

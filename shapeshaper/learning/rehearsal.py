@@ -149,14 +149,14 @@ def stroke_goals(cmg) -> tuple[StrokeGoal, ...]:
         else:
             pts = tuple(CriticalPoint(cp.type, cp.pos, 0, cp.index, cp.orientation) for cp in g.points)
         g = ShapeGraph(pts, units="mm", y_up=True, size=g.size, n_strokes=1)
-        g = _as_the_eyes_saw(g, cmg, k, mm)
+        g = _as_the_eyes_saw(g, cmg, mm)
         p_cp = np.array([plane.point + (cp.pos / 1000.0) @ e for cp in g.points])
         goals.append(StrokeGoal(k, g, p_cp, plane, np.asarray(sw, dtype=float)))
     return tuple(goals)
 
 
-def _as_the_eyes_saw(g: ShapeGraph, cmg, k: int, stroke_mm: np.ndarray) -> ShapeGraph:
-    """Stroke ``k``'s goal with the CMG's own critical points where they differ from the analysis of
+def _as_the_eyes_saw(g: ShapeGraph, cmg, stroke_mm: np.ndarray) -> ShapeGraph:
+    """A stroke's goal with the CMG's own critical points where they differ from the analysis of
     the reconstructed stroke alone: when both eyes agreed on an AVP the rectified stroke does not show
     (e.g. an unstable W at an S's inflection, seen by neither eye), the CMG keeps the eyes' points
     (:func:`~shapeshaper.lesson.observe.observe`) and the stroke must be learned against the same
@@ -245,12 +245,16 @@ class Rehearsal:
         nb, m, _ = genes.shape
         sim = self.simulate(genes)
         scores = self.score_simulation(sim, genes, window)
-        if self.observer is not None:  # e.g. a recording (shapeshaper.inspect.MentalTap)
-            self.observer(sim, scores, p_cp_world=np.vstack([self.p_start[None], self.p_targets[:m]]),
-                          label=f"stroke {self.goal.stroke}")
+        self._tell(sim, scores, m, f"stroke {self.goal.stroke}")
         return scores
 
-    def fidelity(self, genes: np.ndarray, *, max_weight: float = 0.25) -> tuple[np.ndarray, np.ndarray]:
+    def _tell(self, sim: MentalSimulation, scores: np.ndarray, m: int, label: str) -> None:
+        """Show a scored batch of the first ``m`` targets to the observer (e.g. a recording,
+        :class:`shapeshaper.inspect.MentalTap`), if any."""
+        if self.observer is not None:
+            self.observer(sim, scores, p_cp_world=np.vstack([self.p_start[None], self.p_targets[:m]]), label=label)
+
+    def fidelity(self, genes: np.ndarray, *, max_weight: float) -> tuple[np.ndarray, np.ndarray]:
         """Whole-stroke genes (B, n_targets, 4) -> (Eq. 7 scores (B,), path errors (B,) mm) of their
         mental simulations (:meth:`path_error_mm`; no tie-break in the score). Counts ``B`` sims."""
         genes = np.asarray(genes, dtype=float)
@@ -258,10 +262,7 @@ class Rehearsal:
             genes = genes[None]
         sim = self.simulate(genes)
         scores = self.score_simulation(sim, genes, tiebreak=False)
-        if self.observer is not None:
-            m = genes.shape[1]
-            self.observer(sim, scores, p_cp_world=np.vstack([self.p_start[None], self.p_targets[:m]]),
-                          label=f"stroke {self.goal.stroke} (following the line)")
+        self._tell(sim, scores, genes.shape[1], f"stroke {self.goal.stroke} (following the line)")
         i2 = len(self.goal.template.points) - 1
         err = np.array([self.path_error_mm(sim.p_tip_world[b], 0, i2, max_weight=max_weight)
                         for b in range(len(genes))])
