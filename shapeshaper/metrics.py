@@ -32,6 +32,7 @@ __all__ = [
     "coverage",
     "GapReport",
     "ink_gaps",
+    "ink_breaks",
     "PlanarityReport",
     "planarity",
 ]
@@ -265,6 +266,69 @@ def ink_gaps(reference, ink, tol: float, *, step: float | None = None) -> GapRep
                 n += 1
                 total += length
                 best = max(best, length)
+            i = j + 1
+        per.append(best)
+        longest = max(longest, best)
+    return GapReport(float(longest), float(total), int(n), float(start_miss), float(end_miss), tuple(per))
+
+
+def ink_breaks(reference, ink, *, max_offset: float, step: float | None = None) -> GapReport:
+    """Breaks in the ink along each reference stroke (the path the pen was meant to draw): where
+    the line of ink is interrupted, whatever its distance from the reference.
+
+    Each ink stroke (a continuous line of ink) is laid onto the reference by the nearest point of
+    each of its samples lying within ``max_offset``; consecutive samples cover the reference
+    between their two positions (unless they jump further than ``4 * max_offset`` along it: a
+    crossing of the reference with itself). Uncovered stretches of a reference stroke are breaks,
+    measured in its arc length; those touching its start or end are missed ends. Unlike
+    :func:`ink_gaps` a line of ink that runs beside the reference (within ``max_offset``) has no
+    gap: this measures the ink's continuity, :func:`ink_gaps` / Fréchet its accuracy.
+    """
+    ref = _as_drawing(reference, "reference")
+    if not max_offset > 0:
+        raise UserError(f"max_offset must be > 0, got {max_offset}")
+    ink_list = [np.asarray(s, dtype=float) for s in ([ink] if isinstance(ink, np.ndarray) else list(ink))]
+    step = max_offset / 8.0 if step is None else step
+    longest, total, n, start_miss, end_miss, per = 0.0, 0.0, 0, 0.0, 0.0, []
+    for s in ref:
+        pts = resample_polyline(s, step)
+        if len(pts) < 2:
+            per.append(0.0)
+            continue
+        arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+        covered = np.zeros(len(pts), bool)
+        jump = int(np.ceil(4.0 * max_offset / step))
+        for ink_s in ink_list:
+            if len(ink_s) == 0:
+                continue
+            d = np.linalg.norm(ink_s[:, None, : pts.shape[1]] - pts[None], axis=2)
+            k = np.argmin(d, axis=1)
+            near = d[np.arange(len(k)), k] <= max_offset
+            covered[k[near]] = True
+            both = near[:-1] & near[1:] & (np.abs(np.diff(k)) <= jump)
+            for a, b in zip(k[:-1][both], k[1:][both]):
+                covered[min(a, b): max(a, b) + 1] = True
+        best = 0.0
+        i = 0
+        while i < len(pts):
+            if covered[i]:
+                i += 1
+                continue
+            j = i
+            while j + 1 < len(pts) and not covered[j + 1]:
+                j += 1
+            a = arc[i - 1] if i > 0 else 0.0
+            b = arc[j + 1] if j + 1 < len(pts) else arc[-1]
+            if i == 0 and j == len(pts) - 1:
+                start_miss += arc[-1]
+            elif i == 0:
+                start_miss += b - a
+            elif j == len(pts) - 1:
+                end_miss += b - a
+            else:
+                n += 1
+                total += b - a
+                best = max(best, b - a)
             i = j + 1
         per.append(best)
         longest = max(longest, best)

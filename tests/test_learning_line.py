@@ -46,7 +46,7 @@ def test_following_the_line_keeps_the_eq7_score(body_q, bump_both):  # noqa: F81
     cmg, off, on = bump_both
     reh = Rehearsal(body, off.strokes[0].q[0], stroke_goals(cmg)[0], samples_per_target=FAST.samples_per_target)
     s_off, _ = reh.fidelity(off.strokes[0].genes, max_weight=0.0)  # Eq. 7 alone, no tie-break
-    s_on, _ = reh.fidelity(on.strokes[0].genes, max_weight=0.0)
+    s_on, _ = reh.with_vias(on.strokes[0].vias).fidelity(on.strokes[0].genes, max_weight=0.0)
     assert s_on[0] >= config.S_TG
     assert s_on[0] >= s_off[0] - FidelityConfig().max_loss - 1e-9
 
@@ -54,7 +54,8 @@ def test_following_the_line_keeps_the_eq7_score(body_q, bump_both):  # noqa: F81
 def test_line_simulations_are_counted_apart_from_the_exploration(bump_both):
     _, off, on = bump_both
     assert off.n_sims == on.n_sims  # the paper's exploration count is untouched
-    assert off.line_sims == 0 and 0 < on.line_sims <= 2 * 160 + 1
+    v = len(on.strokes[0].vias)  # via points: one more budget of 160 each (and the plain run, if needed)
+    assert off.line_sims == 0 and 0 < on.line_sims <= 160 * (2 + v) + 2 + (160 * 2 + 1 if v else 0)
     assert on.strokes[0].to_json()["line_simulations"] == on.line_sims
 
 

@@ -15,6 +15,7 @@ from shapeshaper.metrics import (
     distances_to_polylines,
     frechet_distance,
     ink_gaps,
+    ink_breaks,
     planarity,
     resample_polyline,
 )
@@ -172,3 +173,20 @@ def test_centreline_refuses_a_bad_scale():
 
     with pytest.raises(UserError):
         centreline(np.array([[0.0, 0.0], [1.0, 0.0]]), 0.0)
+
+
+def test_ink_breaks_measure_interruptions_not_offsets():
+    plan = np.column_stack([np.linspace(0, 40, 81), np.zeros(81)])
+    beside = plan + [0.0, 2.0]  # a continuous line of ink 2 mm beside the plan: no break
+    assert ink_breaks(plan, [beside], max_offset=3.0).longest == 0.0
+    assert ink_gaps(plan, [beside], tol=1.5).start_miss == pytest.approx(40.0)  # ink_gaps: all off the plan
+    a = plan[plan[:, 0] <= 10] + [0.0, 1.0]  # ink broken between x = 10 and x = 15
+    b = plan[plan[:, 0] >= 15] + [0.0, -1.0]
+    r = ink_breaks(plan, [a, b], max_offset=3.0)
+    assert r.n_gaps == 1 and r.longest == pytest.approx(5.0, abs=0.5)
+    late = ink_breaks(plan, [plan[plan[:, 0] >= 4]], max_offset=3.0)  # the brush landed 4 mm late
+    assert late.n_gaps == 0 and late.start_miss == pytest.approx(4.0, abs=0.5)
+    far = ink_breaks(plan, [plan + [0.0, 5.0]], max_offset=3.0)  # ink elsewhere is no ink here
+    assert far.start_miss == pytest.approx(40.0)
+    with pytest.raises(UserError):
+        ink_breaks(plan, [a], max_offset=0.0)

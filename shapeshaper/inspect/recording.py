@@ -978,7 +978,7 @@ def learned_simulations(drawing, cmg, body, *,
         goal = goals[sl.stroke]
         if drawing.offsets_mm and drawing.offsets_mm[sl.stroke]:
             goal = goal.translated(drawing.offsets_mm[sl.stroke] / 1000.0 * e1)
-        reh = Rehearsal(body, sl.q[0], goal, samples_per_target=samples_per_target)
+        reh = Rehearsal(body, sl.q[0], goal, samples_per_target=samples_per_target, vias=sl.vias)
         cps = np.vstack([reh.p_start[None], reh.p_targets])
         if len(sl.genes) == 0:  # a dot: no targets to replay
             out.append(MentalSnapshot(f"stroke {sl.stroke}", cps, sl.p_tip_world, sl.p_tip_world, float(sl.score),

@@ -21,6 +21,7 @@ from shapeshaper.learning.encoding import DEFAULT_BOX, GENE_NAMES, GENE_SIZE, KY
 from shapeshaper.learning.memory import MEMORY_FILE, MEMORY_VERSION, LongTermMemory, MemoryEntry, Recall
 from shapeshaper.learning.rehearsal import Rehearsal, StrokeGoal, amp_of_path, score_graphs, stroke_goals
 from shapeshaper.learning.search import SearchConfig, SearchLevel, SearchResult, multires_search
+from shapeshaper.learning.vias import ViaConfig, ViaPoints, find_via_points
 from shapeshaper.learning.words import even_gap_mm, group_characters, next_offset_mm
 
 __all__ = [
@@ -52,6 +53,9 @@ __all__ = [
     "SearchLevel",
     "SearchResult",
     "multires_search",
+    "ViaConfig",
+    "ViaPoints",
+    "find_via_points",
     "even_gap_mm",
     "group_characters",
     "next_offset_mm",

@@ -37,6 +37,7 @@ from shapeshaper.learning.memory import LongTermMemory
 from shapeshaper.learning.rehearsal import (Rehearsal, StrokeGoal, drawing_template, path_mm,
                                             score_graphs)
 from shapeshaper.learning.search import SearchConfig, multires_search
+from shapeshaper.learning.vias import ViaPoints, find_via_points
 from shapeshaper.motor.pmp import BodyModel, PmpConfig, ShapingParams, imagine
 
 __all__ = ["LearnConfig", "StrokeLearning", "MotorProgram", "LearnedDrawing", "pen_reach", "learn_stroke",
@@ -91,7 +92,9 @@ class StrokeLearning:
     Attributes:
         stroke: stroke index.
         types: the stroke's AVP types.
-        genes: (n_targets, 4) learned parameters (empty for a dot).
+        genes: (n_motor_targets, 4) learned parameters, one row per target of the virtual
+            trajectory: the target CPs and, if the line-following added any, the via points in
+            drawing order (``vias``); empty for a dot.
         score: Eq. 7 score of the whole stroke's AMP against its AVP.
         n_sims: mental simulations spent on it.
         first_score: score of the first mental simulation (the recalled stroke, if any).
@@ -103,6 +106,10 @@ class StrokeLearning:
         line_sims: mental simulations of the line-following fine-tuning (not in ``n_sims``).
         line_error0_mm, line_error_mm: the imagined path's error from the perceived stroke before
             and after it (:meth:`~shapeshaper.learning.rehearsal.Rehearsal.path_error_mm`), mm.
+        vias: the via points among ``genes`` (:class:`~shapeshaper.learning.vias.ViaPoints`).
+        memory_genes: (n_targets, 4) the CP targets' genes as long-term memory keeps them: the
+            learned genes when the stroke has no via points, else the search's (a CP's gene acts
+            together with its via points'; alone, it is what Eq. 7 found).
     """
 
     stroke: int
@@ -120,16 +127,31 @@ class StrokeLearning:
     line_sims: int = 0
     line_error0_mm: float = float("nan")
     line_error_mm: float = float("nan")
+    vias: ViaPoints = ViaPoints.none()
+    memory_genes: np.ndarray | None = None
 
-    def to_json(self) -> dict:
+    def __post_init__(self) -> None:
+        if self.memory_genes is None:
+            object.__setattr__(self, "memory_genes", self.genes)
+
+    def to_json(self, plane=None) -> dict:
+        """JSON-able summary; ``params`` has one entry per motor target (``"via": true`` for a
+        via point), ``via_points`` their positions in paper mm (given the perceived ``plane``)."""
         from shapeshaper.learning.encoding import gene_to_dict
 
-        return {"stroke": self.stroke, "types": list(self.types), "score": round(float(self.score), 4),
-                "mental_simulations": int(self.n_sims), "first_score": round(float(self.first_score), 4),
-                "recalled": [r for r in self.recalled], "windows": [list(w) for w in self.windows],
-                "params": [gene_to_dict(g) for g in self.genes], "seconds": round(self.seconds, 3),
-                "line_simulations": int(self.line_sims),
-                "line_error_mm": _rounded(self.line_error0_mm, self.line_error_mm)}
+        via_rows = set(int(r) for r in self.vias.via_rows())
+        params = [{**gene_to_dict(g), **({"via": True} if i in via_rows else {})} for i, g in enumerate(self.genes)]
+        out = {"stroke": self.stroke, "types": list(self.types), "score": round(float(self.score), 4),
+               "mental_simulations": int(self.n_sims), "first_score": round(float(self.first_score), 4),
+               "recalled": [r for r in self.recalled], "windows": [list(w) for w in self.windows],
+               "params": params, "seconds": round(self.seconds, 3),
+               "line_simulations": int(self.line_sims),
+               "line_error_mm": _rounded(self.line_error0_mm, self.line_error_mm)}
+        if plane is not None:
+            out["via_points"] = self.vias.to_json(plane)
+        else:
+            out["via_points"] = len(self.vias)
+        return out
 
 
 def _rounded(*v) -> list | None:
@@ -298,20 +320,48 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
     genes = box.clip(genes)
     genes[0, 2] = 0.0
     sims = reh.n_sims + sims0
-    line = None
+    search_genes = genes
+    line, vias, final = None, ViaPoints.none(), reh
     if cfg.fidelity.sims_per_target > 0:
-        line = follow_the_line(reh, genes, box, s_tg=s_tg, cfg=cfg.fidelity,
-                               seed=cfg.search.seed * 1000 + 17 * goal.stroke + 7)
+        line, vias = _follow(reh, goal, genes, cfg, s_tg, progress=say)
         genes = line.genes
-        say(f"stroke {goal.stroke}: following the teacher's line: path error {line.error0_mm:.2f} -> "
-            f"{line.error_mm:.2f} mm ({line.n_sims} mental simulations)")
-    sim = reh.simulate(genes[None], store=True)
-    score = float(reh.score_simulation(sim, genes[None])[0])
+        if len(vias):
+            final = reh.with_vias(vias)
+    sim = final.simulate(genes[None], store=True)
+    score = float(final.score_simulation(sim, genes[None])[0])
     say(f"stroke {goal.stroke}: learned {''.join(goal.template.types)}: S = {score:.3f} in {sims} mental simulations")
     extra = {} if line is None else {"line_sims": line.n_sims, "line_error0_mm": line.error0_mm,
                                      "line_error_mm": line.error_mm}
     return StrokeLearning(goal.stroke, goal.template.types, genes, score, sims, float(first), sources,
-                          tuple(windows), sim.t, sim.q[0], sim.p_tip_world[0], time.perf_counter() - t0, **extra)
+                          tuple(windows), sim.t, sim.q[0], sim.p_tip_world[0], time.perf_counter() - t0, **extra,
+                          vias=vias, memory_genes=search_genes if len(vias) else genes)
+
+
+def _follow(reh: Rehearsal, goal: StrokeGoal, genes: np.ndarray, cfg: LearnConfig, s_tg: float, progress):
+    """Follow the teacher's line (:mod:`~shapeshaper.learning.fidelity`): through via points where
+    the perceived line bends more than once between CPs (:mod:`~shapeshaper.learning.vias`), if
+    that keeps the search's Eq. 7 score and comes nearer the line than the search did; else with
+    the CP targets alone. Returns the :class:`FidelityResult` (its simulations all counted) and the
+    via points used."""
+    from dataclasses import replace
+
+    fcfg = cfg.fidelity
+    seed = cfg.search.seed * 1000 + 17 * goal.stroke + 7
+    found = find_via_points(goal, fcfg.vias)
+    spent = 0
+    if len(found):
+        s_ref, e_ref = (float(v[0]) for v in reh.fidelity(genes[None], max_weight=fcfg.max_weight))
+        via = follow_the_line(reh.with_vias(found), found.split_genes(genes, cfg.box), cfg.box, s_tg=s_tg, cfg=fcfg,
+                              seed=seed, keep_score=s_ref)
+        spent = 1 + via.n_sims
+        if via.kept and via.error_mm < e_ref - fcfg.min_gain_mm:
+            progress(f"stroke {goal.stroke}: following the teacher's line through {len(found)} via point(s): "
+                     f"path error {e_ref:.2f} -> {via.error_mm:.2f} mm ({spent} mental simulations)")
+            return replace(via, error0_mm=e_ref, n_sims=spent), found
+    line = follow_the_line(reh, genes, cfg.box, s_tg=s_tg, cfg=fcfg, seed=seed)
+    progress(f"stroke {goal.stroke}: following the teacher's line: path error {line.error0_mm:.2f} -> "
+             f"{line.error_mm:.2f} mm ({spent + line.n_sims} mental simulations)")
+    return replace(line, n_sims=spent + line.n_sims), ViaPoints.none()
 
 
 def _start(seeds, box: ParamBox, seed_width: float):
@@ -455,7 +505,7 @@ def learn_drawing(body: BodyModel, q_now, cmg, *, memory: LongTermMemory | None 
     added = 0
     if memory is not None:  # keep what works
         new = [a for goal_k, sl in zip(goals, learned) if len(sl.genes) and sl.score >= cfg.search.s_tg
-               for a in memory.associations(goal_k.template, sl.genes, sl.score, shape_name)]
+               for a in memory.associations(goal_k.template, sl.memory_genes, sl.score, shape_name)]
         if new:
             added = memory.merge(new)
     return LearnedDrawing(tuple(learned), program, float(score), int(sum(s.n_sims for s in learned)), n_reach,

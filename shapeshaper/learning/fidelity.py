@@ -15,6 +15,11 @@ cross-entropy search over the genes (a population drawn around the current mean,
 kept, the mean and spread moved to them), seeded, within a budget of mental simulations that is
 reported apart from the paper's exploration count.
 
+Where the perceived line bends more than once between two CPs, one power-law bend per segment
+cannot follow it: :func:`follow_the_line` is then given a rehearsal with interior via points
+(:mod:`~shapeshaper.learning.vias`), genes with a row per motor target, and the score the search
+reached to keep.
+
 The path error (:meth:`~shapeshaper.learning.rehearsal.Rehearsal.path_error_mm`) is the symmetric
 mean distance between the imagined path and the perceived stroke plus ``max_weight`` times the
 largest (the discrete Fréchet distance is bounded below by the largest one-sided distance).
@@ -27,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from shapeshaper.errors import UserError
+from shapeshaper.learning.vias import ViaConfig
 
 __all__ = ["FidelityConfig", "FidelityResult", "follow_the_line"]
 
@@ -36,8 +42,8 @@ class FidelityConfig:
     """Numbers of the line-following fine-tuning.
 
     Attributes:
-        sims_per_target: budget of mental simulations per target CP of the stroke (0: switched
-            off, Eq. 7 alone).
+        sims_per_target: budget of mental simulations per motor target of the stroke (its target
+            CPs and via points; 0: switched off, Eq. 7 alone).
         population: candidates imagined per iteration (one batched mental simulation).
         elite: the best candidates the next iteration is drawn around.
         sigma: initial spread of the population, as a fraction of the parameter box.
@@ -48,6 +54,7 @@ class FidelityConfig:
             ``S_TG`` if the search reached it.
         patience: iterations without a better path before stopping.
         min_gain_mm: a path error improvement smaller than this is no progress, mm.
+        vias: where interior via points are added (:class:`~shapeshaper.learning.vias.ViaConfig`).
     """
 
     sims_per_target: int = 160
@@ -59,6 +66,7 @@ class FidelityConfig:
     patience: int = 5
     min_gain_mm: float = 0.02
     max_loss: float = 0.02
+    vias: ViaConfig = ViaConfig()
 
     def __post_init__(self) -> None:
         if self.sims_per_target < 0:
@@ -78,10 +86,12 @@ class FidelityResult:
     """Outcome of :func:`follow_the_line`.
 
     Attributes:
-        genes: (n_targets, 4) the fine-tuned genes (the given ones if nothing better was found).
+        genes: (n_motor_targets, 4) the fine-tuned genes (the given ones if nothing better was found).
         score: their Eq. 7 score.
         error_mm: their path error; ``error0_mm``: the given genes' path error.
         n_sims: mental simulations spent.
+        kept: the genes keep the score asked for (False only when the given genes did not and
+            nothing found did).
     """
 
     genes: np.ndarray
@@ -89,44 +99,48 @@ class FidelityResult:
     error_mm: float
     error0_mm: float
     n_sims: int
+    kept: bool = True
 
 
 def follow_the_line(reh, genes, box, *, s_tg: float, cfg: FidelityConfig = FidelityConfig(),
-                    seed: int = 0) -> FidelityResult:
-    """Fine-tune a whole stroke's genes (n_targets, 4) toward the perceived line.
+                    seed: int = 0, keep_score: float | None = None) -> FidelityResult:
+    """Fine-tune a whole stroke's genes (n_motor_targets, 4) toward the perceived line.
 
     Args:
         reh: the stroke's :class:`~shapeshaper.learning.rehearsal.Rehearsal` (its context, if any,
-            is part of the Eq. 7 score).
-        genes: the genes the search found.
+            is part of the Eq. 7 score; its via points, if any, are targets too).
+        genes: the genes to start from (the search's, or those split at the via points).
         box: the :class:`~shapeshaper.learning.encoding.ParamBox`.
         s_tg: the target score (see :class:`FidelityConfig` ``max_loss``).
         cfg: budget and search numbers.
         seed: random seed (same seed, same result).
+        keep_score: the Eq. 7 score to keep (``max_loss``); default: the given genes' score.
     """
     g0 = box.clip(np.asarray(genes, dtype=float))
     g0[0, 2] = 0.0
     n = g0.shape[0]
     s0, e0 = reh.fidelity(g0[None], max_weight=cfg.max_weight)
     s0, e0 = float(s0[0]), float(e0[0])
+    s_ref = s0 if keep_score is None else float(keep_score)
     budget = cfg.sims_per_target * n
-    if budget == 0 or not np.isfinite(e0):
-        return FidelityResult(g0, s0, e0, e0, 1)
-    floor = s0 - cfg.max_loss
-    if s0 >= s_tg:
+    floor = s_ref - cfg.max_loss
+    if s_ref >= s_tg:
         floor = max(floor, float(s_tg))
     floor -= 1e-9
+    if budget == 0 or not np.isfinite(e0):
+        return FidelityResult(g0, s0, e0, e0, 1, bool(s0 >= floor))
     lo = np.tile(box.lo, (n, 1))
     hi = np.tile(box.hi, (n, 1))
     lo[0, 2] = hi[0, 2] = 0.0
     span = hi - lo
 
     def cost(s, e):
-        return e + cfg.score_weight * (np.maximum(s0 - s, 0.0) + np.maximum(float(s_tg) - s, 0.0))
+        return e + cfg.score_weight * (np.maximum(s_ref - s, 0.0) + np.maximum(float(s_tg) - s, 0.0))
 
     rng = np.random.default_rng([int(seed), 0xF1DE])
     best_g, best_s, best_e = g0, s0, e0
-    best_c = float(cost(s0, e0))
+    kept = bool(s0 >= floor)
+    best_c = float(cost(s0, e0)) if kept else np.inf
     mu = g0.copy()
     sig = cfg.sigma * span
     sims, stall = 1, 0
@@ -137,16 +151,16 @@ def follow_the_line(reh, genes, box, *, s_tg: float, cfg: FidelityConfig = Fidel
         s = np.where(np.isfinite(s), s, -np.inf)
         e = np.where(np.isfinite(e), e, np.inf)
         c = cost(s, e)
-        c = np.where(s >= floor, c, np.inf)  # never worse than the search's Eq. 7 score
+        c = np.where(s >= floor, c, np.inf)  # never worse than the score to keep
         order = np.argsort(c, kind="stable")
         i = int(order[0])
         if c[i] < best_c - cfg.min_gain_mm:
             best_g, best_s, best_e, best_c = pop[i].copy(), float(s[i]), float(e[i]), float(c[i])
-            stall = 0
+            stall, kept = 0, True
         else:
             stall += 1
         keep = [j for j in order[: cfg.elite] if np.isfinite(c[j])]
         elite = np.concatenate([pop[keep], best_g[None]]) if keep else best_g[None]
         mu = elite.mean(axis=0)
         sig = np.maximum(0.6 * sig + 0.4 * elite.std(axis=0), 0.01 * cfg.sigma * span)
-    return FidelityResult(best_g, best_s, best_e, e0, sims)
+    return FidelityResult(best_g, best_s, best_e, e0, sims, kept)

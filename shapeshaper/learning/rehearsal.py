@@ -199,13 +199,18 @@ class Rehearsal:
             demonstrated stroke (see :class:`~shapeshaper.learning.LearnConfig`).
         observer: called as ``observer(sim, scores, p_cp_world=..., label=...)`` after every batch
             :meth:`evaluate` scores (e.g. :class:`shapeshaper.inspect.MentalTap`).
+        vias: interior via points (:class:`~shapeshaper.learning.vias.ViaPoints`): more targets
+            of the virtual trajectory, in drawing order among the CP targets, one gene each; genes
+            then have a row per *motor* target, and only whole strokes are scored (Eq. 7 still on
+            the CPs alone).
 
-    ``n_sims`` counts the candidates simulated so far.
+    ``n_sims`` counts the candidates simulated so far; ``p_targets`` are the motor targets
+    (pressed into the paper), ``p_start`` the stroke's start.
     """
 
     def __init__(self, body: BodyModel, q_start, goal: StrokeGoal, *, pmp: PmpConfig | None = None,
                  samples_per_target: int = config.N_SAMPLES_S // 5, context=None, observer=None,
-                 path_tiebreak_per_mm: float = 0.0):
+                 path_tiebreak_per_mm: float = 0.0, vias=None):
         self.path_tiebreak_per_mm = float(path_tiebreak_per_mm)
         self.observer = observer
         self.context = context
@@ -216,9 +221,19 @@ class Rehearsal:
         base = pmp or PmpConfig()
         self.pmp = PmpConfig(**{**base.__dict__, "plane_constraint": False})
         self.samples_per_target = int(samples_per_target)
-        self.p_targets = goal.pressed(self.pmp.press_depth_m)[1:]
         self.p_start = goal.pressed(self.pmp.press_depth_m)[0]
+        self.p_targets = goal.pressed(self.pmp.press_depth_m)[1:]
+        self.vias = vias if vias is not None and len(vias) else None
+        if self.vias is not None:
+            press = self.pmp.press_depth_m * np.asarray(goal.plane.normal, dtype=float)
+            self.p_targets = self.vias.motor_targets(self.p_targets, press)
         self.n_sims = 0
+
+    def with_vias(self, vias) -> "Rehearsal":
+        """The same rehearsal (body, start, goal, context, observer) with via points added."""
+        return Rehearsal(self.body, self.q_start, self.goal, pmp=self.pmp, samples_per_target=self.samples_per_target,
+                         context=self.context, observer=self.observer, path_tiebreak_per_mm=self.path_tiebreak_per_mm,
+                         vias=vias)
 
     def simulate(self, genes: np.ndarray, *, store: bool = False) -> MentalSimulation:
         """Mentally simulate genes (B, m, 4) for the first ``m`` targets (counts ``B`` sims)."""
@@ -276,6 +291,8 @@ class Rehearsal:
         prior = ()
         later = ()
         own = None
+        if window is not None and self.vias is not None:
+            raise ValueError("a rehearsal with via points scores whole strokes only")
         if window is None:
             tmpl = self.goal.template
             i0, i2 = 0, m
@@ -287,6 +304,7 @@ class Rehearsal:
         else:
             i0, i2 = window
             tmpl = self.goal.window_template(i0, i2)
+        c2 = len(self.goal.template.points) - 1 if window is None else i2  # the last CP scored
         n = sim.p_tip_world.shape[1]
         dead = np.cumsum(genes[:, :, 3], axis=1)
         dur = total_duration(genes)
@@ -299,7 +317,7 @@ class Rehearsal:
                 amp = strokes_part(amp, own)
             out[b] = -np.inf if amp is None else score_graphs(tmpl, amp)
             if tiebreak and self.path_tiebreak_per_mm and np.isfinite(out[b]) and out[b] > 0:
-                out[b] -= self.path_tiebreak_per_mm * self.path_deviation_mm(sim.p_tip_world[b, a: z + 1], i0, i2)
+                out[b] -= self.path_tiebreak_per_mm * self.path_deviation_mm(sim.p_tip_world[b, a: z + 1], i0, c2)
         return out
 
     def path_deviation_mm(self, p_world: np.ndarray, i0: int, i2: int) -> float:

@@ -118,8 +118,9 @@ def ink_trace_mm(strokes_world, placement) -> list[np.ndarray]:
 
 COVERAGE_TOL_MM = 3.0
 """A point of the demonstration counts as drawn when ink lies within this distance, mm."""
-GAP_TOL_MM = 1.5
-"""A stretch of the planned pen-down path with no ink within this distance is a gap, mm."""
+GAP_TOL_MM = 3.0
+"""Ink within this distance of the planned pen-down path is laid onto it to find the breaks in the
+line of ink (:func:`~shapeshaper.metrics.ink_breaks`), mm."""
 
 
 def _planned_strokes_mm(program) -> list[np.ndarray]:
@@ -136,10 +137,10 @@ def _evaluate(execution, ink_world, placement, shape_trace, program=None) -> dic
     ``frechet_mm`` (largest over the demonstrated strokes, each against its nearest ink stroke),
     ``coverage`` (fraction of the demonstration with ink within 3 mm), ``planarity_mm`` (RMS of the
     tip's distance from the paper while drawing). Of the execution: ``longest_gap_mm``, the longest
-    stretch of the robot's own planned pen-down path with no ink within 1.5 mm (the brush lost the
-    paper), and ``ink_vs_plan_frechet_mm``.
+    break in the line of ink inside a stroke, along the robot's own planned pen-down path (the brush
+    lost the paper; missed stroke ends not counted), and ``ink_vs_plan_frechet_mm``.
     """
-    from shapeshaper.metrics import coverage, frechet_distance, ink_gaps
+    from shapeshaper.metrics import coverage, frechet_distance, ink_breaks
 
     ref = [placement.to_world(s)[:, [0, 2]] * 1000.0 for s in shape_trace.strokes]
     ink = [s[:, [0, 2]] * 1000.0 for s in ink_world if len(s) >= 2]
@@ -155,7 +156,7 @@ def _evaluate(execution, ink_world, placement, shape_trace, program=None) -> dic
         out["frechet_mm"] = float(max(fr)) if fr else float("nan")
         out["coverage"] = float(coverage(ref, ink, COVERAGE_TOL_MM))
         if planned:
-            out["longest_gap_mm"] = float(ink_gaps(planned, ink, GAP_TOL_MM).longest)
+            out["longest_gap_mm"] = float(ink_breaks(planned, ink, max_offset=GAP_TOL_MM).longest)
             out["ink_vs_plan_frechet_mm"] = float(max(frechet_distance(p, ink[int(np.argmin(
                 [np.mean(np.min(np.linalg.norm(p[::8, None] - s[None, ::4], axis=2), axis=1)) for s in ink]))],
                 resample=0.5) for p in planned))

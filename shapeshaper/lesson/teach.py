@@ -223,7 +223,7 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
         observer.learned(drawing, obs)
     timings["learning_s"] = time.perf_counter() - t
     say(f"learned: S = {drawing.score:.3f} in {drawing.n_sims} mental simulations")
-    strokes = tuple(s.to_json() for s in drawing.strokes)
+    strokes = tuple(s.to_json(cmg.plane) for s in drawing.strokes)
     mem = {"path": str(memory.path), "entries_before": n_before, "entries_after": len(memory),
            "associations_added": int(drawing.memory_added),
            "recalled_targets": int(sum(1 for s in drawing.strokes for r in s.recalled if r))}
