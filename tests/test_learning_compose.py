@@ -105,3 +105,48 @@ def test_word_layout_even_spacing_no_overlap():
 def test_stroke_goals_split_the_cmg():
     goals = stroke_goals(goal_of("tee"))
     assert len(goals) == 2 and goals[0].template.types == ("E", "E")
+
+
+def _cmg_of_strokes(strokes_mm) -> MotorGoal:
+    """A CMG of strokes given in paper mm about the drawing-area centre (test input)."""
+    plane = PaperPlane(CENTRE.copy(), np.array([0.0, 1.0, 0.0]))
+    sw = tuple(np.column_stack([CENTRE[0] + s[:, 0] / 1000, np.full(len(s), CENTRE[1]), CENTRE[2] + s[:, 1] / 1000])
+               for s in strokes_mm)
+    g = analyze([plane.to_mm(s) for s in sw])
+    e = plane.basis()
+    return MotorGoal(tuple(MotorGoalPoint(cp.type, plane.point + cp.pos / 1000 @ e, cp.stroke, cp.index)
+                           for cp in g.points), sw, plane)
+
+
+def test_contact_is_a_target_of_the_stroke_that_makes_it():
+    # the built-in contact: the line y = x from (-20, -20) to (20, 20), then a parabola tangent to
+    # it at its vertex, the origin (mm on the paper, here the plane's own origin)
+    goals = stroke_goals(goal_of("contact"))
+    assert [g.template.types for g in goals] == [("E", "E"), ("E", "Co", "E")]
+    co = goals[1].template.points[1]
+    assert np.hypot(*co.pos) < 1.0
+    arc = get_shape("contact").trace.strokes[1]
+    assert abs(co.index - int(np.argmin(np.hypot(arc[:, 0], arc[:, 1])))) <= 3  # the visit on the arc
+    assert np.allclose(goals[1].p_cp_world[1], CENTRE + np.array([co.pos[0], 0.0, co.pos[1]]) / 1000)
+
+
+def test_contact_pinned_by_a_bump_adds_no_target():
+    # y = x^2 / 60 resting on y = 0: the bump's B (its lowest point) is the contact itself
+    x = np.linspace(-20.0, 20.0, 201)
+    cmg = _cmg_of_strokes([np.column_stack([x, 0 * x]), np.column_stack([x, x**2 / 60])])
+    assert "Co" in cmg.types
+    assert [g.template.types for g in stroke_goals(cmg)] == [("E", "E"), ("E", "B", "E")]
+
+
+def test_contact_learned_where_the_teacher_touched(body_q):
+    # the learned second stroke touches the line at the hand-derived contact (the origin) and the
+    # drawing has that one Co: a single E-E segment bent by one stiffness ratio touched ~5 mm off
+    body, q = body_q
+    cmg = goal_of("contact")
+    d = learn_drawing(body, q, cmg, cfg=FAST)
+    from shapeshaper.learning.rehearsal import path_mm
+
+    amp = analyze([path_mm(cmg.plane, s.p_tip_world) for s in d.strokes], y_up=True, units="mm")
+    cos = [cp for cp in amp.points if cp.type == "Co"]
+    assert len(cos) == 1 and np.hypot(*cos[0].pos) < 1.5
+    assert d.strokes[1].score >= config.S_TG and d.score >= config.S_TG

@@ -10,11 +10,12 @@ Only what the robot knows enters: the CMG (perceived critical points, the percei
 the demonstrated strokes reconstructed by its eyes), its internal body model and its joint readings.
 
 A stroke's goal is the AVP of the demonstrated stroke alone (its CPs in temporal order, in mm on
-the perceived paper): the first CP is the stroke's start, the others are the *targets* that pull
-the virtual trajectory, one TBG each. A rehearsal can be restricted to a *window*
-(``initial``, ``target 1``, ``target 2`` of the FIFO, Sect. 5): the simulation runs up to the last
-target of the window and only the predicted path between the window's first and last CP is scored,
-against the window's CPs (its two ends counted as end points).
+the perceived paper), plus its contacts (Co) with strokes drawn before it: the first CP is the
+stroke's start, the others are the *targets* that pull the virtual trajectory, one TBG each. A
+rehearsal can be restricted to a *window* (``initial``, ``target 1``, ``target 2`` of the FIFO,
+Sect. 5): the simulation runs up to the last target of the window and only the predicted path
+between the window's first and last CP is scored, against the window's CPs (its two ends counted as
+end points).
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ import numpy as np
 
 from shapeshaper import config
 from shapeshaper.ct import CriticalPoint, ShapeGraph, analyze
+from shapeshaper.ct.params import DEFAULT_PARAMS
 from shapeshaper.lesson.observe import dot_if_tiny
 from shapeshaper.learning.encoding import to_shaping_params, total_duration
 from shapeshaper.motor.pmp import BodyModel, MentalSimulation, PmpConfig, imagine
@@ -137,12 +139,16 @@ class StrokeGoal:
 
 
 def stroke_goals(cmg) -> tuple[StrokeGoal, ...]:
-    """One goal per demonstrated stroke of a CMG: the AVP of each stroke alone, in paper mm."""
+    """One goal per demonstrated stroke of a CMG: the AVP of each stroke alone, in paper mm, plus
+    the contact points (Co) the stroke makes with strokes drawn before it
+    (:func:`_with_contacts`)."""
     plane = cmg.plane
     e = plane.basis()
     goals = []
+    strokes_mm = [dot_if_tiny(plane.to_mm(sw)) for sw in cmg.strokes_world]  # as the eyes judged them
+    contacts = _contacts_by_stroke(strokes_mm)
     for k, sw in enumerate(cmg.strokes_world):
-        mm = dot_if_tiny(plane.to_mm(sw))  # as the eyes judged it: a dot
+        mm = strokes_mm[k]
         g = analyze([mm], y_up=True, units="mm")
         if g.types and g.types[0] == "D":
             pts = (CriticalPoint("D", g.points[0].pos, 0, 0),)
@@ -150,9 +156,54 @@ def stroke_goals(cmg) -> tuple[StrokeGoal, ...]:
             pts = tuple(CriticalPoint(cp.type, cp.pos, 0, cp.index, cp.orientation) for cp in g.points)
         g = ShapeGraph(pts, units="mm", y_up=True, size=g.size, n_strokes=1)
         g = _as_the_eyes_saw(g, cmg, mm)
+        g = _with_contacts(g, contacts.get(k, ()))
         p_cp = np.array([plane.point + (cp.pos / 1000.0) @ e for cp in g.points])
         goals.append(StrokeGoal(k, g, p_cp, plane, np.asarray(sw, dtype=float)))
     return tuple(goals)
+
+
+def _contacts_by_stroke(strokes_mm) -> dict[int, list[tuple[np.ndarray, int]]]:
+    """The contact points (Co) between strokes of a drawing (paper mm), filed under the stroke
+    that makes the contact: the one whose visit comes later in drawing order, where the pen
+    arrives at a line already on the paper. ``{stroke: [(position mm, sample index), ...]}``."""
+    if len(strokes_mm) < 2:
+        return {}
+    g = analyze(list(strokes_mm), y_up=True, units="mm")
+    out: dict[int, list[tuple[np.ndarray, int]]] = {}
+    for cp in g.points:
+        visits = cp.visits
+        if cp.type != "Co" or len({k for k, _ in visits}) < 2:
+            continue  # a stroke touching itself: its own AVP has the Co already
+        k, i = max(visits)
+        out.setdefault(int(k), []).append((np.asarray(cp.pos, dtype=float), int(i)))
+    return out
+
+
+def _with_contacts(g: ShapeGraph, contacts, pin_frac: float = DEFAULT_PARAMS.nonlocal_frac) -> ShapeGraph:
+    """A stroke's goal with its contacts with earlier strokes (:func:`_contacts_by_stroke`) as
+    targets, in temporal order.
+
+    A crossing (X) stays where it is when both strokes follow their lines, so the stroke's own
+    CPs are enough to learn it. A contact is unstable (codimension 1, Sect. 3): the two lines
+    are tangent there, so a lateral error ``d`` of the touching stroke slides the meeting along the
+    line by about ``sqrt(2 R d)`` (R its radius of curvature: 2.5 mm for 0.1 mm at R = 30 mm), or
+    turns it into two crossings. Nothing of the stroke's own AVP pins it (an oblique arc has no B),
+    so the perceived contact becomes a target of the stroke, one TBG like any CP (Sect. 4.2.1);
+    Eq. 7 still judges it as a Co, within the drawing. A contact within ``pin_frac`` of the
+    stroke's size from a CP of its own (the B of a bump resting on a line) is pinned by that CP
+    and adds no target."""
+    if not contacts or len(g.points) < 2 or g.types[0] == "D":
+        return g
+    pts = list(g.points)
+    first, last = pts[0].index, pts[-1].index
+    for pos, idx in contacts:
+        if not first < idx < last:
+            continue
+        if min(float(np.hypot(*(cp.pos - pos))) for cp in pts) <= pin_frac * g.size:
+            continue
+        pts.append(CriticalPoint("Co", pos, 0, idx))
+    pts.sort(key=lambda cp: cp.index)
+    return ShapeGraph(tuple(pts), units="mm", y_up=True, size=g.size, n_strokes=1)
 
 
 def _as_the_eyes_saw(g: ShapeGraph, cmg, stroke_mm: np.ndarray) -> ShapeGraph:
