@@ -124,6 +124,37 @@ def test_tee_angle_and_star():
     assert sorted(star.types) == ["E"] * 6 + ["S"] and near(star, "S", (0, 0), 1.0)
 
 
+# A letter drawn beside others: the bar and stem are 20 mm, the far stroke 60 mm away makes the
+# drawing ~90 mm across, so 5 % of the drawing (4.6 mm) is far more than 5 % of the letter (1.4 mm).
+_FAR = np.linspace([70.0, 0.0], [80.0, 20.0], 30)
+
+
+def _cp_at(g, pos, tol=1e-6):
+    return [cp.type for cp in g.points if np.hypot(*(cp.pos - np.asarray(pos))) <= tol]
+
+
+@pytest.mark.parametrize("far", [False, True], ids=["alone", "beside-a-far-stroke"])
+def test_stem_ending_short_of_a_bar_is_an_end_whatever_else_is_drawn(far):
+    # the stem stops 2.5 mm (1/8 of its length) above the bar: its end touches nothing (E, Sect. 3);
+    # a stem ending 0.5 mm from the bar is on it (T)
+    bar = np.linspace([-10.0, 0.0], [10.0, 0.0], 30)
+    short = analyze([bar, np.linspace([0.0, 20.0], [0.0, 2.5], 30)] + ([_FAR] if far else []))
+    assert _cp_at(short, (0.0, 2.5)) == ["E"] and not types_of(short, "T") and not types_of(short, "A")
+    on = analyze([bar, np.linspace([0.0, 20.0], [0.0, 0.5], 30)] + ([_FAR] if far else []))
+    assert _cp_at(on, (0.0, 0.5)) == ["T"]
+
+
+@pytest.mark.parametrize("far", [False, True], ids=["alone", "beside-a-far-stroke"])
+def test_u_stem_below_the_bowl_joint_ends_in_an_end_whatever_else_is_drawn(far):
+    # a u's bowl ends on its right stem, overshooting it by 0.3 mm; the stem goes on 4.2 mm below
+    # that joint (crossing at y = 12 - 8 * 12 / 12.3): the bowl's end is a T, the stem's end an E
+    bowl = np.linspace([-12.0, 12.0], [0.3, 4.0], 40)
+    stem = np.linspace([0.0, 20.0], [0.0, 0.0], 40)
+    g = analyze([bowl, stem] + ([_FAR] if far else []))
+    assert _cp_at(g, (0.3, 4.0)) == ["T"]
+    assert _cp_at(g, (0.0, 0.0)) == ["E"] and not types_of(g, "A")
+
+
 def test_tangent_line_touching_a_circle_is_a_contact():
     circle = arc(20.0, math.radians(-60), math.radians(200), n=200)
     phc = math.radians(45)

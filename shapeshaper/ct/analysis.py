@@ -33,9 +33,12 @@ bounding box of all strokes, see :class:`~shapeshaper.ct.params.CTParams`; nothi
   them (arc length is no measure: a resting pen's tremor adds arc without moving), and never the
   two branches of one cusp. An end point within ``end_meet_frac`` of another part's interior is a
   **T**, of another end point an **A** (a stroke starting where another ends, or a closed stroke);
-  a cusp tip on another part is a **P**; interior crossings are **X**, or **Co** when the two parts
-  meet at less than ``contact_angle_deg`` (angles on chords of 8 % of ``L``) or touch within
-  ``meet_frac`` without crossing; three or more branches through one place are an **S**.
+  these end margins (and the end zone that tells an A from a T) are fractions of the size of the two
+  strokes that meet, not of the whole drawing: a meeting is local, and a letter's ends keep their
+  types whatever else is drawn on the page. A cusp tip on another part is a **P**; interior
+  crossings are **X**, or **Co** when the two parts meet at less than ``contact_angle_deg``
+  (angles on chords of 8 % of ``L``) or touch within ``meet_frac`` without crossing; three or more
+  branches through one place are an **S**.
 """
 
 from __future__ import annotations
@@ -582,6 +585,29 @@ def analyze(
     return ShapeGraph(tuple(cps), units=units, y_up=y_up, size=L, n_strokes=len(raws))
 
 
+def _pair_sizes(live: list[_Stroke]) -> dict[int, np.ndarray]:
+    """``size[k][j]``: the size of strokes ``k`` and ``j`` together (the diagonal of the bounding
+    box of both; of stroke ``k`` alone when ``j == k``), input units, indexed by stroke number
+    (0 for dots, which have no parts to meet).
+
+    The scale of an end meeting another part (T, A). Whether an end point and an interior point
+    are unified (Sect. 3: a T, valence counted on an infinitesimal circle round the point) is a
+    property of the two parts that meet, so its margins scale with them, not with the whole
+    drawing: drawing a letter elsewhere on the page must not turn a stroke end from E into T or A.
+    """
+    lo = {st.k: st.raw.min(axis=0) for st in live}
+    hi = {st.k: st.raw.max(axis=0) for st in live}
+    n = max(lo) + 1
+    size = {}
+    for k in lo:
+        row = np.zeros(n)
+        for j in lo:
+            ext = np.maximum(hi[k], hi[j]) - np.minimum(lo[k], lo[j])
+            row[j] = float(np.hypot(ext[0], ext[1]))
+        size[k] = row
+    return size
+
+
 def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoint]) -> list[CriticalPoint]:
     """E, T, A, X, Co, S, P; converts cusps that lie on another part into P (edits ``cps``)."""
     by_k = {st.k: st for st in live}
@@ -640,15 +666,23 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
         st = by_k[k]
         return (k, int(round(float(np.interp(s_val, st.s, st.idx)))))
 
-    def near_end(k: int, s_val: float) -> int:
-        """0 (start), 1 (end) or -1 (interior): near an end if the path from it stayed within ``ez``."""
+    def near_end(k: int, s_val: float, zone: float = ez) -> int:
+        """0 (start), 1 (end) or -1 (interior): near an end if the path from it stayed within ``zone``."""
         v0, v1 = co.first[k], co.last[k]
         ss = co.s[v0 : v1 + 1]
-        if float(np.interp(s_val, ss, co.exc[v0, v0 : v1 + 1])) <= ez:
+        if float(np.interp(s_val, ss, co.exc[v0, v0 : v1 + 1])) <= zone:
             return 0
-        if float(np.interp(s_val, ss, co.exc[v1, v0 : v1 + 1])) <= ez:
+        if float(np.interp(s_val, ss, co.exc[v1, v0 : v1 + 1])) <= zone:
             return 1
         return -1
+
+    # an end meeting another part: margins on the scale of the two strokes (see _pair_sizes)
+    pair = _pair_sizes(live)
+    ez_frac = max(p.end_zone_frac, 2.0 * p.meet_frac)
+
+    def end_zone(k: int, j: int) -> float:
+        """The end zone of stroke ``k`` where it meets stroke ``j``: ``ez`` on their scale."""
+        return ez_frac * float(pair[k][j])
 
     # can any two non-local parts come close at all? (a segment crossing another has a vertex
     # within a segment length of it) -- most single strokes never do: skip the pairwise work
@@ -696,18 +730,18 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
         dist, tpar = _point_segment(epts, co.a, co.b)
         for ei, (k, which, pt, s_e) in enumerate(ends):
             ok = nonlocal_mask(k, s_e, co.first[k] if which == 0 else co.last[k])
+            ok &= dist[ei] < p.end_meet_frac * pair[k][co.sk]
             if not ok.any():
                 continue
             dd = np.where(ok, dist[ei], np.inf)
             j = int(np.argmin(dd))
-            if dd[j] < p.end_meet_frac * L:
-                s_b = co.s0[j] + tpar[ei, j] * (co.s1[j] - co.s0[j])
-                end_hit[(k, which)] = (float(dd[j]), (int(co.sk[j]), float(s_b)), pt)
+            s_b = co.s0[j] + tpar[ei, j] * (co.s1[j] - co.s0[j])
+            end_hit[(k, which)] = (float(dd[j]), (int(co.sk[j]), float(s_b)), pt)
     # crossings near an end are the end meeting the other part
     keep_events = []
     for ev in events:
         _, pt, (k1, s1), (k2, s2), ang = ev
-        e1, e2 = near_end(k1, s1), near_end(k2, s2)
+        e1, e2 = near_end(k1, s1, end_zone(k1, k2)), near_end(k2, s2, end_zone(k2, k1))
         if e1 < 0 and e2 < 0:
             keep_events.append(ev)
             continue
@@ -724,7 +758,7 @@ def _meetings(live: list[_Stroke], L: float, p: CTParams, cps: list[CriticalPoin
             continue
         _, (kb, sb), pt = end_hit[key]
         k, which = key
-        eb = near_end(kb, sb)
+        eb = near_end(kb, sb, end_zone(kb, k))
         st = by_k[k]
         v_end = (k, 0 if which == 0 else len(st.raw) - 1)
         if eb >= 0:

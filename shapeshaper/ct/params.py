@@ -49,7 +49,11 @@ class CTParams:
             on both sides within this arc length (fraction of ``L``), the same way.
         meet_frac: two parts of the drawing meet (T, A, Co, P) when closer than this fraction of ``L``.
         end_meet_frac: an end point meets another part (T, A) when closer than this fraction of
-            ``L`` (an end is a single noisy sample, so it gets a wider margin).
+            the size of the two strokes together (the diagonal of their joint bounding box; ``L``
+            for a drawing of those strokes alone): an end is a single noisy sample, so it gets a
+            wider margin, and whether it meets a part is local to the two, so other strokes on
+            the page do not widen it. The end zone (``end_zone_frac``, at least 2 ``meet_frac``)
+            that decides whether the part met is near an end (A) or not (T) uses the same size.
         nonlocal_frac: two visits of one stroke to a meeting closer than this along the arc are one
             branch (whether two parts of one stroke can meet at all is decided by the path between
             them: it must go 2.5 ``meet_frac`` away).
