@@ -276,13 +276,15 @@ def ink_breaks(reference, ink, *, max_offset: float, step: float | None = None) 
     """Breaks in the ink along each reference stroke (the path the pen was meant to draw): where
     the line of ink is interrupted, whatever its distance from the reference.
 
-    Each ink stroke (a continuous line of ink) is laid onto the reference by the nearest point of
-    each of its samples lying within ``max_offset``; consecutive samples cover the reference
-    between their two positions (unless they jump further than ``4 * max_offset`` along it: a
-    crossing of the reference with itself). Uncovered stretches of a reference stroke are breaks,
-    measured in its arc length; those touching its start or end are missed ends. Unlike
-    :func:`ink_gaps` a line of ink that runs beside the reference (within ``max_offset``) has no
-    gap: this measures the ink's continuity, :func:`ink_gaps` / Fréchet its accuracy.
+    Each ink stroke (a continuous line of ink) is laid onto the reference sample by sample: each
+    ink sample at the nearest reference point within ``4 * max_offset`` (along the reference) of
+    where the previous sample lay - so a line of ink passing a crossing of the reference with itself
+    stays on its own branch - or anywhere on the reference when it had lost it. Consecutive ink
+    samples lying within ``max_offset`` cover the reference between their two positions.
+    Uncovered stretches of a reference stroke are breaks, measured in its arc length; those
+    touching its start or end are missed ends. Unlike :func:`ink_gaps` a line of ink that runs
+    beside the reference (within ``max_offset``) has no gap: this measures the ink's continuity,
+    :func:`ink_gaps` / Fréchet its accuracy.
     """
     ref = _as_drawing(reference, "reference")
     if not max_offset > 0:
@@ -302,10 +304,19 @@ def ink_breaks(reference, ink, *, max_offset: float, step: float | None = None) 
             if len(ink_s) == 0:
                 continue
             d = np.linalg.norm(ink_s[:, None, : pts.shape[1]] - pts[None], axis=2)
-            k = np.argmin(d, axis=1)
-            near = d[np.arange(len(k)), k] <= max_offset
+            k = np.empty(len(ink_s), int)
+            near = np.empty(len(ink_s), bool)
+            prev = None
+            for i in range(len(ink_s)):
+                if prev is None:  # (re)acquire the reference anywhere
+                    k[i] = int(np.argmin(d[i]))
+                else:
+                    lo, hi = max(prev - jump, 0), min(prev + jump + 1, len(pts))
+                    k[i] = lo + int(np.argmin(d[i, lo:hi]))
+                near[i] = d[i, k[i]] <= max_offset
+                prev = int(k[i]) if near[i] else None
             covered[k[near]] = True
-            both = near[:-1] & near[1:] & (np.abs(np.diff(k)) <= jump)
+            both = near[:-1] & near[1:]
             for a, b in zip(k[:-1][both], k[1:][both]):
                 covered[min(a, b): max(a, b) + 1] = True
         best = 0.0

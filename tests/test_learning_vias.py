@@ -48,7 +48,7 @@ def test_a_deep_one_sided_bow_gets_its_apex_and_a_shallow_one_nothing():
     v = find_via_points(_goal(deep))
     assert len(v) == 1
     assert np.allclose(PLANE.to_mm(v.p_world)[0], [30.0, 15.0], atol=0.6)
-    shallow = np.column_stack([X, 6.0 * np.sin(np.pi * X / 60.0)])  # 10 %: one bend follows it
+    shallow = np.column_stack([X, 4.5 * np.sin(np.pi * X / 60.0)])  # 7.5 %: one bend follows it
     assert len(find_via_points(_goal(shallow))) == 0
 
 

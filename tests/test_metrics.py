@@ -190,3 +190,13 @@ def test_ink_breaks_measure_interruptions_not_offsets():
     assert far.start_miss == pytest.approx(40.0)
     with pytest.raises(UserError):
         ink_breaks(plan, [a], max_offset=0.0)
+
+
+def test_ink_breaks_follow_their_own_branch_through_a_crossing():
+    t = np.linspace(0, 2 * np.pi, 721)
+    eight = np.column_stack([20 * np.sin(t), 20 * np.sin(t) * np.cos(t)])  # crosses itself at the origin
+    assert ink_breaks(eight, [eight + [0.0, 0.8]], max_offset=3.0).n_gaps == 0  # continuous ink, offset
+    pieces = [eight[t < 2.0], eight[t > 2.1]]  # two lines of ink: a break of ~1.5 mm, off the crossing
+    r = ink_breaks(eight, pieces, max_offset=3.0)
+    arc = 20 * 0.1 * np.hypot(np.cos(2.05), np.cos(4.1))  # |d(eight)/dt| times the missing 0.1 of t
+    assert r.n_gaps == 1 and arc <= r.longest <= arc + 2 * 3.0 / 8  # up to a resampling step each side

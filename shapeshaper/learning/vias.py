@@ -54,7 +54,7 @@ class ViaConfig:
     enabled: bool = True
     cross_frac: float = 0.06
     cross_min_mm: float = 1.0
-    deep_frac: float = 0.12
+    deep_frac: float = 0.09
     deep_min_mm: float = 1.5
     smooth_samples: float = 1.5
     min_samples: int = 7
