@@ -24,7 +24,8 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 SHAPES = ("line", "bump-up", "bump-down", "bump-left", "bump-right", "cusp", "wiggle", "dot", "cross", "tee",
           "star", "peck", "angle", "S", "eight")
-"""The built-ins cycled through (``contact``, ``iCub`` and ``gandhi`` take 10-30 s of learning each)."""
+"""The built-ins cycled through (``iCub`` and ``gandhi`` take 20-35 s of learning each; ``contact``, left out
+when the soak was measured, now about 3 s)."""
 
 
 def rss_mb() -> float:

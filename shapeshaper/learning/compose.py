@@ -147,10 +147,7 @@ class StrokeLearning:
                "params": params, "seconds": round(self.seconds, 3),
                "line_simulations": int(self.line_sims),
                "line_error_mm": _rounded(self.line_error0_mm, self.line_error_mm)}
-        if plane is not None:
-            out["via_points"] = self.vias.to_json(plane)
-        else:
-            out["via_points"] = len(self.vias)
+        out["via_points"] = self.vias.to_json(plane)
         return out
 
 

@@ -131,9 +131,14 @@ class ViaPoints:
             out.extend(rows)
         return box.clip(np.array(out))
 
-    def to_json(self, plane) -> list[dict]:
-        mm = plane.to_mm(self.p_world) if len(self) else np.zeros((0, 2))
-        return [{"before_cp": int(c), "mm": [round(float(x), 2) for x in p]} for c, p in zip(self.before_cp, mm)]
+    def to_json(self, plane=None) -> list[dict]:
+        """``[{"before_cp", "mm"}]``: each via point's CP and, given the perceived ``plane``, its
+        position on the paper, mm."""
+        out = [{"before_cp": int(c)} for c in self.before_cp]
+        if plane is not None and len(self):
+            for d, p in zip(out, plane.to_mm(self.p_world)):
+                d["mm"] = [round(float(x), 2) for x in p]
+        return out
 
 
 def _smoothed(p: np.ndarray, sigma: float) -> np.ndarray:
