@@ -222,75 +222,11 @@ class GapReport:
     per_stroke: tuple[float, ...]
 
 
-def ink_gaps(reference, ink, tol: float, *, step: float | None = None) -> GapReport:
-    """Gaps in the ink along each reference stroke (e.g. the planned path or the demonstration).
-
-    A reference point is inked when it lies within ``tol`` of the ink; runs of uninked points
-    are gaps, measured in arc length. Runs touching a stroke's start or end are reported as
-    missed ends, not gaps.
-    """
-    ref = _as_drawing(reference, "reference")
-    if not tol > 0:
-        raise UserError(f"gap tolerance must be > 0, got {tol}")
-    ink_list = [ink] if isinstance(ink, np.ndarray) else list(ink)
-    step = tol / 4.0 if step is None else step
-    longest, total, n, start_miss, end_miss, per = 0.0, 0.0, 0, 0.0, 0.0, []
-    for s in ref:
-        pts = resample_polyline(s, step)
-        if len(pts) < 2:
-            per.append(0.0)
-            continue
-        seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
-        arc = np.concatenate([[0.0], np.cumsum(seg)])
-        inked = (distances_to_polylines(pts, ink_list) <= tol) if ink_list else np.zeros(len(pts), bool)
-        best = 0.0
-        i = 0
-        while i < len(pts):
-            if inked[i]:
-                i += 1
-                continue
-            j = i
-            while j + 1 < len(pts) and not inked[j + 1]:
-                j += 1
-            # the gap spans from the last inked point before it to the first inked point after it
-            a = arc[i - 1] if i > 0 else 0.0
-            b = arc[j + 1] if j + 1 < len(pts) else arc[-1]
-            length = b - a
-            if i == 0 and j == len(pts) - 1:
-                start_miss += arc[-1]
-            elif i == 0:
-                start_miss += length
-            elif j == len(pts) - 1:
-                end_miss += length
-            else:
-                n += 1
-                total += length
-                best = max(best, length)
-            i = j + 1
-        per.append(best)
-        longest = max(longest, best)
-    return GapReport(float(longest), float(total), int(n), float(start_miss), float(end_miss), tuple(per))
-
-
-def ink_breaks(reference, ink, *, max_offset: float, step: float | None = None) -> GapReport:
-    """Breaks in the ink along each reference stroke (the path the pen was meant to draw): where
-    the line of ink is interrupted, whatever its distance from the reference.
-
-    Each ink stroke (a continuous line of ink) is laid onto the reference sample by sample: each
-    ink sample at the nearest reference point within ``4 * max_offset`` (along the reference) of
-    where the previous sample lay - so a line of ink passing a crossing of the reference with itself
-    stays on its own branch - or anywhere on the reference when it had lost it. Consecutive ink
-    samples lying within ``max_offset`` cover the reference between their two positions.
-    Uncovered stretches of a reference stroke are breaks, measured in its arc length; those
-    touching its start or end are missed ends. Unlike :func:`ink_gaps` a line of ink that runs
-    beside the reference (within ``max_offset``) has no gap: this measures the ink's continuity,
-    :func:`ink_gaps` / Fréchet its accuracy.
-    """
-    ref = _as_drawing(reference, "reference")
-    if not max_offset > 0:
-        raise UserError(f"max_offset must be > 0, got {max_offset}")
-    ink_list = [np.asarray(s, dtype=float) for s in ([ink] if isinstance(ink, np.ndarray) else list(ink))]
-    step = max_offset / 8.0 if step is None else step
+def _gap_report(ref: list[np.ndarray], step: float, covered_of) -> GapReport:
+    """The gaps of each reference stroke, resampled every ``step``, given ``covered_of(points)``:
+    which of its points have ink. A run of uncovered points spans from the last covered point
+    before it to the first covered point after it (arc length); runs touching a stroke's start or
+    end are missed ends."""
     longest, total, n, start_miss, end_miss, per = 0.0, 0.0, 0, 0.0, 0.0, []
     for s in ref:
         pts = resample_polyline(s, step)
@@ -298,27 +234,7 @@ def ink_breaks(reference, ink, *, max_offset: float, step: float | None = None) 
             per.append(0.0)
             continue
         arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
-        covered = np.zeros(len(pts), bool)
-        jump = int(np.ceil(4.0 * max_offset / step))
-        for ink_s in ink_list:
-            if len(ink_s) == 0:
-                continue
-            d = np.linalg.norm(ink_s[:, None, : pts.shape[1]] - pts[None], axis=2)
-            k = np.empty(len(ink_s), int)
-            near = np.empty(len(ink_s), bool)
-            prev = None
-            for i in range(len(ink_s)):
-                if prev is None:  # (re)acquire the reference anywhere
-                    k[i] = int(np.argmin(d[i]))
-                else:
-                    lo, hi = max(prev - jump, 0), min(prev + jump + 1, len(pts))
-                    k[i] = lo + int(np.argmin(d[i, lo:hi]))
-                near[i] = d[i, k[i]] <= max_offset
-                prev = int(k[i]) if near[i] else None
-            covered[k[near]] = True
-            both = near[:-1] & near[1:]
-            for a, b in zip(k[:-1][both], k[1:][both]):
-                covered[min(a, b): max(a, b) + 1] = True
+        covered = covered_of(pts)
         best = 0.0
         i = 0
         while i < len(pts):
@@ -344,6 +260,69 @@ def ink_breaks(reference, ink, *, max_offset: float, step: float | None = None) 
         per.append(best)
         longest = max(longest, best)
     return GapReport(float(longest), float(total), int(n), float(start_miss), float(end_miss), tuple(per))
+
+
+def ink_gaps(reference, ink, tol: float, *, step: float | None = None) -> GapReport:
+    """Gaps in the ink along each reference stroke (e.g. the planned path or the demonstration).
+
+    A reference point is inked when it lies within ``tol`` of the ink; runs of uninked points
+    are gaps, measured in arc length. Runs touching a stroke's start or end are reported as
+    missed ends, not gaps.
+    """
+    ref = _as_drawing(reference, "reference")
+    if not tol > 0:
+        raise UserError(f"gap tolerance must be > 0, got {tol}")
+    ink_list = [ink] if isinstance(ink, np.ndarray) else list(ink)
+    step = tol / 4.0 if step is None else step
+    return _gap_report(ref, step, lambda pts: (distances_to_polylines(pts, ink_list) <= tol) if ink_list
+                       else np.zeros(len(pts), bool))
+
+
+def ink_breaks(reference, ink, *, max_offset: float, step: float | None = None) -> GapReport:
+    """Breaks in the ink along each reference stroke (the path the pen was meant to draw): where
+    the line of ink is interrupted, whatever its distance from the reference.
+
+    Each ink stroke (a continuous line of ink) is laid onto the reference sample by sample: each
+    ink sample at the nearest reference point within ``4 * max_offset`` (along the reference) of
+    where the previous sample lay - so a line of ink passing a crossing of the reference with itself
+    stays on its own branch - or anywhere on the reference when it had lost it. Consecutive ink
+    samples lying within ``max_offset`` cover the reference between their two positions.
+    Uncovered stretches of a reference stroke are breaks, measured in its arc length; those
+    touching its start or end are missed ends. Unlike :func:`ink_gaps` a line of ink that runs
+    beside the reference (within ``max_offset``) has no gap: this measures the ink's continuity,
+    :func:`ink_gaps` / Fréchet its accuracy.
+    """
+    ref = _as_drawing(reference, "reference")
+    if not max_offset > 0:
+        raise UserError(f"max_offset must be > 0, got {max_offset}")
+    ink_list = [np.asarray(s, dtype=float) for s in ([ink] if isinstance(ink, np.ndarray) else list(ink))]
+    step = max_offset / 8.0 if step is None else step
+    jump = int(np.ceil(4.0 * max_offset / step))
+
+    def covered_of(pts: np.ndarray) -> np.ndarray:
+        covered = np.zeros(len(pts), bool)
+        for ink_s in ink_list:
+            if len(ink_s) == 0:
+                continue
+            d = np.linalg.norm(ink_s[:, None, : pts.shape[1]] - pts[None], axis=2)
+            k = np.empty(len(ink_s), int)
+            near = np.empty(len(ink_s), bool)
+            prev = None
+            for i in range(len(ink_s)):
+                if prev is None:  # (re)acquire the reference anywhere
+                    k[i] = int(np.argmin(d[i]))
+                else:
+                    lo, hi = max(prev - jump, 0), min(prev + jump + 1, len(pts))
+                    k[i] = lo + int(np.argmin(d[i, lo:hi]))
+                near[i] = d[i, k[i]] <= max_offset
+                prev = int(k[i]) if near[i] else None
+            covered[k[near]] = True
+            both = near[:-1] & near[1:]
+            for a, b in zip(k[:-1][both], k[1:][both]):
+                covered[min(a, b): max(a, b) + 1] = True
+        return covered
+
+    return _gap_report(ref, step, covered_of)
 
 
 @dataclass(frozen=True)
