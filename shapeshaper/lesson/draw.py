@@ -46,6 +46,11 @@ SLIVER_M = 0.005
 """A seen piece shorter than this lying on a longer stroke is a skeleton artefact, m."""
 JOIN_M = 0.008
 """Seen pieces of one planned stroke closer than this end to start are one stroke, m."""
+BAND_M = 0.0035
+"""Seen pieces of one planned stroke are also one stroke when, all along the plan between them,
+the eyes see ink (a skeleton) within this distance, one line's width (the stroke ran inside
+another's line: two lines touching over a stretch fuse into one band, whose skeleton is one of
+them), m."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -315,13 +320,35 @@ def _order_like_plan(seen_world: list[np.ndarray], program) -> tuple[np.ndarray,
     keyed.sort(key=lambda t: (t[0], t[1]))
     # a crossing can cut one drawn stroke in two in the picture: join pieces of the same planned
     # stroke that follow each other end to start
+    seen_pts = np.concatenate(seen_world)
     out: list[list] = []
     for k, _, sw in keyed:
         if out and out[-1][0] == k and np.linalg.norm(out[-1][1][-1] - sw[0]) < JOIN_M:
             out[-1][1] = np.vstack([out[-1][1], sw])
+            continue
+        bridge = _inked_bridge(planned[k], out[-1][1][-1], sw[0], seen_pts) if out and out[-1][0] == k else None
+        if bridge is not None:
+            out[-1][1] = np.vstack([out[-1][1], bridge, sw])
         else:
             out.append([k, sw])
     return tuple(sw for _, sw in out)
+
+
+def _inked_bridge(plan_xz: np.ndarray, p_from: np.ndarray, p_to: np.ndarray, seen_pts: np.ndarray):
+    """The seen ink (world points) along a planned stroke (x, z, m) from where one seen piece ends
+    to where the next begins, if the eyes see ink within :data:`BAND_M` all along it; else None."""
+    ia = int(np.argmin(np.linalg.norm(plan_xz - p_from[[0, 2]], axis=1)))
+    ib = int(np.argmin(np.linalg.norm(plan_xz - p_to[[0, 2]], axis=1)))
+    if ib <= ia + 1:
+        return None
+    between = plan_xz[ia + 1: ib]
+    between = between[:: max(1, len(between) // 200)]
+    d = np.linalg.norm(between[:, None, :] - seen_pts[None, :, [0, 2]], axis=2)
+    j = np.argmin(d, axis=1)
+    if d[np.arange(len(j)), j].max() > BAND_M:
+        return None
+    keep = np.r_[True, np.diff(j) != 0]
+    return seen_pts[j[keep]]
 
 
 def _diagnose(program, ink_world, cmg) -> str:

@@ -1,0 +1,57 @@
+"""Seeing one's own drawing (:mod:`shapeshaper.lesson.draw`): the strokes the eyes find on the
+paper are put in the order of the robot's plan, and pieces of one planned stroke are joined where
+the eyes see ink all along the plan between them (a stroke running inside another's line)."""
+
+from types import SimpleNamespace
+
+import numpy as np
+
+from shapeshaper.lesson.draw import _order_like_plan
+
+Y = 0.32
+
+
+def _world(x_mm, z_mm):
+    x, z = np.asarray(x_mm, float), np.asarray(z_mm, float)
+    return np.column_stack([x / 1000.0, np.full(len(x), Y), z / 1000.0])
+
+
+def _program(*strokes_world):
+    """A motor program drawing the given strokes (pen down) with pen-up moves between them."""
+    p, down = [], []
+    for s in strokes_world:
+        p.append(s[0] + [0.0, -0.03, 0.0])  # approach above the start, pen up
+        down.append(False)
+        p.extend(s)
+        down.extend([True] * len(s))
+    return SimpleNamespace(p_tip_world=np.array(p), pen_down=np.array(down))
+
+
+X = np.linspace(0.0, 40.0, 161)
+LINE = _world(X, np.zeros_like(X))
+ARC_X = np.linspace(5.0, 30.0, 101)
+ARC = _world(ARC_X, -0.8 + 0.08 * (ARC_X - 17.5) ** 2 * (np.abs(ARC_X - 17.5) > 7.5))  # runs along the line 10-25
+
+
+def _length_mm(s):
+    return float(np.sum(np.linalg.norm(np.diff(s[:, [0, 2]], axis=0), axis=1))) * 1000.0
+
+
+def test_pieces_of_a_stroke_inside_another_line_are_joined():
+    prog = _program(LINE, ARC)
+    # the eyes see the line's two ends apart; the fused stretch went to the arc's skeleton
+    seen = [ARC, LINE[X <= 10.0], LINE[X >= 25.0]]
+    out = _order_like_plan(seen, prog)
+    assert len(out) == 2
+    assert abs(_length_mm(out[0]) - 40.0) < 2.0  # the line, whole, first (the plan's order)
+    assert np.allclose(out[0][0], LINE[0]) and np.allclose(out[0][-1], LINE[-1])
+    assert np.allclose(out[1], ARC)
+
+
+def test_pieces_with_no_ink_between_them_stay_apart():
+    prog = _program(LINE, ARC)
+    far_arc = ARC + [0.0, 0.0, 0.010]  # 10 mm away: nothing seen between the line's pieces
+    seen = [LINE[X <= 10.0], LINE[X >= 25.0], far_arc]
+    out = _order_like_plan(seen, _program(LINE, far_arc))
+    assert len(out) == 3 and np.allclose(out[0], LINE[X <= 10.0]) and np.allclose(out[1], LINE[X >= 25.0])
+    assert len(_order_like_plan(seen, prog)) == 3
