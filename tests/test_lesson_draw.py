@@ -1,12 +1,13 @@
 """Seeing one's own drawing (:mod:`shapeshaper.lesson.draw`): the strokes the eyes find on the
 paper are put in the order of the robot's plan, and pieces of one planned stroke are joined where
-the eyes see ink all along the plan between them (a stroke running inside another's line)."""
+the eyes see ink all along the plan between them (a stroke running inside another's line); a
+drawing that fell short is diagnosed from what the eyes see against the plan."""
 
 from types import SimpleNamespace
 
 import numpy as np
 
-from shapeshaper.lesson.draw import _order_like_plan
+from shapeshaper.lesson.draw import _diagnose, _order_like_plan
 
 Y = 0.32
 
@@ -55,3 +56,30 @@ def test_pieces_with_no_ink_between_them_stay_apart():
     out = _order_like_plan(seen, _program(LINE, far_arc))
     assert len(out) == 3 and np.allclose(out[0], LINE[X <= 10.0]) and np.allclose(out[1], LINE[X >= 25.0])
     assert len(_order_like_plan(seen, prog)) == 3
+
+
+def _slow_dwell_program(stroke_world, n_dwell=400):
+    """The plan of one stroke that dwells at its end (many samples there, as a slow ending has)."""
+    return _program(np.vstack([stroke_world, np.repeat(stroke_world[-1:], n_dwell, axis=0)]))
+
+
+def test_a_break_in_the_seen_ink_asks_for_a_deeper_press():
+    program = _program(LINE)
+    seen = [LINE[X <= 15.0], LINE[X >= 22.0]]  # 7 mm of 40 with no ink
+    assert _diagnose(program, seen) == "press"
+    assert _diagnose(program, []) == "press"
+
+
+def test_ink_beside_the_plan_and_short_ends_ask_for_slower_drawing():
+    # the skeleton stops ~2 mm short of both ends and runs 2.5 mm beside the plan; the plan
+    # dwells at its end (hundreds of samples): no ink is missing, the ink strayed
+    inner = (X >= 2.0) & (X <= 38.0)
+    beside = _world(X[inner], np.full(inner.sum(), 2.5))
+    assert _diagnose(_slow_dwell_program(LINE), [beside]) == "slow"
+
+
+def test_a_missed_stroke_end_longer_than_the_skeleton_shortening_asks_for_a_deeper_press():
+    program = _program(LINE)
+    # 4 mm short of one end: 1.5 mm beyond the skeleton's shortening, under 5 % of 40 mm
+    assert _diagnose(program, [LINE[X <= 36.0]]) == "slow"
+    assert _diagnose(program, [LINE[X >= 6.0]]) == "press"  # 6 mm missed at the start: 3.5 mm beyond

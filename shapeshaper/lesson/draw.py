@@ -42,6 +42,12 @@ PRESS_STEP_M = 0.0015
 SLOW_FACTOR = 0.7
 """Speed factor per timing correction."""
 MAX_CORRECTIONS = 2
+UNSEEN_FRAC = 0.05
+"""Press deeper when more than this fraction of the imagined pen-down path has no seen ink."""
+END_SHORT_MM = 2.5
+"""A seen line's skeleton stops about half a line's width (3.5 mm) short of each end of the line,
+and the brush lands and lifts over a millimetre of its path: missed ends up to this long are not
+missing ink, mm."""
 SLIVER_M = 0.005
 """A seen piece shorter than this lying on a longer stroke is a skeleton artefact, m."""
 JOIN_M = 0.008
@@ -268,7 +274,7 @@ def draw(room, program, cmg, placement, shape_trace, calib, *, mental_score: flo
         if attempt == MAX_CORRECTIONS:
             break
         # what the robot can compare: its imagined pen-down path vs the ink it sees
-        change = _diagnose(program, seen_world, cmg)
+        change = _diagnose(program, seen_world)
         if change == "press":
             press += PRESS_STEP_M
             corrections.append(f"pressed {press * 1000:.1f} mm deeper: part of the imagined path left no ink")
@@ -351,12 +357,24 @@ def _inked_bridge(plan_xz: np.ndarray, p_from: np.ndarray, p_to: np.ndarray, see
     return seen_pts[j[keep]]
 
 
-def _diagnose(program, ink_world, cmg) -> str:
-    """``"press"`` if much of the imagined pen-down path has no ink within 2 mm, else ``"slow"``."""
-    planned = program.p_tip_world[program.pen_down]
-    if not len(planned) or not ink_world:
+def _diagnose(program, ink_world) -> str:
+    """``"press"`` if more than :data:`UNSEEN_FRAC` of the imagined pen-down path is seen with no
+    line of ink along it, else ``"slow"``.
+
+    The seen ink is laid along the imagined path (:func:`~shapeshaper.metrics.ink_breaks`, ink
+    within :data:`GAP_TOL_MM` of it): its breaks count, and so do its missed stroke ends beyond
+    the :data:`END_SHORT_MM` by which a seen line's skeleton stops short of each end of the line.
+    Ink running beside the path, however far within the tolerance, is ink: that is the timing's
+    fault, not the press depth's.
+    """
+    from shapeshaper.metrics import ink_breaks
+
+    planned = _planned_strokes_mm(program)
+    seen = [s[:, [0, 2]] * 1000.0 for s in ink_world if len(s) >= 2]
+    if not planned or not seen:
         return "press"
-    pm = cmg.plane.to_mm(planned)[::10]
-    ink = np.concatenate([cmg.plane.to_mm(s) for s in ink_world])
-    d = np.min(np.linalg.norm(pm[:, None] - ink[None, ::3], axis=2), axis=1)
-    return "press" if np.mean(d > 2.0) > 0.05 else "slow"
+    length = sum(float(np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1))) for p in planned)
+    gaps = ink_breaks(planned, seen, max_offset=GAP_TOL_MM)
+    allowance = len(planned) * END_SHORT_MM
+    unseen = gaps.total + max(0.0, gaps.start_miss - allowance) + max(0.0, gaps.end_miss - allowance)
+    return "press" if unseen > UNSEEN_FRAC * length else "slow"
