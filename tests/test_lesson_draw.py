@@ -7,7 +7,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from shapeshaper.lesson.draw import _diagnose, _order_like_plan
+from shapeshaper.lesson.draw import _diagnose, _order_like_plan, _split_by_plan
 
 Y = 0.32
 
@@ -83,3 +83,29 @@ def test_a_missed_stroke_end_longer_than_the_skeleton_shortening_asks_for_a_deep
     # 4 mm short of one end: 1.5 mm beyond the skeleton's shortening, under 5 % of 40 mm
     assert _diagnose(program, [LINE[X <= 36.0]]) == "slow"
     assert _diagnose(program, [LINE[X >= 6.0]]) == "press"  # 6 mm missed at the start: 3.5 mm beyond
+
+
+def _xz(strokes_world):
+    return [s[:, [0, 2]] * 1000.0 for s in strokes_world]
+
+
+def test_a_seen_angle_of_two_planned_strokes_is_cut_at_its_corner():
+    # two strokes meeting at (20, 15): in the picture one connected line, one skeleton through it
+    t = np.linspace(0.0, 1.0, 81)
+    up = _world(20.0 * t, 15.0 * t)
+    down = _world(20.0 + 20.0 * t, 15.0 - 15.0 * t)
+    seen = np.vstack([up, down[1:]])
+    pieces = _split_by_plan(seen, [p[:, [0, 2]] for p in (up, down)])
+    assert len(pieces) == 2
+    for piece, ref in zip(pieces, (up, down)):
+        assert np.allclose(piece[[0, -1]][:, [0, 2]], ref[[0, -1]][:, [0, 2]], atol=0.0006)
+    ordered = _order_like_plan([seen], _program(up, down))
+    assert [len(s) for s in ordered] == [len(p) for p in pieces]
+
+
+def test_a_seen_stroke_is_not_cut_where_it_crosses_or_runs_along_another():
+    vertical = _world(np.full(81, 20.0), np.linspace(-20.0, 20.0, 81))
+    planned = [LINE[:, [0, 2]], vertical[:, [0, 2]]]
+    assert len(_split_by_plan(LINE, planned)) == 1  # through the crossing at (20, 0)
+    # the arc runs within a line's width of the line over 10-25 mm: it stays the arc's
+    assert len(_split_by_plan(ARC, [LINE[:, [0, 2]], ARC[:, [0, 2]]])) == 1

@@ -52,6 +52,11 @@ SLIVER_M = 0.005
 """A seen piece shorter than this lying on a longer stroke is a skeleton artefact, m."""
 JOIN_M = 0.008
 """Seen pieces of one planned stroke closer than this end to start are one stroke, m."""
+SWITCH_M = 0.001
+"""A seen stroke passes to another planned stroke when that one is nearer by this much, m."""
+MIN_RUN_M = 0.004
+"""A stretch of a seen stroke nearer another planned stroke that is shorter than this (a crossing,
+a junction's blur) is not a stroke of its own, m."""
 BAND_M = 0.0035
 """Seen pieces of one planned stroke are also one stroke when, all along the plan between them,
 the eyes see ink (a skeleton) within this distance, one line's width (the stroke ran inside
@@ -310,7 +315,7 @@ def _order_like_plan(seen_world: list[np.ndarray], program) -> tuple[np.ndarray,
             if np.min(np.linalg.norm(pts[None, :, :] - sw[:, None, :], axis=2), axis=1).max() < 0.003:
                 continue
         kept.append(sw)
-    seen_world = kept
+    seen_world = [piece for sw in kept for piece in _split_by_plan(sw, planned)]
     keyed = []
     for sw in seen_world:
         xz = sw[:, [0, 2]]
@@ -338,6 +343,50 @@ def _order_like_plan(seen_world: list[np.ndarray], program) -> tuple[np.ndarray,
         else:
             out.append([k, sw])
     return tuple(sw for _, sw in out)
+
+
+def _split_by_plan(sw: np.ndarray, planned: list[np.ndarray]) -> list[np.ndarray]:
+    """Cut a seen stroke where it passes from one planned stroke to another.
+
+    Where two strokes meet (an angle, a stroke ending on another), their lines are one connected
+    figure in the picture and its skeleton runs from one into the other; the robot knows it lifted
+    the pen there. Each sample of the seen stroke belongs to the planned stroke nearest it, with
+    hysteresis (it changes only when another is nearer by :data:`SWITCH_M`, so a stretch where two
+    strokes run within a line of each other stays with one), then each cut is moved back to where
+    the next stroke became the nearer; a run shorter than :data:`MIN_RUN_M` (a crossing) belongs to
+    its neighbour.
+    """
+    from shapeshaper.metrics import distances_to_polylines
+
+    if len(planned) < 2 or len(sw) < 4:
+        return [sw]
+    xz = sw[:, [0, 2]]
+    d = np.column_stack([distances_to_polylines(xz, [p]) for p in planned])
+    lab = np.empty(len(sw), int)
+    cur = int(np.argmin(d[0]))
+    for i in range(len(sw)):
+        k = int(np.argmin(d[i]))
+        if k != cur and d[i, k] + SWITCH_M < d[i, cur]:
+            cur = k
+        lab[i] = cur
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(xz, axis=0), axis=1))])
+    while True:  # absorb the shortest run shorter than MIN_RUN_M into a neighbour until none is left
+        cuts = np.flatnonzero(np.diff(lab)) + 1
+        if not len(cuts):
+            break
+        starts, ends = np.r_[0, cuts], np.r_[cuts, len(lab)]
+        lengths = arc[ends - 1] - arc[starts]
+        r = int(np.argmin(lengths))
+        if lengths[r] >= MIN_RUN_M:
+            break
+        lab[starts[r]:ends[r]] = lab[starts[r] - 1] if r > 0 else lab[ends[r]]
+    cuts = np.flatnonzero(np.diff(lab)) + 1
+    for n, c in enumerate(cuts):  # the hysteresis cuts late: move each cut back to where the next is nearer
+        a, b, lo = lab[c - 1], lab[c], (cuts[n - 1] if n else 0) + 1
+        while c - 1 > lo and d[c - 1, b] < d[c - 1, a]:
+            c -= 1
+        cuts[n] = c
+    return [piece for piece in np.split(sw, cuts) if len(piece) >= 2]
 
 
 def _inked_bridge(plan_xz: np.ndarray, p_from: np.ndarray, p_to: np.ndarray, seen_pts: np.ndarray):
