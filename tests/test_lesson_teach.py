@@ -40,6 +40,14 @@ def test_lesson_draws_for_real(home):
     assert j["longest_gap_mm"] <= 2.0  # no gap in the ink along the robot's own pen-down plan
 
 
+def test_a_scale_too_big_for_the_paper_is_reduced_and_said(home):
+    said = []
+    s = teach("line", home=home, scale=50.0, mental_only=True, learn_cfg=FAST, progress=said.append)
+    placement = s.to_json()["placement"]
+    assert placement["scale"] < 50.0 and "scaled down from 50" in placement["note"]
+    assert any("scaled down from 50" in line for line in said)
+
+
 def test_bad_shape_is_a_user_error(home):
     with pytest.raises(UserError):
         teach("no-such-shape", home=home, mental_only=True)

@@ -78,6 +78,8 @@ class LessonSummary:
             "scale": float(self.scale),
             "mental_only": bool(self.mental_only),
         }
+        if self.demonstration is not None:  # where the shape went on the paper, at what scale
+            out["placement"] = self.demonstration.placement.to_json()
         if self.motor_program is not None:
             out["motor_program"] = self.motor_program.to_json()
         if self.real is not None:
@@ -200,6 +202,8 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     demo = record_demonstration(room, sh, scale=scale)
     timings["demonstration_s"] = time.perf_counter() - t
     say(f"demonstration: {demo.n_frames} frames seen by both eyes")
+    if demo.placement.note:  # the requested scale did not fit the drawing area
+        say(f"demonstration: {demo.placement.note}")
     t = time.perf_counter()
     obs = observe(demo, calib, robot_model=room.model)
     timings["observation_s"] = time.perf_counter() - t
