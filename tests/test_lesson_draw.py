@@ -7,6 +7,8 @@ from types import SimpleNamespace
 
 import numpy as np
 
+import shapeshaper.lesson.draw as draw_mod
+from shapeshaper import config
 from shapeshaper.lesson.draw import _diagnose, _order_like_plan, _split_by_plan
 
 Y = 0.32
@@ -109,3 +111,45 @@ def test_a_seen_stroke_is_not_cut_where_it_crosses_or_runs_along_another():
     assert len(_split_by_plan(LINE, planned)) == 1  # through the crossing at (20, 0)
     # the arc runs within a line's width of the line over 10-25 mm: it stays the arc's
     assert len(_split_by_plan(ARC, [LINE[:, [0, 2]], ARC[:, [0, 2]]])) == 1
+
+
+def _fake_drawings(monkeypatch, seen_scores):
+    """draw() with the room replaced: each drawing is seen at the next of ``seen_scores``."""
+    scores = iter(seen_scores)
+    calls = []
+    seen_stroke = SimpleNamespace(strokes_world=[LINE])
+
+    def draw_once(room, program, *, speed_factor=1.0, press_extra_m=0.0, on_step=None):
+        calls.append((speed_factor, press_extra_m))
+        return SimpleNamespace(), SimpleNamespace(strokes_world=[LINE])
+
+    monkeypatch.setattr(draw_mod, "draw_once", draw_once)
+    monkeypatch.setattr(draw_mod, "_look", lambda room, ink, calib, cmg: (seen_stroke, None, None))
+    monkeypatch.setattr(draw_mod, "_evaluate", lambda *a, **k: {})
+    seen_next = {"ink": True}
+
+    def score(cmg, strokes):  # alternately the ink's score and the seen score
+        seen_next["ink"] = not seen_next["ink"]
+        return (0.95, ("E", "E")) if not seen_next["ink"] else (next(scores), ("E", "E"))
+
+    monkeypatch.setattr(draw_mod, "_score", score)
+    return calls
+
+
+def test_corrections_stop_when_one_did_not_help(monkeypatch):
+    program = _program(LINE)
+    calls = _fake_drawings(monkeypatch, [0.60, 0.605, 0.9])
+    r = draw_mod.draw(None, program, None, None, None, None, mental_score=0.99)
+    assert len(calls) == 2 and r.attempts == 2 and len(r.corrections) == 1
+    assert r.visual_score == 0.605  # the best drawing the eyes saw
+
+
+def test_corrections_go_on_while_they_help_and_stop_at_s_tg(monkeypatch):
+    program = _program(LINE)
+    calls = _fake_drawings(monkeypatch, [0.60, 0.70, 0.80])
+    r = draw_mod.draw(None, program, None, None, None, None, mental_score=0.99)
+    assert len(calls) == 3 and r.visual_score == 0.80
+    assert [c[0] for c in calls] == [1.0, draw_mod.SLOW_FACTOR, draw_mod.SLOW_FACTOR**2]  # ink on the plan: slower
+    calls = _fake_drawings(monkeypatch, [0.60, config.S_TG + 0.01, 0.99])
+    r = draw_mod.draw(None, program, None, None, None, None, mental_score=0.99)
+    assert len(calls) == 2 and r.visual_score == config.S_TG + 0.01

@@ -20,9 +20,10 @@ Scores:
 
 Correction (beyond the paper): when the drawing the eyes see falls short of ``S_TG`` while the
 mental one did not, the robot compares what it sees with what it imagined and re-plans once or
-twice: where its imagined pen-down path left no ink it presses deeper (a press-depth correction
-applied through its internal model's Jacobian), and where the ink strayed from the imagined path
-it draws slower. What it did is reported.
+twice (not a second time when the first did not raise what it sees): where its imagined pen-down
+path left no ink it presses deeper (a press-depth correction applied through its internal model's
+Jacobian), and where the ink strayed from the imagined path it draws slower. What it did is
+reported.
 """
 
 from __future__ import annotations
@@ -42,6 +43,8 @@ PRESS_STEP_M = 0.0015
 SLOW_FACTOR = 0.7
 """Speed factor per timing correction."""
 MAX_CORRECTIONS = 2
+MIN_GAIN = 0.01
+"""A correction that raised the seen score by less than this is not followed by another."""
 UNSEEN_FRAC = 0.05
 """Press deeper when more than this fraction of the imagined pen-down path has no seen ink."""
 END_SHORT_MM = 2.5
@@ -260,6 +263,7 @@ def draw(room, program, cmg, placement, shape_trace, calib, *, mental_score: flo
     corrections: list[str] = []
     best = None
     correct = correct and look  # the robot judges its drawing by what its eyes see, nothing else
+    previous_seen = -np.inf
     for attempt in range(1 + (MAX_CORRECTIONS if correct else 0)):
         ex, ink = draw_once(room, program, speed_factor=speed, press_extra_m=press, on_step=on_step)
         ink_world = tuple(s for s in ink.strokes_world if len(s) >= 2)
@@ -278,6 +282,9 @@ def draw(room, program, cmg, placement, shape_trace, calib, *, mental_score: flo
             break
         if attempt == MAX_CORRECTIONS:
             break
+        if attempt > 0 and seen_score < previous_seen + MIN_GAIN:
+            break  # the last correction did not help: another of the same kind will not either
+        previous_seen = seen_score
         # what the robot can compare: its imagined pen-down path vs the ink it sees
         change = _diagnose(program, seen_world)
         if change == "press":
