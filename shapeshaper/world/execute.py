@@ -11,8 +11,10 @@ robot time, the benchmark 'S' (~100 mm tall, 256 mm of path) 4.3 s. A minimum-je
 at 1.9x the mean (~110 mm/s), which keeps the tracking error of the position servos to ~1 mm. The
 PMP's command sets are not minimum-jerk: each TBG deadline ends in a steep step (one sample
 moving the tip 20x the mean), so :func:`sample_times` (use it for PMP output) also stretches the
-timing wherever the tip would exceed ``MAX_TIP_SPEED_M_S`` (120 mm/s) or a joint
-``MAX_JOINT_SPEED_RAD_S``: the benchmark 'S' then takes ~6 s.
+timing wherever the tip would exceed ``MAX_TIP_SPEED_M_S`` (80 mm/s) or a joint
+``MAX_JOINT_SPEED_RAD_S``: the benchmark 'S' then takes ~6.3 s. At 120 mm/s it took 5.3 s and
+the servos' velocity lead overshot each deadline step: a small hook in the ink at every target
+(the ink 1.7 mm Fréchet from the plan, 1.4 mm at 80 mm/s; a 140 mm 'S' read an extra W).
 
 **Control rate.** Commands are streamed at ``control_hz`` = 100 Hz by default and held between
 ticks, as iCub's ``positionDirect`` mode streams set-points over YARP at ~100 Hz to motor boards
@@ -72,7 +74,7 @@ DEFAULT_CONTROL_HZ = 100.0
 """Rate at which joint commands are streamed to the servos, Hz (iCub's positionDirect rate)."""
 DRAW_SPEED_M_S = 0.06
 """Mean brush-tip speed of the time scaling (:func:`sample_period`), m/s."""
-MAX_TIP_SPEED_M_S = 0.12
+MAX_TIP_SPEED_M_S = 0.08
 """Brush-tip speed :func:`sample_times` slows the command set down to, m/s."""
 MAX_JOINT_SPEED_RAD_S = 1.0
 """Joint speed :func:`sample_times` slows the command set down to, rad/s."""
