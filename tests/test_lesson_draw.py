@@ -87,10 +87,6 @@ def test_a_missed_stroke_end_longer_than_the_skeleton_shortening_asks_for_a_deep
     assert _diagnose(program, [LINE[X >= 6.0]]) == "press"  # 6 mm missed at the start: 3.5 mm beyond
 
 
-def _xz(strokes_world):
-    return [s[:, [0, 2]] * 1000.0 for s in strokes_world]
-
-
 def test_a_seen_angle_of_two_planned_strokes_is_cut_at_its_corner():
     # two strokes meeting at (20, 15): in the picture one connected line, one skeleton through it
     t = np.linspace(0.0, 1.0, 81)
@@ -113,25 +109,27 @@ def test_a_seen_stroke_is_not_cut_where_it_crosses_or_runs_along_another():
     assert len(_split_by_plan(ARC, [LINE[:, [0, 2]], ARC[:, [0, 2]]])) == 1
 
 
+INK_RECORD = LINE + [0.0, 0.0, 0.0005]  # the contact record, 0.5 mm off the line the eyes see
+
+
 def _fake_drawings(monkeypatch, seen_scores):
-    """draw() with the room replaced: each drawing is seen at the next of ``seen_scores``."""
+    """draw() with the room replaced: each drawing is seen (on the plan) at the next of
+    ``seen_scores``; the ink record always scores 0.95."""
     scores = iter(seen_scores)
     calls = []
-    seen_stroke = SimpleNamespace(strokes_world=[LINE])
 
     def draw_once(room, program, *, speed_factor=1.0, press_extra_m=0.0, on_step=None):
         calls.append((speed_factor, press_extra_m))
-        return SimpleNamespace(), SimpleNamespace(strokes_world=[LINE])
+        return SimpleNamespace(), SimpleNamespace(strokes_world=[INK_RECORD])
+
+    def score(cmg, strokes):
+        is_record = np.allclose(strokes[0], INK_RECORD)
+        return (0.95 if is_record else next(scores)), ("E", "E")
 
     monkeypatch.setattr(draw_mod, "draw_once", draw_once)
-    monkeypatch.setattr(draw_mod, "_look", lambda room, ink, calib, cmg: (seen_stroke, None, None))
+    monkeypatch.setattr(draw_mod, "_look", lambda room, ink, calib, cmg: (SimpleNamespace(strokes_world=[LINE]),
+                                                                           None, None))
     monkeypatch.setattr(draw_mod, "_evaluate", lambda *a, **k: {})
-    seen_next = {"ink": True}
-
-    def score(cmg, strokes):  # alternately the ink's score and the seen score
-        seen_next["ink"] = not seen_next["ink"]
-        return (0.95, ("E", "E")) if not seen_next["ink"] else (next(scores), ("E", "E"))
-
     monkeypatch.setattr(draw_mod, "_score", score)
     return calls
 

@@ -48,9 +48,9 @@ MIN_GAIN = 0.01
 UNSEEN_FRAC = 0.05
 """Press deeper when more than this fraction of the imagined pen-down path has no seen ink."""
 END_SHORT_MM = 2.5
-"""A seen line's skeleton stops about half a line's width (3.5 mm) short of each end of the line,
-and the brush lands and lifts over a millimetre of its path: missed ends up to this long are not
-missing ink, mm."""
+"""Missed ends up to this long are not missing ink, mm: the seen strokes end ~2 mm inside the
+planned ends (measured on the built-ins), as the brush lands and lifts over its path's first and
+last millimetres and the eyes, at ~1 mm per pixel, lose the thin end of a line."""
 SLIVER_M = 0.005
 """A seen piece shorter than this lying on a longer stroke is a skeleton artefact, m."""
 JOIN_M = 0.008
@@ -364,6 +364,7 @@ def _split_by_plan(sw: np.ndarray, planned: list[np.ndarray]) -> list[np.ndarray
     its neighbour.
     """
     from shapeshaper.metrics import distances_to_polylines
+    from shapeshaper.shapes.geometry import arc_length
 
     if len(planned) < 2 or len(sw) < 4:
         return [sw]
@@ -376,7 +377,7 @@ def _split_by_plan(sw: np.ndarray, planned: list[np.ndarray]) -> list[np.ndarray
         if k != cur and d[i, k] + SWITCH_M < d[i, cur]:
             cur = k
         lab[i] = cur
-    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(xz, axis=0), axis=1))])
+    arc = arc_length(xz)
     while True:  # absorb the shortest run shorter than MIN_RUN_M into a neighbour until none is left
         cuts = np.flatnonzero(np.diff(lab)) + 1
         if not len(cuts):
@@ -419,17 +420,17 @@ def _diagnose(program, ink_world) -> str:
 
     The seen ink is laid along the imagined path (:func:`~shapeshaper.metrics.ink_breaks`, ink
     within :data:`GAP_TOL_MM` of it): its breaks count, and so do its missed stroke ends beyond
-    the :data:`END_SHORT_MM` by which a seen line's skeleton stops short of each end of the line.
-    Ink running beside the path, however far within the tolerance, is ink: that is the timing's
-    fault, not the press depth's.
+    :data:`END_SHORT_MM` each. Ink running beside the path, however far within the tolerance, is
+    ink: that is the timing's fault, not the press depth's.
     """
     from shapeshaper.metrics import ink_breaks
+    from shapeshaper.shapes.geometry import arc_length
 
     planned = _planned_strokes_mm(program)
     seen = [s[:, [0, 2]] * 1000.0 for s in ink_world if len(s) >= 2]
     if not planned or not seen:
         return "press"
-    length = sum(float(np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1))) for p in planned)
+    length = sum(float(arc_length(p)[-1]) for p in planned)
     gaps = ink_breaks(planned, seen, max_offset=GAP_TOL_MM)
     allowance = len(planned) * END_SHORT_MM
     unseen = gaps.total + max(0.0, gaps.start_miss - allowance) + max(0.0, gaps.end_miss - allowance)
