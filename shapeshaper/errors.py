@@ -1,8 +1,15 @@
 """Exception hierarchy.
 
 Every error raised on purpose by shapeshaper derives from :class:`ShapeshaperError`.
-:class:`UserError` (and its subclasses) mean the user asked for something invalid: the CLI
-prints its message on one line and exits with code 2, without a traceback.
+
+- :class:`UserError` (and its subclasses) are raised by the readers of what a user gives (files,
+  options, names): the user asked for something invalid.
+- Library code raises *domain errors*, named for what failed: :class:`InvalidArgumentError`
+  (an argument outside its domain; the message names the valid range), :class:`ShapeAnalysisError`,
+  :class:`CalibrationError`, :class:`ModelError`, :class:`SimulationError`.
+
+The CLI prints a :class:`UserError` or an :class:`InvalidArgumentError` on one line and exits
+with code 2, without a traceback; other :class:`ShapeshaperError` exit with code 1.
 """
 
 from __future__ import annotations
@@ -12,6 +19,9 @@ __all__ = [
     "UserError",
     "InvalidTraceError",
     "UnknownNameError",
+    "InvalidArgumentError",
+    "ShapeAnalysisError",
+    "CalibrationError",
     "ModelError",
     "SimulationError",
     "Interrupted",
@@ -44,6 +54,23 @@ class UnknownNameError(UserError):
         super().__init__(f"unknown {kind} {name!r}{hint} (valid: {valid})")
         self.name = name
         self.choices = tuple(choices)
+
+
+class InvalidArgumentError(ShapeshaperError, ValueError):
+    """A library function was given an argument outside its domain (shape, range, finiteness).
+
+    Also a :class:`ValueError`, so numeric callers may catch it as one. CLI exit code 2 when it
+    stems from a user's option."""
+
+    exit_code = 2
+
+
+class ShapeAnalysisError(InvalidArgumentError):
+    """Catastrophe-theory analysis cannot run on the given strokes (too few points, non-finite)."""
+
+
+class CalibrationError(ShapeshaperError):
+    """The stereo (DLT) calibration cannot be fitted or used (degenerate or too few points)."""
 
 
 class ModelError(ShapeshaperError):

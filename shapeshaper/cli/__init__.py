@@ -16,7 +16,7 @@ import sys
 
 import typer
 
-from shapeshaper.errors import Interrupted, ShapeshaperError, UserError
+from shapeshaper.errors import InvalidArgumentError, Interrupted, ShapeshaperError, UserError
 
 __all__ = ["app", "main", "COMMAND_MODULES"]
 
@@ -51,7 +51,7 @@ def main(argv: list[str] | None = None) -> int:
     130 interrupted)."""
     try:
         rv = app(args=argv, standalone_mode=False)
-    except UserError as exc:
+    except (UserError, InvalidArgumentError) as exc:
         print(f"shapeshaper: error: {exc}", file=sys.stderr)
         return 2
     except Interrupted as exc:
