@@ -14,7 +14,7 @@ from pathlib import Path
 
 from shapeshaper.errors import UserError
 
-__all__ = ["write_bytes", "write_text", "write_json", "read_text"]
+__all__ = ["write_bytes", "write_text", "write_json", "read_text", "MAX_INPUT_BYTES"]
 
 
 def _umask() -> int:
@@ -58,20 +58,35 @@ def write_json(path: str | os.PathLike, obj, *, indent: int | None = 1) -> Path:
     return write_text(path, json.dumps(obj, indent=indent, allow_nan=False) + "\n")
 
 
-def read_text(path: str | os.PathLike, what: str, error: type[UserError] = UserError) -> str:
+MAX_INPUT_BYTES = 16 * 2**20
+"""The largest file a user may give (a trace, an SVG drawing, a plan), bytes: no drawing a robot
+draws on an A3 sheet needs more, and a larger (or endless, e.g. ``/dev/zero``) file is refused
+before it is parsed."""
+
+
+def read_text(path: str | os.PathLike, what: str, error: type[UserError] = UserError, *,
+              max_bytes: int = MAX_INPUT_BYTES) -> str:
     """The UTF-8 text of a user's file; ``error`` with one line naming the problem otherwise.
+
+    At most ``max_bytes`` are read: a longer file (or a device that never ends) is refused.
 
     Args:
         what: what the file should be, for the message (e.g. ``"a trace file"``).
+        max_bytes: the largest file accepted, bytes.
     """
     p = Path(path)
     try:
-        return p.read_text(encoding="utf-8")
+        with open(p, "rb") as f:
+            data = f.read(max_bytes + 1)
     except FileNotFoundError:
         raise error(f"{p}: no such file") from None
     except IsADirectoryError:
         raise error(f"{p}: is a directory, not {what}") from None
-    except UnicodeDecodeError:
-        raise error(f"{p}: not {what} (not UTF-8 text)") from None
     except OSError as exc:
         raise error(f"{p}: cannot read ({exc.strerror})") from None
+    if len(data) > max_bytes:
+        raise error(f"{p}: larger than {max_bytes / 2**20:g} MiB, the most a shape file may be")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError:
+        raise error(f"{p}: not {what} (not UTF-8 text)") from None

@@ -1,7 +1,9 @@
 """Bad input, end to end: every CLI command refuses malformed, empty, NaN-filled, huge or
 self-contradictory trace and SVG files and out-of-range numbers with exit code 2 and one line (no
-traceback); the trace and SVG readers are fuzzed (hypothesis): they return a valid trace or raise
-InvalidTraceError, never anything else, and never take long."""
+traceback); the trace and SVG readers, the text option and the environment's settings are fuzzed
+(hypothesis, 2,000 examples each): they return a valid result or raise a one-line UserError, never
+anything else, and each example runs under a hard time limit (SIGALRM, ``tests/time_limits.py``) so
+that no input can hang the suite."""
 
 from __future__ import annotations
 
@@ -14,13 +16,14 @@ import time
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import HealthCheck, Phase, example, given, settings
 from hypothesis import strategies as st
 
 from shapeshaper.cli import main
-from shapeshaper.errors import InvalidTraceError
-from shapeshaper.shapes.svg import MAX_LENGTH_MM, svg_trace
-from shapeshaper.shapes.trace_io import MAX_COORD, load_trace, trace_from_json
+from shapeshaper.errors import InvalidTraceError, UserError
+from shapeshaper.shapes.svg import MAX_DEPTH, MAX_LENGTH_MM, MAX_SEGMENTS, svg_trace
+from shapeshaper.shapes.trace_io import MAX_COORD, MAX_POINTS, load_trace, trace_from_json
+from time_limits import EXAMPLE_LIMIT_S, time_limit
 
 SVG = '<svg xmlns="http://www.w3.org/2000/svg">{}</svg>'
 LAUGHS = ('<?xml version="1.0"?><!DOCTYPE l [<!ENTITY a "aaaaaaaaaa">'
@@ -77,7 +80,34 @@ BAD_FILES = [
     ("xxe.svg", '<?xml version="1.0"?><!DOCTYPE s [<!ENTITY x SYSTEM "file:///etc/passwd">]>'
                 + SVG.format("<desc>&x;</desc><line x2='9'/>"), "not a readable SVG"),
     ("polyline.svg", SVG.format('<polyline points="0 0 1"/>'), "even number"),
+    ("numbers_after_z.svg", SVG.format('<path d="M10 10 L50 50 Z 0 3"/>'), "takes no numbers"),
+    ("deep_groups.svg", SVG.format("<g>" * 5000 + '<line x2="9"/>' + "</g>" * 5000), f"more than {MAX_DEPTH} deep"),
+    ("many_segments.svg", SVG.format('<path d="M0 0 ' + "l0.1 0.1 " * 200_000 + '"/>'), f"{MAX_SEGMENTS} path segments"),
+    ("many_points.json", json.dumps({"strokes": [[[i * 1e-3, 0.0] for i in range(MAX_POINTS + 1)]]}), "points"),
 ]
+
+HANG_INPUTS = {n: c for n, c, _ in BAD_FILES if n in ("numbers_after_z.svg", "deep_groups.svg", "many_segments.svg")}
+
+
+@pytest.mark.parametrize("name", sorted(HANG_INPUTS))
+def test_inputs_that_hung_or_crashed_exit_2_within_2_s(tmp_path, name):
+    """Numbers after Z (looped forever), 5,000 nested groups (RecursionError), 200,000 segments
+    (19 s): through the installed entry point, one line, exit 2, within 2 s of the reader's work."""
+    f = tmp_path / name
+    f.write_text(HANG_INPUTS[name])
+    env = {**os.environ, "MUJOCO_GL": "egl"}
+    code = ("import sys, time; from shapeshaper.cli import main; t = time.perf_counter(); "
+            "rc = main(['shapes', '--shape-file', sys.argv[1]]); "
+            "print(f'{time.perf_counter() - t:.3f}'); sys.exit(rc)")
+    p = subprocess.run([sys.executable, "-c", code, str(f)], capture_output=True, text=True, env=env, timeout=60)
+    assert p.returncode == 2, p.stderr
+    assert float(p.stdout.strip()) < 2.0
+    _one_error_line(p.stderr, "")
+
+
+def test_a_file_that_never_ends_is_refused(capsys):
+    assert main(["shapes", "--shape-file", "/dev/zero"]) == 2
+    _one_error_line(capsys.readouterr().err, "MiB")
 
 
 def _write(path, content) -> None:
@@ -129,6 +159,8 @@ BAD_OPTIONS = [
     (["teach", "--shape", "S", "--text", "S"], "exactly one"),
     (["teach", "--text", "   "], "empty"),
     (["teach", "--text", "\u20ac"], "cannot draw"),
+    (["teach", "--text", "ab " * 40_000], "at most 200"),
+    (["shapes", "--text", "x" * 100_000], "at most 200"),
     (["teach", "--shape-file", "/no/such/file.json"], "no such file"),
     (["teach", "--shape", "line", "--scale", "0"], "--scale"),
     (["teach", "--shape", "line", "--scale", "-1"], "--scale"),
@@ -221,23 +253,28 @@ def _json_text(obj) -> str:
     return json.dumps(obj, allow_nan=True)  # NaN / Infinity literals on purpose
 
 
-@settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow], database=None,
-          phases=[Phase.explicit, Phase.generate, Phase.shrink])  # no 'explain': its tracer takes minutes
+FUZZ = settings(max_examples=2000, deadline=None, suppress_health_check=[HealthCheck.too_slow],
+                phases=[Phase.explicit, Phase.reuse, Phase.generate, Phase.shrink])  # no 'explain': slow tracer
+"""2,000 examples per reader; failures are kept in hypothesis' example database (.hypothesis/) and
+replayed first; every bug found is also an explicit @example."""
+
+
+@FUZZ
 @given(st.one_of(JSON_VALUE.map(_json_text), TRACE_LIKE.map(_json_text), st.text(max_size=60)))
+@example('{"strokes": ' + "[" * 100_000 + "]" * 100_000 + "}")
 def test_fuzz_trace_reader(text):
-    t = time.perf_counter()
-    try:
-        tr = trace_from_json(text, where="fuzz")
-    except InvalidTraceError as exc:
-        assert str(exc).startswith("fuzz") and "\n" not in str(exc)
-    else:
-        _check_trace(tr)
-        assert np.abs(tr.points).max() <= MAX_COORD
-        assert tr.rate_hz is None or (math.isfinite(tr.rate_hz) and tr.rate_hz > 0)
-    assert time.perf_counter() - t < 2.0
+    with time_limit(EXAMPLE_LIMIT_S):
+        try:
+            tr = trace_from_json(text, where="fuzz")
+        except InvalidTraceError as exc:
+            assert str(exc).startswith("fuzz") and "\n" not in str(exc)
+        else:
+            _check_trace(tr)
+            assert np.abs(tr.points).max() <= MAX_COORD
+            assert tr.rate_hz is None or (math.isfinite(tr.rate_hz) and tr.rate_hz > 0)
 
 
-@settings(max_examples=60, deadline=None, database=None, phases=[Phase.explicit, Phase.generate, Phase.shrink])
+@FUZZ
 @given(st.binary(max_size=200))
 def test_fuzz_trace_and_svg_files_of_random_bytes(tmp_path_factory, data):
     from shapeshaper.shapes.svg import load_svg
@@ -245,10 +282,11 @@ def test_fuzz_trace_and_svg_files_of_random_bytes(tmp_path_factory, data):
     d = tmp_path_factory.mktemp("bytes")
     for name, loader in (("x.json", load_trace), ("x.svg", load_svg)):
         (d / name).write_bytes(data)
-        try:
-            _check_trace(loader(d / name))
-        except InvalidTraceError as exc:
-            assert "\n" not in str(exc)
+        with time_limit(EXAMPLE_LIMIT_S):
+            try:
+                _check_trace(loader(d / name))
+            except InvalidTraceError as exc:
+                assert "\n" not in str(exc)
 
 
 SVG_NUM = st.one_of(
@@ -288,18 +326,78 @@ SVG_DOC = st.builds(lambda attrs, kids: f'<svg xmlns="http://www.w3.org/2000/svg
                     f"{''.join(kids)}</svg>", ROOT_ATTRS, st.lists(ELEMENT | GROUP, max_size=4))
 
 
-@settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow], database=None,
-          phases=[Phase.explicit, Phase.generate, Phase.shrink])  # no 'explain': its tracer takes minutes
+@FUZZ
 @given(st.one_of(SVG_DOC, st.text(max_size=80)))
+@example(SVG.format('<path d="M10 10 L50 50 Z 0 3"/>'))  # looped forever: close-path takes no numbers
+@example(SVG.format('<path d="M0 0 Z Z 1"/>'))
+@example(SVG.format("<g>" * 5000 + '<line x2="9"/>' + "</g>" * 5000))  # RecursionError
+@example(SVG.format('<path d="M0 0 ' + "l0.1 0.1 " * 200_000 + '"/>'))  # 19 s
+@example(SVG.format('<polyline points="' + "1 2 " * 200_000 + '"/>'))
+@example(LAUGHS)
+@example(SVG.format('<g transform="rotate(1e400)"></g>'))  # math domain error
+@example(SVG.format('<g transform="skewX(1e400)"></g>'))
 def test_fuzz_svg_reader(text):
+    with time_limit(EXAMPLE_LIMIT_S):
+        try:
+            tr = svg_trace(text, where="fuzz")
+        except InvalidTraceError as exc:
+            assert str(exc).startswith("fuzz") and "\n" not in str(exc)
+        else:
+            _check_trace(tr)
+            assert np.abs(tr.points).max() <= MAX_COORD
+            # sampled at <= 0.5 mm, never more line than the limit allows
+            assert len(tr.points) <= 2 * MAX_LENGTH_MM / 0.5 + 100 * len(tr.strokes)
+
+
+@FUZZ
+@given(st.text(max_size=300))
+@example("ab " * 40_000)
+def test_fuzz_text_option(text):
+    """``--text`` of any content: a trace in mm, or a one-line UserError; never slow."""
+    from shapeshaper.shapes.registry import shape_from_text
+
+    with time_limit(EXAMPLE_LIMIT_S):
+        try:
+            sh = shape_from_text(text)
+        except UserError as exc:
+            assert "\n" not in str(exc)
+        else:
+            _check_trace(sh.trace)
+
+
+ENV_NUMBER = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.integers(-(10**30), 10**30),
+                       st.sampled_from([0, 1, 1e-300, 1e308, True, "1", None]))
+
+
+@FUZZ
+@given(st.dictionaries(st.sampled_from(["scale", "seed", "control_hz", "time_limit_s", "ink_mm_per_px", "max_cps",
+                                        "max_tip_step_m", "tip_damping_m", "start_noise_rad", "stray_mm",
+                                        "stray_weight", "score_weight", "coverage_tol_mm"]), ENV_NUMBER, max_size=4)
+       | st.fixed_dictionaries({"image_size": st.lists(ENV_NUMBER, max_size=3)}))
+@example({"image_size": [10**6, 10**6]})
+@example({"max_cps": 10**9})
+def test_fuzz_environment_settings(kw):
+    """The environment's settings: accepted within their stated bounds, else a one-line UserError
+    (checked before any room is built, so huge sizes allocate nothing)."""
+    from shapeshaper.env.task import EnvConfig
+
+    with time_limit(EXAMPLE_LIMIT_S):
+        try:
+            cfg = EnvConfig(**kw)
+        except UserError as exc:
+            assert "\n" not in str(exc)
+        else:
+            assert cfg.image_size is None or max(cfg.image_size) <= 4096
+            assert 1 <= cfg.max_cps <= 1024 and 0 < cfg.time_limit_s <= 3600
+
+
+def test_the_example_time_limit_stops_an_endless_loop():
+    """The per-example limit the fuzz tests rely on does fire, from outside the looping call."""
+    from time_limits import ExampleTimeout
+
     t = time.perf_counter()
-    try:
-        tr = svg_trace(text, where="fuzz")
-    except InvalidTraceError as exc:
-        assert str(exc).startswith("fuzz") and "\n" not in str(exc)
-    else:
-        _check_trace(tr)
-        assert np.abs(tr.points).max() <= MAX_COORD
-        # sampled at <= 0.5 mm, never more line than the limit allows
-        assert len(tr.points) <= 2 * MAX_LENGTH_MM / 0.5 + 100 * len(tr.strokes)
+    with pytest.raises(ExampleTimeout):
+        with time_limit(0.2):
+            while True:
+                pass
     assert time.perf_counter() - t < 2.0

@@ -36,6 +36,7 @@ steady lag.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import cv2
@@ -46,6 +47,7 @@ from dm_env import specs
 from shapeshaper.ct import CP_TYPES, score
 from shapeshaper.errors import UserError
 from shapeshaper.metrics import distances_to_polylines, resample_polyline
+from shapeshaper.shapes.placement import check_scale
 
 __all__ = [
     "CONTROL_MODES",
@@ -60,6 +62,33 @@ CONTROL_MODES = ("joints", "tip")
 """Action modes: absolute joint position targets, or brush-tip displacements (m) per step."""
 OBSERVATION_OPTIONS = ("avp", "demo_frames", "eyes", "ink")
 """Optional observations (joint angles, brush tip and time are always observed)."""
+
+
+MAX_IMAGE_PX = 4096
+"""The largest eye image or demonstration frame an observation may have, px per side."""
+MAX_CPS = 1024
+"""The most critical points the ``"avp"`` observation may have room for."""
+_POSITIVE_BOUNDS = {
+    "control_hz": (0.0, 500.0),  # at most the physics rate
+    "time_limit_s": (0.0, 3600.0),
+    "ink_mm_per_px": (0.0, 400.0),  # at most the paper's width
+    "max_tip_step_m": (0.0, 1.0),
+    "coverage_tol_mm": (0.0, 1000.0),
+    "stray_mm": (0.0, 1000.0),
+}
+"""Settings that must be > their lower and <= their upper bound (units as the fields')."""
+_NON_NEGATIVE_BOUNDS = {"tip_damping_m": 1.0, "start_noise_rad": math.pi, "stray_weight": 1e6, "score_weight": 1e6}
+"""Settings that must be >= 0 and <= their bound."""
+
+
+def _finite_real(v) -> bool:
+    """A finite real number (not a bool; an int too large for a float is not finite)."""
+    if not isinstance(v, (int, float, np.integer, np.floating)) or isinstance(v, bool):
+        return False
+    try:
+        return math.isfinite(v)
+    except OverflowError:
+        return False
 
 
 @dataclass(frozen=True)
@@ -122,22 +151,28 @@ class EnvConfig:
         object.__setattr__(self, "observations", tuple(dict.fromkeys(obs)))
         if self.control not in CONTROL_MODES:
             raise UserError(f"unknown control {self.control!r}: choose from {', '.join(CONTROL_MODES)}")
-        for name in ("control_hz", "time_limit_s", "ink_mm_per_px", "max_tip_step_m", "coverage_tol_mm",
-                     "stray_mm"):
+        for name, (lo, hi) in _POSITIVE_BOUNDS.items():
             v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
-                raise UserError(f"{name} must be a positive number, got {v!r}")
-        for name in ("tip_damping_m", "start_noise_rad", "stray_weight", "score_weight"):
+            if not (_finite_real(v) and lo < v <= hi):
+                raise UserError(f"{name} must be a number in ({lo:g}, {hi:g}], got {v!r}")
+        for name, hi in _NON_NEGATIVE_BOUNDS.items():
             v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
-                raise UserError(f"{name} must be a number >= 0, got {v!r}")
+            if not (_finite_real(v) and 0 <= v <= hi):
+                raise UserError(f"{name} must be a number in [0, {hi:g}], got {v!r}")
+        check_scale(self.scale)
+        if self.seed is not None and not (isinstance(self.seed, (int, np.integer)) and not isinstance(self.seed, bool)
+                                          and 0 <= self.seed < 2**63):
+            raise UserError(f"seed must be None or an integer in [0, 2**63), got {self.seed!r}")
         if self.image_size is not None:
-            hw = tuple(int(v) for v in self.image_size)
-            if len(hw) != 2 or min(hw) < 8:
-                raise UserError(f"image_size must be (height, width) >= 8 px, got {self.image_size!r}")
+            try:
+                hw = tuple(int(v) for v in self.image_size)
+            except (TypeError, ValueError, OverflowError):
+                raise UserError(f"image_size must be (height, width) in px, got {self.image_size!r}") from None
+            if len(hw) != 2 or min(hw) < 8 or max(hw) > MAX_IMAGE_PX:
+                raise UserError(f"image_size must be (height, width) of 8 to {MAX_IMAGE_PX} px, got {self.image_size!r}")
             object.__setattr__(self, "image_size", hw)
-        if int(self.max_cps) < 1:
-            raise UserError(f"max_cps must be >= 1, got {self.max_cps}")
+        if not (isinstance(self.max_cps, (int, np.integer)) and 1 <= self.max_cps <= MAX_CPS):
+            raise UserError(f"max_cps must be an integer in [1, {MAX_CPS}], got {self.max_cps!r}")
 
 
 def ink_score(cmg, strokes_world) -> float:

@@ -17,12 +17,16 @@ from shapeshaper.errors import UnknownNameError, UserError
 from shapeshaper.shapes.geometry import arc_length, densify, dot_stroke, smooth_corners
 from shapeshaper.shapes.trace import Trace
 
-__all__ = ["text_trace", "FONT_NAMES", "DEFAULT_FONT"]
+__all__ = ["text_trace", "FONT_NAMES", "DEFAULT_FONT", "MAX_TEXT_CHARS"]
 
 DEFAULT_FONT = "futural"
 """Hershey 'Futura light' (roman simplex): one stroke per pen movement, like handwriting."""
 
 _LINE_SPACING = 1.6  # line pitch, in cap heights
+MAX_TEXT_CHARS = 200
+"""The longest text the teacher writes, characters: a page of the drawing area holds a few
+words, and the teacher's demonstration is limited in time anyway; a longer text is refused before
+any glyph is drawn."""
 _DOT_FRACTION = 0.2  # a closed loop smaller than this fraction of the cap height is a dot
 
 
@@ -63,10 +67,13 @@ def text_trace(text: str, *, font: str = DEFAULT_FONT, height_mm: float = 25.0, 
         max_step_mm: the strokes are densified to at most this spacing.
 
     Raises:
-        UserError: empty text, an unknown font, a character the font cannot draw, a bad height.
+        UserError: empty text, longer than :data:`MAX_TEXT_CHARS`, an unknown font, a character the
+            font cannot draw, a bad height.
     """
     if not isinstance(text, str) or not text.strip():
         raise UserError("--text needs at least one visible character")
+    if len(text) > MAX_TEXT_CHARS:
+        raise UserError(f"--text has {len(text)} characters (at most {MAX_TEXT_CHARS})")
     if not np.isfinite(height_mm) or height_mm <= 0:
         raise UserError(f"text height must be a positive number of mm, got {height_mm}")
     f = _load(font)

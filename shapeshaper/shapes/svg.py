@@ -10,8 +10,14 @@ without them a user unit is a CSS pixel (0.2646 mm). The y axis is flipped (SVG 
 y is up). Curves are sampled at <= 0.5 mm.
 
 Refused with :class:`~shapeshaper.errors.InvalidTraceError` (one line): unreadable or non-XML
-files, a root that is not ``<svg>``, malformed path data or transforms, ``<use>`` references and
-``<text>`` (not strokes), and drawings with no stroke at all.
+files, a root that is not ``<svg>``, malformed path data or transforms (numbers after ``Z``
+included: the SVG grammar gives close-path no arguments), ``<use>`` references and ``<text>``
+(not strokes), and drawings with no stroke at all.
+
+Bounded: the reader terminates on any input in time proportional to its size. A file larger than
+:data:`~shapeshaper.atomic.MAX_INPUT_BYTES`, more than :data:`MAX_ELEMENTS` elements, nesting
+deeper than :data:`MAX_DEPTH`, or more than :data:`MAX_SEGMENTS` path segments is refused, with a
+line naming the limit; the tree is walked without recursion.
 """
 
 from __future__ import annotations
@@ -24,13 +30,14 @@ from pathlib import Path
 
 import numpy as np
 
-from shapeshaper.atomic import read_text
+from shapeshaper.atomic import MAX_INPUT_BYTES, read_text
 from shapeshaper.errors import InvalidTraceError
 from shapeshaper.shapes.geometry import dedupe, densify
 from shapeshaper.shapes.trace import Trace
 from shapeshaper.shapes.trace_io import MAX_COORD
 
-__all__ = ["load_svg", "svg_trace", "parse_path", "parse_transform"]
+__all__ = ["load_svg", "svg_trace", "parse_path", "parse_transform", "MAX_LENGTH_MM", "MAX_ELEMENTS", "MAX_DEPTH",
+           "MAX_SEGMENTS"]
 
 _MM_PER = {"mm": 1.0, "cm": 10.0, "in": 25.4, "pt": 25.4 / 72.0, "pc": 25.4 / 6.0, "px": 25.4 / 96.0, "": 25.4 / 96.0}
 _SKIP = {"defs", "clipPath", "mask", "symbol", "pattern", "marker", "metadata", "title", "desc", "style",
@@ -41,6 +48,26 @@ _STEP_MM = 0.5
 MAX_LENGTH_MM = 1.0e5
 """A drawing (all its strokes together, or any one curve) longer than this is refused: sampled at
 0.5 mm it would need millions of points, and no teacher draws 100 m, mm."""
+MAX_ELEMENTS = 50_000
+"""The most elements an SVG document may have."""
+MAX_DEPTH = 200
+"""The deepest nesting of elements an SVG document may have."""
+MAX_SEGMENTS = 20_000
+"""The most path segments (lines, curves, arcs, polyline edges; every implicit repeat counts) a
+drawing may have: a character has tens, an icon hundreds, a detailed line drawing thousands."""
+
+
+class _SegmentBudget:
+    """Counts the segments a document has used, refusing the one past :data:`MAX_SEGMENTS`."""
+
+    def __init__(self, limit: int = MAX_SEGMENTS):
+        self.limit = limit
+        self.used = 0
+
+    def take(self, n: int = 1) -> None:
+        self.used += n
+        if self.used > self.limit:
+            raise InvalidTraceError(f"more than {self.limit} path segments (the most a drawing may have)")
 
 
 def _n_steps(length_mm: float, minimum: int) -> int:
@@ -68,6 +95,8 @@ def parse_transform(text: str | None) -> np.ndarray:
         if not m:
             raise InvalidTraceError(f"cannot read transform {text.strip()[:60]!r}")
         name, args = m.group(1), [float(a) for a in _NUM.findall(m.group(2))]
+        if not all(math.isfinite(a) for a in args):
+            raise InvalidTraceError(f"cannot read transform {text.strip()[:60]!r} (a number out of range)")
         M = M @ _transform_matrix(name, args, text)
         pos = m.end()
     return M
@@ -170,8 +199,10 @@ def _arc(p0, rx, ry, phi_deg, large, sweep, p1, M, mm_per_unit) -> np.ndarray:
     return _apply(M, pts)
 
 
-def _tokens(d: str, where: str):
-    out = []
+def _tokens(d: str, where: str, max_tokens: int) -> list[str | float]:
+    """The commands and numbers of path data; refuses a bad character, or more than
+    ``max_tokens`` tokens (before reading them all)."""
+    out: list[str | float] = []
     for m in _TOKEN.finditer(d):
         cmd, num, _ws, bad = m.groups()
         if bad is not None:
@@ -180,20 +211,32 @@ def _tokens(d: str, where: str):
             out.append(cmd)
         elif num:
             out.append(float(num))
+        else:
+            continue
+        if len(out) > max_tokens:
+            raise InvalidTraceError(f"{where}: more than {MAX_SEGMENTS} path segments (the most a drawing may have)")
     return out
 
 
 _NARGS = {"M": 2, "L": 2, "H": 1, "V": 1, "C": 6, "S": 4, "Q": 4, "T": 2, "A": 7, "Z": 0}
 
 
-def parse_path(d: str, M: np.ndarray | None = None, mm_per_unit: float = 1.0, where: str = "path") -> list[np.ndarray]:
+def parse_path(d: str, M: np.ndarray | None = None, mm_per_unit: float = 1.0, where: str = "path",
+               budget: _SegmentBudget | None = None) -> list[np.ndarray]:
     """The subpaths of SVG path data ``d`` as polylines, after the affine ``M`` (user units).
 
+    Every loop step consumes at least one token, so parsing ends on any input.
+
+    Args:
+        budget: the document's segment count (a fresh one of :data:`MAX_SEGMENTS` if None).
+
     Raises:
-        InvalidTraceError: malformed path data (naming ``where``).
+        InvalidTraceError: malformed path data (naming ``where``), or more than the budget's segments.
     """
     M = np.eye(3) if M is None else M
-    toks = _tokens(d, where)
+    budget = _SegmentBudget() if budget is None else budget
+    # each segment is at least 2 tokens (a command's first, implicit repeats have no letter)
+    toks = _tokens(d, where, max_tokens=8 * (budget.limit - budget.used) + 8)
     subpaths: list[np.ndarray] = []
     cur: list[np.ndarray] = []
     pos = np.zeros(2)
@@ -218,7 +261,10 @@ def parse_path(d: str, M: np.ndarray | None = None, mm_per_unit: float = 1.0, wh
             cmd = toks[i]
             i += 1
             if cmd.upper() == "Z":
+                if i < len(toks) and not isinstance(toks[i], str):
+                    raise InvalidTraceError(f"{where}: command {cmd!r} takes no numbers, got {toks[i]:g}")
                 if cur:
+                    budget.take()
                     seg(_apply(M, np.array([pos, start])))
                 flush()
                 pos = start.copy()
@@ -234,6 +280,7 @@ def parse_path(d: str, M: np.ndarray | None = None, mm_per_unit: float = 1.0, wh
         if len(args) < k or any(isinstance(a, str) for a in args):
             raise InvalidTraceError(f"{where}: command {cmd!r} needs {k} numbers")
         i += k
+        budget.take()
         base = pos if rel else np.zeros(2)
         if up == "M":
             flush()
@@ -318,20 +365,26 @@ def _floats(el, *names, where: str) -> list[float]:
     return out
 
 
-def _element_strokes(el, M: np.ndarray, mmu: float, where: str) -> list[np.ndarray]:
+def _element_strokes(el, M: np.ndarray, mmu: float, where: str, budget: _SegmentBudget) -> list[np.ndarray]:
     tag = _local(el.tag)
     if tag == "path":
-        return parse_path(el.get("d", ""), M, mmu, where)
+        return parse_path(el.get("d", ""), M, mmu, where, budget)
+    if tag in ("line", "rect", "circle", "ellipse"):
+        budget.take()
     if tag == "line":
         x1, y1, x2, y2 = _floats(el, "x1", "y1", "x2", "y2", where=where)
         return [_apply(M, np.array([[x1, y1], [x2, y2]]))]
     if tag in ("polyline", "polygon"):
-        nums = [float(v) for v in _NUM.findall(el.get("points", ""))]
+        points = el.get("points", "")
+        if points.count(",") + points.count(" ") > 4 * (budget.limit - budget.used) + 8:
+            budget.take(budget.limit + 1)  # far more numbers than segments left: refuse before reading them
+        nums = [float(v) for v in _NUM.findall(points)]
         if len(nums) < 4 or len(nums) % 2:
             raise InvalidTraceError(f"{where}: 'points' needs an even number (>= 4) of numbers")
         p = np.array(nums).reshape(-1, 2)
         if tag == "polygon":
             p = np.vstack([p, p[:1]])
+        budget.take(len(p) - 1)
         return [_apply(M, p)]
     if tag == "rect":
         x, y, w, h = _floats(el, "x", "y", "width", "height", where=where)
@@ -360,6 +413,8 @@ def _element_strokes(el, M: np.ndarray, mmu: float, where: str) -> list[np.ndarr
 
 def svg_trace(text: str, *, where: str = "svg", name: str = "") -> Trace:
     """Parse SVG text into a trace (mm, y up). Raises :class:`InvalidTraceError`."""
+    if len(text) > MAX_INPUT_BYTES:
+        raise InvalidTraceError(f"{where}: more than {MAX_INPUT_BYTES / 2**20:g} MiB of SVG, the most a shape file may be")
     try:
         root = ET.fromstring(text)
     except ET.ParseError as exc:
@@ -378,25 +433,32 @@ def svg_trace(text: str, *, where: str = "svg", name: str = "") -> Trace:
         x0, y0 = [float(x) for x in _NUM.findall(vb)][:2]
         M0[:2, 2] = (-x0, -y0)
     strokes: list[np.ndarray] = []
-    counter = {"n": 0}
+    budget = _SegmentBudget()
 
-    def walk(el, M):
-        tag = _local(el.tag)
-        if tag in _SKIP:
-            return
-        counter["n"] += 1
-        here = f"{where}: <{tag}> #{counter['n']}" + (f" id={el.get('id')!r}" if el.get("id") else "")
-        Mi = M @ parse_transform(el.get("transform"))
-        if not np.all(np.isfinite(Mi)):
-            raise InvalidTraceError(f"{here}: the transform has non-finite numbers")
-        with np.errstate(over="ignore", under="ignore", invalid="ignore"):
-            det = Mi[0, 0] * Mi[1, 1] - Mi[0, 1] * Mi[1, 0]
-        if det == 0.0:
-            return  # a singular transform (e.g. scale(0)) draws nothing, as SVG renders nothing
-        for s in _element_strokes(el, Mi, mmu, here):
-            strokes.append(s)
-        for child in el:
-            walk(child, Mi)
+    def walk(root_el, M_root) -> None:
+        """Pre-order (document order) walk with an explicit stack: no recursion, bounded depth."""
+        n = 0
+        stack = [(root_el, M_root, 1)]
+        while stack:
+            el, M, depth = stack.pop()
+            tag = _local(el.tag)
+            if tag in _SKIP:
+                continue
+            n += 1
+            if n > MAX_ELEMENTS:
+                raise InvalidTraceError(f"more than {MAX_ELEMENTS} elements (the most a drawing may have)")
+            if depth > MAX_DEPTH:
+                raise InvalidTraceError(f"elements nested more than {MAX_DEPTH} deep (the most a drawing may have)")
+            here = f"{where}: <{tag}> #{n}" + (f" id={el.get('id')!r}" if el.get("id") else "")
+            Mi = M @ parse_transform(el.get("transform"))
+            if not np.all(np.isfinite(Mi)):
+                raise InvalidTraceError(f"{here}: the transform has non-finite numbers")
+            with np.errstate(over="ignore", under="ignore", invalid="ignore"):
+                det = Mi[0, 0] * Mi[1, 1] - Mi[0, 1] * Mi[1, 0]
+            if det == 0.0:
+                continue  # a singular transform (e.g. scale(0)) draws nothing, as SVG renders nothing
+            strokes.extend(_element_strokes(el, Mi, mmu, here, budget))
+            stack.extend((child, Mi, depth + 1) for child in reversed(list(el)))
 
     try:
         with np.errstate(all="ignore"):  # huge numbers: refused below by explicit checks, not warned about

@@ -8,7 +8,9 @@ The file format::
      "strokes": [[[x, y], ...], ...]}
 
 ``"mm"`` traces have y up (as written on the paper); ``"px"`` traces are image coordinates with
-v down. Every stroke needs at least 2 points of 2 finite numbers each. Anything else raises
+v down. Every stroke needs at least 2 points of 2 finite numbers each; a file has at most
+:data:`MAX_POINTS` points and :data:`~shapeshaper.atomic.MAX_INPUT_BYTES` bytes, and reading it
+takes time proportional to its size. Anything else raises
 :class:`~shapeshaper.errors.InvalidTraceError` with one line saying what is wrong and where.
 Files are written atomically (temporary file + ``os.replace``).
 """
@@ -28,11 +30,14 @@ from shapeshaper.errors import InvalidTraceError
 from shapeshaper.shapes.trace import UNITS, Trace
 
 __all__ = ["load_trace", "save_trace", "trace_from_dict", "trace_to_dict", "trace_from_json", "trace_to_json",
-           "MAX_COORD"]
+           "MAX_COORD", "MAX_POINTS"]
 
 MAX_COORD = 1.0e6
 """The largest coordinate a trace may have (1 km in mm, a million pixels): beyond it sizes and
 timings overflow."""
+MAX_POINTS = 200_000
+"""The most points a trace file may have, over all its strokes (100 m of line at 0.5 mm): a
+larger file is refused before its points are read one by one."""
 
 
 def _is_number(v: Any) -> bool:
@@ -52,6 +57,9 @@ def _parse_strokes(raw: Any, where: str) -> tuple[np.ndarray, ...]:
         raise InvalidTraceError(f"{where}: 'strokes' must be a list of strokes, got {type(raw).__name__}")
     if not raw:
         raise InvalidTraceError(f"{where}: 'strokes' is empty (need at least one stroke)")
+    n_points = sum(len(stroke) for stroke in raw if isinstance(stroke, list))
+    if n_points > MAX_POINTS:
+        raise InvalidTraceError(f"{where}: {n_points} points (at most {MAX_POINTS} in a trace)")
     strokes = []
     for k, stroke in enumerate(raw):
         if not isinstance(stroke, list):
