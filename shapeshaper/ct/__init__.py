@@ -6,10 +6,11 @@ teacher's shape (AVP) and the robot's own predicted path (AMP) alike.
 
 from __future__ import annotations
 
-from shapeshaper.ct.analysis import analyze, shape_size
+from shapeshaper.ct.analysis import analyze
 from shapeshaper.ct.graph import CP_TYPES, ORIENTATIONS, STABLE_TYPES, VALENCE, CriticalPoint, Edge, ShapeGraph
 from shapeshaper.ct.params import DEFAULT_PARAMS, CTParams
 from shapeshaper.ct.score import ScoreDetail, score, score_detail
+from shapeshaper.ct.sizes import shape_size
 
 __all__ = [
     "analyze",

@@ -1,0 +1,97 @@
+"""The coarse polyline on which meetings between parts of a drawing are found.
+
+All strokes that are not dots, resampled to about ``coarse_resolution`` points per shape size, with
+the arc position of every vertex, its segments, the distances between all vertices and how far the
+path between two vertices of one stroke went (its excursion). Lengths in the input's units.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from shapeshaper.ct.params import CTParams
+from shapeshaper.ct.stroke import ResampledStroke
+
+__all__ = ["CoarsePolyline", "point_segment_distance"]
+
+
+def point_segment_distance(pts: np.ndarray, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Distances ``(P, S)`` from points ``pts`` ``(P, 2)`` to segments ``a -> b`` ``(S, 2)`` (their
+    units), and the segment parameter in [0, 1] of the nearest point."""
+    abx, aby = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+    ll = abx * abx + aby * aby
+    inv = 1.0 / np.where(ll > 0, ll, 1.0)
+    apx = pts[:, 0:1] - a[None, :, 0]
+    apy = pts[:, 1:2] - a[None, :, 1]
+    t = np.clip((apx * abx + apy * aby) * inv, 0.0, 1.0)
+    dx = apx - t * abx
+    dy = apy - t * aby
+    return np.sqrt(dx * dx + dy * dy), t
+
+
+class CoarsePolyline:
+    """Coarse polyline of all non-dot strokes, with the arc position of every vertex.
+
+    Attributes:
+        v, s, k: vertices ``(V, 2)``, their arc positions in their stroke, their stroke numbers.
+        first, last: stroke number -> index of its first and last vertex.
+        seg_v: index of the first vertex of each segment; ``a``, ``b``: the segments' ends;
+            ``sk``: their stroke; ``s0``, ``s1``: arc positions of their ends.
+        d: ``(V, V)`` distances between vertices; ``seg_len``: the longest segment.
+        exc: ``(V, V)`` excursion: the farthest the path between vertices ``v`` and ``w`` of one
+            stroke goes from ``v`` (zero between strokes, never used there).
+    """
+
+    def __init__(self, strokes: list[ResampledStroke], size: float, p: CTParams):
+        pts, ss, ks, ri = [], [], [], []
+        self.first: dict[int, int] = {}
+        self.last: dict[int, int] = {}
+        n = 0
+        for st in strokes:
+            m = len(st.q)
+            stride = max(1, int(round((size / p.coarse_resolution) / (st.s[1] - st.s[0])))) if m > 1 else 1
+            sel = np.arange(0, m, stride)
+            if sel[-1] != m - 1:
+                sel = np.append(sel, m - 1)
+            pts.append(st.q[sel])
+            ss.append(st.s[sel])
+            ks.append(np.full(len(sel), st.k))
+            ri.append(sel)
+            self.first[st.k], self.last[st.k] = n, n + len(sel) - 1
+            n += len(sel)
+        self.v = np.concatenate(pts) if len(pts) > 1 else pts[0]
+        self.s = np.concatenate(ss) if len(ss) > 1 else ss[0]
+        self.k = np.concatenate(ks) if len(ks) > 1 else ks[0]
+        self.ri = np.concatenate(ri) if len(ri) > 1 else ri[0]
+        seg = np.flatnonzero(self.k[1:] == self.k[:-1])
+        self.seg_v = seg
+        self.a = self.v[seg]
+        self.b = self.v[seg + 1]
+        self.sk = self.k[seg]
+        self.s0 = self.s[seg]
+        self.s1 = self.s[seg + 1]
+        vx, vy = self.v[:, 0], self.v[:, 1]
+        dx = vx[:, None] - vx[None, :]
+        dy = vy[:, None] - vy[None, :]
+        self.d = np.sqrt(dx * dx + dy * dy)
+        self.seg_len = float(np.hypot(self.b[:, 0] - self.a[:, 0], self.b[:, 1] - self.a[:, 1]).max()) if len(seg) else 0.0
+        self.exc = np.zeros((n, n))
+        for k in self.first:
+            a0, a1 = self.first[k], self.last[k] + 1
+            d = self.d[a0:a1, a0:a1]
+            up = np.triu(d)
+            np.maximum.accumulate(up, axis=1, out=up)
+            lo = np.ascontiguousarray(np.tril(d)[:, ::-1])
+            np.maximum.accumulate(lo, axis=1, out=lo)
+            low = np.tril_indices(a1 - a0, -1)
+            up[low] = lo[:, ::-1][low]
+            self.exc[a0:a1, a0:a1] = up
+
+    def vertex_at(self, k: int, s_val: float) -> int:
+        """The vertex of stroke ``k`` nearest to arc position ``s_val``."""
+        v0, v1 = self.first[k], self.last[k]
+        return v0 + int(np.argmin(np.abs(self.s[v0 : v1 + 1] - s_val)))
+
+    def point_on_segment(self, j: int, t: float) -> float:
+        """Arc position of the point at parameter ``t`` of segment ``j``."""
+        return self.s0[j] + t * (self.s1[j] - self.s0[j])

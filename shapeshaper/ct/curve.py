@@ -1,0 +1,102 @@
+"""The critical points of one stroke's own curve: bumps (B), cusps (C) and wiggles (W).
+
+A stroke whose ends meet is analysed periodically. All lengths are fractions of the shape size
+(see :class:`~shapeshaper.ct.params.CTParams`); indices are of the resampled stroke.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from shapeshaper.ct.cusps import coincident_extrema_cusps, merge_cusps, turn_cusps
+from shapeshaper.ct.extrema import find_bumps
+from shapeshaper.ct.params import CTParams
+from shapeshaper.ct.stroke import PenSpeed, ResampledStroke, gauss_smooth
+from shapeshaper.ct.wiggles import find_wiggles
+
+__all__ = ["stroke_cps", "curve_cps"]
+
+
+def stroke_cps(st: ResampledStroke, size: float, p: CTParams) -> list[tuple[str, int, str | None]]:
+    """B, C, W of one stroke: list of (type, resampled index, orientation); ``size``: the shape
+    size, input units. Records the cusps on ``st`` (``cusps``, ``cusp_tips``, ``cusp_dirs``).
+
+    A closed stroke (its ends within ``meet_frac``) is analysed periodically: the path continues
+    through the join, so extrema next to it are not cancelled against the end points.
+    """
+    m = len(st.q)
+    if st.length <= 0 or m < 5:
+        return []
+    h = st.s[1] - st.s[0]
+    closed = float(np.hypot(*(st.q0[0] - st.q0[-1]))) < p.meet_frac * size and st.length > 4 * p.meet_frac * size
+    w = m // 3 if closed else 0
+    if closed:
+        q0 = np.concatenate((st.q0[-w - 1 : -1], st.q0, st.q0[1 : w + 1]))
+        idx = np.concatenate((st.idx[-w - 1 : -1], st.idx, st.idx[1 : w + 1]))
+        q = gauss_smooth(q0, st.sigma / h)
+    else:
+        q0, q, idx = st.q0, st.q, st.idx
+    light = max(p.cusp_smooth_frac * size, 0.25 * st.spacing)
+    q_light = gauss_smooth(q0, light / h)
+    # also away from the end points in space: a pen resting at an end with tremor makes arc length
+    ez = p.end_zone_frac * size
+    d_end = np.minimum(np.hypot(*(q0 - st.q0[0]).T), np.hypot(*(q0 - st.q0[-1]).T))
+    far = d_end > ez
+    far_w = d_end > p.wiggle_end_frac * size  # a wiggle is a feature of the middle of a stroke
+    found, dirs = curve_cps(q, q_light, st.speed, idx, far, h, size, p, w, m, st.sigma, st.spacing, far_w)
+    st.cusps = [c for t, c, _ in found if t == "C"]
+    st.cusp_dirs = {c: dirs.get(c) for c in st.cusps}
+    st.cusp_tips = {c: q_light[c + w].copy() for c in st.cusps}
+    return found
+
+
+def curve_cps(
+    q: np.ndarray,
+    q_light: np.ndarray,
+    speed: PenSpeed,
+    idx: np.ndarray,
+    far: np.ndarray,
+    h: float,
+    size: float,
+    p: CTParams,
+    off: int,
+    m: int,
+    sigma: float,
+    spacing: float,
+    far_w: np.ndarray | None = None,
+) -> tuple[list[tuple[str, int, str | None]], dict[int, np.ndarray]]:
+    """B, C, W of the curve ``q``.
+
+    Args:
+        q: the smoothed curve, ``(n, 2)``, input units, resampled ``h`` apart (smoothing scale
+            ``sigma``); ``q_light``: the same less smoothed, for cusps.
+        speed: relative pen speed at the input samples; ``idx``: input sample of each point.
+        far: points away from the stroke's ends in space; ``far_w``: far enough for a wiggle.
+        size: the shape size; ``spacing``: median distance between input samples (input units).
+        off, m: the stroke's own points are ``off .. off + m - 1`` of ``q`` (a closed stroke is
+            padded on both sides).
+
+    Returns:
+        (type, index minus ``off``, orientation) of every C, then every B, then every W; and the
+        direction each cusp's tip points to, by the same index.
+    """
+    ez = p.end_zone_frac * size / h
+
+    def inside(i: float) -> bool:
+        return ez < i - off < m - 1 - ez and bool(far[int(i)])
+
+    bumps = find_bumps(q, size, p, inside)
+    cusps, cusp_dir = turn_cusps(q_light, speed, idx, h, size, p, spacing, inside, off)
+    merge = p.cusp_merge_frac * size / h
+    both, used = coincident_extrema_cusps(bumps, merge)
+    cusps = merge_cusps(cusps + both, q_light, merge, p.cusp_merge_frac * size)
+    out: list[tuple[str, int, str | None]] = [("C", c, None) for c in cusps]
+    for b in bumps:
+        if id(b) in used or any(
+            abs(b.index - c) <= merge or np.hypot(*(q[b.index] - q_light[c])) <= p.cusp_merge_frac * size for c in cusps
+        ):
+            continue
+        out.append(("B", b.index, b.orientation))
+    for i in find_wiggles(q, sigma, h, size, p, bumps, cusps, merge, inside, far_w):
+        out.append(("W", i, None))
+    return [(t, i - off, o) for t, i, o in out], cusp_dir

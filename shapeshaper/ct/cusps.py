@@ -1,0 +1,141 @@
+"""Cusps (C) of one curve (Sect. 3, Eq. 4): U̇ = V̇ = 0 together, the path reverses.
+
+A cusp is found three ways: the turn between two chords of fixed *length* (``cusp_window_frac`` of
+the shape size, so tremor at a slow tip adds no false turns) is at least ``cusp_turn_deg``; or
+smaller turns where the pen (nearly) stops (``cusp_turn_slow_deg`` / ``cusp_speed_ratio``, path per
+sample over its median); or a U and a V extremum at one place. Bumps at a cusp are part of it; the
+tip's sample is the one farthest along the cusp.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+
+from shapeshaper.ct.extrema import Bump
+from shapeshaper.ct.params import CTParams
+from shapeshaper.ct.stroke import PenSpeed
+
+__all__ = ["turn_cusps", "coincident_extrema_cusps", "merge_cusps"]
+
+
+def turn_cusps(
+    q_light: np.ndarray,
+    speed: PenSpeed,
+    idx: np.ndarray,
+    h: float,
+    size: float,
+    p: CTParams,
+    spacing: float,
+    inside: Callable[[float], bool],
+    off: int,
+) -> tuple[list[int], dict[int, np.ndarray]]:
+    """Cusps where the lightly smoothed curve ``q_light`` (``(n, 2)``, resampled ``h`` apart,
+    input units) reverses: a turn of at least ``cusp_turn_deg`` between chords of
+    ``cusp_window_frac`` of ``size``, or a smaller turn where the pen slows (``speed`` at input
+    samples ``idx``).
+
+    Returns:
+        the indices of the cusp tips in ``q_light`` (the point of each run of turning points
+        farthest along the direction the tip points to), and for each the unit-free direction the
+        path points to at the tip, keyed by the index minus ``off``.
+    """
+    mx = len(q_light)
+    cusps: list[int] = []
+    cusp_dir: dict[int, np.ndarray] = {}
+    wlen = max(p.cusp_window_frac * size, 1.5 * spacing)
+    k = max(2, int(round(wlen / h)))
+    if mx <= 2 * k + 1:
+        return cusps, cusp_dir
+    # cheap pre-filter on chords of a fixed arc length...
+    a = q_light[k:-k] - q_light[: -2 * k]
+    b = q_light[2 * k :] - q_light[k:-k]
+    den = np.hypot(a[:, 0], a[:, 1]) * np.hypot(b[:, 0], b[:, 1])
+    cosang = np.ones(mx)
+    cosang[k:-k] = np.where(den > 0, (a * b).sum(axis=1) / np.where(den > 0, den, 1.0), 1.0)
+    cand = np.flatnonzero(cosang < math.cos(math.radians(p.cusp_prefilter_deg)))
+    # ...then the turn between chords of a fixed *length* (tremor while the pen is slow adds arc
+    # length without moving it), and the pen's slowest speed between their far ends
+    turn = np.zeros(mx)
+    ok = np.zeros(mx, dtype=bool)
+    if len(cand):
+        kk = 8 * k
+        offs = np.arange(1, kk + 1)
+        qx, qy = q_light[:, 0], q_light[:, 1]
+
+        def chord_end(sign: int, length: float) -> np.ndarray:
+            j = np.clip(cand[:, None] + sign * offs[None, :], 0, mx - 1)
+            dist = np.hypot(qx[j] - qx[cand][:, None], qy[j] - qy[cand][:, None])
+            hit = dist >= length
+            first = np.argmax(hit, axis=1)
+            return np.where(hit.any(axis=1), j[np.arange(len(cand)), first], j[:, -1])
+
+        def turn_at(length: float):
+            ib, jf = chord_end(-1, length), chord_end(1, length)
+            ux, uy = qx[cand] - qx[ib], qy[cand] - qy[ib]
+            vx, vy = qx[jf] - qx[cand], qy[jf] - qy[cand]
+            nu, nv = np.hypot(ux, uy), np.hypot(vx, vy)
+            good = (nu >= 0.5 * length) & (nv >= 0.5 * length)
+            cosv = np.where(good, (ux * vx + uy * vy) / np.where(good, nu * nv, 1.0), 1.0)
+            return np.degrees(np.arccos(np.clip(cosv, -1.0, 1.0))), good, ib, jf, (ux, uy, nu), (vx, vy, nv)
+
+        ang, good, ib, jf, (ux, uy, nu), (vx, vy, nv) = turn_at(wlen)
+        # a weak cusp (branches opening fast) shows its reversal on shorter chords; only
+        # trusted where the pen stops
+        ang2, good2, *_ = turn_at(max(0.7 * wlen, 0.5 * spacing))
+        slow_ang = np.where(good2, np.maximum(ang, ang2), ang)
+        turn[cand] = ang
+        ok[cand] = good & (ang >= p.cusp_turn_deg)
+        # direction in which the path points at the tip: in along u, back out along -v
+        tipdir = np.zeros((mx, 2))
+        tipdir[cand, 0] = ux / np.where(good, nu, 1.0) - vx / np.where(good, nv, 1.0)
+        tipdir[cand, 1] = uy / np.where(good, nu, 1.0) - vy / np.where(good, nv, 1.0)
+        tiers = ((p.cusp_turn_mid_deg, p.cusp_speed_mid_ratio), (p.cusp_turn_slow_deg, p.cusp_speed_ratio))
+        ask = np.flatnonzero(good & (slow_ang >= p.cusp_turn_slow_deg) & (ang < p.cusp_turn_deg))
+        a0s = np.floor(idx[ib[ask]]).astype(int).tolist()
+        a1s = (np.ceil(idx[jf[ask]]).astype(int) + 1).tolist()
+        for c, vmin in zip(ask, speed.window_mins(a0s, a1s)):
+            ok[cand[c]] = any(slow_ang[c] >= t and vmin <= r for t, r in tiers)
+    if ok.any():
+        edges = np.diff(np.concatenate(([0], ok.view(np.int8), [0])))
+        for r0, r1 in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)):
+            c = int(r0 + np.argmax(turn[r0:r1]))
+            # the tip: the point of the run farthest along the cusp's direction
+            i = int(r0 + np.argmax(q_light[r0:r1] @ tipdir[c]))
+            if inside(i):
+                cusps.append(i)
+                cusp_dir[i - off] = tipdir[c].copy()
+    return cusps, cusp_dir
+
+
+def coincident_extrema_cusps(bumps: list[Bump], merge_pts: float) -> tuple[list[int], set[int]]:
+    """Cusps where a U and a V extremum lie within ``merge_pts`` resampled points of each other
+    (both velocities vanish together): their middle indices, and the ``id`` of every bump used."""
+    cusps: list[int] = []
+    used: set[int] = set()
+    ub = [b for b in bumps if b.axis == 0]
+    vb = [b for b in bumps if b.axis == 1]
+    for bu in ub:
+        for bv in vb:
+            if id(bv) in used:
+                continue
+            if abs(bu.index - bv.index) <= merge_pts:
+                cusps.append((bu.index + bv.index) // 2)
+                used.add(id(bu))
+                used.add(id(bv))
+                break
+    return cusps, used
+
+
+def merge_cusps(cusps: list[int], q_light: np.ndarray, merge_pts: float, merge_dist: float) -> list[int]:
+    """The distinct cusps, sorted: one cusp where two are within ``merge_pts`` resampled points
+    along the path, or within ``merge_dist`` (input units) in space (a pen resting at the tip
+    with tremor)."""
+    merged: list[int] = []
+    for c in sorted(set(cusps)):
+        if merged and (c - merged[-1] <= merge_pts or np.hypot(*(q_light[c] - q_light[merged[-1]])) <= merge_dist):
+            continue
+        merged.append(c)
+    return merged

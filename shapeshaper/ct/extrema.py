@@ -1,0 +1,94 @@
+"""Persistent extrema of a sampled function, and the bumps (B) they make (Sect. 3, Eq. 2).
+
+**B**: U̇ = 0 with V̇ ≠ 0 means U has an extremum along the path (likewise V). Extrema of each
+coordinate count only when they persist: the coordinate rises and falls by ``prominence_frac`` of
+the shape size around them (hysteresis by cancelling the least prominent pairs first, which removes
+tremor and pixel steps). A B sits at the middle of its plateau (``plateau_frac``); extrema whose
+plateau reaches a stroke end belong to the end point.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from shapeshaper.ct.params import CTParams
+
+__all__ = ["Bump", "persistent_extrema", "plateau", "find_bumps"]
+
+
+@dataclass(eq=False)
+class Bump:
+    """A persistent extremum of one coordinate: resampled ``index`` (of the curve analysed),
+    ``axis`` (0 = U, 1 = V) and ``orientation`` (``"Umax"``, ...). Compared by identity."""
+
+    index: int
+    axis: int
+    orientation: str
+
+
+def persistent_extrema(f: np.ndarray, eps: float) -> list[tuple[int, int]]:
+    """Interior extrema of ``f`` that persist above ``eps`` (units of ``f``): list of
+    (index, +1 max / -1 min)."""
+    n = len(f)
+    if n < 3:
+        return []
+    df = np.diff(f)
+    sg = np.sign(df)
+    nz = np.flatnonzero(sg)
+    if len(nz) == 0:
+        return []
+    # forward-fill zero slopes (flat runs) with the previous non-zero slope
+    fill = np.maximum.accumulate(np.where(sg != 0, np.arange(len(sg)), 0))
+    sg = sg[fill]
+    sg[: nz[0]] = sg[nz[0]]
+    ch = np.flatnonzero(sg[1:] != sg[:-1]) + 1
+    seq_i = [0] + ch.tolist() + [n - 1]
+    seq_k = [0] + [int(sg[i - 1]) for i in ch] + [0]  # slope + then - -> max (+1)
+    vals = [float(f[i]) for i in seq_i]
+    while len(seq_i) > 2:
+        v = np.asarray(vals)
+        dv = np.abs(np.diff(v))
+        j = int(np.argmin(dv))
+        if dv[j] >= eps:
+            break
+        if j == 0:  # interior extremum next to the start: not significant
+            del seq_i[1], seq_k[1], vals[1]
+        elif j == len(dv) - 1:
+            del seq_i[-2], seq_k[-2], vals[-2]
+        else:
+            del seq_i[j : j + 2], seq_k[j : j + 2], vals[j : j + 2]
+    return list(zip(seq_i[1:-1], seq_k[1:-1]))
+
+
+def plateau(f: np.ndarray, i: int, kind: int, tol: float) -> tuple[int, int]:
+    """Contiguous index range around ``i`` within ``tol`` (units of ``f``) of the extremal value
+    ``f[i]`` (``kind``: +1 maximum, -1 minimum)."""
+    g = kind * (f - f[i]) >= -tol
+    bad_left = np.flatnonzero(~g[:i])
+    lo = int(bad_left[-1] + 1) if len(bad_left) else 0
+    bad_right = np.flatnonzero(~g[i + 1 :])
+    hi = int(i + bad_right[0]) if len(bad_right) else len(f) - 1
+    return lo, hi
+
+
+_NAMES = (("Umin", "Umax"), ("Vmin", "Vmax"))
+
+
+def find_bumps(q: np.ndarray, size: float, p: CTParams, inside: Callable[[float], bool]) -> list[Bump]:
+    """The bumps of the smoothed curve ``q`` (``(n, 2)``, input units; ``size``: the shape size):
+    persistent extrema of U, then of V, each at the middle of its plateau, kept when the whole
+    plateau is ``inside`` (away from the stroke's ends)."""
+    eps = p.prominence_frac * size
+    tol = p.plateau_frac * size
+    bumps: list[Bump] = []
+    for ax in (0, 1):
+        f = q[:, ax]
+        for i, kind in persistent_extrema(f, eps):
+            lo, hi = plateau(f, i, kind, tol)
+            if not (inside(lo) and inside(hi)):
+                continue
+            bumps.append(Bump((lo + hi) // 2, ax, _NAMES[ax][kind > 0]))
+    return bumps

@@ -1,0 +1,137 @@
+"""Which parts of a drawing can meet, and the geometric questions the meeting steps ask.
+
+Meetings are found on a coarse polyline (``coarse_resolution``) between parts that are non-local:
+other strokes, or parts of one stroke joined by a path that went at least 2.5 ``meet_frac`` of the
+shape size away from them (arc length is no measure: a resting pen's tremor adds arc without
+moving), and never the two branches of one cusp. Lengths are in the input's units.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from shapeshaper.ct.coarse import CoarsePolyline
+from shapeshaper.ct.params import CTParams
+from shapeshaper.ct.sizes import pair_sizes
+from shapeshaper.ct.stroke import ResampledStroke
+
+__all__ = ["ArcPoint", "Meeting", "MeetingScene", "reach_matrix"]
+
+ArcPoint = tuple[int, float]
+"""A point of the drawing as (stroke number, arc position in that stroke, input units)."""
+
+
+class Meeting(NamedTuple):
+    """Two parts of the drawing meeting inside their strokes: a segment crossing (``"cross"``) or
+    a touch without crossing (``"touch"``) at ``pos`` (input units), between arc points ``a`` and
+    ``b``, at an acute angle of ``angle_deg`` degrees."""
+
+    kind: str
+    pos: np.ndarray
+    a: ArcPoint
+    b: ArcPoint
+    angle_deg: float
+
+
+def reach_matrix(co: CoarsePolyline, cusp_tips: dict[int, list[tuple[float, np.ndarray]]], meet: float, away: float) -> np.ndarray:
+    """``far[v, w]``: can coarse vertex ``v`` meet the segment starting at vertex ``w``?
+
+    Yes across strokes; within a stroke when the path between them went more than ``away`` (input
+    units) from ``v``, unless they are the two branches of one cusp: the cusp (``cusp_tips``:
+    stroke -> [(arc position, tip position)]) lies between them and the path goes no farther than
+    to its tip and back (1.25 times the distance to the tip plus 2 ``meet``)."""
+    same_k = co.k[:, None] == co.k[None, :]
+    far = ~same_k | (co.exc > away)
+    if any(cusp_tips.values()):
+        branch = np.zeros_like(far)
+        n_between = np.zeros(far.shape, dtype=np.int8)
+        for k, tips in cusp_tips.items():
+            on_k = co.k == k
+            for s_c, tip in tips:
+                side = np.sign(co.s - s_c)
+                between = on_k[:, None] & on_k[None, :] & (side[:, None] * side[None, :] <= 0)
+                dv = np.hypot(co.v[:, 0] - tip[0], co.v[:, 1] - tip[1])
+                n_between += between
+                branch |= between & (co.exc <= 1.25 * dv[:, None] + 2 * meet)
+        far &= ~(branch & (n_between == 1))
+    return far
+
+
+class MeetingScene:
+    """The strokes that can meet, their coarse polyline, which vertices can meet which segments,
+    and the scales of the meeting tolerances.
+
+    Attributes:
+        live: the strokes that are not dots; ``by_k``: the same by stroke number.
+        size: the shape size; ``meet``: ``meet_frac`` of it; ``nonloc``: ``nonlocal_frac`` of it;
+            ``ez``: the end zone (``end_zone_frac``, at least 2 ``meet``); ``away``: 2.5 ``meet``,
+            how far the path must go for one stroke to meet itself (all input units).
+        co: the coarse polyline; ``far``: :func:`reach_matrix`; ``seg_far``: ``far`` for segments.
+        pair: :func:`~shapeshaper.ct.sizes.pair_sizes`; ``ez_frac``: the end zone as a fraction.
+        close_any: whether any two non-local parts come within a segment length at all (a segment
+            crossing another has a vertex that close): most single strokes never do.
+    """
+
+    def __init__(self, live: list[ResampledStroke], size: float, p: CTParams):
+        self.live = live
+        self.p = p
+        self.size = size
+        self.by_k = {st.k: st for st in live}
+        self.meet = p.meet_frac * size
+        self.nonloc = p.nonlocal_frac * size
+        self.ez = max(p.end_zone_frac * size, 2.0 * self.meet)
+        self.away = 2.5 * self.meet
+        self.co = co = CoarsePolyline(live, size, p)
+        cusp_tips = {st.k: [(st.s[c], st.cusp_tips[c]) for c in st.cusps] for st in live}
+        self.far = reach_matrix(co, cusp_tips, self.meet, self.away)
+        self.pair = pair_sizes(live)
+        self.ez_frac = max(p.end_zone_frac, 2.0 * p.meet_frac)
+        reach_d = max(self.meet, co.seg_len) * 1.01
+        self.seg_far = self.far[:, co.seg_v] if len(co.seg_v) else np.zeros((len(co.v), 0), dtype=bool)
+        self.close_any = bool(np.any(self.far & (co.d <= reach_d)))
+
+    def nonlocal_mask(self, k: int, s_val: float, v: int | None = None) -> np.ndarray:
+        """Segments that are non-local to the arc point (k, s_val) (coarse vertex ``v``)."""
+        if v is None:
+            v = self.co.vertex_at(k, s_val)
+        return self.far[v, self.co.seg_v]
+
+    def tangent(self, k: int, s_val: float) -> np.ndarray:
+        """Direction of stroke k at arc s, over a chord of +-4 % of the size (noise-proof)."""
+        st = self.by_k[k]
+        d = 0.04 * self.size
+        a = np.array([np.interp(s_val - d, st.s, st.q[:, 0]), np.interp(s_val - d, st.s, st.q[:, 1])])
+        b = np.array([np.interp(s_val + d, st.s, st.q[:, 0]), np.interp(s_val + d, st.s, st.q[:, 1])])
+        return b - a
+
+    def meeting_angle(self, va: ArcPoint, vb: ArcPoint) -> float:
+        """Acute angle between two strokes where they meet, degrees."""
+        t1, t2 = self.tangent(*va), self.tangent(*vb)
+        cosang = abs(float(t1 @ t2)) / max(float(np.hypot(*t1) * np.hypot(*t2)), 1e-300)
+        return math.degrees(math.acos(min(1.0, cosang)))
+
+    def visit(self, k: int, s_val: float) -> tuple[int, int]:
+        """The visit (stroke, input sample index) of the arc point (k, s_val)."""
+        st = self.by_k[k]
+        return (k, int(round(float(np.interp(s_val, st.s, st.idx)))))
+
+    def near_end(self, k: int, s_val: float, zone: float | None = None) -> int:
+        """0 (start), 1 (end) or -1 (interior): near an end if the path from it stayed within
+        ``zone`` (input units; default :attr:`ez`)."""
+        if zone is None:
+            zone = self.ez
+        co = self.co
+        v0, v1 = co.first[k], co.last[k]
+        ss = co.s[v0 : v1 + 1]
+        if float(np.interp(s_val, ss, co.exc[v0, v0 : v1 + 1])) <= zone:
+            return 0
+        if float(np.interp(s_val, ss, co.exc[v1, v0 : v1 + 1])) <= zone:
+            return 1
+        return -1
+
+    def end_zone(self, k: int, j: int) -> float:
+        """The end zone of stroke ``k`` where it meets stroke ``j``: ``ez`` on their scale."""
+        return self.ez_frac * float(self.pair[k][j])

@@ -1,0 +1,50 @@
+"""The sizes every tolerance of the analysis is a fraction of (see :class:`~shapeshaper.ct.params.CTParams`).
+
+Nothing in the analysis is in pixels or mm: a tolerance is a fraction of the *shape size* (the
+diagonal of the bounding box of all strokes), or, where two parts of the drawing meet, of the size
+of the two strokes that meet.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from shapeshaper.ct.stroke import ResampledStroke
+
+__all__ = ["shape_size", "pair_sizes"]
+
+
+def shape_size(strokes: Sequence[np.ndarray]) -> float:
+    """Size of a drawing: the diagonal of the bounding box of all its points (its units)."""
+    arrs = [np.asarray(s, dtype=float).reshape(-1, 2) for s in strokes]
+    x0 = min(float(a[:, 0].min()) for a in arrs)
+    x1 = max(float(a[:, 0].max()) for a in arrs)
+    y0 = min(float(a[:, 1].min()) for a in arrs)
+    y1 = max(float(a[:, 1].max()) for a in arrs)
+    return float(math.hypot(x1 - x0, y1 - y0))
+
+
+def pair_sizes(live: list[ResampledStroke]) -> dict[int, np.ndarray]:
+    """``size[k][j]``: the size of strokes ``k`` and ``j`` together (the diagonal of the bounding
+    box of both; of stroke ``k`` alone when ``j == k``), input units, indexed by stroke number
+    (0 for dots, which have no parts to meet).
+
+    The scale of an end meeting another part (T, A). Whether an end point and an interior point
+    are unified (Sect. 3: a T, valence counted on an infinitesimal circle round the point) is a
+    property of the two parts that meet, so its margins scale with them, not with the whole
+    drawing: drawing a letter elsewhere on the page must not turn a stroke end from E into T or A.
+    """
+    lo = {st.k: st.raw.min(axis=0) for st in live}
+    hi = {st.k: st.raw.max(axis=0) for st in live}
+    n = max(lo) + 1
+    size = {}
+    for k in lo:
+        row = np.zeros(n)
+        for j in lo:
+            ext = np.maximum(hi[k], hi[j]) - np.minimum(lo[k], lo[j])
+            row[j] = float(np.hypot(ext[0], ext[1]))
+        size[k] = row
+    return size

@@ -1,0 +1,191 @@
+"""One stroke made ready for the analysis: resampled uniformly in arc length and smoothed.
+
+Every stroke is resampled uniformly in arc length (which removes the pen's uneven speed and makes a
+7500-sample brush path a couple of hundred points) and smoothed along the arc with a Gaussian of
+``smooth_frac`` of the shape size (at least ``smooth_spacing`` input sample steps, for sparse camera
+tracks). Samples at which the pen rests collapse to one arc position, mapped back to the middle
+sample. Lengths are in the input's units unless a name says otherwise.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from shapeshaper.ct.params import CTParams
+
+__all__ = [
+    "ResampledStroke",
+    "PenSpeed",
+    "gauss_kernel",
+    "smooth_odd_reflect",
+    "gauss_smooth",
+    "relative_speed",
+    "resample_stroke",
+    "nearest_sample",
+]
+
+
+def gauss_kernel(sigma_pts: float) -> np.ndarray:
+    """Normalised Gaussian weights of standard deviation ``sigma_pts`` samples, over +-3 sigma."""
+    r = int(math.ceil(3.0 * sigma_pts))
+    x = np.arange(-r, r + 1, dtype=float)
+    w = np.exp(-0.5 * (x / sigma_pts) ** 2)
+    return w / w.sum()
+
+
+def smooth_odd_reflect(f: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """Convolve ``f`` with ``w``, padding by an odd reflection about both ends (keeps end points
+    and end slopes)."""
+    r = len(w) // 2
+    n = len(f)
+    if n < 2:
+        return f.copy()
+    if r >= n:  # reflect repeatedly for very short inputs
+        pad = np.pad(f, r, mode="reflect", reflect_type="odd")
+    else:
+        left = 2 * f[0] - f[r:0:-1]
+        right = 2 * f[-1] - f[-2 : -r - 2 : -1]
+        pad = np.concatenate((left, f, right))
+    return np.convolve(pad, w, mode="valid")
+
+
+def gauss_smooth(q: np.ndarray, sigma_pts: float) -> np.ndarray:
+    """``(n, 2)`` points smoothed along their index by a Gaussian of ``sigma_pts`` samples
+    (unchanged below 0.3 samples or for fewer than 3 points)."""
+    if sigma_pts < 0.3 or len(q) < 3:
+        return q
+    w = gauss_kernel(sigma_pts)
+    return np.column_stack((smooth_odd_reflect(q[:, 0], w), smooth_odd_reflect(q[:, 1], w)))
+
+
+def relative_speed(raw: np.ndarray, median_step: float | None = None) -> np.ndarray:
+    """Pen speed at every input sample: path per sample, lightly smoothed in time (a displacement
+    would shrink at corners), over ``median_step`` (default: the median of these speeds); unitless."""
+    n = len(raw)
+    if n < 3:
+        return np.ones(n)
+    w = gauss_kernel(0.7)
+    x, y = smooth_odd_reflect(raw[:, 0], w), smooth_odd_reflect(raw[:, 1], w)
+    step = np.hypot(np.diff(x), np.diff(y))
+    v = np.empty(n)
+    v[1:-1] = 0.5 * (step[1:] + step[:-1])
+    v[0], v[-1] = step[0], step[-1]
+    med = float(np.median(v[:: max(1, n // 256)])) if median_step is None else median_step
+    return v / med if med > 0 else np.ones(n)
+
+
+class PenSpeed:
+    """Relative pen speed at the input samples, computed only where it is asked for: the path per
+    sample (lightly smoothed in time) over the median step of the whole stroke (unitless)."""
+
+    def __init__(self, raw: np.ndarray, median_step: float):
+        self.raw = raw
+        self.med = median_step
+
+    def window_mins(self, a0s, a1s) -> list[float]:
+        """:meth:`window_min` for many windows, computing the speed once over all of them."""
+        n = len(self.raw)
+        if not len(a0s):
+            return []
+        if self.med <= 0 or n < 3 or any(a0 >= a1 for a0, a1 in zip(a0s, a1s)):
+            return [self.window_min(a0, a1) for a0, a1 in zip(a0s, a1s)]
+        b0, b1 = max(min(a0s) - 4, 0), min(max(a1s) + 4, n)
+        v = relative_speed(self.raw[b0:b1], self.med)
+        out = []
+        for a0, a1 in zip(a0s, a1s):
+            win = v[a0 - b0 : a1 - b0]
+            out.append(float(win.min()) if win.size else math.inf)
+        return out
+
+    def window_min(self, a0: int, a1: int) -> float:
+        """Slowest relative speed over input samples ``a0 .. a1 - 1`` (wrapping if a0 >= a1)."""
+        n = len(self.raw)
+        if self.med <= 0 or n < 3:
+            return math.inf
+        if a0 >= a1:  # across the join of a closed stroke
+            return min(self.window_min(a0, n), self.window_min(0, a1))
+        b0, b1 = max(a0 - 4, 0), min(a1 + 4, n)
+        v = relative_speed(self.raw[b0:b1], self.med)
+        win = v[a0 - b0 : a1 - b0]
+        return float(win.min()) if win.size else math.inf
+
+
+@dataclass
+class ResampledStroke:
+    """One stroke after resampling.
+
+    Attributes:
+        k: the stroke's number in the drawing.
+        raw: the input samples, ``(N, 2)``, input units.
+        s: arc position of each resampled point (input units), uniformly spaced.
+        q0: the resampled points, unsmoothed; ``q``: the same smoothed by ``sigma``.
+        idx: input sample index (fractional) of each resampled point.
+        length: arc length of the stroke, input units.
+        sigma: smoothing scale of ``q``, input units.
+        spacing: median distance between consecutive input samples, input units.
+        speed: relative pen speed at the input samples.
+        cusps: resampled indices of the stroke's cusp tips (set by the curve analysis).
+        cusp_tips: resampled index -> tip position (on the lightly smoothed path), input units.
+        cusp_dirs: resampled index -> direction the tip points to (or ``None``).
+    """
+
+    k: int
+    raw: np.ndarray
+    s: np.ndarray
+    q0: np.ndarray
+    q: np.ndarray
+    idx: np.ndarray
+    length: float
+    sigma: float
+    spacing: float
+    speed: PenSpeed
+    cusps: list = field(default_factory=list)
+    cusp_tips: dict = field(default_factory=dict)
+    cusp_dirs: dict = field(default_factory=dict)
+
+
+def resample_stroke(k: int, raw: np.ndarray, size: float, p: CTParams) -> ResampledStroke:
+    """Uniform arc-length resampling (``size / p.resolution`` apart, at least 9 points) and
+    smoothing of stroke ``k``; ``size`` is the shape size in the input's units."""
+    x, y = raw[:, 0], raw[:, 1]
+    d = np.hypot(np.diff(x), np.diff(y))
+    moved = d > 1e-9 * size
+    nz = np.flatnonzero(moved)
+    # runs of samples at one position: map the collapsed arc point to the run's middle sample
+    starts = np.concatenate(([0], nz + 1))
+    ends = np.concatenate((starts[1:] - 1, [len(raw) - 1]))
+    mid = 0.5 * (starts + ends)
+    dm = d[nz]
+    s_u = np.concatenate(([0.0], np.cumsum(dm)))
+    total = float(s_u[-1])
+    h = size / p.resolution
+    m = max(int(math.ceil(total / h)) + 1, 9)
+    s = np.linspace(0.0, total, m)
+    q0 = np.column_stack((np.interp(s, s_u, x[starts]), np.interp(s, s_u, y[starts])))
+    idx = np.interp(s, s_u, mid)
+    sub = dm[:: max(1, len(dm) // 256)]  # the median of a subsample is plenty
+    spacing = float(np.median(sub)) if len(sub) else 0.0
+    sigma = max(p.smooth_frac * size, p.smooth_spacing * spacing)
+    hh = s[1] - s[0] if total > 0 else 1.0
+    q = gauss_smooth(q0, sigma / hh if total > 0 else 0.0)
+    return ResampledStroke(k, raw, s, q0, q, idx, total, sigma, spacing, PenSpeed(raw, spacing))
+
+
+def nearest_sample(st: ResampledStroke, i: int, pos: np.ndarray, tipdir: np.ndarray | None = None) -> int:
+    """Input sample nearest to ``pos`` around resampled point ``i`` (middle one of a resting run);
+    for a cusp, the sample farthest along the direction ``tipdir`` its tip points to."""
+    m = len(st.idx)
+    a0 = int(math.floor(st.idx[max(i - 2, 0)]))
+    a1 = int(math.ceil(st.idx[min(i + 2, m - 1)])) + 1
+    seg = st.raw[a0:a1]
+    if len(seg) == 0:
+        return int(round(st.idx[i]))
+    if tipdir is not None and np.any(tipdir):
+        d = -(seg @ tipdir)
+    else:
+        d = np.hypot(seg[:, 0] - pos[0], seg[:, 1] - pos[1])
+    best = np.flatnonzero(d <= d.min() + 1e-9 * (1.0 + abs(float(d.min()))))
+    return int(a0 + best[len(best) // 2])

@@ -1,0 +1,87 @@
+"""Wiggles (W) of one curve (Sect. 3, Eq. 3): U̇ = Ü = 0, an inflection with an axis-parallel tangent.
+
+A W is a persistent extremum of the tangent angle at the shape's scale (``wiggle_smooth_frac`` of
+the shape size) whose tangent (read also as the chord across it) is within ``wiggle_axis_deg`` of
+an axis, where the stationary coordinate goes on the same way on both sides (``wiggle_move_frac``
+within ``wiggle_reach_frac``), the path bends back on both sides, no persistent extremum of that
+coordinate is beside it and no stroke end is near. A W perturbed one way becomes two B, the other
+way nothing: the tolerances set where the unstable W is still W.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+
+from shapeshaper.ct.extrema import Bump, persistent_extrema
+from shapeshaper.ct.params import CTParams
+from shapeshaper.ct.stroke import gauss_smooth
+
+__all__ = ["find_wiggles"]
+
+
+def find_wiggles(
+    q: np.ndarray,
+    sigma: float,
+    h: float,
+    size: float,
+    p: CTParams,
+    bumps: list[Bump],
+    cusps: list[int],
+    merge_pts: float,
+    inside: Callable[[float], bool],
+    far_w: np.ndarray | None,
+) -> list[int]:
+    """Indices (in ``q``) of the wiggles of the smoothed curve ``q`` (``(n, 2)``, input units,
+    smoothed by ``sigma``, resampled ``h`` apart; ``size``: the shape size).
+
+    A wiggle is dropped within ``2 merge_pts`` resampled points of a bump on the coordinate it
+    keeps stationary, within 15 % of ``size`` of a cusp (``cusps``: indices in ``q``), outside
+    ``inside`` or where ``far_w`` (points far enough from the stroke's ends) is false.
+    """
+    mx = len(q)
+    extra = math.sqrt(max((p.wiggle_smooth_frac * size) ** 2 - sigma**2, 0.0))
+    qw = gauss_smooth(q, extra / h)
+    g = np.gradient(qw, axis=0)
+    thw = np.unwrap(np.arctan2(g[:, 1], g[:, 0]))
+    axis_tol = math.radians(p.wiggle_axis_deg)
+    wmerge = 2.0 * merge_pts
+    kr = max(1, int(round(p.wiggle_read_frac * size / h)))
+    reach = max(1, int(round(p.wiggle_reach_frac * size / h)))
+    found: list[int] = []
+    for iw, kind in persistent_extrema(thw, math.radians(p.wiggle_turn_deg)):
+        # the inflection exists at the shape's scale (thw); its tangent is read at the detail scale
+        # a sharp wiggle's peak is lowered by that smoothing: read the tangent also as the chord
+        # across it (odd symmetry of a wiggle keeps the chord along its tangent; averages tremor)
+        c0, c1 = max(iw - kr, 0), min(iw + kr, mx - 1)
+        chv = q[c1] - q[c0]
+        th0 = math.atan2(chv[1], chv[0])
+        th0 += 2 * math.pi * round((thw[iw] - th0) / (2 * math.pi))
+        r = round(thw[iw] / (math.pi / 2))
+        axis_ang = r * math.pi / 2
+        if min(abs(thw[iw] - axis_ang), abs(th0 - axis_ang)) > axis_tol:
+            continue
+        i = iw
+        if not inside(i) or not (far_w[i] if far_w is not None else True):
+            continue
+        ax = 1 if r % 2 == 0 else 0  # tangent along x: V stationary
+        if any(b.axis == ax and abs(b.index - i) <= wmerge for b in bumps):
+            continue
+        # ...and that coordinate keeps going the same way through it, by wiggle_move_frac on
+        # both sides (noise on a straight axis-parallel stretch has no such reach)
+        f = q[:, ax]
+        d1 = f[max(i - reach, 0)] - f[i]
+        d2 = f[min(i + reach, mx - 1)] - f[i]
+        if not (d1 * d2 < 0 and min(abs(d1), abs(d2)) >= p.wiggle_move_frac * size):
+            continue
+        # ...and the path really bends back on both sides (a straight stretch with noise does not)
+        turn = math.radians(p.wiggle_turn_deg)
+        j0, j1 = max(iw - reach, 0), min(iw + reach, mx - 1)
+        if min((kind * (thw[iw] - thw[j0 : iw + 1])).max(), (kind * (thw[iw] - thw[iw : j1 + 1])).max()) < turn:
+            continue
+        if any(abs(c - i) <= 0.15 * size / h for c in cusps):
+            continue
+        found.append(i)
+    return found
