@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from shapeshaper.ct import analyze
-from shapeshaper.ct.analysis import shape_size
+from shapeshaper.ct.sizes import shape_size
+from shapeshaper.errors import ShapeAnalysisError
 
 
 def arc(r, a0, a1, n=120, c=(0.0, 0.0)):
@@ -231,9 +232,9 @@ def test_camera_track_of_a_circle():
 def test_degenerate_inputs():
     assert analyze([np.zeros((5, 2))]).types == ("D",)
     assert analyze([np.array([[0.0, 0.0], [10.0, 0.0]])]).types == ("E", "E")
-    with pytest.raises(ValueError, match="non-finite"):
+    with pytest.raises(ShapeAnalysisError, match="non-finite"):
         analyze([np.array([[0.0, 0.0], [np.nan, 1.0]])])
-    with pytest.raises(ValueError, match="at least one stroke"):
+    with pytest.raises(ShapeAnalysisError, match="at least one stroke"):
         analyze([])
 
 

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from shapeshaper.ct import CriticalPoint, ShapeGraph, analyze
+from shapeshaper.errors import ShapeAnalysisError
 
 
 def cross_graph() -> ShapeGraph:
@@ -46,7 +47,7 @@ def test_scaled_flips_orientations_with_the_axis():
 
 def test_points_mm_refuses_pixels():
     g = cross_graph().scaled(1.0, "px")
-    with pytest.raises(ValueError, match="mm"):
+    with pytest.raises(ShapeAnalysisError, match="mm"):
         _ = g.points_mm
 
 
@@ -58,7 +59,7 @@ def test_with_positions_keeps_structure():
 
 
 def test_invalid_type_and_orientation():
-    with pytest.raises(ValueError, match="unknown critical point type"):
+    with pytest.raises(ShapeAnalysisError, match="unknown critical point type"):
         CriticalPoint("Q", (0, 0), 0, 0)
-    with pytest.raises(ValueError, match="orientation"):
+    with pytest.raises(ShapeAnalysisError, match="orientation"):
         CriticalPoint("B", (0, 0), 0, 0, "up")

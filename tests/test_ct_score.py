@@ -9,6 +9,7 @@ import pytest
 
 from shapeshaper.config import D0_MM, REGION_MM
 from shapeshaper.ct import CriticalPoint, ShapeGraph, analyze, score, score_detail
+from shapeshaper.errors import ShapeAnalysisError
 
 C_SHAPE = [("E", (0.0, 0.0)), ("B", (-20.0, -25.0)), ("E", (0.0, -50.0))]
 
@@ -72,7 +73,7 @@ def test_same_type_preferred_over_nearer_other_type():
 
 
 def test_pixel_graphs_are_refused():
-    with pytest.raises(ValueError, match="mm"):
+    with pytest.raises(ShapeAnalysisError, match="mm"):
         score(graph(C_SHAPE, units="px"), graph(C_SHAPE))
 
 

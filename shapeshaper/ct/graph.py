@@ -12,6 +12,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from shapeshaper.errors import ShapeAnalysisError
+
 __all__ = [
     "CP_TYPES",
     "STABLE_TYPES",
@@ -63,9 +65,9 @@ class CriticalPoint:
 
     def __post_init__(self) -> None:
         if self.type not in CP_TYPES:
-            raise ValueError(f"unknown critical point type {self.type!r} (valid: {', '.join(CP_TYPES)})")
+            raise ShapeAnalysisError(f"unknown critical point type {self.type!r} (valid: {', '.join(CP_TYPES)})")
         if self.orientation is not None and self.orientation not in ORIENTATIONS:
-            raise ValueError(f"unknown orientation {self.orientation!r} (valid: {', '.join(ORIENTATIONS)})")
+            raise ShapeAnalysisError(f"unknown orientation {self.orientation!r} (valid: {', '.join(ORIENTATIONS)})")
         pos = np.array(self.pos, dtype=float).reshape(2)
         pos.setflags(write=False)
         object.__setattr__(self, "pos", pos)
@@ -194,7 +196,7 @@ class ShapeGraph:
     def points_mm(self) -> np.ndarray:
         """``(n, 2)`` positions in mm (only for a graph in mm; convert a pixel one with :meth:`scaled`)."""
         if self.units != "mm":
-            raise ValueError(f"this graph is in {self.units!r}, not mm: convert it with .scaled(mm_per_unit, 'mm')")
+            raise ShapeAnalysisError(f"this graph is in {self.units!r}, not mm: convert it with .scaled(mm_per_unit, 'mm')")
         return self.positions
 
     def degree(self, i: int, *, pen: bool = False) -> int:

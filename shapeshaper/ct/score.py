@@ -14,6 +14,7 @@ import numpy as np
 
 from shapeshaper.config import D0_MM, REGION_MM
 from shapeshaper.ct.graph import ShapeGraph
+from shapeshaper.errors import ShapeAnalysisError
 
 __all__ = ["ScoreDetail", "score", "score_detail"]
 
@@ -41,7 +42,7 @@ class ScoreDetail:
 def _points(g: ShapeGraph | Sequence, name: str) -> tuple[list[str], np.ndarray]:
     if isinstance(g, ShapeGraph):
         if g.units != "mm":
-            raise ValueError(f"score: the {name} is in {g.units!r}; both shapes must be in mm (use .scaled())")
+            raise ShapeAnalysisError(f"score: the {name} is in {g.units!r}; both shapes must be in mm (use .scaled())")
         return list(g.types), g.positions
     types = [t for t, _ in g]
     pos = np.array([p for _, p in g], dtype=float).reshape(-1, 2)
