@@ -21,13 +21,13 @@ import numpy as np
 
 
 def _timing(repeat: int = 7, number: int = 50) -> dict:
-    from shapeshaper.ct import analyze
-    from shapeshaper.ct import analysis as A
+    from shapeshaper.ct import analyze, shape_size
     from shapeshaper.ct.params import DEFAULT_PARAMS
+    from shapeshaper.ct.stroke import resample_stroke
 
     t = np.linspace(0.5 * math.pi, 3.5 * math.pi, 7500)  # two arches and a cusp, 7500 samples
     s = np.c_[10 * (t - np.sin(t)), 10 * (1 - np.cos(t))]
-    L = A.shape_size([s])
+    size = shape_size([s])
 
     def best(fn) -> float:
         # CPU time of this process, best of several runs (the machine is shared: wall time is noisier)
@@ -40,7 +40,7 @@ def _timing(repeat: int = 7, number: int = 50) -> dict:
         return 1e3 * min(runs)
 
     total = best(lambda: analyze([s]))
-    resample = best(lambda: A._resample(0, s, L, DEFAULT_PARAMS))
+    resample = best(lambda: resample_stroke(0, s, size, DEFAULT_PARAMS))
     short = s[::25]  # the same path decimated to 300 samples: the cost hardly depends on the length
     total_300 = best(lambda: analyze([short]))
     return {
@@ -61,7 +61,7 @@ def main() -> int:
     ap.add_argument("--failures", action="store_true", help="list the drawings with any mismatch")
     a = ap.parse_args()
 
-    from shapeshaper.ct.bench import DEFAULT_N_PER, corpus_benchmark
+    from shapeshaper.ct.corpus.bench import DEFAULT_N_PER, corpus_benchmark
 
     t0 = time.perf_counter()
     r = corpus_benchmark(n_per=a.n_per or DEFAULT_N_PER, seed=a.seed, details=a.failures)

@@ -6,8 +6,8 @@ import json
 
 import pytest
 
-from shapeshaper.ct.bench import corpus_benchmark, match_item
-from shapeshaper.ct.corpus import generate_corpus
+from shapeshaper.ct.corpus.bench import corpus_benchmark, match_item
+from shapeshaper.ct.corpus.generate import generate_corpus
 from shapeshaper.ct.graph import CP_TYPES, CriticalPoint, ShapeGraph
 
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from shapeshaper.ct.corpus import CONDITIONS, FAMILIES, generate_corpus
-from shapeshaper.ct.corpus_hershey import GLYPH_AVPS, glyph_strokes
+from shapeshaper.ct.corpus.hershey import GLYPH_AVPS, glyph_strokes
 
 
 @pytest.fixture(scope="module")

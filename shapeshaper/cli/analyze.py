@@ -15,7 +15,7 @@ __all__ = ["register", "run_analyze"]
 def run_analyze(file: Path, *, as_json: bool = False, png: Path | None = None) -> str:
     """Analyse a trace file; return what the command prints (and write the picture)."""
     from shapeshaper.ct import analyze
-    from shapeshaper.ct.plot import save_avp_png
+    from shapeshaper.inspect.avp_plot import save_avp_png
     from shapeshaper.shapes.trace_io import load_trace
 
     trace = load_trace(file)

@@ -149,7 +149,7 @@ def demonstration_png(demo, obs, path=None, *, frame: int | None = None) -> np.n
     """The analysed demonstration (Fig. 5): both eyes' view (frame ``frame``, default the last)
     with the pen-down track and the eye's AVP; each eye's trace and AVP graph; the CMG's trace
     and graph on the paper (mm), with the three AVPs' types."""
-    from shapeshaper.ct.plot import render_avp
+    from shapeshaper.inspect.avp_plot import render_avp
 
     i = demo.n_frames - 1 if frame is None else int(frame)
     eyes = [_eye_panel(demo.frames_left[i], obs.track_left, obs.pen_down, obs.avp_left),

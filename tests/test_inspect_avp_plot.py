@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from shapeshaper.ct import analyze
-from shapeshaper.ct.plot import render_avp, save_avp_png
+from shapeshaper.inspect.avp_plot import render_avp, save_avp_png
 
 
 def _shape():

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from shapeshaper.ct.corpus import CONDITIONS, CorpusItem, make_item
+from shapeshaper.ct.corpus.drawing import CONDITIONS, CorpusItem, make_item
 
 __all__ = ["GLYPH_AVPS", "HERSHEY_FONT", "glyph_strokes", "hershey_items"]
 

@@ -7,24 +7,22 @@ nodes at their places, drawn edges solid, pen-up edges dashed). ``*`` marks the 
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
+from shapeshaper.atomic import write_bytes
 from shapeshaper.ct.graph import ShapeGraph
+from shapeshaper.ct.palette import cp_colour_bgr
 
 __all__ = ["render_avp", "save_avp_png"]
 
-_COLORS = {  # BGR
-    "E": (40, 40, 200), "B": (200, 90, 20), "W": (160, 40, 160), "D": (0, 140, 140), "X": (0, 130, 0),
-    "C": (0, 100, 230), "T": (130, 70, 0), "S": (90, 0, 90), "Co": (0, 160, 90), "P": (30, 30, 120),
-    "A": (120, 120, 0),
-}
-
 
 def render_avp(strokes, graph: ShapeGraph, *, y_up: bool | None = None, panel_px: int = 420) -> np.ndarray:
-    """An RGB image (H, W, 3) of the trace and its AVP side by side."""
+    """An RGB image ``(panel_px, 2 panel_px, 3)`` uint8 of the trace and its AVP side by side.
+
+    ``strokes`` and the graph's positions are in the same units (any); ``y_up`` (default: the
+    graph's) says whether the second coordinate grows upwards."""
     import cv2
 
     y_up = graph.y_up if y_up is None else y_up
@@ -61,7 +59,7 @@ def render_avp(strokes, graph: ShapeGraph, *, y_up: bool | None = None, panel_px
             cv2.line(img, tuple(int(v) for v in a), tuple(int(v) for v in b), (90, 90, 90), 2, aa, sh)
     font = cv2.FONT_HERSHEY_SIMPLEX
     for i, (cp, p) in enumerate(zip(graph.points, pos)):
-        col = _COLORS.get(cp.type, (0, 0, 0))
+        col = cp_colour_bgr(cp.type)  # drawn in BGR, returned as RGB
         for off in (np.array([0, 0], np.int32), right):
             q = p + off
             cv2.circle(img, tuple(int(v) for v in q), 5 * 4, col, 2, aa, sh)
@@ -79,26 +77,11 @@ def render_avp(strokes, graph: ShapeGraph, *, y_up: bool | None = None, panel_px
 
 
 def save_avp_png(path: str | os.PathLike, strokes, graph: ShapeGraph, **kw) -> Path:
-    """Write :func:`render_avp` as a PNG, atomically."""
+    """Write :func:`render_avp` as a PNG at ``path``, atomically; returns the path written."""
     import cv2
 
     rgb = render_avp(strokes, graph, **kw)
     ok, buf = cv2.imencode(".png", rgb[:, :, ::-1])
     if not ok:  # pragma: no cover
         raise OSError("PNG encoding failed")
-    p = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent if str(p.parent) else ".")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(buf.tobytes())
-        _umask = os.umask(0)
-        os.umask(_umask)
-        os.chmod(tmp, 0o666 & ~_umask)  # mkstemp makes it private; a saved file is an ordinary file
-        os.replace(tmp, p)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
-    return p
+    return write_bytes(path, buf.tobytes())

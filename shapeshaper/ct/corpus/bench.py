@@ -13,7 +13,8 @@ from collections import Counter
 import numpy as np
 
 from shapeshaper.ct.analysis import analyze
-from shapeshaper.ct.corpus import CorpusItem, generate_corpus
+from shapeshaper.ct.corpus.drawing import CorpusItem
+from shapeshaper.ct.corpus.generate import generate_corpus
 from shapeshaper.ct.graph import CP_TYPES, ShapeGraph
 from shapeshaper.ct.params import CTParams
 
