@@ -109,7 +109,7 @@ def score(
        0), ``Psi = exp(-d^2/d0^2)``, ``d0 = 5 mm``, ``p`` matched pairs, ``q = m - p`` unmatched
        candidate CPs.
 
-    The fix of the printed formula: as printed (``- q/p`` only) a candidate that reproduces only
+    The correction of the printed formula: as printed (``- q/p`` only) a candidate that reproduces only
     some of the template's CPs, exactly, scores 1 — drawing half of a shape would end learning.
     Here the ``r = n - p`` template CPs that no candidate CP matched count as unmatched too, so
     ``S = 1`` exactly when every CP of each shape has a partner of the same type at the same place

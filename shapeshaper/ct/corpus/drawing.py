@@ -136,8 +136,8 @@ def make_item(
     lo, hi = allp.min(axis=0), allp.max(axis=0)
     diag0 = float(np.hypot(*(hi - lo)))
     if size_mm is None:
-        # an absolute tremor of 0.2 mm is drawn on shapes of 40 mm and more (the case is
-        # 50 mm); tremor relative to the size is the tremor_scaled condition
+        # an absolute tremor of 0.2 mm is drawn on shapes of 40 mm and more; tremor relative to
+        # the size is the tremor_scaled condition
         size_mm = rng.uniform(40, 110) if condition == "camera" else rng.uniform(40 if condition == "tremor" else 20, 150)
     k = size_mm / diag0
     centre0 = 0.5 * (lo + hi)
