@@ -1,7 +1,9 @@
 """Catastrophe-theory shape analysis: critical points, the AVP/AMP graph and the score (Eq. 7).
 
-Pure numpy; imports nothing of shapeshaper but :mod:`shapeshaper.config`. It perceives the
-teacher's shape (AVP) and the robot's own predicted path (AMP) alike.
+Pure numpy; imports nothing of shapeshaper but :mod:`shapeshaper.config` and :mod:`shapeshaper.errors`.
+It perceives the teacher's shape (AVP) and the robot's own predicted path (AMP) alike.
+:func:`analyze` strings the steps together (see :mod:`shapeshaper.ct.analysis`); the labelled test
+corpus and its benchmark are the subpackage :mod:`shapeshaper.ct.corpus`.
 """
 
 from __future__ import annotations
