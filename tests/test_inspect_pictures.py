@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 
 from shapeshaper import config
-from shapeshaper.errors import UserError
+from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.inspect import pictures as P
-from shapeshaper.inspect.recording import MentalSnapshot
+from shapeshaper.learning.replay import MentalSnapshot
 
 
 @pytest.fixture(scope="module")
@@ -105,7 +105,7 @@ def test_mental_montage_grid_and_score_colours(sims, tmp_path):
         assert _has(score_box, (0, 140, 0), tol=10) == good, (n, s.score)
         assert _has(score_box, (200, 40, 40), tol=10) == (not good), (n, s.score)
     assert (tmp_path / "m.png").stat().st_size > 5000
-    with pytest.raises(UserError, match="no mental simulation"):
+    with pytest.raises(InvalidArgumentError, match="no mental simulation"):
         P.mental_montage_png([], plane)
 
 
@@ -121,7 +121,7 @@ def test_joints_and_gains_png_draws_each_joint_and_tbg(sims, tmp_path):
     gains = img[30 + 230 + 330: 30 + 230 + 330 + 250 - 40]
     for k in range(s.tbg_gain.shape[1]):
         assert _has(gains, P.PALETTE[k], tol=25, min_px=20), k
-    with pytest.raises(UserError, match="joint trajectory"):
+    with pytest.raises(InvalidArgumentError, match="joint trajectory"):
         P.joints_and_gains_png(MentalSnapshot("x", None, s.p_virtual_world, s.p_tip_world))
 
 

@@ -21,13 +21,11 @@ from rerun.chunk import RrdReader  # noqa: E402
 
 from shapeshaper.inspect import (  # noqa: E402
     ENTITIES,
-    MentalTap,
-    explore_stroke,
-    learned_simulations,
     geom_entity,
     open_recording,
     record_lesson,
 )
+from shapeshaper.learning.replay import SimulationLog, explore_stroke, learned_simulations  # noqa: E402
 
 RERUN = shutil.which("rerun")
 
@@ -69,7 +67,7 @@ def _column(entity: dict, name: str) -> list:
 @pytest.fixture(scope="module")
 def lesson(tmp_path_factory):
     """A small real lesson, recorded live: babbling, the teacher's 'bump-up', learning from
-    scratch (mental simulations through a tap), two drawing attempts (shadow ink), the summary."""
+    scratch (mental simulations through a SimulationLog), two drawing attempts (shadow ink), the summary."""
     from shapeshaper.learning import LearnConfig, learn_drawing
     from shapeshaper.lesson.calibrate import BabbleConfig, babble
     from shapeshaper.lesson.draw import draw_once
@@ -95,7 +93,8 @@ def lesson(tmp_path_factory):
         drawing = learn_drawing(body, room.joint_readings(), obs.cmg, memory=None, cfg=LearnConfig())
         from shapeshaper.learning.rehearsal import stroke_goals
 
-        res, tap = explore_stroke(body, drawing.strokes[0].q[0], stroke_goals(obs.cmg)[0], tap=MentalTap(rec, keep=8))
+        res, tap = explore_stroke(body, drawing.strokes[0].q[0], stroke_goals(obs.cmg)[0],
+                                  log=SimulationLog(rec.log_explored, keep=8))
         snaps = learned_simulations(drawing, obs.cmg, body)
         n_explored = rec.mental_index
         for s in snaps:
@@ -260,7 +259,7 @@ def test_learned_simulation_replay_is_exact(lesson):
         assert snap.score == pytest.approx(sl.score)
 
 
-def test_mental_tap_keeps_a_spread_and_the_best(lesson):
+def test_simulation_log_keeps_a_spread_and_the_best(lesson):
     tap, res = lesson["tap"], lesson["search"]
     snaps = tap.snapshots
     assert 2 <= len(snaps) <= 8

@@ -19,6 +19,9 @@ import cv2
 import numpy as np
 
 from shapeshaper import config
+from shapeshaper.ct.palette import cp_colour_rgb
+from shapeshaper.errors import InvalidArgumentError
+from shapeshaper.learning.replay import learned_simulations
 
 __all__ = [
     "demonstration_png",
@@ -38,9 +41,6 @@ PALETTE = [  # RGB, one per joint / TBG (10 distinguishable colours)
     (31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 103, 189),
     (140, 86, 75), (227, 119, 194), (127, 127, 127), (188, 189, 34), (23, 190, 207),
 ]
-_CP_RGB = {"E": (200, 40, 40), "B": (20, 90, 200), "W": (160, 40, 160), "D": (140, 140, 0), "X": (0, 130, 0),
-           "C": (230, 100, 0), "T": (0, 70, 130), "S": (90, 0, 90), "Co": (90, 160, 0), "P": (120, 30, 30),
-           "A": (0, 120, 120)}
 DEMO_RGB = (40, 200, 40)
 """Colour of the demonstration under the ink (:func:`ink_over_demo_png`), blended with ``DEMO_ALPHA``."""
 DEMO_ALPHA = 0.7
@@ -51,12 +51,11 @@ _TARGET_RGB = (0, 90, 255)
 def save_png(path, rgb: np.ndarray) -> Path:
     """Write an RGB image as a PNG, atomically (temp file + replace), with the usual file mode."""
     from shapeshaper.atomic import write_bytes
-    from shapeshaper.errors import UserError
 
     p = Path(path)
     ok, buf = cv2.imencode(".png", np.ascontiguousarray(rgb[:, :, ::-1]))
     if not ok:  # pragma: no cover
-        raise UserError(f"could not encode {p} as PNG")
+        raise InvalidArgumentError(f"could not encode {p} as PNG")
     write_bytes(p, buf.tobytes())
     return p
 
@@ -135,7 +134,7 @@ def _eye_panel(frame: np.ndarray, track, pen_down: np.ndarray, avp, size=(640, 4
         _polyline(img, to(track.uv[a:b]), (255, 40, 40), 2)
     for cp in avp.points:
         p = to(cp.pos)[0]
-        col = _CP_RGB.get(cp.type, (0, 0, 0))
+        col = cp_colour_rgb(cp.type)
         cv2.circle(img, tuple(np.round(p).astype(int)), 8, (255, 255, 255), 4, AA)
         cv2.circle(img, tuple(np.round(p).astype(int)), 8, col, 2, AA)
         _text(img, f"{cp.type}", p + (10, -9), 0.6, (255, 255, 255), 4)
@@ -221,14 +220,12 @@ def mental_montage_png(snapshots, plane, path=None, *, cols: int = 4, panel_px: 
     predicted tip path (solid) and the score (green when it reaches S_TG).
 
     Args:
-        snapshots: :class:`~shapeshaper.inspect.recording.MentalSnapshot` s, in order.
+        snapshots: :class:`~shapeshaper.learning.MentalSnapshot` s, in order.
         plane: the perceived paper plane (``cmg.plane``).
     """
     snaps = list(snapshots)
     if not snaps:
-        from shapeshaper.errors import UserError
-
-        raise UserError("no mental simulation to show")
+        raise InvalidArgumentError("no mental simulation to show")
     cols = max(1, min(int(cols), len(snaps)))
     rows = int(np.ceil(len(snaps) / cols))
     gap = 6
@@ -305,12 +302,10 @@ def joints_and_gains_png(snapshot, path=None, *, width: int = 1200, time_label: 
                          ) -> np.ndarray:
     """Figs. 10 and 16: the predicted tip along x, y, z (mm; the virtual trajectory dashed), the
     10 joint angles (deg; J0-J2 trunk, J3-J9 left arm) and the TBG gains over mental time, of one
-    mental simulation (a :class:`~shapeshaper.inspect.recording.MentalSnapshot` with ``t``,
+    mental simulation (a :class:`~shapeshaper.learning.MentalSnapshot` with ``t``,
     ``q``, ``tbg_gain``)."""
-    from shapeshaper.errors import UserError
-
     if snapshot.t is None or snapshot.q is None:
-        raise UserError("this mental simulation kept no joint trajectory to plot")
+        raise InvalidArgumentError("this mental simulation kept no joint trajectory to plot")
     t = np.asarray(snapshot.t, float)
     step = max(1, len(t) // 2000)
     t = t[::step]
@@ -391,7 +386,7 @@ def ink_over_demo_png(ink, demo, data=None, path=None, *, cmg=None, margin_mm: f
         cps = ink.paper_mm_to_texel(ink.world_to_paper_mm(data, cmg.positions_world))
         for i, (cp, p) in enumerate(zip(cmg.critical_points, cps)):
             q = ((p - (c0, r0)) + 0.5) * zoom - 0.5
-            col = _CP_RGB.get(cp.type, (0, 0, 0))
+            col = cp_colour_rgb(cp.type)
             cv2.circle(img, tuple(np.round(q).astype(int)), 8, col, 2, AA)
             _text(img, f"{i}:{cp.type}", q + (10, -8), 0.5, col)
     bar = 10.0 / ink.mm_per_texel[0] * zoom
@@ -412,9 +407,7 @@ def lesson_pictures(summary, out, *, snapshots=None, body=None) -> dict:
     simulation of the stroke with the most TBGs) and, if it drew, ``ink_over_demo.png``. Returns name -> path.
 
     ``snapshots``: the mental simulations to show (default: each stroke's learned one, replayed
-    by :func:`~shapeshaper.inspect.recording.learned_simulations`)."""
-    from shapeshaper.inspect.recording import learned_simulations
-
+    by :func:`~shapeshaper.learning.learned_simulations`)."""
     out = Path(out)
     paths = {}
     demo, obs = getattr(summary, "demonstration", None), summary.observation

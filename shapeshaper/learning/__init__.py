@@ -20,6 +20,7 @@ from shapeshaper.learning.compose import (
 from shapeshaper.learning.encoding import DEFAULT_BOX, GENE_NAMES, GENE_SIZE, KYY, ParamBox, to_shaping_params
 from shapeshaper.learning.memory import MEMORY_FILE, MEMORY_VERSION, LongTermMemory, MemoryEntry, Recall
 from shapeshaper.learning.rehearsal import Rehearsal, StrokeGoal, amp_of_path, score_graphs, stroke_goals
+from shapeshaper.learning.replay import MentalSnapshot, SimulationLog, explore_stroke, learned_simulations
 from shapeshaper.learning.search import SearchConfig, SearchLevel, SearchResult, multires_search
 from shapeshaper.learning.vias import ViaConfig, ViaPoints, find_via_points
 from shapeshaper.learning.words import even_gap_mm, group_characters, next_offset_mm
@@ -49,6 +50,10 @@ __all__ = [
     "amp_of_path",
     "score_graphs",
     "stroke_goals",
+    "MentalSnapshot",
+    "SimulationLog",
+    "explore_stroke",
+    "learned_simulations",
     "SearchConfig",
     "SearchLevel",
     "SearchResult",

@@ -77,6 +77,16 @@ class ParamBox:
         """(n_targets, 4) the centre of the box (equal stiffness: straight segments)."""
         return np.tile(0.5 * (self.lo + self.hi), (n_targets, 1))
 
+    def search_bounds(self, n_targets: int, *, first_target: int = 0) -> tuple[np.ndarray, np.ndarray]:
+        """(lo, hi), each (n_targets, 4): the box of the genes of ``n_targets`` consecutive targets
+        from target ``first_target`` of a stroke (0: its first target, whose lead is unused and
+        held at 0)."""
+        lo = np.tile(self.lo, (n_targets, 1))
+        hi = np.tile(self.hi, (n_targets, 1))
+        if first_target == 0:
+            lo[0, 2] = hi[0, 2] = 0.0
+        return lo, hi
+
 
 DEFAULT_BOX = ParamBox()
 

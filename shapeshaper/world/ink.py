@@ -228,6 +228,17 @@ class Ink:
     def n_points(self) -> int:
         return sum(len(s) for s in self.all_strokes())
 
+    @property
+    def n_drawing(self) -> int:
+        """Points of the stroke being drawn (0 when the brush is not drawing one)."""
+        return len(self._cur) if self._cur else 0
+
+    def drawing_stroke(self, n_points: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """The first ``n_points`` (None: all) points of the stroke being drawn: paper mm (N, 2)
+        and world contact points (N, 3), m; empty arrays when no stroke is being drawn."""
+        a = np.asarray(self._cur[:n_points] if self._cur else np.zeros((0, 7)), float).reshape(-1, 7)
+        return a[:, 0:2], a[:, 4:7]
+
     # -- frames ---------------------------------------------------------------------------------
     def world_to_paper_mm(self, data: mujoco.MjData, p_world: np.ndarray) -> np.ndarray:
         """Paper coordinates (mm) of world points (3,) or (N, 3), m, with the sheet where it is now."""
