@@ -88,7 +88,7 @@ class LessonRecording(ExecutionLog):
                                                                     colors=[(230, 0, 200)]))
             for eye in EYE_NAMES:
                 self._log(f"world/eyes/{eye}/calibration", rr.Points2D(rerun_px(uv[eye][: k + 1]), radii=1.5,
-                                                                       colors=[(230, 0, 200)]))
+                                                                            colors=[(230, 0, 200)]))
         cal = result.calibration
         doc = {"points": int(cal.n_points), "tried": int(result.n_tried), "seconds": round(float(result.seconds), 3),
                "reprojection_rms_px": [round(float(v), 4) for v in cal.reprojection_rms_px],
@@ -115,8 +115,9 @@ class LessonRecording(ExecutionLog):
                     self._log(f"world/eyes/{eye}/pen", rr.Clear(recursive=False))
                 else:
                     col = (255, 60, 60) if down[i] else (255, 220, 0)
-                    self._log(f"world/eyes/{eye}/pen", rr.Points2D(rerun_px([tr.u[i], tr.v[i]]), radii=3.0, colors=[col],
-                                                                   labels=["pen down" if down[i] else "pen up"]))
+                    self._log(f"world/eyes/{eye}/pen", rr.Points2D(
+                        rerun_px([tr.u[i], tr.v[i]]), radii=3.0, colors=[col],
+                        labels=["pen down" if down[i] else "pen up"]))
             if self._pen_body is not None:  # the teacher's pen as the scene had it (its mocap body)
                 self._log(f"world/bodies/{self._pen_body[1]}", rr.Transform3D(
                     translation=demo.p_pen_world_true[i], quaternion=self._pen_body[2]))
@@ -131,7 +132,8 @@ class LessonRecording(ExecutionLog):
         avps = {"left_eye": obs.avp_left, "right_eye": obs.avp_right}
         for eye in EYE_NAMES:
             self._log(f"world/eyes/{eye}/strokes", rr.LineStrips2D([rerun_px(s) for s in strokes[eye]],
-                                                                   colors=[(255, 60, 60)], radii=0.8), static=True)
+                                                                        colors=[(255, 60, 60)], radii=0.8),
+                      static=True)
             g = avps[eye]
             if len(g):
                 self._log(f"world/eyes/{eye}/avp", self._cp_points2d(g), static=True)
