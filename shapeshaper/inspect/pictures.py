@@ -1,7 +1,7 @@
 """Pictures of a lesson (PNG, OpenCV drawing; no display, no plotting library).
 
 - :func:`demonstration_png`: the analysed demonstration - both eyes' last frames with the tracked
-  pen, each eye's AVP (:func:`shapeshaper.ct.plot.render_avp`) and the CMG on the paper (Fig. 5).
+  pen, each eye's AVP (:func:`shapeshaper.inspect.avp_plot.render_avp`) and the CMG on the paper (Fig. 5).
 - :func:`mental_montage_png`: a grid of mental simulations - CMG critical points (start green,
   targets blue), virtual trajectory, predicted tip path, score (Figs. 13, 15).
 - :func:`joints_and_gains_png`: the tip along x, y, z, the joint angles and the TBG gains over
