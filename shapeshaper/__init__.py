@@ -34,7 +34,7 @@ _LAZY = {
     "score": ("shapeshaper.ct", "score"),
     "calibrate": ("shapeshaper.lesson.calibrate", "calibrate"),
     "observe": ("shapeshaper.lesson.observe", "observe"),
-    "record_demonstration": ("shapeshaper.lesson.observe", "record_demonstration"),
+    "record_demonstration": ("shapeshaper.lesson.demonstration", "record_demonstration"),
     "teach": ("shapeshaper.lesson.teach", "teach"),
     "drawing_env": ("shapeshaper.env", "drawing_env"),
 }

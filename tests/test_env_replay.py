@@ -6,8 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from shapeshaper.env import drawing_env, ink_score, replay
+from shapeshaper.env import drawing_env, replay
 from shapeshaper.errors import UserError
+from shapeshaper.lesson.draw import ink_score
 from shapeshaper.metrics import resample_polyline
 from shapeshaper.world import Ink, reach
 from shapeshaper.world.execute import execute, sample_period

@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 
 from shapeshaper.ct import CP_TYPES
-from shapeshaper.env import EnvConfig, InkProgress, drawing_env, ink_score
+from shapeshaper.env import EnvConfig, InkProgress, drawing_env
 from shapeshaper.errors import UserError
+from shapeshaper.lesson.draw import ink_score
 from shapeshaper.metrics import coverage, distances_to_polylines
 
 

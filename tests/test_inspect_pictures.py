@@ -21,7 +21,8 @@ from shapeshaper.inspect.recording import MentalSnapshot
 def seen():
     """The teacher's 'bump-up', watched with a small babbled calibration."""
     from shapeshaper.lesson.calibrate import BabbleConfig, babble
-    from shapeshaper.lesson.observe import observe, record_demonstration
+    from shapeshaper.lesson.demonstration import record_demonstration
+    from shapeshaper.lesson.observe import observe
     from shapeshaper.shapes import get_shape
     from shapeshaper.world.room import DrawingRoom
 

@@ -73,7 +73,8 @@ def lesson(tmp_path_factory):
     from shapeshaper.learning import LearnConfig, learn_drawing
     from shapeshaper.lesson.calibrate import BabbleConfig, babble
     from shapeshaper.lesson.draw import draw_once
-    from shapeshaper.lesson.observe import observe, record_demonstration
+    from shapeshaper.lesson.demonstration import record_demonstration
+    from shapeshaper.lesson.observe import observe
     from shapeshaper.motor import BodyModel
     from shapeshaper.shapes import get_shape
     from shapeshaper.world.room import DrawingRoom

@@ -6,9 +6,9 @@ import pytest
 
 from shapeshaper import config, load_model
 from shapeshaper.ct import analyze
+from shapeshaper.goal import MotorGoal, MotorGoalPoint, PaperPlane
 from shapeshaper.learning import LearnConfig, LongTermMemory, learn_drawing, stroke_goals
 from shapeshaper.learning.words import even_gap_mm, gaps_mm, group_characters, next_offset_mm
-from shapeshaper.lesson.observe import MotorGoal, MotorGoalPoint, PaperPlane
 from shapeshaper.motor import BodyModel
 from shapeshaper.shapes import get_shape
 

@@ -94,7 +94,7 @@ def test_bad_fidelity_numbers_are_refused(bad):
 def test_a_single_stroke_is_learned_against_the_cmg_the_eyes_agreed_on():
     """When the CMG (the eyes' agreed AVP) differs from the analysis of the reconstructed stroke
     alone, the stroke's goal is the CMG's points, indexed along the stroke in order."""
-    from shapeshaper.lesson.observe import MotorGoal, MotorGoalPoint
+    from shapeshaper.goal import MotorGoal, MotorGoalPoint
 
     cmg = goal_of("bump-up")
     s = cmg.strokes_world[0]
@@ -109,7 +109,7 @@ def test_a_single_stroke_is_learned_against_the_cmg_the_eyes_agreed_on():
 
 
 def test_a_multi_stroke_goal_keeps_each_strokes_own_analysis():
-    from shapeshaper.lesson.observe import MotorGoal
+    from shapeshaper.goal import MotorGoal
 
     cmg = goal_of("cross")
     odd = MotorGoal(cmg.critical_points[:2] + cmg.critical_points[3:], cmg.strokes_world, cmg.plane)

@@ -67,17 +67,17 @@ def test_failed_write_leaves_previous_memory_intact(tmp_path, monkeypatch):
     before = (tmp_path / MEMORY_FILE).read_bytes()
 
     def half_write(path, obj):  # write half of the file to the temporary file, then crash
-        from shapeshaper.lesson import home
+        from shapeshaper import atomic
 
         text = json.dumps(obj)
-        real = home.os.replace
-        monkeypatch.setattr(home.os, "replace", lambda *a: (_ for _ in ()).throw(OSError(5, "crash")))
+        real = atomic.os.replace
+        monkeypatch.setattr(atomic.os, "replace", lambda *a: (_ for _ in ()).throw(OSError(5, "crash")))
         try:
-            home.atomic_write_text(path, text[: len(text) // 2])
+            atomic.write_text(path, text[: len(text) // 2])
         finally:
-            monkeypatch.setattr(home.os, "replace", real)
+            monkeypatch.setattr(atomic.os, "replace", real)
 
-    monkeypatch.setattr(memmod, "atomic_write_json", half_write)
+    monkeypatch.setattr(memmod, "write_json", half_write)
     other = _graph([("E", (0, 0), None), ("E", (30, 20), None)])
     with pytest.raises(UserError):
         m.learn(other, GENES[:1], 0.99)

@@ -9,10 +9,10 @@ import pytest
 from shapeshaper import config
 from shapeshaper.ct import CriticalPoint, ShapeGraph
 from shapeshaper.errors import UserError
+from shapeshaper.goal import PaperPlane
 from shapeshaper.learning import LearnConfig, ViaConfig, ViaPoints, find_via_points, learn_drawing, stroke_goals
 from shapeshaper.learning.encoding import DEFAULT_BOX
 from shapeshaper.learning.rehearsal import StrokeGoal
-from shapeshaper.lesson.observe import PaperPlane
 
 from test_learning_compose import FAST, body_q, goal_of  # noqa: F401  (fixture)
 

@@ -1,7 +1,8 @@
-"""Seeing one's own drawing (:mod:`shapeshaper.lesson.draw`): the strokes the eyes find on the
-paper are put in the order of the robot's plan, and pieces of one planned stroke are joined where
-the eyes see ink all along the plan between them (a stroke running inside another's line); a
-drawing that fell short is diagnosed from what the eyes see against the plan."""
+"""Seeing one's own drawing (:mod:`shapeshaper.lesson.seen_vs_plan`, :mod:`shapeshaper.lesson.draw`):
+the strokes the eyes find on the paper are put in the order of the robot's plan, and pieces of one
+planned stroke are joined where the eyes see ink all along the plan between them (a stroke running
+inside another's line); a drawing that fell short is diagnosed from what the eyes see against the
+plan."""
 
 from types import SimpleNamespace
 
@@ -9,7 +10,7 @@ import numpy as np
 
 import shapeshaper.lesson.draw as draw_mod
 from shapeshaper import config
-from shapeshaper.lesson.draw import _diagnose, _order_like_plan, _split_by_plan
+from shapeshaper.lesson.seen_vs_plan import diagnose, order_like_plan, split_by_plan
 
 Y = 0.32
 
@@ -44,7 +45,7 @@ def test_pieces_of_a_stroke_inside_another_line_are_joined():
     prog = _program(LINE, ARC)
     # the eyes see the line's two ends apart; the fused stretch went to the arc's skeleton
     seen = [ARC, LINE[X <= 10.0], LINE[X >= 25.0]]
-    out = _order_like_plan(seen, prog)
+    out = order_like_plan(seen, prog)
     assert len(out) == 2
     assert abs(_length_mm(out[0]) - 40.0) < 2.0  # the line, whole, first (the plan's order)
     assert np.allclose(out[0][0], LINE[0]) and np.allclose(out[0][-1], LINE[-1])
@@ -55,9 +56,9 @@ def test_pieces_with_no_ink_between_them_stay_apart():
     prog = _program(LINE, ARC)
     far_arc = ARC + [0.0, 0.0, 0.010]  # 10 mm away: nothing seen between the line's pieces
     seen = [LINE[X <= 10.0], LINE[X >= 25.0], far_arc]
-    out = _order_like_plan(seen, _program(LINE, far_arc))
+    out = order_like_plan(seen, _program(LINE, far_arc))
     assert len(out) == 3 and np.allclose(out[0], LINE[X <= 10.0]) and np.allclose(out[1], LINE[X >= 25.0])
-    assert len(_order_like_plan(seen, prog)) == 3
+    assert len(order_like_plan(seen, prog)) == 3
 
 
 def _slow_dwell_program(stroke_world, n_dwell=400):
@@ -68,8 +69,8 @@ def _slow_dwell_program(stroke_world, n_dwell=400):
 def test_a_break_in_the_seen_ink_asks_for_a_deeper_press():
     program = _program(LINE)
     seen = [LINE[X <= 15.0], LINE[X >= 22.0]]  # 7 mm of 40 with no ink
-    assert _diagnose(program, seen) == "press"
-    assert _diagnose(program, []) == "press"
+    assert diagnose(program, seen) == "press"
+    assert diagnose(program, []) == "press"
 
 
 def test_ink_beside_the_plan_and_short_ends_ask_for_slower_drawing():
@@ -77,14 +78,14 @@ def test_ink_beside_the_plan_and_short_ends_ask_for_slower_drawing():
     # dwells at its end (hundreds of samples): no ink is missing, the ink strayed
     inner = (X >= 2.0) & (X <= 38.0)
     beside = _world(X[inner], np.full(inner.sum(), 2.5))
-    assert _diagnose(_slow_dwell_program(LINE), [beside]) == "slow"
+    assert diagnose(_slow_dwell_program(LINE), [beside]) == "slow"
 
 
 def test_a_missed_stroke_end_longer_than_the_skeleton_shortening_asks_for_a_deeper_press():
     program = _program(LINE)
     # 4 mm short of one end: 1.5 mm beyond the skeleton's shortening, under 5 % of 40 mm
-    assert _diagnose(program, [LINE[X <= 36.0]]) == "slow"
-    assert _diagnose(program, [LINE[X >= 6.0]]) == "press"  # 6 mm missed at the start: 3.5 mm beyond
+    assert diagnose(program, [LINE[X <= 36.0]]) == "slow"
+    assert diagnose(program, [LINE[X >= 6.0]]) == "press"  # 6 mm missed at the start: 3.5 mm beyond
 
 
 def test_a_seen_angle_of_two_planned_strokes_is_cut_at_its_corner():
@@ -93,20 +94,20 @@ def test_a_seen_angle_of_two_planned_strokes_is_cut_at_its_corner():
     up = _world(20.0 * t, 15.0 * t)
     down = _world(20.0 + 20.0 * t, 15.0 - 15.0 * t)
     seen = np.vstack([up, down[1:]])
-    pieces = _split_by_plan(seen, [p[:, [0, 2]] for p in (up, down)])
+    pieces = split_by_plan(seen, [p[:, [0, 2]] for p in (up, down)])
     assert len(pieces) == 2
     for piece, ref in zip(pieces, (up, down)):
         assert np.allclose(piece[[0, -1]][:, [0, 2]], ref[[0, -1]][:, [0, 2]], atol=0.0006)
-    ordered = _order_like_plan([seen], _program(up, down))
+    ordered = order_like_plan([seen], _program(up, down))
     assert [len(s) for s in ordered] == [len(p) for p in pieces]
 
 
 def test_a_seen_stroke_is_not_cut_where_it_crosses_or_runs_along_another():
     vertical = _world(np.full(81, 20.0), np.linspace(-20.0, 20.0, 81))
     planned = [LINE[:, [0, 2]], vertical[:, [0, 2]]]
-    assert len(_split_by_plan(LINE, planned)) == 1  # through the crossing at (20, 0)
+    assert len(split_by_plan(LINE, planned)) == 1  # through the crossing at (20, 0)
     # the arc runs within a line's width of the line over 10-25 mm: it stays the arc's
-    assert len(_split_by_plan(ARC, [LINE[:, [0, 2]], ARC[:, [0, 2]]])) == 1
+    assert len(split_by_plan(ARC, [LINE[:, [0, 2]], ARC[:, [0, 2]]])) == 1
 
 
 INK_RECORD = LINE + [0.0, 0.0, 0.0005]  # the contact record, 0.5 mm off the line the eyes see

@@ -7,7 +7,8 @@ import pytest
 
 from shapeshaper.ct import analyze
 from shapeshaper.lesson.calibrate import BabbleConfig, babble
-from shapeshaper.lesson.observe import observe, record_demonstration
+from shapeshaper.lesson.demonstration import record_demonstration
+from shapeshaper.lesson.observe import observe
 from shapeshaper.shapes import BUILTIN_NAMES, get_shape
 
 

@@ -11,7 +11,8 @@ import pytest
 
 from shapeshaper.errors import SimulationError, UserError
 from shapeshaper.lesson.calibrate import BabbleConfig, babble
-from shapeshaper.lesson.observe import MAX_BRIDGE_FRAMES, observe, record_demonstration
+from shapeshaper.lesson.demonstration import record_demonstration
+from shapeshaper.lesson.observe import MAX_BRIDGE_FRAMES, observe
 from shapeshaper.shapes import get_shape
 
 

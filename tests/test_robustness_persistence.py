@@ -17,7 +17,7 @@ import pytest
 
 from shapeshaper.learning.memory import LongTermMemory
 from shapeshaper.lesson.calibrate import BabbleConfig, calibration_fingerprint
-from shapeshaper.lesson.home import CALIBRATION_FILE
+from shapeshaper.home import CALIBRATION_FILE
 from shapeshaper.vision.calib_io import load_cached_calibration
 
 ENV = {**os.environ, "MUJOCO_GL": "egl", "PYTHONUNBUFFERED": "1"}

@@ -10,8 +10,6 @@ from shapeshaper.vision.dlt import dlt_from_pinhole, project
 from shapeshaper.vision.ink_view import (
     InkViewConfig,
     backproject_to_plane,
-    lift_pose,
-    look_pose,
     plane_homography,
     see_ink,
     skeleton_polylines,
@@ -20,6 +18,7 @@ from shapeshaper.vision.ink_view import (
 from shapeshaper.world import layout
 from shapeshaper.world.execute import execute
 from shapeshaper.world.ink import Ink
+from shapeshaper.world.poses import lift_pose, look_pose
 
 TOL_MM = 1.5
 

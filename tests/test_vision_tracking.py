@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from shapeshaper.errors import UserError
-from shapeshaper.vision.tracking import (GREEN_PEN, RED_MARKER, Track, locate, runs, segment, split_track, track)
+from shapeshaper.masks import runs
+from shapeshaper.vision.tracking import GREEN_PEN, RED_MARKER, Track, locate, segment, split_track, track
 
 GREEN = (13, 217, 31)  # rgb of the scene's pen marker, 0-255
 RED = (242, 13, 13)

@@ -29,8 +29,8 @@ def register(app: typer.Typer) -> None:
         spawn: bool = typer.Option(False, "--spawn", help="With --rrd: also open the rerun viewer (needs a display)."),
     ) -> None:
         """Babble the arm, track the brush's marker in both eyes, fit each eye's 11 DLT parameters."""
+        from shapeshaper.home import CALIBRATION_FILE, resolve_home
         from shapeshaper.lesson.calibrate import BabbleConfig, calibrate as run, calibration_fingerprint
-        from shapeshaper.lesson.home import CALIBRATION_FILE, resolve_home
         from shapeshaper.vision.calib_io import load_cached_calibration, save_calibration
 
         if seed < 0:

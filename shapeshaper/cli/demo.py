@@ -9,28 +9,7 @@ from typing import Optional
 
 import typer
 
-
-__all__ = ["register", "write_video", "demo_summary"]
-
-
-def write_video(path: Path, frames, fps: float) -> Path:
-    """Write RGB frames (N, H, W, 3) as an mp4 (mp4v) file; PNG frames if no codec is available."""
-    import cv2
-
-    h, w = frames.shape[1:3]
-    writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), float(fps), (w, h))
-    if not writer.isOpened():  # pragma: no cover - codec missing
-        folder = path.with_suffix("")
-        folder.mkdir(parents=True, exist_ok=True)
-        for i, f in enumerate(frames):
-            cv2.imwrite(str(folder / f"{i:04d}.png"), cv2.cvtColor(f, cv2.COLOR_RGB2BGR))
-        return folder
-    try:
-        for f in frames:
-            writer.write(cv2.cvtColor(f, cv2.COLOR_RGB2BGR))
-    finally:
-        writer.release()
-    return path
+__all__ = ["register", "demo_summary"]
 
 
 def _avp_json(graph) -> list[dict]:
@@ -73,9 +52,11 @@ def register(app: typer.Typer) -> None:
         spawn: bool = typer.Option(False, "--spawn", help="With --rrd: also open the rerun viewer (needs a display)."),
     ) -> None:
         """The teacher draws a shape; both eyes film it (30 fps); the robot extracts AVPs and the CMG."""
+        from shapeshaper.atomic import write_json
         from shapeshaper.lesson.calibrate import get_calibration
-        from shapeshaper.lesson.home import atomic_write_json
-        from shapeshaper.lesson.observe import observe, record_demonstration
+        from shapeshaper.lesson.demonstration import record_demonstration
+        from shapeshaper.lesson.observe import observe
+        from shapeshaper.media import write_video
         from shapeshaper.shapes import check_scale, choose_shape
         from shapeshaper.world.room import DrawingRoom
 
@@ -84,7 +65,7 @@ def register(app: typer.Typer) -> None:
         from shapeshaper.shapes.timing import demonstrate
 
         demonstrate(sh.trace)  # a demonstration too long to give is refused before any work
-        from shapeshaper.lesson.home import ensure_writable
+        from shapeshaper.home import ensure_writable
 
         ensure_writable(out, 4 << 20, what="output folder")  # before any work
         from shapeshaper.inspect import cli_recording
@@ -113,7 +94,7 @@ def register(app: typer.Typer) -> None:
                       "lost": obs.track_right.lost.tolist()},
             "pen_down": obs.pen_down.tolist(),
         }
-        atomic_write_json(out / "tracks.json", tracks)
+        write_json(out / "tracks.json", tracks)
         summary = demo_summary(dem, obs)
         summary["outputs"] = {"videos": videos, "tracks": str(out / "tracks.json")}
         from shapeshaper.inspect.pictures import demonstration_png
@@ -122,7 +103,7 @@ def register(app: typer.Typer) -> None:
         summary["outputs"]["picture"] = str(out / "demonstration.png")
         if recording is not None:
             summary["outputs"]["rrd"] = str(recording.path)
-        atomic_write_json(out / "demo.json", summary)
+        write_json(out / "demo.json", summary)
         if as_json:
             typer.echo(json.dumps(summary))
             return

@@ -30,8 +30,8 @@ def _kept_state(home_dir: Path) -> int | None:
 def _kept_message(home_dir: Path, before: int | None) -> str:
     """What an interrupted lesson leaves behind: the memory (loadable, written atomically) and the
     calibration cache."""
+    from shapeshaper.home import CALIBRATION_FILE
     from shapeshaper.learning.memory import MEMORY_FILE
-    from shapeshaper.lesson.home import CALIBRATION_FILE
 
     after = _kept_state(home_dir)
     if after is None:
@@ -66,7 +66,7 @@ def register(app: typer.Typer) -> None:
         given = [o for o in (shape, text, shape_file) if o is not None]
         if len(given) != 1:
             raise UserError("give exactly one of --shape, --text, --shape-file")
-        from shapeshaper.lesson.home import ensure_writable, resolve_home
+        from shapeshaper.home import ensure_writable, resolve_home
 
         if out is not None:  # before any work: a full or read-only output folder is a clear error now
             ensure_writable(out, OUT_RESERVE_BYTES, what="output folder")

@@ -14,7 +14,7 @@ import sys
 
 from shapeshaper.env.dm import DrawingEnv, drawing_env
 from shapeshaper.env.replay import ReplayResult, replay
-from shapeshaper.env.task import CONTROL_MODES, OBSERVATION_OPTIONS, DrawTask, EnvConfig, InkProgress, ink_score
+from shapeshaper.env.task import CONTROL_MODES, OBSERVATION_OPTIONS, DrawTask, EnvConfig, InkProgress
 
 __all__ = [
     "GYM_ID",
@@ -23,7 +23,6 @@ __all__ = [
     "DrawTask",
     "EnvConfig",
     "InkProgress",
-    "ink_score",
     "CONTROL_MODES",
     "OBSERVATION_OPTIONS",
     "replay",

@@ -4,7 +4,7 @@
 :class:`dm_control.mujoco.Physics` (``room.physics``, named access). One episode:
 
 1. **The lesson.** The teacher draws the shape in front of the robot's still eyes
-   (:func:`~shapeshaper.lesson.observe.record_demonstration`); the robot perceives it with its
+   (:func:`~shapeshaper.lesson.demonstration.record_demonstration`); the robot perceives it with its
    learned stereo calibration (:func:`~shapeshaper.lesson.observe.observe`): the AVPs and the
    Concrete Motor Goal (CMG). The teacher is deterministic, so the demonstration and its perception
    are computed once per task and shown again, identical, at every episode.
@@ -23,7 +23,8 @@
    kept incrementally and equal to it), minus ``stray_weight`` times the length of new ink farther
    than ``stray_mm`` from it (relative to the demonstration's length). At the end, in addition,
    ``score_weight`` times the Eq. 7 score (:func:`shapeshaper.ct.score`) of the ink's critical
-   points against the CMG (:func:`ink_score`, the score ``teach`` reports for a real drawing).
+   points against the CMG (:func:`shapeshaper.lesson.draw.ink_score`, the score ``teach`` reports
+   for a real drawing).
 
 **Tip control** (``control="tip"``): the commanded joint targets ``q_c`` move by one step of the
 PMP's admittance-weighted relaxation (Appendix C: ``q' = A J^T F``), solved so that the internal
@@ -43,8 +44,9 @@ import numpy as np
 from dm_control.rl import control
 from dm_env import specs
 
-from shapeshaper.ct import CP_TYPES, score
+from shapeshaper.ct import CP_TYPES
 from shapeshaper.errors import UserError
+from shapeshaper.goal import MotorGoal
 from shapeshaper.metrics import distances_to_polylines, resample_polyline
 
 __all__ = [
@@ -53,7 +55,6 @@ __all__ = [
     "EnvConfig",
     "InkProgress",
     "DrawTask",
-    "ink_score",
 ]
 
 CONTROL_MODES = ("joints", "tip")
@@ -88,7 +89,7 @@ class EnvConfig:
         stray_weight: penalty per unit of stray ink length relative to the demonstration's length.
         score_weight: weight of the final Eq. 7 score.
         home: the robot's home folder (its cached calibration), see
-            :func:`shapeshaper.lesson.home.resolve_home`.
+            :func:`shapeshaper.home.resolve_home`.
         done_action: the action ends with the done flag (False: no flag, episodes end only at
             the time limit - e.g. for random exploration, which would otherwise signal done
             half the time).
@@ -138,20 +139,6 @@ class EnvConfig:
             object.__setattr__(self, "image_size", hw)
         if int(self.max_cps) < 1:
             raise UserError(f"max_cps must be >= 1, got {self.max_cps}")
-
-
-def ink_score(cmg, strokes_world) -> float:
-    """Eq. 7 score of the ink against the CMG, exactly as ``teach`` scores a real drawing
-    (:func:`shapeshaper.lesson.draw.ink_amp`: the ink strokes, world m, at least 2 points, as centre
-    lines in the CMG's paper-plane mm, a stroke smaller than a dot collapsed to a dot,
-    catastrophe-theory analysis), against the CMG's critical points. No ink: ``-n`` (no template CP
-    matched)."""
-    from shapeshaper.lesson.draw import ink_amp
-
-    amp = ink_amp([np.asarray(s, float).reshape(-1, 3) for s in strokes_world], cmg.plane)
-    if amp is None:
-        return -float(len(cmg.critical_points))
-    return float(score(cmg.graph_mm(), amp))
 
 
 class InkProgress:
@@ -235,7 +222,8 @@ class DrawTask(control.Task):
 
     def __init__(self, room, cfg: EnvConfig = EnvConfig()):
         from shapeshaper.lesson.calibrate import get_calibration
-        from shapeshaper.lesson.observe import observe, record_demonstration
+        from shapeshaper.lesson.demonstration import record_demonstration
+        from shapeshaper.lesson.observe import observe
         from shapeshaper.lesson.teach import resolve_shape
         from shapeshaper.motor import BodyModel
         from shapeshaper.world.ink import Ink
@@ -292,7 +280,7 @@ class DrawTask(control.Task):
         return self.lesson.obs
 
     @property
-    def cmg(self):
+    def cmg(self) -> MotorGoal:
         """The Concrete Motor Goal of the demonstration."""
         return self.lesson.obs.cmg
 
@@ -436,8 +424,10 @@ class DrawTask(control.Task):
         return float(gained - self.cfg.stray_weight * stray / max(self.progress.length_mm, 1.0))
 
     def final_score(self) -> float:
-        """Eq. 7 score of the ink against the CMG (:func:`ink_score`); closes the stroke being
-        drawn (the drawing is over)."""
+        """Eq. 7 score of the ink against the CMG (:func:`shapeshaper.lesson.draw.ink_score`);
+        closes the stroke being drawn (the drawing is over)."""
+        from shapeshaper.lesson.draw import ink_score
+
         self.ink.finish()
         return ink_score(self.cmg, self.ink.strokes_world)
 

@@ -353,7 +353,7 @@ def ink_over_demo_png(ink, demo, data=None, path=None, *, cmg=None, margin_mm: f
 
     Args:
         ink: the :class:`~shapeshaper.world.Ink` of the drawing.
-        demo: the :class:`~shapeshaper.lesson.observe.Demonstration` (its placement and timeline).
+        demo: the :class:`~shapeshaper.lesson.demonstration.Demonstration` (its placement and timeline).
         data: the room's ``MjData`` (the paper's pose, to map world points onto it; None: the
             sheet at rest, at the home keyframe).
     """

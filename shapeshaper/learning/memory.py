@@ -35,9 +35,10 @@ from pathlib import Path
 
 import numpy as np
 
+from shapeshaper.atomic import write_json
 from shapeshaper.errors import UserError
+from shapeshaper.home import resolve_home
 from shapeshaper.learning.encoding import gene_from_dict, gene_to_dict
-from shapeshaper.lesson.home import atomic_write_json, resolve_home
 
 __all__ = ["MEMORY_FILE", "MEMORY_FORMAT", "MEMORY_VERSION", "Symmetry", "SYMMETRIES", "MemoryEntry", "Recall",
            "LongTermMemory", "cp_context", "stroke_key"]
@@ -299,7 +300,7 @@ class LongTermMemory:
             current, n = self._read(self.path)
             changed, merged = _merge(current, new, n + 1)
             self.entries, self.n_writes = merged, n + 1
-            atomic_write_json(self.path, self.to_json())
+            write_json(self.path, self.to_json())
         return changed
 
 

@@ -27,7 +27,7 @@ import numpy as np
 from shapeshaper import config
 from shapeshaper.ct import CriticalPoint, ShapeGraph, analyze
 from shapeshaper.ct.params import DEFAULT_PARAMS
-from shapeshaper.lesson.observe import dot_if_tiny
+from shapeshaper.goal import MotorGoal, PaperPlane, dot_if_tiny
 from shapeshaper.learning.encoding import to_shaping_params, total_duration
 from shapeshaper.motor.pmp import BodyModel, MentalSimulation, PmpConfig, imagine
 
@@ -49,7 +49,7 @@ def score_graphs(template: ShapeGraph, candidate: ShapeGraph) -> float:
     return float(score(template, candidate, region_mm=config.REGION_MM, d0_mm=config.D0_MM))
 
 
-def path_mm(plane, p_world: np.ndarray) -> np.ndarray:
+def path_mm(plane: PaperPlane, p_world: np.ndarray) -> np.ndarray:
     """A predicted path (n, 3), world m, as the AMP sees it: in paper-plane mm, subsampled
     uniformly in time to at most :data:`AMP_MAX_POINTS`, and collapsed to its mean if shorter
     than a dot (the same rule the eyes apply to the teacher's strokes)."""
@@ -58,7 +58,7 @@ def path_mm(plane, p_world: np.ndarray) -> np.ndarray:
     return dot_if_tiny(plane.to_mm(np.asarray(p_world)[idx]))
 
 
-def amp_of_path(plane, p_world: np.ndarray, prior_mm=(), later_mm=()) -> ShapeGraph | None:
+def amp_of_path(plane: PaperPlane, p_world: np.ndarray, prior_mm=(), later_mm=()) -> ShapeGraph | None:
     """The AMP of a predicted path (n, 3), world m, drawn after the strokes ``prior_mm`` and
     before ``later_mm`` (paper mm): CT analysis in paper-plane mm (None if the analysis refuses
     the path)."""
@@ -102,7 +102,7 @@ class StrokeGoal:
     stroke: int
     template: ShapeGraph
     p_cp_world: np.ndarray
-    plane: object
+    plane: PaperPlane
     p_demo_world: np.ndarray
 
     @property
@@ -138,7 +138,7 @@ class StrokeGoal:
         return StrokeGoal(self.stroke, tmpl, self.p_cp_world + off, self.plane, self.p_demo_world + off)
 
 
-def stroke_goals(cmg) -> tuple[StrokeGoal, ...]:
+def stroke_goals(cmg: MotorGoal) -> tuple[StrokeGoal, ...]:
     """One goal per demonstrated stroke of a CMG: the AVP of each stroke alone, in paper mm, plus
     the contact points (Co) the stroke makes with strokes drawn before it
     (:func:`_with_contacts`)."""
@@ -206,7 +206,7 @@ def _with_contacts(g: ShapeGraph, contacts, pin_frac: float = DEFAULT_PARAMS.non
     return ShapeGraph(tuple(pts), units="mm", y_up=True, size=g.size, n_strokes=1)
 
 
-def _as_the_eyes_saw(g: ShapeGraph, cmg, stroke_mm: np.ndarray) -> ShapeGraph:
+def _as_the_eyes_saw(g: ShapeGraph, cmg: MotorGoal, stroke_mm: np.ndarray) -> ShapeGraph:
     """A stroke's goal with the CMG's own critical points where they differ from the analysis of
     the reconstructed stroke alone: when both eyes agreed on an AVP the rectified stroke does not show
     (e.g. an unstable W at an S's inflection, seen by neither eye), the CMG keeps the eyes' points

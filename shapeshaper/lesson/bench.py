@@ -19,7 +19,8 @@ def perception_benchmark(shapes: tuple[str, ...] | None = None) -> dict:
     """
     from shapeshaper.ct import analyze
     from shapeshaper.lesson.calibrate import BabbleConfig, babble
-    from shapeshaper.lesson.observe import observe, record_demonstration
+    from shapeshaper.lesson.demonstration import record_demonstration
+    from shapeshaper.lesson.observe import observe
     from shapeshaper.shapes import get_shape, list_shapes
     from shapeshaper.world.room import DrawingRoom
 

@@ -20,7 +20,7 @@ import numpy as np
 
 from shapeshaper import config
 from shapeshaper.errors import UserError
-from shapeshaper.lesson.home import CALIBRATION_FILE, resolve_home
+from shapeshaper.home import CALIBRATION_FILE, resolve_home
 from shapeshaper.vision.calib_io import StereoCalibration, load_cached_calibration, save_calibration
 from shapeshaper.vision.calib_io import scene_fingerprint as _fingerprint
 from shapeshaper.vision.dlt import reconstruct, reprojection_errors, solve_dlt

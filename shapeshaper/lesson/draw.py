@@ -35,8 +35,11 @@ import numpy as np
 
 from shapeshaper import config
 from shapeshaper.ct import analyze, score
+from shapeshaper.goal import MotorGoal, PaperPlane, dot_if_tiny
+from shapeshaper.lesson.seen_vs_plan import GAP_TOL_MM, diagnose, order_like_plan, planned_strokes_mm
 
-__all__ = ["DrawingResult", "draw", "draw_once", "ink_amp", "ink_trace_mm"]
+__all__ = ["DrawingResult", "draw", "draw_once", "ink_amp", "ink_score", "ink_trace_mm", "INK_DETAIL_MM",
+           "COVERAGE_TOL_MM"]
 
 PRESS_STEP_M = 0.0015
 """Extra press depth per correction, m."""
@@ -45,26 +48,6 @@ SLOW_FACTOR = 0.7
 MAX_CORRECTIONS = 2
 MIN_GAIN = 0.01
 """A correction that raised the seen score by less than this is not followed by another."""
-UNSEEN_FRAC = 0.05
-"""Press deeper when more than this fraction of the imagined pen-down path has no seen ink."""
-END_SHORT_MM = 2.5
-"""Missed ends up to this long are not missing ink, mm: the seen strokes end ~2 mm inside the
-planned ends (measured on the built-ins), as the brush lands and lifts over its path's first and
-last millimetres and the eyes, at ~1 mm per pixel, lose the thin end of a line."""
-SLIVER_M = 0.005
-"""A seen piece shorter than this lying on a longer stroke is a skeleton artefact, m."""
-JOIN_M = 0.008
-"""Seen pieces of one planned stroke closer than this end to start are one stroke, m."""
-SWITCH_M = 0.001
-"""A seen stroke passes to another planned stroke when that one is nearer by this much, m."""
-MIN_RUN_M = 0.004
-"""A stretch of a seen stroke nearer another planned stroke that is shorter than this (a crossing,
-a junction's blur) is not a stroke of its own, m."""
-BAND_M = 0.0035
-"""Seen pieces of one planned stroke are also one stroke when, all along the plan between them,
-the eyes see ink (a skeleton) within this distance, one line's width (the stroke ran inside
-another's line: two lines touching over a stretch fuse into one band, whose skeleton is one of
-them), m."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -109,11 +92,10 @@ INK_DETAIL_MM = 1.0
 mm: about a third of the painted line's width."""
 
 
-def ink_amp(strokes_world, plane):
+def ink_amp(strokes_world, plane: PaperPlane):
     """The AMP of ink strokes (world m; strokes under 2 points ignored): their centre lines at
     :data:`INK_DETAIL_MM` in the paper plane's mm, a stroke smaller than a dot collapsed to a dot,
     catastrophe-theory analysis (None when there is no ink)."""
-    from shapeshaper.lesson.observe import dot_if_tiny
     from shapeshaper.metrics import centreline
 
     strokes = [dot_if_tiny(centreline(plane.to_mm(s), INK_DETAIL_MM)) for s in strokes_world if len(s) >= 2]
@@ -122,8 +104,16 @@ def ink_amp(strokes_world, plane):
     return analyze(strokes, y_up=True, units="mm")
 
 
-def _score(cmg, strokes_world) -> tuple[float, tuple[str, ...]]:
-    amp = ink_amp(strokes_world, cmg.plane)
+def ink_score(cmg: MotorGoal, strokes_world) -> float:
+    """Eq. 7 score of ink strokes (world m) against the CMG, as a lesson scores its real drawing
+    (:func:`ink_amp` against the CMG's critical points in paper-plane mm). No ink: ``-n`` (no
+    template CP matched)."""
+    return _score(cmg, strokes_world)[0]
+
+
+def _score(cmg: MotorGoal, strokes_world) -> tuple[float, tuple[str, ...]]:
+    """:func:`ink_score` and the CP types of the ink's AMP (empty when there is no ink)."""
+    amp = ink_amp([np.asarray(s, float).reshape(-1, 3) for s in strokes_world], cmg.plane)
     if amp is None:
         return -float(len(cmg.critical_points)), ()
     return float(score(cmg.graph_mm(), amp)), amp.types
@@ -137,16 +127,6 @@ def ink_trace_mm(strokes_world, placement) -> list[np.ndarray]:
 
 COVERAGE_TOL_MM = 3.0
 """A point of the demonstration counts as drawn when ink lies within this distance, mm."""
-GAP_TOL_MM = 3.0
-"""Ink within this distance of the planned pen-down path is laid onto it to find the breaks in the
-line of ink (:func:`~shapeshaper.metrics.ink_breaks`), mm."""
-
-
-def _planned_strokes_mm(program) -> list[np.ndarray]:
-    """The imagined pen-down path, one polyline per pen-down run, world x-z in mm."""
-    down = np.asarray(program.pen_down, bool)
-    edges = np.flatnonzero(np.diff(np.concatenate([[0], down.astype(int), [0]])))
-    return [program.p_tip_world[a:b][:, [0, 2]] * 1000.0 for a, b in zip(edges[::2], edges[1::2]) if b - a >= 2]
 
 
 def _evaluate(execution, ink_world, placement, shape_trace, program=None) -> dict:
@@ -164,7 +144,7 @@ def _evaluate(execution, ink_world, placement, shape_trace, program=None) -> dic
     ref = [placement.to_world(s)[:, [0, 2]] * 1000.0 for s in shape_trace.strokes]
     ink = [s[:, [0, 2]] * 1000.0 for s in ink_world if len(s) >= 2]
     out: dict = {"ink_strokes": len(ink), "demo_strokes": len(ref)}
-    planned = _planned_strokes_mm(program) if program is not None else []
+    planned = planned_strokes_mm(program) if program is not None else []
     if ink:
         fr = []
         for r in ref:  # each demonstrated stroke against the ink stroke nearest to it
@@ -193,8 +173,9 @@ def _evaluate(execution, ink_world, placement, shape_trace, program=None) -> dic
 
 def _look(room, ink, calib, cmg):
     """Lift, move the brush out of sight, look at the paper with both eyes, see the ink."""
-    from shapeshaper.vision.ink_view import InkViewConfig, lift_pose, look_pose, see_ink
+    from shapeshaper.vision.ink_view import InkViewConfig, see_ink
     from shapeshaper.world.execute import execute
+    from shapeshaper.world.poses import lift_pose, look_pose
 
     q = room.joint_readings()
     lift = lift_pose(room.model, q)
@@ -241,7 +222,7 @@ def _press_deeper(model, q: np.ndarray, pen_down: np.ndarray, extra_m: float, bl
     return q
 
 
-def draw(room, program, cmg, placement, shape_trace, calib, *, mental_score: float | None = None,
+def draw(room, program, cmg: MotorGoal, placement, shape_trace, calib, *, mental_score: float | None = None,
          look: bool = True, correct: bool = True, on_step=None, log=None) -> DrawingResult:
     """Draw the learned program for real, look at the ink, score it, correct if needed.
 
@@ -271,7 +252,7 @@ def draw(room, program, cmg, placement, shape_trace, calib, *, mental_score: flo
         seen_world, seen_score, seen_types, left, right = (), None, (), None, None
         if look:
             seen, left, right = _look(room, ink, calib, cmg)
-            seen_world = _order_like_plan([s for s in seen.strokes_world if len(s) >= 2], program)
+            seen_world = order_like_plan([s for s in seen.strokes_world if len(s) >= 2], program)
             seen_score, seen_types = _score(cmg, seen_world)
         metrics = _evaluate(ex, ink_world, placement, shape_trace, program)
         result = DrawingResult(ink, ink_world, ink_score, seen_score, ink_types, seen_types, seen_world, metrics,
@@ -286,7 +267,7 @@ def draw(room, program, cmg, placement, shape_trace, calib, *, mental_score: flo
             break  # the last correction did not help: another of the same kind will not either
         previous_seen = seen_score
         # what the robot can compare: its imagined pen-down path vs the ink it sees
-        change = _diagnose(program, seen_world)
+        change = diagnose(program, seen_world)
         if change == "press":
             press += PRESS_STEP_M
             corrections.append(f"pressed {press * 1000:.1f} mm deeper: part of the imagined path left no ink")
@@ -300,138 +281,3 @@ def draw(room, program, cmg, placement, shape_trace, calib, *, mental_score: flo
                          tuple(corrections), len(corrections) + 1, time.perf_counter() - t0, best.left, best.right)
 
 
-def _order_like_plan(seen_world: list[np.ndarray], program) -> tuple[np.ndarray, ...]:
-    """Give the strokes seen on the paper the order and direction the robot drew them in.
-
-    A picture of ink has no time: the robot knows its own plan, so each seen stroke is matched to
-    the planned pen-down stroke it lies along (mean distance), put in that stroke's place, and
-    turned to start at the end nearer the planned stroke's start.
-    """
-    planned = [p / 1000.0 for p in _planned_strokes_mm(program)]
-    if not planned or not seen_world:
-        return tuple(seen_world)
-    # a sliver of skeleton lying on another stroke (at a junction) is not a stroke of its own
-    def length(s):
-        return float(np.sum(np.linalg.norm(np.diff(s, axis=0), axis=1)))
-
-    kept = []
-    for i, sw in enumerate(seen_world):
-        others = [o for j, o in enumerate(seen_world) if j != i and length(o) > length(sw)]
-        if length(sw) < SLIVER_M and others:
-            pts = np.concatenate(others)
-            if np.min(np.linalg.norm(pts[None, :, :] - sw[:, None, :], axis=2), axis=1).max() < 0.003:
-                continue
-        kept.append(sw)
-    seen_world = [piece for sw in kept for piece in _split_by_plan(sw, planned)]
-    keyed = []
-    for sw in seen_world:
-        xz = sw[:, [0, 2]]
-        d = [np.mean(np.min(np.linalg.norm(xz[::4, None] - p[None, ::8], axis=2), axis=1)) for p in planned]
-        k = int(np.argmin(d))
-        p = planned[k]
-        # position along the planned stroke of the seen stroke's two ends
-        ia = int(np.argmin(np.linalg.norm(p - xz[0], axis=1)))
-        ib = int(np.argmin(np.linalg.norm(p - xz[-1], axis=1)))
-        if ib < ia:
-            sw, ia = sw[::-1], ib
-        keyed.append((k, ia, sw))
-    keyed.sort(key=lambda t: (t[0], t[1]))
-    # a crossing can cut one drawn stroke in two in the picture: join pieces of the same planned
-    # stroke that follow each other end to start
-    seen_pts = np.concatenate(seen_world)
-    out: list[list] = []
-    for k, _, sw in keyed:
-        if out and out[-1][0] == k and np.linalg.norm(out[-1][1][-1] - sw[0]) < JOIN_M:
-            out[-1][1] = np.vstack([out[-1][1], sw])
-            continue
-        bridge = _inked_bridge(planned[k], out[-1][1][-1], sw[0], seen_pts) if out and out[-1][0] == k else None
-        if bridge is not None:
-            out[-1][1] = np.vstack([out[-1][1], bridge, sw])
-        else:
-            out.append([k, sw])
-    return tuple(sw for _, sw in out)
-
-
-def _split_by_plan(sw: np.ndarray, planned: list[np.ndarray]) -> list[np.ndarray]:
-    """Cut a seen stroke where it passes from one planned stroke to another.
-
-    Where two strokes meet (an angle, a stroke ending on another), their lines are one connected
-    figure in the picture and its skeleton runs from one into the other; the robot knows it lifted
-    the pen there. Each sample of the seen stroke belongs to the planned stroke nearest it, with
-    hysteresis (it changes only when another is nearer by :data:`SWITCH_M`, so a stretch where two
-    strokes run within a line of each other stays with one), then each cut is moved back to where
-    the next stroke became the nearer; a run shorter than :data:`MIN_RUN_M` (a crossing) belongs to
-    its neighbour.
-    """
-    from shapeshaper.metrics import distances_to_polylines
-    from shapeshaper.shapes.geometry import arc_length
-
-    if len(planned) < 2 or len(sw) < 4:
-        return [sw]
-    xz = sw[:, [0, 2]]
-    d = np.column_stack([distances_to_polylines(xz, [p]) for p in planned])
-    lab = np.empty(len(sw), int)
-    cur = int(np.argmin(d[0]))
-    for i in range(len(sw)):
-        k = int(np.argmin(d[i]))
-        if k != cur and d[i, k] + SWITCH_M < d[i, cur]:
-            cur = k
-        lab[i] = cur
-    arc = arc_length(xz)
-    while True:  # absorb the shortest run shorter than MIN_RUN_M into a neighbour until none is left
-        cuts = np.flatnonzero(np.diff(lab)) + 1
-        if not len(cuts):
-            break
-        starts, ends = np.r_[0, cuts], np.r_[cuts, len(lab)]
-        lengths = arc[ends - 1] - arc[starts]
-        r = int(np.argmin(lengths))
-        if lengths[r] >= MIN_RUN_M:
-            break
-        lab[starts[r]:ends[r]] = lab[starts[r] - 1] if r > 0 else lab[ends[r]]
-    cuts = np.flatnonzero(np.diff(lab)) + 1
-    for n, c in enumerate(cuts):  # the hysteresis cuts late: move each cut back to where the next is nearer
-        a, b, lo = lab[c - 1], lab[c], (cuts[n - 1] if n else 0) + 1
-        while c - 1 > lo and d[c - 1, b] < d[c - 1, a]:
-            c -= 1
-        cuts[n] = c
-    return [piece for piece in np.split(sw, cuts) if len(piece) >= 2]
-
-
-def _inked_bridge(plan_xz: np.ndarray, p_from: np.ndarray, p_to: np.ndarray, seen_pts: np.ndarray):
-    """The seen ink (world points) along a planned stroke (x, z, m) from where one seen piece ends
-    to where the next begins, if the eyes see ink within :data:`BAND_M` all along it; else None."""
-    ia = int(np.argmin(np.linalg.norm(plan_xz - p_from[[0, 2]], axis=1)))
-    ib = int(np.argmin(np.linalg.norm(plan_xz - p_to[[0, 2]], axis=1)))
-    if ib <= ia + 1:
-        return None
-    between = plan_xz[ia + 1: ib]
-    between = between[:: max(1, len(between) // 200)]
-    d = np.linalg.norm(between[:, None, :] - seen_pts[None, :, [0, 2]], axis=2)
-    j = np.argmin(d, axis=1)
-    if d[np.arange(len(j)), j].max() > BAND_M:
-        return None
-    keep = np.r_[True, np.diff(j) != 0]
-    return seen_pts[j[keep]]
-
-
-def _diagnose(program, ink_world) -> str:
-    """``"press"`` if more than :data:`UNSEEN_FRAC` of the imagined pen-down path is seen with no
-    line of ink along it, else ``"slow"``.
-
-    The seen ink is laid along the imagined path (:func:`~shapeshaper.metrics.ink_breaks`, ink
-    within :data:`GAP_TOL_MM` of it): its breaks count, and so do its missed stroke ends beyond
-    :data:`END_SHORT_MM` each. Ink running beside the path, however far within the tolerance, is
-    ink: that is the timing's fault, not the press depth's.
-    """
-    from shapeshaper.metrics import ink_breaks
-    from shapeshaper.shapes.geometry import arc_length
-
-    planned = _planned_strokes_mm(program)
-    seen = [s[:, [0, 2]] * 1000.0 for s in ink_world if len(s) >= 2]
-    if not planned or not seen:
-        return "press"
-    length = sum(float(arc_length(p)[-1]) for p in planned)
-    gaps = ink_breaks(planned, seen, max_offset=GAP_TOL_MM)
-    allowance = len(planned) * END_SHORT_MM
-    unseen = gaps.total + max(0.0, gaps.start_miss - allowance) + max(0.0, gaps.end_miss - allowance)
-    return "press" if unseen > UNSEEN_FRAC * length else "slow"

@@ -30,205 +30,28 @@ The simulator's truth is kept beside (``*_true``) for evaluation only.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from shapeshaper import config
 from shapeshaper.ct import ShapeGraph, analyze
 from shapeshaper.errors import UserError
-from shapeshaper.shapes.placement import DrawingArea, Placement, place
-from shapeshaper.shapes.timing import PenTimeline, demonstrate
+from shapeshaper.goal import DOT_MM, MotorGoal, MotorGoalPoint, PaperPlane, dot_if_tiny
+from shapeshaper.lesson.demonstration import PEN_MARKER_RADIUS_M, Demonstration
+from shapeshaper.masks import runs
 from shapeshaper.vision.calib_io import StereoCalibration
 from shapeshaper.vision.dlt import project, reconstruct
 from shapeshaper.vision.tracking import GREEN_PEN, Track, track
 
-__all__ = [
-    "PEN_MARKER_RADIUS_M",
-    "Demonstration",
-    "PaperPlane",
-    "MotorGoalPoint",
-    "MotorGoal",
-    "Observation",
-    "drawing_area",
-    "dot_if_tiny",
-    "record_demonstration",
-    "observe",
-]
+__all__ = ["RELIABLE_AREA_FRAC", "MAX_BRIDGE_FRAMES", "LIFT_TRIM_M", "PLANE_SEED_M", "Observation", "observe"]
 
-PEN_MARKER_RADIUS_M = 0.007
-"""Radius of the green ball at the teacher's pen tip: its centre is this far off the paper, m."""
-DOT_MM = 3.0
-"""A pen-down stroke shorter than this on the paper is a dot (D), mm."""
 RELIABLE_AREA_FRAC = 0.7
 """A marker blob smaller than this fraction of the track's median is half hidden: not trusted."""
 MAX_BRIDGE_FRAMES = 12
 """Frames an eye may miss inside a pen-down stretch and still be bridged (0.4 s at 30 fps)."""
 LIFT_TRIM_M = 0.001
 """At a stroke's ends, frames already this far off the paper are the pen landing or leaving, m."""
-
-
-def drawing_area(model=None) -> DrawingArea:
-    """The scene's drawing area (site ``drawing_area``)."""
-    from shapeshaper.world import layout
-
-    c, h = layout.DRAWING_AREA_CENTER_WORLD, layout.DRAWING_AREA_HALF_M
-    return DrawingArea(center_m=(float(c[0]), float(c[2])), half_extents_m=(float(h[0]), float(h[1])),
-                       y_m=config.BOARD_Y_M)
-
-
-@dataclass(frozen=True)
-class Demonstration:
-    """What the eyes recorded while the teacher drew.
-
-    Attributes:
-        name: the shape's name.
-        placement: where on the paper the shape was drawn (trace mm -> world m).
-        timeline: the pen's timing (the teacher's side; evaluation only beyond ``rate_hz``).
-        frames_left, frames_right: (N, 240, 320, 3) uint8 RGB images.
-        p_pen_world_true: (N, 3) the pen tip, m (simulator truth, evaluation only).
-        seconds: wall time to render, s.
-    """
-
-    name: str
-    placement: Placement
-    timeline: PenTimeline
-    frames_left: np.ndarray
-    frames_right: np.ndarray
-    p_pen_world_true: np.ndarray
-    seconds: float = 0.0
-
-    @property
-    def n_frames(self) -> int:
-        return len(self.frames_left)
-
-    @property
-    def rate_hz(self) -> float:
-        return self.timeline.rate_hz
-
-
-def record_demonstration(room, shape, *, scale: float = 1.0, rate_hz: float = config.DEMO_FPS) -> Demonstration:
-    """The teacher draws ``shape`` (a :class:`~shapeshaper.shapes.library.Shape`) in ``room``.
-
-    The robot holds its home pose (its eyes still) and both eyes render every frame.
-    """
-    t0 = time.perf_counter()
-    placement = place(shape.trace, drawing_area(), scale)
-    timeline = demonstrate(shape.trace, rate_hz=rate_hz)
-    p = timeline.p_world(placement)
-    room.reset()
-    n = len(p)
-    left = np.empty((n, room.renderer.height, room.renderer.width, 3), np.uint8)
-    right = np.empty_like(left)
-    for i in range(n):
-        room.set_pen(p[i])
-        left[i], right[i] = room.render_pair()
-    room.set_pen(None)
-    return Demonstration(shape.name, placement, timeline, left, right, p, time.perf_counter() - t0)
-
-
-@dataclass(frozen=True)
-class PaperPlane:
-    """The paper's front surface as the robot estimated it: a point and a unit normal (toward
-    the board, away from the robot), world m."""
-
-    point: np.ndarray
-    normal: np.ndarray
-
-    def distance(self, p: np.ndarray) -> np.ndarray:
-        """Signed distance of points from the plane, m (negative: in front, toward the robot)."""
-        return (np.atleast_2d(p) - self.point) @ self.normal
-
-    def basis(self) -> np.ndarray:
-        """(2, 3) in-plane axes: e1 along the world x made perpendicular to the normal, e2 up."""
-        e1 = np.array([1.0, 0.0, 0.0]) - self.normal[0] * self.normal
-        e1 /= np.linalg.norm(e1)
-        e2 = np.cross(self.normal, e1)
-        if e2[2] < 0:
-            e2 = -e2
-        return np.vstack([e1, e2])
-
-    def to_mm(self, p_world: np.ndarray) -> np.ndarray:
-        """In-plane coordinates (N, 2), mm (x right, y up), of world points."""
-        return 1000.0 * (np.atleast_2d(p_world) - self.point) @ self.basis().T
-
-    def to_json(self) -> dict:
-        return {"point": [float(v) for v in self.point], "normal": [float(v) for v in self.normal]}
-
-
-@dataclass(frozen=True)
-class MotorGoalPoint:
-    """One critical point of the CMG: type (unchanged from the AVP), world position (m) on the
-    paper, stroke and frame index, and bump orientation if any."""
-
-    type: str
-    pos: np.ndarray
-    stroke: int
-    frame: int
-    orientation: str | None = None
-
-    def to_json(self) -> dict:
-        out = {"type": self.type, "pos": [float(v) for v in self.pos], "stroke": int(self.stroke),
-               "frame": int(self.frame)}
-        if self.orientation:
-            out["orientation"] = self.orientation
-        return out
-
-
-@dataclass(frozen=True)
-class MotorGoal:
-    """The Concrete Motor Goal (Sect. 4.1): the AVP's critical points in the robot's frame, plus
-    the task's details.
-
-    Attributes:
-        critical_points: in temporal order, positions in world m on the paper plane.
-        strokes_world: the demonstrated pen-down paths, reconstructed on the paper plane, m.
-        plane: the paper plane as estimated from the demonstration.
-        chain: the body chain to use (trunk + left arm joint names, J0-J9).
-        tool: the tool's geometry (the brush).
-        scale: size factor to draw at (1 = as demonstrated).
-        joint_limits: (10, 2) rad, from the robot's own model; mid-range is preferred.
-    """
-
-    critical_points: tuple[MotorGoalPoint, ...]
-    strokes_world: tuple[np.ndarray, ...]
-    plane: PaperPlane
-    chain: tuple[str, ...] = config.DRIVEN_JOINTS
-    tool: dict = field(default_factory=lambda: {"name": "brush", "length_m": config.BRUSH_LENGTH_M,
-                                                "tip_site": "brush_tip"})
-    scale: float = 1.0
-    joint_limits: np.ndarray | None = None
-
-    @property
-    def types(self) -> tuple[str, ...]:
-        return tuple(cp.type for cp in self.critical_points)
-
-    @property
-    def positions_world(self) -> np.ndarray:
-        return np.array([cp.pos for cp in self.critical_points]).reshape(-1, 3)
-
-    def graph_mm(self) -> ShapeGraph:
-        """The CMG as a ShapeGraph in paper-plane mm (for the score, Eq. 7)."""
-        from shapeshaper.ct import CriticalPoint
-
-        mm = self.plane.to_mm(self.positions_world)
-        cps = tuple(CriticalPoint(cp.type, mm[i], cp.stroke, cp.frame, cp.orientation)
-                    for i, cp in enumerate(self.critical_points))
-        size = float(np.hypot(*np.ptp(self.plane.to_mm(np.concatenate(self.strokes_world)), axis=0))) \
-            if self.strokes_world else 0.0
-        return ShapeGraph(cps, units="mm", y_up=True, size=size, n_strokes=len(self.strokes_world))
-
-    def to_json(self) -> dict:
-        out = {
-            "critical_points": [cp.to_json() for cp in self.critical_points],
-            "plane": self.plane.to_json(),
-            "chain": list(self.chain),
-            "tool": self.tool,
-            "scale": float(self.scale),
-        }
-        if self.joint_limits is not None:
-            out["joint_limits"] = [[float(a), float(b)] for a, b in self.joint_limits]
-        return out
 
 
 @dataclass(frozen=True)
@@ -343,7 +166,7 @@ def observe(demo: Demonstration, calib: StereoCalibration, *, down_tol_m: float 
     # bridge frames an eye missed inside a pen-down stretch (a short occlusion, e.g. by the hand)
     down_b = down.copy()
     notes = []
-    for a, b in _runs(~seen):
+    for a, b in runs(~seen):
         if a > 0 and b < n and down[a - 1] and down[b]:
             if b - a <= MAX_BRIDGE_FRAMES:
                 down_b[a:b] = True
@@ -364,7 +187,7 @@ def observe(demo: Demonstration, calib: StereoCalibration, *, down_tol_m: float 
             uv_o[m] = project(L_o, marker[m])
     paper = PaperPlane(plane_marker.point + PEN_MARKER_RADIUS_M * plane_marker.normal, plane_marker.normal)
     frames = []
-    for a, b in _runs(down_b):  # trim the pen landing / leaving (moving along the normal, not the paper)
+    for a, b in runs(down_b):  # trim the pen landing / leaving (moving along the normal, not the paper)
         if b - a < 2:
             continue
         while b - a > 2 and dist[a] < -LIFT_TRIM_M:
@@ -413,12 +236,6 @@ def _back_project(L: np.ndarray, uv: np.ndarray, plane: PaperPlane) -> np.ndarra
     return np.linalg.solve(A, b[..., None])[..., 0]
 
 
-def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
-    m = np.concatenate([[False], np.asarray(mask, bool), [False]])
-    d = np.diff(m.astype(np.int8))
-    return list(zip(np.nonzero(d == 1)[0], np.nonzero(d == -1)[0]))
-
-
 def _eyes_cps(avp_eye: ShapeGraph, avp_paper: ShapeGraph, frames, marker: np.ndarray, paper: PaperPlane
               ) -> list[MotorGoalPoint]:
     """CMG points with the eyes' types: each at the rectified CP of the same type within 4 frames,
@@ -457,15 +274,6 @@ def _interp_unreliable(uv: np.ndarray, reliable: np.ndarray) -> np.ndarray:
     for c in (0, 1):
         out[~reliable, c] = np.interp(f[~reliable], f[reliable], out[reliable, c])
     return out
-
-
-def dot_if_tiny(stroke_mm: np.ndarray, dot_mm: float = DOT_MM) -> np.ndarray:
-    """A stroke whose extent on the paper is below ``dot_mm`` is a dot: its points collapse to their
-    mean (the stereo reconstruction knows the metric size; shape analysis alone is scale-free and
-    cannot tell a dot drawn alone from a tiny shape)."""
-    if np.hypot(*np.ptp(stroke_mm, axis=0)) < dot_mm:
-        return np.repeat(stroke_mm.mean(axis=0, keepdims=True), len(stroke_mm), axis=0)
-    return stroke_mm
 
 
 def _onto_paper(p_marker: np.ndarray, paper: PaperPlane) -> np.ndarray:

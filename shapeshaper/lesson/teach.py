@@ -150,7 +150,7 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
         shape: a built-in name or a :class:`~shapeshaper.shapes.Shape` (or give ``text`` /
             ``shape_file``).
         home: the robot's home folder (calibration, long-term memory); see
-            :func:`shapeshaper.lesson.home.resolve_home`.
+            :func:`shapeshaper.home.resolve_home`.
         seed: random seed of the search (same seed, same parameters).
         scale: size factor of the demonstration on the paper.
         mental_only: stop after learning (no execution on the robot, no ink).
@@ -165,10 +165,11 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
             p_cp_world=..., label=...)`` for every batch of mental simulations, ``learned(drawing,
             obs)`` after learning (e.g. :class:`shapeshaper.inspect.LessonObserver`).
     """
+    from shapeshaper.home import ensure_writable, resolve_home
     from shapeshaper.learning import LearnConfig, LongTermMemory, learn_drawing
     from shapeshaper.lesson.calibrate import get_calibration
-    from shapeshaper.lesson.home import ensure_writable, resolve_home
-    from shapeshaper.lesson.observe import observe, record_demonstration
+    from shapeshaper.lesson.demonstration import record_demonstration
+    from shapeshaper.lesson.observe import observe
     from shapeshaper.motor import BodyModel
     from shapeshaper.shapes import check_scale
 
@@ -286,9 +287,9 @@ def write_outputs(summary: LessonSummary, out) -> dict:
     import cv2
     import numpy as np
 
-    from shapeshaper.cli.demo import write_video
+    from shapeshaper.atomic import write_json
     from shapeshaper.lesson.draw import ink_trace_mm
-    from shapeshaper.lesson.home import atomic_write_json
+    from shapeshaper.media import write_video
     from shapeshaper.shapes.trace import Trace
     from shapeshaper.shapes.trace_io import save_trace
 
@@ -315,6 +316,6 @@ def write_outputs(summary: LessonSummary, out) -> dict:
             paths["seen_png"] = str(out / "seen.png")
     doc = summary.to_json()
     doc["outputs"] = {**paths, "summary": str(out / "summary.json")}
-    atomic_write_json(out / "summary.json", doc)
+    write_json(out / "summary.json", doc)
     paths["summary"] = str(out / "summary.json")
     return paths

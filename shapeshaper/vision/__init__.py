@@ -4,7 +4,7 @@ from shapeshaper.vision.calib_io import (StereoCalibration, load_cached_calibrat
                                          save_calibration, scene_fingerprint)
 from shapeshaper.vision.dlt import (DltFit, camera_center, dlt_from_pinhole, project, reconstruct,
                                     reconstruct_in_plane, reprojection_errors, solve_dlt)
-from shapeshaper.vision.ink_view import InkViewConfig, SeenInk, lift_pose, look_pose, see_ink
+from shapeshaper.vision.ink_view import InkViewConfig, SeenInk, see_ink
 from shapeshaper.vision.tracking import (BRUSH_MARKER, GREEN_PEN, RED_MARKER, ColorSpec, Detection, Track, TrackPiece, locate,
                                          segment, split_track, track)
 
@@ -12,8 +12,6 @@ __all__ = [
     "see_ink",
     "SeenInk",
     "InkViewConfig",
-    "look_pose",
-    "lift_pose",
     "solve_dlt",
     "DltFit",
     "project",

@@ -34,12 +34,9 @@ Output: :class:`SeenInk`, strokes in world metres on the plane and in mm in the 
 y up: the same frame as :class:`shapeshaper.world.ink.Ink`), ready for
 :func:`shapeshaper.ct.analyze`.
 
-Where to look from: at the home pose the hand and brush hide part of the lower-left drawing
-area from the eyes (and the dark bristles would read as ink). :func:`look_pose` gives an arm
-posture (trunk at home, so the eyes are where they were calibrated) with the brush 0.25 m to
-the left of the sheet's centre and 0.2 m in front of the paper, out of both eyes' view of the
-drawing area. From a pose with the brush on the paper, go through :func:`lift_pose` first (a
-pen-up), or the move drags the brush across the sheet.
+The arm must be out of the eyes' view when they look: at the home pose the hand and brush hide
+part of the lower-left drawing area (and the dark bristles would read as ink). The arm's poses
+for looking and lifting are the world's (:mod:`shapeshaper.world.poses`); the eyes only look.
 """
 
 from __future__ import annotations
@@ -62,13 +59,7 @@ __all__ = [
     "darkness_on_plane",
     "thin",
     "skeleton_polylines",
-    "look_pose",
-    "lift_pose",
-    "LOOK_TIP_WORLD",
 ]
-
-LOOK_TIP_WORLD = np.array([-0.45, 0.10, -0.10])
-"""Where :func:`look_pose` puts the brush tip: out of the eyes' view of the drawing area, m."""
 
 
 @dataclass(frozen=True)
@@ -552,32 +543,3 @@ def _sweep(left, right, L_left, L_right, cfg: InkViewConfig, origin: np.ndarray)
             break
         centre, half, step = best_y, step, max(step / 4.0, cfg.depth_step_mm / 1000.0)
     return best_y, best[0], best[1]
-
-
-# -- where to look from --------------------------------------------------------------------------
-def look_pose(model) -> np.ndarray:
-    """Driven joint angles (10,) with the brush out of the eyes' view of the drawing area and the
-    trunk at the home posture - where the eyes were calibrated (the trunk carries the head: a
-    drawing that moved the trunk would otherwise leave the eyes where their DLT does not hold), rad.
-
-    Uses the robot's own kinematic model (damped least squares on the brush tip from the home
-    pose, trunk frozen) to put the tip at :data:`LOOK_TIP_WORLD`.
-    """
-    from shapeshaper.world import reach
-
-    home = model.key_qpos[model.key("home").id]
-    jids = [model.joint(n).id for n in config.DRIVEN_JOINTS]
-    q_home = home[[model.jnt_qposadr[j] for j in jids]]
-    sol = reach.solve_tip_ik(model, LOOK_TIP_WORLD, axis_world=None, q_init=q_home, iterations=500,
-                             trunk_weight=0.0)
-    q = sol.q.copy()
-    q[:3] = q_home[:3]
-    return q
-
-
-def lift_pose(model, q_from: np.ndarray, lift_m: float = 0.03) -> np.ndarray:
-    """Driven joint angles (10,) with the brush tip ``lift_m`` off the paper (toward the robot,
-    -y) from where it is at ``q_from``, trunk unchanged: the pen-up before moving away, rad."""
-    from shapeshaper.world.execute import lifted_pose
-
-    return lifted_pose(model, q_from, lift_m)

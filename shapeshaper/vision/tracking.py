@@ -23,6 +23,7 @@ import cv2
 import numpy as np
 
 from shapeshaper.errors import UserError
+from shapeshaper.masks import runs
 
 __all__ = [
     "ColorSpec",
@@ -36,7 +37,6 @@ __all__ = [
     "locate",
     "track",
     "split_track",
-    "runs",
 ]
 
 
@@ -201,13 +201,6 @@ def _fill_nearest(x: np.ndarray, lost: np.ndarray) -> np.ndarray:
     nearest = np.where(np.abs(idx - prev) <= np.abs(nxt - idx), prev, nxt)
     out[lost] = x[nearest[lost]]
     return out
-
-
-def runs(mask: np.ndarray) -> list[tuple[int, int]]:
-    """The ``[start, stop)`` runs of True in a boolean array."""
-    m = np.asarray(mask, dtype=bool).astype(np.int8)
-    d = np.diff(np.concatenate([[0], m, [0]]))
-    return list(zip(np.nonzero(d == 1)[0].tolist(), np.nonzero(d == -1)[0].tolist()))
 
 
 def split_track(tr: Track, *, max_gap: int = 3, keep: np.ndarray | None = None, min_len: int = 2) -> list[TrackPiece]:

@@ -21,6 +21,7 @@ from shapeshaper.world.layout import (
     HOME_STANDOFF_M,
 )
 from shapeshaper.world.model import data_root, load_model, load_spec, robot_path, scene_fingerprint, scene_path
+from shapeshaper.world.poses import LOOK_TIP_WORLD, lift_pose, look_pose
 from shapeshaper.world.reach import ReachResult, brush_axis_world, solve_tip_ik
 from shapeshaper.world.render import EYES, EyeCamera, StereoRenderer, project, true_camera
 from shapeshaper.world.room import DrawingRoom, check_warnings
@@ -46,6 +47,9 @@ __all__ = [
     "robot_path",
     "scene_fingerprint",
     "scene_path",
+    "LOOK_TIP_WORLD",
+    "look_pose",
+    "lift_pose",
     "ReachResult",
     "brush_axis_world",
     "solve_tip_ik",

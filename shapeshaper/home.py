@@ -2,7 +2,8 @@
 
 Resolved as ``--home DIR`` if given, else ``$SHAPESHAPER_HOME``, else the user data folder
 (``$XDG_DATA_HOME/shapeshaper``, default ``~/.local/share/shapeshaper``). Everything written there
-is written atomically (a temporary file in the same folder, then ``os.replace``).
+is written atomically (:mod:`shapeshaper.atomic`). Ground floor: every stage that keeps something
+there (the eyes' calibration, long-term memory) may use it.
 """
 
 from __future__ import annotations
@@ -11,12 +12,12 @@ import os
 import tempfile
 from pathlib import Path
 
-from shapeshaper.atomic import write_json, write_text
 from shapeshaper.errors import UserError
 
-__all__ = ["resolve_home", "ensure_writable", "atomic_write_text", "atomic_write_json", "CALIBRATION_FILE"]
+__all__ = ["resolve_home", "ensure_writable", "CALIBRATION_FILE"]
 
 CALIBRATION_FILE = "calibration.json"
+"""The eyes' calibration, a file of the home folder."""
 
 
 def resolve_home(home: str | os.PathLike | None = None, *, create: bool = True) -> Path:
@@ -68,12 +69,3 @@ def ensure_writable(folder: str | os.PathLike, reserve_bytes: int = 1 << 20, *, 
         Path(tmp).unlink(missing_ok=True)
     return p
 
-
-def atomic_write_text(path: str | os.PathLike, text: str) -> Path:
-    """Write ``text`` to ``path`` atomically; a crash leaves the old file or the new, never half."""
-    return write_text(path, text)
-
-
-def atomic_write_json(path: str | os.PathLike, obj) -> Path:
-    """``obj`` as indented JSON (no NaN allowed), written atomically."""
-    return write_json(path, obj)

@@ -1,0 +1,82 @@
+"""The teacher's demonstration as the robot's eyes recorded it.
+
+Paper Sect. 3. The teacher's pen, a green ball of radius :data:`PEN_MARKER_RADIUS_M` at its tip,
+moves over the drawing area with human-like timing (:func:`shapeshaper.shapes.timing.demonstrate`)
+while the robot holds its home pose and both eyes render every frame at 30 fps. What the robot
+makes of the frames is :func:`shapeshaper.lesson.observe.observe`.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from shapeshaper import config
+from shapeshaper.shapes.placement import DrawingArea, Placement, place
+from shapeshaper.shapes.timing import PenTimeline, demonstrate
+
+__all__ = ["PEN_MARKER_RADIUS_M", "Demonstration", "drawing_area", "record_demonstration"]
+
+PEN_MARKER_RADIUS_M = 0.007
+"""Radius of the green ball at the teacher's pen tip: its centre is this far off the paper, m."""
+
+
+def drawing_area(model=None) -> DrawingArea:
+    """The scene's drawing area (site ``drawing_area``)."""
+    from shapeshaper.world import layout
+
+    c, h = layout.DRAWING_AREA_CENTER_WORLD, layout.DRAWING_AREA_HALF_M
+    return DrawingArea(center_m=(float(c[0]), float(c[2])), half_extents_m=(float(h[0]), float(h[1])),
+                       y_m=config.BOARD_Y_M)
+
+
+@dataclass(frozen=True)
+class Demonstration:
+    """What the eyes recorded while the teacher drew.
+
+    Attributes:
+        name: the shape's name.
+        placement: where on the paper the shape was drawn (trace mm -> world m).
+        timeline: the pen's timing (the teacher's side; evaluation only beyond ``rate_hz``).
+        frames_left, frames_right: (N, 240, 320, 3) uint8 RGB images.
+        p_pen_world_true: (N, 3) the pen tip, m (simulator truth, evaluation only).
+        seconds: wall time to render, s.
+    """
+
+    name: str
+    placement: Placement
+    timeline: PenTimeline
+    frames_left: np.ndarray
+    frames_right: np.ndarray
+    p_pen_world_true: np.ndarray
+    seconds: float = 0.0
+
+    @property
+    def n_frames(self) -> int:
+        return len(self.frames_left)
+
+    @property
+    def rate_hz(self) -> float:
+        return self.timeline.rate_hz
+
+
+def record_demonstration(room, shape, *, scale: float = 1.0, rate_hz: float = config.DEMO_FPS) -> Demonstration:
+    """The teacher draws ``shape`` (a :class:`~shapeshaper.shapes.library.Shape`) in ``room``.
+
+    The robot holds its home pose (its eyes still) and both eyes render every frame.
+    """
+    t0 = time.perf_counter()
+    placement = place(shape.trace, drawing_area(), scale)
+    timeline = demonstrate(shape.trace, rate_hz=rate_hz)
+    p = timeline.p_world(placement)
+    room.reset()
+    n = len(p)
+    left = np.empty((n, room.renderer.height, room.renderer.width, 3), np.uint8)
+    right = np.empty_like(left)
+    for i in range(n):
+        room.set_pen(p[i])
+        left[i], right[i] = room.render_pair()
+    room.set_pen(None)
+    return Demonstration(shape.name, placement, timeline, left, right, p, time.perf_counter() - t0)
