@@ -2,9 +2,11 @@
 of ``shapeshaper/`` (top-level and function-local, ``import x`` and ``from x import y``, relative
 ones resolved) goes only where :data:`ALLOWED` lets its room go.
 
-Rooms: each subpackage is one (``ct``, ``shapes``, ``world``, ...); the ground modules
-(:data:`GROUND_MODULES`) are the room ``ground``; ``metrics`` is its own room beside them; the
-package's ``__init__`` (the lazy public API) and ``__main__`` belong to the room ``cli``.
+Rooms: each subpackage is one (``ct``, ``shapes``, ``world``, ...); the modules directly in the
+package (``config``, ``errors``, ``atomic``, ``goal``, ...) are the room ``ground``, except
+``metrics``, a room of its own beside them; the package's ``__init__`` (the lazy public API) and
+``__main__`` belong to the room ``cli``. Print the table for the README with
+``python tests/test_architecture.py``.
 """
 
 from __future__ import annotations
@@ -16,9 +18,6 @@ import pytest
 
 PACKAGE = "shapeshaper"
 ROOT = Path(__file__).resolve().parents[1] / PACKAGE
-
-GROUND_MODULES = frozenset({"config", "errors", "atomic", "goal", "home", "masks", "media"})
-"""Modules of ``shapeshaper/`` itself that form the ground floor."""
 
 ALLOWED: dict[str, frozenset[str]] = {
     "ground": frozenset(),
@@ -60,16 +59,20 @@ def module_name(path: Path, root: Path = ROOT) -> str:
     return ".".join(parts)
 
 
-def room_of(module: str) -> str | None:
-    """The room of a module of the package (None outside it)."""
+def room_of(module: str, root: Path = ROOT) -> str | None:
+    """The room of a module of the package (None outside it): its subpackage; ``metrics``; ``cli``
+    for the package's ``__init__`` and ``__main__``; ``ground`` for every other module directly in
+    the package (``config``, ``errors``, ``atomic``, ``goal``, ``home``, ``masks``, ``media``...)."""
     parts = module.split(".")
     if parts[0] != PACKAGE:
         return None
     if len(parts) == 1 or parts[1] == "__main__":
         return "cli"
-    if parts[1] in GROUND_MODULES:
-        return "ground"
-    return parts[1]
+    if parts[1] == "metrics":
+        return "metrics"
+    if (root / parts[1]).is_dir():
+        return parts[1]
+    return "ground"
 
 
 def _is_module(module: str, root: Path = ROOT) -> bool:
@@ -130,12 +133,12 @@ def imports_of(source: str, module: str, *, is_package: bool = False, root: Path
     return out
 
 
-def violations(module: str, imported: list[tuple[str, int]]) -> list[str]:
+def violations(module: str, imported: list[tuple[str, int]], root: Path = ROOT) -> list[str]:
     """The imports that break the rule, one line each (``importer:line -> imported (rooms)``)."""
-    room = room_of(module)
+    room = room_of(module, root)
     bad = []
     for target, line in dict.fromkeys(imported):
-        other = room_of(target)
+        other = room_of(target, root)
         if other is None or (module, target) in EXCEPTIONS:
             continue
         forbidden = any(target == m or target.startswith(m + ".") for m in FORBIDDEN_MODULES.get(room, ()))
@@ -149,7 +152,7 @@ def package_violations(root: Path = ROOT) -> list[str]:
     for path in sorted(root.rglob("*.py")):
         module = module_name(path, root)
         found = violations(module, imports_of(path.read_text(encoding="utf-8"), module,
-                                              is_package=path.name == "__init__.py", root=root))
+                                              is_package=path.name == "__init__.py", root=root), root)
         out += found
     return out
 
@@ -164,8 +167,9 @@ def allowed_table_markdown() -> str:
         if no:
             rooms += " (not " + ", ".join(f"`{m.removeprefix(PACKAGE + '.')}`" for m in sorted(no)) + ")"
         rows.append(f"| `{room}` | {rooms} |")
-    ground = ", ".join(f"`{m}`" for m in sorted(GROUND_MODULES))
-    notes = [f"`ground` is {ground}; `cli` includes the package's `__init__` and `__main__`."]
+    ground = ", ".join(f"`{p.stem}`" for p in sorted(ROOT.glob("*.py")) if not p.stem.startswith("__") and room_of(f"{PACKAGE}.{p.stem}") == "ground")
+    notes = [f"`ground` is the modules directly in `{PACKAGE}/` ({ground}); `metrics` is its own room beside "
+             f"them; `cli` includes the package's `__init__` and `__main__`."]
     notes += [f"Exception: `{a.removeprefix(PACKAGE + '.')}` imports `{b.removeprefix(PACKAGE + '.')}`."
               for a, b in sorted(EXCEPTIONS)]
     return "\n".join(rows + [""] + notes)
