@@ -1,8 +1,8 @@
 """Watching the teacher: demonstration → both eyes' tracks → AVPs → the Concrete Motor Goal.
 
-Paper Sect. 3 and 4.1. The teacher's pen moves over the paper with human-like timing
-(:func:`shapeshaper.shapes.timing.demonstrate`); both eyes render it at 30 fps. From then on the
-robot has only the pixels:
+Paper Sect. 3 and 4.1. Both eyes filmed the teacher's pen at 30 fps
+(:func:`shapeshaper.lesson.demonstration.record_demonstration`); from then on the robot has only
+the pixels:
 
 1. **Tracking** — the green marker in each eye, sub-pixel centroids U(t), V(t), lost frames flagged.
 2. **Pen on paper** — the marker is reconstructed in 3-D with the learned DLT (Eq. A.4). The paper
@@ -21,8 +21,9 @@ robot has only the pixels:
    board in perspective, which moves a bump's extremum along a flat curve and can merge two close
    bumps into a wiggle in one eye and not the other; the rectified view has neither problem. The
    eyes' own AVPs are kept and compared; when both eyes agree with each other and not with the
-   rectified view (its noise where an eye lost the pen), the eyes' types are kept. The CMG carries the task details of the paper: body
-   chain, tool, scale, joint limits.
+   rectified view (its noise where an eye lost the pen), the eyes' types are kept. The CMG
+   (:class:`shapeshaper.goal.MotorGoal`) carries the task details of the paper: body chain, tool,
+   scale, joint limits.
 
 The simulator's truth is kept beside (``*_true``) for evaluation only.
 """

@@ -74,8 +74,8 @@ class InkViewConfig:
         threshold: darkness (0 paper .. 1 black) above which a cell is ink.
         min_blob_mm2: connected ink regions smaller than this are noise, mm^2.
         spur_mm: skeleton branches ending free and shorter than this are pruned, mm (the tip of a
-            cusp drawn with a 3.5 mm line is a branch of 3-4 mm: at 4 mm it was pruned and the
-            cusp seen as a bump; 2.5 and 3 mm gave the same scores on every other built-in).
+            cusp drawn with a 3.5 mm line is a branch of 3-4 mm, which 4 mm would prune, turning
+            the cusp into a bump; 2.5 and 3 mm give the same scores on every other built-in).
         smooth_mm: half-width of the moving average along each stroke, mm.
         plane_y_m: the paper plane's world y, m.
         depth_search_mm: half-range of the plane sweep around ``plane_y_m``, mm (0: no sweep).
