@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from shapeshaper.errors import UserError
+from shapeshaper.goal import PaperPlane
 
 __all__ = ["ViaConfig", "ViaPoints", "find_via_points"]
 
@@ -131,7 +132,7 @@ class ViaPoints:
             out.extend(rows)
         return box.clip(np.array(out))
 
-    def to_json(self, plane=None) -> list[dict]:
+    def to_json(self, plane: PaperPlane | None = None) -> list[dict]:
         """``[{"before_cp", "mm"}]``: each via point's CP and, given the perceived ``plane``, its
         position on the paper, mm."""
         out = [{"before_cp": int(c)} for c in self.before_cp]
