@@ -35,8 +35,8 @@ ALLOWED: dict[str, frozenset[str]] = {
     "cli": frozenset({"ground", "metrics", "ct", "shapes", "world", "motor", "vision", "learning", "lesson",
                       "inspect", "env"}),
 }
-"""Which rooms each room may import (besides itself): down a floor, or sideways where
-``/work/shared/ARCHITECTURE.md``'s table does not forbid it. Floors: ground (``ground``,
+"""Which rooms each room may import (besides itself): down a floor, or sideways where the
+architecture's must-not-import table does not forbid it. Floors: ground (``ground``,
 ``metrics``); 1 ``ct``, ``shapes``; 2 ``world``, ``motor``, ``vision``; 3 ``learning``; 4 ``lesson``;
 5 ``inspect``, ``env``; top ``cli``."""
 
@@ -50,6 +50,7 @@ EXCEPTIONS: frozenset[tuple[str, str]] = frozenset({
     ("shapeshaper.goal", "shapeshaper.ct.graph"),  # the CMG as a ShapeGraph (critical-point types only)
 })
 """(importer, imported) pairs allowed against the table."""
+
 
 def module_name(path: Path, root: Path = ROOT) -> str:
     """The dotted module name of a file of the package."""
