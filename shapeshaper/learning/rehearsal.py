@@ -249,7 +249,7 @@ class Rehearsal:
         path_tiebreak_per_mm: score lost per mm of mean deviation of the imagined path from the
             demonstrated stroke (see :class:`~shapeshaper.learning.LearnConfig`).
         observer: called as ``observer(sim, scores, p_cp_world=..., label=...)`` after every batch
-            :meth:`evaluate` scores (e.g. :class:`shapeshaper.inspect.MentalTap`).
+            :meth:`evaluate` scores (e.g. :class:`shapeshaper.learning.SimulationLog`).
         vias: interior via points (:class:`~shapeshaper.learning.vias.ViaPoints`): more targets
             of the virtual trajectory, in drawing order among the CP targets, one gene each; genes
             then have a row per *motor* target, and only whole strokes are scored (Eq. 7 still on
@@ -316,7 +316,7 @@ class Rehearsal:
 
     def _tell(self, sim: MentalSimulation, scores: np.ndarray, m: int, label: str) -> None:
         """Show a scored batch of the first ``m`` targets to the observer (e.g. a recording,
-        :class:`shapeshaper.inspect.MentalTap`), if any."""
+        :class:`shapeshaper.learning.SimulationLog`), if any."""
         if self.observer is not None:
             self.observer(sim, scores, p_cp_world=np.vstack([self.p_start[None], self.p_targets[:m]]), label=label)
 
