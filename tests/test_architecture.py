@@ -188,6 +188,12 @@ def test_no_import_goes_against_the_rule():
     assert not bad, "imports against the rule of the arrows:\n" + "\n".join(bad)
 
 
+def test_the_readme_shows_this_table():
+    """The README's architecture section shows exactly the table this test checks."""
+    readme = (ROOT.parent / "README.md").read_text(encoding="utf-8")
+    assert allowed_table_markdown() in readme, "README out of date: run `python tests/test_architecture.py`"
+
+
 @pytest.mark.parametrize("source, module, is_package, expect", [
     ("from shapeshaper.lesson.observe import observe\n", "shapeshaper.learning.fake", False,
      ["shapeshaper.learning.fake:1 -> shapeshaper.lesson.observe (learning -> lesson)"]),
