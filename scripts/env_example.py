@@ -70,7 +70,7 @@ def random_policy_gym(shape: str, home, seed: int, time_limit_s: float) -> tuple
 def learned_replay(shape: str, home, seed: int) -> dict:
     from shapeshaper.env import drawing_env, replay
     from shapeshaper.lesson.teach import teach
-    from shapeshaper.world.execute import sample_times
+    from shapeshaper.world.tip_timing import sample_times
 
     t0 = time.perf_counter()
     lesson = teach(shape, home=home, seed=seed)

@@ -22,7 +22,8 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from shapeshaper.errors import UserError
+from shapeshaper.errors import InvalidArgumentError
+from shapeshaper.shapes.geometry import arc_length, segment_lengths
 
 __all__ = [
     "resample_polyline",
@@ -41,9 +42,9 @@ __all__ = [
 def _as_curve(p, name: str) -> np.ndarray:
     a = np.asarray(p, dtype=float)
     if a.ndim != 2 or a.shape[1] not in (2, 3) or len(a) == 0:
-        raise UserError(f"{name} must be a non-empty (N, 2) or (N, 3) array, got shape {a.shape}")
+        raise InvalidArgumentError(f"{name} must be a non-empty (N, 2) or (N, 3) array, got shape {a.shape}")
     if not np.all(np.isfinite(a)):
-        raise UserError(f"{name} contains NaN or infinite values")
+        raise InvalidArgumentError(f"{name} contains NaN or infinite values")
     return np.ascontiguousarray(a)
 
 
@@ -52,9 +53,9 @@ def _as_drawing(strokes, name: str) -> list[np.ndarray]:
         strokes = [strokes]
     out = [_as_curve(s, f"{name} stroke {i}") for i, s in enumerate(strokes)]
     if not out:
-        raise UserError(f"{name} has no strokes")
+        raise InvalidArgumentError(f"{name} has no strokes")
     if len({s.shape[1] for s in out}) != 1:
-        raise UserError(f"{name} mixes 2-D and 3-D strokes")
+        raise InvalidArgumentError(f"{name} mixes 2-D and 3-D strokes")
     return out
 
 
@@ -62,9 +63,9 @@ def resample_polyline(p: np.ndarray, step: float) -> np.ndarray:
     """Points every ``step`` of arc length along the polyline ``p`` (both ends kept)."""
     p = _as_curve(p, "polyline")
     if not step > 0:
-        raise UserError(f"resampling step must be > 0, got {step}")
-    seg = np.linalg.norm(np.diff(p, axis=0), axis=1)
-    s = np.concatenate([[0.0], np.cumsum(seg)])
+        raise InvalidArgumentError(f"resampling step must be > 0, got {step}")
+    seg = segment_lengths(p)
+    s = arc_length(p)
     if s[-1] == 0.0:
         return p[:1].copy()
     n = max(2, int(np.ceil(s[-1] / step)) + 1)
@@ -81,7 +82,7 @@ def centreline(p: np.ndarray, scale: float, *, step: float | None = None) -> np.
     wide line shows, yet each one is a cusp to a derivative-based analysis); the ends stay put."""
     p = _as_curve(p, "polyline")
     if not scale > 0:
-        raise UserError(f"centreline scale must be > 0, got {scale}")
+        raise InvalidArgumentError(f"centreline scale must be > 0, got {scale}")
     fine = resample_polyline(p, scale / 8.0)
     if len(fine) >= 9:  # a window of 9 samples spans one scale (a shorter line is left as it is)
         pad = np.concatenate([np.repeat(fine[:1], 4, 0), fine, np.repeat(fine[-1:], 4, 0)])
@@ -126,7 +127,7 @@ def frechet_distance(P: np.ndarray, Q: np.ndarray, *, resample: float | None = N
     """
     P, Q = _as_curve(P, "first curve"), _as_curve(Q, "second curve")
     if P.shape[1] != Q.shape[1]:
-        raise UserError(f"curves of different dimension: {P.shape[1]} vs {Q.shape[1]}")
+        raise InvalidArgumentError(f"curves of different dimension: {P.shape[1]} vs {Q.shape[1]}")
     if resample is not None:
         P, Q = resample_polyline(P, resample), resample_polyline(Q, resample)
     return float(_frechet(P, Q))
@@ -175,7 +176,7 @@ def distances_to_polylines(points: np.ndarray, strokes: Sequence[np.ndarray] | n
     X = _as_curve(points, "points")
     S = _as_drawing(strokes, "drawing")
     if S[0].shape[1] != X.shape[1]:
-        raise UserError("points and drawing differ in dimension")
+        raise InvalidArgumentError("points and drawing differ in dimension")
     A, B = _segments(S)
     return _dist_to_segments(X, A, B)
 
@@ -191,7 +192,7 @@ def coverage(reference, candidate, tol: float, *, step: float | None = None) -> 
     """
     ref = _as_drawing(reference, "reference")
     if not tol > 0:
-        raise UserError(f"coverage tolerance must be > 0, got {tol}")
+        raise InvalidArgumentError(f"coverage tolerance must be > 0, got {tol}")
     if isinstance(candidate, np.ndarray):
         candidate = [candidate]
     if len(candidate) == 0:
@@ -233,7 +234,7 @@ def _gap_report(ref: list[np.ndarray], step: float, covered_of) -> GapReport:
         if len(pts) < 2:
             per.append(0.0)
             continue
-        arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+        arc = arc_length(pts)
         covered = covered_of(pts)
         best = 0.0
         i = 0
@@ -271,7 +272,7 @@ def ink_gaps(reference, ink, tol: float, *, step: float | None = None) -> GapRep
     """
     ref = _as_drawing(reference, "reference")
     if not tol > 0:
-        raise UserError(f"gap tolerance must be > 0, got {tol}")
+        raise InvalidArgumentError(f"gap tolerance must be > 0, got {tol}")
     ink_list = [ink] if isinstance(ink, np.ndarray) else list(ink)
     step = tol / 4.0 if step is None else step
     return _gap_report(ref, step, lambda pts: (distances_to_polylines(pts, ink_list) <= tol) if ink_list
@@ -294,7 +295,7 @@ def ink_breaks(reference, ink, *, max_offset: float, step: float | None = None) 
     """
     ref = _as_drawing(reference, "reference")
     if not max_offset > 0:
-        raise UserError(f"max_offset must be > 0, got {max_offset}")
+        raise InvalidArgumentError(f"max_offset must be > 0, got {max_offset}")
     ink_list = [np.asarray(s, dtype=float) for s in ([ink] if isinstance(ink, np.ndarray) else list(ink))]
     step = max_offset / 8.0 if step is None else step
     jump = int(np.ceil(4.0 * max_offset / step))
@@ -349,18 +350,18 @@ def planarity(p_tip_world: np.ndarray, plane_point: np.ndarray, plane_normal: np
     that count, e.g. those in contact), in mm. ``plane_normal`` points into the paper."""
     p = _as_curve(p_tip_world, "tip path")
     if p.shape[1] != 3:
-        raise UserError("the tip path must be (N, 3)")
+        raise InvalidArgumentError("the tip path must be (N, 3)")
     n = np.asarray(plane_normal, float).reshape(3)
     if not np.linalg.norm(n) > 0:
-        raise UserError("the plane normal must be non-zero")
+        raise InvalidArgumentError("the plane normal must be non-zero")
     n = n / np.linalg.norm(n)
     d = 1000.0 * (p - np.asarray(plane_point, float).reshape(3)) @ n
     if mask is not None:
         m = np.asarray(mask, bool).reshape(-1)
         if m.shape != (len(p),):
-            raise UserError(f"mask must have {len(p)} entries, got {m.shape}")
+            raise InvalidArgumentError(f"mask must have {len(p)} entries, got {m.shape}")
         d = d[m]
     if d.size == 0:
-        raise UserError("no tip samples to measure planarity on")
+        raise InvalidArgumentError("no tip samples to measure planarity on")
     return PlanarityReport(float(d.mean()), float(np.sqrt(np.mean(d * d))), float(np.abs(d).max()),
                            float(np.ptp(d)), int(d.size))

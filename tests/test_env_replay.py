@@ -7,10 +7,11 @@ import numpy as np
 import pytest
 
 from shapeshaper.env import drawing_env, ink_score, replay
-from shapeshaper.errors import UserError
+from shapeshaper.errors import InvalidArgumentError, UserError
 from shapeshaper.metrics import resample_polyline
 from shapeshaper.world import Ink, reach
-from shapeshaper.world.execute import execute, sample_period
+from shapeshaper.world.execute import execute
+from shapeshaper.world.tip_timing import sample_period
 
 SCORE_TOL = 1e-9
 """Replay vs execute, same machine and MuJoCo version: the same commands at the same ticks from
@@ -84,9 +85,9 @@ def test_replay_refuses_what_it_cannot_play(env, plan, home):
     q, dt = plan
     with pytest.raises(UserError, match="time limit"):
         replay(env, q, dt * 10)
-    with pytest.raises(UserError, match=r"\(n >= 2, 10\)"):
+    with pytest.raises(InvalidArgumentError, match=r"\(n >= 2, 10\)"):
         replay(env, q[:, :9], dt)
-    with pytest.raises(UserError, match="increasing"):
+    with pytest.raises(InvalidArgumentError, match="increasing"):
         replay(env, q[:3], np.array([0.0, 0.1, 0.1]))
     tip = drawing_env("line", home=home, control="tip", time_limit_s=0.1)
     try:
@@ -103,7 +104,7 @@ def test_replaying_what_teach_learned_gives_teachs_ink_score(home, shape):
     through the environment gives the ink score teach reported (when teach drew it once,
     without corrections, it is the same execution)."""
     from shapeshaper.lesson.teach import teach
-    from shapeshaper.world.execute import sample_times
+    from shapeshaper.world.tip_timing import sample_times
 
     lesson = teach(shape, home=home, seed=0)
     real = lesson.real

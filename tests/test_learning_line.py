@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from shapeshaper import config
-from shapeshaper.errors import UserError
+from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.learning import LearnConfig, learn_drawing, stroke_goals
 from shapeshaper.learning.encoding import DEFAULT_BOX
 from shapeshaper.learning.fidelity import FidelityConfig, follow_the_line
@@ -87,7 +87,7 @@ def test_the_error_it_minimises_is_mean_plus_a_share_of_the_largest(body_q, bump
 @pytest.mark.parametrize("bad", [dict(sims_per_target=-1), dict(elite=0), dict(elite=32, population=32), dict(sigma=0.0),
                                  dict(max_loss=-0.1), dict(patience=0)])
 def test_bad_fidelity_numbers_are_refused(bad):
-    with pytest.raises(UserError):
+    with pytest.raises(InvalidArgumentError):
         FidelityConfig(**bad)
 
 

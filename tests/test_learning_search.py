@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from shapeshaper.errors import UserError
+from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.learning.search import SearchConfig, multires_search
 
 
@@ -46,5 +46,5 @@ def test_budget_is_respected():
 
 
 def test_bad_config():
-    with pytest.raises(UserError):
+    with pytest.raises(InvalidArgumentError):
         SearchConfig(s_min=0.9, s_tg=0.8)

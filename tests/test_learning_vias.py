@@ -8,7 +8,7 @@ import pytest
 
 from shapeshaper import config
 from shapeshaper.ct import CriticalPoint, ShapeGraph
-from shapeshaper.errors import UserError
+from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.learning import LearnConfig, ViaConfig, ViaPoints, find_via_points, learn_drawing, stroke_goals
 from shapeshaper.learning.encoding import DEFAULT_BOX
 from shapeshaper.learning.rehearsal import StrokeGoal
@@ -85,9 +85,9 @@ def test_via_points_are_motor_targets_in_drawing_order():
 
 
 def test_bad_via_numbers_are_refused():
-    with pytest.raises(UserError, match="min_samples"):
+    with pytest.raises(InvalidArgumentError, match="min_samples"):
         ViaConfig(min_samples=2)
-    with pytest.raises(UserError, match=">= 0"):
+    with pytest.raises(InvalidArgumentError, match=">= 0"):
         ViaConfig(deep_frac=-0.1)
 
 

@@ -9,7 +9,7 @@ import time
 import numpy as np
 import pytest
 
-from shapeshaper.errors import UserError
+from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.metrics import (
     coverage,
     distances_to_polylines,
@@ -133,7 +133,7 @@ def test_planarity():
 
 @pytest.mark.parametrize("bad", [np.zeros((0, 2)), np.zeros((3, 4)), np.full((3, 2), np.nan)])
 def test_bad_curves_are_refused(bad):
-    with pytest.raises(UserError):
+    with pytest.raises(InvalidArgumentError):
         frechet_distance(bad, np.zeros((2, 2)))
 
 
@@ -168,10 +168,10 @@ def test_centreline_removes_sub_width_back_steps_and_keeps_the_shape():
 
 
 def test_centreline_refuses_a_bad_scale():
-    from shapeshaper.errors import UserError
+    from shapeshaper.errors import InvalidArgumentError
     from shapeshaper.metrics import centreline
 
-    with pytest.raises(UserError):
+    with pytest.raises(InvalidArgumentError):
         centreline(np.array([[0.0, 0.0], [1.0, 0.0]]), 0.0)
 
 
@@ -188,7 +188,7 @@ def test_ink_breaks_measure_interruptions_not_offsets():
     assert late.n_gaps == 0 and late.start_miss == pytest.approx(4.0, abs=0.5)
     far = ink_breaks(plan, [plan + [0.0, 5.0]], max_offset=3.0)  # ink elsewhere is no ink here
     assert far.start_miss == pytest.approx(40.0)
-    with pytest.raises(UserError):
+    with pytest.raises(InvalidArgumentError):
         ink_breaks(plan, [a], max_offset=0.0)
 
 

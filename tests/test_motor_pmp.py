@@ -8,7 +8,7 @@ import pytest
 from scipy.optimize import least_squares
 
 from shapeshaper import config
-from shapeshaper.errors import UserError
+from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.motor.bench import s_scenario
 from shapeshaper.motor.pmp import PmpConfig, ShapingParams, imagine
 from shapeshaper.motor.reference import imagine_reference
@@ -184,13 +184,13 @@ def test_plane_constraint_off_tracks_the_cps_own_depth(scenario):
 
 def test_bad_inputs_raise_user_errors(scenario):
     sc = scenario
-    with pytest.raises(UserError, match="q0"):
+    with pytest.raises(InvalidArgumentError, match="q0"):
         imagine(sc.body, np.zeros(7), sc.p_cp_world, sc.params)
-    with pytest.raises(UserError, match="critical points"):
+    with pytest.raises(InvalidArgumentError, match="critical points"):
         imagine(sc.body, sc.q_start, sc.p_cp_world[:, :2], sc.params)
-    with pytest.raises(UserError, match="durations"):
+    with pytest.raises(InvalidArgumentError, match="durations"):
         ShapingParams.of([[1.0, 1.0, 1.0]], [0.0], [0.0])
-    with pytest.raises(UserError, match=">= 0"):
+    with pytest.raises(InvalidArgumentError, match=">= 0"):
         ShapingParams.of([[1.0, -1.0, 1.0]], [0.0], [1.0])
-    with pytest.raises(UserError, match="n_samples"):
+    with pytest.raises(InvalidArgumentError, match="n_samples"):
         imagine(sc.body, sc.q_start, sc.p_cp_world, sc.params, n_samples=1)

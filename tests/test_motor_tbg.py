@@ -11,7 +11,6 @@ from hypothesis import strategies as st
 from scipy.integrate import quad, solve_ivp
 
 from shapeshaper.motor.tbg import (
-    minimum_jerk,
     step_log_gain,
     tbg_gamma,
     tbg_step_gain,
@@ -19,6 +18,7 @@ from shapeshaper.motor.tbg import (
     tbg_survival,
     tbg_xi,
 )
+from shapeshaper.profiles import minimum_jerk
 
 
 def test_minimum_jerk_endpoints_and_symmetry():

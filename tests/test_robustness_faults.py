@@ -9,7 +9,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from shapeshaper.errors import SimulationError, UserError
+from shapeshaper.errors import CalibrationError, SimulationError, UserError
 from shapeshaper.lesson.calibrate import BabbleConfig, babble
 from shapeshaper.lesson.observe import MAX_BRIDGE_FRAMES, observe, record_demonstration
 from shapeshaper.shapes import get_shape
@@ -107,7 +107,7 @@ def test_calibration_from_too_few_or_degenerate_samples_is_refused(monkeypatch):
     flat = cube * [1, 0, 1] + [0, 0.3, 0]  # all on one plane: the 11-parameter system is singular
     line = np.outer(np.linspace(0, 1, 20), [0.1, 0.05, 0.02])
     for xyz, n in ((cube[:5], 5), (flat, 20), (line, 20)):
-        with pytest.raises(UserError):
+        with pytest.raises(CalibrationError):
             solve_dlt(xyz, uv[:n])
     with pytest.raises(UserError, match="at least 6 poses"):
         BabbleConfig(n_poses=5)

@@ -1,14 +1,15 @@
 import numpy as np
 import pytest
 
-from shapeshaper.errors import UserError
+from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.shapes import Trace, demonstrate, get_shape
-from shapeshaper.shapes.timing import TeacherTiming, key_points, min_jerk
+from shapeshaper.profiles import minimum_jerk
+from shapeshaper.shapes.timing import TeacherTiming, key_points
 
 
 def test_min_jerk_profile():
     s = np.linspace(0, 1, 101)
-    x = min_jerk(s)
+    x = minimum_jerk(s)
     assert x[0] == 0 and x[-1] == 1 and np.all(np.diff(x) >= 0)
     v = np.gradient(x, s)
     assert np.isclose(v.max(), 1.875, atol=1e-2) and abs(v[0]) < 1e-2  # 15/8 peak, rests at the ends
@@ -78,9 +79,9 @@ def test_dot_is_a_dab_and_recorded_timing_is_kept():
 def test_no_approach_and_refusals():
     tl = demonstrate(get_shape("line").trace, timing=TeacherTiming(approach=False))
     assert tl.down[0] and tl.lift_m.max() == 0
-    with pytest.raises(UserError):
+    with pytest.raises(InvalidArgumentError):
         demonstrate(get_shape("line").trace, rate_hz=0)
-    with pytest.raises(UserError):
+    with pytest.raises(InvalidArgumentError):
         demonstrate(Trace((np.zeros((2, 2)),), units="px"))
 
 

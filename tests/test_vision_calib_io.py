@@ -3,9 +3,9 @@ import json
 import numpy as np
 import pytest
 
-from shapeshaper.errors import UserError
+from shapeshaper.errors import CalibrationError, InvalidArgumentError
 from shapeshaper.vision.calib_io import (CALIBRATION_VERSION, StereoCalibration, load_cached_calibration,
-                                         load_calibration, save_calibration, scene_fingerprint)
+                                         load_calibration, save_calibration, values_fingerprint)
 
 
 def calib(fp="abc"):
@@ -33,7 +33,7 @@ def test_cache_valid_only_for_its_scene(tmp_path):
     obj["version"] = 99
     p.write_text(json.dumps(obj))
     assert load_cached_calibration(p, "abc") is None
-    with pytest.raises(UserError, match="version"):
+    with pytest.raises(CalibrationError, match="version"):
         load_calibration(p)
 
 
@@ -46,17 +46,17 @@ def test_cache_valid_only_for_its_scene(tmp_path):
 def test_bad_files_refused(tmp_path, text, match):
     p = tmp_path / "c.json"
     p.write_text(text)
-    with pytest.raises(UserError, match=match):
+    with pytest.raises(CalibrationError, match=match):
         load_calibration(p)
-    with pytest.raises(UserError, match="no such"):
+    with pytest.raises(CalibrationError, match="no such"):
         load_calibration(tmp_path / "none.json")
 
 
 def test_fingerprint_stable_and_sensitive():
-    a = scene_fingerprint("scene", np.array([1.0, 2.0]), 3)
-    assert a == scene_fingerprint("scene", np.array([1.0, 2.0]), 3)
-    assert a != scene_fingerprint("scene", np.array([1.0, 2.0 + 1e-12]), 3)
-    assert a != scene_fingerprint("scene", np.array([1.0, 2.0], dtype=np.float32), 3)
-    with pytest.raises(UserError):
+    a = values_fingerprint("scene", np.array([1.0, 2.0]), 3)
+    assert a == values_fingerprint("scene", np.array([1.0, 2.0]), 3)
+    assert a != values_fingerprint("scene", np.array([1.0, 2.0 + 1e-12]), 3)
+    assert a != values_fingerprint("scene", np.array([1.0, 2.0], dtype=np.float32), 3)
+    with pytest.raises(InvalidArgumentError):
         StereoCalibration(left=np.zeros(10), right=np.zeros(11), scene_fingerprint="", n_points=0,
                           reprojection_rms_px=(0, 0))

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from shapeshaper.config import EYE_FX_PX, EYE_FY_PX
-from shapeshaper.errors import UserError
+from shapeshaper.errors import CalibrationError, InvalidArgumentError
 from shapeshaper.vision.dlt import (camera_center, dlt_from_pinhole, project, reconstruct, reconstruct_in_plane,
                                     reprojection_errors, solve_dlt)
 
@@ -117,35 +117,35 @@ def test_reconstruction_in_the_board_plane():
 def test_too_few_points_refused():
     rng = np.random.default_rng(6)
     X = babble(5, rng)
-    with pytest.raises(UserError, match="at least 6 points, got 5"):
+    with pytest.raises(CalibrationError, match="at least 6 points, got 5"):
         solve_dlt(X, pinhole_pixels(EYE_L, R_L, X))
 
 
 def test_coplanar_refused():
     rng = np.random.default_rng(7)
     X = np.column_stack([rng.uniform(-0.07, 0.07, 40), np.full(40, 0.32), rng.uniform(0.1, 0.2, 40)])
-    with pytest.raises(UserError, match="coplanar"):
+    with pytest.raises(CalibrationError, match="coplanar"):
         solve_dlt(X, pinhole_pixels(EYE_L, R_L, X))
     # tilted plane with a tiny out-of-plane jitter is still refused
     n = np.array([0.3, 1.0, 0.2]) / np.linalg.norm([0.3, 1.0, 0.2])
     Y = babble(40, rng)
     Y = Y - np.outer((Y - TARGET) @ n, n) + 1e-5 * rng.normal(size=(40, 1)) * n
-    with pytest.raises(UserError, match="coplanar"):
+    with pytest.raises(CalibrationError, match="coplanar"):
         solve_dlt(Y, pinhole_pixels(EYE_L, R_L, Y))
 
 
 def test_collinear_and_nonfinite_refused():
     t = np.linspace(0, 1, 10)[:, None]
     X = TARGET + t * np.array([0.05, -0.05, 0.02])
-    with pytest.raises(UserError, match="collinear"):
+    with pytest.raises(CalibrationError, match="collinear"):
         solve_dlt(X, pinhole_pixels(EYE_L, R_L, X))
     rng = np.random.default_rng(8)
     X = babble(10, rng)
     uv = pinhole_pixels(EYE_L, R_L, X)
     uv[3, 0] = np.nan
-    with pytest.raises(UserError, match="NaN"):
+    with pytest.raises(InvalidArgumentError, match="NaN"):
         solve_dlt(X, uv)
-    with pytest.raises(UserError, match="NaN"):
+    with pytest.raises(InvalidArgumentError, match="NaN"):
         reconstruct(np.ones(11), np.ones(11), uv, uv)
 
 

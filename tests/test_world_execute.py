@@ -5,19 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from shapeshaper.errors import SimulationError, UserError
+from shapeshaper.errors import InvalidArgumentError, SimulationError
 from shapeshaper.motor.chain import chain_from_model
 from shapeshaper.world import layout, reach
-from shapeshaper.world.execute import (
-    PHASE_APPROACH,
-    PHASE_DRAW,
-    PHASE_HOLD,
-    ServoCompensation,
-    execute,
-    lifted_pose,
-    sample_period,
-    sample_times,
-)
+from shapeshaper.world.execute import execute
+from shapeshaper.world.reach import lifted_pose
+from shapeshaper.world.schedule import PHASE_APPROACH, PHASE_DRAW, PHASE_HOLD
+from shapeshaper.world.servo import ServoCompensation
+from shapeshaper.world.tip_timing import sample_period, sample_times
 from shapeshaper.world.ink import Ink
 
 LINE_HALF_M = 0.05  # a 100 mm horizontal line through the drawing-area centre
@@ -174,7 +169,7 @@ def test_same_trajectory_twice_same_ink(room, plan):
     ],
 )
 def test_bad_input_is_refused(room, kwargs, msg):
-    with pytest.raises(UserError, match=msg):
+    with pytest.raises(InvalidArgumentError, match=msg):
         execute(room, **kwargs)
 
 
@@ -182,7 +177,7 @@ def test_sample_period_scales_to_the_drawing_speed():
     p = np.column_stack([np.linspace(0, 0.12, 601), np.zeros(601), np.zeros(601)])
     assert sample_period(p, speed_m_s=0.06) * 600 == pytest.approx(2.0)
     assert sample_period(p[:2] * 0.0 + [[0, 0, 0], [1e-4, 0, 0]], min_duration_s=0.5) == pytest.approx(0.5)
-    with pytest.raises(UserError):
+    with pytest.raises(InvalidArgumentError):
         sample_period(p[:1])
 
 
@@ -198,7 +193,7 @@ def test_sample_times_cap_the_tip_speed():
     assert v.max() <= 0.12 * (1 + 1e-9)
     dt0 = sample_period(p, speed_m_s=0.06)
     assert np.allclose(np.diff(t)[:400], dt0)  # far from the step: the uniform scaling
-    with pytest.raises(UserError):
+    with pytest.raises(InvalidArgumentError):
         sample_times(p, np.zeros((5, 10)))
 
 

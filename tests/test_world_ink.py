@@ -174,9 +174,9 @@ def test_each_room_paints_its_own_paper():
 
 @pytest.mark.parametrize("bad", [dict(force_threshold_n=-1.0), dict(brush_width_mm=0.0), dict(break_steps=-1)])
 def test_bad_config_is_refused(bad):
-    from shapeshaper.errors import UserError
+    from shapeshaper.errors import InvalidArgumentError
 
-    with pytest.raises(UserError):
+    with pytest.raises(InvalidArgumentError):
         InkConfig(**bad)
 
 

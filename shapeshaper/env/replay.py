@@ -8,8 +8,8 @@ the tick where ``execute`` would stop. Given the same start state it sends the s
 the same ticks as ``execute``, so the ink - and its Eq. 7 score - is the one ``execute`` leaves
 (bit-identical on one machine and MuJoCo version; the tests allow 1e-9).
 
-The reference schedule and the controller are ``execute``'s own (:func:`~shapeshaper.world.execute.plan_schedule`,
-:class:`~shapeshaper.world.execute.ServoController`): both are one algorithm.
+The reference schedule and the controller are ``execute``'s own (:func:`~shapeshaper.world.schedule.plan_schedule`,
+:class:`~shapeshaper.world.servo.ServoController`): both are one algorithm.
 """
 
 from __future__ import annotations
@@ -20,7 +20,8 @@ import numpy as np
 
 from shapeshaper import config
 from shapeshaper.errors import UserError
-from shapeshaper.world.execute import ServoCompensation, ServoController, plan_schedule, trajectory_times
+from shapeshaper.world.schedule import plan_schedule, trajectory_times
+from shapeshaper.world.servo import ServoCompensation, ServoController
 
 __all__ = ["ReplayResult", "replay"]
 

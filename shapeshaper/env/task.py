@@ -45,7 +45,9 @@ from dm_env import specs
 
 from shapeshaper.ct import CP_TYPES, score
 from shapeshaper.errors import UserError
+from shapeshaper.linalg import damped_least_squares
 from shapeshaper.metrics import distances_to_polylines, resample_polyline
+from shapeshaper.shapes.geometry import path_length, segment_lengths
 
 __all__ = [
     "CONTROL_MODES",
@@ -167,7 +169,7 @@ class InkProgress:
         self.tol_mm = float(tol_mm)
         self.stray_mm = float(stray_mm)
         self._pts = np.concatenate([resample_polyline(s, self.tol_mm / 4.0) for s in self.reference])
-        self.length_mm = float(sum(np.sum(np.linalg.norm(np.diff(s, axis=0), axis=1)) for s in self.reference))
+        self.length_mm = float(sum(path_length(s) for s in self.reference))
         self.reset()
 
     def reset(self) -> None:
@@ -193,7 +195,7 @@ class InkProgress:
             piece = s[max(0, n0 - 1):]
             self.covered |= distances_to_polylines(self._pts, [piece]) <= self.tol_mm
             if len(piece) >= 2:
-                seg = np.linalg.norm(np.diff(piece, axis=0), axis=1)
+                seg = segment_lengths(piece)
                 mid = 0.5 * (piece[1:] + piece[:-1])
                 far = distances_to_polylines(mid, self.reference) > self.stray_mm
                 stray += float(seg[far].sum())
@@ -343,9 +345,7 @@ class DrawTask(control.Task):
         """Joint targets moving the internal model's tip by ``dx_world`` (m) from ``q_cmd`` (rad):
         ``q + A J^T (J A J^T + lambda^2 I)^-1 dx``, clipped to the ctrl ranges."""
         _, J = self.chain.fk_jacobian(q_cmd)
-        AJt = self.admittance[:, None] * J.T
-        lam2 = self.cfg.tip_damping_m ** 2
-        dq = AJt @ np.linalg.solve(J @ AJt + lam2 * np.eye(3), np.asarray(dx_world, float))
+        dq = damped_least_squares(J, np.asarray(dx_world, float), self.cfg.tip_damping_m ** 2, self.admittance)
         return np.clip(q_cmd + dq, self.room.ctrl_min, self.room.ctrl_max)
 
     def after_substep(self, physics) -> None:

@@ -19,6 +19,7 @@ import cv2
 import numpy as np
 
 from shapeshaper import config
+from shapeshaper.shapes.geometry import arc_length
 
 __all__ = [
     "demonstration_png",
@@ -102,8 +103,7 @@ def _polyline(img, pts, color, thick=1, dashed=False) -> None:
     if not dashed:
         cv2.polylines(img, [p.reshape(-1, 1, 2)], False, color, thick, AA, 2)
         return
-    seg = np.linalg.norm(np.diff(p, axis=0), axis=1) / 4.0
-    s = np.concatenate([[0.0], np.cumsum(seg)])
+    s = arc_length(p) / 4.0
     on = (s // 6.0).astype(int) % 2 == 0
     for i in range(len(p) - 1):
         if on[i]:

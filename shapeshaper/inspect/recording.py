@@ -56,6 +56,7 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from shapeshaper import config
+from shapeshaper.shapes.geometry import arc_length
 
 __all__ = [
     "APPLICATION_ID",
@@ -148,7 +149,7 @@ def _thin(points: np.ndarray, min_step: float) -> np.ndarray:
     p = np.asarray(points, float)
     if len(p) <= 2 or min_step <= 0:
         return p
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(p, axis=0), axis=1))])
+    s = arc_length(p)
     bins = np.floor(s / min_step).astype(np.int64)
     keep = np.flatnonzero(np.diff(bins, prepend=-1) > 0)
     if keep[-1] != len(p) - 1:
@@ -310,7 +311,9 @@ class LessonRecording:
         pb = model.body("teacher_pen").id
         self._pen_body = (pb, self._body_name(model, pb), _xyzw(data.xquat[pb])) if pb in bodies else None
         self._contact_geoms = (model.geom("brush_tip_geom").id, model.geom("paper").id)
-        self._joint_adr = np.array([model.jnt_qposadr[model.joint(n).id] for n in config.DRIVEN_JOINTS])
+        from shapeshaper.world.model import joint_addresses
+
+        self._joint_adr = joint_addresses(model).qpos_adr
         for eye in EYE_NAMES:
             cam = model.camera(eye)
             w, h = (int(v) for v in model.cam_resolution[cam.id])

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shapeshaper.errors import UserError
+from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.motor.pmp import ShapingParams
 
 __all__ = ["GENE_SIZE", "GENE_NAMES", "KYY", "ParamBox", "DEFAULT_BOX", "to_shaping_params", "gene_to_dict",
@@ -53,11 +53,11 @@ class ParamBox:
 
     def __post_init__(self) -> None:
         if not (0 < self.k_min < self.k_max):
-            raise UserError(f"stiffness range must satisfy 0 < k_min < k_max (got {self.k_min}, {self.k_max})")
+            raise InvalidArgumentError(f"stiffness range must satisfy 0 < k_min < k_max (got {self.k_min}, {self.k_max})")
         if not (0 <= self.lead_max < 1.5):
-            raise UserError(f"lead_max must be in [0, 1.5) (got {self.lead_max})")
+            raise InvalidArgumentError(f"lead_max must be in [0, 1.5) (got {self.lead_max})")
         if not (0 < self.dur_min <= self.dur_max):
-            raise UserError(f"segment durations must satisfy 0 < dur_min <= dur_max (got {self.dur_min}, {self.dur_max})")
+            raise InvalidArgumentError(f"segment durations must satisfy 0 < dur_min <= dur_max (got {self.dur_min}, {self.dur_max})")
 
     @property
     def lo(self) -> np.ndarray:
@@ -93,7 +93,7 @@ def to_shaping_params(genes: np.ndarray, total: float | None = None) -> ShapingP
     if g.ndim == 2:
         g = g[None]
     if g.ndim != 3 or g.shape[2] != GENE_SIZE:
-        raise UserError(f"genes must be (B, n_targets, {GENE_SIZE}), got {g.shape}")
+        raise InvalidArgumentError(f"genes must be (B, n_targets, {GENE_SIZE}), got {g.shape}")
     nb, n, _ = g.shape
     k = np.empty((nb, n, 3))
     k[:, :, 0] = np.exp(g[:, :, 0])

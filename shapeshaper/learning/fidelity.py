@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shapeshaper.errors import UserError
+from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.learning.vias import ViaConfig
 
 __all__ = ["FidelityConfig", "FidelityResult", "follow_the_line"]
@@ -70,15 +70,15 @@ class FidelityConfig:
 
     def __post_init__(self) -> None:
         if self.sims_per_target < 0:
-            raise UserError(f"fidelity sims_per_target must be >= 0 (got {self.sims_per_target})")
+            raise InvalidArgumentError(f"fidelity sims_per_target must be >= 0 (got {self.sims_per_target})")
         if not (1 <= self.elite < self.population):
-            raise UserError(f"fidelity elite must be in [1, population) (got elite={self.elite}, "
+            raise InvalidArgumentError(f"fidelity elite must be in [1, population) (got elite={self.elite}, "
                             f"population={self.population})")
         if not (0.0 < self.sigma <= 0.5):
-            raise UserError(f"fidelity sigma must be in (0, 0.5] (got {self.sigma})")
+            raise InvalidArgumentError(f"fidelity sigma must be in (0, 0.5] (got {self.sigma})")
         if (self.max_weight < 0 or self.score_weight < 0 or self.min_gain_mm < 0 or self.max_loss < 0
                 or self.patience < 1):
-            raise UserError("fidelity weights, min_gain_mm and max_loss must be >= 0 and patience >= 1")
+            raise InvalidArgumentError("fidelity weights, min_gain_mm and max_loss must be >= 0 and patience >= 1")
 
 
 @dataclass(frozen=True, eq=False)

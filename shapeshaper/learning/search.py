@@ -26,7 +26,7 @@ import numpy as np
 from scipy.stats import qmc
 
 from shapeshaper import config
-from shapeshaper.errors import UserError
+from shapeshaper.errors import InvalidArgumentError
 
 __all__ = ["SearchConfig", "SearchLevel", "SearchResult", "multires_search"]
 
@@ -62,12 +62,12 @@ class SearchConfig:
 
     def __post_init__(self) -> None:
         if not (-1.0 <= self.s_min <= self.s_tg <= 1.0):
-            raise UserError(f"scores must satisfy -1 <= S_min <= S_TG <= 1 (got S_min={self.s_min}, S_TG={self.s_tg})")
+            raise InvalidArgumentError(f"scores must satisfy -1 <= S_min <= S_TG <= 1 (got S_min={self.s_min}, S_TG={self.s_tg})")
         for name in ("coarse_n", "fine_n", "seeded_n", "shortlist", "max_sims", "patience"):
             if getattr(self, name) < 1:
-                raise UserError(f"search {name} must be >= 1 (got {getattr(self, name)})")
+                raise InvalidArgumentError(f"search {name} must be >= 1 (got {getattr(self, name)})")
         if not (0.0 < self.shrink < 1.0):
-            raise UserError(f"search shrink must be in (0, 1) (got {self.shrink})")
+            raise InvalidArgumentError(f"search shrink must be in (0, 1) (got {self.shrink})")
 
 
 @dataclass(frozen=True)
@@ -134,7 +134,7 @@ def multires_search(
     lo = np.asarray(lo, dtype=float)
     hi = np.asarray(hi, dtype=float)
     if lo.shape != hi.shape or lo.ndim != 1 or np.any(hi < lo):
-        raise UserError("search bounds must be two (D,) vectors with lo <= hi")
+        raise InvalidArgumentError("search bounds must be two (D,) vectors with lo <= hi")
     d = lo.size
     span = hi - lo
     rng = np.random.default_rng(cfg.seed)

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shapeshaper.errors import UserError
+from shapeshaper.errors import InvalidArgumentError
 
 __all__ = ["ViaConfig", "ViaPoints", "find_via_points"]
 
@@ -62,9 +62,9 @@ class ViaConfig:
 
     def __post_init__(self) -> None:
         if min(self.cross_frac, self.cross_min_mm, self.deep_frac, self.deep_min_mm, self.smooth_samples) < 0:
-            raise UserError("via point fractions, lengths and smoothing must be >= 0")
+            raise InvalidArgumentError("via point fractions, lengths and smoothing must be >= 0")
         if self.min_samples < 3 or self.max_depth < 0:
-            raise UserError(f"via points need min_samples >= 3 and max_depth >= 0 "
+            raise InvalidArgumentError(f"via points need min_samples >= 3 and max_depth >= 0 "
                             f"(got {self.min_samples}, {self.max_depth})")
 
 

@@ -22,7 +22,7 @@ from shapeshaper import config
 from shapeshaper.errors import UserError
 from shapeshaper.lesson.home import CALIBRATION_FILE, resolve_home
 from shapeshaper.vision.calib_io import StereoCalibration, load_cached_calibration, save_calibration
-from shapeshaper.vision.calib_io import scene_fingerprint as _fingerprint
+from shapeshaper.vision.calib_io import values_fingerprint
 from shapeshaper.vision.dlt import reconstruct, reprojection_errors, solve_dlt
 from shapeshaper.vision.tracking import BRUSH_MARKER, locate
 
@@ -114,7 +114,7 @@ def babble(room, cfg: BabbleConfig = BabbleConfig()) -> BabbleResult:
         UserError: too few usable views of the marker, or degenerate (e.g. coplanar) babbling.
     """
     from shapeshaper.motor.chain import chain_from_model
-    from shapeshaper.shapes.timing import min_jerk
+    from shapeshaper.profiles import minimum_jerk
 
     t0 = time.perf_counter()
     marker_chain = chain_from_model(room.model, site="brush_marker")
@@ -127,7 +127,7 @@ def babble(room, cfg: BabbleConfig = BabbleConfig()) -> BabbleResult:
     q_prev = room.q_home
     for q in poses:
         s = np.linspace(0.0, 1.0, n_move + 1)[1:]
-        w = min_jerk(s)  # a minimum-jerk move (the teacher's profile; pure numpy, no compiled code)
+        w = minimum_jerk(s)  # a minimum-jerk move (the teacher's profile; pure numpy, no compiled code)
         for wk in w:
             room.command(q_prev + wk * (q - q_prev))
             room.step(1)
@@ -198,9 +198,10 @@ def evaluate(room, calib: StereoCalibration, xyz_model, xyz_true, uvl, uvr) -> d
 
 def calibration_fingerprint(cfg: BabbleConfig) -> str:
     """Identifies the scene and the babbling: a cached calibration is reused while it is unchanged."""
-    from shapeshaper.world.model import scene_fingerprint
+    from shapeshaper.world.model import model_files_fingerprint
 
-    return _fingerprint(scene_fingerprint(), cfg.n_poses, cfg.seed, cfg.spread_rad, cfg.move_s, cfg.settle_s)
+    return values_fingerprint(model_files_fingerprint(), cfg.n_poses, cfg.seed, cfg.spread_rad, cfg.move_s,
+                              cfg.settle_s)
 
 
 def calibrate(room=None, cfg: BabbleConfig = BabbleConfig()) -> BabbleResult:

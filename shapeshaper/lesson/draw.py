@@ -210,7 +210,8 @@ def _look(room, ink, calib, cmg):
 
 def draw_once(room, program, *, speed_factor: float = 1.0, press_extra_m: float = 0.0, on_step=None):
     """Execute a motor program once on a fresh sheet; returns (execution, ink)."""
-    from shapeshaper.world.execute import execute, sample_times
+    from shapeshaper.world.execute import execute
+    from shapeshaper.world.tip_timing import sample_times
     from shapeshaper.world.ink import Ink
 
     q = program.q
@@ -227,6 +228,7 @@ def _press_deeper(model, q: np.ndarray, pen_down: np.ndarray, extra_m: float, bl
     """The joint trajectory with the pen-down samples' tip moved ``extra_m`` further into the
     paper (+y), through the internal model's Jacobian (damped least squares: the robot's own
     kinematics), blended in and out over ``blend`` samples so the press does not jump."""
+    from shapeshaper.linalg import damped_least_squares
     from shapeshaper.motor.chain import chain_from_model
 
     w = np.convolve(np.asarray(pen_down, float), np.ones(blend) / blend, mode="same")
@@ -237,7 +239,7 @@ def _press_deeper(model, q: np.ndarray, pen_down: np.ndarray, extra_m: float, bl
     _, J = chain_from_model(model).fk_jacobian(q[idx])
     dx = np.array([0.0, extra_m, 0.0])
     for k, i in enumerate(idx):
-        q[i] += w[i] * (J[k].T @ np.linalg.solve(J[k] @ J[k].T + 1e-4 * np.eye(3), dx))
+        q[i] += w[i] * damped_least_squares(J[k], dx, 1e-4)
     return q
 
 
@@ -310,10 +312,9 @@ def _order_like_plan(seen_world: list[np.ndarray], program) -> tuple[np.ndarray,
     planned = [p / 1000.0 for p in _planned_strokes_mm(program)]
     if not planned or not seen_world:
         return tuple(seen_world)
-    # a sliver of skeleton lying on another stroke (at a junction) is not a stroke of its own
-    def length(s):
-        return float(np.sum(np.linalg.norm(np.diff(s, axis=0), axis=1)))
+    from shapeshaper.shapes.geometry import path_length as length
 
+    # a sliver of skeleton lying on another stroke (at a junction) is not a stroke of its own
     kept = []
     for i, sw in enumerate(seen_world):
         others = [o for j, o in enumerate(seen_world) if j != i and length(o) > length(sw)]

@@ -395,8 +395,9 @@ def observe(demo: Demonstration, calib: StereoCalibration, *, down_tol_m: float 
         cps = _eyes_cps(avp_l, avp_paper, frames, marker, paper)
     limits = None
     if robot_model is not None:
-        jids = [robot_model.joint(n).id for n in config.DRIVEN_JOINTS]
-        limits = robot_model.jnt_range[jids].copy()
+        from shapeshaper.world.model import joint_addresses
+
+        limits = robot_model.jnt_range[joint_addresses(robot_model).ids].copy()
     cmg = MotorGoal(tuple(cps), strokes_world, paper, scale=1.0, joint_limits=limits)
     return Observation(tl, tr, marker, seen, down_b, tuple(strokes_l), tuple(strokes_r), tuple(frames), avp_l,
                        avp_r, cmg, time.perf_counter() - t0, tuple(notes))

@@ -11,7 +11,6 @@ from __future__ import annotations
 from shapeshaper.motor.chain import KinematicChain, chain_from_model
 from shapeshaper.motor.pmp import BodyModel, MentalSimulation, PmpConfig, ShapingParams, imagine, time_grid
 from shapeshaper.motor.tbg import (
-    minimum_jerk,
     tbg_gamma,
     tbg_step_gain,
     tbg_step_log_gain,
@@ -29,7 +28,6 @@ __all__ = [
     "ShapingParams",
     "imagine",
     "time_grid",
-    "minimum_jerk",
     "tbg_gamma",
     "tbg_step_gain",
     "tbg_step_log_gain",

@@ -138,15 +138,13 @@ def chain_from_model(model, site: str = "brush_tip", joints=config.DRIVEN_JOINTS
     """
     import mujoco
 
+    from shapeshaper.world.model import joint_addresses
+
     sid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, site)
     if sid < 0:
         raise ModelError(f"site {site!r} not found in the model")
-    joint_ids = []
-    for name in joints:
-        jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)
-        if jid < 0:
-            raise ModelError(f"driven joint {name!r} not found in the model")
-        joint_ids.append(jid)
+    adr = joint_addresses(model, tuple(joints))
+    joint_ids = [int(j) for j in adr.ids]
     q_of_joint = {jid: i for i, jid in enumerate(joint_ids)}
 
     # Bodies from the world (excluded) down to the site's body.
@@ -212,6 +210,6 @@ def chain_from_model(model, site: str = "brush_tip", joints=config.DRIVEN_JOINTS
         site_pos=np.ascontiguousarray(site_tf[:3, 3], dtype=np.float64),
         q_lower=lo,
         q_upper=hi,
-        qpos_adr=np.array([model.jnt_qposadr[j] for j in joint_ids], dtype=np.int64),
-        dof_adr=np.array([model.jnt_dofadr[j] for j in joint_ids], dtype=np.int64),
+        qpos_adr=adr.qpos_adr,
+        dof_adr=adr.dof_adr,
     )

@@ -43,7 +43,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from shapeshaper import config
-from shapeshaper.errors import UserError
+from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.motor.chain import KinematicChain, chain_from_model
 
 __all__ = ["PmpConfig", "BodyModel", "ShapingParams", "MentalSimulation", "imagine", "time_grid"]
@@ -130,15 +130,15 @@ class ShapingParams:
         if k.ndim == 2:
             k, t0, tl = k[None], t0[None], tl[None]
         if k.ndim != 3 or k.shape[2] != 3:
-            raise UserError(f"stiffness must be (n_cp, 3) or (B, n_cp, 3), got {k.shape}")
+            raise InvalidArgumentError(f"stiffness must be (n_cp, 3) or (B, n_cp, 3), got {k.shape}")
         if t0.shape != k.shape[:2] or tl.shape != k.shape[:2]:
-            raise UserError(f"t_start and t_len must be {k.shape[:2]}, got {t0.shape} and {tl.shape}")
+            raise InvalidArgumentError(f"t_start and t_len must be {k.shape[:2]}, got {t0.shape} and {tl.shape}")
         if not (np.all(np.isfinite(k)) and np.all(np.isfinite(t0)) and np.all(np.isfinite(tl))):
-            raise UserError("stiffness and TBG timing must be finite")
+            raise InvalidArgumentError("stiffness and TBG timing must be finite")
         if np.any(k < 0):
-            raise UserError("stiffness must be >= 0")
+            raise InvalidArgumentError("stiffness must be >= 0")
         if np.any(tl <= 0):
-            raise UserError("TBG durations T_i must be > 0")
+            raise InvalidArgumentError("TBG durations T_i must be > 0")
         return cls(stiffness=k, t_start=t0, t_len=tl)
 
     @property
@@ -197,9 +197,9 @@ class MentalSimulation:
 def time_grid(n_samples: int, duration: float) -> np.ndarray:
     """``n_samples`` equally spaced sample times from 0 to ``duration`` (inclusive)."""
     if n_samples < 2:
-        raise UserError(f"n_samples must be >= 2, got {n_samples}")
+        raise InvalidArgumentError(f"n_samples must be >= 2, got {n_samples}")
     if not (duration > 0 and np.isfinite(duration)):
-        raise UserError(f"duration must be > 0, got {duration}")
+        raise InvalidArgumentError(f"duration must be > 0, got {duration}")
     return np.linspace(0.0, float(duration), int(n_samples))
 
 
@@ -240,13 +240,13 @@ def imagine(
     if q0.shape == (nq,):
         q0 = np.broadcast_to(q0, (nb, nq))
     if q0.shape != (nb, nq) or not np.all(np.isfinite(q0)):
-        raise UserError(f"q0 must be finite, ({nq},) or ({nb}, {nq}); got {q0.shape}")
+        raise InvalidArgumentError(f"q0 must be finite, ({nq},) or ({nb}, {nq}); got {q0.shape}")
     q0 = np.ascontiguousarray(chain.clip(q0))
     p_cp = np.asarray(p_cp_world, dtype=float)
     if p_cp.shape == (n_cp, 3):
         p_cp = np.broadcast_to(p_cp, (nb, n_cp, 3))
     if p_cp.shape != (nb, n_cp, 3) or not np.all(np.isfinite(p_cp)):
-        raise UserError(f"critical points must be finite, ({n_cp}, 3) or ({nb}, {n_cp}, 3); got {p_cp.shape}")
+        raise InvalidArgumentError(f"critical points must be finite, ({n_cp}, 3) or ({nb}, {n_cp}, 3); got {p_cp.shape}")
     p_cp = np.array(p_cp, dtype=float)
     if pmp.plane_constraint:
         p_cp[..., 1] = pmp.plane_y_m
@@ -259,7 +259,7 @@ def imagine(
         x0 = np.asarray(p_start_world, dtype=float)
         x0 = np.broadcast_to(x0, (nb, 3)) if x0.shape == (3,) else x0
         if x0.shape != (nb, 3):
-            raise UserError(f"p_start_world must be (3,) or ({nb}, 3), got {x0.shape}")
+            raise InvalidArgumentError(f"p_start_world must be (3,) or ({nb}, 3), got {x0.shape}")
     x0 = np.ascontiguousarray(x0, dtype=float)
 
     n = t.size

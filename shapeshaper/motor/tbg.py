@@ -1,7 +1,8 @@
 """Time base generator (TBG) and terminal-attractor gain (Appendix B, Eq. B.1).
 
-A minimum-jerk time base ``xi(t) = 6 s^5 - 15 s^4 + 10 s^3`` with ``s = (t - t_i) / T_i`` and the
-gain ``gamma(t) = xi_dot / (1 - xi)``, gated to the window ``[t_i, t_i + T_i]`` (zero outside).
+A minimum-jerk time base ``xi(t) = 6 s^5 - 15 s^4 + 10 s^3`` (:func:`shapeshaper.profiles.minimum_jerk`)
+with ``s = (t - t_i) / T_i`` and the gain ``gamma(t) = xi_dot / (1 - xi)``, gated to the window
+``[t_i, t_i + T_i]`` (zero outside).
 Times are in the imagined movement's time unit (seconds of mental time); gains in 1/time unit.
 
 Numerically safe scheme
@@ -29,7 +30,6 @@ import numpy as np
 from numba import njit
 
 __all__ = [
-    "minimum_jerk",
     "tbg_xi",
     "tbg_gamma",
     "tbg_survival",
@@ -92,12 +92,6 @@ def _s(t, t_start, t_len):
     if np.any(t_len <= 0.0):
         raise ValueError("TBG duration T must be > 0")
     return (np.asarray(t, dtype=float) - t_start) / t_len
-
-
-def minimum_jerk(s):
-    """Minimum-jerk time base ``xi(s) = 6 s^5 - 15 s^4 + 10 s^3`` clamped to ``s`` in [0, 1]."""
-    s = np.clip(np.asarray(s, dtype=float), 0.0, 1.0)
-    return s * s * s * (10.0 + s * (-15.0 + 6.0 * s))
 
 
 def tbg_survival(t, t_start, t_len):

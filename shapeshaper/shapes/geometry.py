@@ -9,7 +9,9 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = [
+    "segment_lengths",
     "arc_length",
+    "path_length",
     "densify",
     "dedupe",
     "is_dot",
@@ -23,12 +25,29 @@ __all__ = [
 _EPS_MM = 1e-9
 
 
+def _polyline(points: np.ndarray) -> np.ndarray:
+    """``points`` as an (N, d) float array (a flat array is read as 2-D points)."""
+    p = np.asarray(points, dtype=float)
+    return p if p.ndim == 2 else p.reshape(-1, 2)
+
+
+def segment_lengths(points: np.ndarray) -> np.ndarray:
+    """(N - 1,) lengths of the segments of the polyline ``points`` (N, d), in its units."""
+    p = _polyline(points)
+    return np.linalg.norm(np.diff(p, axis=0), axis=1)
+
+
 def arc_length(stroke: np.ndarray) -> np.ndarray:
-    """Cumulative arc length at each point of ``stroke`` (same units), starting at 0."""
-    p = np.asarray(stroke, dtype=float).reshape(-1, 2)
+    """(N,) cumulative arc length at each point of the polyline ``stroke`` (N, d), from 0, in its units."""
+    p = _polyline(stroke)
     if len(p) < 2:
         return np.zeros(len(p))
-    return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(p, axis=0), axis=1))])
+    return np.concatenate([[0.0], np.cumsum(segment_lengths(p))])
+
+
+def path_length(points: np.ndarray) -> float:
+    """Total length of the polyline ``points`` (N, d), in its units (0 for fewer than 2 points)."""
+    return float(np.sum(segment_lengths(points)))
 
 
 def dedupe(stroke: np.ndarray, tol: float = 1e-9) -> np.ndarray:
@@ -36,7 +55,7 @@ def dedupe(stroke: np.ndarray, tol: float = 1e-9) -> np.ndarray:
     p = np.asarray(stroke, dtype=float).reshape(-1, 2)
     if len(p) < 2:
         return p.copy()
-    keep = np.concatenate([[True], np.linalg.norm(np.diff(p, axis=0), axis=1) > tol])
+    keep = np.concatenate([[True], segment_lengths(p) > tol])
     return p[keep]
 
 
@@ -119,7 +138,7 @@ def smooth_corners(stroke: np.ndarray, iterations: int = 3, keep_deg: float = 75
         pts.append(p[-1])
         fx.append(True)
         pts_a, fx_a = np.array(pts), np.array(fx)
-        keep = np.concatenate([[True], np.linalg.norm(np.diff(pts_a, axis=0), axis=1) > 1e-9])
+        keep = np.concatenate([[True], segment_lengths(pts_a) > 1e-9])
         p, fixed = pts_a[keep], fx_a[keep]
     return p
 

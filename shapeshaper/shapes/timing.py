@@ -24,11 +24,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from shapeshaper.config import DEMO_FPS, DEMO_MAX_S
-from shapeshaper.errors import UserError
+from shapeshaper.errors import InvalidArgumentError
+from shapeshaper.profiles import minimum_jerk
 from shapeshaper.shapes.geometry import arc_length, densify, is_dot, turning_angles
 from shapeshaper.shapes.trace import Trace
 
-__all__ = ["TeacherTiming", "PenTimeline", "demonstrate", "min_jerk", "key_points"]
+__all__ = ["TeacherTiming", "PenTimeline", "demonstrate", "key_points"]
 
 
 @dataclass(frozen=True)
@@ -103,12 +104,6 @@ class PenTimeline:
         return self.xy_mm[self.stroke == k]
 
 
-def min_jerk(s: np.ndarray) -> np.ndarray:
-    """Minimum-jerk profile xi(s) = 6s^5 - 15s^4 + 10s^3 for s in [0, 1] (clipped)."""
-    s = np.clip(np.asarray(s, dtype=float), 0.0, 1.0)
-    return s**3 * (10.0 + s * (-15.0 + 6.0 * s))
-
-
 def key_points(stroke: np.ndarray, timing: TeacherTiming = TeacherTiming()) -> np.ndarray:
     """Indices of a stroke's key points: its two ends and its sharp corners (local maxima of
     the turning angle above ``corner_deg``, at least ``corner_window_mm`` apart)."""
@@ -154,7 +149,7 @@ def _stroke_moves(p: np.ndarray, k: int, timing: TeacherTiming) -> list[_Segment
         duration = max(timing.min_move_s, w[-1] / timing.speed_mm_s)
 
         def fn(tau, piece=piece, s=s, w=w):
-            wq = w[-1] * min_jerk(tau)
+            wq = w[-1] * minimum_jerk(tau)
             sq = np.interp(wq, w, s)
             xy = np.column_stack([np.interp(sq, s, piece[:, 0]), np.interp(sq, s, piece[:, 1])])
             return xy, np.zeros(len(tau))
@@ -188,7 +183,7 @@ def _vertical(xy, lift0: float, lift1: float, duration: float) -> _Segment:
     xy = np.asarray(xy, dtype=float)
 
     def fn(tau):
-        return np.broadcast_to(xy, (len(tau), 2)).copy(), lift0 + (lift1 - lift0) * min_jerk(tau)
+        return np.broadcast_to(xy, (len(tau), 2)).copy(), lift0 + (lift1 - lift0) * minimum_jerk(tau)
 
     return _Segment(duration, fn, -1)
 
@@ -199,7 +194,7 @@ def _travel(a, b, lift: float, timing: TeacherTiming) -> _Segment:
     duration = max(timing.min_travel_s, d / timing.travel_speed_mm_s)
 
     def fn(tau):
-        x = min_jerk(tau)[:, None]
+        x = minimum_jerk(tau)[:, None]
         return a + x * (b - a), np.full(len(tau), lift)
 
     return _Segment(duration, fn, -1)
@@ -218,14 +213,14 @@ def demonstrate(trace: Trace, rate_hz: float = DEMO_FPS, timing: TeacherTiming =
         rounded up to a whole frame by resting at the final pose).
 
     Raises:
-        UserError: a trace not in mm, no strokes, a non-positive rate.
+        InvalidArgumentError: a trace not in mm, no strokes, a non-positive rate.
     """
     if not (isinstance(rate_hz, (int, float)) and math.isfinite(rate_hz) and rate_hz > 0):
-        raise UserError(f"the sampling rate must be a positive number of Hz, got {rate_hz}")
+        raise InvalidArgumentError(f"the sampling rate must be a positive number of Hz, got {rate_hz}")
     if trace.units != "mm":
-        raise UserError(f"a demonstration needs a trace in mm, got units {trace.units!r}")
+        raise InvalidArgumentError(f"a demonstration needs a trace in mm, got units {trace.units!r}")
     if not trace.strokes:
-        raise UserError("the shape has no strokes")
+        raise InvalidArgumentError("the shape has no strokes")
     lift = float(timing.lift_m)
     segs: list[_Segment] = []
     prev_end = None
@@ -250,7 +245,7 @@ def demonstrate(trace: Trace, rate_hz: float = DEMO_FPS, timing: TeacherTiming =
         segs.append(_vertical(prev_end, 0.0, lift, timing.lift_s))
     total = float(sum(s.duration for s in segs))
     if not total <= DEMO_MAX_S:  # also NaN / inf
-        raise UserError(f"the teacher would take {total:.3g} s to draw this shape (at most {DEMO_MAX_S:g} s): "
+        raise InvalidArgumentError(f"the teacher would take {total:.3g} s to draw this shape (at most {DEMO_MAX_S:g} s): "
                         "give fewer or shorter strokes, or a shorter text")
     return _sample(segs, float(rate_hz))
 

@@ -1,7 +1,7 @@
 """The eyes: colour tracking of markers, DLT stereo calibration and reconstruction (Appendix A)."""
 
 from shapeshaper.vision.calib_io import (StereoCalibration, load_cached_calibration, load_calibration,
-                                         save_calibration, scene_fingerprint)
+                                         save_calibration, values_fingerprint)
 from shapeshaper.vision.dlt import (DltFit, camera_center, dlt_from_pinhole, project, reconstruct,
                                     reconstruct_in_plane, reprojection_errors, solve_dlt)
 from shapeshaper.vision.ink_view import InkViewConfig, SeenInk, lift_pose, look_pose, see_ink
@@ -26,7 +26,7 @@ __all__ = [
     "save_calibration",
     "load_calibration",
     "load_cached_calibration",
-    "scene_fingerprint",
+    "values_fingerprint",
     "ColorSpec",
     "GREEN_PEN",
     "RED_MARKER",

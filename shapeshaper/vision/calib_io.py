@@ -10,8 +10,8 @@ The file::
      "meta": {...}}
 
 A cache is valid while its ``scene_fingerprint`` equals the current scene's
-(:func:`scene_fingerprint` hashes whatever the caller says defines the scene: e.g. the camera
-and body parameters of the compiled model) and its version is this module's.
+(:func:`values_fingerprint` hashes whatever values the caller says define the scene: e.g. the
+model files' fingerprint and the babbling settings) and its version is this module's.
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from shapeshaper.atomic import write_text
-from shapeshaper.errors import UserError
+from shapeshaper.errors import CalibrationError, InvalidArgumentError
 
 __all__ = [
     "StereoCalibration",
@@ -37,7 +37,7 @@ __all__ = [
     "save_calibration",
     "load_calibration",
     "load_cached_calibration",
-    "scene_fingerprint",
+    "values_fingerprint",
 ]
 
 CALIBRATION_FORMAT = "shapeshaper-stereo-calibration"
@@ -69,7 +69,7 @@ class StereoCalibration:
         for side in ("left", "right"):
             arr = np.asarray(getattr(self, side), dtype=float).reshape(-1)
             if arr.shape != (11,) or not np.all(np.isfinite(arr)):
-                raise UserError(f"calibration: {side!r} must be 11 finite numbers")
+                raise InvalidArgumentError(f"calibration: {side!r} must be 11 finite numbers")
             object.__setattr__(self, side, arr)
 
     def to_dict(self) -> dict:
@@ -87,7 +87,7 @@ class StereoCalibration:
         }
 
 
-def scene_fingerprint(*parts: Any) -> str:
+def values_fingerprint(*parts: Any) -> str:
     """A short hex digest of ``parts`` (str, bytes, numbers, numpy arrays, lists of these):
     equal parts give equal fingerprints on every run."""
     h = hashlib.sha256()
@@ -99,7 +99,7 @@ def scene_fingerprint(*parts: Any) -> str:
         elif isinstance(p, bytes):
             h.update(b"b" + p)
         elif isinstance(p, (list, tuple)):
-            h.update(b"[" + scene_fingerprint(*p).encode() + b"]")
+            h.update(b"[" + values_fingerprint(*p).encode() + b"]")
         else:
             h.update(f"{type(p).__name__}:{p!r}".encode())
         h.update(b"\x00")
@@ -115,7 +115,7 @@ def _params(obj: dict, key: str, where: str) -> list[float]:
     v = obj.get(key)
     if (not isinstance(v, list) or len(v) != 11
             or not all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in v)):
-        raise UserError(f"{where}: {key!r} must be a list of 11 finite numbers")
+        raise CalibrationError(f"{where}: {key!r} must be a list of 11 finite numbers")
     return [float(x) for x in v]
 
 
@@ -123,30 +123,30 @@ def load_calibration(path: str | os.PathLike) -> StereoCalibration:
     """Read a calibration file.
 
     Raises:
-        UserError: missing, unreadable, not JSON, wrong format or version, malformed fields.
+        CalibrationError: missing, unreadable, not JSON, wrong format or version, malformed fields.
     """
     p = Path(path)
     try:
         obj = json.loads(p.read_text(encoding="utf-8"))
     except FileNotFoundError:
-        raise UserError(f"{p}: no such calibration file") from None
+        raise CalibrationError(f"{p}: no such calibration file") from None
     except (OSError, UnicodeDecodeError) as exc:
-        raise UserError(f"{p}: cannot read calibration ({exc})") from None
+        raise CalibrationError(f"{p}: cannot read calibration ({exc})") from None
     except json.JSONDecodeError as exc:
-        raise UserError(f"{p}: not a calibration file (not JSON: {exc.msg} at line {exc.lineno})") from None
+        raise CalibrationError(f"{p}: not a calibration file (not JSON: {exc.msg} at line {exc.lineno})") from None
     if not isinstance(obj, dict) or obj.get("format") != CALIBRATION_FORMAT:
-        raise UserError(f"{p}: not a shapeshaper stereo calibration file")
+        raise CalibrationError(f"{p}: not a shapeshaper stereo calibration file")
     if obj.get("version") != CALIBRATION_VERSION:
-        raise UserError(f"{p}: calibration version {obj.get('version')!r} is not {CALIBRATION_VERSION}; recalibrate")
+        raise CalibrationError(f"{p}: calibration version {obj.get('version')!r} is not {CALIBRATION_VERSION}; recalibrate")
     rms = obj.get("reprojection_rms_px", {})
     try:
         rms_t = (float(rms["left"]), float(rms["right"]))
     except (KeyError, TypeError, ValueError):
-        raise UserError(f"{p}: 'reprojection_rms_px' must have numbers 'left' and 'right'") from None
+        raise CalibrationError(f"{p}: 'reprojection_rms_px' must have numbers 'left' and 'right'") from None
     fp = obj.get("scene_fingerprint")
     n = obj.get("n_points")
     if not isinstance(fp, str) or not isinstance(n, int):
-        raise UserError(f"{p}: 'scene_fingerprint' (string) and 'n_points' (integer) are required")
+        raise CalibrationError(f"{p}: 'scene_fingerprint' (string) and 'n_points' (integer) are required")
     meta = obj.get("meta", {})
     return StereoCalibration(left=np.array(_params(obj, "left", str(p))), right=np.array(_params(obj, "right", str(p))),
                              scene_fingerprint=fp, n_points=n, reprojection_rms_px=rms_t,
@@ -160,6 +160,6 @@ def load_cached_calibration(path: str | os.PathLike, fingerprint: str) -> Stereo
         return None
     try:
         calib = load_calibration(path)
-    except UserError:
+    except CalibrationError:
         return None
     return calib if calib.scene_fingerprint == fingerprint else None

@@ -11,11 +11,13 @@ with (x, y, z) in metres in the world frame and (u, v) in the drawing room's pix
 Calibration (Eq. A.3) is solved in Hartley-normalised coordinates (3-D points centred and scaled
 to a mean distance of sqrt(3), pixels to sqrt(2)) as a homogeneous least-squares problem (SVD of the
 2N x 12 design), denormalised and divided by its 12th element to give the 11 parameters; an
-optional Levenberg-Marquardt step then minimises the reprojection error itself. Degenerate
-data are refused with a :class:`~shapeshaper.errors.UserError` naming the problem: fewer than 6
-points, non-finite values, (nearly) coplanar or collinear 3-D points, a design whose null space
-is not one-dimensional. Reconstruction (Eq. A.4) solves the four linear equations of the two eyes
-for (x, y, z) by least squares, vectorised over points.
+optional Levenberg-Marquardt step then minimises the reprojection error itself. Malformed
+arrays (wrong shapes, non-finite values) are refused with an
+:class:`~shapeshaper.errors.InvalidArgumentError`, data that cannot determine a camera with a
+:class:`~shapeshaper.errors.CalibrationError` naming the problem: fewer than 6 points, (nearly)
+coplanar or collinear 3-D points, a design whose null space is not one-dimensional.
+Reconstruction (Eq. A.4) solves the four linear equations of the two eyes for (x, y, z) by least
+squares, vectorised over points.
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shapeshaper.errors import UserError
+from shapeshaper.errors import CalibrationError, InvalidArgumentError
 
 __all__ = [
     "DltFit",
@@ -71,13 +73,13 @@ def _check_points(xyz, uv) -> tuple[np.ndarray, np.ndarray]:
     X = np.asarray(xyz, dtype=float)
     U = np.asarray(uv, dtype=float)
     if X.ndim != 2 or X.shape[1] != 3:
-        raise UserError(f"calibration 3-D points must be an (N, 3) array, got shape {X.shape}")
+        raise InvalidArgumentError(f"calibration 3-D points must be an (N, 3) array, got shape {X.shape}")
     if U.shape != (len(X), 2):
-        raise UserError(f"calibration pixels must be an (N, 2) array matching the {len(X)} 3-D points, got {U.shape}")
+        raise InvalidArgumentError(f"calibration pixels must be an (N, 2) array matching the {len(X)} 3-D points, got {U.shape}")
     if len(X) < MIN_POINTS:
-        raise UserError(f"DLT calibration needs at least {MIN_POINTS} points, got {len(X)}")
+        raise CalibrationError(f"DLT calibration needs at least {MIN_POINTS} points, got {len(X)}")
     if not (np.all(np.isfinite(X)) and np.all(np.isfinite(U))):
-        raise UserError("DLT calibration points contain NaN or infinite values")
+        raise InvalidArgumentError("DLT calibration points contain NaN or infinite values")
     return X, U
 
 
@@ -102,7 +104,7 @@ def dlt_matrix(L: np.ndarray) -> np.ndarray:
 def _from_matrix(P: np.ndarray) -> np.ndarray:
     scale = P[2, 3]
     if abs(scale) < 1e-12 * np.abs(P).max():
-        raise UserError("the world origin lies on a camera's principal plane: its 11 DLT parameters "
+        raise CalibrationError("the world origin lies on a camera's principal plane: its 11 DLT parameters "
                         "(12th fixed to 1) cannot represent this camera; move the world origin")
     Pn = P / scale
     return np.concatenate([Pn[0], Pn[1], Pn[2, :3]])
@@ -132,7 +134,8 @@ def solve_dlt(xyz: np.ndarray, uv: np.ndarray, *, refine: bool = True) -> DltFit
         refine: after the linear solution, minimise the reprojection error (Levenberg-Marquardt).
 
     Raises:
-        UserError: too few points, non-finite values, coplanar / collinear / degenerate data.
+        InvalidArgumentError: malformed or non-finite arrays.
+        CalibrationError: too few points, coplanar / collinear / degenerate data.
     """
     X, U = _check_points(xyz, uv)
     n = len(X)
@@ -140,15 +143,15 @@ def solve_dlt(xyz: np.ndarray, uv: np.ndarray, *, refine: bool = True) -> DltFit
     sv = np.linalg.svd(centred, compute_uv=False)
     ratio = float(sv[2] / sv[0]) if sv[0] > 0 else 0.0
     if sv[0] <= 0 or sv[1] / sv[0] < PLANARITY_MIN:
-        raise UserError(f"the {n} calibration points are (nearly) collinear or coincident: "
+        raise CalibrationError(f"the {n} calibration points are (nearly) collinear or coincident: "
                         "babble through a volume, not along a line")
     if ratio < PLANARITY_MIN:
-        raise UserError(f"the {n} calibration points are (nearly) coplanar (spread ratio {ratio:.1e} < "
+        raise CalibrationError(f"the {n} calibration points are (nearly) coplanar (spread ratio {ratio:.1e} < "
                         f"{PLANARITY_MIN:g}): the 11-parameter DLT is singular; babble in depth too")
     T3 = _normaliser(X, np.sqrt(3.0))
     T2 = _normaliser(U, np.sqrt(2.0))
     if np.ptp(U, axis=0).min() <= 0:
-        raise UserError("the calibration pixels do not spread in both u and v")
+        raise CalibrationError("the calibration pixels do not spread in both u and v")
     Xn = (np.column_stack([X, np.ones(n)]) @ T3.T)[:, :3]
     Un = (np.column_stack([U, np.ones(n)]) @ T2.T)[:, :2]
     A = np.zeros((2 * n, 12))
@@ -159,7 +162,7 @@ def solve_dlt(xyz: np.ndarray, uv: np.ndarray, *, refine: bool = True) -> DltFit
     A[1::2, 8:12] = -Un[:, 1:2] * Xh
     _, s, Vt = np.linalg.svd(A, full_matrices=False)
     if s[-2] / s[0] < _NULLSPACE_MIN:
-        raise UserError("the normalised DLT design has more than one null direction: the calibration "
+        raise CalibrationError("the normalised DLT design has more than one null direction: the calibration "
                         "points do not determine the camera (degenerate configuration)")
     Pn = Vt[-1].reshape(3, 4)
     P = np.linalg.inv(T2) @ Pn @ T3
@@ -235,9 +238,9 @@ def _stereo_system(L_left, L_right, uv_left, uv_right) -> tuple[np.ndarray, np.n
     uvl = np.asarray(uv_left, dtype=float).reshape(-1, 2)
     uvr = np.asarray(uv_right, dtype=float).reshape(-1, 2)
     if uvl.shape != uvr.shape:
-        raise UserError(f"left and right pixels differ in shape: {uvl.shape} vs {uvr.shape}")
+        raise InvalidArgumentError(f"left and right pixels differ in shape: {uvl.shape} vs {uvr.shape}")
     if not (np.all(np.isfinite(uvl)) and np.all(np.isfinite(uvr))):
-        raise UserError("pixels to reconstruct contain NaN or infinite values (lost frames?)")
+        raise InvalidArgumentError("pixels to reconstruct contain NaN or infinite values (lost frames?)")
     rows, rhs = [], []
     for L, uv in ((np.asarray(L_left, float).reshape(11), uvl), (np.asarray(L_right, float).reshape(11), uvr)):
         u, v = uv[:, :1], uv[:, 1:2]

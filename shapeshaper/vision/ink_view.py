@@ -52,6 +52,7 @@ import numpy as np
 
 from shapeshaper import config
 from shapeshaper.errors import UserError
+from shapeshaper.shapes.geometry import path_length
 
 __all__ = [
     "InkViewConfig",
@@ -331,8 +332,7 @@ def _branches(sk: np.ndarray) -> tuple[list[list[tuple[int, int]]], set]:
 
 
 def _length(path) -> float:
-    a = np.asarray(path, float)
-    return float(np.sum(np.linalg.norm(np.diff(a, axis=0), axis=1))) if len(a) > 1 else 0.0
+    return path_length(path)
 
 
 def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: float = 4.0) -> list[np.ndarray]:
@@ -564,10 +564,10 @@ def look_pose(model) -> np.ndarray:
     pose, trunk frozen) to put the tip at :data:`LOOK_TIP_WORLD`.
     """
     from shapeshaper.world import reach
+    from shapeshaper.world.model import joint_addresses
 
     home = model.key_qpos[model.key("home").id]
-    jids = [model.joint(n).id for n in config.DRIVEN_JOINTS]
-    q_home = home[[model.jnt_qposadr[j] for j in jids]]
+    q_home = home[joint_addresses(model).qpos_adr]
     sol = reach.solve_tip_ik(model, LOOK_TIP_WORLD, axis_world=None, q_init=q_home, iterations=500,
                              trunk_weight=0.0)
     q = sol.q.copy()
@@ -578,6 +578,6 @@ def look_pose(model) -> np.ndarray:
 def lift_pose(model, q_from: np.ndarray, lift_m: float = 0.03) -> np.ndarray:
     """Driven joint angles (10,) with the brush tip ``lift_m`` off the paper (toward the robot,
     -y) from where it is at ``q_from``, trunk unchanged: the pen-up before moving away, rad."""
-    from shapeshaper.world.execute import lifted_pose
+    from shapeshaper.world.reach import lifted_pose
 
     return lifted_pose(model, q_from, lift_m)

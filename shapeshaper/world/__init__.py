@@ -3,14 +3,7 @@
 Knows neither learning nor scoring.
 """
 
-from shapeshaper.world.execute import (
-    Execution,
-    ServoCompensation,
-    execute,
-    lifted_pose,
-    sample_period,
-    sample_times,
-)
+from shapeshaper.world.execute import Execution, execute
 from shapeshaper.world.ink import Ink, InkConfig
 from shapeshaper.world.layout import (
     DRAWING_AREA_CENTER_WORLD,
@@ -20,10 +13,21 @@ from shapeshaper.world.layout import (
     GRASP_POS_HAND,
     HOME_STANDOFF_M,
 )
-from shapeshaper.world.model import data_root, load_model, load_spec, robot_path, scene_fingerprint, scene_path
-from shapeshaper.world.reach import ReachResult, brush_axis_world, solve_tip_ik
-from shapeshaper.world.render import EYES, EyeCamera, StereoRenderer, project, true_camera
+from shapeshaper.world.model import (
+    JointAddresses,
+    data_root,
+    joint_addresses,
+    load_model,
+    load_spec,
+    model_files_fingerprint,
+    robot_path,
+    scene_path,
+)
+from shapeshaper.world.reach import ReachResult, brush_axis_world, lifted_pose, solve_tip_ik, tip_position
+from shapeshaper.world.render import EYES, EyeCamera, StereoRenderer, true_camera, world_to_pixel
 from shapeshaper.world.room import DrawingRoom, check_warnings
+from shapeshaper.world.servo import ServoCompensation
+from shapeshaper.world.tip_timing import sample_period, sample_times
 
 __all__ = [
     "execute",
@@ -44,15 +48,18 @@ __all__ = [
     "load_model",
     "load_spec",
     "robot_path",
-    "scene_fingerprint",
+    "model_files_fingerprint",
     "scene_path",
+    "JointAddresses",
+    "joint_addresses",
     "ReachResult",
     "brush_axis_world",
     "solve_tip_ik",
+    "tip_position",
     "EYES",
     "EyeCamera",
     "StereoRenderer",
-    "project",
+    "world_to_pixel",
     "true_camera",
     "DrawingRoom",
     "check_warnings",

@@ -33,7 +33,7 @@ import mujoco
 import numba
 import numpy as np
 
-from shapeshaper.errors import UserError
+from shapeshaper.errors import InvalidArgumentError, ShapeshaperError
 
 __all__ = ["InkConfig", "Ink", "brush_paper_contact", "INK_RGB", "PAPER_TEXTURE", "PAPER_FACE_GEOM"]
 
@@ -91,11 +91,11 @@ class InkConfig:
 
     def __post_init__(self) -> None:
         if not (self.force_threshold_n >= 0.0 and np.isfinite(self.force_threshold_n)):
-            raise UserError(f"ink force threshold must be >= 0 N, got {self.force_threshold_n}")
+            raise InvalidArgumentError(f"ink force threshold must be >= 0 N, got {self.force_threshold_n}")
         if not (self.brush_width_mm > 0.0):
-            raise UserError(f"brush width must be > 0 mm, got {self.brush_width_mm}")
+            raise InvalidArgumentError(f"brush width must be > 0 mm, got {self.brush_width_mm}")
         if self.break_steps < 0:
-            raise UserError(f"break_steps must be >= 0, got {self.break_steps}")
+            raise InvalidArgumentError(f"break_steps must be >= 0, got {self.break_steps}")
 
 
 def brush_paper_contact(model: mujoco.MjModel, data: mujoco.MjData, tip_id: int, paper_id: int,
@@ -196,7 +196,7 @@ class Ink:
         test pattern, no brush involved. Closes any stroke being drawn first."""
         xy = np.asarray(xy_mm, float).reshape(-1, 2)
         if len(xy) == 0 or not np.all(np.isfinite(xy)):
-            raise UserError("an ink stroke needs >= 1 finite (x, y) point in mm")
+            raise InvalidArgumentError("an ink stroke needs >= 1 finite (x, y) point in mm")
         self.finish()
         self.strokes.append(xy.copy())
         self.strokes_force.append(np.full(len(xy), float(force_n)))
@@ -301,7 +301,7 @@ class Ink:
         img = cv2.cvtColor(self.texture_image(), cv2.COLOR_RGB2BGR)
         ok, buf = cv2.imencode(".png", img)
         if not ok:  # pragma: no cover
-            raise UserError(f"could not encode the paper as PNG for {path}")
+            raise ShapeshaperError(f"could not encode the paper as PNG for {path}")
         from shapeshaper.atomic import write_bytes
 
         write_bytes(path, buf.tobytes())

@@ -10,16 +10,29 @@ from __future__ import annotations
 
 import copy
 import functools
+import hashlib
 import xml.etree.ElementTree as ET
+from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
 import mujoco
+import numpy as np
 
+from shapeshaper import config
 from shapeshaper.errors import ModelError
 from shapeshaper.world.meshes import ensure_mesh_cache
 
-__all__ = ["data_root", "scene_path", "robot_path", "load_model", "load_spec", "scene_fingerprint"]
+__all__ = [
+    "data_root",
+    "scene_path",
+    "robot_path",
+    "load_model",
+    "load_spec",
+    "model_files_fingerprint",
+    "JointAddresses",
+    "joint_addresses",
+]
 
 SCENE = "drawing_room"
 
@@ -78,11 +91,42 @@ def load_model(name: str = SCENE) -> mujoco.MjModel:
     return copy.copy(_compiled(name))
 
 
-def scene_fingerprint(name: str = SCENE) -> str:
-    """A hash of the scene and robot files: calibration caches are valid while it is unchanged."""
-    import hashlib
-
+def model_files_fingerprint(name: str = SCENE) -> str:
+    """A hash (16 hex digits) of the scene's and the robot's MJCF files: calibration caches are
+    valid while it is unchanged."""
     h = hashlib.sha256()
     for path in (scene_path(name), robot_path()):
         h.update(path.read_bytes())
     return h.hexdigest()[:16]
+
+
+@dataclass(frozen=True, eq=False)
+class JointAddresses:
+    """Where named joints live in a compiled model (one entry per joint, in the order asked).
+
+    Attributes:
+        ids: (n,) joint ids.
+        qpos_adr: (n,) their addresses in ``qpos``.
+        dof_adr: (n,) their addresses in ``qvel`` / the Jacobian columns.
+    """
+
+    ids: np.ndarray
+    qpos_adr: np.ndarray
+    dof_adr: np.ndarray
+
+
+def joint_addresses(model: mujoco.MjModel, joints: tuple[str, ...] = config.DRIVEN_JOINTS) -> JointAddresses:
+    """The ids and ``qpos`` / dof addresses of the joints named ``joints`` (default the 10 driven
+    joints, in ``config.DRIVEN_JOINTS`` order).
+
+    Raises:
+        ModelError: a joint that is not in the model.
+    """
+    ids = []
+    for name in joints:
+        jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)
+        if jid < 0:
+            raise ModelError(f"driven joint {name!r} not found in the model")
+        ids.append(jid)
+    ids_a = np.array(ids, dtype=np.int64)
+    return JointAddresses(ids_a, model.jnt_qposadr[ids_a].astype(np.int64), model.jnt_dofadr[ids_a].astype(np.int64))

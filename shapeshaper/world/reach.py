@@ -1,7 +1,8 @@
 """Reaching with the simulator's own kinematics: damped least-squares IK on the brush tip.
 
-Used to build and check the drawing room (the home pose, the reachability of the drawing area);
-the learner itself reaches through the PMP internal body model (``shapeshaper.motor``).
+Used to build and check the drawing room (the home pose, the reachability of the drawing area)
+and for the execution's pen-down pose (:func:`lifted_pose`); the learner itself reaches through
+the PMP internal body model (``shapeshaper.motor``).
 """
 
 from __future__ import annotations
@@ -12,8 +13,10 @@ import mujoco
 import numpy as np
 
 from shapeshaper import config
+from shapeshaper.linalg import damped_least_squares
+from shapeshaper.world.model import joint_addresses
 
-__all__ = ["ReachResult", "solve_tip_ik", "brush_axis_world"]
+__all__ = ["ReachResult", "solve_tip_ik", "brush_axis_world", "tip_position", "lifted_pose"]
 
 
 @dataclass(frozen=True)
@@ -36,12 +39,10 @@ class ReachResult:
 
 
 def _ids(model: mujoco.MjModel):
-    jids = [model.joint(n).id for n in config.DRIVEN_JOINTS]
-    qadr = np.array([model.jnt_qposadr[j] for j in jids])
-    dadr = np.array([model.jnt_dofadr[j] for j in jids])
-    lo = model.jnt_range[jids, 0].copy()
-    hi = model.jnt_range[jids, 1].copy()
-    return qadr, dadr, lo, hi
+    adr = joint_addresses(model)
+    lo = model.jnt_range[adr.ids, 0].copy()
+    hi = model.jnt_range[adr.ids, 1].copy()
+    return adr.qpos_adr, adr.dof_adr, lo, hi
 
 
 def brush_axis_world(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
@@ -117,9 +118,8 @@ def solve_tip_ik(
         e = np.concatenate(errs)
         if np.linalg.norm(err_p) < tol_m and (want is None or np.linalg.norm(errs[-1]) < tol_m):
             break
-        JJt = J @ J.T + damping * np.eye(len(e))
-        dq_task = J.T @ np.linalg.solve(JJt, e)
-        null = np.eye(len(qadr)) - J.T @ np.linalg.solve(JJt, J)
+        dq_task = damped_least_squares(J, e, damping)
+        null = np.eye(len(qadr)) - damped_least_squares(J, J, damping)
         # the posture pull fades out over the first 70 % of the iterations, then the task converges
         gain = posture_gain * max(0.0, 1.0 - it / (0.7 * iterations))
         dq = scale * (dq_task + gain * null @ (q_posture - data.qpos[qadr]))
@@ -132,3 +132,29 @@ def solve_tip_ik(
     ang = 0.0 if want is None else float(np.arccos(np.clip(axis @ want, -1.0, 1.0)))
     p = data.site_xpos[site].copy()
     return ReachResult(data.qpos[qadr].copy(), p, float(np.linalg.norm(p - target)), ang, it)
+
+
+def _home_data(model: mujoco.MjModel, q: np.ndarray) -> mujoco.MjData:
+    """Kinematics of the ``home`` keyframe with the driven joints at ``q`` (10,), rad."""
+    data = mujoco.MjData(model)
+    data.qpos[:] = model.key_qpos[model.key("home").id]
+    data.qpos[joint_addresses(model).qpos_adr] = q
+    mujoco.mj_kinematics(model, data)
+    return data
+
+
+def tip_position(model: mujoco.MjModel, q: np.ndarray) -> np.ndarray:
+    """The ``brush_tip`` site (3,) in the world with the driven joints at ``q`` (10,), m (the
+    robot's own kinematics, the rest of the body at the ``home`` keyframe)."""
+    return _home_data(model, q).site("brush_tip").xpos.copy()
+
+
+def lifted_pose(model: mujoco.MjModel, q: np.ndarray, lift_m: float = 0.01) -> np.ndarray:
+    """Driven joint angles (10,) with the brush tip ``lift_m`` nearer the robot (-y, off the paper)
+    than at ``q``, trunk unchanged (damped least squares on the robot's own kinematics), rad."""
+    q = np.asarray(q, float).reshape(len(config.DRIVEN_JOINTS))
+    target = _home_data(model, q).site("brush_tip").xpos - np.array([0.0, float(lift_m), 0.0])
+    sol = solve_tip_ik(model, target, axis_world=None, q_init=q, trunk_weight=0.0, posture_gain=0.0)
+    out = sol.q.copy()
+    out[:3] = q[:3]
+    return out

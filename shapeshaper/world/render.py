@@ -14,7 +14,7 @@ import numpy as np
 
 from shapeshaper import config
 
-__all__ = ["EYES", "EyeCamera", "StereoRenderer", "true_camera", "project"]
+__all__ = ["EYES", "EyeCamera", "StereoRenderer", "true_camera", "world_to_pixel"]
 
 EYES = ("left_eye", "right_eye")
 
@@ -38,7 +38,7 @@ class EyeCamera:
 
     def project(self, p_world: np.ndarray) -> np.ndarray:
         """Pixel coordinates (N, 2) of world points (N, 3)."""
-        return project(self, p_world)
+        return world_to_pixel(self, p_world)
 
     def depth(self, p_world: np.ndarray) -> np.ndarray:
         """Depth of world points along the optical axis, m."""
@@ -60,8 +60,8 @@ def true_camera(model: mujoco.MjModel, data: mujoco.MjData, name: str) -> EyeCam
     return EyeCamera(K, R_world_cam, data.cam_xpos[cam.id].copy(), w, h)
 
 
-def project(camera: EyeCamera, p_world: np.ndarray) -> np.ndarray:
-    """Pinhole projection of world points (N, 3) to pixels (N, 2)."""
+def world_to_pixel(camera: EyeCamera, p_world: np.ndarray) -> np.ndarray:
+    """Pinhole projection of world points (N, 3), m, to the camera's pixels (N, 2), px."""
     p = (np.atleast_2d(p_world) - camera.p_cam_world) @ camera.R_world_cam
     uvw = p @ camera.K.T
     return uvw[:, :2] / uvw[:, 2:3]

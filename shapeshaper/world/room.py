@@ -17,7 +17,7 @@ from dm_control import mujoco as dm_mujoco
 
 from shapeshaper import config
 from shapeshaper.errors import SimulationError
-from shapeshaper.world.model import load_model
+from shapeshaper.world.model import joint_addresses, load_model
 from shapeshaper.world.render import EyeCamera, StereoRenderer, true_camera
 
 __all__ = ["DrawingRoom", "check_warnings"]
@@ -56,10 +56,11 @@ class DrawingRoom:
         self.physics = dm_mujoco.Physics.from_model(dm_mujoco.wrapper.MjModel(model))
         self.model: mujoco.MjModel = self.physics.model.ptr
         self.data: mujoco.MjData = self.physics.data.ptr
-        jids = [self.model.joint(n).id for n in config.DRIVEN_JOINTS]
+        adr = joint_addresses(self.model)
+        jids = adr.ids
         self.joint_names = config.DRIVEN_JOINTS
-        self.qpos_adr = np.array([self.model.jnt_qposadr[j] for j in jids])
-        self.dof_adr = np.array([self.model.jnt_dofadr[j] for j in jids])
+        self.qpos_adr = adr.qpos_adr
+        self.dof_adr = adr.dof_adr
         self.actuator_ids = np.array([self.model.actuator(n).id for n in config.DRIVEN_JOINTS])
         self.q_min = self.model.jnt_range[jids, 0].copy()
         self.q_max = self.model.jnt_range[jids, 1].copy()
