@@ -37,7 +37,7 @@ def run() -> dict:
 
         def row(label, s):
             return {"case": label, "avp": "".join(s.avp), "mental_simulations": s.mental_simulations,
-                    "line_simulations": s.drawing.line_sims,
+                    "line_simulations": s.drawing.line_following_sims,
                     "learning_s": round(s.timings["learning_s"], 3), "best_mental_score": round(s.best_mental_score, 4),
                     "strokes": [(st["score"], st["mental_simulations"]) for st in s.strokes]}
 

@@ -57,8 +57,6 @@ EE_DURATION = 1.5
 """Duration of the paper's E-E relaxation, time units."""
 EE_ITERATIONS = 2000
 """Iterations of the paper's E-E relaxation."""
-K_RATIO_RANGE = (1.0 / 9.0, 9.0)
-"""Range of stiffness ratios Kxx/Kzz explored (Fig. 12)."""
 
 # --- Speed (Sect. 4.2.3) --------------------------------------------------------------------
 PAPER_MENTAL_SIMS_PER_MIN = 12

@@ -93,11 +93,11 @@ def test_bad_via_numbers_are_refused():
 
 @pytest.fixture(scope="module")
 def s_both(body_q):  # noqa: F811
-    from shapeshaper.learning.fidelity import FidelityConfig
+    from shapeshaper.learning.line_following import LineFollowingConfig
 
     body, q = body_q
     cmg = goal_of("S")
-    plain = LearnConfig(**{**FAST.__dict__, "fidelity": FidelityConfig(vias=ViaConfig(enabled=False))})
+    plain = LearnConfig(**{**FAST.__dict__, "line_following": LineFollowingConfig(vias=ViaConfig(enabled=False))})
     return cmg, learn_drawing(body, q, cmg, cfg=plain), learn_drawing(body, q, cmg, cfg=FAST)
 
 

@@ -2,11 +2,11 @@
 
 Each subcommand lives in its own module of this package and registers itself on :data:`app`
 through a ``register(app)`` function; :data:`COMMAND_MODULES` lists them in help order.
-A :class:`~shapeshaper.errors.UserError` anywhere below exits with code 2 and one line; a
-detected simulation failure (:class:`~shapeshaper.errors.SimulationError`, e.g. MuJoCo's BADQACC)
-with code 1 and one line; Ctrl-C with code 130 and one line saying what was kept
-(:class:`~shapeshaper.errors.Interrupted`, raised by a command that knows; files are always written
-atomically, so nothing is half-written).
+A :class:`~shapeshaper.errors.UserError` or :class:`~shapeshaper.errors.InvalidArgumentError`
+anywhere below exits with code 2 and one line; any other detected failure (e.g. a
+:class:`~shapeshaper.errors.SimulationError`: MuJoCo's BADQACC) with code 1 and one line; Ctrl-C
+with code 130 and one line saying what was kept (:class:`~shapeshaper.errors.Interrupted`, raised
+by a command that knows; files are always written atomically, so nothing is half-written).
 """
 
 from __future__ import annotations
@@ -37,13 +37,7 @@ def _root() -> None:
 
 
 for _name in COMMAND_MODULES:
-    try:
-        _module = importlib.import_module(f"{__name__}.{_name}")
-    except ModuleNotFoundError as exc:  # a command whose module is not written yet
-        if exc.name != f"{__name__}.{_name}":
-            raise
-        continue
-    _module.register(app)
+    importlib.import_module(f"{__name__}.{_name}").register(app)
 
 
 def main(argv: list[str] | None = None) -> int:

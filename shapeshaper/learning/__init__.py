@@ -17,7 +17,8 @@ from shapeshaper.learning.compose import (
     learn_stroke,
     pen_reach,
 )
-from shapeshaper.learning.encoding import DEFAULT_BOX, GENE_NAMES, GENE_SIZE, KYY, ParamBox, to_shaping_params
+from shapeshaper.learning.encoding import (DEFAULT_BOX, GENE_NAMES, GENE_SIZE, NORMAL_STIFFNESS, ParamBox,
+                                          to_shaping_params)
 from shapeshaper.learning.memory import MEMORY_FILE, MEMORY_VERSION, LongTermMemory, MemoryEntry, Recall
 from shapeshaper.learning.rehearsal import Rehearsal, StrokeGoal, amp_of_path, score_graphs, stroke_goals
 from shapeshaper.learning.search import SearchConfig, SearchLevel, SearchResult, multires_search
@@ -36,7 +37,7 @@ __all__ = [
     "DEFAULT_BOX",
     "GENE_NAMES",
     "GENE_SIZE",
-    "KYY",
+    "NORMAL_STIFFNESS",
     "ParamBox",
     "to_shaping_params",
     "MEMORY_FILE",

@@ -32,7 +32,7 @@ import numpy as np
 
 from shapeshaper import config
 from shapeshaper.learning.encoding import DEFAULT_BOX, ParamBox, to_shaping_params
-from shapeshaper.learning.fidelity import FidelityConfig, follow_the_line
+from shapeshaper.learning.line_following import LineFollowingConfig, follow_line
 from shapeshaper.learning.memory import LongTermMemory
 from shapeshaper.learning.rehearsal import (Rehearsal, StrokeGoal, drawing_template, path_mm,
                                             score_graphs)
@@ -66,9 +66,9 @@ class LearnConfig:
             Eq. 7 scores alike, prefer the one whose imagined path keeps closer to the
             demonstrated stroke: the score minus this much per mm of mean deviation (0: Eq. 7
             alone). It turns near-ties only (1 mm costs 0.01).
-        fidelity: beyond the paper: once the search is done, each stroke is fine-tuned to follow
-            the perceived line between its CPs without losing Eq. 7 score
-            (:mod:`~shapeshaper.learning.fidelity`); its mental simulations are counted apart
+        line_following: beyond the paper: once the search is done, each stroke is fine-tuned to
+            follow the perceived line between its CPs without losing Eq. 7 score
+            (:mod:`~shapeshaper.learning.line_following`); its mental simulations are counted apart
             (``sims_per_target=0``: Eq. 7 alone, as in the paper).
     """
 
@@ -82,7 +82,7 @@ class LearnConfig:
     use_memory: bool = True
     judge_later: bool = False
     path_tiebreak_per_mm: float = 0.01
-    fidelity: FidelityConfig = FidelityConfig()
+    line_following: LineFollowingConfig = LineFollowingConfig()
 
 
 @dataclass(frozen=True, eq=False)
@@ -103,7 +103,8 @@ class StrokeLearning:
         t, q, p_tip_world: the learned stroke's mental time (n,), joint trajectory (n, 10) and
             predicted tip path (n, 3).
         seconds: wall time, s.
-        line_sims: mental simulations of the line-following fine-tuning (not in ``n_sims``).
+        line_following_sims: mental simulations of the line-following fine-tuning (not in
+            ``n_sims``).
         line_error0_mm, line_error_mm: the imagined path's error from the perceived stroke before
             and after it (:meth:`~shapeshaper.learning.rehearsal.Rehearsal.path_error_mm`), mm.
         vias: the via points among ``genes`` (:class:`~shapeshaper.learning.vias.ViaPoints`).
@@ -124,7 +125,7 @@ class StrokeLearning:
     q: np.ndarray
     p_tip_world: np.ndarray
     seconds: float = 0.0
-    line_sims: int = 0
+    line_following_sims: int = 0
     line_error0_mm: float = float("nan")
     line_error_mm: float = float("nan")
     vias: ViaPoints = ViaPoints.none()
@@ -145,7 +146,7 @@ class StrokeLearning:
                "mental_simulations": int(self.n_sims), "first_score": round(float(self.first_score), 4),
                "recalled": [r for r in self.recalled], "windows": [list(w) for w in self.windows],
                "params": params, "seconds": round(self.seconds, 3),
-               "line_simulations": int(self.line_sims),
+               "line_simulations": int(self.line_following_sims),
                "line_error_mm": _rounded(self.line_error0_mm, self.line_error_mm)}
         out["via_points"] = self.vias.to_json(plane)
         return out
@@ -244,38 +245,29 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
                               sim.q[0], sim.p_tip_world[0], time.perf_counter() - t0)
 
     seeds, sources = _recall(memory if cfg.use_memory else None, goal)
-    lo1, hi1 = box.lo, box.hi
-    sims0 = 0
     first = np.nan
     genes = None
     windows = []
     search_i = 0
 
-    def scfg() -> SearchConfig:
+    def next_search_config() -> SearchConfig:
+        """The search's settings with a seed of its own for each search of this stroke."""
         nonlocal search_i
         search_i += 1
         return SearchConfig(**{**cfg.search.__dict__, "seed": cfg.search.seed * 1000 + 17 * goal.stroke + search_i})
 
-    def bounds(m_free: int, first_target: int):
-        lo = np.tile(lo1, (m_free, 1))
-        hi = np.tile(hi1, (m_free, 1))
-        if first_target == 0:  # the first target's lead is unused
-            lo[0, 2] = hi[0, 2] = 0.0
-        return lo, hi
-
     if all(s is not None for s in seeds):  # memory knows every target: try the stroke as recalled
-        trial = box.clip(np.array(seeds))
-        trial[0, 2] = 0.0
+        trial = box.clip_stroke(np.array(seeds))
         s = float(reh.evaluate(trial[None])[0])
         first = s
         say(f"stroke {goal.stroke}: recalled from memory, first mental simulation S = {s:.3f}")
         if s >= s_tg:
             genes = trial
     if genes is None and n <= 2:
-        lo, hi = bounds(n, 0)
+        lo, hi = box.search_bounds(n)
         start, width = _start(seeds, box, cfg.seed_width)
         res = multires_search(lambda x: reh.evaluate(x.reshape(len(x), n, 4)), lo.ravel(), hi.ravel(),
-                              start=start, start_width=width, cfg=scfg())
+                              start=start, start_width=width, cfg=next_search_config())
         genes = res.best.reshape(n, 4)
         windows.append((0, n, res.n_sims, round(res.best_score, 4)))
         if np.isnan(first):
@@ -285,7 +277,7 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
         carry = seeds[0]
         for k in range(n - 1):  # window: initial CP k, targets k+1 and k+2 (genes k, k+1)
             fixed = committed.copy()
-            lo, hi = bounds(2, k)
+            lo, hi = box.search_bounds(2, from_stroke_start=k == 0)
             start, width = _start([carry, seeds[k + 1]], box, cfg.seed_width)
             if start is not None and carry is not None and not (k == 0 and sources[0]):
                 # target 1 was the *end* of the previous window: its arrival was never judged
@@ -296,7 +288,7 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
                 full = np.concatenate([np.broadcast_to(fixed, (len(x),) + fixed.shape), free], axis=1)
                 return reh.evaluate(full, window=(max(k - 1, 0), k + 2))
 
-            res = multires_search(ev, lo.ravel(), hi.ravel(), start=start, start_width=width, cfg=scfg())
+            res = multires_search(ev, lo.ravel(), hi.ravel(), start=start, start_width=width, cfg=next_search_config())
             best = res.best.reshape(2, 4)
             windows.append((k, k + 2, res.n_sims, round(res.best_score, 4)))
             if np.isnan(first):
@@ -308,18 +300,17 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
         genes = np.concatenate([committed, carry[None]])
         s = float(reh.evaluate(genes[None])[0])
         if s < s_tg:  # the composed stroke, fine-tuned whole
-            lo, hi = bounds(n, 0)
+            lo, hi = box.search_bounds(n)
             res = multires_search(lambda x: reh.evaluate(x.reshape(len(x), n, 4)), lo.ravel(), hi.ravel(),
                                   start=genes.ravel(), start_width=np.full(lo.size, 0.5 * cfg.seed_width),
-                                  cfg=scfg())
+                                  cfg=next_search_config())
             genes = res.best.reshape(n, 4)
             windows.append((0, n, res.n_sims, round(res.best_score, 4)))
-    genes = box.clip(genes)
-    genes[0, 2] = 0.0
-    sims = reh.n_sims + sims0
+    genes = box.clip_stroke(genes)
+    sims = reh.n_sims
     search_genes = genes
     line, vias, final = None, ViaPoints.none(), reh
-    if cfg.fidelity.sims_per_target > 0:
+    if cfg.line_following.sims_per_target > 0:
         line, vias = _follow(reh, goal, genes, cfg, s_tg, progress=say)
         genes = line.genes
         if len(vias):
@@ -327,7 +318,7 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
     sim = final.simulate(genes[None], store=True)
     score = float(final.score_simulation(sim, genes[None])[0])
     say(f"stroke {goal.stroke}: learned {''.join(goal.template.types)}: S = {score:.3f} in {sims} mental simulations")
-    extra = {} if line is None else {"line_sims": line.n_sims, "line_error0_mm": line.error0_mm,
+    extra = {} if line is None else {"line_following_sims": line.n_sims, "line_error0_mm": line.error0_mm,
                                      "line_error_mm": line.error_mm}
     return StrokeLearning(goal.stroke, goal.template.types, genes, score, sims, float(first), sources,
                           tuple(windows), sim.t, sim.q[0], sim.p_tip_world[0], time.perf_counter() - t0, **extra,
@@ -335,27 +326,28 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
 
 
 def _follow(reh: Rehearsal, goal: StrokeGoal, genes: np.ndarray, cfg: LearnConfig, s_tg: float, progress):
-    """Follow the teacher's line (:mod:`~shapeshaper.learning.fidelity`): through via points where
-    the perceived line bends more than once between CPs (:mod:`~shapeshaper.learning.vias`), if
-    that keeps the search's Eq. 7 score and comes nearer the line than the search did; else with
-    the CP targets alone. Returns the :class:`FidelityResult` (its simulations all counted) and the
-    via points used."""
+    """Follow the teacher's line (:mod:`~shapeshaper.learning.line_following`): through via
+    points where the perceived line bends more than once between CPs (:mod:`~shapeshaper.learning.vias`),
+    if that keeps the search's Eq. 7 score and comes nearer the line than the search did; else
+    with the CP targets alone. Returns the :class:`LineFollowingResult` (its simulations all
+    counted) and the via points used."""
     from dataclasses import replace
 
-    fcfg = cfg.fidelity
+    fcfg = cfg.line_following
     seed = cfg.search.seed * 1000 + 17 * goal.stroke + 7
     found = find_via_points(goal, fcfg.vias)
     spent = 0
     if len(found):
-        s_ref, e_ref = (float(v[0]) for v in reh.fidelity(genes[None], max_weight=fcfg.max_weight))
-        via = follow_the_line(reh.with_vias(found), found.split_genes(genes, cfg.box), cfg.box, s_tg=s_tg, cfg=fcfg,
+        s_ref, e_ref = (float(v[0]) for v in reh.score_and_path_error(genes[None],
+                                                                      max_weight=fcfg.max_weight))
+        via = follow_line(reh.with_vias(found), found.split_genes(genes, cfg.box), cfg.box, s_tg=s_tg, cfg=fcfg,
                               seed=seed, keep_score=s_ref)
         spent = 1 + via.n_sims
         if via.kept and via.error_mm < e_ref - fcfg.min_gain_mm:
             progress(f"stroke {goal.stroke}: following the teacher's line through {len(found)} via point(s): "
                      f"path error {e_ref:.2f} -> {via.error_mm:.2f} mm ({spent} mental simulations)")
             return replace(via, error0_mm=e_ref, n_sims=spent), found
-    line = follow_the_line(reh, genes, cfg.box, s_tg=s_tg, cfg=fcfg, seed=seed)
+    line = follow_line(reh, genes, cfg.box, s_tg=s_tg, cfg=fcfg, seed=seed)
     progress(f"stroke {goal.stroke}: following the teacher's line: path error {line.error0_mm:.2f} -> "
              f"{line.error_mm:.2f} mm ({spent + line.n_sims} mental simulations)")
     return replace(line, n_sims=spent + line.n_sims), ViaPoints.none()
@@ -419,9 +411,9 @@ class LearnedDrawing:
     seconds: float = 0.0
 
     @property
-    def line_sims(self) -> int:
+    def line_following_sims(self) -> int:
         """Mental simulations of the line-following fine-tuning, all strokes (not in ``n_sims``)."""
-        return int(sum(s.line_sims for s in self.strokes))
+        return int(sum(s.line_following_sims for s in self.strokes))
 
 
 def learn_drawing(body: BodyModel, q_now, cmg, *, memory: LongTermMemory | None = None,

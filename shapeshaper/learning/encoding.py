@@ -5,7 +5,7 @@ explored numbers, the *gene* ``(log Kxx, log Kzz, lead, dur)``:
 
 * ``Kxx``, ``Kzz``: the in-plane diagonal stiffness of its field (Eq. 6); only their ratio and the
   overlap with the neighbours' fields shape the curve (Fig. 12). ``Kyy`` (normal to the paper) is
-  not explored: it is held at :data:`KYY` and keeps the virtual point pressed on the paper.
+  not explored: it is held at :data:`NORMAL_STIFFNESS` and keeps the virtual point pressed on the paper.
 * ``dur``: the relative length of its segment: its TBG deadline is ``d_j = d_{j-1} + dur_j``
   (``d_0 = 0``, the start), the whole stroke then rescaled to one time unit per target.
 * ``lead``: how early, in segment units, its TBG starts before the previous deadline:
@@ -25,13 +25,14 @@ import numpy as np
 from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.motor.pmp import ShapingParams
 
-__all__ = ["GENE_SIZE", "GENE_NAMES", "KYY", "ParamBox", "DEFAULT_BOX", "to_shaping_params", "gene_to_dict",
-           "gene_from_dict", "total_duration"]
+__all__ = ["GENE_SIZE", "GENE_NAMES", "NORMAL_STIFFNESS", "ParamBox", "DEFAULT_BOX", "to_shaping_params",
+           "gene_to_dict", "gene_from_dict", "total_duration"]
 
 GENE_SIZE = 4
 GENE_NAMES = ("log_kxx", "log_kzz", "lead", "dur")
-KYY = 3.0
-"""Stiffness along the paper's normal (not explored): keeps the virtual point on the paper."""
+NORMAL_STIFFNESS = 3.0
+"""``Kyy`` of Eq. 6, the stiffness along the paper's normal (not explored): keeps the virtual
+point on the paper."""
 
 
 @dataclass(frozen=True)
@@ -77,6 +78,25 @@ class ParamBox:
         """(n_targets, 4) the centre of the box (equal stiffness: straight segments)."""
         return np.tile(0.5 * (self.lo + self.hi), (n_targets, 1))
 
+    def clip_stroke(self, genes: np.ndarray) -> np.ndarray:
+        """A whole stroke's genes (n_targets, 4) clipped into the box, the first target's lead set
+        to 0 (the first TBG starts at the stroke's start: its lead is unused); a new array."""
+        g = np.clip(genes, self.lo, self.hi)
+        g[0, 2] = 0.0
+        return g
+
+    def search_bounds(self, n_targets: int, *, from_stroke_start: bool = True) -> tuple[np.ndarray, np.ndarray]:
+        """The search box of ``n_targets`` consecutive genes: (lo, hi), each (n_targets, 4).
+
+        ``from_stroke_start``: the first of them is the stroke's first target, whose lead is
+        unused and pinned to 0 (``lo == hi``: the search keeps it fixed).
+        """
+        lo = np.tile(self.lo, (n_targets, 1))
+        hi = np.tile(self.hi, (n_targets, 1))
+        if from_stroke_start:
+            lo[0, 2] = hi[0, 2] = 0.0
+        return lo, hi
+
 
 DEFAULT_BOX = ParamBox()
 
@@ -97,7 +117,7 @@ def to_shaping_params(genes: np.ndarray, total: float | None = None) -> ShapingP
     nb, n, _ = g.shape
     k = np.empty((nb, n, 3))
     k[:, :, 0] = np.exp(g[:, :, 0])
-    k[:, :, 1] = KYY
+    k[:, :, 1] = NORMAL_STIFFNESS
     k[:, :, 2] = np.exp(g[:, :, 1])
     dur = g[:, :, 3]
     deadline = np.cumsum(dur, axis=1)

@@ -320,7 +320,7 @@ class Rehearsal:
         if self.observer is not None:
             self.observer(sim, scores, p_cp_world=np.vstack([self.p_start[None], self.p_targets[:m]]), label=label)
 
-    def fidelity(self, genes: np.ndarray, *, max_weight: float) -> tuple[np.ndarray, np.ndarray]:
+    def score_and_path_error(self, genes: np.ndarray, *, max_weight: float) -> tuple[np.ndarray, np.ndarray]:
         """Whole-stroke genes (B, n_targets, 4) -> (Eq. 7 scores (B,), path errors (B,) mm) of their
         mental simulations (:meth:`path_error_mm`; no tie-break in the score). Counts ``B`` sims."""
         genes = np.asarray(genes, dtype=float)

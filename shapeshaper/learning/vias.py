@@ -6,7 +6,7 @@ Between two consecutive targets the VTGS draws one *bend*: the ratio of the fiel
 path bows one way (Fig. 12). The teacher's line need not: the long diagonal of an ``S`` runs
 through an inflection between its two bumps, and a deep arc between two bumps is more than one
 power-law bend can follow. Eq. 7 does not mind (it scores the critical points only), but the
-drawing then cuts across the teacher's line (the 100 mm ``S`` was 7.5 mm from it, Fréchet).
+drawing then cuts across the teacher's line by several millimetres.
 
 :func:`find_via_points` reads the perceived stroke (as the robot's eyes reconstructed it, on the
 perceived paper) between each pair of consecutive CPs, as signed offsets from their chord:

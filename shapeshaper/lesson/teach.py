@@ -67,7 +67,7 @@ class LessonSummary:
             "avp": list(self.avp),
             "eyes_agree": bool(self.eyes_agree),
             "mental_simulations": int(self.mental_simulations),
-            "line_simulations": int(self.drawing.line_sims) if self.drawing is not None else 0,
+            "line_simulations": int(self.drawing.line_following_sims) if self.drawing is not None else 0,
             "best_mental_score": round(float(self.best_mental_score), 4),
             "strokes": list(self.strokes),
             "pen_up_down": int(self.pen_up_down),

@@ -33,7 +33,7 @@ __all__ = [
 _ALGORITHM_VERSION = "1"
 
 # Face budgets for the parts the eyes see large (the left arm, the hand, the chest); every other
-# mesh gets DEFAULT_BUDGET. Budgets were tuned so that a stereo pair renders at >= 200 pairs/s on
+# mesh gets DEFAULT_BUDGET. The budgets let a stereo pair render at >= 200 pairs/s on
 # a 2-core llvmpipe machine while the silhouettes stay recognisable.
 _BUDGETS = {
     "sim_sea_2-5_l_hand_prt-binary.stl": 400,

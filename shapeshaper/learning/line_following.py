@@ -1,13 +1,14 @@
-"""Beyond the paper: after Eq. 7 is satisfied, draw the teacher's *line*, not only its critical points.
+"""Line following, beyond the paper: after Eq. 7 is satisfied, draw the teacher's *line*, not only
+its critical points.
 
 Eq. 7 scores only where the critical points of the imagined path fall: two candidates with the same
 CPs score alike however the path runs between them, and the multi-resolution search stops at the
-first that passes ``S_TG``: usually a path that runs nearly straight between the CPs (the bumps
-drawn that way were 3.5-5.5 mm from the teacher's line, discrete Fréchet distance of the ink). The robot saw the whole stroke, not only its
-CPs (the CMG keeps the demonstrated strokes as its eyes reconstructed them), so it can judge that
-too, in mental space, with the same internal body model.
+first that passes ``S_TG``: usually a path that runs nearly straight between the CPs, millimetres
+from the teacher's line. The robot saw the whole stroke, not only its CPs (the CMG keeps the
+demonstrated strokes as its eyes reconstructed them), so it can judge that too, in mental space,
+with the same internal body model.
 
-:func:`follow_the_line` fine-tunes a stroke's shaping parameters (all of them together, the whole
+:func:`follow_line` fine-tunes a stroke's shaping parameters (all of them together, the whole
 stroke imagined each time) to bring the imagined path nearer the perceived stroke, letting the
 Eq. 7 score fall at most a little (``max_loss``) below what the search reached, never below
 ``S_TG`` once reached, and charging every lost point of score in the path error: a
@@ -16,7 +17,7 @@ kept, the mean and spread moved to them), seeded, within a budget of mental simu
 reported apart from the paper's exploration count.
 
 Where the perceived line bends more than once between two CPs, one power-law bend per segment
-cannot follow it: :func:`follow_the_line` is then given a rehearsal with interior via points
+cannot follow it: :func:`follow_line` is then given a rehearsal with interior via points
 (:mod:`~shapeshaper.learning.vias`), genes with a row per motor target, and the score the search
 reached to keep.
 
@@ -34,11 +35,11 @@ import numpy as np
 from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.learning.vias import ViaConfig
 
-__all__ = ["FidelityConfig", "FidelityResult", "follow_the_line"]
+__all__ = ["LineFollowingConfig", "LineFollowingResult", "follow_line"]
 
 
 @dataclass(frozen=True)
-class FidelityConfig:
+class LineFollowingConfig:
     """Numbers of the line-following fine-tuning.
 
     Attributes:
@@ -70,20 +71,21 @@ class FidelityConfig:
 
     def __post_init__(self) -> None:
         if self.sims_per_target < 0:
-            raise InvalidArgumentError(f"fidelity sims_per_target must be >= 0 (got {self.sims_per_target})")
+            raise InvalidArgumentError(f"line-following sims_per_target must be >= 0 (got {self.sims_per_target})")
         if not (1 <= self.elite < self.population):
-            raise InvalidArgumentError(f"fidelity elite must be in [1, population) (got elite={self.elite}, "
+            raise InvalidArgumentError(f"line-following elite must be in [1, population) (got elite={self.elite}, "
                             f"population={self.population})")
         if not (0.0 < self.sigma <= 0.5):
-            raise InvalidArgumentError(f"fidelity sigma must be in (0, 0.5] (got {self.sigma})")
+            raise InvalidArgumentError(f"line-following sigma must be in (0, 0.5] (got {self.sigma})")
         if (self.max_weight < 0 or self.score_weight < 0 or self.min_gain_mm < 0 or self.max_loss < 0
                 or self.patience < 1):
-            raise InvalidArgumentError("fidelity weights, min_gain_mm and max_loss must be >= 0 and patience >= 1")
+            raise InvalidArgumentError("line-following weights, min_gain_mm and max_loss must be >= 0 "
+                                       "and patience >= 1")
 
 
 @dataclass(frozen=True, eq=False)
-class FidelityResult:
-    """Outcome of :func:`follow_the_line`.
+class LineFollowingResult:
+    """Outcome of :func:`follow_line`.
 
     Attributes:
         genes: (n_motor_targets, 4) the fine-tuned genes (the given ones if nothing better was found).
@@ -102,8 +104,8 @@ class FidelityResult:
     kept: bool = True
 
 
-def follow_the_line(reh, genes, box, *, s_tg: float, cfg: FidelityConfig = FidelityConfig(),
-                    seed: int = 0, keep_score: float | None = None) -> FidelityResult:
+def follow_line(reh, genes, box, *, s_tg: float, cfg: LineFollowingConfig = LineFollowingConfig(),
+                    seed: int = 0, keep_score: float | None = None) -> LineFollowingResult:
     """Fine-tune a whole stroke's genes (n_motor_targets, 4) toward the perceived line.
 
     Args:
@@ -111,15 +113,14 @@ def follow_the_line(reh, genes, box, *, s_tg: float, cfg: FidelityConfig = Fidel
             is part of the Eq. 7 score; its via points, if any, are targets too).
         genes: the genes to start from (the search's, or those split at the via points).
         box: the :class:`~shapeshaper.learning.encoding.ParamBox`.
-        s_tg: the target score (see :class:`FidelityConfig` ``max_loss``).
+        s_tg: the target score (see :class:`LineFollowingConfig` ``max_loss``).
         cfg: budget and search numbers.
         seed: random seed (same seed, same result).
         keep_score: the Eq. 7 score to keep (``max_loss``); default: the given genes' score.
     """
-    g0 = box.clip(np.asarray(genes, dtype=float))
-    g0[0, 2] = 0.0
+    g0 = box.clip_stroke(np.asarray(genes, dtype=float))
     n = g0.shape[0]
-    s0, e0 = reh.fidelity(g0[None], max_weight=cfg.max_weight)
+    s0, e0 = reh.score_and_path_error(g0[None], max_weight=cfg.max_weight)
     s0, e0 = float(s0[0]), float(e0[0])
     s_ref = s0 if keep_score is None else float(keep_score)
     budget = cfg.sims_per_target * n
@@ -128,10 +129,8 @@ def follow_the_line(reh, genes, box, *, s_tg: float, cfg: FidelityConfig = Fidel
         floor = max(floor, float(s_tg))
     floor -= 1e-9
     if budget == 0 or not np.isfinite(e0):
-        return FidelityResult(g0, s0, e0, e0, 1, bool(s0 >= floor))
-    lo = np.tile(box.lo, (n, 1))
-    hi = np.tile(box.hi, (n, 1))
-    lo[0, 2] = hi[0, 2] = 0.0
+        return LineFollowingResult(g0, s0, e0, e0, 1, bool(s0 >= floor))
+    lo, hi = box.search_bounds(n)
     span = hi - lo
 
     def cost(s, e):
@@ -146,7 +145,7 @@ def follow_the_line(reh, genes, box, *, s_tg: float, cfg: FidelityConfig = Fidel
     sims, stall = 1, 0
     while sims + cfg.population <= budget + 1 and stall < cfg.patience:
         pop = np.clip(mu + sig * rng.standard_normal((cfg.population, n, 4)), lo, hi)
-        s, e = reh.fidelity(pop, max_weight=cfg.max_weight)
+        s, e = reh.score_and_path_error(pop, max_weight=cfg.max_weight)
         sims += len(pop)
         s = np.where(np.isfinite(s), s, -np.inf)
         e = np.where(np.isfinite(e), e, np.inf)
@@ -163,4 +162,4 @@ def follow_the_line(reh, genes, box, *, s_tg: float, cfg: FidelityConfig = Fidel
         elite = np.concatenate([pop[keep], best_g[None]]) if keep else best_g[None]
         mu = elite.mean(axis=0)
         sig = np.maximum(0.6 * sig + 0.4 * elite.std(axis=0), 0.01 * cfg.sigma * span)
-    return FidelityResult(best_g, best_s, best_e, e0, sims, kept)
+    return LineFollowingResult(best_g, best_s, best_e, e0, sims, kept)

@@ -1,4 +1,4 @@
-"""Following the teacher's line (beyond Eq. 7, :mod:`shapeshaper.learning.fidelity`): the imagined
+"""Following the teacher's line (beyond Eq. 7, :mod:`shapeshaper.learning.line_following`): the imagined
 path comes nearer the perceived stroke, the Eq. 7 score is kept, the same seed gives the same genes,
 and the simulations are counted apart from the exploration."""
 
@@ -9,14 +9,14 @@ from shapeshaper import config
 from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.learning import LearnConfig, learn_drawing, stroke_goals
 from shapeshaper.learning.encoding import DEFAULT_BOX
-from shapeshaper.learning.fidelity import FidelityConfig, follow_the_line
+from shapeshaper.learning.line_following import LineFollowingConfig, follow_line
 from shapeshaper.learning.rehearsal import Rehearsal
 from shapeshaper.metrics import frechet_distance
 
 from test_learning_compose import FAST, body_q, goal_of  # noqa: F401  (fixture)
 
-OFF = LearnConfig(**{**FAST.__dict__, "fidelity": FidelityConfig(sims_per_target=0)})
-ON = LearnConfig(**{**FAST.__dict__, "fidelity": FidelityConfig(sims_per_target=160)})
+OFF = LearnConfig(**{**FAST.__dict__, "line_following": LineFollowingConfig(sims_per_target=0)})
+ON = LearnConfig(**{**FAST.__dict__, "line_following": LineFollowingConfig(sims_per_target=160)})
 
 
 def _frechet_to_demo(goal, p_tip_world):
@@ -45,18 +45,18 @@ def test_following_the_line_keeps_the_eq7_score(body_q, bump_both):  # noqa: F81
     body, _ = body_q
     cmg, off, on = bump_both
     reh = Rehearsal(body, off.strokes[0].q[0], stroke_goals(cmg)[0], samples_per_target=FAST.samples_per_target)
-    s_off, _ = reh.fidelity(off.strokes[0].genes, max_weight=0.0)  # Eq. 7 alone, no tie-break
-    s_on, _ = reh.with_vias(on.strokes[0].vias).fidelity(on.strokes[0].genes, max_weight=0.0)
+    s_off, _ = reh.score_and_path_error(off.strokes[0].genes, max_weight=0.0)  # Eq. 7 alone, no tie-break
+    s_on, _ = reh.with_vias(on.strokes[0].vias).score_and_path_error(on.strokes[0].genes, max_weight=0.0)
     assert s_on[0] >= config.S_TG
-    assert s_on[0] >= s_off[0] - FidelityConfig().max_loss - 1e-9
+    assert s_on[0] >= s_off[0] - LineFollowingConfig().max_loss - 1e-9
 
 
 def test_line_simulations_are_counted_apart_from_the_exploration(bump_both):
     _, off, on = bump_both
     assert off.n_sims == on.n_sims  # the paper's exploration count is untouched
     v = len(on.strokes[0].vias)  # via points: one more budget of 160 each (and the plain run, if needed)
-    assert off.line_sims == 0 and 0 < on.line_sims <= 160 * (2 + v) + 2 + (160 * 2 + 1 if v else 0)
-    assert on.strokes[0].to_json()["line_simulations"] == on.line_sims
+    assert off.line_following_sims == 0 and 0 < on.line_following_sims <= 160 * (2 + v) + 2 + (160 * 2 + 1 if v else 0)
+    assert on.strokes[0].to_json()["line_simulations"] == on.line_following_sims
 
 
 def test_follow_the_line_is_deterministic_and_off_when_its_budget_is_zero(body_q, bump_both):  # noqa: F811
@@ -66,10 +66,10 @@ def test_follow_the_line_is_deterministic_and_off_when_its_budget_is_zero(body_q
     q0 = off.strokes[0].q[0]
     reh = Rehearsal(body, q0, goal, samples_per_target=FAST.samples_per_target)
     g = off.strokes[0].genes
-    a = follow_the_line(reh, g, DEFAULT_BOX, s_tg=config.S_TG, cfg=FidelityConfig(sims_per_target=48), seed=3)
-    b = follow_the_line(reh, g, DEFAULT_BOX, s_tg=config.S_TG, cfg=FidelityConfig(sims_per_target=48), seed=3)
+    a = follow_line(reh, g, DEFAULT_BOX, s_tg=config.S_TG, cfg=LineFollowingConfig(sims_per_target=48), seed=3)
+    b = follow_line(reh, g, DEFAULT_BOX, s_tg=config.S_TG, cfg=LineFollowingConfig(sims_per_target=48), seed=3)
     assert np.array_equal(a.genes, b.genes) and a.n_sims == b.n_sims <= 2 * 48 + 1
-    z = follow_the_line(reh, g, DEFAULT_BOX, s_tg=config.S_TG, cfg=FidelityConfig(sims_per_target=0))
+    z = follow_line(reh, g, DEFAULT_BOX, s_tg=config.S_TG, cfg=LineFollowingConfig(sims_per_target=0))
     assert np.array_equal(z.genes, DEFAULT_BOX.clip(g)) and z.error_mm == z.error0_mm and z.n_sims == 1
 
 
@@ -86,9 +86,9 @@ def test_the_error_it_minimises_is_mean_plus_a_share_of_the_largest(body_q, bump
 
 @pytest.mark.parametrize("bad", [dict(sims_per_target=-1), dict(elite=0), dict(elite=32, population=32), dict(sigma=0.0),
                                  dict(max_loss=-0.1), dict(patience=0)])
-def test_bad_fidelity_numbers_are_refused(bad):
+def test_bad_line_following_numbers_are_refused(bad):
     with pytest.raises(InvalidArgumentError):
-        FidelityConfig(**bad)
+        LineFollowingConfig(**bad)
 
 
 def test_a_single_stroke_is_learned_against_the_cmg_the_eyes_agreed_on():
