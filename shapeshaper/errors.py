@@ -8,8 +8,9 @@ Every error raised on purpose by shapeshaper derives from :class:`ShapeshaperErr
   (an argument outside its domain; the message names the valid range), :class:`ShapeAnalysisError`,
   :class:`CalibrationError`, :class:`ModelError`, :class:`SimulationError`.
 
-The CLI prints a :class:`UserError` or an :class:`InvalidArgumentError` on one line and exits
-with code 2, without a traceback; other :class:`ShapeshaperError` exit with code 1.
+The CLI prints a :class:`UserError`, an :class:`InvalidArgumentError` or a
+:class:`CalibrationError` on one line and exits with code 2, without a traceback; other
+:class:`ShapeshaperError` exit with code 1.
 """
 
 from __future__ import annotations
@@ -70,7 +71,10 @@ class ShapeAnalysisError(InvalidArgumentError):
 
 
 class CalibrationError(ShapeshaperError):
-    """The stereo (DLT) calibration cannot be fitted or used (degenerate or too few points)."""
+    """The stereo (DLT) calibration cannot be fitted or used (degenerate or too few points). CLI exit
+    code 2: the babbling the user asked for (``--poses``) or the calibration file they gave is at fault."""
+
+    exit_code = 2
 
 
 class ModelError(ShapeshaperError):

@@ -2,11 +2,11 @@
 
 Each subcommand lives in its own module of this package and registers itself on :data:`app`
 through a ``register(app)`` function; :data:`COMMAND_MODULES` lists them in help order.
-A :class:`~shapeshaper.errors.UserError` anywhere below exits with code 2 and one line; a
-detected simulation failure (:class:`~shapeshaper.errors.SimulationError`, e.g. MuJoCo's BADQACC)
-with code 1 and one line; Ctrl-C with code 130 and one line saying what was kept
-(:class:`~shapeshaper.errors.Interrupted`, raised by a command that knows; files are always written
-atomically, so nothing is half-written).
+A :class:`~shapeshaper.errors.UserError` or :class:`~shapeshaper.errors.InvalidArgumentError`
+anywhere below exits with code 2 and one line; any other detected failure (e.g. a
+:class:`~shapeshaper.errors.SimulationError`: MuJoCo's BADQACC) with code 1 and one line; Ctrl-C
+with code 130 and one line saying what was kept (:class:`~shapeshaper.errors.Interrupted`, raised
+by a command that knows; files are always written atomically, so nothing is half-written).
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import sys
 
 import typer
 
-from shapeshaper.errors import InvalidArgumentError, Interrupted, ShapeshaperError, UserError
+from shapeshaper.errors import CalibrationError, InvalidArgumentError, Interrupted, ShapeshaperError, UserError
 
 __all__ = ["app", "main", "COMMAND_MODULES"]
 
@@ -37,13 +37,7 @@ def _root() -> None:
 
 
 for _name in COMMAND_MODULES:
-    try:
-        _module = importlib.import_module(f"{__name__}.{_name}")
-    except ModuleNotFoundError as exc:  # a command whose module is not written yet
-        if exc.name != f"{__name__}.{_name}":
-            raise
-        continue
-    _module.register(app)
+    importlib.import_module(f"{__name__}.{_name}").register(app)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -51,7 +45,7 @@ def main(argv: list[str] | None = None) -> int:
     130 interrupted)."""
     try:
         rv = app(args=argv, standalone_mode=False)
-    except (UserError, InvalidArgumentError) as exc:
+    except (UserError, InvalidArgumentError, CalibrationError) as exc:
         print(f"shapeshaper: error: {exc}", file=sys.stderr)
         return 2
     except Interrupted as exc:

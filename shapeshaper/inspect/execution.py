@@ -22,6 +22,7 @@ from shapeshaper.ct.palette import cp_colour_rgb
 from shapeshaper.inspect.scene import SceneLog
 from shapeshaper.inspect.schema import EYE_NAMES, rerun_px
 from shapeshaper.inspect.timeline import timed
+from shapeshaper.shapes.geometry import arc_length
 from shapeshaper.world.ink import Ink, brush_paper_contact
 
 __all__ = ["ExecutionLog", "thin_polyline"]
@@ -36,7 +37,7 @@ def thin_polyline(points: np.ndarray, min_step: float) -> np.ndarray:
     p = np.asarray(points, float)
     if len(p) <= 2 or min_step <= 0:
         return p
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(p, axis=0), axis=1))])
+    s = arc_length(p)
     bins = np.floor(s / min_step).astype(np.int64)
     keep = np.flatnonzero(np.diff(bins, prepend=-1) > 0)
     if keep[-1] != len(p) - 1:

@@ -6,7 +6,7 @@ Between two consecutive targets the VTGS draws one *bend*: the ratio of the fiel
 path bows one way (Fig. 12). The teacher's line need not: the long diagonal of an ``S`` runs
 through an inflection between its two bumps, and a deep arc between two bumps is more than one
 power-law bend can follow. Eq. 7 does not mind (it scores the critical points only), but the
-drawing then cuts across the teacher's line (the 100 mm ``S`` was 7.5 mm from it, Fréchet).
+drawing then cuts across the teacher's line by several millimetres.
 
 :func:`find_via_points` reads the perceived stroke (as the robot's eyes reconstructed it, on the
 perceived paper) between each pair of consecutive CPs, as signed offsets from their chord:
@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shapeshaper.errors import UserError
+from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.goal import PaperPlane
 
 __all__ = ["ViaConfig", "ViaPoints", "find_via_points"]
@@ -63,9 +63,9 @@ class ViaConfig:
 
     def __post_init__(self) -> None:
         if min(self.cross_frac, self.cross_min_mm, self.deep_frac, self.deep_min_mm, self.smooth_samples) < 0:
-            raise UserError("via point fractions, lengths and smoothing must be >= 0")
+            raise InvalidArgumentError("via point fractions, lengths and smoothing must be >= 0")
         if self.min_samples < 3 or self.max_depth < 0:
-            raise UserError(f"via points need min_samples >= 3 and max_depth >= 0 "
+            raise InvalidArgumentError(f"via points need min_samples >= 3 and max_depth >= 0 "
                             f"(got {self.min_samples}, {self.max_depth})")
 
 

@@ -17,6 +17,7 @@ import numpy as np
 from shapeshaper.masks import runs
 from shapeshaper.metrics import distances_to_polylines, ink_breaks
 from shapeshaper.shapes.geometry import arc_length
+from shapeshaper.shapes.geometry import path_length as length
 
 __all__ = [
     "UNSEEN_FRAC",
@@ -75,9 +76,6 @@ def order_like_plan(seen_world: list[np.ndarray], program) -> tuple[np.ndarray, 
     if not planned or not seen_world:
         return tuple(seen_world)
     # a sliver of skeleton lying on another stroke (at a junction) is not a stroke of its own
-    def length(s):
-        return float(np.sum(np.linalg.norm(np.diff(s, axis=0), axis=1)))
-
     kept = []
     for i, sw in enumerate(seen_world):
         others = [o for j, o in enumerate(seen_world) if j != i and length(o) > length(sw)]

@@ -49,6 +49,7 @@ import numpy as np
 
 from shapeshaper import config
 from shapeshaper.errors import UserError
+from shapeshaper.shapes.geometry import path_length
 
 __all__ = [
     "InkViewConfig",
@@ -322,8 +323,7 @@ def _branches(sk: np.ndarray) -> tuple[list[list[tuple[int, int]]], set]:
 
 
 def _length(path) -> float:
-    a = np.asarray(path, float)
-    return float(np.sum(np.linalg.norm(np.diff(a, axis=0), axis=1))) if len(a) > 1 else 0.0
+    return path_length(path)
 
 
 def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: float = 4.0) -> list[np.ndarray]:

@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from shapeshaper import config
 from shapeshaper.world import reach
-from shapeshaper.world.execute import lifted_pose
+from shapeshaper.world.model import joint_addresses
+from shapeshaper.world.reach import lifted_pose
 
 __all__ = ["LOOK_TIP_WORLD", "look_pose", "lift_pose"]
 
@@ -31,8 +31,7 @@ def look_pose(model) -> np.ndarray:
     pose, trunk frozen) to put the tip at :data:`LOOK_TIP_WORLD`.
     """
     home = model.key_qpos[model.key("home").id]
-    jids = [model.joint(n).id for n in config.DRIVEN_JOINTS]
-    q_home = home[[model.jnt_qposadr[j] for j in jids]]
+    q_home = home[joint_addresses(model).qpos_adr]
     sol = reach.solve_tip_ik(model, LOOK_TIP_WORLD, axis_world=None, q_init=q_home, iterations=500,
                              trunk_weight=0.0)
     q = sol.q.copy()
