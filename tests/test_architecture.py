@@ -4,7 +4,7 @@ ones resolved) goes only where :data:`ALLOWED` lets its room go.
 
 Rooms: each subpackage is one (``ct``, ``shapes``, ``world``, ...); the modules directly in the
 package (``config``, ``errors``, ``atomic``, ``goal``, ...) are the room ``ground``, except
-``metrics``, a room of its own beside them; the package's ``__init__`` (the lazy public API) and
+``metrics``, a room of its own on floor 1; the package's ``__init__`` (the lazy public API) and
 ``__main__`` belong to the room ``cli``. Print the table for the README with
 ``python tests/test_architecture.py``.
 """
@@ -21,9 +21,9 @@ ROOT = Path(__file__).resolve().parents[1] / PACKAGE
 
 ALLOWED: dict[str, frozenset[str]] = {
     "ground": frozenset(),
-    "metrics": frozenset({"ground"}),
     "ct": frozenset({"ground"}),
-    "shapes": frozenset({"ground", "metrics", "ct"}),
+    "shapes": frozenset({"ground", "ct"}),
+    "metrics": frozenset({"ground", "shapes"}),
     "world": frozenset({"ground", "metrics", "shapes", "motor"}),
     "motor": frozenset({"ground", "metrics", "ct", "shapes", "world"}),
     "vision": frozenset({"ground", "metrics", "ct", "shapes", "world"}),
@@ -36,8 +36,8 @@ ALLOWED: dict[str, frozenset[str]] = {
                       "inspect", "env"}),
 }
 """Which rooms each room may import (besides itself): down a floor, or sideways where the
-architecture's must-not-import table does not forbid it. Floors: ground (``ground``,
-``metrics``); 1 ``ct``, ``shapes``; 2 ``world``, ``motor``, ``vision``; 3 ``learning``; 4 ``lesson``;
+architecture's must-not-import table does not forbid it. Floors: ``ground``; 1 ``ct``,
+``shapes``, ``metrics`` (which measures polylines with ``shapes.geometry``); 2 ``world``, ``motor``, ``vision``; 3 ``learning``; 4 ``lesson``;
 5 ``inspect``, ``env``; top ``cli``."""
 
 FORBIDDEN_MODULES: dict[str, frozenset[str]] = {
