@@ -20,7 +20,7 @@ from shapeshaper.errors import CalibrationError, InvalidArgumentError, Interrupt
 
 __all__ = ["app", "main", "COMMAND_MODULES"]
 
-COMMAND_MODULES: tuple[str, ...] = ("shapes", "render", "analyze", "calibrate", "demo", "teach", "bench")
+COMMAND_MODULES: tuple[str, ...] = ("shapes", "render", "analyze", "compare", "calibrate", "demo", "teach", "bench")
 
 app = typer.Typer(
     name="shapeshaper",

@@ -32,6 +32,7 @@ import numpy as np
 
 from shapeshaper import config
 from shapeshaper.learning.encoding import DEFAULT_BOX, ParamBox, to_shaping_params
+from shapeshaper.learning.judgement import JudgementConfig, judge_drawings
 from shapeshaper.learning.line_following import LineFollowingConfig, follow_line
 from shapeshaper.learning.memory import LongTermMemory
 from shapeshaper.learning.rehearsal import (Rehearsal, StrokeGoal, drawing_template, path_mm,
@@ -70,6 +71,10 @@ class LearnConfig:
             follow the perceived line between its CPs without losing Eq. 7 score
             (:mod:`~shapeshaper.learning.line_following`); its mental simulations are counted apart
             (``sims_per_target=0``: Eq. 7 alone, as in the paper).
+        judgement: beyond the paper: the search stops on the better of Eq. 7 and the robot's
+            judgement of the imagined stroke (:mod:`~shapeshaper.learning.judgement`), and a stroke
+            counts as learned when its judgement reaches ``S_TG`` (None: Eq. 7 alone, as in the
+            paper).
     """
 
     search: SearchConfig = SearchConfig()
@@ -83,6 +88,7 @@ class LearnConfig:
     judge_later: bool = False
     path_tiebreak_per_mm: float = 0.01
     line_following: LineFollowingConfig = LineFollowingConfig()
+    judgement: JudgementConfig | None = JudgementConfig()
 
 
 @dataclass(frozen=True, eq=False)
@@ -111,6 +117,8 @@ class StrokeLearning:
         memory_genes: (n_targets, 4) the CP targets' genes as long-term memory keeps them: the
             learned genes when the stroke has no via points, else the search's (a CP's gene acts
             together with its via points'; alone, it is what Eq. 7 found).
+        judgement: the robot's judgement of the learned stroke against the perceived one
+            (:mod:`~shapeshaper.learning.judgement`; Eq. 7 for a dot, NaN if not judged).
     """
 
     stroke: int
@@ -130,6 +138,13 @@ class StrokeLearning:
     line_error_mm: float = float("nan")
     vias: ViaPoints = ViaPoints.none()
     memory_genes: np.ndarray | None = None
+    judgement: float = float("nan")
+
+    @property
+    def learned(self) -> bool:
+        """The stroke reached ``S_TG`` by its judgement (or by Eq. 7 when it was not judged)."""
+        value = self.score if np.isnan(self.judgement) else self.judgement
+        return bool(value >= config.S_TG)
 
     def __post_init__(self) -> None:
         if self.memory_genes is None:
@@ -147,7 +162,9 @@ class StrokeLearning:
                "recalled": [r for r in self.recalled], "windows": [list(w) for w in self.windows],
                "params": params, "seconds": round(self.seconds, 3),
                "line_simulations": int(self.line_following_sims),
-               "line_error_mm": _rounded(self.line_error0_mm, self.line_error_mm)}
+               "line_error_mm": _rounded(self.line_error0_mm, self.line_error_mm),
+               "mental_judgement": None if np.isnan(self.judgement) else round(float(self.judgement), 4),
+               "learned": self.learned}
         out["via_points"] = self.vias.to_json(plane)
         return out
 
@@ -231,7 +248,7 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
     t0 = time.perf_counter()
     say = progress or (lambda s: None)
     reh = Rehearsal(body, q_start, goal, pmp=pmp, samples_per_target=cfg.samples_per_target, context=context,
-                    observer=observer, path_tiebreak_per_mm=cfg.path_tiebreak_per_mm)
+                    observer=observer, path_tiebreak_per_mm=cfg.path_tiebreak_per_mm, judgement=cfg.judgement)
     box = cfg.box
     s_tg = cfg.search.s_tg
     n = goal.n_targets
@@ -242,7 +259,8 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
                       pmp=reh.pmp)
         s = float(reh.score_simulation(sim, g[None])[0])
         return StrokeLearning(goal.stroke, goal.template.types, np.zeros((0, 4)), s, 1, s, (), (), sim.t,
-                              sim.q[0], sim.p_tip_world[0], time.perf_counter() - t0)
+                              sim.q[0], sim.p_tip_world[0], time.perf_counter() - t0,
+                              judgement=s if cfg.judgement is not None else float("nan"))
 
     seeds, sources = _recall(memory if cfg.use_memory else None, goal)
     first = np.nan
@@ -317,12 +335,15 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
             final = reh.with_vias(vias)
     sim = final.simulate(genes[None], store=True)
     score = float(final.score_simulation(sim, genes[None])[0])
-    say(f"stroke {goal.stroke}: learned {''.join(goal.template.types)}: S = {score:.3f} in {sims} mental simulations")
+    judged = float("nan") if cfg.judgement is None else float(final.judge_simulation(sim, genes[None])[0])
+    verdict = "" if np.isnan(judged) else f", judgement {judged:.3f}"
+    say(f"stroke {goal.stroke}: learned {''.join(goal.template.types)}: S = {score:.3f}{verdict} in {sims} "
+        "mental simulations")
     extra = {} if line is None else {"line_following_sims": line.n_sims, "line_error0_mm": line.error0_mm,
                                      "line_error_mm": line.error_mm}
     return StrokeLearning(goal.stroke, goal.template.types, genes, score, sims, float(first), sources,
                           tuple(windows), sim.t, sim.q[0], sim.p_tip_world[0], time.perf_counter() - t0, **extra,
-                          vias=vias, memory_genes=search_genes if len(vias) else genes)
+                          vias=vias, memory_genes=search_genes if len(vias) else genes, judgement=judged)
 
 
 def _follow(reh: Rehearsal, goal: StrokeGoal, genes: np.ndarray, cfg: LearnConfig, s_tg: float, progress):
@@ -397,6 +418,8 @@ class LearnedDrawing:
         min_char_gap_mm: smallest gap between consecutive characters as predicted (words only).
         memory_added: associations added or improved in long-term memory.
         seconds: wall time, s.
+        judgement: the robot's judgement of the whole imagined drawing against the perceived
+            demonstration (as laid out), NaN if not judged.
     """
 
     strokes: tuple[StrokeLearning, ...]
@@ -409,6 +432,12 @@ class LearnedDrawing:
     min_char_gap_mm: float | None = None
     memory_added: int = 0
     seconds: float = 0.0
+    judgement: float = float("nan")
+
+    @property
+    def strokes_not_learned(self) -> int:
+        """Strokes whose learning ended below ``S_TG`` (its budgets spent): failures to count."""
+        return int(sum(not s.learned for s in self.strokes))
 
     @property
     def line_following_sims(self) -> int:
@@ -497,6 +526,10 @@ def learn_drawing(body: BodyModel, q_now, cmg, *, memory: LongTermMemory | None 
                for a in memory.associations(goal_k.template, sl.memory_genes, sl.score, shape_name)]
         if new:
             added = memory.merge(new)
+    judged = float("nan")
+    if cfg.judgement is not None:
+        laid_out = [demo_mm[i] + np.array([offsets[i], 0.0]) for i in range(len(goals))]
+        judged = judge_drawings(laid_out, [path_mm(plane, s.p_tip_world) for s in learned], cfg.judgement).value
     return LearnedDrawing(tuple(learned), program, float(score), int(sum(s.n_sims for s in learned)), n_reach,
                           tuple(offsets), tuple(tuple(g) for g in groups) if as_word else (), min_gap, added,
-                          time.perf_counter() - t0)
+                          time.perf_counter() - t0, judged)

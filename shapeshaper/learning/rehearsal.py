@@ -29,6 +29,7 @@ from shapeshaper.ct import CriticalPoint, ShapeGraph, analyze
 from shapeshaper.ct.params import DEFAULT_PARAMS
 from shapeshaper.goal import MotorGoal, PaperPlane, dot_if_tiny
 from shapeshaper.learning.encoding import to_shaping_params, total_duration
+from shapeshaper.learning.judgement import JudgementConfig
 from shapeshaper.motor.pmp import BodyModel, MentalSimulation, PmpConfig, imagine
 
 __all__ = ["LOCAL_TYPES", "AMP_MAX_POINTS", "StrokeGoal", "Rehearsal", "amp_of_path", "path_mm", "drawing_template",
@@ -254,6 +255,10 @@ class Rehearsal:
             of the virtual trajectory, in drawing order among the CP targets, one gene each; genes
             then have a row per *motor* target, and only whole strokes are scored (Eq. 7 still on
             the CPs alone).
+        judgement: beyond the paper: the search's self-evaluation (:meth:`evaluate`) is then the
+            better of Eq. 7 and the robot's judgement of the imagined stroke against the perceived
+            one (:mod:`~shapeshaper.learning.judgement`), so that a stroke whose line is right is
+            learned even where a CP near a type boundary keeps Eq. 7 low (None: Eq. 7 alone).
 
     ``n_sims`` counts the candidates simulated so far; ``p_targets`` are the motor targets
     (pressed into the paper), ``p_start`` the stroke's start.
@@ -261,8 +266,10 @@ class Rehearsal:
 
     def __init__(self, body: BodyModel, q_start, goal: StrokeGoal, *, pmp: PmpConfig | None = None,
                  samples_per_target: int = config.N_SAMPLES_S // 5, context=None, observer=None,
-                 path_tiebreak_per_mm: float = 0.0, vias=None):
+                 path_tiebreak_per_mm: float = 0.0, vias=None, judgement: JudgementConfig | None = None):
         self.path_tiebreak_per_mm = float(path_tiebreak_per_mm)
+        self.judgement = judgement
+        self._demo_parts: dict[tuple[int, int], tuple[ShapeGraph, np.ndarray] | None] = {}
         self.observer = observer
         self.context = context
         self._context_template = None if context is None else strokes_part(context[0], len(context[1]))
@@ -284,7 +291,7 @@ class Rehearsal:
         """The same rehearsal (body, start, goal, context, observer) with via points added."""
         return Rehearsal(self.body, self.q_start, self.goal, pmp=self.pmp, samples_per_target=self.samples_per_target,
                          context=self.context, observer=self.observer, path_tiebreak_per_mm=self.path_tiebreak_per_mm,
-                         vias=vias)
+                         vias=vias, judgement=self.judgement)
 
     def simulate(self, genes: np.ndarray, *, store: bool = False) -> MentalSimulation:
         """Mentally simulate genes (B, m, 4) for the first ``m`` targets (counts ``B`` sims)."""
@@ -311,8 +318,55 @@ class Rehearsal:
         nb, m, _ = genes.shape
         sim = self.simulate(genes)
         scores = self.score_simulation(sim, genes, window)
+        if self.judgement is not None:
+            scores = np.maximum(scores, self.judge_simulation(sim, genes, window))
         self._tell(sim, scores, m, f"stroke {self.goal.stroke}")
         return scores
+
+    def _demo_part(self, i0: int, i2: int) -> tuple[ShapeGraph, np.ndarray] | None:
+        """The perceived stroke between CPs ``i0`` and ``i2`` (paper mm) and its own AVP (cached);
+        None for a dot or a piece too short to analyse."""
+        key = (i0, i2)
+        if key not in self._demo_parts:
+            pts = self.goal.template.points
+            part = None
+            if i2 < len(pts) and i0 < len(pts):
+                a, z = sorted((int(pts[i0].index), int(pts[i2].index)))
+                demo = self.goal.plane.to_mm(self.goal.p_demo_world[a: z + 1])
+                if len(demo) >= 2:
+                    try:
+                        part = (analyze([demo], y_up=True, units="mm"), demo)
+                    except ValueError:
+                        part = None
+            self._demo_parts[key] = part
+        return self._demo_parts[key]
+
+    def judge_simulation(self, sim: MentalSimulation, genes: np.ndarray, window=None) -> np.ndarray:
+        """(B,) the robot's judgement (:func:`~shapeshaper.learning.judgement.judge`) of each imagined
+        stroke (or window: the path from CP ``i0`` to CP ``i2``) against the perceived stroke between
+        the same CPs, each analysed alone (-inf where the path cannot be analysed)."""
+        from shapeshaper.learning.judgement import judge
+
+        cfg = self.judgement or JudgementConfig()
+        nb, m, _ = genes.shape
+        i0, i2 = (0, len(self.goal.template.points) - 1) if window is None else window
+        part = self._demo_part(i0, i2)
+        out = np.full(nb, -np.inf)
+        if part is None:
+            return out
+        t_graph, t_mm = part
+        n = sim.p_tip_world.shape[1]
+        dead = np.cumsum(genes[:, :, 3], axis=1)
+        dur = total_duration(genes)
+        m_cp = i2 if window is not None else m
+        for b in range(nb):
+            a = 0 if i0 == 0 else int(round(dead[b, i0 - 1] / dur[b] * (n - 1)))
+            z = int(round(dead[b, m_cp - 1] / dur[b] * (n - 1))) if window is not None else n - 1
+            c_mm = path_mm(self.goal.plane, sim.p_tip_world[b, a: z + 1])
+            amp = amp_of_path(self.goal.plane, sim.p_tip_world[b, a: z + 1])
+            if amp is not None:
+                out[b] = judge(t_graph, [t_mm], amp, [c_mm], cfg).value
+        return out
 
     def _tell(self, sim: MentalSimulation, scores: np.ndarray, m: int, label: str) -> None:
         """Show a scored batch of the first ``m`` targets to the observer (e.g. a recording,

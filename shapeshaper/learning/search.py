@@ -46,6 +46,10 @@ class SearchConfig:
         patience: levels without progress before the search looks wider again (a new coarse
             map, or a four times wider map around a starting guess).
         max_sims: budget of mental simulations (the search returns its best when spent).
+        stall_sims: beyond the paper: the search also ends when its best score has not risen by
+            ``stall_gain`` over this many mental simulations (a search that has stalled below
+            ``s_tg`` hands its best to line following rather than spend the rest of the budget).
+        stall_gain: see ``stall_sims``.
         seed: random seed (same seed, same maps, same result).
     """
 
@@ -58,12 +62,14 @@ class SearchConfig:
     shrink: float = 0.5
     patience: int = 3
     max_sims: int = 2000
+    stall_sims: int = 600
+    stall_gain: float = 0.005
     seed: int = 0
 
     def __post_init__(self) -> None:
         if not (-1.0 <= self.s_min <= self.s_tg <= 1.0):
             raise InvalidArgumentError(f"scores must satisfy -1 <= S_min <= S_TG <= 1 (got S_min={self.s_min}, S_TG={self.s_tg})")
-        for name in ("coarse_n", "fine_n", "seeded_n", "shortlist", "max_sims", "patience"):
+        for name in ("coarse_n", "fine_n", "seeded_n", "shortlist", "max_sims", "patience", "stall_sims"):
             if getattr(self, name) < 1:
                 raise InvalidArgumentError(f"search {name} must be >= 1 (got {getattr(self, name)})")
         if not (0.0 < self.shrink < 1.0):
@@ -142,9 +148,11 @@ def multires_search(
     ss: list[np.ndarray] = []
     levels: list[SearchLevel] = []
     n_sims = 0
+    best_seen = -np.inf
+    sims_at_best = 0
 
     def run(x: np.ndarray, kind: str, width: float) -> bool:
-        nonlocal n_sims
+        nonlocal n_sims, best_seen, sims_at_best
         room = cfg.max_sims - n_sims
         x = np.clip(x[:room], lo, hi)
         if len(x) == 0:
@@ -156,7 +164,10 @@ def multires_search(
         ss.append(s)
         best = float(max(np.max(v) for v in ss))
         levels.append(SearchLevel(kind, len(x), float(width), best))
-        return best >= cfg.s_tg or n_sims >= cfg.max_sims
+        if best >= best_seen + cfg.stall_gain:
+            best_seen, sims_at_best = best, n_sims
+        stalled = n_sims - sims_at_best >= cfg.stall_sims
+        return best >= cfg.s_tg or n_sims >= cfg.max_sims or stalled
 
     def around(c: np.ndarray, w: np.ndarray, n: int) -> np.ndarray:
         u = _sobol(d, n, rng)

@@ -14,12 +14,14 @@ Scores:
   analysis);
 - ``visual_score``: the same for the ink *as the eyes see it* (beyond the paper, which scored only
   the forward model's prediction);
+- ``ink_judgement``, ``visual_judgement``: the robot's judgement of the same two (structure and
+  line against the perceived demonstration as laid out, :mod:`~shapeshaper.learning.judgement`);
 - evaluation against the demonstration as placed on the paper (simulator truth, never used by
   the robot): discrete Fréchet distance, coverage and gaps of the ink, and planarity (the tip's
   distance from the paper while drawing).
 
-Correction (beyond the paper): when the drawing the eyes see falls short of ``S_TG`` while the
-mental one did not, the robot compares what it sees with what it imagined and re-plans once or
+Correction (beyond the paper): when the drawing its eyes see falls short of ``S_TG`` by both Eq. 7
+and the robot's judgement while the mental one did not, the robot compares what it sees with what it imagined and re-plans once or
 twice (not a second time when the first did not raise what it sees): where its imagined pen-down
 path left no ink it presses deeper (a press-depth correction applied through its internal model's
 Jacobian), and where the ink strayed from the imagined path it draws slower. What it did is
@@ -38,7 +40,7 @@ from shapeshaper.ct import analyze, score
 from shapeshaper.goal import MotorGoal, PaperPlane, dot_if_tiny
 from shapeshaper.lesson.seen_vs_plan import GAP_TOL_MM, diagnose, order_like_plan, planned_strokes_mm
 
-__all__ = ["DrawingResult", "draw", "draw_once", "ink_amp", "ink_score", "ink_trace_mm", "INK_DETAIL_MM",
+__all__ = ["DrawingResult", "draw", "draw_once", "ink_amp", "ink_judgement", "ink_score", "ink_trace_mm", "INK_DETAIL_MM",
            "COVERAGE_TOL_MM"]
 
 PRESS_STEP_M = 0.0015
@@ -60,6 +62,10 @@ class DrawingResult:
         ink_score: Eq. 7 of the ink's AMP against the CMG.
         visual_score: Eq. 7 of the ink as seen by the eyes against the CMG (None if not looked).
         amp_ink_types, amp_seen_types: the CP types of those AMPs.
+        ink_judgement: the robot's judgement (:mod:`~shapeshaper.learning.judgement`) of the ink's
+            centre lines against the perceived demonstration as laid out (NaN: not judged).
+        visual_judgement: the same for the ink as the eyes see it (None if not looked); the
+            robot's self-evaluation of its drawing.
         seen_strokes_world: the ink as reconstructed from the eyes, m.
         metrics: evaluation against the placed demonstration (simulator truth): ``frechet_mm``
             (largest over strokes), ``coverage``, ``longest_gap_mm``, ``planarity_mm`` (RMS
@@ -85,6 +91,8 @@ class DrawingResult:
     seconds: float = 0.0
     left: np.ndarray | None = field(default=None, repr=False)
     right: np.ndarray | None = field(default=None, repr=False)
+    ink_judgement: float = float("nan")
+    visual_judgement: float | None = None
 
 
 INK_DETAIL_MM = 1.0
@@ -117,6 +125,19 @@ def _score(cmg: MotorGoal, strokes_world) -> tuple[float, tuple[str, ...]]:
     if amp is None:
         return -float(len(cmg.critical_points)), ()
     return float(score(cmg.graph_mm(), amp)), amp.types
+
+
+def ink_judgement(template_strokes_mm, strokes_world, plane: PaperPlane) -> float:
+    """The robot's judgement of ink strokes (world m) against the drawing it meant (paper mm):
+    the ink's centre lines at :data:`INK_DETAIL_MM`, as :func:`ink_amp` reads them. No ink: -1."""
+    from shapeshaper.learning.judgement import judge_drawings
+    from shapeshaper.metrics import centreline
+
+    strokes = [dot_if_tiny(centreline(plane.to_mm(np.asarray(s, float).reshape(-1, 3)), INK_DETAIL_MM))
+               for s in strokes_world if len(s) >= 2]
+    if not strokes:
+        return -1.0
+    return float(judge_drawings(template_strokes_mm, strokes).value)
 
 
 def ink_trace_mm(strokes_world, placement) -> list[np.ndarray]:
@@ -225,7 +246,7 @@ def _press_deeper(model, q: np.ndarray, pen_down: np.ndarray, extra_m: float, bl
 
 
 def draw(room, program, cmg: MotorGoal, placement, shape_trace, calib, *, mental_score: float | None = None,
-         look: bool = True, correct: bool = True, on_step=None, log=None) -> DrawingResult:
+         look: bool = True, correct: bool = True, on_step=None, log=None, offsets_mm=()) -> DrawingResult:
     """Draw the learned program for real, look at the ink, score it, correct if needed.
 
     Args:
@@ -240,34 +261,44 @@ def draw(room, program, cmg: MotorGoal, placement, shape_trace, calib, *, mental
             the ink record itself is the simulator's, which the robot does not have).
         on_step: called after every physics step (e.g. a recording).
         log: optional ``log(message)`` for progress.
+        offsets_mm: per stroke, the shift along the paper x the word layout gave it, mm (the
+            drawing the robot meant is the perceived one, laid out).
     """
     t0 = time.perf_counter()
+    meant_mm = [cmg.plane.to_mm(sw) + np.array([offsets_mm[k] if k < len(offsets_mm) else 0.0, 0.0])
+                for k, sw in enumerate(cmg.strokes_world)]
     speed, press = 1.0, 0.0
     corrections: list[str] = []
     best = None
+    best_eval = -np.inf
     correct = correct and look  # the robot judges its drawing by what its eyes see, nothing else
     previous_seen = -np.inf
     for attempt in range(1 + (MAX_CORRECTIONS if correct else 0)):
         ex, ink = draw_once(room, program, speed_factor=speed, press_extra_m=press, on_step=on_step)
         ink_world = tuple(s for s in ink.strokes_world if len(s) >= 2)
         ink_score, ink_types = _score(cmg, ink_world)
-        seen_world, seen_score, seen_types, left, right = (), None, (), None, None
+        ink_judged = ink_judgement(meant_mm, ink_world, cmg.plane)
+        seen_world, seen_score, seen_types, left, right, seen_judged = (), None, (), None, None, None
         if look:
             seen, left, right = _look(room, ink, calib, cmg)
             seen_world = order_like_plan([s for s in seen.strokes_world if len(s) >= 2], program)
             seen_score, seen_types = _score(cmg, seen_world)
+            seen_judged = ink_judgement(meant_mm, seen_world, cmg.plane)
         metrics = _evaluate(ex, ink_world, placement, shape_trace, program)
         result = DrawingResult(ink, ink_world, ink_score, seen_score, ink_types, seen_types, seen_world, metrics,
-                               ex, tuple(corrections), attempt + 1, time.perf_counter() - t0, left, right)
-        if best is None or (look and seen_score > best.visual_score):  # the best drawing the eyes saw
-            best = result
-        if not correct or seen_score >= config.S_TG or (mental_score is not None and mental_score < config.S_TG):
+                               ex, tuple(corrections), attempt + 1, time.perf_counter() - t0, left, right,
+                               ink_judged, seen_judged)
+        # the robot's self-evaluation of the drawing its eyes see: the better of Eq. 7 and its judgement
+        seen_eval = -np.inf if not look else max(seen_score, seen_judged)
+        if best is None or (look and seen_eval > best_eval):  # the best drawing the eyes saw
+            best, best_eval = result, seen_eval
+        if not correct or seen_eval >= config.S_TG or (mental_score is not None and mental_score < config.S_TG):
             break
         if attempt == MAX_CORRECTIONS:
             break
-        if attempt > 0 and seen_score < previous_seen + MIN_GAIN:
+        if attempt > 0 and seen_eval < previous_seen + MIN_GAIN:
             break  # the last correction did not help: another of the same kind will not either
-        previous_seen = seen_score
+        previous_seen = seen_eval
         # what the robot can compare: its imagined pen-down path vs the ink it sees
         change = diagnose(program, seen_world)
         if change == "press":
@@ -280,6 +311,7 @@ def draw(room, program, cmg: MotorGoal, placement, shape_trace, calib, *, mental
             log(corrections[-1])
     return DrawingResult(best.ink, best.ink_strokes_world, best.ink_score, best.visual_score, best.amp_ink_types,
                          best.amp_seen_types, best.seen_strokes_world, best.metrics, best.execution,
-                         tuple(corrections), len(corrections) + 1, time.perf_counter() - t0, best.left, best.right)
+                         tuple(corrections), len(corrections) + 1, time.perf_counter() - t0, best.left, best.right,
+                         best.ink_judgement, best.visual_judgement)
 
 

@@ -69,6 +69,8 @@ class LessonSummary:
             "mental_simulations": int(self.mental_simulations),
             "line_simulations": int(self.drawing.line_following_sims) if self.drawing is not None else 0,
             "best_mental_score": round(float(self.best_mental_score), 4),
+            "mental_judgement": _num(None if self.drawing is None else self.drawing.judgement),
+            "strokes_not_learned": 0 if self.drawing is None else int(self.drawing.strokes_not_learned),
             "strokes": list(self.strokes),
             "pen_up_down": int(self.pen_up_down),
             "memory": self.memory,
@@ -88,6 +90,8 @@ class LessonSummary:
             out.update({
                 "ink_score": round(float(r.ink_score), 4),
                 "visual_score": None if r.visual_score is None else round(float(r.visual_score), 4),
+                "ink_judgement": _num(r.ink_judgement),
+                "visual_judgement": _num(r.visual_judgement),
                 "amp_ink": list(r.amp_ink_types),
                 "amp_seen": list(r.amp_seen_types),
                 "frechet_mm": _num(m.get("frechet_mm")),
@@ -227,7 +231,10 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     if hasattr(observer, "learned"):
         observer.learned(drawing, obs)
     timings["learning_s"] = time.perf_counter() - t
-    say(f"learned: S = {drawing.score:.3f} in {drawing.n_sims} mental simulations")
+    judged = "" if drawing.judgement != drawing.judgement else f", judgement {drawing.judgement:.3f}"
+    failed = drawing.strokes_not_learned
+    say(f"learned: S = {drawing.score:.3f}{judged} in {drawing.n_sims} mental simulations"
+        + (f"; {failed} stroke(s) not learned within the budget" if failed else ""))
     strokes = tuple(s.to_json(cmg.plane) for s in drawing.strokes)
     mem = {"path": str(memory.path), "entries_before": n_before, "entries_after": len(memory),
            "associations_added": int(drawing.memory_added),
@@ -237,11 +244,14 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
         from shapeshaper.lesson.draw import draw
 
         t = time.perf_counter()
-        real = draw(room, drawing.program, cmg, demo.placement, sh.trace, calib, mental_score=drawing.score,
-                    log=say, on_step=on_step)
+        mental = drawing.score if drawing.judgement != drawing.judgement else max(drawing.score, drawing.judgement)
+        real = draw(room, drawing.program, cmg, demo.placement, sh.trace, calib, mental_score=mental,
+                    log=say, on_step=on_step, offsets_mm=drawing.offsets_mm)
         timings["drawing_s"] = time.perf_counter() - t
         seen = "n/a" if real.visual_score is None else f"{real.visual_score:.3f}"
-        say(f"drew it: ink score {real.ink_score:.3f}, as seen by the eyes {seen}"
+        seen_j = "" if real.visual_judgement is None else f" (judgement {real.visual_judgement:.3f})"
+        say(f"drew it: ink score {real.ink_score:.3f} (judgement {real.ink_judgement:.3f}), as seen by the eyes "
+            f"{seen}{seen_j}"
             + (f" after {len(real.corrections)} correction(s)" if real.corrections else ""))
     summary = LessonSummary(
         shape=sh.name, avp=cmg.types, eyes_agree=obs.eyes_agree, mental_simulations=drawing.n_sims,
