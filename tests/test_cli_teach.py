@@ -30,8 +30,9 @@ def test_teach_draws_for_real_and_writes_outputs(tmp_path, capsys):
     ink = json.loads((out_dir / "ink.json").read_text())
     assert ink["units"] == "mm" and len(ink["strokes"]) == 1
     # the ink, mapped back through the placement, overlays the shape as given (mm)
-    from shapeshaper.shapes import get_shape
     import numpy as np
+
+    from shapeshaper.shapes import get_shape
 
     given = get_shape("bump-up").trace.strokes[0]
     drawn = np.asarray(ink["strokes"][0])

@@ -70,8 +70,8 @@ def lesson(tmp_path_factory):
     scratch (mental simulations through a SimulationLog), two drawing attempts (shadow ink), the summary."""
     from shapeshaper.learning import LearnConfig, learn_drawing
     from shapeshaper.lesson.calibrate import BabbleConfig, babble
-    from shapeshaper.lesson.draw import draw_once
     from shapeshaper.lesson.demonstration import record_demonstration
+    from shapeshaper.lesson.draw import draw_once
     from shapeshaper.lesson.observe import observe
     from shapeshaper.motor import BodyModel
     from shapeshaper.shapes import get_shape

@@ -12,7 +12,6 @@ from shapeshaper.learning.encoding import DEFAULT_BOX
 from shapeshaper.learning.line_following import LineFollowingConfig, follow_line
 from shapeshaper.learning.rehearsal import Rehearsal
 from shapeshaper.metrics import frechet_distance
-
 from test_learning_compose import FAST, body_q, goal_of  # noqa: F401  (fixture)
 
 OFF = LearnConfig(**{**FAST.__dict__, "line_following": LineFollowingConfig(sims_per_target=0)})

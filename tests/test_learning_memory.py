@@ -11,7 +11,7 @@ import pytest
 from shapeshaper.ct import CriticalPoint, ShapeGraph
 from shapeshaper.errors import UserError
 from shapeshaper.learning import memory as memmod
-from shapeshaper.learning.memory import MEMORY_FILE, LongTermMemory, SYMMETRIES
+from shapeshaper.learning.memory import MEMORY_FILE, SYMMETRIES, LongTermMemory
 
 
 def _graph(items):

@@ -13,7 +13,6 @@ from shapeshaper.goal import PaperPlane
 from shapeshaper.learning import LearnConfig, ViaConfig, ViaPoints, find_via_points, learn_drawing, stroke_goals
 from shapeshaper.learning.encoding import DEFAULT_BOX
 from shapeshaper.learning.rehearsal import StrokeGoal
-
 from test_learning_compose import FAST, body_q, goal_of  # noqa: F401  (fixture)
 
 CENTRE = np.array([-0.20, config.BOARD_Y_M, -0.06])

@@ -14,8 +14,8 @@ from shapeshaper.metrics import (
     coverage,
     distances_to_polylines,
     frechet_distance,
-    ink_gaps,
     ink_breaks,
+    ink_gaps,
     planarity,
     resample_polyline,
 )
@@ -25,7 +25,7 @@ def _frechet_brute(P, Q):
     """Eiter & Mannila's recursive definition, memoised (the textbook reference)."""
     P, Q = np.asarray(P, float), np.asarray(Q, float)
 
-    @functools.lru_cache(maxsize=None)
+    @functools.cache
     def c(i, j):
         d = float(np.linalg.norm(P[i] - Q[j]))
         if i == 0 and j == 0:

@@ -138,11 +138,12 @@ def test_a_shape_beyond_reach_is_refused_before_learning(setup):
 def test_a_divergence_while_drawing_is_reported_not_reset(tmp_path, capsys, monkeypatch):
     """BADQACC in the middle of the real drawing: SimulationError through teach, and the CLI says
     it in one line (exit 1); the memory learned before it is kept."""
+    import importlib
+
     import mujoco
 
     from shapeshaper.cli import main
     from shapeshaper.learning.memory import LongTermMemory
-    import importlib
 
     ex_mod = importlib.import_module("shapeshaper.world.execute")
 

@@ -15,9 +15,9 @@ import time
 import numpy as np
 import pytest
 
+from shapeshaper.home import CALIBRATION_FILE
 from shapeshaper.learning.memory import LongTermMemory
 from shapeshaper.lesson.calibrate import BabbleConfig, calibration_fingerprint
-from shapeshaper.home import CALIBRATION_FILE
 from shapeshaper.vision.calib_io import load_cached_calibration
 
 ENV = {**os.environ, "MUJOCO_GL": "egl", "PYTHONUNBUFFERED": "1"}

@@ -1,7 +1,15 @@
 import numpy as np
 
-from shapeshaper.shapes.geometry import (arc_length, densify, dot_stroke, is_dot, rotate, smooth_corners,
-                                         spline_through, turning_angles)
+from shapeshaper.shapes.geometry import (
+    arc_length,
+    densify,
+    dot_stroke,
+    is_dot,
+    rotate,
+    smooth_corners,
+    spline_through,
+    turning_angles,
+)
 
 
 def test_densify_keeps_vertices_and_spacing():

@@ -2,8 +2,8 @@ import numpy as np
 import pytest
 
 from shapeshaper.errors import InvalidArgumentError
-from shapeshaper.shapes import Trace, demonstrate, get_shape
 from shapeshaper.profiles import minimum_jerk
+from shapeshaper.shapes import Trace, demonstrate, get_shape
 from shapeshaper.shapes.timing import TeacherTiming, key_points
 
 

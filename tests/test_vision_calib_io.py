@@ -4,8 +4,14 @@ import numpy as np
 import pytest
 
 from shapeshaper.errors import CalibrationError, InvalidArgumentError
-from shapeshaper.vision.calib_io import (CALIBRATION_VERSION, StereoCalibration, load_cached_calibration,
-                                         load_calibration, save_calibration, values_fingerprint)
+from shapeshaper.vision.calib_io import (
+    CALIBRATION_VERSION,
+    StereoCalibration,
+    load_cached_calibration,
+    load_calibration,
+    save_calibration,
+    values_fingerprint,
+)
 
 
 def calib(fp="abc"):

@@ -5,8 +5,15 @@ import pytest
 
 from shapeshaper.config import EYE_FX_PX, EYE_FY_PX
 from shapeshaper.errors import CalibrationError, InvalidArgumentError
-from shapeshaper.vision.dlt import (camera_center, dlt_from_pinhole, project, reconstruct, reconstruct_in_plane,
-                                    reprojection_errors, solve_dlt)
+from shapeshaper.vision.dlt import (
+    camera_center,
+    dlt_from_pinhole,
+    project,
+    reconstruct,
+    reconstruct_in_plane,
+    reprojection_errors,
+    solve_dlt,
+)
 
 CX, CY = 159.5, 119.5
 

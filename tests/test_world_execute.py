@@ -9,11 +9,11 @@ from shapeshaper.errors import InvalidArgumentError, SimulationError
 from shapeshaper.motor.chain import chain_from_model
 from shapeshaper.world import layout, reach
 from shapeshaper.world.execute import execute
+from shapeshaper.world.ink import Ink
 from shapeshaper.world.reach import lifted_pose
 from shapeshaper.world.schedule import PHASE_APPROACH, PHASE_DRAW, PHASE_HOLD
 from shapeshaper.world.servo import ServoCompensation
 from shapeshaper.world.tip_timing import sample_period, sample_times
-from shapeshaper.world.ink import Ink
 
 LINE_HALF_M = 0.05  # a 100 mm horizontal line through the drawing-area centre
 PRESS_M = 0.005

@@ -16,7 +16,7 @@ import sys
 
 import typer
 
-from shapeshaper.errors import CalibrationError, InvalidArgumentError, Interrupted, ShapeshaperError, UserError
+from shapeshaper.errors import CalibrationError, Interrupted, InvalidArgumentError, ShapeshaperError, UserError
 
 __all__ = ["app", "main", "COMMAND_MODULES"]
 

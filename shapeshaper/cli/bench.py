@@ -5,7 +5,7 @@ from __future__ import annotations
 import importlib
 import json
 import math
-from typing import Callable, Optional
+from collections.abc import Callable
 
 import typer
 
@@ -70,7 +70,7 @@ def register(app: typer.Typer) -> None:
     @app.command("bench")
     def bench(
         json_out: bool = typer.Option(False, "--json", help="Print one JSON object instead of a table."),
-        only: Optional[str] = typer.Option(
+        only: str | None = typer.Option(
             None, "--only", help=f"Run one benchmark: {', '.join(BENCHMARKS)}."
         ),
     ) -> None:

@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
-from typing import Optional
 
 import typer
 
@@ -17,20 +16,21 @@ __all__ = ["register"]
 def register(app: typer.Typer) -> None:
     @app.command()
     def calibrate(
-        out: Optional[Path] = typer.Option(None, "--out", help="Also write the calibration to this JSON file."),
+        out: Path | None = typer.Option(None, "--out", help="Also write the calibration to this JSON file."),
         as_json: bool = typer.Option(False, "--json", help="Print the result as JSON."),
-        home: Optional[Path] = typer.Option(None, "--home", help="Home folder (default $SHAPESHAPER_HOME or the "
+        home: Path | None = typer.Option(None, "--home", help="Home folder (default $SHAPESHAPER_HOME or the "
                                             "user data folder); the calibration is cached there."),
         force: bool = typer.Option(False, "--force", help="Babble again even if a valid cached calibration exists."),
         poses: int = typer.Option(80, "--poses", help="Arm configurations to babble through (>= 6)."),
         seed: int = typer.Option(0, "--seed", help="Random seed of the babbling (>= 0)."),
-        rrd: Optional[Path] = typer.Option(None, "--rrd", help="Also write a rerun recording (.rrd) of the babbling "
+        rrd: Path | None = typer.Option(None, "--rrd", help="Also write a rerun recording (.rrd) of the babbling "
                                            "(a cached calibration has no babbling to record: add --force)."),
         spawn: bool = typer.Option(False, "--spawn", help="With --rrd: also open the rerun viewer (needs a display)."),
     ) -> None:
         """Babble the arm, track the brush's marker in both eyes, fit each eye's 11 DLT parameters."""
         from shapeshaper.home import CALIBRATION_FILE, resolve_home
-        from shapeshaper.lesson.calibrate import BabbleConfig, calibrate as run, calibration_fingerprint
+        from shapeshaper.lesson.calibrate import BabbleConfig, calibration_fingerprint
+        from shapeshaper.lesson.calibrate import calibrate as run
         from shapeshaper.vision.calib_io import load_cached_calibration, save_calibration
 
         if seed < 0:
@@ -48,10 +48,10 @@ def register(app: typer.Typer) -> None:
             calib, seconds = result.calibration, result.seconds
             save_calibration(calib, cache)
         if rrd is not None or spawn:  # --rrd (shapeshaper.inspect)
+            import mujoco
+
             from shapeshaper.inspect import cli_recording
             from shapeshaper.world.model import load_model
-
-            import mujoco
 
             with cli_recording(rrd, spawn) as recording:
                 model = load_model()

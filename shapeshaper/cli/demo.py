@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
-from typing import Optional
 
 import typer
 
@@ -40,14 +39,14 @@ def demo_summary(demo, obs) -> dict:
 def register(app: typer.Typer) -> None:
     @app.command()
     def demo(
-        shape: Optional[str] = typer.Option(None, "--shape", help="A built-in shape (see `shapeshaper shapes`)."),
-        text: Optional[str] = typer.Option(None, "--text", help="Text in a Hershey single-stroke font."),
-        shape_file: Optional[Path] = typer.Option(None, "--shape-file", help="A trace (JSON) or SVG file."),
+        shape: str | None = typer.Option(None, "--shape", help="A built-in shape (see `shapeshaper shapes`)."),
+        text: str | None = typer.Option(None, "--text", help="Text in a Hershey single-stroke font."),
+        shape_file: Path | None = typer.Option(None, "--shape-file", help="A trace (JSON) or SVG file."),
         out: Path = typer.Option(..., "--out", help="Folder for the eyes' videos and the tracks."),
         scale: float = typer.Option(1.0, "--scale", help="Size factor on the paper (> 0)."),
         as_json: bool = typer.Option(False, "--json", help="Print the placement, both AVPs and the CMG as JSON."),
-        home: Optional[Path] = typer.Option(None, "--home", help="Home folder (calibration cache)."),
-        rrd: Optional[Path] = typer.Option(None, "--rrd", help="Also write a rerun recording (.rrd) of the "
+        home: Path | None = typer.Option(None, "--home", help="Home folder (calibration cache)."),
+        rrd: Path | None = typer.Option(None, "--rrd", help="Also write a rerun recording (.rrd) of the "
                                            "demonstration."),
         spawn: bool = typer.Option(False, "--spawn", help="With --rrd: also open the rerun viewer (needs a display)."),
     ) -> None:

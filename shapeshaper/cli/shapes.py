@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Optional
 
 import typer
 
@@ -36,9 +35,9 @@ def shape_summary(shape) -> dict:
 def register(app: typer.Typer) -> None:
     @app.command("shapes")
     def shapes(
-        shape: Optional[str] = typer.Option(None, "--shape", help="Preview one built-in shape by name."),
-        text: Optional[str] = typer.Option(None, "--text", help="Preview a text in a Hershey single-stroke font."),
-        shape_file: Optional[Path] = typer.Option(None, "--shape-file", help="Preview a trace (JSON) or SVG file."),
+        shape: str | None = typer.Option(None, "--shape", help="Preview one built-in shape by name."),
+        text: str | None = typer.Option(None, "--text", help="Preview a text in a Hershey single-stroke font."),
+        shape_file: Path | None = typer.Option(None, "--shape-file", help="Preview a trace (JSON) or SVG file."),
         as_json: bool = typer.Option(False, "--json", help="Print JSON instead of text."),
     ) -> None:
         """List the built-in demonstrations, or preview a shape (strokes, points, size)."""

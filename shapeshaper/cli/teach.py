@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
-from typing import Optional
 
 import typer
 
@@ -46,17 +45,17 @@ def _kept_message(home_dir: Path, before: int | None) -> str:
 def register(app: typer.Typer) -> None:
     @app.command("teach")
     def teach_cmd(
-        shape: Optional[str] = typer.Option(None, "--shape", help="A built-in shape (see `shapeshaper shapes`)."),
-        text: Optional[str] = typer.Option(None, "--text", help="A text to write (Hershey single-stroke font)."),
-        shape_file: Optional[Path] = typer.Option(None, "--shape-file", help="A trace (JSON) or SVG file."),
+        shape: str | None = typer.Option(None, "--shape", help="A built-in shape (see `shapeshaper shapes`)."),
+        text: str | None = typer.Option(None, "--text", help="A text to write (Hershey single-stroke font)."),
+        shape_file: Path | None = typer.Option(None, "--shape-file", help="A trace (JSON) or SVG file."),
         seed: int = typer.Option(0, "--seed", help="Random seed of the search (same seed, same result)."),
         scale: float = typer.Option(1.0, "--scale", help="Size factor of the demonstration."),
-        home: Optional[Path] = typer.Option(None, "--home", help="Home folder (calibration, long-term memory)."),
+        home: Path | None = typer.Option(None, "--home", help="Home folder (calibration, long-term memory)."),
         as_json: bool = typer.Option(False, "--json", help="Print the lesson summary as JSON."),
         mental_only: bool = typer.Option(False, "--mental-only", help="Stop after learning in mental space."),
-        out: Optional[Path] = typer.Option(None, "--out", help="Folder for the ink PNG, ink.json, the eyes' "
+        out: Path | None = typer.Option(None, "--out", help="Folder for the ink PNG, ink.json, the eyes' "
                                            "views, the demonstration videos and summary.json."),
-        rrd: Optional[Path] = typer.Option(None, "--rrd", help="Also write a rerun recording (.rrd) of the whole "
+        rrd: Path | None = typer.Option(None, "--rrd", help="Also write a rerun recording (.rrd) of the whole "
                                            "lesson (`rerun FILE` opens it)."),
         spawn: bool = typer.Option(False, "--spawn", help="With --rrd: also open the rerun viewer (needs a display)."),
     ) -> None:

@@ -102,7 +102,7 @@ class CriticalPoint:
         return d
 
     @classmethod
-    def from_dict(cls, d: dict) -> "CriticalPoint":
+    def from_dict(cls, d: dict) -> CriticalPoint:
         return cls(
             type=d["type"],
             pos=d["pos"],
@@ -204,7 +204,7 @@ class ShapeGraph:
         crossed by two strokes); with ``pen``, pen-up edges count too."""
         return sum((e.src == i) + (e.dst == i) for e in self.edges if pen or e.kind == "stroke")
 
-    def scaled(self, factor: float, units: str, *, flip_y: bool = False) -> "ShapeGraph":
+    def scaled(self, factor: float, units: str, *, flip_y: bool = False) -> ShapeGraph:
         """The same graph with positions multiplied by ``factor`` (and the second axis negated if
         ``flip_y``, e.g. image rows to y up), labelled ``units``. Bump orientations follow the flip."""
         flip = {"Vmax": "Vmin", "Vmin": "Vmax"}
@@ -220,7 +220,7 @@ class ShapeGraph:
             pts.append(CriticalPoint(cp.type, p, cp.stroke, cp.index, o, cp.others))
         return ShapeGraph(tuple(pts), units, self.y_up != flip_y, self.size * abs(factor), self.n_strokes, self.edges)
 
-    def with_positions(self, positions: np.ndarray, units: str) -> "ShapeGraph":
+    def with_positions(self, positions: np.ndarray, units: str) -> ShapeGraph:
         """The same graph with new positions (e.g. triangulated CPs of the CMG), labelled ``units``."""
         positions = np.asarray(positions, dtype=float).reshape(len(self.points), 2)
         pts = tuple(
@@ -240,7 +240,7 @@ class ShapeGraph:
         }
 
     @classmethod
-    def from_dict(cls, d: dict) -> "ShapeGraph":
+    def from_dict(cls, d: dict) -> ShapeGraph:
         pts = tuple(CriticalPoint.from_dict(c) for c in d["critical_points"])
         edges = tuple(Edge(int(a), int(b), str(k)) for a, b, k in d["edges"]) if "edges" in d else None
         return cls(pts, d.get("units", "mm"), bool(d.get("y_up", True)), float(d.get("size", 0.0)), int(d.get("n_strokes", 0)), edges)
@@ -250,7 +250,7 @@ class ShapeGraph:
         return json.dumps(self.to_dict(), indent=indent)
 
     @classmethod
-    def from_json(cls, text: str) -> "ShapeGraph":
+    def from_json(cls, text: str) -> ShapeGraph:
         return cls.from_dict(json.loads(text))
 
     def __str__(self) -> str:

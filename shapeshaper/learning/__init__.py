@@ -17,8 +17,14 @@ from shapeshaper.learning.compose import (
     learn_stroke,
     pen_reach,
 )
-from shapeshaper.learning.encoding import (DEFAULT_BOX, GENE_NAMES, GENE_SIZE, NORMAL_STIFFNESS, ParamBox,
-                                          to_shaping_params)
+from shapeshaper.learning.encoding import (
+    DEFAULT_BOX,
+    GENE_NAMES,
+    GENE_SIZE,
+    NORMAL_STIFFNESS,
+    ParamBox,
+    to_shaping_params,
+)
 from shapeshaper.learning.memory import MEMORY_FILE, MEMORY_VERSION, LongTermMemory, MemoryEntry, Recall
 from shapeshaper.learning.rehearsal import Rehearsal, StrokeGoal, amp_of_path, score_graphs, stroke_goals
 from shapeshaper.learning.replay import MentalSnapshot, SimulationLog, explore_stroke, learned_simulations

@@ -25,8 +25,8 @@ The per-stroke learned joint trajectories and the reaches are concatenated into 
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 
@@ -34,8 +34,7 @@ from shapeshaper import config
 from shapeshaper.learning.encoding import DEFAULT_BOX, ParamBox, to_shaping_params
 from shapeshaper.learning.line_following import LineFollowingConfig, follow_line
 from shapeshaper.learning.memory import LongTermMemory
-from shapeshaper.learning.rehearsal import (Rehearsal, StrokeGoal, drawing_template, path_mm,
-                                            score_graphs)
+from shapeshaper.learning.rehearsal import Rehearsal, StrokeGoal, drawing_template, path_mm, score_graphs
 from shapeshaper.learning.search import SearchConfig, multires_search
 from shapeshaper.learning.vias import ViaPoints, find_via_points
 from shapeshaper.motor.pmp import BodyModel, PmpConfig, ShapingParams, imagine

@@ -135,7 +135,7 @@ class MemoryEntry:
                 "score": float(self.score), "shape": self.shape, "stamp": int(self.stamp)}
 
     @classmethod
-    def from_json(cls, d: dict) -> "MemoryEntry":
+    def from_json(cls, d: dict) -> MemoryEntry:
         kind = d["kind"]
         if kind not in ("cp", "stroke"):
             raise ValueError(f"unknown entry kind {kind!r}")
@@ -178,7 +178,7 @@ class LongTermMemory:
 
     # -- file ---------------------------------------------------------------------------------
     @classmethod
-    def open(cls, home=None) -> "LongTermMemory":
+    def open(cls, home=None) -> LongTermMemory:
         path = resolve_home(home) / MEMORY_FILE
         with cls._lock(path, exclusive=False):
             entries, n = cls._read(path)

@@ -128,7 +128,7 @@ class StrokeGoal:
                 pts.append(CriticalPoint(cp.type, cp.pos, 0, i, cp.orientation))
         return ShapeGraph(tuple(pts), units="mm", y_up=True, size=self.template.size, n_strokes=1)
 
-    def translated(self, offset_world: np.ndarray) -> "StrokeGoal":
+    def translated(self, offset_world: np.ndarray) -> StrokeGoal:
         """The same stroke moved by ``offset_world`` (m) along the paper (for word layout)."""
         off = np.asarray(offset_world, dtype=float)
         off_mm = self.plane.to_mm(self.plane.point + off)[0]
@@ -280,7 +280,7 @@ class Rehearsal:
             self.p_targets = self.vias.motor_targets(self.p_targets, press)
         self.n_sims = 0
 
-    def with_vias(self, vias) -> "Rehearsal":
+    def with_vias(self, vias) -> Rehearsal:
         """The same rehearsal (body, start, goal, context, observer) with via points added."""
         return Rehearsal(self.body, self.q_start, self.goal, pmp=self.pmp, samples_per_target=self.samples_per_target,
                          context=self.context, observer=self.observer, path_tiebreak_per_mm=self.path_tiebreak_per_mm,

@@ -19,8 +19,8 @@ Every evaluated point is one mental simulation; the count is reported.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 import numpy as np
 from scipy.stats import qmc

@@ -91,7 +91,7 @@ class ViaPoints:
         return len(self.before_cp)
 
     @staticmethod
-    def none() -> "ViaPoints":
+    def none() -> ViaPoints:
         return ViaPoints(np.zeros(0, int), np.zeros(0, int), np.zeros((0, 3)), np.zeros(0))
 
     def via_rows(self) -> np.ndarray:

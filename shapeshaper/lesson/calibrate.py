@@ -21,8 +21,7 @@ import numpy as np
 from shapeshaper import config
 from shapeshaper.errors import UserError
 from shapeshaper.home import CALIBRATION_FILE, resolve_home
-from shapeshaper.vision.calib_io import StereoCalibration, load_cached_calibration, save_calibration
-from shapeshaper.vision.calib_io import values_fingerprint
+from shapeshaper.vision.calib_io import StereoCalibration, load_cached_calibration, save_calibration, values_fingerprint
 from shapeshaper.vision.dlt import reconstruct, reprojection_errors, solve_dlt
 from shapeshaper.vision.tracking import BRUSH_MARKER, locate
 

@@ -192,8 +192,8 @@ def _look(room, ink, calib, cmg):
 def draw_once(room, program, *, speed_factor: float = 1.0, press_extra_m: float = 0.0, on_step=None):
     """Execute a motor program once on a fresh sheet; returns (execution, ink)."""
     from shapeshaper.world.execute import execute
-    from shapeshaper.world.tip_timing import sample_times
     from shapeshaper.world.ink import Ink
+    from shapeshaper.world.tip_timing import sample_times
 
     q = program.q
     if press_extra_m > 0.0:

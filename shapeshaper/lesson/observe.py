@@ -35,7 +35,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shapeshaper import config
 from shapeshaper.ct import ShapeGraph, analyze
 from shapeshaper.errors import UserError
 from shapeshaper.goal import DOT_MM, MotorGoal, MotorGoalPoint, PaperPlane, dot_if_tiny

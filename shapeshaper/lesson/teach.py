@@ -10,8 +10,8 @@ the motor program on the actuators, ink, and the robot looking at its own drawin
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 import numpy as np
 

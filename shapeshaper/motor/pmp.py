@@ -94,7 +94,7 @@ class BodyModel:
     admittance: np.ndarray
 
     @classmethod
-    def from_model(cls, model, site: str = "brush_tip") -> "BodyModel":
+    def from_model(cls, model, site: str = "brush_tip") -> BodyModel:
         """Torso + left arm + brush read from ``model``, with the paper's ``A_T`` and ``A_J``."""
         chain = chain_from_model(model, site=site, joints=config.DRIVEN_JOINTS)
         adm = np.array(
@@ -122,7 +122,7 @@ class ShapingParams:
     t_len: np.ndarray
 
     @classmethod
-    def of(cls, stiffness, t_start, t_len) -> "ShapingParams":
+    def of(cls, stiffness, t_start, t_len) -> ShapingParams:
         """Build from one candidate ((n_cp, 3), (n_cp,), (n_cp,)) or a batch (leading B)."""
         k = np.asarray(stiffness, dtype=float)
         t0 = np.asarray(t_start, dtype=float)
@@ -149,7 +149,7 @@ class ShapingParams:
     def n_cp(self) -> int:
         return self.stiffness.shape[1]
 
-    def candidate(self, i: int) -> "ShapingParams":
+    def candidate(self, i: int) -> ShapingParams:
         """The batch of one: candidate ``i``."""
         return ShapingParams(self.stiffness[i : i + 1], self.t_start[i : i + 1], self.t_len[i : i + 1])
 

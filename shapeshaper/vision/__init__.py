@@ -1,12 +1,36 @@
 """The eyes: colour tracking of markers, DLT stereo calibration and reconstruction (Appendix A)."""
 
-from shapeshaper.vision.calib_io import (StereoCalibration, load_cached_calibration, load_calibration,
-                                         save_calibration, values_fingerprint)
-from shapeshaper.vision.dlt import (DltFit, camera_center, dlt_from_pinhole, project, reconstruct,
-                                    reconstruct_in_plane, reprojection_errors, solve_dlt)
+from shapeshaper.vision.calib_io import (
+    StereoCalibration,
+    load_cached_calibration,
+    load_calibration,
+    save_calibration,
+    values_fingerprint,
+)
+from shapeshaper.vision.dlt import (
+    DltFit,
+    camera_center,
+    dlt_from_pinhole,
+    project,
+    reconstruct,
+    reconstruct_in_plane,
+    reprojection_errors,
+    solve_dlt,
+)
 from shapeshaper.vision.ink_view import InkViewConfig, SeenInk, see_ink
-from shapeshaper.vision.tracking import (BRUSH_MARKER, GREEN_PEN, RED_MARKER, ColorSpec, Detection, Track, TrackPiece, locate,
-                                         segment, split_track, track)
+from shapeshaper.vision.tracking import (
+    BRUSH_MARKER,
+    GREEN_PEN,
+    RED_MARKER,
+    ColorSpec,
+    Detection,
+    Track,
+    TrackPiece,
+    locate,
+    segment,
+    split_track,
+    track,
+)
 
 __all__ = [
     "see_ink",

@@ -111,7 +111,7 @@ class StereoRenderer:
             self._renderer.close()
             self._renderer = None
 
-    def __enter__(self) -> "StereoRenderer":
+    def __enter__(self) -> StereoRenderer:
         return self
 
     def __exit__(self, *exc) -> None:

@@ -148,7 +148,7 @@ class DrawingRoom:
             self._renderer.close()
             self._renderer = None
 
-    def __enter__(self) -> "DrawingRoom":
+    def __enter__(self) -> DrawingRoom:
         return self
 
     def __exit__(self, *exc) -> None:
