@@ -55,7 +55,8 @@ def _timing(repeat: int = 7, number: int = 50) -> dict:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--n-per", type=int, default=None, help="drawings per family and condition (default: the package's)")
+    ap.add_argument("--n-per", type=int, default=None,
+                    help="drawings per family and condition (default: the package's)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", type=Path, default=None, help="write the report as JSON")
     ap.add_argument("--failures", action="store_true", help="list the drawings with any mismatch")
@@ -67,7 +68,8 @@ def main() -> int:
     r = corpus_benchmark(n_per=a.n_per or DEFAULT_N_PER, seed=a.seed, details=a.failures)
     r["wall_s"] = time.perf_counter() - t0
     r["timing"] = _timing()
-    r["machine"] = {"python": platform.python_version(), "cpu": platform.processor() or platform.machine(), "cores": os.cpu_count()}
+    r["machine"] = {"python": platform.python_version(), "cpu": platform.processor() or platform.machine(),
+                    "cores": os.cpu_count()}
     c = r["corpus"]
     print(f"corpus: {c['items']} drawings, {c['critical_points']} critical points, {len(c['families'])} families "
           f"({c['hershey_glyphs']} Hershey glyphs), conditions {', '.join(c['conditions'])}, seed {c['seed']}")
@@ -80,7 +82,8 @@ def main() -> int:
     tm = r["timing"]
     print(f"\n7500-sample stroke ({tm['avp']}): {tm['total_ms']:.2f} ms "
           f"(resampling {tm['resampling_ms']:.2f} ms + analysis {tm['after_resampling_ms']:.2f} ms; "
-          f"{tm['total_ms_300_samples']:.2f} ms at 300 samples) CPU; corpus mean {r['ms_per_item']:.2f} ms per drawing (wall)")
+          f"{tm['total_ms_300_samples']:.2f} ms at 300 samples) CPU; "
+          f"corpus mean {r['ms_per_item']:.2f} ms per drawing (wall)")
     if a.failures:
         for f in r["failures"]:
             print(f"  {f['name']}: got {f['got']}, want {f['want']}  {f['errors']}")

@@ -28,7 +28,8 @@ from pathlib import Path
 def row(name, j):
     return (f"| {name} | {' '.join(j['avp'])} | {j['mental_simulations']} | {j['line_simulations']} | "
             f"{j['best_mental_score']:.3f} | "
-            f"{j['ink_score']:.3f} | {j['visual_score'] if j['visual_score'] is None else format(j['visual_score'], '.3f')} | "
+            f"{j['ink_score']:.3f} | "
+            f"{j['visual_score'] if j['visual_score'] is None else format(j['visual_score'], '.3f')} | "
             f"{j['ink_strokes']} | {j['frechet_mm']} | {j['ink_vs_plan_frechet_mm']} | {j['coverage']} | "
             f"{j['longest_gap_mm']} | {j['planarity_mm']} | "
             f"{j['wall_s']:.1f} |")

@@ -220,7 +220,7 @@ def convert_geoms(root: ET.Element, root_link: ET.Element) -> list[str]:
             body.remove(g)
         visual = [g for g in geoms if g.get("group") == "1"]
         insert_at = len(body.findall("inertial")) + len(body.findall("joint"))
-        for k, g in enumerate(visual):
+        for g in visual:
             mesh = g.get("mesh")
             fname = mesh_files[mesh]
             short = fname.replace("sim_sea_2-5_", "").replace("_prt-binary.stl", "")

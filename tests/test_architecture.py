@@ -37,7 +37,8 @@ ALLOWED: dict[str, frozenset[str]] = {
 }
 """Which rooms each room may import (besides itself): down a floor, or sideways where the
 architecture's must-not-import table does not forbid it. Floors: ``ground``; 1 ``ct``,
-``shapes``, ``metrics`` (which measures polylines with ``shapes.geometry``); 2 ``world``, ``motor``, ``vision``; 3 ``learning``; 4 ``lesson``;
+``shapes``, ``metrics`` (which measures polylines with ``shapes.geometry``); 2 ``world``, ``motor``, ``vision``;
+3 ``learning``; 4 ``lesson``;
 5 ``inspect``, ``env``; top ``cli``."""
 
 FORBIDDEN_MODULES: dict[str, frozenset[str]] = {
@@ -168,7 +169,8 @@ def allowed_table_markdown() -> str:
         if no:
             rooms += " (not " + ", ".join(f"`{m.removeprefix(PACKAGE + '.')}`" for m in sorted(no)) + ")"
         rows.append(f"| `{room}` | {rooms} |")
-    ground = ", ".join(f"`{p.stem}`" for p in sorted(ROOT.glob("*.py")) if not p.stem.startswith("__") and room_of(f"{PACKAGE}.{p.stem}") == "ground")
+    ground = ", ".join(f"`{p.stem}`" for p in sorted(ROOT.glob("*.py"))
+                       if not p.stem.startswith("__") and room_of(f"{PACKAGE}.{p.stem}") == "ground")
     notes = [f"`ground` is the modules directly in `{PACKAGE}/` ({ground}); `metrics` is its own room beside "
              f"them; `cli` includes the package's `__init__` and `__main__`."]
     notes += [f"Exception: `{a.removeprefix(PACKAGE + '.')}` imports `{b.removeprefix(PACKAGE + '.')}`."

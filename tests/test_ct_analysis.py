@@ -120,7 +120,8 @@ def test_tee_angle_and_star():
     assert sorted(tee.types) == ["E", "E", "E", "T"] and near(tee, "T", (20, 0.3), 1e-9)
     vee = analyze([np.linspace([0, 30], [15, 0], 30), np.linspace([15, 0], [30, 30], 30)])
     assert sorted(vee.types) == ["A", "E", "E"]
-    lines = [np.linspace(-30 * d, 30 * d, 40) for d in (np.array([1, 0]), np.array([0.5, 0.866]), np.array([-0.5, 0.866]))]
+    lines = [np.linspace(-30 * d, 30 * d, 40)
+             for d in (np.array([1, 0]), np.array([0.5, 0.866]), np.array([-0.5, 0.866]))]
     star = analyze(lines)
     assert sorted(star.types) == ["E"] * 6 + ["S"] and near(star, "S", (0, 0), 1.0)
 
@@ -193,7 +194,8 @@ def test_translation_and_scale_invariance(k, t):
     base = analyze(_shape())
     moved = analyze([k * s + np.asarray(t) for s in _shape()])
     assert moved.types == base.types
-    np.testing.assert_allclose(moved.positions, k * base.positions + np.asarray(t), atol=1e-6 * k * shape_size(_shape()))
+    np.testing.assert_allclose(moved.positions, k * base.positions + np.asarray(t),
+                               atol=1e-6 * k * shape_size(_shape()))
 
 
 def test_image_coordinates_flip_bump_orientation():

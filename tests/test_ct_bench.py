@@ -33,5 +33,6 @@ def test_small_benchmark_is_json_and_complete():
 @pytest.mark.slow
 def test_default_corpus_meets_97_percent_per_type():
     r = corpus_benchmark()
-    low = {t: (round(v["precision"], 3), round(v["recall"], 3)) for t, v in r["per_type"].items() if min(v["precision"], v["recall"]) < 0.97}
+    low = {t: (round(v["precision"], 3), round(v["recall"], 3))
+           for t, v in r["per_type"].items() if min(v["precision"], v["recall"]) < 0.97}
     assert not low, low

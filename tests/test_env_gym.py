@@ -58,7 +58,7 @@ def test_done_terminates_and_the_time_limit_truncates(home):
     try:
         obs, _ = env.reset(seed=0)
         hold = np.concatenate([obs["joint_angles"], [0.0]])
-        for k in range(5):
+        for _ in range(5):
             obs, r, terminated, truncated, info = env.step(hold)
         assert truncated and not terminated and "score" in info
         env.reset(seed=0)

@@ -151,7 +151,7 @@ def test_timelines_follow_the_lesson(lesson):
     assert lesson["n_explored"] == lesson["search"].n_sims == lesson["tap"].n_seen
     assert ents["world/mental/predicted"]["rows"] == n_sims
     assert ents["scores/mental"]["rows"] == n_sims
-    assert "mental_time" in ents["mental/sim_%04d/joints/J6_l_elbow" % lesson["n_explored"]]["timelines"]
+    assert "mental_time" in ents[f"mental/sim_{lesson['n_explored']:04d}/joints/J6_l_elbow"]["timelines"]
     # physics: ~30 Hz over both attempts, the second after the first
     (a0, a1), (b0, b1) = lesson["episodes"]
     assert b0 > a1 > a0 and b1 > b0

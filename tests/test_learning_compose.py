@@ -18,7 +18,8 @@ CENTRE = np.array([-0.20, config.BOARD_Y_M, -0.06])
 def goal_of(name: str) -> MotorGoal:
     """A CMG made directly from a built-in trace on the paper (test input, not perception)."""
     plane = PaperPlane(CENTRE.copy(), np.array([0.0, 1.0, 0.0]))
-    strokes = tuple(np.column_stack([CENTRE[0] + s[:, 0] / 1000, np.full(len(s), CENTRE[1]), CENTRE[2] + s[:, 1] / 1000])
+    strokes = tuple(np.column_stack([CENTRE[0] + s[:, 0] / 1000, np.full(len(s), CENTRE[1]),
+                                     CENTRE[2] + s[:, 1] / 1000])
                     for s in get_shape(name).trace.strokes)
     g = analyze([plane.to_mm(s) for s in strokes])
     e = plane.basis()

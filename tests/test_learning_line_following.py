@@ -83,8 +83,8 @@ def test_the_error_it_minimises_is_mean_plus_a_share_of_the_largest(body_q, bump
     assert both == pytest.approx(mean + 0.5 * 2.0, abs=0.05)
 
 
-@pytest.mark.parametrize("bad", [dict(sims_per_target=-1), dict(elite=0), dict(elite=32, population=32), dict(sigma=0.0),
-                                 dict(max_loss=-0.1), dict(patience=0)])
+@pytest.mark.parametrize("bad", [dict(sims_per_target=-1), dict(elite=0), dict(elite=32, population=32),
+                                 dict(sigma=0.0), dict(max_loss=-0.1), dict(patience=0)])
 def test_bad_line_following_numbers_are_refused(bad):
     with pytest.raises(InvalidArgumentError):
         LineFollowingConfig(**bad)

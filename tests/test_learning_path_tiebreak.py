@@ -85,6 +85,7 @@ def test_tiebreak_prefers_the_faithful_path_among_equal_scores():
 def test_a_dot_has_no_path_to_deviate_from():
     reh = _rehearsal()
     dot = StrokeGoal(0, ShapeGraph((CriticalPoint("D", np.array([0.0, 0.0]), 0, 0),), units="mm", y_up=True,
-                                   size=0.0, n_strokes=1), reh.goal.p_demo_world[:1], _Plane(), reh.goal.p_demo_world[:3])
+                                   size=0.0, n_strokes=1),
+                      reh.goal.p_demo_world[:1], _Plane(), reh.goal.p_demo_world[:3])
     reh.goal = dot
     assert reh.path_deviation_mm(reh.goal.p_demo_world, 0, 1) == 0.0

@@ -67,7 +67,8 @@ def test_two_inflections_give_two_via_points_in_order_and_disabled_gives_none():
 
 
 def test_via_points_are_motor_targets_in_drawing_order():
-    v = ViaPoints(np.array([2, 2, 3]), np.array([10, 20, 40]), np.arange(9.0).reshape(3, 3) + 100, np.array([0.25, 0.5, 0.5]))
+    v = ViaPoints(np.array([2, 2, 3]), np.array([10, 20, 40]), np.arange(9.0).reshape(3, 3) + 100,
+                  np.array([0.25, 0.5, 0.5]))
     cps = np.arange(9.0).reshape(3, 3)  # three target CPs
     assert v.via_rows().tolist() == [1, 2, 4] and v.cp_rows(3).tolist() == [0, 3, 5]
     m = v.motor_targets(cps, offset_world=np.array([0.0, 1.0, 0.0]))

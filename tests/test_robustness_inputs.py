@@ -82,7 +82,8 @@ BAD_FILES = [
     ("polyline.svg", SVG.format('<polyline points="0 0 1"/>'), "even number"),
     ("numbers_after_z.svg", SVG.format('<path d="M10 10 L50 50 Z 0 3"/>'), "takes no numbers"),
     ("deep_groups.svg", SVG.format("<g>" * 5000 + '<line x2="9"/>' + "</g>" * 5000), f"more than {MAX_DEPTH} deep"),
-    ("many_segments.svg", SVG.format('<path d="M0 0 ' + "l0.1 0.1 " * 200_000 + '"/>'), f"{MAX_SEGMENTS} path segments"),
+    ("many_segments.svg", SVG.format('<path d="M0 0 ' + "l0.1 0.1 " * 200_000 + '"/>'),
+     f"{MAX_SEGMENTS} path segments"),
     ("many_points.json", json.dumps({"strokes": [[[i * 1e-3, 0.0] for i in range(MAX_POINTS + 1)]]}), "points"),
 ]
 

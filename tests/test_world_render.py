@@ -111,5 +111,6 @@ def test_bodies_the_eyes_do_not_draw_are_never_in_their_view(model):
                     if not front.any():
                         continue
                     uv = cam.project(v[front])
-                    inside = (uv[:, 0] > -0.5) & (uv[:, 0] < cam.width - 0.5) & (uv[:, 1] > -0.5) & (uv[:, 1] < cam.height - 0.5)
+                    inside = ((uv[:, 0] > -0.5) & (uv[:, 0] < cam.width - 0.5)
+                              & (uv[:, 1] > -0.5) & (uv[:, 1] < cam.height - 0.5))
                     assert not inside.any(), model.body(model.geom_bodyid[g]).name

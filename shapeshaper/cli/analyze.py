@@ -32,7 +32,8 @@ def run_analyze(file: Path, *, as_json: bool = False, png: Path | None = None) -
     for cp in graph.points:
         extra = f" {cp.orientation}" if cp.orientation else ""
         also = "".join(f" +s{s}#{i}" for s, i in cp.others)
-        lines.append(f"  {cp.type:<2} stroke {cp.stroke} sample {cp.index:>5}  ({cp.pos[0]:.1f}, {cp.pos[1]:.1f}){extra}{also}")
+        lines.append(f"  {cp.type:<2} stroke {cp.stroke} sample {cp.index:>5}  "
+                     f"({cp.pos[0]:.1f}, {cp.pos[1]:.1f}){extra}{also}")
     return "\n".join(lines)
 
 
@@ -40,7 +41,8 @@ def register(app: typer.Typer) -> None:
     @app.command("analyze")
     def analyze_cmd(
         file: Path = typer.Argument(..., help="Trace file: {units: mm|px, rate_hz?, strokes: [[[x, y], ...], ...]}."),
-        as_json: bool = typer.Option(False, "--json", help="Print the AVP graph as JSON (positions in the file's units)."),
+        as_json: bool = typer.Option(False, "--json",
+                                     help="Print the AVP graph as JSON (positions in the file's units)."),
         png: Path | None = typer.Option(None, "--png", help="Write a picture of the trace and its labelled CPs."),
     ) -> None:
         """Critical points of a drawn shape (its AVP), in temporal order."""

@@ -28,7 +28,8 @@ def shape_summary(shape) -> dict:
         "size_mm": [float(hi[0] - lo[0]), float(hi[1] - lo[1])],
     }
     if shape.avp:
-        out["intended_avp"] = [{"type": t, "pos_mm": [round(float(x), 2), round(float(y), 2)]} for t, (x, y) in shape.avp]
+        out["intended_avp"] = [{"type": t, "pos_mm": [round(float(x), 2), round(float(y), 2)]}
+                               for t, (x, y) in shape.avp]
     return out
 
 

@@ -114,7 +114,8 @@ def register(app: typer.Typer) -> None:
                 rec = "memory" if any(s["recalled"]) else "scratch"
                 typer.echo(f"  stroke {s['stroke']}: {''.join(s['types']):<12} S = {s['score']:.3f}  "
                            f"{s['mental_simulations']:>5} mental simulations ({rec})")
-            typer.echo(f"best mental score {out['best_mental_score']:.3f}, {out['mental_simulations']} mental simulations, "
+            typer.echo(f"best mental score {out['best_mental_score']:.3f}, "
+                       f"{out['mental_simulations']} mental simulations, "
                        f"{out['pen_up_down']} pen-up/down, {out['wall_s']:.1f} s; memory {out['memory']['path']} "
                        f"({out['memory']['entries_after']} associations)")
             if "ink_score" in out:

@@ -74,7 +74,8 @@ class CoarsePolyline:
         dx = vx[:, None] - vx[None, :]
         dy = vy[:, None] - vy[None, :]
         self.d = np.sqrt(dx * dx + dy * dy)
-        self.seg_len = float(np.hypot(self.b[:, 0] - self.a[:, 0], self.b[:, 1] - self.a[:, 1]).max()) if len(seg) else 0.0
+        self.seg_len = (float(np.hypot(self.b[:, 0] - self.a[:, 0], self.b[:, 1] - self.a[:, 1]).max())
+                        if len(seg) else 0.0)
         self.exc = np.zeros((n, n))
         for k in self.first:
             a0, a1 = self.first[k], self.last[k] + 1

@@ -25,25 +25,26 @@ def segment_crossings(scene: MeetingScene) -> list[Meeting]:
     events: list[Meeting] = []
     if n < 2 or not scene.close_any:
         return events
-    I, J = np.triu_indices(n, 1)
-    ok = scene.far[co.seg_v[I], co.seg_v[J]]
+    seg_a, seg_b = np.triu_indices(n, 1)
+    ok = scene.far[co.seg_v[seg_a], co.seg_v[seg_b]]
     # quick bounding-box rejection
     ax_, ay_, bx_, by_ = co.a[:, 0], co.a[:, 1], co.b[:, 0], co.b[:, 1]
     x_lo, x_hi = np.minimum(ax_, bx_), np.maximum(ax_, bx_)
     y_lo, y_hi = np.minimum(ay_, by_), np.maximum(ay_, by_)
-    ok &= (x_lo[I] <= x_hi[J]) & (x_lo[J] <= x_hi[I]) & (y_lo[I] <= y_hi[J]) & (y_lo[J] <= y_hi[I])
-    I, J = I[ok], J[ok]
-    if not len(I):
+    ok &= (x_lo[seg_a] <= x_hi[seg_b]) & (x_lo[seg_b] <= x_hi[seg_a])
+    ok &= (y_lo[seg_a] <= y_hi[seg_b]) & (y_lo[seg_b] <= y_hi[seg_a])
+    seg_a, seg_b = seg_a[ok], seg_b[ok]
+    if not len(seg_a):
         return events
-    rx, ry = bx_[I] - ax_[I], by_[I] - ay_[I]
-    sx, sy = bx_[J] - ax_[J], by_[J] - ay_[J]
+    rx, ry = bx_[seg_a] - ax_[seg_a], by_[seg_a] - ay_[seg_a]
+    sx, sy = bx_[seg_b] - ax_[seg_b], by_[seg_b] - ay_[seg_b]
     den = rx * sy - ry * sx
-    qx, qy = ax_[J] - ax_[I], ay_[J] - ay_[I]
+    qx, qy = ax_[seg_b] - ax_[seg_a], ay_[seg_b] - ay_[seg_a]
     safe = np.where(den != 0, den, 1.0)
     t = (qx * sy - qy * sx) / safe
     u = (qx * ry - qy * rx) / safe
     hit = (den != 0) & (t >= 0) & (t < 1) & (u >= 0) & (u < 1)
-    for ii, jj, tt, uu in zip(I[hit], J[hit], t[hit], u[hit]):
+    for ii, jj, tt, uu in zip(seg_a[hit], seg_b[hit], t[hit], u[hit]):
         k1, k2 = int(co.sk[ii]), int(co.sk[jj])
         s1 = co.point_on_segment(ii, tt)
         s2 = co.point_on_segment(jj, uu)

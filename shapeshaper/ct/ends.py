@@ -61,7 +61,8 @@ def ends_near_parts(scene: MeetingScene) -> dict[tuple[int, int], EndHit]:
     return end_hit
 
 
-def crossings_away_from_ends(scene: MeetingScene, crossings: list[Meeting], end_hit: dict[tuple[int, int], EndHit]) -> list[Meeting]:
+def crossings_away_from_ends(scene: MeetingScene, crossings: list[Meeting],
+                             end_hit: dict[tuple[int, int], EndHit]) -> list[Meeting]:
     """The crossings inside both strokes' end zones; a crossing near an end is that end meeting
     the other part, added to ``end_hit`` when the end has no meeting yet."""
     keep = []

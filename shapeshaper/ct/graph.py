@@ -94,7 +94,8 @@ class CriticalPoint:
         return ((self.stroke, self.index),) + self.others
 
     def to_dict(self) -> dict:
-        d: dict = {"type": self.type, "stroke": self.stroke, "index": self.index, "pos": [float(self.pos[0]), float(self.pos[1])]}
+        d: dict = {"type": self.type, "stroke": self.stroke, "index": self.index,
+                   "pos": [float(self.pos[0]), float(self.pos[1])]}
         if self.orientation is not None:
             d["orientation"] = self.orientation
         if self.others:
@@ -196,7 +197,8 @@ class ShapeGraph:
     def points_mm(self) -> np.ndarray:
         """``(n, 2)`` positions in mm (only for a graph in mm; convert a pixel one with :meth:`scaled`)."""
         if self.units != "mm":
-            raise ShapeAnalysisError(f"this graph is in {self.units!r}, not mm: convert it with .scaled(mm_per_unit, 'mm')")
+            raise ShapeAnalysisError(f"this graph is in {self.units!r}, not mm: "
+                                     "convert it with .scaled(mm_per_unit, 'mm')")
         return self.positions
 
     def degree(self, i: int, *, pen: bool = False) -> int:
@@ -224,7 +226,8 @@ class ShapeGraph:
         """The same graph with new positions (e.g. triangulated CPs of the CMG), labelled ``units``."""
         positions = np.asarray(positions, dtype=float).reshape(len(self.points), 2)
         pts = tuple(
-            CriticalPoint(cp.type, p, cp.stroke, cp.index, cp.orientation, cp.others) for cp, p in zip(self.points, positions)
+            CriticalPoint(cp.type, p, cp.stroke, cp.index, cp.orientation, cp.others)
+            for cp, p in zip(self.points, positions)
         )
         size = float(np.hypot(*(positions.max(axis=0) - positions.min(axis=0)))) if len(positions) else 0.0
         return ShapeGraph(pts, units, self.y_up, size, self.n_strokes, self.edges)
@@ -243,7 +246,8 @@ class ShapeGraph:
     def from_dict(cls, d: dict) -> ShapeGraph:
         pts = tuple(CriticalPoint.from_dict(c) for c in d["critical_points"])
         edges = tuple(Edge(int(a), int(b), str(k)) for a, b, k in d["edges"]) if "edges" in d else None
-        return cls(pts, d.get("units", "mm"), bool(d.get("y_up", True)), float(d.get("size", 0.0)), int(d.get("n_strokes", 0)), edges)
+        return cls(pts, d.get("units", "mm"), bool(d.get("y_up", True)), float(d.get("size", 0.0)),
+                   int(d.get("n_strokes", 0)), edges)
 
     def to_json(self, indent: int | None = None) -> str:
         """The graph as JSON text (inverse: :meth:`from_json`)."""

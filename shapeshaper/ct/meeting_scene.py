@@ -36,7 +36,8 @@ class Meeting(NamedTuple):
     angle_deg: float
 
 
-def reach_matrix(co: CoarsePolyline, cusp_tips: dict[int, list[tuple[float, np.ndarray]]], meet: float, away: float) -> np.ndarray:
+def reach_matrix(co: CoarsePolyline, cusp_tips: dict[int, list[tuple[float, np.ndarray]]], meet: float,
+                 away: float) -> np.ndarray:
     """``far[v, w]``: can coarse vertex ``v`` meet the segment starting at vertex ``w``?
 
     Yes across strokes; within a stroke when the path between them went more than ``away`` (input

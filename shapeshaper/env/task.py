@@ -172,7 +172,8 @@ class EnvConfig:
             except (TypeError, ValueError, OverflowError):
                 raise UserError(f"image_size must be (height, width) in px, got {self.image_size!r}") from None
             if len(hw) != 2 or min(hw) < 8 or max(hw) > MAX_IMAGE_PX:
-                raise UserError(f"image_size must be (height, width) of 8 to {MAX_IMAGE_PX} px, got {self.image_size!r}")
+                raise UserError(f"image_size must be (height, width) of 8 to {MAX_IMAGE_PX} px, "
+                                f"got {self.image_size!r}")
             object.__setattr__(self, "image_size", hw)
         if not (isinstance(self.max_cps, (int, np.integer)) and 1 <= self.max_cps <= MAX_CPS):
             raise UserError(f"max_cps must be an integer in [1, {MAX_CPS}], got {self.max_cps!r}")

@@ -69,7 +69,8 @@ def render_avp(strokes, graph: ShapeGraph, *, y_up: bool | None = None, panel_px
             q = p // 4
             for ang in (0, 60, 120):
                 d = np.array([np.cos(np.radians(ang)), np.sin(np.radians(ang))]) * 9
-                cv2.line(img, (int(q[0] - d[0]), int(q[1] - d[1])), (int(q[0] + d[0]), int(q[1] + d[1])), (0, 0, 0), 2, aa)
+                cv2.line(img, (int(q[0] - d[0]), int(q[1] - d[1])), (int(q[0] + d[0]), int(q[1] + d[1])),
+                         (0, 0, 0), 2, aa)
     cv2.line(img, (panel_px, 0), (panel_px, panel_px), (220, 220, 220), 1)
     cv2.putText(img, "trace", (10, 22), font, 0.6, (80, 80, 80), 1, aa)
     cv2.putText(img, f"AVP: {graph}", (panel_px + 10, 22), font, 0.5, (80, 80, 80), 1, aa)

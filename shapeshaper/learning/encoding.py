@@ -54,11 +54,13 @@ class ParamBox:
 
     def __post_init__(self) -> None:
         if not (0 < self.k_min < self.k_max):
-            raise InvalidArgumentError(f"stiffness range must satisfy 0 < k_min < k_max (got {self.k_min}, {self.k_max})")
+            raise InvalidArgumentError(f"stiffness range must satisfy 0 < k_min < k_max "
+                                       f"(got {self.k_min}, {self.k_max})")
         if not (0 <= self.lead_max < 1.5):
             raise InvalidArgumentError(f"lead_max must be in [0, 1.5) (got {self.lead_max})")
         if not (0 < self.dur_min <= self.dur_max):
-            raise InvalidArgumentError(f"segment durations must satisfy 0 < dur_min <= dur_max (got {self.dur_min}, {self.dur_max})")
+            raise InvalidArgumentError(f"segment durations must satisfy 0 < dur_min <= dur_max "
+                                       f"(got {self.dur_min}, {self.dur_max})")
 
     @property
     def lo(self) -> np.ndarray:

@@ -144,7 +144,8 @@ class MemoryEntry:
         genes = np.array([gene_from_dict(g) for g in d["genes"]], dtype=float).reshape(-1, 4)
         if len(types) != len(orients) or not np.all(np.isfinite(geom)) or not np.all(np.isfinite(genes)):
             raise ValueError("inconsistent entry")
-        return cls(kind, types, orients, geom, genes, float(d["score"]), str(d.get("shape", "")), int(d.get("stamp", 0)))
+        return cls(kind, types, orients, geom, genes, float(d["score"]), str(d.get("shape", "")),
+                   int(d.get("stamp", 0)))
 
 
 @dataclass(frozen=True, eq=False)

@@ -62,7 +62,8 @@ class SearchConfig:
 
     def __post_init__(self) -> None:
         if not (-1.0 <= self.s_min <= self.s_tg <= 1.0):
-            raise InvalidArgumentError(f"scores must satisfy -1 <= S_min <= S_TG <= 1 (got S_min={self.s_min}, S_TG={self.s_tg})")
+            raise InvalidArgumentError(f"scores must satisfy -1 <= S_min <= S_TG <= 1 "
+                                       f"(got S_min={self.s_min}, S_TG={self.s_tg})")
         for name in ("coarse_n", "fine_n", "seeded_n", "shortlist", "max_sims", "patience"):
             if getattr(self, name) < 1:
                 raise InvalidArgumentError(f"search {name} must be >= 1 (got {getattr(self, name)})")

@@ -154,7 +154,8 @@ def observe(demo: Demonstration, calib: StereoCalibration, *, down_tol_m: float 
                             f"paper (it lifts along that eye's line of sight), so it does not guess; clear the {eye} "
                             "eye's view and show the shape again")
     if seen.sum() < 2:
-        raise UserError("the teacher's pen was not seen by both eyes at the same time: cannot observe the demonstration")
+        raise UserError("the teacher's pen was not seen by both eyes at the same time: "
+                        "cannot observe the demonstration")
     frames_all = np.arange(n)
     marker = np.zeros((n, 3))
     marker[seen] = reconstruct(calib.left, calib.right, tl.uv[seen], tr.uv[seen])

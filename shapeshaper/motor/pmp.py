@@ -246,7 +246,8 @@ def imagine(
     if p_cp.shape == (n_cp, 3):
         p_cp = np.broadcast_to(p_cp, (nb, n_cp, 3))
     if p_cp.shape != (nb, n_cp, 3) or not np.all(np.isfinite(p_cp)):
-        raise InvalidArgumentError(f"critical points must be finite, ({n_cp}, 3) or ({nb}, {n_cp}, 3); got {p_cp.shape}")
+        raise InvalidArgumentError(f"critical points must be finite, ({n_cp}, 3) or ({nb}, {n_cp}, 3); "
+                                   f"got {p_cp.shape}")
     p_cp = np.array(p_cp, dtype=float)
     if pmp.plane_constraint:
         p_cp[..., 1] = pmp.plane_y_m
@@ -274,7 +275,8 @@ def imagine(
         np.ascontiguousarray(params.t_start), np.ascontiguousarray(params.t_len), t,
         np.ascontiguousarray(body.admittance, dtype=float), chain.q_lower, chain.q_upper,
         np.asarray(pmp.ke_n_per_m, dtype=float), float(pmp.rel_gain_max), float(pmp.rel_gain_min),
-        float(pmp.gate_max), float(pmp.limit_margin), float(pmp.limit_weight_min), float(pmp.limit_repulsion), float(pmp.max_joint_step_rad),
+        float(pmp.gate_max), float(pmp.limit_margin), float(pmp.limit_weight_min), float(pmp.limit_repulsion),
+        float(pmp.max_joint_step_rad),
         bool(store_joints), bool(store_gains), tip, virt, q_out, g_out, q_fin,
     )  # fmt: skip
     return MentalSimulation(

@@ -58,7 +58,8 @@ def shape_from_file(path: str | os.PathLike) -> Shape:
     return Shape(name=tr.name or p.stem, description=f"{kind} {p.name}", trace=tr, source="file")
 
 
-def choose_shape(shape: str | None = None, text: str | None = None, shape_file: str | os.PathLike | None = None) -> Shape:
+def choose_shape(shape: str | None = None, text: str | None = None,
+                 shape_file: str | os.PathLike | None = None) -> Shape:
     """The shape named by exactly one of a built-in name, a text, or a file (the CLI's
     ``--shape`` / ``--text`` / ``--shape-file``).
 

@@ -414,7 +414,8 @@ def _element_strokes(el, M: np.ndarray, mmu: float, where: str, budget: _Segment
 def svg_trace(text: str, *, where: str = "svg", name: str = "") -> Trace:
     """Parse SVG text into a trace (mm, y up). Raises :class:`InvalidTraceError`."""
     if len(text) > MAX_INPUT_BYTES:
-        raise InvalidTraceError(f"{where}: more than {MAX_INPUT_BYTES / 2**20:g} MiB of SVG, the most a shape file may be")
+        raise InvalidTraceError(f"{where}: more than {MAX_INPUT_BYTES / 2**20:g} MiB of SVG, "
+                                "the most a shape file may be")
     try:
         root = ET.fromstring(text)
     except ET.ParseError as exc:

@@ -245,8 +245,8 @@ def demonstrate(trace: Trace, rate_hz: float = DEMO_FPS, timing: TeacherTiming =
         segs.append(_vertical(prev_end, 0.0, lift, timing.lift_s))
     total = float(sum(s.duration for s in segs))
     if not total <= DEMO_MAX_S:  # also NaN / inf
-        raise InvalidArgumentError(f"the teacher would take {total:.3g} s to draw this shape (at most {DEMO_MAX_S:g} s): "
-                        "give fewer or shorter strokes, or a shorter text")
+        raise InvalidArgumentError(f"the teacher would take {total:.3g} s to draw this shape "
+                                   f"(at most {DEMO_MAX_S:g} s): give fewer or shorter strokes, or a shorter text")
     return _sample(segs, float(rate_hz))
 
 

@@ -68,7 +68,8 @@ def _parse_strokes(raw: Any, where: str) -> tuple[np.ndarray, ...]:
             raise InvalidTraceError(f"{where}: stroke {k} has {len(stroke)} point(s) (need at least 2)")
         for i, p in enumerate(stroke):
             if not isinstance(p, list) or len(p) != 2:
-                raise InvalidTraceError(f"{where}: stroke {k} point {i} must be a pair [x, y], got {json.dumps(p)[:40]}")
+                raise InvalidTraceError(f"{where}: stroke {k} point {i} must be a pair [x, y], "
+                                        f"got {json.dumps(p)[:40]}")
             for c in p:
                 if not _is_number(c):
                     raise InvalidTraceError(f"{where}: stroke {k} point {i} has a non-number {json.dumps(c)[:40]}")
@@ -104,7 +105,8 @@ def trace_from_dict(obj: Any, *, where: str = "trace") -> Trace:
     rate = obj.get("rate_hz")
     if rate is not None:
         if not _is_number(rate) or not _finite(rate) or rate <= 0:
-            raise InvalidTraceError(f"{where}: 'rate_hz' must be a positive number or null, got {json.dumps(rate)[:40]}")
+            raise InvalidTraceError(f"{where}: 'rate_hz' must be a positive number or null, "
+                                    f"got {json.dumps(rate)[:40]}")
         rate = float(rate)
     name = obj.get("name", "")
     if not isinstance(name, str):

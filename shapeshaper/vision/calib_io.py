@@ -137,7 +137,8 @@ def load_calibration(path: str | os.PathLike) -> StereoCalibration:
     if not isinstance(obj, dict) or obj.get("format") != CALIBRATION_FORMAT:
         raise CalibrationError(f"{p}: not a shapeshaper stereo calibration file")
     if obj.get("version") != CALIBRATION_VERSION:
-        raise CalibrationError(f"{p}: calibration version {obj.get('version')!r} is not {CALIBRATION_VERSION}; recalibrate")
+        raise CalibrationError(f"{p}: calibration version {obj.get('version')!r} is not {CALIBRATION_VERSION}; "
+                               "recalibrate")
     rms = obj.get("reprojection_rms_px", {})
     try:
         rms_t = (float(rms["left"]), float(rms["right"]))

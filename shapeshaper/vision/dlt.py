@@ -75,7 +75,8 @@ def _check_points(xyz, uv) -> tuple[np.ndarray, np.ndarray]:
     if X.ndim != 2 or X.shape[1] != 3:
         raise InvalidArgumentError(f"calibration 3-D points must be an (N, 3) array, got shape {X.shape}")
     if U.shape != (len(X), 2):
-        raise InvalidArgumentError(f"calibration pixels must be an (N, 2) array matching the {len(X)} 3-D points, got {U.shape}")
+        raise InvalidArgumentError(f"calibration pixels must be an (N, 2) array matching the {len(X)} 3-D points, "
+                                   f"got {U.shape}")
     if len(X) < MIN_POINTS:
         raise CalibrationError(f"DLT calibration needs at least {MIN_POINTS} points, got {len(X)}")
     if not (np.all(np.isfinite(X)) and np.all(np.isfinite(U))):

@@ -188,7 +188,8 @@ def darkness_on_plane(image: np.ndarray, L: np.ndarray, cfg: InkViewConfig = Ink
     seen = warped >= 0.0
     seen = cv2.erode(seen.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
     k = max(3, int(round(cfg.white_window_mm / cfg.resolution_mm)) | 1)
-    white = cv2.dilate(np.where(seen, warped, 0.0).astype(np.float32), cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k)))
+    white = cv2.dilate(np.where(seen, warped, 0.0).astype(np.float32),
+                       cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k)))
     dark = np.where(seen & (white > 1.0), 1.0 - warped / np.maximum(white, 1.0), 0.0)
     return np.clip(dark, 0.0, 1.0).astype(np.float32), seen
 

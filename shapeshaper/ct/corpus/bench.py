@@ -24,7 +24,8 @@ MATCH_FRAC = 0.1
 """A detection matches a ground-truth CP of its type within this fraction of the shape size."""
 
 
-def match_item(item: CorpusItem, graph: ShapeGraph, match_frac: float = MATCH_FRAC) -> tuple[Counter, Counter, Counter, list]:
+def match_item(item: CorpusItem, graph: ShapeGraph,
+               match_frac: float = MATCH_FRAC) -> tuple[Counter, Counter, Counter, list]:
     """(true positives, detections, truths) per type for one item, and the mismatches."""
     tol = match_frac * item.size
     tp, det, tru = Counter(), Counter(), Counter()
@@ -82,7 +83,8 @@ def corpus_benchmark(
         DET.update(det)
         TRU.update(tru)
         if errs:
-            failures.append({"name": it.name, "errors": errs, "got": str(g), "want": "-".join(c.type for c in it.truth)})
+            failures.append({"name": it.name, "errors": errs, "got": str(g),
+                             "want": "-".join(c.type for c in it.truth)})
     dt = (time.perf_counter() - t0) / max(len(items), 1)
     per = {}
     for typ in CP_TYPES:

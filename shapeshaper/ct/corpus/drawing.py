@@ -138,7 +138,8 @@ def make_item(
     if size_mm is None:
         # an absolute tremor of 0.2 mm is drawn on shapes of 40 mm and more; tremor relative to
         # the size is the tremor_scaled condition
-        size_mm = rng.uniform(40, 110) if condition == "camera" else rng.uniform(40 if condition == "tremor" else 20, 150)
+        size_mm = (rng.uniform(40, 110) if condition == "camera"
+                   else rng.uniform(40 if condition == "tremor" else 20, 150))
     k = size_mm / diag0
     centre0 = 0.5 * (lo + hi)
     offset = rng.uniform(-100, 100, size=2) if condition != "camera" else rng.uniform(-15, 15, size=2)

@@ -21,7 +21,10 @@ import numpy as np
 
 from shapeshaper.ct.corpus.drawing import Curve
 
-__all__ = ["FAMILIES", "fam_line", "fam_arc", "fam_circle", "fam_wave", "fam_wiggle", "fam_cycloid", "fam_astroid", "fam_loop", "fam_cross", "fam_tee", "fam_angle", "fam_star", "fam_contact", "fam_peck", "fam_dot"]
+__all__ = [
+    "FAMILIES", "fam_line", "fam_arc", "fam_circle", "fam_wave", "fam_wiggle", "fam_cycloid", "fam_astroid",
+    "fam_loop", "fam_cross", "fam_tee", "fam_angle", "fam_star", "fam_contact", "fam_peck", "fam_dot",
+]
 
 _AX = {0.0: "Umax", 90.0: "Vmax", 180.0: "Umin", 270.0: "Vmin"}
 
@@ -177,7 +180,8 @@ def fam_astroid(rng):
         return np.column_stack((np.cos(t) ** 3, np.sin(t) ** 3))
 
     ends = f(np.array([0.0, 1.0]))
-    truth = [("A", 0, tuple(ends.mean(axis=0)), None)] if closed else [("E", 0, tuple(ends[0]), None), ("E", 0, tuple(ends[1]), None)]
+    truth = ([("A", 0, tuple(ends.mean(axis=0)), None)] if closed
+             else [("E", 0, tuple(ends[0]), None), ("E", 0, tuple(ends[1]), None)])
     lo, hi = min(t0, t0 + span), max(t0, t0 + span)
     for k in range(-8, 16):
         t = k * math.pi / 2

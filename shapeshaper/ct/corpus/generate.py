@@ -11,7 +11,8 @@ from shapeshaper.ct.corpus.hershey import hershey_items
 __all__ = ["generate_corpus"]
 
 
-def generate_corpus(n_per: int = 4, seed: int = 0, conditions: tuple[str, ...] = CONDITIONS, hershey: bool = True) -> list[CorpusItem]:
+def generate_corpus(n_per: int = 4, seed: int = 0, conditions: tuple[str, ...] = CONDITIONS,
+                    hershey: bool = True) -> list[CorpusItem]:
     """The labelled corpus: ``n_per`` drawings of every family under every condition, plus the
     Hershey glyphs under every condition. Same seed, same corpus."""
     rng = np.random.default_rng(seed)
