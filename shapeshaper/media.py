@@ -18,7 +18,7 @@ def write_video(path: Path, frames, fps: float) -> Path:
     PNG frames in a folder named like the file (without suffix) if no codec is available. Returns
     the path written (the file or that folder)."""
     h, w = frames.shape[1:3]
-    writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), float(fps), (w, h))
+    writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), float(fps), (w, h))  # type: ignore[attr-defined]
     if not writer.isOpened():  # pragma: no cover - codec missing
         folder = path.with_suffix("")
         folder.mkdir(parents=True, exist_ok=True)

@@ -63,6 +63,7 @@ def register(app: typer.Typer) -> None:
         elif text is not None:
             sh = shape_from_text(text)
         else:
+            assert shape_file is not None
             sh = shape_from_file(shape_file)
         info = shape_summary(sh)
         if as_json:

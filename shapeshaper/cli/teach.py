@@ -73,8 +73,6 @@ def register(app: typer.Typer) -> None:
         kept_before = None
 
         def lesson() -> None:
-            nonlocal out
-
             def progress(line: str) -> None:
                 print(f"teach: {line}", file=sys.stderr, flush=True)
 
@@ -103,27 +101,27 @@ def register(app: typer.Typer) -> None:
             if recording is not None:
                 outputs["rrd"] = str(recording.path)
             folder = out
-            out = summary.to_json()
+            doc = summary.to_json()
             if outputs:
-                out["outputs"] = outputs
+                doc["outputs"] = outputs
             if as_json:
-                typer.echo(json.dumps(out))
+                typer.echo(json.dumps(doc))
                 return
-            typer.echo(f"{out['shape']}: AVP {' '.join(out['avp'])}")
-            for s in out["strokes"]:
+            typer.echo(f"{doc['shape']}: AVP {' '.join(doc['avp'])}")
+            for s in doc["strokes"]:
                 rec = "memory" if any(s["recalled"]) else "scratch"
                 typer.echo(f"  stroke {s['stroke']}: {''.join(s['types']):<12} S = {s['score']:.3f}  "
                            f"{s['mental_simulations']:>5} mental simulations ({rec})")
-            typer.echo(f"best mental score {out['best_mental_score']:.3f}, "
-                       f"{out['mental_simulations']} mental simulations, "
-                       f"{out['pen_up_down']} pen-up/down, {out['wall_s']:.1f} s; memory {out['memory']['path']} "
-                       f"({out['memory']['entries_after']} associations)")
-            if "ink_score" in out:
-                vs = "n/a" if out["visual_score"] is None else f"{out['visual_score']:.3f}"
-                typer.echo(f"drawn: ink score {out['ink_score']:.3f}, seen by the eyes {vs}; Frechet "
-                           f"{out['frechet_mm']} mm, planarity {out['planarity_mm']} mm, {out['ink_strokes']} ink "
-                           f"stroke(s), {out['robot_time_s']} s of robot time")
-                for c in out["corrections"]:
+            typer.echo(f"best mental score {doc['best_mental_score']:.3f}, "
+                       f"{doc['mental_simulations']} mental simulations, "
+                       f"{doc['pen_up_down']} pen-up/down, {doc['wall_s']:.1f} s; memory {doc['memory']['path']} "
+                       f"({doc['memory']['entries_after']} associations)")
+            if "ink_score" in doc:
+                vs = "n/a" if doc["visual_score"] is None else f"{doc['visual_score']:.3f}"
+                typer.echo(f"drawn: ink score {doc['ink_score']:.3f}, seen by the eyes {vs}; Frechet "
+                           f"{doc['frechet_mm']} mm, planarity {doc['planarity_mm']} mm, {doc['ink_strokes']} ink "
+                           f"stroke(s), {doc['robot_time_s']} s of robot time")
+                for c in doc["corrections"]:
                     typer.echo(f"  correction: {c}")
             if folder is not None:
                 typer.echo(f"wrote {folder}")

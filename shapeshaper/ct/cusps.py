@@ -96,8 +96,8 @@ def turn_cusps(
         ask = np.flatnonzero(good & (slow_ang >= p.cusp_turn_slow_deg) & (ang < p.cusp_turn_deg))
         a0s = np.floor(idx[ib[ask]]).astype(int).tolist()
         a1s = (np.ceil(idx[jf[ask]]).astype(int) + 1).tolist()
-        for c, vmin in zip(ask, speed.window_mins(a0s, a1s)):
-            ok[cand[c]] = any(slow_ang[c] >= t and vmin <= r for t, r in tiers)
+        for ci, vmin in zip(ask, speed.window_mins(a0s, a1s)):
+            ok[cand[ci]] = any(slow_ang[ci] >= t and vmin <= r for t, r in tiers)
     if ok.any():
         edges = np.diff(np.concatenate(([0], ok.view(np.int8), [0])))
         for r0, r1 in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)):

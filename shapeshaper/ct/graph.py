@@ -170,7 +170,7 @@ class ShapeGraph:
     y_up: bool = True
     size: float = 0.0
     n_strokes: int = 0
-    edges: tuple[Edge, ...] = field(default=None)  # type: ignore[assignment]
+    edges: tuple[Edge, ...] = field(default=None)  # type: ignore[arg-type]  # None: derived in __post_init__
 
     def __post_init__(self) -> None:
         keys = _visit_keys(self.points)
@@ -247,7 +247,7 @@ class ShapeGraph:
         pts = tuple(CriticalPoint.from_dict(c) for c in d["critical_points"])
         edges = tuple(Edge(int(a), int(b), str(k)) for a, b, k in d["edges"]) if "edges" in d else None
         return cls(pts, d.get("units", "mm"), bool(d.get("y_up", True)), float(d.get("size", 0.0)),
-                   int(d.get("n_strokes", 0)), edges)
+                   int(d.get("n_strokes", 0)), edges)  # type: ignore[arg-type]  # None: derived from the visits
 
     def to_json(self, indent: int | None = None) -> str:
         """The graph as JSON text (inverse: :meth:`from_json`)."""

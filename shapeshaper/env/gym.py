@@ -74,6 +74,7 @@ class DrawEnv(gymnasium.Env):
     def _info(self, last: bool = False) -> dict:
         info = {"coverage": self.task.progress.coverage, "stray_ink_mm": self.task.progress.stray_length_mm}
         if last:
+            assert self.dm_env.last_score is not None
             info["score"] = float(self.dm_env.last_score)
         return info
 

@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import cv2
 import numpy as np
@@ -52,6 +53,10 @@ from shapeshaper.linalg import damped_least_squares
 from shapeshaper.metrics import distances_to_polylines, resample_polyline
 from shapeshaper.shapes.geometry import path_length, segment_lengths
 from shapeshaper.shapes.placement import check_scale
+
+if TYPE_CHECKING:
+    from shapeshaper.lesson.demonstration import Demonstration
+    from shapeshaper.lesson.observe import Observation
 
 __all__ = [
     "CONTROL_MODES",
@@ -229,8 +234,8 @@ class InkProgress:
 
 @dataclass(frozen=True, eq=False)
 class _Lesson:
-    demo: object
-    obs: object
+    demo: Demonstration
+    obs: Observation
     reference_mm: tuple[np.ndarray, ...]
     cp_type: np.ndarray
     cp_pos: np.ndarray
@@ -405,10 +410,12 @@ class DrawTask(control.Task):
             out["demo_cp_type"] = specs.BoundedArray((k,), np.int32, -1, len(CP_TYPES) - 1, "demo_cp_type")
             out["demo_cp_pos"] = specs.Array((k, 3), np.float64, "demo_cp_pos")
         if "demo_frames" in obs:
+            assert self.lesson.frames_left is not None
             shp = self.lesson.frames_left.shape
             out["demo_left"] = specs.BoundedArray(shp, np.uint8, 0, 255, "demo_left")
             out["demo_right"] = specs.BoundedArray(shp, np.uint8, 0, 255, "demo_right")
         if "eyes" in obs:
+            assert self._eye_hw is not None
             h, w = self._eye_hw
             out["left_eye"] = specs.BoundedArray((h, w, 3), np.uint8, 0, 255, "left_eye")
             out["right_eye"] = specs.BoundedArray((h, w, 3), np.uint8, 0, 255, "right_eye")

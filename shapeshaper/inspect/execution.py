@@ -141,6 +141,7 @@ class ExecutionLog(SceneLog):
         self._last_t = t
         if self.episodes:
             self.episodes[-1] = (self.episodes[-1][0], t)
+        assert self._contact_geoms is not None
         f, _ = brush_paper_contact(self._model, data, *self._contact_geoms)
         ids = [b for b, _ in self._bodies]
         cams = [self._model.camera(e).id for e in EYE_NAMES]

@@ -248,7 +248,7 @@ class LessonRecording(ExecutionLog):
         self._flush_execution()
         doc = summary.to_json() if hasattr(summary, "to_json") else dict(summary)
         scores = {k: float(v) for k, v in doc.items() if "score" in k and isinstance(v, (int, float))}
-        ends = {"mental_sim": max(self.mental_index - 1, 0)}
+        ends: dict[str, float] = {"mental_sim": max(self.mental_index - 1, 0)}
         if self._last_t is not None:
             ends["physics_time"] = self._last_t
         ends["lesson_time"] = self._advance("final", 0.0)

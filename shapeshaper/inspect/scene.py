@@ -38,13 +38,13 @@ def body_name(model: mujoco.MjModel, b: int) -> str:
     return model.body(b).name or f"body{b}"
 
 
-def xyzw(quat_wxyz) -> list[float]:
-    """A MuJoCo quaternion (w, x, y, z) in rerun's order (x, y, z, w)."""
+def xyzw(quat_wxyz) -> rr.Quaternion:
+    """A MuJoCo quaternion (w, x, y, z) as rerun's quaternion (x, y, z, w)."""
     w, x, y, z = (float(v) for v in quat_wxyz)
-    return [x, y, z, w]
+    return rr.Quaternion(xyzw=[x, y, z, w])
 
 
-def _rgba8(rgba) -> tuple[int, int, int, int]:
+def _rgba8(rgba) -> tuple[int, ...]:
     c = np.clip(np.asarray(rgba, float), 0.0, 1.0)
     return tuple(int(round(255 * v)) for v in c)
 
@@ -108,7 +108,7 @@ class SceneLog(TimelineLog):
         self._bodies: list[tuple[int, str]] = []
         self._tip_site = -1
         self._contact_geoms: tuple[int, int] | None = None
-        self._pen_body: tuple[int, str, list[float]] | None = None
+        self._pen_body: tuple[int, str, rr.Quaternion] | None = None
 
     @timed
     def log_scene(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
@@ -155,6 +155,7 @@ class SceneLog(TimelineLog):
             self._log(f"world/bodies/{name}", rr.Transform3D(translation=data.xpos[b],
                                                              quaternion=xyzw(data.xquat[b])))
         m = self._model
+        assert m is not None
         for eye in EYE_NAMES:
             c = m.camera(eye).id
             self._log(f"world/eyes/{eye}", rr.Transform3D(translation=data.cam_xpos[c],

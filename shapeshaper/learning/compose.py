@@ -128,7 +128,7 @@ class StrokeLearning:
     line_error0_mm: float = float("nan")
     line_error_mm: float = float("nan")
     vias: ViaPoints = ViaPoints.none()
-    memory_genes: np.ndarray | None = None
+    memory_genes: np.ndarray = None  # type: ignore[assignment]  # None: the genes, set in __post_init__
 
     def __post_init__(self) -> None:
         if self.memory_genes is None:
@@ -239,6 +239,7 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
         g[:, 3] = box.dur_min
         sim = imagine(body, q_start, reh.p_start[None], to_shaping_params(g), n_samples=cfg.samples_per_target + 1,
                       pmp=reh.pmp)
+        assert sim.q is not None
         s = float(reh.score_simulation(sim, g[None])[0])
         return StrokeLearning(goal.stroke, goal.template.types, np.zeros((0, 4)), s, 1, s, (), (), sim.t,
                               sim.q[0], sim.p_tip_world[0], time.perf_counter() - t0)
@@ -315,6 +316,7 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
         if len(vias):
             final = reh.with_vias(vias)
     sim = final.simulate(genes[None], store=True)
+    assert sim.q is not None
     score = float(final.score_simulation(sim, genes[None])[0])
     say(f"stroke {goal.stroke}: learned {''.join(goal.template.types)}: S = {score:.3f} in {sims} mental simulations")
     extra = {} if line is None else {"line_following_sims": line.n_sims, "line_error0_mm": line.error0_mm,
@@ -446,7 +448,7 @@ def learn_drawing(body: BodyModel, q_now, cmg, *, memory: LongTermMemory | None 
     pen_down = False
     p_tip = body.chain.fk(q[None])[0]
     pieces = []
-    learned = []
+    learned: list[StrokeLearning] = []
     n_reach = 0
     for k, goal in enumerate(goals):
         c = char_of[k]

@@ -150,6 +150,7 @@ def stroke_goals(cmg: MotorGoal) -> tuple[StrokeGoal, ...]:
     for k, sw in enumerate(cmg.strokes_world):
         mm = strokes_mm[k]
         g = analyze([mm], y_up=True, units="mm")
+        pts: tuple[CriticalPoint, ...]
         if g.types and g.types[0] == "D":
             pts = (CriticalPoint("D", g.points[0].pos, 0, 0),)
         else:
@@ -351,6 +352,7 @@ class Rehearsal:
                 prior = self.context[1]
                 own = len(prior)
                 later = self.context[2] if len(self.context) > 2 else ()
+                assert self._context_template is not None
                 tmpl = self._context_template
         else:
             i0, i2 = window

@@ -135,7 +135,7 @@ class ViaPoints:
     def to_json(self, plane: PaperPlane | None = None) -> list[dict]:
         """``[{"before_cp", "mm"}]``: each via point's CP and, given the perceived ``plane``, its
         position on the paper, mm."""
-        out = [{"before_cp": int(c)} for c in self.before_cp]
+        out: list[dict] = [{"before_cp": int(c)} for c in self.before_cp]
         if plane is not None and len(self):
             for d, p in zip(out, plane.to_mm(self.p_world)):
                 d["mm"] = [round(float(x), 2) for x in p]
@@ -214,6 +214,6 @@ def find_via_points(goal, cfg: ViaConfig = ViaConfig()) -> ViaPoints:
             frac.append((m - a) / (z - a))
     if not samples:
         return ViaPoints.none()
-    samples = np.asarray(samples, int)
-    p_world = plane.point + (line[samples] / 1000.0) @ plane.basis()  # the smoothed line, on the paper
-    return ViaPoints(np.asarray(before, int), samples, p_world, np.asarray(frac))
+    idx = np.asarray(samples, int)
+    p_world = plane.point + (line[idx] / 1000.0) @ plane.basis()  # the smoothed line, on the paper
+    return ViaPoints(np.asarray(before, int), idx, p_world, np.asarray(frac))

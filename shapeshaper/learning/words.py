@@ -34,7 +34,7 @@ def _xrange(stroke_mm: np.ndarray) -> tuple[float, float]:
 def group_characters(strokes_mm) -> list[list[int]]:
     """Stroke indices grouped into characters, in writing order (paper mm, x to the right)."""
     groups: list[list[int]] = []
-    lo = hi = None
+    lo = hi = 0.0  # x extent of the current character, mm: set by its first stroke, read only after it
     for k, s in enumerate(strokes_mm):
         a, b = _xrange(s)
         if groups and a <= hi + OVERLAP_TOL_MM and b >= lo - OVERLAP_TOL_MM:

@@ -93,7 +93,7 @@ def _sample_poses(room, chain, cfg: BabbleConfig) -> np.ndarray:
     q_home = room.q_home
     lo, hi = room.q_min, room.q_max
     margin = 0.02 * (hi - lo)
-    poses = []
+    poses: list[np.ndarray] = []
     tries = 0
     while len(poses) < cfg.n_poses and tries < 50 * cfg.n_poses:
         tries += 1
@@ -123,7 +123,7 @@ def babble(room, cfg: BabbleConfig = BabbleConfig()) -> BabbleResult:
     room.reset()
     dt = room.timestep
     n_move, n_settle = max(1, int(round(cfg.move_s / dt))), max(1, int(round(cfg.settle_s / dt)))
-    xyz, uvl, uvr, truth = [], [], [], []
+    xyz_seen, uvl_seen, uvr_seen, truth_seen = [], [], [], []
     q_prev = room.q_home
     for q in poses:
         s = np.linspace(0.0, 1.0, n_move + 1)[1:]
@@ -138,15 +138,15 @@ def babble(room, cfg: BabbleConfig = BabbleConfig()) -> BabbleResult:
         dl, dr = locate(left, BRUSH_MARKER), locate(right, BRUSH_MARKER)
         if dl.lost or dr.lost:
             continue
-        xyz.append(marker_chain.fk(q_read))
-        uvl.append((dl.u, dl.v))
-        uvr.append((dr.u, dr.v))
-        truth.append(room.data.site("brush_marker").xpos.copy())  # evaluation only
+        xyz_seen.append(marker_chain.fk(q_read))
+        uvl_seen.append((dl.u, dl.v))
+        uvr_seen.append((dr.u, dr.v))
+        truth_seen.append(room.data.site("brush_marker").xpos.copy())  # evaluation only
     room.reset()
-    if len(xyz) < 6:
-        raise UserError(f"calibration failed: the brush marker was seen by both eyes in only {len(xyz)} of "
+    if len(xyz_seen) < 6:
+        raise UserError(f"calibration failed: the brush marker was seen by both eyes in only {len(xyz_seen)} of "
                         f"{len(poses)} poses (need 6)")
-    xyz, uvl, uvr, truth = (np.asarray(a, float) for a in (xyz, uvl, uvr, truth))
+    xyz, uvl, uvr, truth = (np.asarray(a, float) for a in (xyz_seen, uvl_seen, uvr_seen, truth_seen))
     keep = np.ones(len(xyz), bool)
     for _ in range(2):  # fit, drop the samples the fit cannot explain, refit
         fl, fr = solve_dlt(xyz[keep], uvl[keep]), solve_dlt(xyz[keep], uvr[keep])

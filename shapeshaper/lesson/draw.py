@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -37,6 +38,10 @@ from shapeshaper import config
 from shapeshaper.ct import analyze, score
 from shapeshaper.goal import MotorGoal, PaperPlane, dot_if_tiny
 from shapeshaper.lesson.seen_vs_plan import GAP_TOL_MM, diagnose, order_like_plan, planned_strokes_mm
+
+if TYPE_CHECKING:
+    from shapeshaper.world.execute import Execution
+    from shapeshaper.world.ink import Ink
 
 __all__ = ["DrawingResult", "draw", "draw_once", "ink_amp", "ink_score", "ink_trace_mm", "INK_DETAIL_MM",
            "COVERAGE_TOL_MM"]
@@ -71,7 +76,7 @@ class DrawingResult:
         left, right: the eyes' images of the inked paper (None if not looked).
     """
 
-    ink: object
+    ink: Ink
     ink_strokes_world: tuple[np.ndarray, ...]
     ink_score: float
     visual_score: float | None
@@ -79,7 +84,7 @@ class DrawingResult:
     amp_seen_types: tuple[str, ...]
     seen_strokes_world: tuple[np.ndarray, ...]
     metrics: dict
-    execution: object
+    execution: Execution
     corrections: tuple[str, ...] = ()
     attempts: int = 1
     seconds: float = 0.0
@@ -247,6 +252,9 @@ def draw(room, program, cmg: MotorGoal, placement, shape_trace, calib, *, mental
     best = None
     correct = correct and look  # the robot judges its drawing by what its eyes see, nothing else
     previous_seen = -np.inf
+    seen_world: tuple[np.ndarray, ...]
+    seen_types: tuple[str, ...]
+    seen_score: Any  # a float when looking, the only case it is compared
     for attempt in range(1 + (MAX_CORRECTIONS if correct else 0)):
         ex, ink = draw_once(room, program, speed_factor=speed, press_extra_m=press, on_step=on_step)
         ink_world = tuple(s for s in ink.strokes_world if len(s) >= 2)
@@ -278,6 +286,7 @@ def draw(room, program, cmg: MotorGoal, placement, shape_trace, calib, *, mental
             corrections.append(f"drew at {speed:.2f}x speed: the ink strayed from the imagined path")
         if log:
             log(corrections[-1])
+    assert best is not None
     return DrawingResult(best.ink, best.ink_strokes_world, best.ink_score, best.visual_score, best.amp_ink_types,
                          best.amp_seen_types, best.seen_strokes_world, best.metrics, best.execution,
                          tuple(corrections), len(corrections) + 1, time.perf_counter() - t0, best.left, best.right)

@@ -12,10 +12,17 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from shapeshaper.errors import UserError
+
+if TYPE_CHECKING:
+    from shapeshaper.learning.compose import LearnedDrawing, MotorProgram
+    from shapeshaper.lesson.demonstration import Demonstration
+    from shapeshaper.lesson.draw import DrawingResult
+    from shapeshaper.lesson.observe import Observation
 
 __all__ = ["LessonSummary", "teach", "resolve_shape", "write_outputs"]
 
@@ -55,11 +62,11 @@ class LessonSummary:
     seed: int
     scale: float
     mental_only: bool
-    motor_program: object = field(repr=False, default=None)
-    drawing: object = field(repr=False, default=None)
-    observation: object = field(repr=False, default=None)
-    demonstration: object = field(repr=False, default=None)
-    real: object = field(repr=False, default=None)
+    motor_program: MotorProgram | None = field(repr=False, default=None)
+    drawing: LearnedDrawing | None = field(repr=False, default=None)
+    observation: Observation | None = field(repr=False, default=None)
+    demonstration: Demonstration | None = field(repr=False, default=None)
+    real: DrawingResult | None = field(repr=False, default=None)
 
     def to_json(self) -> dict:
         out = {
@@ -305,12 +312,14 @@ def write_outputs(summary: LessonSummary, out) -> dict:
             paths[f"demo_{eye}"] = str(write_video(out / f"demo_{eye}_eye.mp4", frames, demo.rate_hz))
     real = summary.real
     if real is not None:
+        assert demo is not None
         paths["ink_png"] = str(real.ink.save_png(out / "ink.png"))
         strokes = [s for s in ink_trace_mm(real.ink_strokes_world, demo.placement) if len(s) >= 2]
         if strokes:
             save_trace(Trace(tuple(strokes), units="mm", name=f"{summary.shape} (ink)"), out / "ink.json")
             paths["ink_json"] = str(out / "ink.json")
         if real.left is not None:
+            assert real.right is not None
             img = cv2.cvtColor(np.hstack([real.left, real.right]), cv2.COLOR_RGB2BGR)
             cv2.imwrite(str(out / "seen.png"), img)
             paths["seen_png"] = str(out / "seen.png")

@@ -133,7 +133,8 @@ def _tee() -> Shape:
 
 
 def _star() -> Shape:
-    strokes, avp = [], []
+    strokes: list[np.ndarray] = []
+    avp: list[tuple[str, np.ndarray | tuple[float, float]]] = []
     for k, ang in enumerate((15.0, 75.0, 135.0)):
         d = 30.0 * np.array([np.cos(np.radians(ang)), np.sin(np.radians(ang))])
         strokes.append(_line(-d, d))

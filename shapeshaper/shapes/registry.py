@@ -77,4 +77,5 @@ def choose_shape(shape: str | None = None, text: str | None = None,
         if not text.strip():
             raise UserError("--text is empty")
         return shape_from_text(text)
+    assert shape_file is not None
     return shape_from_file(shape_file)

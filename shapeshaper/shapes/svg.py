@@ -27,6 +27,7 @@ import os
 import re
 import xml.etree.ElementTree as ET
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 
@@ -258,7 +259,7 @@ def parse_path(d: str, M: np.ndarray | None = None, mm_per_unit: float = 1.0, wh
     cmd = ""
     while i < len(toks):
         if isinstance(toks[i], str):
-            cmd = toks[i]
+            cmd = cast(str, toks[i])
             i += 1
             if cmd.upper() == "Z":
                 if i < len(toks) and not isinstance(toks[i], str):
@@ -276,7 +277,7 @@ def parse_path(d: str, M: np.ndarray | None = None, mm_per_unit: float = 1.0, wh
             raise InvalidTraceError(f"{where}: path data must start with a command")
         up, rel = cmd.upper(), cmd.islower()
         k = _NARGS[up]
-        args = toks[i : i + k]
+        args = cast("list[float]", toks[i : i + k])  # numbers: checked on the next line
         if len(args) < k or any(isinstance(a, str) for a in args):
             raise InvalidTraceError(f"{where}: command {cmd!r} needs {k} numbers")
         i += k

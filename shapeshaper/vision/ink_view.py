@@ -283,6 +283,7 @@ def _branches(sk: np.ndarray) -> tuple[list[list[tuple[int, int]]], set]:
     # clusters of adjacent junction cells act as one junction: keep them all as nodes
     seen_edges: set = set()
     branches = []
+    prev: tuple[int, int] | None
     for n in nodes:
         for q in _neighbours(sk, n):
             if (n, q) in seen_edges:
@@ -333,20 +334,20 @@ def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: fl
     sk = np.asarray(sk, bool).copy()
     # prune free spurs (end point to junction, short), repeatedly
     for _ in range(3):
-        branches, nodes = _branches(sk)
+        cell_branches, nodes = _branches(sk)
         deg = {p: len(_neighbours(sk, p)) for p in nodes}
         removed = False
-        for b in branches:
-            a, z = b[0], b[-1]
-            free = (deg.get(a, 2) == 1) != (deg.get(z, 2) == 1)  # one end free, the other a junction
-            if free and _length(b) < spur_cells:
-                for p in (b if deg.get(a) == 1 else b[::-1])[:-1]:  # keep the junction cell
+        for cb in cell_branches:
+            a, z = cb[0], cb[-1]
+            one_free = (deg.get(a, 2) == 1) != (deg.get(z, 2) == 1)  # one end free, the other a junction
+            if one_free and _length(cb) < spur_cells:
+                for p in (cb if deg.get(a) == 1 else cb[::-1])[:-1]:  # keep the junction cell
                     sk[p] = False
                 removed = True
         if not removed:
             break
-    branches, nodes = _branches(sk)
-    branches = [np.asarray(b, float) for b in branches if len(b) >= 2]
+    cell_branches, nodes = _branches(sk)
+    branches = [np.asarray(b, float) for b in cell_branches if len(b) >= 2]
     # join branches at junctions: group branch ends by the junction cluster they touch
     junction = {p for p in nodes if len(_neighbours(sk, p)) >= 3}
     clusters: dict = {}
@@ -490,7 +491,7 @@ def _dots(mask: np.ndarray, cells: list[np.ndarray], cfg: InkViewConfig, x0: flo
     """Blobs of ink that no skeleton polyline passes through (too small to thin into a line): a
     dot, returned as a two-point stroke at the blob's centroid (mm)."""
     n, lab, _, cents = cv2.connectedComponentsWithStats(mask.astype(np.uint8), connectivity=8)
-    covered = set()
+    covered: set[int] = set()
     for c in cells:
         cr = np.rint(np.asarray(c, float)).astype(int).reshape(-1, 2)  # (col, row)
         covered.update(int(v) for v in lab[cr[:, 1], cr[:, 0]])

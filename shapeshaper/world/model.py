@@ -63,7 +63,7 @@ def robot_path() -> Path:
 
 def _mesh_files() -> list[str]:
     root = ET.parse(robot_path()).getroot()
-    return sorted({m.get("file") for m in root.iter("mesh") if m.get("file")})
+    return sorted({m.attrib["file"] for m in root.iter("mesh") if m.get("file")})
 
 
 def load_spec(name: str = SCENE) -> mujoco.MjSpec:

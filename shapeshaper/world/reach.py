@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import mujoco
 import numpy as np
+from numpy.typing import ArrayLike
 
 from shapeshaper import config
 from shapeshaper.linalg import damped_least_squares
@@ -54,7 +55,7 @@ def solve_tip_ik(
     model: mujoco.MjModel,
     target_world: np.ndarray,
     *,
-    axis_world: np.ndarray | None = (0.0, 1.0, 0.0),
+    axis_world: ArrayLike | None = (0.0, 1.0, 0.0),
     q_init: np.ndarray | None = None,
     axis_weight: float = 0.05,
     trunk_weight: float = 0.3,

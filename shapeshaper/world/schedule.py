@@ -111,6 +111,7 @@ def plan_schedule(model: mujoco.MjModel, q_now: np.ndarray, q_traj: np.ndarray, 
     dist = float(np.max(np.abs(q_traj[0] - q_now)))
     if auto:
         approach_s = 0.0 if dist < 2e-3 else max(0.2, 1.875 * dist / approach_speed_rad_s)
+    assert approach_s is not None
     t_parts, q_parts = [], []
     t0_draw = 0.0
     if approach_s > 0.0:

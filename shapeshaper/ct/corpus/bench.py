@@ -28,7 +28,9 @@ def match_item(item: CorpusItem, graph: ShapeGraph,
                match_frac: float = MATCH_FRAC) -> tuple[Counter, Counter, Counter, list]:
     """(true positives, detections, truths) per type for one item, and the mismatches."""
     tol = match_frac * item.size
-    tp, det, tru = Counter(), Counter(), Counter()
+    tp: Counter[str] = Counter()
+    det: Counter[str] = Counter()
+    tru: Counter[str] = Counter()
     errors = []
     for typ in CP_TYPES:
         d = [cp.pos for cp in graph.points if cp.type == typ]
@@ -73,7 +75,9 @@ def corpus_benchmark(
         "overall": {...}, "ms_per_item": t, "failures": [names] (with ``details``)}``.
     """
     items = generate_corpus(n_per=n_per, seed=seed)
-    TP, DET, TRU = Counter(), Counter(), Counter()
+    TP: Counter[str] = Counter()
+    DET: Counter[str] = Counter()
+    TRU: Counter[str] = Counter()
     failures = []
     t0 = time.perf_counter()
     for it in items:
