@@ -25,7 +25,7 @@ from shapeshaper.shapes.svg import MAX_DEPTH, MAX_LENGTH_MM, MAX_SEGMENTS, svg_t
 from shapeshaper.shapes.trace_io import MAX_COORD, MAX_POINTS, load_trace, trace_from_json
 from time_limits import EXAMPLE_LIMIT_S, time_limit
 
-SVG = '<svg xmlns="http://www.w3.org/2000/svg">{}</svg>'
+SVG = '<svg xmlns="http://www.w3.org/2000/svg" stroke="black">{}</svg>'  # stroked lines: what a robot draws
 LAUGHS = ('<?xml version="1.0"?><!DOCTYPE l [<!ENTITY a "aaaaaaaaaa">'
           + "".join(f'<!ENTITY {c} "{("&" + p + ";") * 10}">' for p, c in zip("abcdefgh", "bcdefghi"))
           + ']><svg xmlns="http://www.w3.org/2000/svg"><title>&i;</title><line x1="0" y1="0" x2="9" y2="0"/></svg>')
@@ -74,8 +74,19 @@ BAD_FILES = [
     ("badtransform.svg", SVG.format('<g transform="rotate(1, 2)"><line x1="0" y1="0" x2="10" y2="0"/></g>'),
      "transform"),
     ("viewbox.svg", '<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 0 0"><line x2="9"/></svg>', "viewBox"),
-    ("text.svg", SVG.format("<text>S</text>"), "not supported"),
-    ("use.svg", SVG.format('<use href="#a"/>'), "not supported"),
+    ("text.svg", SVG.format("<text>S</text>"), "convert it to paths"),
+    ("use.svg", SVG.format('<use href="#a"/>'), "not in the file"),
+    ("use_outside.svg", SVG.format('<use href="other.svg#a"/>'), "outside this file"),
+    ("use_cycle.svg", SVG.format('<g id="a"><line x2="9"/><use href="#a"/></g>'), "never end"),
+    ("use_bomb.svg", SVG.format('<defs><path id="u0" d="M0 0 L1 1"/>'
+                                + "".join(f'<g id="u{i + 1}"><use href="#u{i}"/><use href="#u{i}"/></g>' for i in range(40))
+                                + '</defs><use href="#u40"/>'), "copies <use> makes"),
+    ("fill_only.svg", '<svg xmlns="http://www.w3.org/2000/svg"><path d="M0 0h24v24H0z"/><circle r="3"/></svg>',
+     "2 elements are filled only"),
+    ("icon_box_only.svg", SVG.format('<path stroke="none" d="M0 0h24v24H0z" fill="none"/>'), "neither stroke nor fill"),
+    ("hidden.svg", SVG.format('<g visibility="hidden"><line x2="9"/></g><line x2="9" stroke-opacity="0"/>'),
+     "hidden or transparent"),
+    ("arcflag.svg", SVG.format('<path d="M0 0 A 5 5 0 2 1 9 0"/>'), "flags are 0 or 1"),
     ("laughs.svg", LAUGHS, "not a readable SVG"),
     ("xxe.svg", '<?xml version="1.0"?><!DOCTYPE s [<!ENTITY x SYSTEM "file:///etc/passwd">]>'
                 + SVG.format("<desc>&x;</desc><line x2='9'/>"), "not a readable SVG"),

@@ -1,34 +1,63 @@
-"""SVG drawings as strokes: every subpath of every drawable element becomes one stroke.
+"""SVG drawings as strokes: every subpath of every visibly stroked element becomes one stroke.
 
-Read: ``<path>`` (all commands: M L H V C S Q T A Z, absolute and relative), ``<line>``,
-``<polyline>``, ``<polygon>``, ``<rect>`` (without rounded corners), ``<circle>``, ``<ellipse>``;
-``transform`` attributes (matrix, translate, scale, rotate, skewX, skewY) on elements and groups,
-composed down the tree; elements inside ``<defs>``, ``<clipPath>``, ``<mask>``, ``<symbol>``,
-``<pattern>``, ``<marker>`` and ``<metadata>`` are not drawn. Units: the root's ``width`` /
-``height`` with ``viewBox`` give the size of a user unit (mm, cm, in, pt, pc, px = 1/96 in);
-without them a user unit is a CSS pixel (0.2646 mm). The y axis is flipped (SVG y is down, trace
-y is up). Curves are sampled at <= 0.5 mm.
+The document is read by `svgelements <https://github.com/meerk40t/svgelements>`_ (the SVG reader
+vpype uses), which applies what the SVG spec says about what is drawn and where: presentation
+attributes, ``style`` attributes and ``<style>`` rules (element, ``.class``, ``#id``,
+``element.class`` selectors and ``*``), inheritance down the tree, ``currentColor``, ``<use>``
+(``href`` and ``xlink:href``) of a ``<g>``, ``<symbol>`` or shape, nested ``transform``\\ s, nested
+``<svg>`` viewports, units (mm, cm, in, pt, pc, px = 1/96 in) and the root's ``width`` /
+``height`` / ``viewBox`` / ``preserveAspectRatio``. Shapes read: ``<path>`` (all commands),
+``<line>``, ``<polyline>``, ``<polygon>``, ``<rect>`` (rounded corners too), ``<circle>``,
+``<ellipse>``. Nothing inside ``<defs>``, ``<symbol>``, ``<clipPath>``, ``<mask>``, ``<pattern>``,
+``<marker>`` or ``<metadata>`` is drawn except through a ``<use>``.
+
+What is a line: a drawing robot draws strokes, so an element is drawn where it has a visible
+stroke -- ``stroke`` is not ``none`` (after CSS and inheritance: SVG's default is none, and icon
+sets and line drawings set it once on the root or a group), the element and its ancestors are not
+``display="none"``, it is not ``visibility="hidden"`` or ``"collapse"``, ``stroke-width``,
+``stroke-opacity`` and the product of the ``opacity`` of it and its ancestors are above 0, and its
+transform is not singular. A fill-only element (stroke none: outlines of shapes, the invisible
+``<path stroke="none" d="M0 0h24v24H0z" fill="none"/>`` every icon of common icon sets begins
+with) is not a line and is skipped. ``<text>`` and ``<image>`` are not strokes: beside drawn
+lines they are skipped (e.g. the stroke-number labels of KanjiVG), and a file with nothing else is
+refused (convert the text to paths). A width/height missing on the root is taken from the
+viewBox's aspect ratio (as a browser sizes a standalone SVG); without width and viewBox a user
+unit is a CSS pixel (0.2646 mm). Limits of the library: CSS selectors other than those above
+(descendant, attribute, pseudo-class) are not applied; ``<style>`` rules apply to elements after
+the ``<style>`` element; a ``#id`` rule does not outrank a ``.class`` rule on the same element; a
+``<symbol>``'s own viewBox is not scaled to the ``<use>``'s width/height.
+
+Output: a :class:`~shapeshaper.shapes.trace.Trace` in mm, y up (SVG y is down), strokes in
+document order, each subpath one stroke, sampled at <= 0.5 mm (curves at <= 0.5 mm of their
+control polygon's length, then every chord densified).
 
 Refused with :class:`~shapeshaper.errors.InvalidTraceError` (one line): unreadable or non-XML
-files, a root that is not ``<svg>``, malformed path data or transforms (numbers after ``Z``
-included: the SVG grammar gives close-path no arguments), ``<use>`` references and ``<text>``
-(not strokes), and drawings with no stroke at all.
+files (entity declarations that expand, billion laughs, and external entities are refused by the
+stdlib XML parser, before the library sees the text), a root that is not ``<svg>``, malformed path
+data (numbers after ``Z`` included: the SVG grammar gives close-path no arguments), unreadable
+transforms, viewBoxes and geometry attributes, a ``<use>`` that refers to nothing in the file or
+to one of its own ancestors, non-finite or far-away coordinates, and drawings with no visibly
+stroked line (the line says what the file has instead: filled-only or hidden elements, text).
 
-Bounded: the reader terminates on any input in time proportional to its size. A file larger than
-:data:`~shapeshaper.atomic.MAX_INPUT_BYTES`, more than :data:`MAX_ELEMENTS` elements, nesting
-deeper than :data:`MAX_DEPTH`, or more than :data:`MAX_SEGMENTS` path segments is refused, with a
-line naming the limit; the tree is walked without recursion.
+Bounded: before the library parses (it is slow on huge inputs), the text is read by the stdlib
+parser and walked without recursion; a file larger than :data:`~shapeshaper.atomic.MAX_INPUT_BYTES`,
+more than :data:`MAX_ELEMENTS` elements, nesting deeper than :data:`MAX_DEPTH`, or more than
+:data:`MAX_SEGMENTS` path segments (each counted with its ``<use>`` copies) is refused with a line
+naming the limit; so is a drawing longer than :data:`MAX_LENGTH_MM`.
 """
 
 from __future__ import annotations
 
+import io
 import math
 import os
 import re
 import xml.etree.ElementTree as ET
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+import svgelements as se
 
 from shapeshaper.atomic import MAX_INPUT_BYTES, read_text
 from shapeshaper.errors import InvalidTraceError
@@ -36,42 +65,432 @@ from shapeshaper.shapes.geometry import dedupe, densify
 from shapeshaper.shapes.trace import Trace
 from shapeshaper.shapes.trace_io import MAX_COORD
 
-__all__ = ["load_svg", "svg_trace", "parse_path", "parse_transform", "MAX_LENGTH_MM", "MAX_ELEMENTS", "MAX_DEPTH",
-           "MAX_SEGMENTS"]
+__all__ = ["load_svg", "svg_trace", "MAX_LENGTH_MM", "MAX_ELEMENTS", "MAX_DEPTH", "MAX_SEGMENTS"]
 
-_MM_PER = {"mm": 1.0, "cm": 10.0, "in": 25.4, "pt": 25.4 / 72.0, "pc": 25.4 / 6.0, "px": 25.4 / 96.0, "": 25.4 / 96.0}
-_SKIP = {"defs", "clipPath", "mask", "symbol", "pattern", "marker", "metadata", "title", "desc", "style",
-         "linearGradient", "radialGradient", "filter"}
-_NUM = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
-_TOKEN = re.compile(r"([MmLlHhVvCcSsQqTtAaZz])|([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)|([\s,]+)|(.)")
-_STEP_MM = 0.5
 MAX_LENGTH_MM = 1.0e5
 """A drawing (all its strokes together, or any one curve) longer than this is refused: sampled at
 0.5 mm it would need millions of points, and no teacher draws 100 m, mm."""
 MAX_ELEMENTS = 50_000
-"""The most elements an SVG document may have."""
+"""The most elements an SVG document may have (each ``<use>`` counts the elements it copies)."""
 MAX_DEPTH = 200
-"""The deepest nesting of elements an SVG document may have."""
+"""The deepest nesting of elements an SVG document may have (through ``<use>`` copies too)."""
 MAX_SEGMENTS = 20_000
-"""The most path segments (lines, curves, arcs, polyline edges; every implicit repeat counts) a
-drawing may have: a character has tens, an icon hundreds, a detailed line drawing thousands."""
+"""The most path segments (lines, curves, arcs, polyline edges; every implicit repeat counts; each
+``<use>`` copy counts again) a drawing may have: a character has tens, an icon hundreds, a detailed
+line drawing thousands."""
+
+_STEP_MM = 0.5
+_MM_PER_PX = 25.4 / 96.0  # svgelements' coordinates are CSS pixels at its default 96 ppi
+_MM_PER = {"mm": 1.0, "cm": 10.0, "in": 25.4, "pt": 25.4 / 72.0, "pc": 25.4 / 6.0, "px": _MM_PER_PX, "": _MM_PER_PX}
+_SVG_NS = "{http://www.w3.org/2000/svg}"
+_XLINK_HREF = "{http://www.w3.org/1999/xlink}href"
+# containers whose content is drawn only through a <use>; svgelements treats defs, clipPath and
+# pattern so itself, and the others are moved into a <defs> before it reads the document
+_NOT_RENDERED = {"symbol", "mask", "marker", "metadata", "linearGradient", "radialGradient", "filter"}
+_NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+_NUM = re.compile(_NUMBER)
+_WSP = re.compile(r"[\s,]*")
+_FLAG = re.compile(r"[01]")
+_COMMANDS = "MmLlHhVvCcSsQqTtAaZz"
+_NARGS = {"M": 2, "L": 2, "H": 1, "V": 1, "C": 6, "S": 4, "Q": 4, "T": 2, "A": 7}
+_LENGTH = re.compile(rf"\s*({_NUMBER})\s*(mm|cm|in|pt|pc|px|em|ex|%)?\s*")
+_TRANSFORM = re.compile(r"\s*,?\s*(matrix|translate|scale|rotate|skewX|skewY)\s*\(([^)]*)\)\s*")
+_TRANSFORM_NARGS = {"matrix": (6,), "translate": (1, 2), "scale": (1, 2), "rotate": (1, 3), "skewX": (1,),
+                    "skewY": (1,)}
+_GEOMETRY_ATTRS = {"line": ("x1", "y1", "x2", "y2"), "rect": ("x", "y", "width", "height", "rx", "ry"),
+                   "circle": ("cx", "cy", "r"), "ellipse": ("cx", "cy", "rx", "ry")}
 
 
-class _SegmentBudget:
-    """Counts the segments a document has used, refusing the one past :data:`MAX_SEGMENTS`."""
+def _local(tag: object) -> str:
+    return tag.rsplit("}", 1)[-1] if isinstance(tag, str) else ""
 
-    def __init__(self, limit: int = MAX_SEGMENTS):
-        self.limit = limit
-        self.used = 0
 
-    def take(self, n: int = 1) -> None:
-        self.used += n
-        if self.used > self.limit:
-            raise InvalidTraceError(f"more than {self.limit} path segments (the most a drawing may have)")
+# ---------------------------------------------------------------------------------------------
+# the pre-scan: bounded checks on the stdlib tree before svgelements reads the document
+
+
+def _path_segments(d: str, where: str, limit: int) -> tuple[int, float]:
+    """The number of segments of SVG path data ``d``, checked against the SVG path grammar, and
+    the largest smaller radius of its large-flag arcs (user units; 0 without them): such an arc is at
+    least twice that long (it joins opposite points of its ellipse).
+
+    Every step consumes at least one character, so the scan ends on any input; it stops once
+    ``limit`` segments are passed.
+
+    Raises:
+        InvalidTraceError: a bad character, data not starting with a command, a command without
+            (enough) numbers, numbers after a close-path, or more than ``limit`` segments.
+    """
+    n, pos, end = 0, 0, len(d)
+    big_arc = 0.0
+
+    def skip(p: int) -> int:
+        m = _WSP.match(d, p)
+        return m.end() if m else p
+
+    def bad(p: int) -> InvalidTraceError:
+        return InvalidTraceError(f"{where}: bad character {d[p]!r} in path data")
+
+    pos = skip(pos)
+    if pos < end and d[pos] not in _COMMANDS:
+        if _NUM.match(d, pos):
+            raise InvalidTraceError(f"{where}: path data must start with a command, got a number")
+        raise bad(pos)
+    while pos < end:
+        cmd = d[pos]
+        if cmd not in _COMMANDS:
+            raise bad(pos)
+        pos = skip(pos + 1)
+        if cmd in "Zz":
+            n += 1
+            if pos < end and d[pos] not in _COMMANDS:
+                m = _NUM.match(d, pos)
+                if m:
+                    raise InvalidTraceError(f"{where}: command {cmd!r} takes no numbers, got {float(m.group()):g}")
+                raise bad(pos)
+            continue
+        k, groups = _NARGS[cmd.upper()], 0
+        while True:  # one group of numbers, then implicit repeats while numbers follow
+            args: list[str] = []
+            for i in range(k):
+                if i:
+                    pos = skip(pos)
+                flag = cmd in "Aa" and i in (3, 4)
+                m = (_FLAG if flag else _NUM).match(d, pos)
+                if not m:
+                    if flag and _NUM.match(d, pos):
+                        raise InvalidTraceError(f"{where}: an arc's flags are 0 or 1, got {d[pos:pos + 12]!r}")
+                    if pos < end and d[pos] not in _COMMANDS:
+                        raise bad(pos)
+                    if groups == 0 and i == 0:
+                        raise InvalidTraceError(f"{where}: command {cmd!r} without its numbers")
+                    raise InvalidTraceError(f"{where}: command {cmd!r} needs {k} numbers")
+                pos = m.end()
+                args.append(m.group())
+            if cmd in "Aa" and args[3] == "1":
+                big_arc = max(big_arc, min(abs(float(args[0])), abs(float(args[1]))))
+            groups += 1
+            n += 1
+            if n > limit:
+                raise InvalidTraceError(f"{where}: more than {MAX_SEGMENTS} path segments (the most a drawing may have)")
+            pos = skip(pos)
+            if pos >= end or d[pos] in _COMMANDS or not _NUM.match(d, pos):
+                break
+    return n, big_arc
+
+
+def _points_segments(points: str, where: str, limit: int) -> int:
+    """The number of edges of a ``points`` attribute (polyline, polygon); stops past ``limit``."""
+    count = 0
+    for count, _ in enumerate(_NUM.finditer(points), start=1):
+        if count > 2 * limit + 4:
+            raise InvalidTraceError(f"{where}: more than {MAX_SEGMENTS} path segments (the most a drawing may have)")
+    if count < 4 or count % 2:
+        raise InvalidTraceError(f"{where}: 'points' needs an even number (>= 4) of numbers")
+    return count // 2
+
+
+def _check_transform(text: str, where: str) -> None:
+    """Refuses a ``transform`` attribute that is not a list of SVG transform functions with the
+    right number of finite numbers (svgelements would skip or misread it)."""
+    pos = 0
+    while pos < len(text):
+        m = _TRANSFORM.match(text, pos)
+        if not m:
+            raise InvalidTraceError(f"{where}: cannot read transform {text.strip()[:60]!r}")
+        name, args = m.group(1), [float(a) for a in _NUM.findall(m.group(2))]
+        if len(args) not in _TRANSFORM_NARGS[name]:
+            raise InvalidTraceError(f"{where}: cannot read transform {text.strip()[:60]!r} ({name} with {len(args)} "
+                                    "numbers)")
+        if not all(math.isfinite(a) for a in args):
+            raise InvalidTraceError(f"{where}: cannot read transform {text.strip()[:60]!r} (a number out of range)")
+        pos = m.end()
+
+
+def _check_viewbox(text: str, where: str) -> tuple[float, float, float, float]:
+    nums = [float(x) for x in _NUM.findall(text)]
+    if len(nums) != 4 or not all(math.isfinite(v) for v in nums) or nums[2] <= 0 or nums[3] <= 0:
+        raise InvalidTraceError(f"{where}: cannot read viewBox {text!r}")
+    return nums[0], nums[1], nums[2], nums[3]
+
+
+def _check_lengths(el: ET.Element, names: tuple[str, ...], where: str) -> None:
+    for name in names:
+        v = el.get(name)
+        if v is None:
+            continue
+        m = _LENGTH.fullmatch(v)
+        if not m or not math.isfinite(float(m.group(1))):
+            raise InvalidTraceError(f"{where}: cannot read {name}={v!r}")
+
+
+def _href(el: ET.Element) -> str | None:
+    """The reference of a ``<use>`` as svgelements reads it (``href`` before ``xlink:href``)."""
+    return el.get("href", el.get(_XLINK_HREF))
+
+
+@dataclass
+class _Scan:
+    """What the pre-scan learnt: elements by id (the last one wins, as in svgelements), each
+    element's own segments, and the ``<use>`` elements with their targets."""
+
+    ids: dict[str, ET.Element] = field(default_factory=dict)
+    segments: dict[int, int] = field(default_factory=dict)
+    uses: dict[int, ET.Element] = field(default_factory=dict)
+
+
+def _prescan(root: ET.Element, where: str) -> _Scan:
+    """Checks the document element by element (pre-order, no recursion): elements, depth, path
+    data, points, transforms, viewBoxes, geometry attributes; counts each element's segments."""
+    scan = _Scan()
+    n_elements, n_segments = 0, 0
+    stack: list[tuple[ET.Element, int]] = [(root, 1)]
+    use_elements: list[tuple[ET.Element, str]] = []
+    while stack:
+        el, depth = stack.pop()
+        n_elements += 1
+        if n_elements > MAX_ELEMENTS:
+            raise InvalidTraceError(f"{where}: more than {MAX_ELEMENTS} elements (the most a drawing may have)")
+        if depth > MAX_DEPTH:
+            raise InvalidTraceError(f"{where}: elements nested more than {MAX_DEPTH} deep (the most a drawing may have)")
+        tag = _local(el.tag)
+        here = f"{where}: <{tag}> #{n_elements}" + (f" id={el.get('id')!r}" if el.get("id") else "")
+        if el.get("id") is not None:
+            scan.ids[el.get("id", "")] = el
+        if el.get("transform") is not None:
+            _check_transform(el.get("transform", ""), here)
+        left = MAX_SEGMENTS - n_segments
+        own = 0
+        if tag == "path":
+            own = _path_segments(el.get("d", ""), here, left)[0]
+        elif tag in ("polyline", "polygon"):
+            own = _points_segments(el.get("points", ""), here, left)
+        elif tag in _GEOMETRY_ATTRS:
+            _check_lengths(el, _GEOMETRY_ATTRS[tag], here)
+            own = 1
+        elif tag == "svg" and el.get("viewBox") is not None:
+            _check_viewbox(el.get("viewBox", ""), here)
+        elif tag == "use":
+            href = _href(el)
+            if href is not None:
+                use_elements.append((el, here))
+        n_segments += own
+        if n_segments > MAX_SEGMENTS:
+            raise InvalidTraceError(f"{here}: more than {MAX_SEGMENTS} path segments (the most a drawing may have)")
+        if own:
+            scan.segments[id(el)] = own
+        stack.extend((child, depth + 1) for child in reversed(list(el)))
+    for el, here in use_elements:
+        href = _href(el) or ""
+        if not href.startswith("#"):
+            raise InvalidTraceError(f"{here}: refers to {href[:60]!r}, outside this file (only '#id' references are "
+                                    "read)")
+        if href[1:] not in scan.ids:
+            raise InvalidTraceError(f"{here}: refers to {href[:60]!r}, which is not in the file")
+        scan.uses[id(el)] = scan.ids[href[1:]]
+    return scan
+
+
+def _check_expanded(root: ET.Element, scan: _Scan, where: str) -> None:
+    """Elements, depth and segments of the document with every ``<use>`` replaced by a copy of
+    what it refers to (svgelements' reading of it), computed once per element (no recursion, no
+    expansion); refuses a ``<use>`` that refers to itself or an ancestor (it would never end)."""
+    cap = 10 * (MAX_ELEMENTS + MAX_SEGMENTS)  # totals saturate here: a few uses can multiply without bound
+    size: dict[int, tuple[int, int, int]] = {}  # id(el) -> (elements, height, segments)
+    on_path: set[int] = set()
+    stack: list[tuple[ET.Element, bool]] = [(root, False)]
+    while stack:
+        el, done = stack.pop()
+        key = id(el)
+        kids = list(el)
+        ref = scan.uses.get(key)
+        if ref is not None:
+            kids.append(ref)
+        if not done:
+            if key in size:
+                continue
+            if key in on_path:
+                raise InvalidTraceError(f"{where}: a <use> refers to an element that contains it (id "
+                                        f"{el.get('id')!r}): it would never end")
+            on_path.add(key)
+            stack.append((el, True))
+            for kid in kids:
+                if id(kid) in on_path:
+                    raise InvalidTraceError(f"{where}: a <use> refers to an element that contains it (id "
+                                            f"{kid.get('id')!r}): it would never end")
+                if id(kid) not in size:
+                    stack.append((kid, False))
+            continue
+        on_path.discard(key)
+        elements, height, segments = 1, 0, scan.segments.get(key, 0)
+        for kid in kids:
+            e, h, s = size[id(kid)]
+            elements, height, segments = min(cap, elements + e), max(height, h), min(cap, segments + s)
+        size[key] = (elements, height + 1, segments)
+    elements, height, segments = size[id(root)]
+    if elements > MAX_ELEMENTS:
+        raise InvalidTraceError(f"{where}: more than {MAX_ELEMENTS} elements with the copies <use> makes (the most a "
+                                "drawing may have)")
+    if height > MAX_DEPTH:
+        raise InvalidTraceError(f"{where}: elements nested more than {MAX_DEPTH} deep with the copies <use> makes "
+                                "(the most a drawing may have)")
+    if segments > MAX_SEGMENTS:
+        raise InvalidTraceError(f"{where}: more than {MAX_SEGMENTS} path segments with the copies <use> makes (the "
+                                "most a drawing may have)")
+
+
+def _root_length(value: str | None) -> tuple[float, str] | None:
+    """An absolute length of the root's width/height (number, unit); None for missing,
+    percentage, unknown-unit or non-positive values (read as absent)."""
+    if value is None:
+        return None
+    m = _LENGTH.fullmatch(value)
+    if not m or m.group(2) in ("%", "em", "ex"):
+        return None
+    v = float(m.group(1))
+    if not v > 0:
+        return None
+    return v, m.group(2) or ""
+
+
+def _normalise_root(root: ET.Element, where: str) -> None:
+    """The root's size as a browser gives a standalone SVG: a missing (or percentage) width or
+    height follows the viewBox's aspect ratio; an unreadable one is absent."""
+    w, h = _root_length(root.get("width")), _root_length(root.get("height"))
+    for name, v in (("width", w), ("height", h)):
+        if v is not None and not math.isfinite(v[0] * _MM_PER[v[1]]):
+            raise InvalidTraceError(f"{where}: cannot read the size of a user unit ({name} {root.get(name)!r})")
+        if v is None and name in root.attrib:
+            del root.attrib[name]
+    vb = root.get("viewBox")
+    if vb is None or (w is None and h is None):
+        return
+    _x, _y, vb_w, vb_h = _check_viewbox(vb, where)
+    if h is None and w is not None:
+        root.set("height", f"{w[0] * vb_h / vb_w!r}{w[1]}")
+    elif w is None and h is not None:
+        root.set("width", f"{h[0] * vb_w / vb_h!r}{h[1]}")
+
+
+def _move_unrendered_into_defs(root: ET.Element) -> None:
+    """Moves ``<symbol>``, ``<mask>``, ``<marker>`` ... (drawn only through a ``<use>``, which finds
+    them by id anywhere) into one ``<defs>``: svgelements would draw their content in place."""
+    moves: list[tuple[ET.Element, ET.Element]] = []
+    stack = [root]
+    while stack:
+        el = stack.pop()
+        for child in list(el):
+            if _local(child.tag) in _NOT_RENDERED:
+                moves.append((el, child))
+            elif _local(child.tag) != "defs":
+                stack.append(child)
+    if not moves:
+        return
+    defs = ET.SubElement(root, f"{_SVG_NS}defs" if root.tag.startswith(_SVG_NS) else "defs")
+    for parent, child in moves:
+        parent.remove(child)
+        defs.append(child)
+
+
+# ---------------------------------------------------------------------------------------------
+# what is drawn: walking svgelements' tree
+
+
+def _fraction(value: object) -> float:
+    """An opacity value (number or percentage) as a fraction; 1 where unreadable (the default)."""
+    text = str(value).strip()
+    try:
+        return float(text[:-1]) / 100.0 if text.endswith("%") else float(text)
+    except ValueError:
+        return 1.0
+
+
+def _paint_visible(values: dict, paint: str, opacity_name: str) -> bool:
+    """Whether ``values`` (an element's computed properties) paint ``paint`` (stroke or fill)."""
+    value = values.get(paint)
+    if value is None or str(value).strip().lower() == "none":
+        return False
+    text = str(value).strip()
+    if not text.lower().startswith("url("):  # a gradient or pattern paints; a colour may be transparent
+        color = se.Color(text)
+        if color.value is None or color.alpha == 0:
+            return False
+    return _fraction(values.get(opacity_name, 1.0)) > 0.0
+
+
+@dataclass
+class _Found:
+    """Elements drawn (with their transformed segments) and the ones that were not, by kind."""
+
+    drawn: list[list] = field(default_factory=list)
+    filled_only: int = 0
+    unstroked: int = 0
+    hidden: int = 0
+    text: int = 0
+    images: int = 0
+
+
+def _visible_elements(doc: se.SVG) -> _Found:
+    """The shapes of ``doc`` with a visible stroke, in document order, as lists of svgelements
+    segments (in CSS px, transformed); the others counted by why they are not drawn."""
+    found = _Found()
+    stack: list[tuple[object, float]] = [(doc, 1.0)]
+    while stack:
+        el, opacity = stack.pop()
+        values = getattr(el, "values", {}) or {}
+        own = values.get(se.SVG_STRUCT_ATTRIB, {}) or {}
+        opacity *= _fraction(own.get("opacity", 1.0))
+        if isinstance(el, (se.Group, se.Use)):
+            stack.extend((child, opacity) for child in reversed(el))
+            continue
+        if isinstance(el, se.Text):
+            found.text += int(values.get(se.SVG_ATTR_TAG) == "text")
+            continue
+        if isinstance(el, se.Image):
+            found.images += 1
+            continue
+        if not isinstance(el, se.Shape):
+            continue
+        stroke_set = str(values.get("stroke", "none")).strip().lower() != "none"
+        stroked = _paint_visible(values, "stroke", "stroke-opacity") and _fraction(
+            1.0 if el.stroke_width is None else el.stroke_width) > 0.0
+        hidden = (str(values.get("visibility", "visible")).strip().lower() in ("hidden", "collapse") or opacity <= 0
+                  or (stroke_set and not stroked))
+        if hidden:
+            found.hidden += 1
+            continue
+        if not stroked:
+            fillable = not isinstance(el, se.SimpleLine)
+            if fillable and _paint_visible(values, "fill", "fill-opacity"):
+                found.filled_only += 1
+            else:
+                found.unstroked += 1
+            continue
+        matrix = el.transform
+        coeffs = (matrix.a, matrix.b, matrix.c, matrix.d, matrix.e, matrix.f)
+        if not all(math.isfinite(v) for v in coeffs):
+            raise InvalidTraceError("the transform has non-finite numbers")
+        if matrix.a * matrix.d - matrix.b * matrix.c == 0.0:
+            continue  # a singular transform (e.g. scale(0)) draws nothing, as an SVG renderer draws nothing
+        if isinstance(el, se.Path):
+            _check_large_arcs(str(values.get("d", "")), math.sqrt(abs(matrix.a * matrix.d - matrix.b * matrix.c)))
+        found.drawn.append(list(el.segments(transformed=True)))
+    return found
+
+
+def _check_large_arcs(d: str, px_per_unit: float) -> None:
+    """Refuses path data with a large-flag arc too long to draw: svgelements loses such an arc's
+    sweep when the radius dwarfs the chord (``A 1e10 1e10 0 1 1 1 0`` would come out a short line)."""
+    if "a" not in d.lower():
+        return
+    big_arc = _path_segments(d, "path", MAX_SEGMENTS)[1]
+    length_mm = 2.0 * big_arc * px_per_unit * _MM_PER_PX
+    if length_mm > MAX_LENGTH_MM:
+        raise InvalidTraceError(f"an arc is at least {length_mm:.3g} mm long (more than {MAX_LENGTH_MM:g} mm): too large")
 
 
 def _n_steps(length_mm: float, minimum: int) -> int:
-    """Samples for a curve ``length_mm`` long (at <= 0.5 mm); refuses non-finite or huge curves."""
+    """Samples for a curve at most ``length_mm`` long (at <= 0.5 mm); refuses non-finite or huge curves."""
     if not math.isfinite(length_mm):
         raise InvalidTraceError("a curve has non-finite coordinates")
     if length_mm > MAX_LENGTH_MM:
@@ -79,340 +498,79 @@ def _n_steps(length_mm: float, minimum: int) -> int:
     return max(minimum, int(math.ceil(length_mm / _STEP_MM)))
 
 
-def _local(tag: str) -> str:
-    return tag.rsplit("}", 1)[-1] if isinstance(tag, str) else ""
+def _xy(p: se.Point) -> tuple[float, float]:
+    return float(p.x), float(p.y)
 
 
-def parse_transform(text: str | None) -> np.ndarray:
-    """The 3x3 affine matrix of an SVG ``transform`` attribute (identity for None/empty)."""
-    M = np.eye(3)
-    if not text or not text.strip():
-        return M
-    pos = 0
-    pattern = re.compile(r"\s*,?\s*(matrix|translate|scale|rotate|skewX|skewY)\s*\(([^)]*)\)\s*")
-    while pos < len(text):
-        m = pattern.match(text, pos)
-        if not m:
-            raise InvalidTraceError(f"cannot read transform {text.strip()[:60]!r}")
-        name, args = m.group(1), [float(a) for a in _NUM.findall(m.group(2))]
-        if not all(math.isfinite(a) for a in args):
-            raise InvalidTraceError(f"cannot read transform {text.strip()[:60]!r} (a number out of range)")
-        M = M @ _transform_matrix(name, args, text)
-        pos = m.end()
-    return M
+def _sample(seg: se.PathSegment) -> np.ndarray:
+    """Points (CSS px) along one segment, its start included."""
+    if isinstance(seg, se.Linear):
+        return np.array([_xy(seg.start), _xy(seg.end)])
+    if isinstance(seg, se.Arc):
+        bound_px = abs(float(seg.sweep)) * max(float(seg.rx), float(seg.ry))
+    else:
+        ctrl = [seg.start, seg.control, seg.end] if isinstance(seg, se.QuadraticBezier) else \
+            [seg.start, seg.control1, seg.control2, seg.end]
+        c = np.array([_xy(p) for p in ctrl])
+        bound_px = float(np.sum(np.linalg.norm(np.diff(c, axis=0), axis=1)))
+    n = _n_steps(bound_px * _MM_PER_PX, 8)
+    pts = np.asarray(seg.npoint(np.linspace(0.0, 1.0, n + 1)), dtype=float).reshape(-1, 2)
+    pts[0], pts[-1] = _xy(seg.start), _xy(seg.end)
+    return pts
 
 
-def _transform_matrix(name: str, a: list[float], text: str) -> np.ndarray:
-    bad = InvalidTraceError(f"cannot read transform {text.strip()[:60]!r} ({name} with {len(a)} numbers)")
-    T = np.eye(3)
-    if name == "matrix":
-        if len(a) != 6:
-            raise bad
-        T[:2, :] = [[a[0], a[2], a[4]], [a[1], a[3], a[5]]]
-    elif name == "translate":
-        if len(a) not in (1, 2):
-            raise bad
-        T[0, 2], T[1, 2] = a[0], a[1] if len(a) == 2 else 0.0
-    elif name == "scale":
-        if len(a) not in (1, 2):
-            raise bad
-        T[0, 0], T[1, 1] = a[0], a[1] if len(a) == 2 else a[0]
-    elif name == "rotate":
-        if len(a) not in (1, 3):
-            raise bad
-        c, s = math.cos(math.radians(a[0])), math.sin(math.radians(a[0]))
-        R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-        if len(a) == 3:
-            Tp, Tm = np.eye(3), np.eye(3)
-            Tp[:2, 2], Tm[:2, 2] = (a[1], a[2]), (-a[1], -a[2])
-            R = Tp @ R @ Tm
-        T = R
-    elif name in ("skewX", "skewY"):
-        if len(a) != 1:
-            raise bad
-        t = math.tan(math.radians(a[0]))
-        if name == "skewX":
-            T[0, 1] = t
-        else:
-            T[1, 0] = t
-    return T
-
-
-def _apply(M: np.ndarray, p: np.ndarray) -> np.ndarray:
-    p = np.asarray(p, dtype=float).reshape(-1, 2)
-    return p @ M[:2, :2].T + M[:2, 2]
-
-
-def _bezier(ctrl: np.ndarray, M: np.ndarray, mm_per_unit: float) -> np.ndarray:
-    """Sample a Bezier given by control points (user units) after transform ``M``; affine maps
-    commute with Bezier evaluation, so the control points are transformed first."""
-    c = _apply(M, ctrl)
-    length_mm = float(np.sum(np.linalg.norm(np.diff(c, axis=0), axis=1))) * mm_per_unit
-    n = _n_steps(length_mm, 8)
-    t = np.linspace(0.0, 1.0, n + 1)[:, None]
-    if len(c) == 3:
-        return (1 - t) ** 2 * c[0] + 2 * (1 - t) * t * c[1] + t**2 * c[2]
-    return (1 - t) ** 3 * c[0] + 3 * (1 - t) ** 2 * t * c[1] + 3 * (1 - t) * t**2 * c[2] + t**3 * c[3]
-
-
-def _arc(p0, rx, ry, phi_deg, large, sweep, p1, M, mm_per_unit) -> np.ndarray:
-    """An elliptical arc (SVG endpoint parametrisation, implementation notes F.6.5-F.6.6)."""
-    p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
-    rx, ry = abs(rx), abs(ry)
-    if rx == 0 or ry == 0 or np.allclose(p0, p1):
-        return _apply(M, np.array([p0, p1]))
-    phi = math.radians(phi_deg % 360.0)
-    c, s = math.cos(phi), math.sin(phi)
-    dx, dy = (p0 - p1) / 2.0
-    x1p, y1p = c * dx + s * dy, -s * dx + c * dy
-    lam = (x1p / rx) ** 2 + (y1p / ry) ** 2
-    if lam > 1.0:
-        rx, ry = rx * math.sqrt(lam), ry * math.sqrt(lam)
-    num = rx**2 * ry**2 - rx**2 * y1p**2 - ry**2 * x1p**2
-    den = rx**2 * y1p**2 + ry**2 * x1p**2
-    coef = math.sqrt(max(0.0, num / den)) if den > 0 else 0.0
-    if bool(large) == bool(sweep):
-        coef = -coef
-    cxp, cyp = coef * rx * y1p / ry, -coef * ry * x1p / rx
-    mid = (p0 + p1) / 2.0
-    cx, cy = c * cxp - s * cyp + mid[0], s * cxp + c * cyp + mid[1]
-
-    def ang(u, v):
-        a = math.atan2(u[0] * v[1] - u[1] * v[0], u[0] * v[0] + u[1] * v[1])
-        return a
-
-    u = ((x1p - cxp) / rx, (y1p - cyp) / ry)
-    v = ((-x1p - cxp) / rx, (-y1p - cyp) / ry)
-    th1 = ang((1.0, 0.0), u)
-    dth = ang(u, v)
-    if not sweep and dth > 0:
-        dth -= 2 * math.pi
-    elif sweep and dth < 0:
-        dth += 2 * math.pi
-    scale = math.sqrt(abs(np.linalg.det(M[:2, :2]))) * mm_per_unit
-    n = _n_steps(abs(dth) * max(rx, ry) * scale, 8)
-    th = th1 + dth * np.linspace(0.0, 1.0, n + 1)
-    x = cx + rx * np.cos(th) * c - ry * np.sin(th) * s
-    y = cy + rx * np.cos(th) * s + ry * np.sin(th) * c
-    pts = np.column_stack([x, y])
-    pts[0], pts[-1] = p0, p1
-    return _apply(M, pts)
-
-
-def _tokens(d: str, where: str, max_tokens: int) -> list[str | float]:
-    """The commands and numbers of path data; refuses a bad character, or more than
-    ``max_tokens`` tokens (before reading them all)."""
-    out: list[str | float] = []
-    for m in _TOKEN.finditer(d):
-        cmd, num, _ws, bad = m.groups()
-        if bad is not None:
-            raise InvalidTraceError(f"{where}: bad character {bad!r} in path data")
-        if cmd:
-            out.append(cmd)
-        elif num:
-            out.append(float(num))
-        else:
-            continue
-        if len(out) > max_tokens:
-            raise InvalidTraceError(f"{where}: more than {MAX_SEGMENTS} path segments (the most a drawing may have)")
-    return out
-
-
-_NARGS = {"M": 2, "L": 2, "H": 1, "V": 1, "C": 6, "S": 4, "Q": 4, "T": 2, "A": 7, "Z": 0}
-
-
-def parse_path(d: str, M: np.ndarray | None = None, mm_per_unit: float = 1.0, where: str = "path",
-               budget: _SegmentBudget | None = None) -> list[np.ndarray]:
-    """The subpaths of SVG path data ``d`` as polylines, after the affine ``M`` (user units).
-
-    Every loop step consumes at least one token, so parsing ends on any input.
-
-    Args:
-        budget: the document's segment count (a fresh one of :data:`MAX_SEGMENTS` if None).
-
-    Raises:
-        InvalidTraceError: malformed path data (naming ``where``), or more than the budget's segments.
-    """
-    M = np.eye(3) if M is None else M
-    budget = _SegmentBudget() if budget is None else budget
-    # each segment is at least 2 tokens (a command's first, implicit repeats have no letter)
-    toks = _tokens(d, where, max_tokens=8 * (budget.limit - budget.used) + 8)
-    subpaths: list[np.ndarray] = []
+def _subpaths(segments: list) -> list[np.ndarray]:
+    """One polyline (CSS px) per subpath: a move or a close ends it; a lone move draws nothing."""
+    out: list[np.ndarray] = []
     cur: list[np.ndarray] = []
-    pos = np.zeros(2)
-    start = np.zeros(2)
-    last_ctrl = None
-    last_cmd = ""
-    i = 0
-
-    def flush():
-        if cur:
-            subpaths.append(np.concatenate(cur))
-        cur.clear()
-
-    def seg(points):
-        cur.append(points if not cur else points[1:])
-
-    if toks and not isinstance(toks[0], str):
-        raise InvalidTraceError(f"{where}: path data must start with a command, got a number")
-    cmd = ""
-    while i < len(toks):
-        if isinstance(toks[i], str):
-            cmd = toks[i]
-            i += 1
-            if cmd.upper() == "Z":
-                if i < len(toks) and not isinstance(toks[i], str):
-                    raise InvalidTraceError(f"{where}: command {cmd!r} takes no numbers, got {toks[i]:g}")
-                if cur:
-                    budget.take()
-                    seg(_apply(M, np.array([pos, start])))
-                flush()
-                pos = start.copy()
-                last_ctrl, last_cmd = None, "Z"
-                continue
-            if i >= len(toks) or isinstance(toks[i], str):
-                raise InvalidTraceError(f"{where}: command {cmd!r} without its numbers")
-        if cmd == "":
-            raise InvalidTraceError(f"{where}: path data must start with a command")
-        up, rel = cmd.upper(), cmd.islower()
-        k = _NARGS[up]
-        args = toks[i : i + k]
-        if len(args) < k or any(isinstance(a, str) for a in args):
-            raise InvalidTraceError(f"{where}: command {cmd!r} needs {k} numbers")
-        i += k
-        budget.take()
-        base = pos if rel else np.zeros(2)
-        if up == "M":
-            flush()
-            pos = base + args
-            start = pos.copy()
-            cur.append(_apply(M, pos))
-            cmd = "l" if rel else "L"  # further pairs are implicit line-tos
-            last_ctrl, last_cmd = None, "M"
+    for seg in segments:
+        if isinstance(seg, se.Move):
+            if cur:
+                out.append(np.concatenate(cur))
+            cur = []
             continue
-        if not cur:
-            cur.append(_apply(M, pos))
-        if up in ("L", "H", "V"):
-            if up == "L":
-                new = base + args
-            elif up == "H":
-                new = np.array([args[0] + (pos[0] if rel else 0.0), pos[1]])
-            else:
-                new = np.array([pos[0], args[0] + (pos[1] if rel else 0.0)])
-            seg(_apply(M, np.array([pos, new])))
-            pos, last_ctrl = new, None
-        elif up in ("C", "S"):
-            if up == "C":
-                c1, c2, new = base + args[0:2], base + args[2:4], base + args[4:6]
-            else:
-                c1 = 2 * pos - last_ctrl if last_cmd in ("C", "S") and last_ctrl is not None else pos.copy()
-                c2, new = base + args[0:2], base + args[2:4]
-            seg(_bezier(np.array([pos, c1, c2, new]), M, mm_per_unit))
-            pos, last_ctrl = new, c2
-        elif up in ("Q", "T"):
-            if up == "Q":
-                c1, new = base + args[0:2], base + args[2:4]
-            else:
-                c1 = 2 * pos - last_ctrl if last_cmd in ("Q", "T") and last_ctrl is not None else pos.copy()
-                new = base + args[0:2]
-            seg(_bezier(np.array([pos, c1, new]), M, mm_per_unit))
-            pos, last_ctrl = new, c1
-        elif up == "A":
-            rx, ry, rot, large, sweep = args[:5]
-            new = base + args[5:7]
-            seg(_arc(pos, rx, ry, rot, large != 0, sweep != 0, new, M, mm_per_unit))
-            pos, last_ctrl = new, None
-        last_cmd = up
-    flush()
-    return subpaths
-
-
-def _length_mm(value: str | None) -> tuple[float, str] | None:
-    if value is None:
-        return None
-    m = re.fullmatch(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(mm|cm|in|pt|pc|px|%)?\s*", value)
-    if not m:
-        return None
-    unit = m.group(2) or ""
-    if unit == "%":
-        return None
-    return float(m.group(1)), unit
-
-
-def _mm_per_user_unit(root) -> float:
-    vb = root.get("viewBox")
-    w = _length_mm(root.get("width"))
-    if vb:
-        nums = [float(x) for x in _NUM.findall(vb)]
-        if len(nums) != 4 or nums[2] <= 0 or nums[3] <= 0:
-            raise InvalidTraceError(f"cannot read viewBox {vb!r}")
-        if w is not None and w[0] > 0:
-            return w[0] * _MM_PER[w[1]] / nums[2]
-        return _MM_PER["px"]
-    if w is not None:
-        return _MM_PER[w[1]]
-    return _MM_PER["px"]
-
-
-def _floats(el, *names, where: str) -> list[float]:
-    out = []
-    for n in names:
-        v = el.get(n, "0")
-        lm = _length_mm(v)
-        if lm is None or not math.isfinite(lm[0]):
-            raise InvalidTraceError(f"{where}: cannot read {n}={v!r}")
-        out.append(lm[0])
+        if seg.start is None or seg.end is None:
+            continue
+        pts = _sample(seg)
+        cur.append(pts if not cur else pts[1:])
+        if isinstance(seg, se.Close):
+            out.append(np.concatenate(cur))
+            cur = []
+    if cur:
+        out.append(np.concatenate(cur))
     return out
 
 
-def _element_strokes(el, M: np.ndarray, mmu: float, where: str, budget: _SegmentBudget) -> list[np.ndarray]:
-    tag = _local(el.tag)
-    if tag == "path":
-        return parse_path(el.get("d", ""), M, mmu, where, budget)
-    if tag in ("line", "rect", "circle", "ellipse"):
-        budget.take()
-    if tag == "line":
-        x1, y1, x2, y2 = _floats(el, "x1", "y1", "x2", "y2", where=where)
-        return [_apply(M, np.array([[x1, y1], [x2, y2]]))]
-    if tag in ("polyline", "polygon"):
-        points = el.get("points", "")
-        if points.count(",") + points.count(" ") > 4 * (budget.limit - budget.used) + 8:
-            budget.take(budget.limit + 1)  # far more numbers than segments left: refuse before reading them
-        nums = [float(v) for v in _NUM.findall(points)]
-        if len(nums) < 4 or len(nums) % 2:
-            raise InvalidTraceError(f"{where}: 'points' needs an even number (>= 4) of numbers")
-        p = np.array(nums).reshape(-1, 2)
-        if tag == "polygon":
-            p = np.vstack([p, p[:1]])
-        budget.take(len(p) - 1)
-        return [_apply(M, p)]
-    if tag == "rect":
-        x, y, w, h = _floats(el, "x", "y", "width", "height", where=where)
-        if w <= 0 or h <= 0:
-            return []
-        p = np.array([[x, y], [x + w, y], [x + w, y + h], [x, y + h], [x, y]])
-        return [_apply(M, p)]
-    if tag in ("circle", "ellipse"):
-        if tag == "circle":
-            cx, cy, r = _floats(el, "cx", "cy", "r", where=where)
-            rx = ry = r
-        else:
-            cx, cy, rx, ry = _floats(el, "cx", "cy", "rx", "ry", where=where)
-        if rx <= 0 or ry <= 0:
-            return []
-        scale = math.sqrt(abs(np.linalg.det(M[:2, :2]))) * mmu
-        n = _n_steps(2 * math.pi * max(rx, ry) * scale, 16)
-        th = np.linspace(0.0, 2 * math.pi, n + 1)
-        p = np.column_stack([cx + rx * np.cos(th), cy + ry * np.sin(th)])
-        p[-1] = p[0]
-        return [_apply(M, p)]
-    if tag in ("use", "text", "image", "foreignObject"):
-        raise InvalidTraceError(f"{where}: <{tag}> is not supported (convert it to paths first)")
-    return []
+def _nothing_drawn(found: _Found) -> str:
+    """The one-line reason a document has no line to draw."""
+    def some(n: int, one: str, many: str) -> str:
+        return f"{n} {one if n == 1 else many}"
+
+    if found.filled_only or found.unstroked or found.hidden:
+        parts = []
+        if found.filled_only:
+            parts.append(some(found.filled_only, "element is", "elements are") + " filled only (stroke none)")
+        if found.unstroked:
+            parts.append(some(found.unstroked, "element has", "elements have") + " neither stroke nor fill")
+        if found.hidden:
+            parts.append(some(found.hidden, "element is", "elements are") + " hidden or transparent")
+        return ("no stroked paths: " + ", ".join(parts) + " -- a drawing robot draws lines: give them a stroke "
+                "(stroke=\"black\")")
+    if found.text:
+        return (f"no stroked paths, only {some(found.text, '<text> element', '<text> elements')}: text is not "
+                "strokes (convert it to paths first)")
+    if found.images:
+        return (f"no stroked paths, only {some(found.images, '<image>', '<image>s')}: a picture is not strokes "
+                "(trace it to paths first)")
+    return "no drawable paths (path, line, polyline, polygon, rect, circle, ellipse)"
 
 
 def svg_trace(text: str, *, where: str = "svg", name: str = "") -> Trace:
-    """Parse SVG text into a trace (mm, y up). Raises :class:`InvalidTraceError`."""
+    """Parse SVG text into a trace (mm, y up): its visibly stroked lines, in document order.
+
+    Raises:
+        InvalidTraceError: one line naming ``where`` (see the module docstring for what is refused).
+    """
     if len(text) > MAX_INPUT_BYTES:
         raise InvalidTraceError(f"{where}: more than {MAX_INPUT_BYTES / 2**20:g} MiB of SVG, the most a shape file may be")
     try:
@@ -421,63 +579,34 @@ def svg_trace(text: str, *, where: str = "svg", name: str = "") -> Trace:
         raise InvalidTraceError(f"{where}: not a readable SVG file ({exc})") from None
     if _local(root.tag) != "svg":
         raise InvalidTraceError(f"{where}: the root element is <{_local(root.tag)}>, not <svg>")
-    try:
-        mmu = _mm_per_user_unit(root)
-    except InvalidTraceError as exc:
-        raise InvalidTraceError(f"{where}: {exc}") from None
-    if not (math.isfinite(mmu) and mmu > 0):
-        raise InvalidTraceError(f"{where}: cannot read the size of a user unit (width {root.get('width')!r})")
-    vb = root.get("viewBox")
-    M0 = np.eye(3)
-    if vb:
-        x0, y0 = [float(x) for x in _NUM.findall(vb)][:2]
-        M0[:2, 2] = (-x0, -y0)
-    strokes: list[np.ndarray] = []
-    budget = _SegmentBudget()
-
-    def walk(root_el, M_root) -> None:
-        """Pre-order (document order) walk with an explicit stack: no recursion, bounded depth."""
-        n = 0
-        stack = [(root_el, M_root, 1)]
-        while stack:
-            el, M, depth = stack.pop()
-            tag = _local(el.tag)
-            if tag in _SKIP:
-                continue
-            n += 1
-            if n > MAX_ELEMENTS:
-                raise InvalidTraceError(f"more than {MAX_ELEMENTS} elements (the most a drawing may have)")
-            if depth > MAX_DEPTH:
-                raise InvalidTraceError(f"elements nested more than {MAX_DEPTH} deep (the most a drawing may have)")
-            here = f"{where}: <{tag}> #{n}" + (f" id={el.get('id')!r}" if el.get("id") else "")
-            Mi = M @ parse_transform(el.get("transform"))
-            if not np.all(np.isfinite(Mi)):
-                raise InvalidTraceError(f"{here}: the transform has non-finite numbers")
-            with np.errstate(over="ignore", under="ignore", invalid="ignore"):
-                det = Mi[0, 0] * Mi[1, 1] - Mi[0, 1] * Mi[1, 0]
-            if det == 0.0:
-                continue  # a singular transform (e.g. scale(0)) draws nothing, as SVG renders nothing
-            strokes.extend(_element_strokes(el, Mi, mmu, here, budget))
-            stack.extend((child, Mi, depth + 1) for child in reversed(list(el)))
-
+    scan = _prescan(root, where)
+    _check_expanded(root, scan, where)
+    _normalise_root(root, where)
+    _move_unrendered_into_defs(root)
+    checked = ET.tostring(root, encoding="unicode")
     try:
         with np.errstate(all="ignore"):  # huge numbers: refused below by explicit checks, not warned about
-            walk(root, M0)
+            doc = se.SVG.parse(io.StringIO(checked), reify=False)
+            found = _visible_elements(doc) if isinstance(doc, se.SVG) else _Found()
+            strokes = [s for segments in found.drawn for s in _subpaths(segments)]
     except InvalidTraceError as exc:
-        msg = str(exc)
-        raise InvalidTraceError(msg if msg.startswith(where) else f"{where}: {msg}") from None
+        raise InvalidTraceError(f"{where}: {exc}") from None
     except (OverflowError, ZeroDivisionError) as exc:
         raise InvalidTraceError(f"{where}: numbers out of range ({exc})") from None
+    except Exception as exc:  # noqa: BLE001 -- the third-party reader on a checked document: still one line
+        raise InvalidTraceError(f"{where}: cannot read the SVG ({type(exc).__name__}: {str(exc)[:80]})") from None
+    if not strokes:
+        raise InvalidTraceError(f"{where}: {_nothing_drawn(found)}")
     with np.errstate(all="ignore"):
-        return _finish(strokes, mmu, where, name)
+        return _finish(strokes, where, name)
 
 
-def _finish(strokes: list[np.ndarray], mmu: float, where: str, name: str) -> Trace:
-    """The parsed strokes in mm, y up, checked finite and not too long, sampled at <= 0.5 mm."""
+def _finish(strokes: list[np.ndarray], where: str, name: str) -> Trace:
+    """The parsed strokes (CSS px, y down) in mm, y up, checked finite and not too long, sampled at <= 0.5 mm."""
     out = []
     total_mm = 0.0
     for s in strokes:
-        p = s * mmu * np.array([1.0, -1.0])
+        p = s * _MM_PER_PX * np.array([1.0, -1.0])
         if not np.all(np.isfinite(p)):
             raise InvalidTraceError(f"{where}: a path has non-finite coordinates")
         if len(p) and np.abs(p).max() > MAX_COORD:
@@ -487,14 +616,12 @@ def _finish(strokes: list[np.ndarray], mmu: float, where: str, name: str) -> Tra
         total_mm += float(np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1)))
         if not total_mm <= MAX_LENGTH_MM:
             raise InvalidTraceError(f"{where}: the drawing is more than {MAX_LENGTH_MM:g} mm of line: too large")
-        out.append(np.vstack([p, p]) if len(p) == 1 else densify(p, _STEP_MM))  # one point: a dot
-    if not out:
-        raise InvalidTraceError(f"{where}: no drawable paths (path, line, polyline, polygon, rect, circle, ellipse)")
+        out.append(np.vstack([p, p]) if len(p) == 1 else densify(p, _STEP_MM))  # zero length: a dot
     return Trace(tuple(out), units="mm", name=name)
 
 
 def load_svg(path: str | os.PathLike) -> Trace:
-    """Read an SVG file as a trace (mm, y up; its paths become strokes).
+    """Read an SVG file as a trace (mm, y up; its visibly stroked lines become strokes).
 
     Raises:
         InvalidTraceError: missing/unreadable file or anything :func:`svg_trace` refuses.
