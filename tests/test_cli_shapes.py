@@ -25,7 +25,7 @@ def test_preview_shape_text_file(capsys, tmp_path):
     assert "stroke(s)" in capsys.readouterr().out
     f = tmp_path / "a.svg"
     f.write_text('<svg xmlns="http://www.w3.org/2000/svg" width="50mm" viewBox="0 0 50 50">'
-                 '<path d="M0 0 L 50 50"/></svg>')
+                 '<path stroke="black" d="M0 0 L 50 50"/></svg>')
     assert main(["shapes", "--shape-file", str(f), "--json"]) == 0
     assert abs(json.loads(capsys.readouterr().out)["size_mm"][0] - 50.0) < 1e-9
 

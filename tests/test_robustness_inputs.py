@@ -333,7 +333,7 @@ GROUP = st.builds(lambda t, kids: f"<g {_attrs({'transform': t})}>{''.join(kids)
 ROOT_ATTRS = st.fixed_dictionaries({}, optional={
     "width": st.sampled_from(["100mm", "10cm", "4in", "300", "0", "-5mm", "1e400mm", "50%", "abc"]),
     "viewBox": st.one_of(st.lists(SVG_NUM, min_size=3, max_size=5).map(" ".join), st.just("0 0 100 100"))})
-SVG_DOC = st.builds(lambda attrs, kids: f'<svg xmlns="http://www.w3.org/2000/svg" {_attrs(attrs)}>'
+SVG_DOC = st.builds(lambda attrs, kids: f'<svg xmlns="http://www.w3.org/2000/svg" stroke="black" {_attrs(attrs)}>'
                     f"{''.join(kids)}</svg>", ROOT_ATTRS, st.lists(ELEMENT | GROUP, max_size=4))
 
 

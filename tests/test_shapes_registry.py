@@ -21,7 +21,7 @@ def test_text_and_files(tmp_path):
     f = shape_from_file(tj)
     assert f.source == "file" and f.trace.rate_hz == 50 and f.name == "t"
     sv = tmp_path / "d.svg"
-    sv.write_text('<svg xmlns="http://www.w3.org/2000/svg"><line x1="0" y1="0" x2="96" y2="0"/></svg>')
+    sv.write_text('<svg xmlns="http://www.w3.org/2000/svg"><line stroke="black" x1="0" y1="0" x2="96" y2="0"/></svg>')
     assert shape_from_file(sv).n_strokes == 1
     px = tmp_path / "p.json"
     px.write_text(json.dumps({"units": "px", "strokes": [[[0, 0], [1, 1]]]}))

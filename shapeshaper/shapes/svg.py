@@ -354,22 +354,26 @@ def _root_length(value: str | None) -> tuple[float, str] | None:
 
 
 def _normalise_root(root: ET.Element, where: str) -> None:
-    """The root's size as a browser gives a standalone SVG: a missing (or percentage) width or
-    height follows the viewBox's aspect ratio; an unreadable one is absent."""
-    w, h = _root_length(root.get("width")), _root_length(root.get("height"))
-    for name, v in (("width", w), ("height", h)):
-        if v is not None and not math.isfinite(v[0] * _MM_PER[v[1]]):
+    """The root's size as a browser gives a standalone SVG, written back in CSS px (exact: the
+    library's mm and in factors are rounded): a missing (or percentage) width or height follows
+    the viewBox's aspect ratio; an unreadable one is absent."""
+    size_px: dict[str, float | None] = {}
+    for name in ("width", "height"):
+        v = _root_length(root.get(name))
+        px = None if v is None else v[0] * _MM_PER[v[1]] / _MM_PER_PX
+        if px is not None and not math.isfinite(px):
             raise InvalidTraceError(f"{where}: cannot read the size of a user unit ({name} {root.get(name)!r})")
-        if v is None and name in root.attrib:
-            del root.attrib[name]
+        size_px[name] = px
     vb = root.get("viewBox")
-    if vb is None or (w is None and h is None):
-        return
-    _x, _y, vb_w, vb_h = _check_viewbox(vb, where)
-    if h is None and w is not None:
-        root.set("height", f"{w[0] * vb_h / vb_w!r}{w[1]}")
-    elif w is None and h is not None:
-        root.set("width", f"{h[0] * vb_w / vb_h!r}{h[1]}")
+    w, h = size_px["width"], size_px["height"]
+    if vb is not None and (w is None) != (h is None):
+        _x, _y, vb_w, vb_h = _check_viewbox(vb, where)
+        w, h = (w, w * vb_h / vb_w) if w is not None else (h * vb_w / vb_h, h)  # type: ignore[operator]
+    for name, px in (("width", w), ("height", h)):
+        if px is None:
+            root.attrib.pop(name, None)
+        else:
+            root.set(name, repr(px))
 
 
 def _move_unrendered_into_defs(root: ET.Element) -> None:
