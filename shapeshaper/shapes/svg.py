@@ -376,18 +376,41 @@ def _normalise_root(root: ET.Element, where: str) -> None:
             root.set(name, repr(px))
 
 
-def _move_unrendered_into_defs(root: ET.Element) -> None:
-    """Moves ``<symbol>``, ``<mask>``, ``<marker>`` ... (drawn only through a ``<use>``, which finds
-    them by id anywhere) into one ``<defs>``: svgelements would draw their content in place."""
+def _number(value: str | None) -> float | None:
+    """The number of a length attribute (any unit), None where absent or unreadable."""
+    m = _LENGTH.fullmatch(value) if value is not None else None
+    return float(m.group(1)) if m else None
+
+
+def _prepare_for_library(root: ET.Element) -> None:
+    """Rewrites what svgelements would read against the spec (no recursion):
+
+    - ``<symbol>``, ``<mask>``, ``<marker>`` ... outside ``<defs>`` move into one ``<defs>`` (they
+      are drawn only through a ``<use>``, which finds them by id anywhere; the library would draw
+      their content in place);
+    - a nested ``<svg>`` of zero or negative width/height is removed (it disables rendering of
+      itself; the library would stop reading the whole document there);
+    - a ``<path>`` without ``d`` gets an empty one (not rendered; the library fails on it);
+    - a negative ``r``, ``rx``, ``ry`` (circle, ellipse) or ``width``/``height`` (rect) becomes 0
+      (an error that disables rendering of the element; the library would draw its absolute value).
+    """
     moves: list[tuple[ET.Element, ET.Element]] = []
-    stack = [root]
+    stack: list[tuple[ET.Element, bool]] = [(root, False)]
     while stack:
-        el = stack.pop()
+        el, in_defs = stack.pop()
         for child in list(el):
-            if _local(child.tag) in _NOT_RENDERED:
+            tag = _local(child.tag)
+            if tag in _NOT_RENDERED and not in_defs:
                 moves.append((el, child))
-            elif _local(child.tag) != "defs":
-                stack.append(child)
+            if tag == "svg" and any((v := _number(child.get(n))) is not None and v <= 0 for n in ("width", "height")):
+                el.remove(child)
+                continue
+            if tag == "path" and child.get("d") is None:
+                child.set("d", "")
+            for name in {"circle": ("r",), "ellipse": ("rx", "ry"), "rect": ("width", "height")}.get(tag, ()):
+                if (_number(child.get(name)) or 0.0) < 0:
+                    child.set(name, "0")
+            stack.append((child, in_defs or tag == "defs" or tag in _NOT_RENDERED))
     if not moves:
         return
     defs = ET.SubElement(root, f"{_SVG_NS}defs" if root.tag.startswith(_SVG_NS) else "defs")
@@ -586,7 +609,7 @@ def svg_trace(text: str, *, where: str = "svg", name: str = "") -> Trace:
     scan = _prescan(root, where)
     _check_expanded(root, scan, where)
     _normalise_root(root, where)
-    _move_unrendered_into_defs(root)
+    _prepare_for_library(root)
     checked = ET.tostring(root, encoding="unicode")
     try:
         with np.errstate(all="ignore"):  # huge numbers: refused below by explicit checks, not warned about
