@@ -581,8 +581,9 @@ def _nothing_drawn(found: _Found) -> str:
             parts.append(some(found.unstroked, "element has", "elements have") + " neither stroke nor fill")
         if found.hidden:
             parts.append(some(found.hidden, "element is", "elements are") + " hidden or transparent")
-        return ("no stroked paths: " + ", ".join(parts) + " -- a drawing robot draws lines: give them a stroke "
-                "(stroke=\"black\")")
+        hint = ("a drawing robot draws lines: give them a stroke (stroke=\"black\")" if found.filled_only or
+                found.unstroked else "a drawing robot draws only what is visible")
+        return "no stroked paths: " + ", ".join(parts) + " -- " + hint
     if found.text:
         return (f"no stroked paths, only {some(found.text, '<text> element', '<text> elements')}: text is not "
                 "strokes (convert it to paths first)")
@@ -640,10 +641,14 @@ def _finish(strokes: list[np.ndarray], where: str, name: str) -> Trace:
             raise InvalidTraceError(f"{where}: a path lies {np.abs(p).max():.3g} mm away (|coordinates| <= "
                                     f"{MAX_COORD:g} mm)")
         p = dedupe(p, 1e-9)
-        total_mm += float(np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1)))
+        steps = np.linalg.norm(np.diff(p, axis=0), axis=1)
+        total_mm += float(np.sum(steps))
         if not total_mm <= MAX_LENGTH_MM:
             raise InvalidTraceError(f"{where}: the drawing is more than {MAX_LENGTH_MM:g} mm of line: too large")
-        out.append(np.vstack([p, p]) if len(p) == 1 else densify(p, _STEP_MM))  # zero length: a dot
+        if len(p) == 1:
+            out.append(np.vstack([p, p]))  # zero length: a dot
+        else:
+            out.append(p if steps.max() <= _STEP_MM else densify(p, _STEP_MM))  # sampled curves are dense already
     return Trace(tuple(out), units="mm", name=name)
 
 
