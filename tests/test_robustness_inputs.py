@@ -79,7 +79,8 @@ BAD_FILES = [
     ("use_outside.svg", SVG.format('<use href="other.svg#a"/>'), "outside this file"),
     ("use_cycle.svg", SVG.format('<g id="a"><line x2="9"/><use href="#a"/></g>'), "never end"),
     ("use_bomb.svg", SVG.format('<defs><path id="u0" d="M0 0 L1 1"/>'
-                                + "".join(f'<g id="u{i + 1}"><use href="#u{i}"/><use href="#u{i}"/></g>' for i in range(40))
+                                + "".join(f'<g id="u{i + 1}"><use href="#u{i}"/><use href="#u{i}"/></g>'
+                                          for i in range(40))
                                 + '</defs><use href="#u40"/>'), "copies <use> makes"),
     ("fill_only.svg", '<svg xmlns="http://www.w3.org/2000/svg"><path d="M0 0h24v24H0z"/><circle r="3"/></svg>',
      "2 elements are filled only"),

@@ -9,7 +9,8 @@ from shapeshaper.errors import InvalidTraceError
 from shapeshaper.shapes.svg import load_svg, svg_trace
 
 # 1 user unit = 1 mm, stroked on the root as icon sets and line drawings do
-MM = '<svg xmlns="http://www.w3.org/2000/svg" width="100mm" height="100mm" viewBox="0 0 100 100" stroke="black">{}</svg>'
+MM = ('<svg xmlns="http://www.w3.org/2000/svg" width="100mm" height="100mm" viewBox="0 0 100 100" stroke="black">'
+      '{}</svg>')
 PX_MM = 25.4 / 96.0
 
 

@@ -65,7 +65,7 @@ from shapeshaper.shapes.geometry import dedupe, densify
 from shapeshaper.shapes.trace import Trace
 from shapeshaper.shapes.trace_io import MAX_COORD
 
-__all__ = ["load_svg", "svg_trace", "MAX_LENGTH_MM", "MAX_ELEMENTS", "MAX_DEPTH", "MAX_SEGMENTS"]
+__all__ = ["MAX_DEPTH", "MAX_ELEMENTS", "MAX_LENGTH_MM", "MAX_SEGMENTS", "load_svg", "svg_trace"]
 
 MAX_LENGTH_MM = 1.0e5
 """A drawing (all its strokes together, or any one curve) longer than this is refused: sampled at
@@ -172,7 +172,8 @@ def _path_segments(d: str, where: str, limit: int) -> tuple[int, float]:
             groups += 1
             n += 1
             if n > limit:
-                raise InvalidTraceError(f"{where}: more than {MAX_SEGMENTS} path segments (the most a drawing may have)")
+                raise InvalidTraceError(f"{where}: more than {MAX_SEGMENTS} path segments (the most a drawing may "
+                                        "have)")
             pos = skip(pos)
             if pos >= end or d[pos] in _COMMANDS or not _NUM.match(d, pos):
                 break
@@ -252,7 +253,8 @@ def _prescan(root: ET.Element, where: str) -> _Scan:
         if n_elements > MAX_ELEMENTS:
             raise InvalidTraceError(f"{where}: more than {MAX_ELEMENTS} elements (the most a drawing may have)")
         if depth > MAX_DEPTH:
-            raise InvalidTraceError(f"{where}: elements nested more than {MAX_DEPTH} deep (the most a drawing may have)")
+            raise InvalidTraceError(f"{where}: elements nested more than {MAX_DEPTH} deep (the most a drawing may "
+                                    "have)")
         tag = _local(el.tag)
         here = f"{where}: <{tag}> #{n_elements}" + (f" id={el.get('id')!r}" if el.get("id") else "")
         if el.get("id") is not None:
@@ -513,7 +515,8 @@ def _check_large_arcs(d: str, px_per_unit: float) -> None:
     big_arc = _path_segments(d, "path", MAX_SEGMENTS)[1]
     length_mm = 2.0 * big_arc * px_per_unit * _MM_PER_PX
     if length_mm > MAX_LENGTH_MM:
-        raise InvalidTraceError(f"an arc is at least {length_mm:.3g} mm long (more than {MAX_LENGTH_MM:g} mm): too large")
+        raise InvalidTraceError(f"an arc is at least {length_mm:.3g} mm long (more than {MAX_LENGTH_MM:g} mm): "
+                                "too large")
 
 
 def _n_steps(length_mm: float, minimum: int) -> int:
@@ -522,7 +525,7 @@ def _n_steps(length_mm: float, minimum: int) -> int:
         raise InvalidTraceError("a curve has non-finite coordinates")
     if length_mm > MAX_LENGTH_MM:
         raise InvalidTraceError(f"a curve is {length_mm:.3g} mm long (more than {MAX_LENGTH_MM:g} mm): too large")
-    return max(minimum, int(math.ceil(length_mm / _STEP_MM)))
+    return max(minimum, math.ceil(length_mm / _STEP_MM))
 
 
 def _xy(p: se.Point) -> tuple[float, float]:
@@ -600,7 +603,8 @@ def svg_trace(text: str, *, where: str = "svg", name: str = "") -> Trace:
         InvalidTraceError: one line naming ``where`` (see the module docstring for what is refused).
     """
     if len(text) > MAX_INPUT_BYTES:
-        raise InvalidTraceError(f"{where}: more than {MAX_INPUT_BYTES / 2**20:g} MiB of SVG, the most a shape file may be")
+        raise InvalidTraceError(f"{where}: more than {MAX_INPUT_BYTES / 2**20:g} MiB of SVG, the most a shape file "
+                                "may be")
     try:
         root = ET.fromstring(text)
     except ET.ParseError as exc:
