@@ -40,11 +40,14 @@ def demo_summary(demo, obs) -> dict:
 def register(app: typer.Typer) -> None:
     @app.command()
     def demo(
-        shape: Optional[str] = typer.Option(None, "--shape", help="A built-in shape (see `shapeshaper shapes`)."),
+        shape: Optional[str] = typer.Option(None, "--shape", help="A built-in shape, lasa:NAME[/K] or kanji:字 "
+                                            "(see `shapeshaper shapes`)."),
         text: Optional[str] = typer.Option(None, "--text", help="Text in a Hershey single-stroke font."),
         shape_file: Optional[Path] = typer.Option(None, "--shape-file", help="A trace (JSON) or SVG file."),
         out: Path = typer.Option(..., "--out", help="Folder for the eyes' videos and the tracks."),
-        scale: float = typer.Option(1.0, "--scale", help="Size factor on the paper (> 0)."),
+        scale: Optional[float] = typer.Option(None, "--scale", help="Size factor on the paper (> 0; default 1)."),
+        size: Optional[float] = typer.Option(None, "--size", help="Instead of --scale: the longest side of the "
+                                             "drawing on the paper, mm."),
         as_json: bool = typer.Option(False, "--json", help="Print the placement, both AVPs and the CMG as JSON."),
         home: Optional[Path] = typer.Option(None, "--home", help="Home folder (calibration cache)."),
         rrd: Optional[Path] = typer.Option(None, "--rrd", help="Also write a rerun recording (.rrd) of the "
@@ -57,11 +60,13 @@ def register(app: typer.Typer) -> None:
         from shapeshaper.lesson.demonstration import record_demonstration
         from shapeshaper.lesson.observe import observe
         from shapeshaper.media import write_video
-        from shapeshaper.shapes import check_scale, choose_shape
+        from shapeshaper.shapes import check_scale_or_size, choose_shape, scale_for_size
         from shapeshaper.world.room import DrawingRoom
 
         sh = choose_shape(shape, text, shape_file)
-        scale = check_scale(scale)
+        scale, size = check_scale_or_size(scale, size)
+        if size is not None:
+            scale_for_size(sh.trace, size)  # a shape without extent cannot be sized: refused before any work
         from shapeshaper.shapes.timing import demonstrate
 
         demonstrate(sh.trace)  # a demonstration too long to give is refused before any work
@@ -74,7 +79,7 @@ def register(app: typer.Typer) -> None:
             calib, cached = get_calibration(home, room=room)
             if not cached:
                 print("calibrated the eyes by babbling (cached for next time)", file=sys.stderr)
-            dem = record_demonstration(room, sh, scale=scale)
+            dem = record_demonstration(room, sh, scale=scale, size_mm=size)
             if dem.placement.note:
                 print(dem.placement.note, file=sys.stderr)
             obs = observe(dem, calib, robot_model=room.model)

@@ -1,4 +1,5 @@
-"""``shapeshaper shapes``: list the built-in demonstrations, or preview a shape, text or file."""
+"""``shapeshaper shapes``: list the built-in demonstrations or a data set's (``--source``), or
+preview a shape, text or file (at ``--size`` / ``--scale``: the size it will have on the paper)."""
 
 from __future__ import annotations
 
@@ -11,6 +12,31 @@ import typer
 from shapeshaper.errors import UserError
 
 __all__ = ["register", "shape_summary"]
+
+
+def _source_listing(source: str, as_json: bool) -> None:
+    """``--source lasa|kanji``: the data set's names (kanji: the count and the first-grade kanji)."""
+    from shapeshaper.shapes.datasets import KYOIKU_GRADE1, SOURCES, shapes_from_source
+
+    names = shapes_from_source(source)
+    src = source.lower()
+    if as_json:
+        out = {"source": src, "count": len(names), "shapes": names}
+        if src == "kanji":
+            out["kyoiku_grade1"] = [f"kanji:{c}" for c in KYOIKU_GRADE1]
+        typer.echo(json.dumps(out, ensure_ascii=False))
+        return
+    if src == "lasa":
+        typer.echo(f"LASA Handwriting Dataset: {len(names)} shapes, 7 human demonstrations each "
+                   "(--shape lasa:NAME for the first, lasa:NAME/K for demonstration K)")
+        for n in names:
+            typer.echo(f"  {n}")
+        return
+    assert src in SOURCES
+    typer.echo(f"KanjiVG: {len(names)} characters in the standard stroke order (--shape kanji:字, or by code "
+               "point: kanji:5b57); the 80 of the first school grade:")
+    for i in range(0, len(KYOIKU_GRADE1), 20):
+        typer.echo("  " + " ".join(KYOIKU_GRADE1[i:i + 20]))
 
 
 def shape_summary(shape) -> dict:
@@ -36,17 +62,31 @@ def shape_summary(shape) -> dict:
 def register(app: typer.Typer) -> None:
     @app.command("shapes")
     def shapes(
-        shape: Optional[str] = typer.Option(None, "--shape", help="Preview one built-in shape by name."),
+        shape: Optional[str] = typer.Option(None, "--shape", help="Preview one shape by name (built-in, "
+                                            "lasa:NAME[/K], kanji:字)."),
         text: Optional[str] = typer.Option(None, "--text", help="Preview a text in a Hershey single-stroke font."),
         shape_file: Optional[Path] = typer.Option(None, "--shape-file", help="Preview a trace (JSON) or SVG file."),
+        source: Optional[str] = typer.Option(None, "--source", help="List a data set's shapes: lasa or kanji "
+                                             "(the [datasets] extra)."),
+        scale: Optional[float] = typer.Option(None, "--scale", help="With a shape: preview it at this scale."),
+        size: Optional[float] = typer.Option(None, "--size", help="With a shape: preview it with this longest "
+                                             "side, mm."),
         as_json: bool = typer.Option(False, "--json", help="Print JSON instead of text."),
     ) -> None:
-        """List the built-in demonstrations, or preview a shape (strokes, points, size)."""
-        from shapeshaper.shapes import get_shape, list_shapes, shape_from_file, shape_from_text
+        """List the built-in demonstrations or a data set's, or preview a shape (strokes, points, size)."""
+        from shapeshaper.shapes import check_scale_or_size, get_shape, list_shapes, shape_from_file, shape_from_text
 
         given = [o for o in (shape, text, shape_file) if o is not None]
         if len(given) > 1:
             raise UserError("give at most one of --shape, --text, --shape-file")
+        scale, size = check_scale_or_size(scale, size)
+        if source is not None:
+            if given or scale is not None or size is not None:
+                raise UserError("--source lists a data set: give it alone (preview one of its shapes with --shape)")
+            _source_listing(source, as_json)
+            return
+        if not given and (scale is not None or size is not None):
+            raise UserError("--scale / --size preview a shape: give --shape, --text or --shape-file too")
         if not given:
             items = list_shapes()
             if as_json:
@@ -56,7 +96,8 @@ def register(app: typer.Typer) -> None:
             width = max(len(s.name) for s in items)
             for s in items:
                 typer.echo(f"{s.name:<{width}}  {s.description}")
-            typer.echo("(or --text STRING for Hershey text, --shape-file FILE for a trace or SVG file)")
+            typer.echo("(or --text STRING for Hershey text, --shape-file FILE for a trace or SVG file, "
+                       "--source lasa|kanji for real demonstrations)")
             return
         if shape is not None:
             sh = get_shape(shape)
@@ -65,6 +106,16 @@ def register(app: typer.Typer) -> None:
         else:
             sh = shape_from_file(shape_file)
         info = shape_summary(sh)
+        if scale is not None or size is not None:
+            from shapeshaper.shapes import place
+            from shapeshaper.lesson.demonstration import drawing_area
+
+            pl = place(sh.trace, drawing_area(), scale, size_mm=size)
+            info["on_paper"] = {"scale": pl.scale, "size_mm": [pl.scale * v for v in info["size_mm"]]}
+            if size is not None:
+                info["on_paper"]["requested_size_mm"] = size
+            if pl.note:
+                info["on_paper"]["note"] = pl.note
         if as_json:
             typer.echo(json.dumps(info))
             return
@@ -73,5 +124,9 @@ def register(app: typer.Typer) -> None:
         typer.echo(f"  {info['n_strokes']} stroke(s), points {info['points_per_stroke']}, "
                    f"{w:.1f} x {h:.1f} mm ({info['units']}, y up)"
                    + (f", recorded at {info['rate_hz']:g} Hz" if info["rate_hz"] else ""))
+        if "on_paper" in info:
+            pw, ph = info["on_paper"]["size_mm"]
+            typer.echo(f"  on the paper: {pw:.1f} x {ph:.1f} mm (scale {info['on_paper']['scale']:.4g})"
+                       + (f"; {info['on_paper']['note']}" if info["on_paper"].get("note") else ""))
         if sh.avp:
             typer.echo("  intended AVP: " + " ".join(f"{t}({x:.0f},{y:.0f})" for t, (x, y) in sh.avp))

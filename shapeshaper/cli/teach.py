@@ -46,11 +46,14 @@ def _kept_message(home_dir: Path, before: int | None) -> str:
 def register(app: typer.Typer) -> None:
     @app.command("teach")
     def teach_cmd(
-        shape: Optional[str] = typer.Option(None, "--shape", help="A built-in shape (see `shapeshaper shapes`)."),
+        shape: Optional[str] = typer.Option(None, "--shape", help="A built-in shape, lasa:NAME[/K] or kanji:字 "
+                                            "(see `shapeshaper shapes`)."),
         text: Optional[str] = typer.Option(None, "--text", help="A text to write (Hershey single-stroke font)."),
         shape_file: Optional[Path] = typer.Option(None, "--shape-file", help="A trace (JSON) or SVG file."),
         seed: int = typer.Option(0, "--seed", help="Random seed of the search (same seed, same result)."),
-        scale: float = typer.Option(1.0, "--scale", help="Size factor of the demonstration."),
+        scale: Optional[float] = typer.Option(None, "--scale", help="Size factor of the demonstration (default 1)."),
+        size: Optional[float] = typer.Option(None, "--size", help="Instead of --scale: the longest side of the "
+                                             "drawing on the paper, mm."),
         home: Optional[Path] = typer.Option(None, "--home", help="Home folder (calibration, long-term memory)."),
         as_json: bool = typer.Option(False, "--json", help="Print the lesson summary as JSON."),
         mental_only: bool = typer.Option(False, "--mental-only", help="Stop after learning in mental space."),
@@ -66,6 +69,9 @@ def register(app: typer.Typer) -> None:
         given = [o for o in (shape, text, shape_file) if o is not None]
         if len(given) != 1:
             raise UserError("give exactly one of --shape, --text, --shape-file")
+        from shapeshaper.shapes.placement import check_scale_or_size
+
+        scale, size = check_scale_or_size(scale, size)  # bad options before any work
         from shapeshaper.home import ensure_writable, resolve_home
 
         if out is not None:  # before any work: a full or read-only output folder is a clear error now
@@ -85,7 +91,7 @@ def register(app: typer.Typer) -> None:
             with cli_recording(rrd, spawn) as recording:
                 observer = None if recording is None else LessonObserver(recording)
                 summary = teach(shape, text=text, shape_file=shape_file, home=home_dir, seed=seed, scale=scale,
-                                mental_only=mental_only, progress=progress,
+                                size_mm=size, mental_only=mental_only, progress=progress,
                                 on_step=None if recording is None else recording.on_step, observer=observer)
                 if recording is not None:
                     record_lesson(recording, summary, observer=observer)

@@ -111,7 +111,8 @@ def drawing_env(shape="line", *, seed: int | None = 0, observations=("avp",), co
     """The drawing room as a :class:`dm_env.Environment`.
 
     Args:
-        shape: a built-in shape name (``shapeshaper shapes`` lists them) or a
+        shape: a built-in shape name (``shapeshaper shapes`` lists them), a dataset shape
+            (``lasa:NAME[/K]``, ``kanji:字``; the ``[datasets]`` extra) or a
             :class:`~shapeshaper.shapes.Shape`.
         seed: seed of the episodes' random state (same seed, same episodes).
         observations: optional observations, any of ``"avp"`` (the demonstration's CMG critical
@@ -120,8 +121,8 @@ def drawing_env(shape="line", *, seed: int | None = 0, observations=("avp",), co
         control: ``"joints"`` (10 joint position targets, rad, + done) or ``"tip"`` (brush-tip
             displacement, m, + done).
         room: a :class:`~shapeshaper.world.DrawingRoom` to use (default: a new one).
-        **options: any other :class:`~shapeshaper.env.task.EnvConfig` field (``time_limit_s``,
-            ``image_size``, ``control_hz``, ``home``, ...).
+        **options: any other :class:`~shapeshaper.env.task.EnvConfig` field (``scale`` or
+            ``size_mm``, ``time_limit_s``, ``image_size``, ``control_hz``, ``home``, ...).
 
     Raises:
         UserError: an unknown shape, observation, control mode or option.

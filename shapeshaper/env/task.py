@@ -51,7 +51,7 @@ from shapeshaper.goal import MotorGoal
 from shapeshaper.linalg import damped_least_squares
 from shapeshaper.metrics import distances_to_polylines, resample_polyline
 from shapeshaper.shapes.geometry import path_length, segment_lengths
-from shapeshaper.shapes.placement import check_scale
+from shapeshaper.shapes.placement import check_scale_or_size
 
 __all__ = [
     "CONTROL_MODES",
@@ -100,7 +100,10 @@ class EnvConfig:
 
     Attributes:
         shape: a built-in shape name or a :class:`~shapeshaper.shapes.Shape`.
-        scale: size factor of the demonstration on the paper.
+        scale: size factor of the demonstration on the paper (``None``: 1, or set by ``size_mm``).
+        size_mm: instead of ``scale``: the longest side of the drawing on the paper, mm (both
+            given: UserError); bounded as ``--size`` (:func:`~shapeshaper.shapes.placement.check_size`),
+            scaled down to fit the drawing area when larger.
         seed: seed of the task's random state (start perturbation).
         observations: optional observations, from :data:`OBSERVATION_OPTIONS`.
         control: ``"joints"`` or ``"tip"`` (:data:`CONTROL_MODES`).
@@ -127,7 +130,8 @@ class EnvConfig:
     """
 
     shape: object = "line"
-    scale: float = 1.0
+    scale: float | None = None
+    size_mm: float | None = None
     seed: int | None = 0
     observations: tuple[str, ...] = ("avp",)
     control: str = "joints"
@@ -162,7 +166,9 @@ class EnvConfig:
             v = getattr(self, name)
             if not (_finite_real(v) and 0 <= v <= hi):
                 raise UserError(f"{name} must be a number in [0, {hi:g}], got {v!r}")
-        check_scale(self.scale)
+        scale, size_mm = check_scale_or_size(self.scale, self.size_mm)
+        object.__setattr__(self, "scale", 1.0 if scale is None and size_mm is None else scale)
+        object.__setattr__(self, "size_mm", size_mm)
         if self.seed is not None and not (isinstance(self.seed, (int, np.integer)) and not isinstance(self.seed, bool)
                                           and 0 <= self.seed < 2**63):
             raise UserError(f"seed must be None or an integer in [0, 2**63), got {self.seed!r}")
@@ -273,7 +279,7 @@ class DrawTask(control.Task):
         self.shape = resolve_shape(cfg.shape)
         self.calibration, _ = get_calibration(cfg.home, room=room)
         room.reset()
-        demo = record_demonstration(room, self.shape, scale=cfg.scale)
+        demo = record_demonstration(room, self.shape, scale=cfg.scale, size_mm=cfg.size_mm)
         obs = observe(demo, self.calibration, robot_model=room.model)
         room.reset()
         self.ink = Ink(room.model)

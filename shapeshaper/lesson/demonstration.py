@@ -62,13 +62,16 @@ class Demonstration:
         return self.timeline.rate_hz
 
 
-def record_demonstration(room, shape, *, scale: float = 1.0, rate_hz: float = config.DEMO_FPS) -> Demonstration:
-    """The teacher draws ``shape`` (a :class:`~shapeshaper.shapes.library.Shape`) in ``room``.
+def record_demonstration(room, shape, *, scale: float | None = None, size_mm: float | None = None,
+                         rate_hz: float = config.DEMO_FPS) -> Demonstration:
+    """The teacher draws ``shape`` (a :class:`~shapeshaper.shapes.library.Shape`) in ``room``, at
+    ``scale`` (default 1) or at ``size_mm`` (the drawing's longest side, mm; not both), placed by
+    :func:`~shapeshaper.shapes.placement.place`.
 
     The robot holds its home pose (its eyes still) and both eyes render every frame.
     """
     t0 = time.perf_counter()
-    placement = place(shape.trace, drawing_area(), scale)
+    placement = place(shape.trace, drawing_area(), scale, size_mm=size_mm)
     timeline = demonstrate(shape.trace, rate_hz=rate_hz)
     p = timeline.p_world(placement)
     room.reset()

@@ -35,7 +35,8 @@ class LessonSummary:
         memory: long-term memory file, entries before and after, associations added.
         timings: seconds per stage.
         wall_s: wall time of the lesson, s.
-        seed, scale, mental_only: the lesson's settings.
+        seed, scale, mental_only: the lesson's settings (``scale``: the one asked for, or made from
+            ``--size``; the placement gives the one used after fitting the drawing area).
         motor_program: the learned motor command set (:class:`~shapeshaper.learning.MotorProgram`)
             for execution.
         drawing: the full learning result (:class:`~shapeshaper.learning.LearnedDrawing`).
@@ -140,8 +141,8 @@ def _num(v):
     return round(float(v), 4)
 
 
-def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, seed: int = 0, scale: float = 1.0,
-          mental_only: bool = False, learn_cfg=None, room=None,
+def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, seed: int = 0,
+          scale: float | None = None, size_mm: float | None = None, mental_only: bool = False, learn_cfg=None, room=None,
           progress: Callable[[str], None] | None = None, on_step: Callable | None = None,
           observer=None) -> LessonSummary:
     """Teach the robot a shape: demonstration, perception, learning in mental space.
@@ -152,7 +153,9 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
         home: the robot's home folder (calibration, long-term memory); see
             :func:`shapeshaper.home.resolve_home`.
         seed: random seed of the search (same seed, same parameters).
-        scale: size factor of the demonstration on the paper.
+        scale: size factor of the demonstration on the paper (default 1).
+        size_mm: instead of ``scale``: the longest side of the drawing on the paper, mm (both:
+            UserError).
         mental_only: stop after learning (no execution on the robot, no ink).
         learn_cfg: a :class:`~shapeshaper.learning.LearnConfig` (its search seed is replaced by
             ``seed``).
@@ -171,12 +174,14 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     from shapeshaper.lesson.demonstration import record_demonstration
     from shapeshaper.lesson.observe import observe
     from shapeshaper.motor import BodyModel
-    from shapeshaper.shapes import check_scale
+    from shapeshaper.shapes.placement import check_scale_or_size, scale_for_size
 
     say = progress or (lambda s: None)
     t_all = time.perf_counter()
     sh = resolve_shape(shape, text=text, shape_file=shape_file)
-    check_scale(scale)
+    scale, size_mm = check_scale_or_size(scale, size_mm)
+    if size_mm is not None:
+        scale_for_size(sh.trace, size_mm)  # a shape without extent cannot be sized: refused before any work
     from shapeshaper.shapes.timing import demonstrate
 
     demonstrate(sh.trace)  # a demonstration too long to give is refused before any work
@@ -191,8 +196,8 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
         from shapeshaper.world.room import DrawingRoom
 
         with DrawingRoom() as own:
-            return teach(sh, home=home_dir, seed=seed, scale=scale, mental_only=mental_only, learn_cfg=learn_cfg,
-                         room=own, progress=progress, on_step=on_step, observer=observer)
+            return teach(sh, home=home_dir, seed=seed, scale=scale, size_mm=size_mm, mental_only=mental_only,
+                         learn_cfg=learn_cfg, room=own, progress=progress, on_step=on_step, observer=observer)
     room.reset(fresh_paper=True)  # a new lesson, a new sheet: an earlier drawing's ink is gone
     t = time.perf_counter()
     calib, cached = get_calibration(home_dir, room=room)
@@ -200,7 +205,7 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     say(f"calibration: {'cached' if cached else 'learned from arm babbling'}")
     t = time.perf_counter()
     room.reset()
-    demo = record_demonstration(room, sh, scale=scale)
+    demo = record_demonstration(room, sh, scale=scale, size_mm=size_mm)
     timings["demonstration_s"] = time.perf_counter() - t
     say(f"demonstration: {demo.n_frames} frames seen by both eyes")
     if demo.placement.note:  # the requested scale did not fit the drawing area
@@ -246,7 +251,8 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     summary = LessonSummary(
         shape=sh.name, avp=cmg.types, eyes_agree=obs.eyes_agree, mental_simulations=drawing.n_sims,
         best_mental_score=drawing.score, strokes=strokes, pen_up_down=drawing.program.n_pen_up_down, memory=mem,
-        timings=timings, wall_s=time.perf_counter() - t_all, seed=int(seed), scale=float(scale),
+        timings=timings, wall_s=time.perf_counter() - t_all, seed=int(seed),
+        scale=float(demo.placement.requested_scale),
         mental_only=bool(mental_only), motor_program=drawing.program, drawing=drawing, observation=obs,
         demonstration=demo, real=real)
     return summary

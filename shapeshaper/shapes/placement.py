@@ -3,7 +3,9 @@
 A trace point (x, y) in mm lands at world (cx + s*x/1000, y_paper, cz + s*y/1000): the robot sees
 the shape as written (trace x along world x, to the robot's right; trace y along world z, up).
 ``(cx, cz)`` is chosen so that the trace's bounding box is centred on the drawing area; the scale
-``s`` is the user's (default 1), scaled down to fit the drawing area when needed (with a note).
+``s`` is the user's (default 1), or the one that makes the longest side of the bounding box the
+user's size in mm (``--size``); either is scaled down to fit the drawing area when needed (with a
+note).
 The world frame is the paper's egocentric frame: origin at the waist, x right, y forward, z up, m.
 """
 
@@ -18,7 +20,14 @@ from shapeshaper.config import BOARD_Y_M
 from shapeshaper.errors import UserError
 from shapeshaper.shapes.trace import Trace
 
-__all__ = ["DrawingArea", "Placement", "place", "check_scale"]
+__all__ = ["DrawingArea", "Placement", "place", "check_scale", "check_size", "check_scale_or_size", "scale_for_size",
+           "MIN_SIZE_MM", "MAX_SIZE_MM"]
+
+MIN_SIZE_MM = 1.0
+"""The smallest ``--size``, mm: a drawing smaller than the brush's mark is no drawing."""
+MAX_SIZE_MM = 1000.0
+"""The largest ``--size``, mm (five times the drawing area's width; a larger one is a units mistake,
+not a drawing). Sizes between the drawing area and this are scaled down to fit, with a note."""
 
 
 @dataclass(frozen=True)
@@ -48,8 +57,11 @@ class Placement:
         center_m: (cx, cz): where the trace's origin (0, 0) lands, world x and z, m.
         scale: s, the trace-to-paper scale factor (1 = drawn at the trace's own size).
         y_paper_m: world y of the paper's front surface, m.
-        requested_scale: the scale asked for (differs from ``scale`` when scaled down to fit).
+        requested_scale: the scale asked for, or made from ``size_mm`` (differs from ``scale``
+            when scaled down to fit).
         note: a one-line note (e.g. that the shape was scaled down to fit), or ``""``.
+        size_mm: the longest side of the drawing asked for (``--size``), mm; ``None`` when a
+            scale was asked for instead.
     """
 
     center_m: tuple[float, float]
@@ -57,6 +69,7 @@ class Placement:
     y_paper_m: float = BOARD_Y_M
     requested_scale: float | None = None
     note: str = ""
+    size_mm: float | None = None
 
     def to_world(self, xy_mm: np.ndarray, lift_m: np.ndarray | float | None = None) -> np.ndarray:
         """World points (N, 3), m, of trace points ``xy_mm`` (N, 2).
@@ -85,6 +98,8 @@ class Placement:
     def to_json(self) -> dict:
         out = {"center": [float(self.center_m[0]), float(self.center_m[1])], "scale": float(self.scale),
                "y_paper": float(self.y_paper_m)}
+        if self.size_mm is not None:
+            out["size_mm"] = float(self.size_mm)
         if self.note:
             out["note"] = self.note
         return out
@@ -101,23 +116,73 @@ def check_scale(scale: float) -> float:
     return s
 
 
-def place(trace: Trace, area: DrawingArea, scale: float = 1.0, *, margin_mm: float = 5.0) -> Placement:
-    """Centre ``trace``'s bounding box on ``area`` at ``scale``, scaled down to fit if needed.
+def check_size(size_mm: float) -> float:
+    """``size_mm`` as a float; a size that is not a number of mm in [:data:`MIN_SIZE_MM`,
+    :data:`MAX_SIZE_MM`] raises UserError."""
+    bad = UserError(f"--size must be a number of mm from {MIN_SIZE_MM:g} to {MAX_SIZE_MM:g}, got {size_mm!r}")
+    if isinstance(size_mm, bool):
+        raise bad
+    try:
+        v = float(size_mm)
+    except (TypeError, ValueError, OverflowError):
+        raise bad from None
+    if not (math.isfinite(v) and MIN_SIZE_MM <= v <= MAX_SIZE_MM):
+        raise bad
+    return v
+
+
+def check_scale_or_size(scale: float | None, size_mm: float | None) -> tuple[float | None, float | None]:
+    """The checked ``(scale, size_mm)``: at most one of them given (``None`` = not given).
+
+    Raises:
+        UserError: both given, or the one given is invalid (:func:`check_scale`, :func:`check_size`).
+    """
+    if scale is not None and size_mm is not None:
+        raise UserError("give at most one of --scale and --size")
+    return (None if scale is None else check_scale(scale)), (None if size_mm is None else check_size(size_mm))
+
+
+def _extent_mm(trace: Trace) -> tuple[np.ndarray, np.ndarray]:
+    if trace.units != "mm":
+        raise UserError(f"a demonstration needs a trace in mm, got units {trace.units!r}")
+    pts = trace.points
+    if len(pts) == 0:
+        raise UserError("the shape has no points")
+    return pts.min(axis=0), pts.max(axis=0)
+
+
+def scale_for_size(trace: Trace, size_mm: float) -> float:
+    """The scale that makes the longest side of ``trace``'s bounding box ``size_mm`` long.
+
+    Raises:
+        UserError: an invalid size (:func:`check_size`), a trace not in mm or without extent (a dot).
+    """
+    size = check_size(size_mm)
+    lo, hi = _extent_mm(trace)
+    longest = float(np.max(hi - lo))
+    if not longest > 0.0:
+        raise UserError("--size needs a shape with an extent (this one is a single point)")
+    return check_scale(size / longest)
+
+
+def place(trace: Trace, area: DrawingArea, scale: float | None = None, *, size_mm: float | None = None,
+          margin_mm: float = 5.0) -> Placement:
+    """Centre ``trace``'s bounding box on ``area`` at ``scale`` (default 1) or at the size
+    ``size_mm`` (its longest side, mm), scaled down to fit if needed.
 
     The shape fits when its scaled bounding box lies inside the area shrunk by ``margin_mm`` on
     every side; otherwise the scale is reduced to the largest that fits and the placement's
     ``note`` says so.
 
     Raises:
-        UserError: a non-positive scale, a trace not in mm, an empty trace.
+        UserError: both ``scale`` and ``size_mm``, a non-positive scale, a size out of bounds,
+            a trace not in mm, an empty trace.
     """
-    s_req = check_scale(scale)
-    if trace.units != "mm":
-        raise UserError(f"a demonstration needs a trace in mm, got units {trace.units!r}")
-    pts = trace.points
-    if len(pts) == 0:
-        raise UserError("the shape has no points")
-    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    scale, size_mm = check_scale_or_size(scale, size_mm)
+    lo, hi = _extent_mm(trace)
+    s_req = 1.0 if scale is None else scale
+    if size_mm is not None:
+        s_req = scale_for_size(trace, size_mm)
     w_mm, h_mm = float(hi[0] - lo[0]), float(hi[1] - lo[1])
     avail_w, avail_h = (max(0.0, a - 2.0 * margin_mm) for a in area.size_mm)
     s = s_req
@@ -125,10 +190,11 @@ def place(trace: Trace, area: DrawingArea, scale: float = 1.0, *, margin_mm: flo
     fit = min(avail_w / w_mm if w_mm > 0 else math.inf, avail_h / h_mm if h_mm > 0 else math.inf)
     if s > fit:
         s = fit
-        note = (f"scaled down from {s_req:g} to {s:.3g} to fit the {area.size_mm[0]:.0f} x "
+        asked = f"{s_req:g}" if size_mm is None else f"{s_req:.3g} (--size {size_mm:g} mm)"
+        note = (f"scaled down from {asked} to {s:.3g} to fit the {area.size_mm[0]:.0f} x "
                 f"{area.size_mm[1]:.0f} mm drawing area (shape {w_mm:.0f} x {h_mm:.0f} mm)")
     mid = 0.5 * (lo + hi)
     cx = area.center_m[0] - s * mid[0] / 1000.0
     cz = area.center_m[1] - s * mid[1] / 1000.0
     return Placement(center_m=(float(cx), float(cz)), scale=float(s), y_paper_m=float(area.y_m),
-                     requested_scale=s_req, note=note)
+                     requested_scale=s_req, note=note, size_mm=size_mm)

@@ -12,11 +12,18 @@ __all__ = ["get_shape", "list_shapes", "shape_from_text", "shape_from_file", "ch
 
 
 def get_shape(name: str) -> Shape:
-    """The built-in shape ``name``.
+    """The built-in shape ``name``, or a dataset shape ``lasa:NAME[/K]`` / ``kanji:字``
+    (:mod:`shapeshaper.shapes.datasets`, the optional extra ``[datasets]``).
 
     Raises:
-        UnknownNameError: not a built-in name (the message lists the closest ones).
+        UnknownNameError: not a built-in name (the message lists the closest ones), or an unknown
+            dataset name.
+        UserError: a dataset name without the extra installed (the message names the install command).
     """
+    from shapeshaper.shapes.datasets import dataset_shape, is_dataset_name
+
+    if is_dataset_name(name):
+        return dataset_shape(name)
     if name not in BUILTIN_NAMES:
         raise UnknownNameError("shape", name, BUILTIN_NAMES)
     return builtin(name)
@@ -59,8 +66,8 @@ def shape_from_file(path: str | os.PathLike) -> Shape:
 
 
 def choose_shape(shape: str | None = None, text: str | None = None, shape_file: str | os.PathLike | None = None) -> Shape:
-    """The shape named by exactly one of a built-in name, a text, or a file (the CLI's
-    ``--shape`` / ``--text`` / ``--shape-file``).
+    """The shape named by exactly one of a built-in or dataset name (:func:`get_shape`), a text,
+    or a file (the CLI's ``--shape`` / ``--text`` / ``--shape-file``).
 
     Raises:
         UserError: none or several given, or the one given is invalid.
