@@ -11,7 +11,8 @@ the data come in as packages, read from the installed files (no network):
   timing: the samples are uniform in time (``t`` steps of ``dt``), so the trace's ``rate_hz`` is
   ``1/dt`` and the teacher's pen moves as the human's did (:func:`~shapeshaper.shapes.timing.demonstrate`
   keeps a recorded trace's timing inside strokes). A file whose ``t`` is not uniform is resampled
-  at its mean rate, linearly in time, so every position is still reached at its recorded time.
+  linearly in time at its finest interval (at most 1 kHz), so the pen is still where the human's
+  was at every recorded time.
 - ``kanji:字`` (the character) or ``kanji:5b57`` (its code point, hex; ``U+5B57`` too): the KanjiVG
   drawing of that character (PyPI ``kanjivg``, CC BY-SA 3.0, Ulrich Apel), one file per character
   (``kanji/05b57.svg``). Its strokes are the ``<path>`` elements of the ``StrokePaths`` group in
@@ -74,6 +75,9 @@ _MAX_MAT_BYTES = 16 * 2**20
 _MAX_KANJI_BYTES = 1 * 2**20
 """A KanjiVG file is at most ~8 kB; a larger one is not a KanjiVG file."""
 _MAX_SAMPLES = 100_000
+"""The most samples a demonstration may have (as recorded, or resampled uniform in time)."""
+_MAX_RESAMPLE_HZ = 1000.0
+"""The highest rate a recording not uniform in time is resampled at, Hz."""
 _KANJI_FILE = re.compile(r"[0-9a-f]{5}\.svg")
 _HEX = re.compile(r"(?:[uU]\+|0[xX])?([0-9a-fA-F]{2,6})")
 
@@ -180,13 +184,10 @@ def _lasa_shape(spec: str) -> Shape:
         if len(folded) != 1:
             raise UnknownNameError("LASA shape", base, names)
         base = folded[0]
+    demos = _lasa_demos(lasa_folder() / f"{base}.mat")
     k = 1
     if slash:
-        if not re.fullmatch(r"[0-9]{1,3}", k_text.strip()):
-            raise UserError(f"lasa:{base}/{k_text}: the demonstration must be a number from 1 to {LASA_DEMOS}")
-        k = int(k_text)
-    path = lasa_folder() / f"{base}.mat"
-    demos = _lasa_demos(path)
+        k = int(k_text) if re.fullmatch(r"[0-9]{1,3}", k_text.strip()) else 0
     if not 1 <= k <= len(demos):
         raise UserError(f"lasa:{base}/{k_text}: the demonstration must be a number from 1 to {len(demos)}")
     pos, t = demos[k - 1]
@@ -247,14 +248,19 @@ def _unwrap(v):
 
 
 def _uniform_in_time(pos: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, float]:
-    """Positions (N, 2) at times ``t`` (N,) as N samples uniform in time and their rate, Hz
-    (the samples themselves when ``t`` is already uniform)."""
+    """Positions (N, 2) at times ``t`` (N,) as samples uniform in time and their rate, Hz: the
+    samples themselves when ``t`` is uniform (as in every LASA file), else the positions linearly
+    interpolated in time at the finest recorded interval (at most :data:`_MAX_RESAMPLE_HZ`)."""
     n = len(t)
     span = float(t[-1] - t[0])
     rate_hz = (n - 1) / span
-    grid = t[0] + np.arange(n) / rate_hz
-    if np.allclose(t, grid, rtol=0.0, atol=1e-6 * span):
+    if np.allclose(t, t[0] + np.arange(n) / rate_hz, rtol=0.0, atol=1e-6 * span):
         return pos.copy(), rate_hz
+    rate_hz = max(rate_hz, min(1.0 / float(np.min(np.diff(t))), _MAX_RESAMPLE_HZ, _MAX_SAMPLES / span))
+    m = int(math.floor(span * rate_hz + 1e-9)) + 1
+    rate_hz = (m - 1) / span  # the grid ends on the last sample
+    grid = t[0] + np.arange(m) / rate_hz
+    grid[-1] = t[-1]
     return np.column_stack([np.interp(grid, t, pos[:, 0]), np.interp(grid, t, pos[:, 1])]), rate_hz
 
 
