@@ -166,6 +166,11 @@ def dataset_shape(name: str) -> Shape:
     """
     prefix, _, rest = str(name).partition(":")
     src = prefix.lower()
+    if src in SOURCES:
+        try:  # the extra first: without it, say so (naming the shape asked for), whatever the name
+            (lasa_folder if src == "lasa" else kanji_folder)()
+        except UserError as exc:
+            raise UserError(f"--shape {name}: {exc}") from None
     if src == "lasa":
         return _lasa_shape(rest)
     if src == "kanji":
