@@ -38,7 +38,8 @@ def test_a_size_larger_than_the_paper_is_reduced_with_the_note():
     assert pl.requested_scale == pytest.approx(scale_for_size(tr, 500.0)) and pl.scale < pl.requested_scale
 
 
-@pytest.mark.parametrize("bad", [float("nan"), float("inf"), -1.0, 0.0, 0.5, MAX_SIZE_MM * 1.001, 1e300, "x", None, True])
+@pytest.mark.parametrize("bad", [float("nan"), float("inf"), -1.0, 0.0, 0.5, MAX_SIZE_MM * 1.001, 1e300, "x", None,
+                                 True])
 def test_bad_sizes_are_refused(bad):
     with pytest.raises(UserError, match="--size"):
         check_size(bad)

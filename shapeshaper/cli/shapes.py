@@ -107,8 +107,8 @@ def register(app: typer.Typer) -> None:
             sh = shape_from_file(shape_file)
         info = shape_summary(sh)
         if scale is not None or size is not None:
-            from shapeshaper.shapes import place
             from shapeshaper.lesson.demonstration import drawing_area
+            from shapeshaper.shapes import place
 
             pl = place(sh.trace, drawing_area(), scale, size_mm=size)
             info["on_paper"] = {"scale": pl.scale, "size_mm": [pl.scale * v for v in info["size_mm"]]}

@@ -45,8 +45,9 @@ from shapeshaper.shapes.svg import svg_trace
 from shapeshaper.shapes.trace import Trace
 from shapeshaper.shapes.trace_io import MAX_COORD
 
-__all__ = ["SOURCES", "INSTALL_HINT", "KANJI_BOX_MM", "KYOIKU_GRADE1", "LASA_DEMOS", "is_dataset_name", "dataset_shape",
-           "shapes_from_source", "lasa_names", "kanji_characters", "lasa_folder", "kanji_folder"]
+__all__ = ["SOURCES", "INSTALL_HINT", "KANJI_BOX_MM", "KYOIKU_GRADE1", "LASA_DEMOS", "UnknownKanjiError",
+           "is_dataset_name", "dataset_shape", "shapes_from_source", "lasa_names", "kanji_characters", "lasa_folder",
+           "kanji_folder"]
 
 SOURCES = ("lasa", "kanji")
 """The dataset prefixes of ``--shape SOURCE:NAME``."""
@@ -301,9 +302,8 @@ def _kanji_shape(spec: str) -> Shape:
     path = folder / f"{ord(ch):05x}.svg"
     if not path.is_file():
         raise UnknownKanjiError(spec, len(kanji_characters()))
-    strokes = _kanji_strokes(path)
     half = 0.5 * KANJI_BOX_MM
-    strokes = tuple(s - np.array([half, -half]) for s in strokes)
+    strokes = tuple(s - np.array([half, -half]) for s in _kanji_strokes(path))
     label = f"kanji:{ch}"
     trace = Trace(strokes, units="mm", name=label)
     desc = f"KanjiVG {ch} (U+{ord(ch):04X}), {len(strokes)} stroke(s) in the standard order (CC BY-SA 3.0, Ulrich Apel)"
