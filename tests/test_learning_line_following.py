@@ -12,7 +12,6 @@ from shapeshaper.learning.encoding import DEFAULT_BOX
 from shapeshaper.learning.line_following import LineFollowingConfig, follow_line
 from shapeshaper.learning.rehearsal import Rehearsal
 from shapeshaper.metrics import frechet_distance
-
 from test_learning_compose import FAST, body_q, goal_of  # noqa: F401  (fixture)
 
 OFF = LearnConfig(**{**FAST.__dict__, "line_following": LineFollowingConfig(sims_per_target=0)})
@@ -84,8 +83,8 @@ def test_the_error_it_minimises_is_mean_plus_a_share_of_the_largest(body_q, bump
     assert both == pytest.approx(mean + 0.5 * 2.0, abs=0.05)
 
 
-@pytest.mark.parametrize("bad", [dict(sims_per_target=-1), dict(elite=0), dict(elite=32, population=32), dict(sigma=0.0),
-                                 dict(max_loss=-0.1), dict(patience=0)])
+@pytest.mark.parametrize("bad", [dict(sims_per_target=-1), dict(elite=0), dict(elite=32, population=32),
+                                 dict(sigma=0.0), dict(max_loss=-0.1), dict(patience=0)])
 def test_bad_line_following_numbers_are_refused(bad):
     with pytest.raises(InvalidArgumentError):
         LineFollowingConfig(**bad)

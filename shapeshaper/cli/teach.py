@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
-from typing import Optional
 
 import typer
 
@@ -46,17 +45,20 @@ def _kept_message(home_dir: Path, before: int | None) -> str:
 def register(app: typer.Typer) -> None:
     @app.command("teach")
     def teach_cmd(
-        shape: Optional[str] = typer.Option(None, "--shape", help="A built-in shape (see `shapeshaper shapes`)."),
-        text: Optional[str] = typer.Option(None, "--text", help="A text to write (Hershey single-stroke font)."),
-        shape_file: Optional[Path] = typer.Option(None, "--shape-file", help="A trace (JSON) or SVG file."),
+        shape: str | None = typer.Option(None, "--shape", help="A built-in shape, lasa:NAME[/K] or kanji:字 "
+                                            "(see `shapeshaper shapes`)."),
+        text: str | None = typer.Option(None, "--text", help="A text to write (Hershey single-stroke font)."),
+        shape_file: Path | None = typer.Option(None, "--shape-file", help="A trace (JSON) or SVG file."),
         seed: int = typer.Option(0, "--seed", help="Random seed of the search (same seed, same result)."),
-        scale: float = typer.Option(1.0, "--scale", help="Size factor of the demonstration."),
-        home: Optional[Path] = typer.Option(None, "--home", help="Home folder (calibration, long-term memory)."),
+        scale: float | None = typer.Option(None, "--scale", help="Size factor of the demonstration (default 1)."),
+        size: float | None = typer.Option(None, "--size", help="Instead of --scale: the longest side of the "
+                                             "drawing on the paper, mm."),
+        home: Path | None = typer.Option(None, "--home", help="Home folder (calibration, long-term memory)."),
         as_json: bool = typer.Option(False, "--json", help="Print the lesson summary as JSON."),
         mental_only: bool = typer.Option(False, "--mental-only", help="Stop after learning in mental space."),
-        out: Optional[Path] = typer.Option(None, "--out", help="Folder for the ink PNG, ink.json, the eyes' "
+        out: Path | None = typer.Option(None, "--out", help="Folder for the ink PNG, ink.json, the eyes' "
                                            "views, the demonstration videos and summary.json."),
-        rrd: Optional[Path] = typer.Option(None, "--rrd", help="Also write a rerun recording (.rrd) of the whole "
+        rrd: Path | None = typer.Option(None, "--rrd", help="Also write a rerun recording (.rrd) of the whole "
                                            "lesson (`rerun FILE` opens it)."),
         spawn: bool = typer.Option(False, "--spawn", help="With --rrd: also open the rerun viewer (needs a display)."),
     ) -> None:
@@ -66,6 +68,9 @@ def register(app: typer.Typer) -> None:
         given = [o for o in (shape, text, shape_file) if o is not None]
         if len(given) != 1:
             raise UserError("give exactly one of --shape, --text, --shape-file")
+        from shapeshaper.shapes.placement import check_scale_or_size
+
+        scale, size = check_scale_or_size(scale, size)  # bad options before any work
         from shapeshaper.home import ensure_writable, resolve_home
 
         if out is not None:  # before any work: a full or read-only output folder is a clear error now
@@ -74,8 +79,6 @@ def register(app: typer.Typer) -> None:
         kept_before = None
 
         def lesson() -> None:
-            nonlocal out
-
             def progress(line: str) -> None:
                 print(f"teach: {line}", file=sys.stderr, flush=True)
 
@@ -85,7 +88,7 @@ def register(app: typer.Typer) -> None:
             with cli_recording(rrd, spawn) as recording:
                 observer = None if recording is None else LessonObserver(recording)
                 summary = teach(shape, text=text, shape_file=shape_file, home=home_dir, seed=seed, scale=scale,
-                                mental_only=mental_only, progress=progress,
+                                size_mm=size, mental_only=mental_only, progress=progress,
                                 on_step=None if recording is None else recording.on_step, observer=observer)
                 if recording is not None:
                     record_lesson(recording, summary, observer=observer)
@@ -104,26 +107,27 @@ def register(app: typer.Typer) -> None:
             if recording is not None:
                 outputs["rrd"] = str(recording.path)
             folder = out
-            out = summary.to_json()
+            doc = summary.to_json()
             if outputs:
-                out["outputs"] = outputs
+                doc["outputs"] = outputs
             if as_json:
-                typer.echo(json.dumps(out))
+                typer.echo(json.dumps(doc))
                 return
-            typer.echo(f"{out['shape']}: AVP {' '.join(out['avp'])}")
-            for s in out["strokes"]:
+            typer.echo(f"{doc['shape']}: AVP {' '.join(doc['avp'])}")
+            for s in doc["strokes"]:
                 rec = "memory" if any(s["recalled"]) else "scratch"
                 typer.echo(f"  stroke {s['stroke']}: {''.join(s['types']):<12} S = {s['score']:.3f}  "
                            f"{s['mental_simulations']:>5} mental simulations ({rec})")
-            typer.echo(f"best mental score {out['best_mental_score']:.3f}, {out['mental_simulations']} mental simulations, "
-                       f"{out['pen_up_down']} pen-up/down, {out['wall_s']:.1f} s; memory {out['memory']['path']} "
-                       f"({out['memory']['entries_after']} associations)")
-            if "ink_score" in out:
-                vs = "n/a" if out["visual_score"] is None else f"{out['visual_score']:.3f}"
-                typer.echo(f"drawn: ink score {out['ink_score']:.3f}, seen by the eyes {vs}; Frechet "
-                           f"{out['frechet_mm']} mm, planarity {out['planarity_mm']} mm, {out['ink_strokes']} ink "
-                           f"stroke(s), {out['robot_time_s']} s of robot time")
-                for c in out["corrections"]:
+            typer.echo(f"best mental score {doc['best_mental_score']:.3f}, "
+                       f"{doc['mental_simulations']} mental simulations, "
+                       f"{doc['pen_up_down']} pen-up/down, {doc['wall_s']:.1f} s; memory {doc['memory']['path']} "
+                       f"({doc['memory']['entries_after']} associations)")
+            if "ink_score" in doc:
+                vs = "n/a" if doc["visual_score"] is None else f"{doc['visual_score']:.3f}"
+                typer.echo(f"drawn: ink score {doc['ink_score']:.3f}, seen by the eyes {vs}; Frechet "
+                           f"{doc['frechet_mm']} mm, planarity {doc['planarity_mm']} mm, {doc['ink_strokes']} ink "
+                           f"stroke(s), {doc['robot_time_s']} s of robot time")
+                for c in doc["corrections"]:
                     typer.echo(f"  correction: {c}")
             if folder is not None:
                 typer.echo(f"wrote {folder}")

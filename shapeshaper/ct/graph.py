@@ -94,7 +94,8 @@ class CriticalPoint:
         return ((self.stroke, self.index),) + self.others
 
     def to_dict(self) -> dict:
-        d: dict = {"type": self.type, "stroke": self.stroke, "index": self.index, "pos": [float(self.pos[0]), float(self.pos[1])]}
+        d: dict = {"type": self.type, "stroke": self.stroke, "index": self.index,
+                   "pos": [float(self.pos[0]), float(self.pos[1])]}
         if self.orientation is not None:
             d["orientation"] = self.orientation
         if self.others:
@@ -102,7 +103,7 @@ class CriticalPoint:
         return d
 
     @classmethod
-    def from_dict(cls, d: dict) -> "CriticalPoint":
+    def from_dict(cls, d: dict) -> CriticalPoint:
         return cls(
             type=d["type"],
             pos=d["pos"],
@@ -169,7 +170,7 @@ class ShapeGraph:
     y_up: bool = True
     size: float = 0.0
     n_strokes: int = 0
-    edges: tuple[Edge, ...] = field(default=None)  # type: ignore[assignment]
+    edges: tuple[Edge, ...] = field(default=None)  # type: ignore[arg-type]  # None: derived in __post_init__
 
     def __post_init__(self) -> None:
         keys = _visit_keys(self.points)
@@ -196,7 +197,8 @@ class ShapeGraph:
     def points_mm(self) -> np.ndarray:
         """``(n, 2)`` positions in mm (only for a graph in mm; convert a pixel one with :meth:`scaled`)."""
         if self.units != "mm":
-            raise ShapeAnalysisError(f"this graph is in {self.units!r}, not mm: convert it with .scaled(mm_per_unit, 'mm')")
+            raise ShapeAnalysisError(f"this graph is in {self.units!r}, not mm: "
+                                     "convert it with .scaled(mm_per_unit, 'mm')")
         return self.positions
 
     def degree(self, i: int, *, pen: bool = False) -> int:
@@ -204,7 +206,7 @@ class ShapeGraph:
         crossed by two strokes); with ``pen``, pen-up edges count too."""
         return sum((e.src == i) + (e.dst == i) for e in self.edges if pen or e.kind == "stroke")
 
-    def scaled(self, factor: float, units: str, *, flip_y: bool = False) -> "ShapeGraph":
+    def scaled(self, factor: float, units: str, *, flip_y: bool = False) -> ShapeGraph:
         """The same graph with positions multiplied by ``factor`` (and the second axis negated if
         ``flip_y``, e.g. image rows to y up), labelled ``units``. Bump orientations follow the flip."""
         flip = {"Vmax": "Vmin", "Vmin": "Vmax"}
@@ -220,11 +222,12 @@ class ShapeGraph:
             pts.append(CriticalPoint(cp.type, p, cp.stroke, cp.index, o, cp.others))
         return ShapeGraph(tuple(pts), units, self.y_up != flip_y, self.size * abs(factor), self.n_strokes, self.edges)
 
-    def with_positions(self, positions: np.ndarray, units: str) -> "ShapeGraph":
+    def with_positions(self, positions: np.ndarray, units: str) -> ShapeGraph:
         """The same graph with new positions (e.g. triangulated CPs of the CMG), labelled ``units``."""
         positions = np.asarray(positions, dtype=float).reshape(len(self.points), 2)
         pts = tuple(
-            CriticalPoint(cp.type, p, cp.stroke, cp.index, cp.orientation, cp.others) for cp, p in zip(self.points, positions)
+            CriticalPoint(cp.type, p, cp.stroke, cp.index, cp.orientation, cp.others)
+            for cp, p in zip(self.points, positions)
         )
         size = float(np.hypot(*(positions.max(axis=0) - positions.min(axis=0)))) if len(positions) else 0.0
         return ShapeGraph(pts, units, self.y_up, size, self.n_strokes, self.edges)
@@ -240,17 +243,18 @@ class ShapeGraph:
         }
 
     @classmethod
-    def from_dict(cls, d: dict) -> "ShapeGraph":
+    def from_dict(cls, d: dict) -> ShapeGraph:
         pts = tuple(CriticalPoint.from_dict(c) for c in d["critical_points"])
         edges = tuple(Edge(int(a), int(b), str(k)) for a, b, k in d["edges"]) if "edges" in d else None
-        return cls(pts, d.get("units", "mm"), bool(d.get("y_up", True)), float(d.get("size", 0.0)), int(d.get("n_strokes", 0)), edges)
+        return cls(pts, d.get("units", "mm"), bool(d.get("y_up", True)), float(d.get("size", 0.0)),
+                   int(d.get("n_strokes", 0)), edges)  # type: ignore[arg-type]  # None: derived from the visits
 
     def to_json(self, indent: int | None = None) -> str:
         """The graph as JSON text (inverse: :meth:`from_json`)."""
         return json.dumps(self.to_dict(), indent=indent)
 
     @classmethod
-    def from_json(cls, text: str) -> "ShapeGraph":
+    def from_json(cls, text: str) -> ShapeGraph:
         return cls.from_dict(json.loads(text))
 
     def __str__(self) -> str:

@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import cv2
 import numpy as np
@@ -51,7 +52,11 @@ from shapeshaper.goal import MotorGoal
 from shapeshaper.linalg import damped_least_squares
 from shapeshaper.metrics import distances_to_polylines, resample_polyline
 from shapeshaper.shapes.geometry import path_length, segment_lengths
-from shapeshaper.shapes.placement import check_scale
+from shapeshaper.shapes.placement import check_scale_or_size
+
+if TYPE_CHECKING:
+    from shapeshaper.lesson.demonstration import Demonstration
+    from shapeshaper.lesson.observe import Observation
 
 __all__ = [
     "CONTROL_MODES",
@@ -100,7 +105,10 @@ class EnvConfig:
 
     Attributes:
         shape: a built-in shape name or a :class:`~shapeshaper.shapes.Shape`.
-        scale: size factor of the demonstration on the paper.
+        scale: size factor of the demonstration on the paper (``None``: 1, or set by ``size_mm``).
+        size_mm: instead of ``scale``: the longest side of the drawing on the paper, mm (both
+            given: UserError); bounded as ``--size`` (:func:`~shapeshaper.shapes.placement.check_size`),
+            scaled down to fit the drawing area when larger.
         seed: seed of the task's random state (start perturbation).
         observations: optional observations, from :data:`OBSERVATION_OPTIONS`.
         control: ``"joints"`` or ``"tip"`` (:data:`CONTROL_MODES`).
@@ -127,7 +135,8 @@ class EnvConfig:
     """
 
     shape: object = "line"
-    scale: float = 1.0
+    scale: float | None = None
+    size_mm: float | None = None
     seed: int | None = 0
     observations: tuple[str, ...] = ("avp",)
     control: str = "joints"
@@ -162,7 +171,9 @@ class EnvConfig:
             v = getattr(self, name)
             if not (_finite_real(v) and 0 <= v <= hi):
                 raise UserError(f"{name} must be a number in [0, {hi:g}], got {v!r}")
-        check_scale(self.scale)
+        scale, size_mm = check_scale_or_size(self.scale, self.size_mm)
+        object.__setattr__(self, "scale", 1.0 if scale is None and size_mm is None else scale)
+        object.__setattr__(self, "size_mm", size_mm)
         if self.seed is not None and not (isinstance(self.seed, (int, np.integer)) and not isinstance(self.seed, bool)
                                           and 0 <= self.seed < 2**63):
             raise UserError(f"seed must be None or an integer in [0, 2**63), got {self.seed!r}")
@@ -172,7 +183,8 @@ class EnvConfig:
             except (TypeError, ValueError, OverflowError):
                 raise UserError(f"image_size must be (height, width) in px, got {self.image_size!r}") from None
             if len(hw) != 2 or min(hw) < 8 or max(hw) > MAX_IMAGE_PX:
-                raise UserError(f"image_size must be (height, width) of 8 to {MAX_IMAGE_PX} px, got {self.image_size!r}")
+                raise UserError(f"image_size must be (height, width) of 8 to {MAX_IMAGE_PX} px, "
+                                f"got {self.image_size!r}")
             object.__setattr__(self, "image_size", hw)
         if not (isinstance(self.max_cps, (int, np.integer)) and 1 <= self.max_cps <= MAX_CPS):
             raise UserError(f"max_cps must be an integer in [1, {MAX_CPS}], got {self.max_cps!r}")
@@ -228,8 +240,8 @@ class InkProgress:
 
 @dataclass(frozen=True, eq=False)
 class _Lesson:
-    demo: object
-    obs: object
+    demo: Demonstration
+    obs: Observation
     reference_mm: tuple[np.ndarray, ...]
     cp_type: np.ndarray
     cp_pos: np.ndarray
@@ -273,7 +285,7 @@ class DrawTask(control.Task):
         self.shape = resolve_shape(cfg.shape)
         self.calibration, _ = get_calibration(cfg.home, room=room)
         room.reset()
-        demo = record_demonstration(room, self.shape, scale=cfg.scale)
+        demo = record_demonstration(room, self.shape, scale=cfg.scale, size_mm=cfg.size_mm)
         obs = observe(demo, self.calibration, robot_model=room.model)
         room.reset()
         self.ink = Ink(room.model)
@@ -404,10 +416,12 @@ class DrawTask(control.Task):
             out["demo_cp_type"] = specs.BoundedArray((k,), np.int32, -1, len(CP_TYPES) - 1, "demo_cp_type")
             out["demo_cp_pos"] = specs.Array((k, 3), np.float64, "demo_cp_pos")
         if "demo_frames" in obs:
+            assert self.lesson.frames_left is not None
             shp = self.lesson.frames_left.shape
             out["demo_left"] = specs.BoundedArray(shp, np.uint8, 0, 255, "demo_left")
             out["demo_right"] = specs.BoundedArray(shp, np.uint8, 0, 255, "demo_right")
         if "eyes" in obs:
+            assert self._eye_hw is not None
             h, w = self._eye_hw
             out["left_eye"] = specs.BoundedArray((h, w, 3), np.uint8, 0, 255, "left_eye")
             out["right_eye"] = specs.BoundedArray((h, w, 3), np.uint8, 0, 255, "right_eye")

@@ -25,8 +25,8 @@ The per-stroke learned joint trajectories and the reaches are concatenated into 
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 
@@ -35,8 +35,7 @@ from shapeshaper.learning.encoding import DEFAULT_BOX, ParamBox, to_shaping_para
 from shapeshaper.learning.judgement import JudgementConfig, judge_drawings
 from shapeshaper.learning.line_following import LineFollowingConfig, follow_line
 from shapeshaper.learning.memory import LongTermMemory
-from shapeshaper.learning.rehearsal import (Rehearsal, StrokeGoal, drawing_template, path_mm,
-                                            score_graphs)
+from shapeshaper.learning.rehearsal import Rehearsal, StrokeGoal, drawing_template, path_mm, score_graphs
 from shapeshaper.learning.search import SearchConfig, multires_search
 from shapeshaper.learning.vias import ViaPoints, find_via_points
 from shapeshaper.motor.pmp import BodyModel, PmpConfig, ShapingParams, imagine
@@ -137,7 +136,7 @@ class StrokeLearning:
     line_error0_mm: float = float("nan")
     line_error_mm: float = float("nan")
     vias: ViaPoints = ViaPoints.none()
-    memory_genes: np.ndarray | None = None
+    memory_genes: np.ndarray = None  # type: ignore[assignment]  # None: the genes, set in __post_init__
     judgement: float = float("nan")
 
     @property
@@ -257,6 +256,7 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
         g[:, 3] = box.dur_min
         sim = imagine(body, q_start, reh.p_start[None], to_shaping_params(g), n_samples=cfg.samples_per_target + 1,
                       pmp=reh.pmp)
+        assert sim.q is not None
         s = float(reh.score_simulation(sim, g[None])[0])
         return StrokeLearning(goal.stroke, goal.template.types, np.zeros((0, 4)), s, 1, s, (), (), sim.t,
                               sim.q[0], sim.p_tip_world[0], time.perf_counter() - t0,
@@ -334,6 +334,7 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
         if len(vias):
             final = reh.with_vias(vias)
     sim = final.simulate(genes[None], store=True)
+    assert sim.q is not None
     score = float(final.score_simulation(sim, genes[None])[0])
     judged = float("nan") if cfg.judgement is None else float(final.judge_simulation(sim, genes[None])[0])
     verdict = "" if np.isnan(judged) else f", judgement {judged:.3f}"
@@ -476,7 +477,7 @@ def learn_drawing(body: BodyModel, q_now, cmg, *, memory: LongTermMemory | None 
     pen_down = False
     p_tip = body.chain.fk(q[None])[0]
     pieces = []
-    learned = []
+    learned: list[StrokeLearning] = []
     n_reach = 0
     for k, goal in enumerate(goals):
         c = char_of[k]

@@ -135,7 +135,7 @@ class MemoryEntry:
                 "score": float(self.score), "shape": self.shape, "stamp": int(self.stamp)}
 
     @classmethod
-    def from_json(cls, d: dict) -> "MemoryEntry":
+    def from_json(cls, d: dict) -> MemoryEntry:
         kind = d["kind"]
         if kind not in ("cp", "stroke"):
             raise ValueError(f"unknown entry kind {kind!r}")
@@ -144,7 +144,8 @@ class MemoryEntry:
         genes = np.array([gene_from_dict(g) for g in d["genes"]], dtype=float).reshape(-1, 4)
         if len(types) != len(orients) or not np.all(np.isfinite(geom)) or not np.all(np.isfinite(genes)):
             raise ValueError("inconsistent entry")
-        return cls(kind, types, orients, geom, genes, float(d["score"]), str(d.get("shape", "")), int(d.get("stamp", 0)))
+        return cls(kind, types, orients, geom, genes, float(d["score"]), str(d.get("shape", "")),
+                   int(d.get("stamp", 0)))
 
 
 @dataclass(frozen=True, eq=False)
@@ -178,7 +179,7 @@ class LongTermMemory:
 
     # -- file ---------------------------------------------------------------------------------
     @classmethod
-    def open(cls, home=None) -> "LongTermMemory":
+    def open(cls, home=None) -> LongTermMemory:
         path = resolve_home(home) / MEMORY_FILE
         with cls._lock(path, exclusive=False):
             entries, n = cls._read(path)

@@ -129,7 +129,7 @@ class StrokeGoal:
                 pts.append(CriticalPoint(cp.type, cp.pos, 0, i, cp.orientation))
         return ShapeGraph(tuple(pts), units="mm", y_up=True, size=self.template.size, n_strokes=1)
 
-    def translated(self, offset_world: np.ndarray) -> "StrokeGoal":
+    def translated(self, offset_world: np.ndarray) -> StrokeGoal:
         """The same stroke moved by ``offset_world`` (m) along the paper (for word layout)."""
         off = np.asarray(offset_world, dtype=float)
         off_mm = self.plane.to_mm(self.plane.point + off)[0]
@@ -151,6 +151,7 @@ def stroke_goals(cmg: MotorGoal) -> tuple[StrokeGoal, ...]:
     for k, sw in enumerate(cmg.strokes_world):
         mm = strokes_mm[k]
         g = analyze([mm], y_up=True, units="mm")
+        pts: tuple[CriticalPoint, ...]
         if g.types and g.types[0] == "D":
             pts = (CriticalPoint("D", g.points[0].pos, 0, 0),)
         else:
@@ -287,7 +288,7 @@ class Rehearsal:
             self.p_targets = self.vias.motor_targets(self.p_targets, press)
         self.n_sims = 0
 
-    def with_vias(self, vias) -> "Rehearsal":
+    def with_vias(self, vias) -> Rehearsal:
         """The same rehearsal (body, start, goal, context, observer) with via points added."""
         return Rehearsal(self.body, self.q_start, self.goal, pmp=self.pmp, samples_per_target=self.samples_per_target,
                          context=self.context, observer=self.observer, path_tiebreak_per_mm=self.path_tiebreak_per_mm,
@@ -405,6 +406,7 @@ class Rehearsal:
                 prior = self.context[1]
                 own = len(prior)
                 later = self.context[2] if len(self.context) > 2 else ()
+                assert self._context_template is not None
                 tmpl = self._context_template
         else:
             i0, i2 = window

@@ -21,8 +21,9 @@ Scores:
   distance from the paper while drawing).
 
 Correction (beyond the paper): when the drawing its eyes see falls short of ``S_TG`` by both Eq. 7
-and the robot's judgement while the mental one did not, the robot compares what it sees with what it imagined and re-plans once or
-twice (not a second time when the first did not raise what it sees): where its imagined pen-down
+and the robot's judgement while the mental one did not, the robot compares what it sees with what
+it imagined and re-plans once or twice (not a second time when the first did not raise what it
+sees): where its imagined pen-down
 path left no ink it presses deeper (a press-depth correction applied through its internal model's
 Jacobian), and where the ink strayed from the imagined path it draws slower. What it did is
 reported.
@@ -32,6 +33,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -40,8 +42,12 @@ from shapeshaper.ct import analyze, score
 from shapeshaper.goal import MotorGoal, PaperPlane, dot_if_tiny
 from shapeshaper.lesson.seen_vs_plan import GAP_TOL_MM, diagnose, order_like_plan, planned_strokes_mm
 
-__all__ = ["DrawingResult", "draw", "draw_once", "ink_amp", "ink_judgement", "ink_score", "ink_trace_mm", "INK_DETAIL_MM",
-           "COVERAGE_TOL_MM"]
+if TYPE_CHECKING:
+    from shapeshaper.world.execute import Execution
+    from shapeshaper.world.ink import Ink
+
+__all__ = ["DrawingResult", "draw", "draw_once", "ink_amp", "ink_judgement", "ink_score", "ink_trace_mm",
+           "INK_DETAIL_MM", "COVERAGE_TOL_MM"]
 
 PRESS_STEP_M = 0.0015
 """Extra press depth per correction, m."""
@@ -77,7 +83,7 @@ class DrawingResult:
         left, right: the eyes' images of the inked paper (None if not looked).
     """
 
-    ink: object
+    ink: Ink
     ink_strokes_world: tuple[np.ndarray, ...]
     ink_score: float
     visual_score: float | None
@@ -85,7 +91,7 @@ class DrawingResult:
     amp_seen_types: tuple[str, ...]
     seen_strokes_world: tuple[np.ndarray, ...]
     metrics: dict
-    execution: object
+    execution: Execution
     corrections: tuple[str, ...] = ()
     attempts: int = 1
     seconds: float = 0.0
@@ -213,8 +219,8 @@ def _look(room, ink, calib, cmg):
 def draw_once(room, program, *, speed_factor: float = 1.0, press_extra_m: float = 0.0, on_step=None):
     """Execute a motor program once on a fresh sheet; returns (execution, ink)."""
     from shapeshaper.world.execute import execute
-    from shapeshaper.world.tip_timing import sample_times
     from shapeshaper.world.ink import Ink
+    from shapeshaper.world.tip_timing import sample_times
 
     q = program.q
     if press_extra_m > 0.0:
@@ -273,6 +279,9 @@ def draw(room, program, cmg: MotorGoal, placement, shape_trace, calib, *, mental
     best_eval = -np.inf
     correct = correct and look  # the robot judges its drawing by what its eyes see, nothing else
     previous_seen = -np.inf
+    seen_world: tuple[np.ndarray, ...]
+    seen_types: tuple[str, ...]
+    seen_score: Any  # a float when looking, the only case it is compared
     for attempt in range(1 + (MAX_CORRECTIONS if correct else 0)):
         ex, ink = draw_once(room, program, speed_factor=speed, press_extra_m=press, on_step=on_step)
         ink_world = tuple(s for s in ink.strokes_world if len(s) >= 2)
@@ -309,6 +318,7 @@ def draw(room, program, cmg: MotorGoal, placement, shape_trace, calib, *, mental
             corrections.append(f"drew at {speed:.2f}x speed: the ink strayed from the imagined path")
         if log:
             log(corrections[-1])
+    assert best is not None
     return DrawingResult(best.ink, best.ink_strokes_world, best.ink_score, best.visual_score, best.amp_ink_types,
                          best.amp_seen_types, best.seen_strokes_world, best.metrics, best.execution,
                          tuple(corrections), len(corrections) + 1, time.perf_counter() - t0, best.left, best.right,

@@ -35,7 +35,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shapeshaper import config
 from shapeshaper.ct import ShapeGraph, analyze
 from shapeshaper.errors import UserError
 from shapeshaper.goal import DOT_MM, MotorGoal, MotorGoalPoint, PaperPlane, dot_if_tiny
@@ -155,7 +154,8 @@ def observe(demo: Demonstration, calib: StereoCalibration, *, down_tol_m: float 
                             f"paper (it lifts along that eye's line of sight), so it does not guess; clear the {eye} "
                             "eye's view and show the shape again")
     if seen.sum() < 2:
-        raise UserError("the teacher's pen was not seen by both eyes at the same time: cannot observe the demonstration")
+        raise UserError("the teacher's pen was not seen by both eyes at the same time: "
+                        "cannot observe the demonstration")
     frames_all = np.arange(n)
     marker = np.zeros((n, 3))
     marker[seen] = reconstruct(calib.left, calib.right, tl.uv[seen], tr.uv[seen])

@@ -94,7 +94,7 @@ class BodyModel:
     admittance: np.ndarray
 
     @classmethod
-    def from_model(cls, model, site: str = "brush_tip") -> "BodyModel":
+    def from_model(cls, model, site: str = "brush_tip") -> BodyModel:
         """Torso + left arm + brush read from ``model``, with the paper's ``A_T`` and ``A_J``."""
         chain = chain_from_model(model, site=site, joints=config.DRIVEN_JOINTS)
         adm = np.array(
@@ -122,7 +122,7 @@ class ShapingParams:
     t_len: np.ndarray
 
     @classmethod
-    def of(cls, stiffness, t_start, t_len) -> "ShapingParams":
+    def of(cls, stiffness, t_start, t_len) -> ShapingParams:
         """Build from one candidate ((n_cp, 3), (n_cp,), (n_cp,)) or a batch (leading B)."""
         k = np.asarray(stiffness, dtype=float)
         t0 = np.asarray(t_start, dtype=float)
@@ -149,7 +149,7 @@ class ShapingParams:
     def n_cp(self) -> int:
         return self.stiffness.shape[1]
 
-    def candidate(self, i: int) -> "ShapingParams":
+    def candidate(self, i: int) -> ShapingParams:
         """The batch of one: candidate ``i``."""
         return ShapingParams(self.stiffness[i : i + 1], self.t_start[i : i + 1], self.t_len[i : i + 1])
 
@@ -246,7 +246,8 @@ def imagine(
     if p_cp.shape == (n_cp, 3):
         p_cp = np.broadcast_to(p_cp, (nb, n_cp, 3))
     if p_cp.shape != (nb, n_cp, 3) or not np.all(np.isfinite(p_cp)):
-        raise InvalidArgumentError(f"critical points must be finite, ({n_cp}, 3) or ({nb}, {n_cp}, 3); got {p_cp.shape}")
+        raise InvalidArgumentError(f"critical points must be finite, ({n_cp}, 3) or ({nb}, {n_cp}, 3); "
+                                   f"got {p_cp.shape}")
     p_cp = np.array(p_cp, dtype=float)
     if pmp.plane_constraint:
         p_cp[..., 1] = pmp.plane_y_m
@@ -274,7 +275,8 @@ def imagine(
         np.ascontiguousarray(params.t_start), np.ascontiguousarray(params.t_len), t,
         np.ascontiguousarray(body.admittance, dtype=float), chain.q_lower, chain.q_upper,
         np.asarray(pmp.ke_n_per_m, dtype=float), float(pmp.rel_gain_max), float(pmp.rel_gain_min),
-        float(pmp.gate_max), float(pmp.limit_margin), float(pmp.limit_weight_min), float(pmp.limit_repulsion), float(pmp.max_joint_step_rad),
+        float(pmp.gate_max), float(pmp.limit_margin), float(pmp.limit_weight_min), float(pmp.limit_repulsion),
+        float(pmp.max_joint_step_rad),
         bool(store_joints), bool(store_gains), tip, virt, q_out, g_out, q_fin,
     )  # fmt: skip
     return MentalSimulation(
