@@ -523,8 +523,11 @@ def learn_drawing(body: BodyModel, q_now, cmg, *, memory: LongTermMemory | None 
         min_gap = float(min(words.gaps_mm(pred_mm, groups)))
     added = 0
     if memory is not None:  # keep what works
-        new = [a for goal_k, sl in zip(goals, learned) if len(sl.genes) and sl.score >= cfg.search.s_tg
-               for a in memory.associations(goal_k.template, sl.memory_genes, sl.score, shape_name)]
+        # a stroke is kept when learned: by Eq. 7, or by the judgement when learning judges
+        new = [a for goal_k, sl in zip(goals, learned) if len(sl.genes) and sl.learned
+               for a in memory.associations(goal_k.template, sl.memory_genes,
+                                            sl.score if np.isnan(sl.judgement) else max(sl.score, sl.judgement),
+                                            shape_name)]
         if new:
             added = memory.merge(new)
     judged = float("nan")

@@ -376,13 +376,16 @@ class Rehearsal:
             self.observer(sim, scores, p_cp_world=np.vstack([self.p_start[None], self.p_targets[:m]]), label=label)
 
     def score_and_path_error(self, genes: np.ndarray, *, max_weight: float) -> tuple[np.ndarray, np.ndarray]:
-        """Whole-stroke genes (B, n_targets, 4) -> (Eq. 7 scores (B,), path errors (B,) mm) of their
-        mental simulations (:meth:`path_error_mm`; no tie-break in the score). Counts ``B`` sims."""
+        """Whole-stroke genes (B, n_targets, 4) -> (scores (B,), path errors (B,) mm) of their mental
+        simulations (:meth:`path_error_mm`). The score is Eq. 7 (no tie-break), or the better of it
+        and the judgement when this rehearsal judges. Counts ``B`` sims."""
         genes = np.asarray(genes, dtype=float)
         if genes.ndim == 2:
             genes = genes[None]
         sim = self.simulate(genes)
         scores = self.score_simulation(sim, genes, tiebreak=False)
+        if self.judgement is not None:
+            scores = np.maximum(scores, self.judge_simulation(sim, genes))
         self._tell(sim, scores, genes.shape[1], f"stroke {self.goal.stroke} (following the line)")
         i2 = len(self.goal.template.points) - 1
         err = np.array([self.path_error_mm(sim.p_tip_world[b], 0, i2, max_weight=max_weight)
