@@ -113,11 +113,16 @@ def test_a_seen_stroke_is_not_cut_where_it_crosses_or_runs_along_another():
 INK_RECORD = LINE + [0.0, 0.0, 0.0005]  # the contact record, 0.5 mm off the line the eyes see
 
 
-def _fake_drawings(monkeypatch, seen_scores):
+def _fake_drawings(monkeypatch, seen_scores, seen_judgements=None):
     """draw() with the room replaced: each drawing is seen (on the plan) at the next of
-    ``seen_scores``; the ink record always scores 0.95."""
+    ``seen_scores`` (Eq. 7) and judged at the next of ``seen_judgements`` (default: -1, so that
+    Eq. 7 decides); the ink record always scores 0.95."""
     scores = iter(seen_scores)
+    judged = iter(seen_judgements or [-1.0] * len(seen_scores))
     calls = []
+
+    def judgement(meant_mm, strokes, plane):
+        return -1.0 if np.allclose(strokes[0], INK_RECORD) else next(judged)
 
     def draw_once(room, program, *, speed_factor=1.0, press_extra_m=0.0, on_step=None):
         calls.append((speed_factor, press_extra_m))
@@ -132,6 +137,8 @@ def _fake_drawings(monkeypatch, seen_scores):
                                                                            None, None))
     monkeypatch.setattr(draw_mod, "_evaluate", lambda *a, **k: {})
     monkeypatch.setattr(draw_mod, "_score", score)
+    monkeypatch.setattr(draw_mod, "ink_judgement", judgement)
+    monkeypatch.setattr(draw_mod, "_meant_mm", lambda cmg, offsets_mm=(): [])
     return calls
 
 
@@ -152,3 +159,15 @@ def test_corrections_go_on_while_they_help_and_stop_at_s_tg(monkeypatch):
     calls = _fake_drawings(monkeypatch, [0.60, config.S_TG + 0.01, 0.99])
     r = draw_mod.draw(None, program, None, None, None, None, mental_score=0.99)
     assert len(calls) == 2 and r.visual_score == config.S_TG + 0.01
+
+
+def test_corrections_stop_when_the_judgement_of_the_seen_drawing_reaches_s_tg(monkeypatch):
+    """The robot's self-evaluation is the better of Eq. 7 and its judgement of what its eyes see:
+    a drawing judged right is not redrawn although Eq. 7 calls it short (a CP at a type boundary)."""
+    program = _program(LINE)
+    calls = _fake_drawings(monkeypatch, [0.60, 0.60, 0.60], [config.S_TG + 0.05, 0.99, 0.99])
+    r = draw_mod.draw(None, program, None, None, None, None, mental_score=0.99)
+    assert len(calls) == 1 and r.attempts == 1 and r.visual_judgement == config.S_TG + 0.05
+    calls = _fake_drawings(monkeypatch, [0.60, 0.70, 0.80], [0.5, 0.5, 0.5])  # both short: corrected
+    r = draw_mod.draw(None, program, None, None, None, None, mental_score=0.99)
+    assert len(calls) == 3

@@ -359,12 +359,19 @@ def _follow(reh: Rehearsal, goal: StrokeGoal, genes: np.ndarray, cfg: LearnConfi
     seed = cfg.search.seed * 1000 + 17 * goal.stroke + 7
     found = find_via_points(goal, fcfg.vias)
     spent = 0
+    if reh.judgement is not None:
+        # where the search reached S_TG by Eq. 7, the line is followed keeping Eq. 7 (the paper's
+        # score); where it did not, keeping the robot's judgement, which the line itself raises
+        eq7 = float(reh.judging(None).score_and_path_error(genes[None], max_weight=fcfg.max_weight)[0][0])
+        spent += 1
+        if eq7 >= s_tg:
+            reh = reh.judging(None)
     if len(found):
         s_ref, e_ref = (float(v[0]) for v in reh.score_and_path_error(genes[None],
                                                                       max_weight=fcfg.max_weight))
         via = follow_line(reh.with_vias(found), found.split_genes(genes, cfg.box), cfg.box, s_tg=s_tg, cfg=fcfg,
                               seed=seed, keep_score=s_ref)
-        spent = 1 + via.n_sims
+        spent += 1 + via.n_sims
         if via.kept and via.error_mm < e_ref - fcfg.min_gain_mm:
             progress(f"stroke {goal.stroke}: following the teacher's line through {len(found)} via point(s): "
                      f"path error {e_ref:.2f} -> {via.error_mm:.2f} mm ({spent} mental simulations)")
@@ -523,8 +530,8 @@ def learn_drawing(body: BodyModel, q_now, cmg, *, memory: LongTermMemory | None 
         min_gap = float(min(words.gaps_mm(pred_mm, groups)))
     added = 0
     if memory is not None:  # keep what works
-        # a stroke is kept when learned: by Eq. 7, or by the judgement when learning judges
-        new = [a for goal_k, sl in zip(goals, learned) if len(sl.genes) and sl.learned
+        # a stroke is kept when Eq. 7 reached S_TG, or when the judgement did
+        new = [a for goal_k, sl in zip(goals, learned) if len(sl.genes) and (sl.score >= cfg.search.s_tg or sl.learned)
                for a in memory.associations(goal_k.template, sl.memory_genes,
                                             sl.score if np.isnan(sl.judgement) else max(sl.score, sl.judgement),
                                             shape_name)]

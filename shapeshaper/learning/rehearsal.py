@@ -320,9 +320,22 @@ class Rehearsal:
         sim = self.simulate(genes)
         scores = self.score_simulation(sim, genes, window)
         if self.judgement is not None:
-            scores = np.maximum(scores, self.judge_simulation(sim, genes, window))
+            scores = self._with_judgement(scores, self.judge_simulation(sim, genes, window))
         self._tell(sim, scores, m, f"stroke {self.goal.stroke}")
         return scores
+
+    @staticmethod
+    def _with_judgement(eq7: np.ndarray, judged: np.ndarray) -> np.ndarray:
+        """The self-evaluation of a judging rehearsal: Eq. 7 where it reaches ``S_TG``; elsewhere
+        the judgement, capped at ``S_TG``, where it is the higher - a candidate whose line the
+        robot judges right ends the search, and Eq. 7 still ranks the candidates that reach it."""
+        return np.where(eq7 >= config.S_TG, eq7, np.maximum(eq7, np.minimum(judged, config.S_TG)))
+
+    def judging(self, judgement: JudgementConfig | None) -> Rehearsal:
+        """The same rehearsal with the judgement switched on (a config) or off (None)."""
+        return Rehearsal(self.body, self.q_start, self.goal, pmp=self.pmp, samples_per_target=self.samples_per_target,
+                         context=self.context, observer=self.observer, path_tiebreak_per_mm=self.path_tiebreak_per_mm,
+                         vias=self.vias, judgement=judgement)
 
     def _demo_part(self, i0: int, i2: int) -> tuple[ShapeGraph, np.ndarray] | None:
         """The perceived stroke between CPs ``i0`` and ``i2`` (paper mm) and its own AVP (cached);
@@ -377,15 +390,15 @@ class Rehearsal:
 
     def score_and_path_error(self, genes: np.ndarray, *, max_weight: float) -> tuple[np.ndarray, np.ndarray]:
         """Whole-stroke genes (B, n_targets, 4) -> (scores (B,), path errors (B,) mm) of their mental
-        simulations (:meth:`path_error_mm`). The score is Eq. 7 (no tie-break), or the better of it
-        and the judgement when this rehearsal judges. Counts ``B`` sims."""
+        simulations (:meth:`path_error_mm`). The score is Eq. 7 (no tie-break), with the judgement
+        as in :meth:`evaluate` when this rehearsal judges. Counts ``B`` sims."""
         genes = np.asarray(genes, dtype=float)
         if genes.ndim == 2:
             genes = genes[None]
         sim = self.simulate(genes)
         scores = self.score_simulation(sim, genes, tiebreak=False)
         if self.judgement is not None:
-            scores = np.maximum(scores, self.judge_simulation(sim, genes))
+            scores = self._with_judgement(scores, self.judge_simulation(sim, genes))
         self._tell(sim, scores, genes.shape[1], f"stroke {self.goal.stroke} (following the line)")
         i2 = len(self.goal.template.points) - 1
         err = np.array([self.path_error_mm(sim.p_tip_world[b], 0, i2, max_weight=max_weight)

@@ -46,9 +46,10 @@ class SearchConfig:
         patience: levels without progress before the search looks wider again (a new coarse
             map, or a four times wider map around a starting guess).
         max_sims: budget of mental simulations (the search returns its best when spent).
-        stall_sims: beyond the paper: the search also ends when its best score has not risen by
-            ``stall_gain`` over this many mental simulations (a search that has stalled below
-            ``s_tg`` hands its best to line following rather than spend the rest of the budget).
+        stall_sims: beyond the paper: once a point is shortlisted (``>= s_min``), the search also
+            ends when its best score has not risen by ``stall_gain`` over this many mental
+            simulations (a search stalled below ``s_tg`` hands its best to line following rather
+            than spend the rest of the budget).
         stall_gain: see ``stall_sims``.
         seed: random seed (same seed, same maps, same result).
     """
@@ -167,7 +168,7 @@ def multires_search(
         levels.append(SearchLevel(kind, len(x), float(width), best))
         if best >= best_seen + cfg.stall_gain:
             best_seen, sims_at_best = best, n_sims
-        stalled = n_sims - sims_at_best >= cfg.stall_sims
+        stalled = best >= cfg.s_min and n_sims - sims_at_best >= cfg.stall_sims
         return best >= cfg.s_tg or n_sims >= cfg.max_sims or stalled
 
     def around(c: np.ndarray, w: np.ndarray, n: int) -> np.ndarray:

@@ -146,6 +146,12 @@ def ink_judgement(template_strokes_mm, strokes_world, plane: PaperPlane) -> floa
     return float(judge_drawings(template_strokes_mm, strokes).value)
 
 
+def _meant_mm(cmg: MotorGoal, offsets_mm=()) -> list[np.ndarray]:
+    """The drawing the robot meant, paper mm: the perceived strokes, shifted by the word layout."""
+    return [cmg.plane.to_mm(sw) + np.array([offsets_mm[k] if k < len(offsets_mm) else 0.0, 0.0])
+            for k, sw in enumerate(cmg.strokes_world)]
+
+
 def ink_trace_mm(strokes_world, placement) -> list[np.ndarray]:
     """Ink strokes (world m) mapped back through the placement, so that they overlay the shape as
     given: world (X, y, Z) -> ((X - cx)·1000/s, (Z - cz)·1000/s)."""
@@ -271,8 +277,7 @@ def draw(room, program, cmg: MotorGoal, placement, shape_trace, calib, *, mental
             drawing the robot meant is the perceived one, laid out).
     """
     t0 = time.perf_counter()
-    meant_mm = [cmg.plane.to_mm(sw) + np.array([offsets_mm[k] if k < len(offsets_mm) else 0.0, 0.0])
-                for k, sw in enumerate(cmg.strokes_world)]
+    meant_mm = _meant_mm(cmg, offsets_mm)
     speed, press = 1.0, 0.0
     corrections: list[str] = []
     best = None
@@ -286,13 +291,13 @@ def draw(room, program, cmg: MotorGoal, placement, shape_trace, calib, *, mental
         ex, ink = draw_once(room, program, speed_factor=speed, press_extra_m=press, on_step=on_step)
         ink_world = tuple(s for s in ink.strokes_world if len(s) >= 2)
         ink_score, ink_types = _score(cmg, ink_world)
-        ink_judged = ink_judgement(meant_mm, ink_world, cmg.plane)
+        ink_judged = ink_judgement(meant_mm, ink_world, None if cmg is None else cmg.plane)
         seen_world, seen_score, seen_types, left, right, seen_judged = (), None, (), None, None, None
         if look:
             seen, left, right = _look(room, ink, calib, cmg)
             seen_world = order_like_plan([s for s in seen.strokes_world if len(s) >= 2], program)
             seen_score, seen_types = _score(cmg, seen_world)
-            seen_judged = ink_judgement(meant_mm, seen_world, cmg.plane)
+            seen_judged = ink_judgement(meant_mm, seen_world, None if cmg is None else cmg.plane)
         metrics = _evaluate(ex, ink_world, placement, shape_trace, program)
         result = DrawingResult(ink, ink_world, ink_score, seen_score, ink_types, seen_types, seen_world, metrics,
                                ex, tuple(corrections), attempt + 1, time.perf_counter() - t0, left, right,
