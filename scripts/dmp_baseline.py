@@ -37,7 +37,8 @@ Pipeline, per stroke (paper plane: world y = the placement's ``y_paper_m``; pape
    are uniform in its time, so the human's speed profile is kept, scaled to the robot's pace.
 
 Usage: ``python scripts/dmp_baseline.py [--shapes Sshape,GShape|all] [--size 90] [--weights 50] [--json FILE]``
-(names without a ``SOURCE:`` prefix are LASA shapes; ``all`` is the 30 LASA shapes, demonstration 1).
+(a built-in name or ``SOURCE:NAME`` as ``--shape`` takes them, any other name a LASA shape: ``Sshape`` is
+``lasa:Sshape``; ``all`` is the 30 LASA shapes, demonstration 1).
 Prints a Markdown table: the DMP's own reproduction error and the ink's two-way distance from the
 demonstration (mean and worst, paper mm), and the wall time per shape.
 """
@@ -59,10 +60,12 @@ __all__ = ["AXIS_TOLERANCE_DEG", "DEFAULT_WEIGHTS_PER_DIM", "TEACHER_RATE_HZ", "
 
 DEFAULT_WEIGHTS_PER_DIM = 50
 """Basis functions of the DMP's forcing term per dimension. On the 30 LASA shapes at 90 mm
-(demonstration 1) the open-loop reproduction's two-way distance from the demonstration has a median
-mean / worst of 0.41 / 1.40 mm with 10 (the library's default), 0.03 / 0.14 mm with 30, 0.012 /
-0.061 mm with 50 and 0.008 / 0.042 mm with 100 (2026-12-18, 2-core EPYC VM): at 50 the fit is no
-longer what limits the ink."""
+(demonstration 1) the open-loop reproduction's :func:`two_way_mm` from the demonstration has a
+median mean / worst of 0.41 / 1.44 mm with 10 (the library's default), 0.029 / 0.14 mm with 30,
+0.012 / 0.066 mm with 50 and 0.008 / 0.045 mm with 100 (2026-12-18, 2-core EPYC VM): at 50 the fit
+is no longer what limits the ink. More weights do not help the few recordings that start or end
+in motion (``CShape``, ``JShape_2``, ``Snake``: 2.7-4 mm at worst whatever the count): the
+library's open loop starts and ends at rest."""
 
 AXIS_TOLERANCE_DEG = 30.0
 """The brush axis may lie anywhere within this angle of the paper normal at no IK cost, deg (the
@@ -305,10 +308,11 @@ def _row(r: dict) -> str:
 
 def _names(arg: str | None) -> list[str]:
     from shapeshaper.shapes.datasets import shapes_from_source
+    from shapeshaper.shapes.library import BUILTIN_NAMES
 
     if arg is None or arg == "all":
         return shapes_from_source("lasa")
-    return [n if ":" in n else f"lasa:{n}" for n in (s.strip() for s in arg.split(",")) if n]
+    return [n if ":" in n or n in BUILTIN_NAMES else f"lasa:{n}" for n in (s.strip() for s in arg.split(",")) if n]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -320,10 +324,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json", default=None, help="write the figures to this JSON file")
     args = ap.parse_args(argv)
     from shapeshaper.errors import UserError
-    from shapeshaper.world.room import DrawingRoom
-
     from shapeshaper.shapes import get_shape
     from shapeshaper.shapes.placement import check_size
+    from shapeshaper.world.room import DrawingRoom
 
     try:  # every name and the size checked before any drawing
         names = _names(args.shapes)
