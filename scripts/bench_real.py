@@ -29,22 +29,10 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+from dmp_baseline import two_way_mm  # noqa: E402  (the one two-way distance of this benchmark)
+
 TARGETS = {"lasa": (1.5, 4.0), "kanji": (1.0, 3.0)}
 """Issue 16's targets: (mean, worst) ink <-> demonstration, mm."""
-
-
-def two_way_mm(demo_mm, ink_mm, step: float = 0.5) -> tuple[float, float]:
-    """(mean, worst) distance between two drawings (strokes, mm): the mean of the two one-sided mean
-    distances and the largest distance either way, both resampled every ``step`` mm."""
-    from shapeshaper.metrics import distances_to_polylines, resample_polyline
-
-    demo = [resample_polyline(np.asarray(s, float), step) for s in demo_mm if len(s) >= 2]
-    ink = [resample_polyline(np.asarray(s, float), step) for s in ink_mm if len(s) >= 2]
-    if not demo or not ink:
-        return float("inf"), float("inf")
-    d_ink = distances_to_polylines(np.concatenate(ink), demo)
-    d_demo = distances_to_polylines(np.concatenate(demo), ink)
-    return 0.5 * (float(d_ink.mean()) + float(d_demo.mean())), max(float(d_ink.max()), float(d_demo.max()))
 
 
 def order_and_direction(demo_mm, ink_mm) -> tuple[bool, bool]:
@@ -66,15 +54,28 @@ def order_and_direction(demo_mm, ink_mm) -> tuple[bool, bool]:
     return order, direction
 
 
+def ink_paper_mm(ink_trace_mm, scale: float) -> list[np.ndarray]:
+    """Ink strokes in the shape's own mm -> their centre lines on the paper (mm), as the lessons
+    read their ink (:data:`shapeshaper.lesson.draw.INK_DETAIL_MM`)."""
+    from shapeshaper.lesson.draw import INK_DETAIL_MM
+    from shapeshaper.metrics import centreline
+
+    return [centreline(np.asarray(s, float) * scale, INK_DETAIL_MM) for s in ink_trace_mm if len(s) >= 2]
+
+
+def ink_vs_demo_mm(shape, scale: float, ink_trace) -> tuple[float, float]:
+    """The DMP baseline's ink against the demonstration, measured as the lessons' ink is."""
+    demo_mm = [np.asarray(s, float) * scale for s in shape.trace.strokes]
+    return two_way_mm(demo_mm, ink_paper_mm(ink_trace, scale))
+
+
 def lesson_row(name: str, shape, summary) -> dict:
     """The figures of one lesson (``shape``: what the teacher drew, in its own mm)."""
-    from shapeshaper.lesson.draw import INK_DETAIL_MM, ink_trace_mm
-    from shapeshaper.metrics import centreline
+    from shapeshaper.lesson.draw import ink_trace_mm
 
     pl = summary.demonstration.placement
     demo_mm = [np.asarray(s, float) * pl.scale for s in shape.trace.strokes]
-    ink_mm = [centreline(np.asarray(s, float) * pl.scale, INK_DETAIL_MM)
-              for s in ink_trace_mm(summary.real.ink_strokes_world, pl) if len(s) >= 2]
+    ink_mm = ink_paper_mm(ink_trace_mm(summary.real.ink_strokes_world, pl), pl.scale)
     mean, worst = two_way_mm(demo_mm, ink_mm)
     order, direction = order_and_direction(demo_mm, ink_mm)
     j = summary.to_json()
@@ -121,14 +122,16 @@ def summarise(kind: str, rows: list[dict]) -> str:
     line = (f"{kind}: {len(rows)} lessons; ink within {mean_t} mm mean and {worst_t} mm worst: {len(within)}; "
             f"of those judged >= S_TG (mental and ink): {len(judged)}; strokes, order and direction right: "
             f"{structure}; budget hits: {sum(r['budget_hits'] for r in rows)} strokes in "
-            f"{sum(r['budget_hits'] > 0 for r in rows)} lessons; mean mm median {statistics.median(r['mean_mm'] for r in rows):.2f}"
-            f" worst {max(r['mean_mm'] for r in rows):.2f}; worst mm median "
+            f"{sum(r['budget_hits'] > 0 for r in rows)} lessons; mean mm median "
+            f"{statistics.median(r['mean_mm'] for r in rows):.2f} worst {max(r['mean_mm'] for r in rows):.2f}; "
+            f"worst mm median "
             f"{statistics.median(r['worst_mm'] for r in rows):.2f} max {max(r['worst_mm'] for r in rows):.2f}; "
             f"wall s median {statistics.median(walls):.1f} max {max(walls):.1f}")
     dmps = [r["dmp"] for r in rows if r.get("dmp")]
     if dmps:
         line += (f"; DMP baseline: mean mm median {statistics.median(d['mean_mm'] for d in dmps):.2f}, worst mm "
-                 f"median {statistics.median(d['worst_mm'] for d in dmps):.2f} max {max(d['worst_mm'] for d in dmps):.2f}")
+                 f"median {statistics.median(d['worst_mm'] for d in dmps):.2f} "
+                 f"max {max(d['worst_mm'] for d in dmps):.2f}")
     return line
 
 
@@ -151,6 +154,7 @@ def main() -> None:
     dmp_drawing = None
     if not args.no_dmp:
         try:
+            import movement_primitives.dmp  # noqa: F401
             from dmp_baseline import dmp_drawing
         except ImportError as exc:
             print(f"(no DMP baseline: {exc}; pip install -e \".[baseline]\")", file=sys.stderr)
@@ -168,8 +172,9 @@ def main() -> None:
             summary = teach(shape, home=home, size_mm=size, room=room)
             r = lesson_row(name, shape, summary)
             if kind == "lasa" and dmp_drawing is not None:
-                d = dmp_drawing(room, get_shape(name), size_mm=size)
-                r["dmp"] = {"mean_mm": round(d["mean_mm"], 2), "worst_mm": round(d["worst_mm"], 2)}
+                d = dmp_drawing(room, shape, size_mm=size)
+                mean, worst = ink_vs_demo_mm(shape, d["scale"], d["ink_trace_mm"])
+                r["dmp"] = {"mean_mm": round(mean, 2), "worst_mm": round(worst, 2)}
             rows[kind].append(r)
             print_row(r)
     for kind in rows:
