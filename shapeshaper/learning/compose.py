@@ -350,27 +350,66 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
 def _follow(reh: Rehearsal, goal: StrokeGoal, genes: np.ndarray, cfg: LearnConfig, s_tg: float, progress):
     """Follow the teacher's line (:mod:`~shapeshaper.learning.line_following`): through via
     points where the perceived line bends more than once between CPs (:mod:`~shapeshaper.learning.vias`),
-    if that keeps the search's Eq. 7 score and comes nearer the line than the search did; else
-    with the CP targets alone. Returns the :class:`LineFollowingResult` (its simulations all
-    counted) and the via points used."""
+    if that keeps the score and comes nearer the line than the search did; else with the CP
+    targets alone. Returns the :class:`LineFollowingResult` (its simulations all counted) and the
+    via points used.
+
+    When the rehearsal judges: where the search reached ``S_TG`` by Eq. 7, the line is first
+    followed keeping Eq. 7 (the paper's score); if the result's judgement still falls short (a
+    corner the line needs turns a bump into a cusp, which Eq. 7 refuses), or where Eq. 7 was never
+    reached, the line is followed keeping the robot's judgement, which the line itself raises,
+    through more via points (along rounded corners, and at bows half as deep), and the better
+    judged of the two is kept."""
+    from dataclasses import replace
+
+    fcfg = cfg.line_following
+    if reh.judgement is None:
+        return _follow_keeping(reh, goal, genes, cfg, s_tg, progress, spent=0)
+    eq7 = float(reh.judging(None).score_and_path_error(genes[None], max_weight=fcfg.max_weight)[0][0])
+    spent = 1
+    tried = []
+    if eq7 >= s_tg:
+        line, vias = _follow_keeping(reh.judging(None), goal, genes, cfg, s_tg, progress, spent=spent)
+        judged = _judged(reh, line.genes, vias)
+        spent = line.n_sims + 1
+        if judged >= s_tg:
+            return replace(line, n_sims=spent), vias
+        tried.append((judged, line, vias))
+        progress(f"stroke {goal.stroke}: judged {judged:.3f} keeping Eq. 7: following the line keeping the judgement")
+    # more via points: along rounded corners, and at bows half as deep
+    v = fcfg.vias
+    deeper = replace(cfg, line_following=replace(fcfg, vias=replace(
+        v, split_bows=True, deep_frac=v.deep_frac / 2, cross_frac=v.cross_frac / 2)))
+    line, vias = _follow_keeping(reh.judging(reh.judgement, only=True), goal, genes, deeper, s_tg, progress,
+                                 spent=spent)
+    spent = line.n_sims + 1
+    tried.append((_judged(reh, line.genes, vias), line, vias))
+    best = max(tried, key=lambda t: t[0])
+    return replace(best[1], n_sims=spent), best[2]
+
+
+def _judged(reh: Rehearsal, genes: np.ndarray, vias: ViaPoints) -> float:
+    """The judgement of one candidate stroke (one mental simulation, not counted by ``reh``)."""
+    r = reh.with_vias(vias) if len(vias) else reh
+    sim = r.simulate(genes[None])
+    return float(r.judge_simulation(sim, genes[None])[0])
+
+
+def _follow_keeping(reh: Rehearsal, goal: StrokeGoal, genes: np.ndarray, cfg: LearnConfig, s_tg: float, progress,
+                    *, spent: int):
+    """Line following keeping ``reh``'s score (Eq. 7, or Eq. 7 with the judgement): via points
+    first, where there are any, else (or if they do not help) the CP targets alone; ``spent``
+    simulations already counted."""
     from dataclasses import replace
 
     fcfg = cfg.line_following
     seed = cfg.search.seed * 1000 + 17 * goal.stroke + 7
     found = find_via_points(goal, fcfg.vias)
-    spent = 0
-    if reh.judgement is not None:
-        # where the search reached S_TG by Eq. 7, the line is followed keeping Eq. 7 (the paper's
-        # score); where it did not, keeping the robot's judgement, which the line itself raises
-        eq7 = float(reh.judging(None).score_and_path_error(genes[None], max_weight=fcfg.max_weight)[0][0])
-        spent += 1
-        if eq7 >= s_tg:
-            reh = reh.judging(None)
     if len(found):
         s_ref, e_ref = (float(v[0]) for v in reh.score_and_path_error(genes[None],
                                                                       max_weight=fcfg.max_weight))
         via = follow_line(reh.with_vias(found), found.split_genes(genes, cfg.box), cfg.box, s_tg=s_tg, cfg=fcfg,
-                              seed=seed, keep_score=s_ref)
+                          seed=seed, keep_score=s_ref)
         spent += 1 + via.n_sims
         if via.kept and via.error_mm < e_ref - fcfg.min_gain_mm:
             progress(f"stroke {goal.stroke}: following the teacher's line through {len(found)} via point(s): "

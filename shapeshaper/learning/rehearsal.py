@@ -270,6 +270,7 @@ class Rehearsal:
                  path_tiebreak_per_mm: float = 0.0, vias=None, judgement: JudgementConfig | None = None):
         self.path_tiebreak_per_mm = float(path_tiebreak_per_mm)
         self.judgement = judgement
+        self.judgement_only = False
         self._demo_parts: dict[tuple[int, int], tuple[ShapeGraph, np.ndarray] | None] = {}
         self.observer = observer
         self.context = context
@@ -290,9 +291,11 @@ class Rehearsal:
 
     def with_vias(self, vias) -> Rehearsal:
         """The same rehearsal (body, start, goal, context, observer) with via points added."""
-        return Rehearsal(self.body, self.q_start, self.goal, pmp=self.pmp, samples_per_target=self.samples_per_target,
-                         context=self.context, observer=self.observer, path_tiebreak_per_mm=self.path_tiebreak_per_mm,
-                         vias=vias, judgement=self.judgement)
+        r = Rehearsal(self.body, self.q_start, self.goal, pmp=self.pmp, samples_per_target=self.samples_per_target,
+                      context=self.context, observer=self.observer, path_tiebreak_per_mm=self.path_tiebreak_per_mm,
+                      vias=vias, judgement=self.judgement)
+        r.judgement_only = self.judgement_only
+        return r
 
     def simulate(self, genes: np.ndarray, *, store: bool = False) -> MentalSimulation:
         """Mentally simulate genes (B, m, 4) for the first ``m`` targets (counts ``B`` sims)."""
@@ -331,11 +334,14 @@ class Rehearsal:
         robot judges right ends the search, and Eq. 7 still ranks the candidates that reach it."""
         return np.where(eq7 >= config.S_TG, eq7, np.maximum(eq7, np.minimum(judged, config.S_TG)))
 
-    def judging(self, judgement: JudgementConfig | None) -> Rehearsal:
-        """The same rehearsal with the judgement switched on (a config) or off (None)."""
-        return Rehearsal(self.body, self.q_start, self.goal, pmp=self.pmp, samples_per_target=self.samples_per_target,
-                         context=self.context, observer=self.observer, path_tiebreak_per_mm=self.path_tiebreak_per_mm,
-                         vias=self.vias, judgement=judgement)
+    def judging(self, judgement: JudgementConfig | None, *, only: bool = False) -> Rehearsal:
+        """The same rehearsal with the judgement switched on (a config) or off (None); ``only``:
+        line following (:meth:`score_and_path_error`) keeps the judgement alone, not Eq. 7."""
+        r = Rehearsal(self.body, self.q_start, self.goal, pmp=self.pmp, samples_per_target=self.samples_per_target,
+                      context=self.context, observer=self.observer, path_tiebreak_per_mm=self.path_tiebreak_per_mm,
+                      vias=self.vias, judgement=judgement)
+        r.judgement_only = bool(only and judgement is not None)
+        return r
 
     def _demo_part(self, i0: int, i2: int) -> tuple[ShapeGraph, np.ndarray] | None:
         """The perceived stroke between CPs ``i0`` and ``i2`` (paper mm) and its own AVP (cached);
@@ -390,15 +396,17 @@ class Rehearsal:
 
     def score_and_path_error(self, genes: np.ndarray, *, max_weight: float) -> tuple[np.ndarray, np.ndarray]:
         """Whole-stroke genes (B, n_targets, 4) -> (scores (B,), path errors (B,) mm) of their mental
-        simulations (:meth:`path_error_mm`). The score is Eq. 7 (no tie-break), with the judgement
-        as in :meth:`evaluate` when this rehearsal judges. Counts ``B`` sims."""
+        simulations (:meth:`path_error_mm`). The score is Eq. 7 (no tie-break); with the judgement
+        as in :meth:`evaluate` when this rehearsal judges; the judgement alone when it judges only
+        (:meth:`judging`). Counts ``B`` sims."""
         genes = np.asarray(genes, dtype=float)
         if genes.ndim == 2:
             genes = genes[None]
         sim = self.simulate(genes)
         scores = self.score_simulation(sim, genes, tiebreak=False)
         if self.judgement is not None:
-            scores = self._with_judgement(scores, self.judge_simulation(sim, genes))
+            judged = self.judge_simulation(sim, genes)
+            scores = judged if self.judgement_only else self._with_judgement(scores, judged)
         self._tell(sim, scores, genes.shape[1], f"stroke {self.goal.stroke} (following the line)")
         i2 = len(self.goal.template.points) - 1
         err = np.array([self.path_error_mm(sim.p_tip_world[b], 0, i2, max_weight=max_weight)

@@ -50,6 +50,9 @@ class ViaConfig:
             pen's tremor are not bends.
         min_samples: a piece of the line shorter than this many samples is not split.
         max_depth: how many times a piece may be split again (inflections first).
+        split_bows: the two halves of a one-sided bow are examined again as well (more via points
+            along a rounded corner; used when the robot judges a drawing through the first via
+            points still off the line).
     """
 
     enabled: bool = True
@@ -60,6 +63,7 @@ class ViaConfig:
     smooth_samples: float = 1.5
     min_samples: int = 7
     max_depth: int = 2
+    split_bows: bool = False
 
     def __post_init__(self) -> None:
         if min(self.cross_frac, self.cross_min_mm, self.deep_frac, self.deep_min_mm, self.smooth_samples) < 0:
@@ -191,6 +195,8 @@ def _split(line: np.ndarray, a: int, z: int, cfg: ViaConfig, depth: int) -> list
         apex = max(big, key=lambda lb: abs(lb[2]))
         m = a + apex[3]
         if abs(apex[2]) >= max(cfg.deep_min_mm, cfg.deep_frac * length) and a + edge <= m <= z - edge:
+            if cfg.split_bows:
+                return _split(line, a, m, cfg, depth + 1) + [m] + _split(line, m, z, cfg, depth + 1)
             return [m]
     return []
 
