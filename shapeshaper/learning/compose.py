@@ -74,6 +74,10 @@ class LearnConfig:
             judgement of the imagined stroke (:mod:`~shapeshaper.learning.judgement`), and a stroke
             counts as learned when its judgement reaches ``S_TG`` (None: Eq. 7 alone, as in the
             paper).
+        line_done_judgement: a stroke whose line, followed keeping Eq. 7, is judged below this is
+            followed further keeping the judgement alone (0.99: within about 0.7 mm mean and 2.2 mm
+            worst of the perceived line, what execution then reproduces within the 1 mm the ink
+            adds).
     """
 
     search: SearchConfig = SearchConfig()
@@ -88,6 +92,7 @@ class LearnConfig:
     path_tiebreak_per_mm: float = 0.01
     line_following: LineFollowingConfig = LineFollowingConfig()
     judgement: JudgementConfig | None = JudgementConfig()
+    line_done_judgement: float = 0.99
 
 
 @dataclass(frozen=True, eq=False)
@@ -372,9 +377,11 @@ def _follow(reh: Rehearsal, goal: StrokeGoal, genes: np.ndarray, cfg: LearnConfi
         line, vias = _follow_keeping(reh.judging(None), goal, genes, cfg, s_tg, progress, spent=spent)
         judged = _judged(reh, line.genes, vias)
         spent = line.n_sims + 1
-        if judged >= s_tg:
+        if judged >= max(s_tg, cfg.line_done_judgement):
             return replace(line, n_sims=spent), vias
         tried.append((judged, line, vias))
+        if not len(vias):  # go on from where it got to (else from the search's genes: other via points)
+            genes = line.genes
         progress(f"stroke {goal.stroke}: judged {judged:.3f} keeping Eq. 7: following the line keeping the judgement")
     # more via points: along rounded corners, and at bows half as deep
     v = fcfg.vias
