@@ -396,10 +396,12 @@ def _follow(reh: Rehearsal, goal: StrokeGoal, genes: np.ndarray, cfg: LearnConfi
 
 
 def _judged(reh: Rehearsal, genes: np.ndarray, vias: ViaPoints) -> float:
-    """The judgement of one candidate stroke (one mental simulation, not counted by ``reh``)."""
+    """The judgement of one candidate stroke: one mental simulation, shown to the observer."""
     r = reh.with_vias(vias) if len(vias) else reh
     sim = r.simulate(genes[None])
-    return float(r.judge_simulation(sim, genes[None])[0])
+    judged = r.judge_simulation(sim, genes[None])
+    r._tell(sim, judged, genes.shape[0], f"stroke {reh.goal.stroke} (judged)")
+    return float(judged[0])
 
 
 def _follow_keeping(reh: Rehearsal, goal: StrokeGoal, genes: np.ndarray, cfg: LearnConfig, s_tg: float, progress,
