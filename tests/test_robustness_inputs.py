@@ -275,6 +275,20 @@ def _json_text(obj) -> str:
     return json.dumps(obj, allow_nan=True)  # NaN / Infinity literals on purpose
 
 
+def _read_or_refuse(read, text):
+    """``read(text, where="fuzz")`` under the example's time limit: a valid trace (returned), or a
+    one-line InvalidTraceError naming the source (None)."""
+    with time_limit(EXAMPLE_LIMIT_S):
+        try:
+            tr = read(text, where="fuzz")
+        except InvalidTraceError as exc:
+            assert str(exc).startswith("fuzz") and "\n" not in str(exc)
+            return None
+    _check_trace(tr)
+    assert np.abs(tr.points).max() <= MAX_COORD
+    return tr
+
+
 FUZZ = settings(max_examples=2000, deadline=None, suppress_health_check=[HealthCheck.too_slow],
                 phases=[Phase.explicit, Phase.reuse, Phase.generate, Phase.shrink])  # no 'explain': slow tracer
 """2,000 examples per reader; failures are kept in hypothesis' example database (.hypothesis/) and
@@ -285,15 +299,9 @@ replayed first; every bug found is also an explicit @example."""
 @given(st.one_of(JSON_VALUE.map(_json_text), TRACE_LIKE.map(_json_text), st.text(max_size=60)))
 @example('{"strokes": ' + "[" * 100_000 + "]" * 100_000 + "}")
 def test_fuzz_trace_reader(text):
-    with time_limit(EXAMPLE_LIMIT_S):
-        try:
-            tr = trace_from_json(text, where="fuzz")
-        except InvalidTraceError as exc:
-            assert str(exc).startswith("fuzz") and "\n" not in str(exc)
-        else:
-            _check_trace(tr)
-            assert np.abs(tr.points).max() <= MAX_COORD
-            assert tr.rate_hz is None or (math.isfinite(tr.rate_hz) and tr.rate_hz > 0)
+    tr = _read_or_refuse(trace_from_json, text)
+    if tr is not None:
+        assert tr.rate_hz is None or (math.isfinite(tr.rate_hz) and tr.rate_hz > 0)
 
 
 @FUZZ
@@ -359,16 +367,9 @@ SVG_DOC = st.builds(lambda attrs, kids: f'<svg xmlns="http://www.w3.org/2000/svg
 @example(SVG.format('<g transform="rotate(1e400)"></g>'))  # math domain error
 @example(SVG.format('<g transform="skewX(1e400)"></g>'))
 def test_fuzz_svg_reader(text):
-    with time_limit(EXAMPLE_LIMIT_S):
-        try:
-            tr = svg_trace(text, where="fuzz")
-        except InvalidTraceError as exc:
-            assert str(exc).startswith("fuzz") and "\n" not in str(exc)
-        else:
-            _check_trace(tr)
-            assert np.abs(tr.points).max() <= MAX_COORD
-            # sampled at <= 0.5 mm, never more line than the limit allows
-            assert len(tr.points) <= 2 * MAX_LENGTH_MM / 0.5 + 100 * len(tr.strokes)
+    tr = _read_or_refuse(svg_trace, text)
+    if tr is not None:  # sampled at <= 0.5 mm, never more line than the limit allows
+        assert len(tr.points) <= 2 * MAX_LENGTH_MM / 0.5 + 100 * len(tr.strokes)
 
 
 @FUZZ
