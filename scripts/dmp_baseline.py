@@ -231,7 +231,8 @@ def dmp_drawing(room, shape, *, size_mm: float | None = 90.0, n_weights_per_dim:
     from shapeshaper import config
     from shapeshaper.errors import UserError
     from shapeshaper.learning import LearnConfig
-    from shapeshaper.learning.compose import assemble_program, pen_reach
+    from shapeshaper.learning.compose import pen_reach
+    from shapeshaper.learning.program import assemble_program
     from shapeshaper.lesson.demonstration import drawing_area
     from shapeshaper.lesson.draw import draw_once, ink_trace_mm
     from shapeshaper.lesson.teach import REACH_TOL_M, resolve_shape

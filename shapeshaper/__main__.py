@@ -1,5 +1,5 @@
 import sys
 
-from shapeshaper.cli import main
+from shapeshaper.cli import entry
 
-sys.exit(main())
+sys.exit(entry())

@@ -40,13 +40,13 @@ def test_a_drawing_on_the_demonstration_is_judged_perfect():
     lambda: [sine() + [0.0, 1.0]],  # 1 mm off everywhere
     lambda: [sine(20.0 - 3.0)],  # bows 3 mm shallower (worst 3 mm, mean 1.4 mm)
     lambda: [sine() + np.column_stack([np.zeros(len(X)), 1.2 * np.sin(X / 3.0)])],  # a 1.2 mm tremor
-    lambda: [sine(20.0 - 3.9)],  # 3.9 mm worst
-], ids=["offset-1mm", "bow-3mm", "tremor-1.2mm", "bow-3.9mm"])
+    lambda: [sine() + np.column_stack([np.zeros(len(X)), 5.0 * np.exp(-((X - 60.0) / 4.0) ** 2)])],  # a kink 3.9 mm off
+], ids=["offset-1mm", "bow-3mm", "tremor-1.2mm", "kink-3.9mm"])
 def test_the_right_line_within_the_bounds_is_judged_right(make):
     """Within 1.5 mm mean and 4 mm worst of the demonstration: judgement >= S_TG."""
     cand = make()
     j = judge_drawings([sine()], cand)
-    assert j.mean_mm <= 1.5 + 0.5 and j.worst_mm <= 4.0
+    assert j.mean_mm <= 1.5 and j.worst_mm <= 4.0
     assert j.value >= S_TG, j
 
 

@@ -110,7 +110,9 @@ def test_a_seen_stroke_is_not_cut_where_it_crosses_or_runs_along_another():
     assert len(split_by_plan(ARC, [LINE[:, [0, 2]], ARC[:, [0, 2]]])) == 1
 
 
-INK_RECORD = LINE + [0.0, 0.0, 0.0005]  # the contact record, 0.5 mm off the line the eyes see
+INK_RECORD = LINE + [0.0, 0.0, 0.0005]
+FAKE_CMG = SimpleNamespace(plane=None, strokes_world=())
+"""What draw() reads of a CMG when its scoring is faked."""  # the contact record, 0.5 mm off the line the eyes see
 
 
 def _fake_drawings(monkeypatch, seen_scores, seen_judgements=None):
@@ -145,7 +147,7 @@ def _fake_drawings(monkeypatch, seen_scores, seen_judgements=None):
 def test_corrections_stop_when_one_did_not_help(monkeypatch):
     program = _program(LINE)
     calls = _fake_drawings(monkeypatch, [0.60, 0.605, 0.9])
-    r = draw_mod.draw(None, program, None, None, None, None, mental_score=0.99)
+    r = draw_mod.draw(None, program, FAKE_CMG, None, None, None, mental_score=0.99)
     assert len(calls) == 2 and r.attempts == 2 and len(r.corrections) == 1
     assert r.visual_score == 0.605  # the best drawing the eyes saw
 
@@ -153,11 +155,11 @@ def test_corrections_stop_when_one_did_not_help(monkeypatch):
 def test_corrections_go_on_while_they_help_and_stop_at_s_tg(monkeypatch):
     program = _program(LINE)
     calls = _fake_drawings(monkeypatch, [0.60, 0.70, 0.80])
-    r = draw_mod.draw(None, program, None, None, None, None, mental_score=0.99)
+    r = draw_mod.draw(None, program, FAKE_CMG, None, None, None, mental_score=0.99)
     assert len(calls) == 3 and r.visual_score == 0.80
     assert [c[0] for c in calls] == [1.0, draw_mod.SLOW_FACTOR, draw_mod.SLOW_FACTOR**2]  # ink on the plan: slower
     calls = _fake_drawings(monkeypatch, [0.60, config.S_TG + 0.01, 0.99])
-    r = draw_mod.draw(None, program, None, None, None, None, mental_score=0.99)
+    r = draw_mod.draw(None, program, FAKE_CMG, None, None, None, mental_score=0.99)
     assert len(calls) == 2 and r.visual_score == config.S_TG + 0.01
 
 
@@ -166,8 +168,8 @@ def test_corrections_stop_when_the_judgement_of_the_seen_drawing_reaches_s_tg(mo
     a drawing judged right is not redrawn although Eq. 7 calls it short (a CP at a type boundary)."""
     program = _program(LINE)
     calls = _fake_drawings(monkeypatch, [0.60, 0.60, 0.60], [config.S_TG + 0.05, 0.99, 0.99])
-    r = draw_mod.draw(None, program, None, None, None, None, mental_score=0.99)
+    r = draw_mod.draw(None, program, FAKE_CMG, None, None, None, mental_score=0.99)
     assert len(calls) == 1 and r.attempts == 1 and r.visual_judgement == config.S_TG + 0.05
     calls = _fake_drawings(monkeypatch, [0.60, 0.70, 0.80], [0.5, 0.5, 0.5])  # both short: corrected
-    r = draw_mod.draw(None, program, None, None, None, None, mental_score=0.99)
+    r = draw_mod.draw(None, program, FAKE_CMG, None, None, None, mental_score=0.99)
     assert len(calls) == 3

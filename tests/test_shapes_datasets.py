@@ -10,6 +10,7 @@ import pytest
 import scipy.io
 
 from installed import has_distribution
+from shapeshaper import config
 from shapeshaper.cli import main
 from shapeshaper.errors import UnknownNameError, UserError
 from shapeshaper.shapes import datasets, get_shape
@@ -231,15 +232,11 @@ def _teach_json(capsys, tmp_path, argv):
 
 @needs_datasets
 @pytest.mark.slow
-def test_a_lasa_lesson_end_to_end(tmp_path, capsys):
-    out = _teach_json(capsys, tmp_path, ["--shape", "lasa:Sshape", "--size", "90"])
-    assert out["shape"] == "lasa:Sshape" and len(out["strokes"]) == 1
-    assert out["placement"]["size_mm"] == 90.0
-
-
-@needs_datasets
-@pytest.mark.slow
-def test_a_kanji_lesson_end_to_end(tmp_path, capsys):
-    out = _teach_json(capsys, tmp_path, ["--shape", "kanji:小", "--size", "70"])
-    assert out["shape"] == "kanji:小" and len(out["strokes"]) == 3
-    assert out["placement"]["size_mm"] == 70.0
+@pytest.mark.parametrize("shape, size, n_strokes", [("lasa:Sshape", 90, 1), ("kanji:小", 70, 3)])
+def test_a_dataset_lesson_end_to_end(tmp_path, capsys, shape, size, n_strokes):
+    """A LASA and a kanji lesson run through, at the size asked, every stroke learned: the robot
+    judges its imagined drawing right."""
+    out = _teach_json(capsys, tmp_path, ["--shape", shape, "--size", str(size)])
+    assert out["shape"] == shape and len(out["strokes"]) == n_strokes
+    assert out["placement"]["size_mm"] == float(size)
+    assert out["strokes_not_learned"] == 0 and out["mental_judgement"] >= config.S_TG

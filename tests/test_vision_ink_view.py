@@ -12,9 +12,8 @@ from shapeshaper.vision.ink_view import (
     backproject_to_plane,
     plane_homography,
     see_ink,
-    skeleton_polylines,
-    thin,
 )
+from shapeshaper.vision.skeleton import skeleton_polylines, thin
 from shapeshaper.world import layout
 from shapeshaper.world.execute import execute
 from shapeshaper.world.ink import Ink

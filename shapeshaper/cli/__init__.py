@@ -18,7 +18,7 @@ import typer
 
 from shapeshaper.errors import CalibrationError, Interrupted, InvalidArgumentError, ShapeshaperError, UserError
 
-__all__ = ["app", "main", "COMMAND_MODULES"]
+__all__ = ["app", "main", "entry", "COMMAND_MODULES"]
 
 COMMAND_MODULES: tuple[str, ...] = ("shapes", "render", "analyze", "compare", "calibrate", "demo", "teach", "bench")
 
@@ -77,6 +77,21 @@ def main(argv: list[str] | None = None) -> int:
 _NOTHING_HALF_WRITTEN = "nothing half-written (every file is written atomically)"
 
 
+def entry() -> int:
+    """The installed command's (and ``python -m shapeshaper``'s) entry point: :func:`main`, then,
+    after a reported Ctrl-C, SIGINT ignored for the process's exit, so that a signal still pending
+    (or a second Ctrl-C) cannot end it by the signal instead of its exit code 130."""
+    import signal
+
+    try:
+        rv = main()
+    except KeyboardInterrupt:  # between the report and the return
+        rv = 130
+    if rv == 130:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+    return rv
+
+
 def _click_exception_modules() -> list:
     """The ``exceptions`` modules of click itself (if installed) and of the copy typer vendors."""
     mods = []
@@ -105,4 +120,4 @@ def _is_usage_error(exc: BaseException) -> bool:
 
 
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    sys.exit(entry())

@@ -22,6 +22,7 @@ from shapeshaper import config
 from shapeshaper.ct.palette import cp_colour_rgb
 from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.learning.replay import learned_simulations
+from shapeshaper.masks import runs
 from shapeshaper.shapes.geometry import arc_length
 
 __all__ = [
@@ -129,8 +130,7 @@ def _eye_panel(frame: np.ndarray, track, pen_down: np.ndarray, avp, size=(640, 4
     img = cv2.warpAffine(frame, A, size, flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
     to = lambda uv: (np.asarray(uv, float).reshape(-1, 2) - (x0, y0)) * k - 0.5  # noqa: E731 - centre convention
     down = np.asarray(pen_down, bool) & seen
-    runs = np.flatnonzero(np.diff(np.concatenate([[0], down.astype(np.int8), [0]])))
-    for a, b in zip(runs[::2], runs[1::2]):
+    for a, b in runs(down):
         _polyline(img, to(track.uv[a:b]), (255, 40, 40), 2)
     for cp in avp.points:
         p = to(cp.pos)[0]

@@ -10,9 +10,7 @@ from __future__ import annotations
 from shapeshaper.learning.compose import (
     LearnConfig,
     LearnedDrawing,
-    MotorProgram,
     StrokeLearning,
-    assemble_program,
     learn_drawing,
     learn_stroke,
     pen_reach,
@@ -26,6 +24,7 @@ from shapeshaper.learning.encoding import (
     to_shaping_params,
 )
 from shapeshaper.learning.memory import MEMORY_FILE, MEMORY_VERSION, LongTermMemory, MemoryEntry, Recall
+from shapeshaper.learning.program import MotorProgram, assemble_program
 from shapeshaper.learning.rehearsal import Rehearsal, StrokeGoal, amp_of_path, score_graphs, stroke_goals
 from shapeshaper.learning.replay import MentalSnapshot, SimulationLog, explore_stroke, learned_simulations
 from shapeshaper.learning.search import SearchConfig, SearchLevel, SearchResult, multires_search

@@ -19,7 +19,8 @@ along the perceived normal by ``pen_lift_m``, across to above the next stroke's 
 onto it. The first stroke is approached the same way from the posture the robot is in.
 
 The per-stroke learned joint trajectories and the reaches are concatenated into one
-:class:`MotorProgram` (joint trajectory, predicted tip path, pen state, mental time) for execution.
+:class:`~shapeshaper.learning.program.MotorProgram` (joint trajectory, predicted tip path, pen
+state, mental time) for execution.
 """
 
 from __future__ import annotations
@@ -35,13 +36,13 @@ from shapeshaper.learning.encoding import DEFAULT_BOX, ParamBox, to_shaping_para
 from shapeshaper.learning.judgement import JudgementConfig, judge_drawings
 from shapeshaper.learning.line_following import LineFollowingConfig, follow_line
 from shapeshaper.learning.memory import LongTermMemory
+from shapeshaper.learning.program import MotorProgram, assemble_program
 from shapeshaper.learning.rehearsal import Rehearsal, StrokeGoal, drawing_template, path_mm, score_graphs
 from shapeshaper.learning.search import SearchConfig, multires_search
 from shapeshaper.learning.vias import ViaPoints, find_via_points
 from shapeshaper.motor.pmp import BodyModel, PmpConfig, ShapingParams, imagine
 
-__all__ = ["LearnConfig", "StrokeLearning", "MotorProgram", "LearnedDrawing", "pen_reach", "learn_stroke",
-           "learn_drawing", "assemble_program"]
+__all__ = ["LearnConfig", "StrokeLearning", "LearnedDrawing", "pen_reach", "learn_stroke", "learn_drawing"]
 
 REACH_STIFFNESS = 3.0
 """Equal stiffness of the PUPD reaches (straight virtual paths)."""
@@ -178,41 +179,6 @@ def _rounded(*v) -> list | None:
     if not all(np.isfinite(x) for x in v):
         return None
     return [round(float(x), 2) for x in v]
-
-
-@dataclass(frozen=True, eq=False)
-class MotorProgram:
-    """The motor command set of a whole drawing, ready for execution.
-
-    Attributes:
-        t: (N,) mental time of each sample (increasing; the spacing differs between segments).
-        q: (N, 10) joint trajectory (J0-J2 trunk, J3-J9 left arm), rad.
-        p_tip_world: (N, 3) brush tip predicted by the forward model, m.
-        pen_down: (N,) bool, the brush is meant to be on the paper (a stroke being drawn).
-        segments: ``(kind, stroke, start, stop)`` sample ranges; kind ``"reach"`` (pen up/down)
-            or ``"stroke"``.
-        joint_names: the ``q`` columns.
-    """
-
-    t: np.ndarray
-    q: np.ndarray
-    p_tip_world: np.ndarray
-    pen_down: np.ndarray
-    segments: tuple[tuple[str, int, int, int], ...]
-    joint_names: tuple[str, ...] = config.DRIVEN_JOINTS
-
-    @property
-    def n_samples(self) -> int:
-        return len(self.t)
-
-    @property
-    def n_pen_up_down(self) -> int:
-        """PUPD movements between strokes (reaches that are neither the first approach nor the final lift)."""
-        return max(0, sum(1 for s in self.segments if s[0] == "reach") - 2)
-
-    def to_json(self) -> dict:
-        return {"n_samples": self.n_samples, "duration": float(self.t[-1] - self.t[0]) if len(self.t) else 0.0,
-                "segments": [list(s) for s in self.segments], "joint_names": list(self.joint_names)}
 
 
 def pen_reach(body: BodyModel, q0, p_via_world: np.ndarray, *, n_samples: int = 1000, pmp: PmpConfig | None = None):
@@ -375,7 +341,7 @@ def _follow(reh: Rehearsal, goal: StrokeGoal, genes: np.ndarray, cfg: LearnConfi
     tried = []
     if eq7 >= s_tg:
         line, vias = _follow_keeping(reh.judging(None), goal, genes, cfg, s_tg, progress, spent=spent)
-        judged = _judged(reh, line.genes, vias)
+        judged = (reh.with_vias(vias) if len(vias) else reh).judge_genes(line.genes)
         spent = line.n_sims + 1
         if judged >= max(s_tg, cfg.line_done_judgement):
             return replace(line, n_sims=spent), vias
@@ -390,18 +356,9 @@ def _follow(reh: Rehearsal, goal: StrokeGoal, genes: np.ndarray, cfg: LearnConfi
     line, vias = _follow_keeping(reh.judging(reh.judgement, only=True), goal, genes, deeper, s_tg, progress,
                                  spent=spent)
     spent = line.n_sims + 1
-    tried.append((_judged(reh, line.genes, vias), line, vias))
+    tried.append(((reh.with_vias(vias) if len(vias) else reh).judge_genes(line.genes), line, vias))
     best = max(tried, key=lambda t: t[0])
     return replace(best[1], n_sims=spent), best[2]
-
-
-def _judged(reh: Rehearsal, genes: np.ndarray, vias: ViaPoints) -> float:
-    """The judgement of one candidate stroke: one mental simulation, shown to the observer."""
-    r = reh.with_vias(vias) if len(vias) else reh
-    sim = r.simulate(genes[None])
-    judged = r.judge_simulation(sim, genes[None])
-    r._tell(sim, judged, genes.shape[0], f"stroke {reh.goal.stroke} (judged)")
-    return float(judged[0])
 
 
 def _follow_keeping(reh: Rehearsal, goal: StrokeGoal, genes: np.ndarray, cfg: LearnConfig, s_tg: float, progress,
@@ -438,25 +395,6 @@ def _start(seeds, box: ParamBox, seed_width: float):
     start = np.concatenate([box.clip(np.asarray(s)) if s is not None else neutral for s in seeds])
     width = np.concatenate([np.full(4, seed_width if s is not None else 0.5) for s in seeds])
     return start, width
-
-
-def assemble_program(pieces: list[tuple[str, int, np.ndarray, np.ndarray, np.ndarray]]) -> MotorProgram:
-    """Concatenate ``(kind, stroke, t, q, p_tip)`` pieces (reaches and strokes) into one program.
-    Each piece's first sample repeats the previous piece's last and is dropped."""
-    ts, qs, ps, pens, segs = [], [], [], [], []
-    t_off = 0.0
-    n = 0
-    for i, (kind, stroke, t, q, p) in enumerate(pieces):
-        a = 0 if i == 0 else 1
-        tt = np.asarray(t)[a:] - t[0] + t_off
-        ts.append(tt)
-        qs.append(np.asarray(q)[a:])
-        ps.append(np.asarray(p)[a:])
-        pens.append(np.full(len(tt), kind == "stroke"))
-        segs.append((kind, int(stroke), n, n + len(tt)))
-        n += len(tt)
-        t_off = float(tt[-1]) if len(tt) else t_off
-    return MotorProgram(np.concatenate(ts), np.concatenate(qs), np.concatenate(ps), np.concatenate(pens), tuple(segs))
 
 
 @dataclass(frozen=True, eq=False)

@@ -51,6 +51,7 @@ from shapeshaper.ct import analyze, score_detail
 from shapeshaper.ct.graph import ShapeGraph
 from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.metrics import distances_to_polylines, frechet_distance, resample_polyline
+from shapeshaper.shapes.geometry import path_length
 
 __all__ = ["JudgementConfig", "CPEvent", "EventMatch", "StrokeLine", "Judgement", "judge", "judge_drawings",
            "stroke_events"]
@@ -278,7 +279,7 @@ def _as_strokes(strokes, name: str) -> list[np.ndarray]:
 def _stroke_line(k: int, t: np.ndarray, c: np.ndarray, step: float) -> StrokeLine:
     tr = resample_polyline(t, step) if len(t) >= 2 else t
     cr = resample_polyline(c, step) if len(c) >= 2 else c
-    length = float(np.sum(np.linalg.norm(np.diff(tr, axis=0), axis=1))) if len(tr) >= 2 else 0.0
+    length = path_length(tr) if len(tr) >= 2 else 0.0
     worst = frechet_distance(tr, cr)
     mean = 0.5 * (float(np.mean(distances_to_polylines(cr, [tr]))) + float(np.mean(distances_to_polylines(tr, [cr]))))
     return StrokeLine(k, float(worst), mean, length)

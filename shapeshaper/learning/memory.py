@@ -36,7 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from shapeshaper.atomic import write_json
-from shapeshaper.errors import UserError
+from shapeshaper.errors import InvalidArgumentError, UserError
 from shapeshaper.home import resolve_home
 from shapeshaper.learning.encoding import gene_from_dict, gene_to_dict
 
@@ -138,12 +138,12 @@ class MemoryEntry:
     def from_json(cls, d: dict) -> MemoryEntry:
         kind = d["kind"]
         if kind not in ("cp", "stroke"):
-            raise ValueError(f"unknown entry kind {kind!r}")
+            raise InvalidArgumentError(f"unknown entry kind {kind!r}")
         types, orients = tuple(d["types"]), tuple(d["orientations"])
         geom = np.array(d["geometry"], dtype=float).reshape(-1, 2)
         genes = np.array([gene_from_dict(g) for g in d["genes"]], dtype=float).reshape(-1, 4)
         if len(types) != len(orients) or not np.all(np.isfinite(geom)) or not np.all(np.isfinite(genes)):
-            raise ValueError("inconsistent entry")
+            raise InvalidArgumentError("inconsistent entry")
         return cls(kind, types, orients, geom, genes, float(d["score"]), str(d.get("shape", "")),
                    int(d.get("stamp", 0)))
 

@@ -27,6 +27,7 @@ import numpy as np
 from shapeshaper import config
 from shapeshaper.ct import CriticalPoint, ShapeGraph, analyze
 from shapeshaper.ct.params import DEFAULT_PARAMS
+from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.goal import MotorGoal, PaperPlane, dot_if_tiny
 from shapeshaper.learning.encoding import to_shaping_params, total_duration
 from shapeshaper.learning.judgement import JudgementConfig
@@ -267,10 +268,11 @@ class Rehearsal:
 
     def __init__(self, body: BodyModel, q_start, goal: StrokeGoal, *, pmp: PmpConfig | None = None,
                  samples_per_target: int = config.N_SAMPLES_S // 5, context=None, observer=None,
-                 path_tiebreak_per_mm: float = 0.0, vias=None, judgement: JudgementConfig | None = None):
+                 path_tiebreak_per_mm: float = 0.0, vias=None, judgement: JudgementConfig | None = None,
+                 judgement_only: bool = False):
         self.path_tiebreak_per_mm = float(path_tiebreak_per_mm)
         self.judgement = judgement
-        self.judgement_only = False
+        self.judgement_only = bool(judgement_only and judgement is not None)
         self._demo_parts: dict[tuple[int, int], tuple[ShapeGraph, np.ndarray] | None] = {}
         self.observer = observer
         self.context = context
@@ -291,11 +293,9 @@ class Rehearsal:
 
     def with_vias(self, vias) -> Rehearsal:
         """The same rehearsal (body, start, goal, context, observer) with via points added."""
-        r = Rehearsal(self.body, self.q_start, self.goal, pmp=self.pmp, samples_per_target=self.samples_per_target,
-                      context=self.context, observer=self.observer, path_tiebreak_per_mm=self.path_tiebreak_per_mm,
-                      vias=vias, judgement=self.judgement)
-        r.judgement_only = self.judgement_only
-        return r
+        return Rehearsal(self.body, self.q_start, self.goal, pmp=self.pmp, samples_per_target=self.samples_per_target,
+                         context=self.context, observer=self.observer, path_tiebreak_per_mm=self.path_tiebreak_per_mm,
+                         vias=vias, judgement=self.judgement, judgement_only=self.judgement_only)
 
     def simulate(self, genes: np.ndarray, *, store: bool = False) -> MentalSimulation:
         """Mentally simulate genes (B, m, 4) for the first ``m`` targets (counts ``B`` sims)."""
@@ -337,11 +337,9 @@ class Rehearsal:
     def judging(self, judgement: JudgementConfig | None, *, only: bool = False) -> Rehearsal:
         """The same rehearsal with the judgement switched on (a config) or off (None); ``only``:
         line following (:meth:`score_and_path_error`) keeps the judgement alone, not Eq. 7."""
-        r = Rehearsal(self.body, self.q_start, self.goal, pmp=self.pmp, samples_per_target=self.samples_per_target,
-                      context=self.context, observer=self.observer, path_tiebreak_per_mm=self.path_tiebreak_per_mm,
-                      vias=self.vias, judgement=judgement)
-        r.judgement_only = bool(only and judgement is not None)
-        return r
+        return Rehearsal(self.body, self.q_start, self.goal, pmp=self.pmp, samples_per_target=self.samples_per_target,
+                         context=self.context, observer=self.observer, path_tiebreak_per_mm=self.path_tiebreak_per_mm,
+                         vias=self.vias, judgement=judgement, judgement_only=only)
 
     def _demo_part(self, i0: int, i2: int) -> tuple[ShapeGraph, np.ndarray] | None:
         """The perceived stroke between CPs ``i0`` and ``i2`` (paper mm) and its own AVP (cached);
@@ -360,6 +358,15 @@ class Rehearsal:
                         part = None
             self._demo_parts[key] = part
         return self._demo_parts[key]
+
+    def judge_genes(self, genes: np.ndarray) -> float:
+        """The judgement of one whole-stroke candidate (n_targets, 4): one mental simulation,
+        counted and shown to the observer."""
+        g = np.asarray(genes, dtype=float)[None]
+        sim = self.simulate(g)
+        judged = self.judge_simulation(sim, g)
+        self._tell(sim, judged, g.shape[1], f"stroke {self.goal.stroke} (judged)")
+        return float(judged[0])
 
     def judge_simulation(self, sim: MentalSimulation, genes: np.ndarray, window=None) -> np.ndarray:
         """(B,) the robot's judgement (:func:`~shapeshaper.learning.judgement.judge`) of each imagined
@@ -383,9 +390,11 @@ class Rehearsal:
             a = 0 if i0 == 0 else int(round(dead[b, i0 - 1] / dur[b] * (n - 1)))
             z = int(round(dead[b, m_cp - 1] / dur[b] * (n - 1))) if window is not None else n - 1
             c_mm = path_mm(self.goal.plane, sim.p_tip_world[b, a: z + 1])
-            amp = amp_of_path(self.goal.plane, sim.p_tip_world[b, a: z + 1])
-            if amp is not None:
-                out[b] = judge(t_graph, [t_mm], amp, [c_mm], cfg).value
+            try:
+                amp = analyze([c_mm], y_up=True, units="mm")  # the AMP of the path alone
+            except ValueError:
+                continue
+            out[b] = judge(t_graph, [t_mm], amp, [c_mm], cfg).value
         return out
 
     def _tell(self, sim: MentalSimulation, scores: np.ndarray, m: int, label: str) -> None:
@@ -422,7 +431,7 @@ class Rehearsal:
         later = ()
         own = None
         if window is not None and self.vias is not None:
-            raise ValueError("a rehearsal with via points scores whole strokes only")
+            raise InvalidArgumentError("a rehearsal with via points scores whole strokes only")
         if window is None:
             tmpl = self.goal.template
             i0, i2 = 0, m

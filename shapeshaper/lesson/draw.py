@@ -291,13 +291,13 @@ def draw(room, program, cmg: MotorGoal, placement, shape_trace, calib, *, mental
         ex, ink = draw_once(room, program, speed_factor=speed, press_extra_m=press, on_step=on_step)
         ink_world = tuple(s for s in ink.strokes_world if len(s) >= 2)
         ink_score, ink_types = _score(cmg, ink_world)
-        ink_judged = ink_judgement(meant_mm, ink_world, None if cmg is None else cmg.plane)
+        ink_judged = ink_judgement(meant_mm, ink_world, cmg.plane)
         seen_world, seen_score, seen_types, left, right, seen_judged = (), None, (), None, None, None
         if look:
             seen, left, right = _look(room, ink, calib, cmg)
             seen_world = order_like_plan([s for s in seen.strokes_world if len(s) >= 2], program)
             seen_score, seen_types = _score(cmg, seen_world)
-            seen_judged = ink_judgement(meant_mm, seen_world, None if cmg is None else cmg.plane)
+            seen_judged = ink_judgement(meant_mm, seen_world, cmg.plane)
         metrics = _evaluate(ex, ink_world, placement, shape_trace, program)
         result = DrawingResult(ink, ink_world, ink_score, seen_score, ink_types, seen_types, seen_world, metrics,
                                ex, tuple(corrections), attempt + 1, time.perf_counter() - t0, left, right,

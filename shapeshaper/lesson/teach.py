@@ -9,6 +9,7 @@ the motor program on the actuators, ink, and the robot looking at its own drawin
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -19,7 +20,8 @@ import numpy as np
 from shapeshaper.errors import UserError
 
 if TYPE_CHECKING:
-    from shapeshaper.learning.compose import LearnedDrawing, MotorProgram
+    from shapeshaper.learning.compose import LearnedDrawing
+    from shapeshaper.learning.program import MotorProgram
     from shapeshaper.lesson.demonstration import Demonstration
     from shapeshaper.lesson.draw import DrawingResult
     from shapeshaper.lesson.observe import Observation
@@ -243,7 +245,7 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     if hasattr(observer, "learned"):
         observer.learned(drawing, obs)
     timings["learning_s"] = time.perf_counter() - t
-    judged = "" if drawing.judgement != drawing.judgement else f", judgement {drawing.judgement:.3f}"
+    judged = "" if math.isnan(drawing.judgement) else f", judgement {drawing.judgement:.3f}"
     failed = drawing.strokes_not_learned
     say(f"learned: S = {drawing.score:.3f}{judged} in {drawing.n_sims} mental simulations"
         + (f"; {failed} stroke(s) not learned within the budget" if failed else ""))
@@ -256,7 +258,7 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
         from shapeshaper.lesson.draw import draw
 
         t = time.perf_counter()
-        mental = drawing.score if drawing.judgement != drawing.judgement else max(drawing.score, drawing.judgement)
+        mental = drawing.score if math.isnan(drawing.judgement) else max(drawing.score, drawing.judgement)
         real = draw(room, drawing.program, cmg, demo.placement, sh.trace, calib, mental_score=mental,
                     log=say, on_step=on_step, offsets_mm=drawing.offsets_mm)
         timings["drawing_s"] = time.perf_counter() - t

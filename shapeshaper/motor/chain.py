@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from shapeshaper import config
-from shapeshaper.errors import ModelError
+from shapeshaper.errors import InvalidArgumentError, ModelError
 
 __all__ = ["KinematicChain", "chain_from_model", "HINGE", "SLIDE"]
 
@@ -113,7 +113,7 @@ class KinematicChain:
 
         q = np.asarray(q, dtype=float)
         if q.shape[-1] != self.n_joints:
-            raise ValueError(f"q has {q.shape[-1]} joints, the chain has {self.n_joints}")
+            raise InvalidArgumentError(f"q has {q.shape[-1]} joints, the chain has {self.n_joints}")
         flat = np.ascontiguousarray(q.reshape(-1, self.n_joints))
         p = np.empty((flat.shape[0], 3))
         j = np.empty((flat.shape[0], 3, self.n_joints))

@@ -10,6 +10,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.motor.kernels import ERR_FLOOR_M, GAIN_DOWN, GAIN_UP
 from shapeshaper.motor.pmp import BodyModel, PmpConfig, ShapingParams, time_grid
 from shapeshaper.motor.tbg import step_log_gain
@@ -66,7 +67,7 @@ def imagine_reference(
         (t (n,), p_virtual_world (n, 3), p_tip_world (n, 3), q (n, nq)).
     """
     if params.n_candidates != 1:
-        raise ValueError("the reference runs one candidate")
+        raise InvalidArgumentError("the reference runs one candidate")
     data = mujoco.MjData(model)
     data.qpos[:] = model.qpos0
     chain = body.chain

@@ -29,6 +29,8 @@ import math
 import numpy as np
 from numba import njit
 
+from shapeshaper.errors import InvalidArgumentError
+
 __all__ = [
     "tbg_xi",
     "tbg_gamma",
@@ -90,7 +92,7 @@ def step_log_gain(t_a: float, t_b: float, t_start: float, t_len: float) -> float
 def _s(t, t_start, t_len):
     t_len = np.asarray(t_len, dtype=float)
     if np.any(t_len <= 0.0):
-        raise ValueError("TBG duration T must be > 0")
+        raise InvalidArgumentError("TBG duration T must be > 0")
     return (np.asarray(t, dtype=float) - t_start) / t_len
 
 
@@ -128,7 +130,7 @@ def tbg_step_log_gain(t, t_start, t_len):
     """
     t = np.asarray(t, dtype=float)
     if float(t_len) <= 0.0:
-        raise ValueError("TBG duration T must be > 0")
+        raise InvalidArgumentError("TBG duration T must be > 0")
     return np.array(
         [step_log_gain(t[k], t[k + 1], float(t_start), float(t_len)) for k in range(t.size - 1)]
     )

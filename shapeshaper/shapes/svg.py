@@ -61,7 +61,7 @@ import svgelements as se
 
 from shapeshaper.atomic import MAX_INPUT_BYTES, read_text
 from shapeshaper.errors import InvalidTraceError
-from shapeshaper.shapes.geometry import dedupe, densify
+from shapeshaper.shapes.geometry import dedupe, densify, path_length, segment_lengths
 from shapeshaper.shapes.trace import Trace
 from shapeshaper.shapes.trace_io import MAX_COORD
 
@@ -542,7 +542,7 @@ def _sample(seg: se.PathSegment) -> np.ndarray:
         ctrl = [seg.start, seg.control, seg.end] if isinstance(seg, se.QuadraticBezier) else \
             [seg.start, seg.control1, seg.control2, seg.end]
         c = np.array([_xy(p) for p in ctrl])
-        bound_px = float(np.sum(np.linalg.norm(np.diff(c, axis=0), axis=1)))
+        bound_px = path_length(c)
     n = _n_steps(bound_px * _MM_PER_PX, 8)
     pts = np.asarray(seg.npoint(np.linspace(0.0, 1.0, n + 1)), dtype=float).reshape(-1, 2)
     pts[0], pts[-1] = _xy(seg.start), _xy(seg.end)
@@ -645,7 +645,7 @@ def _finish(strokes: list[np.ndarray], where: str, name: str) -> Trace:
             raise InvalidTraceError(f"{where}: a path lies {np.abs(p).max():.3g} mm away (|coordinates| <= "
                                     f"{MAX_COORD:g} mm)")
         p = dedupe(p, 1e-9)
-        steps = np.linalg.norm(np.diff(p, axis=0), axis=1)
+        steps = segment_lengths(p)
         total_mm += float(np.sum(steps))
         if not total_mm <= MAX_LENGTH_MM:
             raise InvalidTraceError(f"{where}: the drawing is more than {MAX_LENGTH_MM:g} mm of line: too large")

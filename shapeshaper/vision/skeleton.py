@@ -1,0 +1,228 @@
+"""The skeleton of a mask of ink and its polylines: thinning to one-cell-wide lines, the branches
+between their junctions and ends, spurs pruned, and each line as an ordered polyline of cells.
+
+:func:`thin` is Zhang-Suen thinning (compiled); :func:`skeleton_polylines` walks the thinned
+cells. Cell units throughout; :mod:`~shapeshaper.vision.ink_view` maps them onto the paper.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+from shapeshaper.shapes.geometry import path_length
+
+__all__ = ["thin", "skeleton_polylines"]
+
+
+@numba.njit(cache=True)
+def _thin(img):
+    """Zhang-Suen thinning of a binary image (uint8 0/1), in place; border cells must be 0."""
+    h, w = img.shape
+    changed = True
+    marks = np.zeros((h * w, 2), np.int64)
+    while changed:
+        changed = False
+        for step in range(2):
+            n = 0
+            for i in range(1, h - 1):
+                for j in range(1, w - 1):
+                    if img[i, j] == 0:
+                        continue
+                    p2, p3, p4 = img[i - 1, j], img[i - 1, j + 1], img[i, j + 1]
+                    p5, p6, p7 = img[i + 1, j + 1], img[i + 1, j], img[i + 1, j - 1]
+                    p8, p9 = img[i, j - 1], img[i - 1, j - 1]
+                    b = p2 + p3 + p4 + p5 + p6 + p7 + p8 + p9
+                    if b < 2 or b > 6:
+                        continue
+                    a = ((p2 == 0 and p3 == 1) + (p3 == 0 and p4 == 1) + (p4 == 0 and p5 == 1)
+                         + (p5 == 0 and p6 == 1) + (p6 == 0 and p7 == 1) + (p7 == 0 and p8 == 1)
+                         + (p8 == 0 and p9 == 1) + (p9 == 0 and p2 == 1))
+                    if a != 1:
+                        continue
+                    if step == 0:
+                        if p2 * p4 * p6 != 0 or p4 * p6 * p8 != 0:
+                            continue
+                    else:
+                        if p2 * p4 * p8 != 0 or p2 * p6 * p8 != 0:
+                            continue
+                    marks[n, 0] = i
+                    marks[n, 1] = j
+                    n += 1
+            for k in range(n):
+                img[marks[k, 0], marks[k, 1]] = 0
+            if n > 0:
+                changed = True
+    return img
+
+
+def thin(mask: np.ndarray) -> np.ndarray:
+    """One-cell-wide skeleton (bool) of a binary mask (Zhang & Suen 1984)."""
+    m = np.zeros((mask.shape[0] + 2, mask.shape[1] + 2), np.uint8)
+    m[1:-1, 1:-1] = np.asarray(mask, bool)
+    return _thin(m)[1:-1, 1:-1].astype(bool)
+
+
+_NB = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]
+
+
+def _neighbours(sk: np.ndarray, p: tuple[int, int]) -> list[tuple[int, int]]:
+    """Skeleton cells m-adjacent to ``p``: 4-neighbours, and diagonal neighbours not already
+    joined through a shared 4-neighbour (so a staircase is a simple path, not a chain of triangles)."""
+    i, j = p
+    h, w = sk.shape
+
+    def on(a, b):
+        return 0 <= a < h and 0 <= b < w and bool(sk[a, b])
+
+    out = []
+    for di, dj in _NB:
+        a, b = i + di, j + dj
+        if not on(a, b):
+            continue
+        if di != 0 and dj != 0 and (on(i + di, j) or on(i, j + dj)):
+            continue
+        out.append((a, b))
+    return out
+
+
+def _branches(sk: np.ndarray) -> tuple[list[list[tuple[int, int]]], set]:
+    """Cut the skeleton at its nodes (degree != 2) into branches (lists of (row, col) cells, each
+    running node to node, or a closed loop)."""
+    pts = list(zip(*np.nonzero(sk)))
+    deg = {p: len(_neighbours(sk, p)) for p in pts}
+    nodes = {p for p, d in deg.items() if d != 2}
+    # clusters of adjacent junction cells act as one junction: keep them all as nodes
+    seen_edges: set = set()
+    branches = []
+    prev: tuple[int, int] | None
+    for n in nodes:
+        for q in _neighbours(sk, n):
+            if (n, q) in seen_edges:
+                continue
+            path = [n, q]
+            seen_edges.add((n, q))
+            seen_edges.add((q, n))
+            prev, cur = n, q
+            while cur not in nodes:
+                nxt = [r for r in _neighbours(sk, cur) if r != prev and (cur, r) not in seen_edges]
+                if not nxt:
+                    break
+                # prefer 4-neighbours (the staircase), then the straightest
+                nxt.sort(key=lambda r: abs(r[0] - cur[0]) + abs(r[1] - cur[1]))
+                r = nxt[0]
+                seen_edges.add((cur, r))
+                seen_edges.add((r, cur))
+                path.append(r)
+                prev, cur = cur, r
+            branches.append(path)
+    # closed loops without any node
+    visited = {p for b in branches for p in b}
+    for p in pts:
+        if p in visited or deg[p] != 2:
+            continue
+        path = [p]
+        visited.add(p)
+        prev, cur = None, p
+        while True:
+            nxt = [r for r in _neighbours(sk, cur) if r != prev and r not in visited]
+            if not nxt:
+                break
+            prev, cur = cur, nxt[0]
+            visited.add(cur)
+            path.append(cur)
+        path.append(p)
+        branches.append(path)
+    return branches, nodes
+
+
+def _length(path) -> float:
+    return path_length(path)
+
+
+def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: float = 4.0) -> list[np.ndarray]:
+    """Polylines (N_i, 2) of (col, row) cells along a skeleton: branches cut at nodes, spurs
+    pruned, branches joined through junctions by the straightest continuation."""
+    sk = np.asarray(sk, bool).copy()
+    # prune free spurs (end point to junction, short), repeatedly
+    for _ in range(3):
+        cell_branches, nodes = _branches(sk)
+        deg = {p: len(_neighbours(sk, p)) for p in nodes}
+        removed = False
+        for cb in cell_branches:
+            a, z = cb[0], cb[-1]
+            one_free = (deg.get(a, 2) == 1) != (deg.get(z, 2) == 1)  # one end free, the other a junction
+            if one_free and _length(cb) < spur_cells:
+                for p in (cb if deg.get(a) == 1 else cb[::-1])[:-1]:  # keep the junction cell
+                    sk[p] = False
+                removed = True
+        if not removed:
+            break
+    cell_branches, nodes = _branches(sk)
+    branches = [np.asarray(b, float) for b in cell_branches if len(b) >= 2]
+    # join branches at junctions: group branch ends by the junction cluster they touch
+    junction = {p for p in nodes if len(_neighbours(sk, p)) >= 3}
+    clusters: dict = {}
+    for p in junction:  # union adjacent junction cells
+        clusters[p] = p
+    def find(p):
+        while clusters[p] != p:
+            clusters[p] = clusters[clusters[p]]
+            p = clusters[p]
+        return p
+    for p in junction:
+        for q in _neighbours(sk, p):
+            if q in junction:
+                clusters[find(p)] = find(q)
+    ends: dict = {}
+    for k, b in enumerate(branches):
+        for side in (0, 1):
+            cell = tuple(int(v) for v in (b[0] if side == 0 else b[-1]))
+            if cell in junction:
+                ends.setdefault(find(cell), []).append((k, side))
+    # direction leaving the junction along each branch (over ~6 cells)
+    def out_dir(k, side):
+        b = branches[k] if side == 0 else branches[k][::-1]
+        m = min(len(b) - 1, 6)
+        d = b[m] - b[0]
+        return d / max(np.linalg.norm(d), 1e-9)
+    link: dict = {}
+    for _, members in ends.items():
+        free = list(members)
+        while len(free) >= 2:
+            best, pair = 2.0, None
+            for i in range(len(free)):
+                for j in range(i + 1, len(free)):
+                    if free[i][0] == free[j][0] and len(free) > 2:
+                        continue
+                    c = float(out_dir(*free[i]) @ out_dir(*free[j]))  # -1 = straight through
+                    if c < best:
+                        best, pair = c, (free[i], free[j])
+            if pair is None or best > 0.5:  # sharper than 60 deg: not a continuation
+                break
+            link[pair[0]] = pair[1]
+            link[pair[1]] = pair[0]
+            free.remove(pair[0])
+            free.remove(pair[1])
+    # walk chains of linked branches
+    used = [False] * len(branches)
+    out = []
+    def walk(k, side):
+        """Start at branch k entering from its ``side`` end; follow links from the other end."""
+        pts = []
+        while k is not None and not used[k]:
+            used[k] = True
+            b = branches[k] if side == 0 else branches[k][::-1]
+            pts.append(b if not pts else b[1:])
+            nxt = link.get((k, 1 - side))
+            if nxt is None:
+                break
+            k, side = nxt
+        return np.concatenate(pts)
+    order = sorted(range(len(branches)), key=lambda k: ((k, 0) in link) + ((k, 1) in link))
+    for k in order:  # chain starts first (a branch with a free end)
+        if used[k]:
+            continue
+        side = 0 if (k, 0) not in link else 1
+        out.append(walk(k, side))
+    return [p[:, ::-1].copy() for p in out if _length(p) >= min_cells]  # (row, col) -> (col, row)
