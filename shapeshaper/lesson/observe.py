@@ -213,7 +213,8 @@ def observe(demo: Demonstration, calib: StereoCalibration, *, down_tol_m: float 
     e = paper.basis()
     cps = [MotorGoalPoint(cp.type, paper.point + (np.asarray(cp.pos, float) / 1000.0) @ e, cp.stroke,
                           frames[cp.stroke][0] + int(cp.index), cp.orientation) for cp in avp_paper.points]
-    if avp_l.types == avp_r.types and avp_l.types != avp_paper.types and "D" not in avp_paper.types:
+    if (avp_l.types == avp_r.types and avp_l.types != avp_paper.types and "D" not in avp_paper.types
+            and not _cusps_foreshortened(avp_l.types, avp_paper.types)):
         # both eyes agree and the rectified view does not (noise where an eye lost the pen): the
         # eyes' CPs are kept, each placed where the pen was, on the paper, at that instant
         cps = _eyes_cps(avp_l, avp_paper, frames, marker, paper)
@@ -236,6 +237,14 @@ def _back_project(L: np.ndarray, uv: np.ndarray, plane: PaperPlane) -> np.ndarra
     A = np.stack([L[0:3] - u * L[8:11], L[4:7] - v * L[8:11], np.broadcast_to(plane.normal, (len(uv), 3))], axis=1)
     b = np.stack([u[:, 0] - L[3], v[:, 0] - L[7], np.full(len(uv), float(plane.normal @ plane.point))], axis=1)
     return np.linalg.solve(A, b[..., None])[..., 0]
+
+
+def _cusps_foreshortened(eye_types: tuple[str, ...], paper_types: tuple[str, ...]) -> bool:
+    """True when the rectified view differs from the eyes only by cusps (C) the eyes see as bumps
+    (B): an eye looks down at the board, so it foreshortens the paper's vertical and widens the
+    angle at a corner; where the pen stops and turns, only the rectified view measures the turn."""
+    return len(eye_types) == len(paper_types) and all(
+        e == g or (e == "B" and g == "C") for e, g in zip(eye_types, paper_types))
 
 
 def _eyes_cps(avp_eye: ShapeGraph, avp_paper: ShapeGraph, frames, marker: np.ndarray, paper: PaperPlane
