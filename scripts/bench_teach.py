@@ -4,7 +4,7 @@
 For each shape: a fresh long-term memory (calibration cached in a shared home), the whole lesson —
 demonstration, perception, learning, execution on the actuators, ink, the eyes looking at the
 drawing — and its figures: mental simulations and score, ink score (AMP of the ink vs the CMG,
-Eq. 7), visual score (the ink as the eyes see it), and against the demonstration as placed on the
+Eq. 7), visual score and judgement (the ink as the eyes see it), which attempt was kept of the drawings made, and against the demonstration as placed on the
 paper (simulator truth): discrete Fréchet distance, coverage, longest gap, planarity; and the
 ink's Fréchet distance from the robot's own imagined path (what execution adds). Then the
 `S` at 100 mm tall, and `teach --shape S` wall times from a cold and a warm home.
@@ -25,11 +25,15 @@ import time
 from pathlib import Path
 
 
+def _f3(v):
+    return "n/a" if v is None else format(v, ".3f")
+
+
 def row(name, j):
     return (f"| {name} | {' '.join(j['avp'])} | {j['mental_simulations']} | {j['line_simulations']} | "
             f"{j['best_mental_score']:.3f} | "
-            f"{j['ink_score']:.3f} | "
-            f"{j['visual_score'] if j['visual_score'] is None else format(j['visual_score'], '.3f')} | "
+            f"{j['ink_score']:.3f} | {_f3(j['visual_score'])} | {_f3(j['visual_judgement'])} | "
+            f"{j['kept_attempt']} of {j['drawings_made']} | "
             f"{j['ink_strokes']} | {j['frechet_mm']} | {j['ink_vs_plan_frechet_mm']} | {j['coverage']} | "
             f"{j['longest_gap_mm']} | {j['planarity_mm']} | "
             f"{j['wall_s']:.1f} |")
@@ -48,9 +52,9 @@ def main() -> None:
     base = Path(tempfile.mkdtemp(prefix="ss_bench_"))
     calib_home = base / "calib"
     results = {}
-    print("| shape | CMG | mental sims | line sims | mental S | ink S | visual S | ink strokes | Fréchet mm | "
-          "ink vs plan mm | coverage | longest gap mm | planarity mm | wall s |")
-    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    print("| shape | CMG | mental sims | line sims | mental S | ink S | visual S | visual J | kept | ink strokes | "
+          "Fréchet mm | ink vs plan mm | coverage | longest gap mm | planarity mm | wall s |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     with DrawingRoom() as room:
         for name in names + ["S@100mm"]:
             home = base / name.replace("@", "_")

@@ -1,4 +1,5 @@
-"""Ink from brush-paper contacts: paper coordinates, threshold, strokes, texture, the eyes, PNG."""
+"""Ink from brush-paper contacts: paper coordinates, threshold, strokes, each sheet's own texture,
+the eyes, PNG."""
 
 from __future__ import annotations
 
@@ -170,6 +171,40 @@ def test_each_room_paints_its_own_paper():
     ia.finish()
     assert ia.paint() > 0
     assert np.array_equal(ib.texture_image(), ib._blank[..., :3])
+
+
+def _model_texture(ink):
+    """The model's copy of the paper texture (what renderers upload), RGB."""
+    m = ink.model
+    adr, n = int(m.tex_adr[ink.tex_id]), ink.width_tx * ink.height_tx * ink.nchannel
+    return m.tex_data[adr:adr + n].reshape(ink.height_tx, ink.width_tx, ink.nchannel)[..., :3]
+
+
+def test_each_sheet_owns_its_texture_and_the_board_shows_the_one_put_there(room):
+    """Two sheets of one room: a new sheet neither blanks the other nor the board; the model's
+    texture and the eyes' view are of the sheet put on the board last."""
+    x = np.linspace(-30.0, 30.0, 61)
+    a = Ink(room.model)
+    a.add_stroke(np.column_stack([x, np.full_like(x, 20.0)]))
+    a.upload(room.renderer)
+    left_a = room.render_pair()[0]
+    tex_a = a.texture_image()
+    b = Ink(room.model)
+    assert np.array_equal(b.texture_image(), b._blank[..., :3])  # a fresh sheet
+    assert np.array_equal(a.texture_image(), tex_a) and np.array_equal(_model_texture(a), tex_a)
+    b.add_stroke(np.column_stack([x, np.full_like(x, -20.0)]))
+    assert b.paint() > 0 and np.array_equal(_model_texture(a), tex_a)  # painted on b, not on the board
+    b.upload(room.renderer)
+    assert np.array_equal(_model_texture(b), b.texture_image()) and np.array_equal(a.texture_image(), tex_a)
+    dark_a = tex_a.astype(int).sum(-1) < 3 * 128
+    dark_b = b.texture_image().astype(int).sum(-1) < 3 * 128
+    assert dark_a.sum() > 0 and dark_b.sum() > 0 and not (dark_a & dark_b).any()
+    left_b = room.render_pair()[0]
+    assert not np.array_equal(left_b, left_a)
+    a.to_model()  # the model's texture alone does not reach the eyes' GL context
+    assert np.array_equal(room.render_pair()[0], left_b)
+    a.upload(room.renderer)
+    assert np.array_equal(room.render_pair()[0], left_a)
 
 
 @pytest.mark.parametrize("bad", [dict(force_threshold_n=-1.0), dict(brush_width_mm=0.0), dict(break_steps=-1)])

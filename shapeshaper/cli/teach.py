@@ -129,6 +129,11 @@ def register(app: typer.Typer) -> None:
                            f"stroke(s), {doc['robot_time_s']} s of robot time")
                 for c in doc["corrections"]:
                     typer.echo(f"  correction: {c}")
+                if doc["drawings_made"] > 1:
+                    seen = ", ".join(f"{a['attempt']}: {'n/a' if a['visual_score'] is None else a['visual_score']}"
+                                     + (" (kept)" if a["kept"] else "") for a in doc["every_attempt"])
+                    typer.echo(f"  kept attempt {doc['kept_attempt']} of {doc['drawings_made']}, the best the eyes "
+                               f"saw (seen score per attempt {seen}); the pictures and ink.json are of it")
             if folder is not None:
                 typer.echo(f"wrote {folder}")
 

@@ -101,7 +101,7 @@ class DrawEnv(gymnasium.Env):
             self._option = mujoco.MjvOption()
         r = self._renderer
         ink = self.task.ink
-        ink.paint()
+        ink.to_model()  # the task's sheet on the board
         r._gl_context.make_current()
         mujoco.mjr_uploadTexture(room.model, r._mjr_context, ink.tex_id)
         r.update_scene(room.data, camera="overview", scene_option=self._option)

@@ -390,7 +390,7 @@ class DrawTask(control.Task):
     def after_step(self, physics) -> None:
         self.step_count += 1
         if "eyes" in self.cfg.observations and self.ink.paint():  # new ink: the eyes' copy of the paper
-            self._room_of(physics).renderer.upload_texture(self.ink.tex_id)
+            self.ink.upload(self._room_of(physics).renderer)
 
     # -- specs ----------------------------------------------------------------------------------
     def action_spec(self, physics) -> specs.BoundedArray:

@@ -339,8 +339,8 @@ def joints_and_gains_png(snapshot, path=None, *, width: int = 1200, time_label: 
 
 
 # -- 4. the ink over the demonstration ------------------------------------------------------------
-def ink_over_demo_png(ink, demo, data=None, path=None, *, cmg=None, margin_mm: float = 15.0, zoom: float | None = None
-                      ) -> np.ndarray:
+def ink_over_demo_png(ink, demo, data=None, path=None, *, cmg=None, margin_mm: float = 15.0, zoom: float | None = None,
+                      note: str = "") -> np.ndarray:
     """The paper as the ink left it, under the teacher's placed demonstration (pen-down samples of
     the demonstration mapped onto the paper, translucent green) and, given ``cmg``, its labelled
     critical points; cropped to the drawing plus ``margin_mm`` and zoomed ``zoom`` times (None:
@@ -351,6 +351,7 @@ def ink_over_demo_png(ink, demo, data=None, path=None, *, cmg=None, margin_mm: f
         demo: the :class:`~shapeshaper.lesson.demonstration.Demonstration` (its placement and timeline).
         data: the room's ``MjData`` (the paper's pose, to map world points onto it; None: the
             sheet at rest, at the home keyframe).
+        note: appended to the title (e.g. which attempt the sheet is).
     """
     if data is None:  # the sheet at rest: the home keyframe
         import mujoco
@@ -395,6 +396,7 @@ def ink_over_demo_png(ink, demo, data=None, path=None, *, cmg=None, margin_mm: f
     _text(img, "10 mm", (10, h - 18), 0.4, (60, 60, 60))
     n_pts = sum(len(s) for s in ink.all_strokes())
     text = f"ink ({len(ink.all_strokes())} strokes, {n_pts} points) over the demonstration '{demo.name}' (green)"
+    text += f", {note}" if note else ""
     (tw, _), _ = cv2.getTextSize(text, FONT, 0.6, 1)
     title = _title_strip(max(img.shape[1], tw + 20), text)
     return _out(np.vstack([title, _pad_to(img, title.shape[1])]), path)
@@ -404,7 +406,8 @@ def ink_over_demo_png(ink, demo, data=None, path=None, *, cmg=None, margin_mm: f
 def lesson_pictures(summary, out, *, snapshots=None, body=None) -> dict:
     """Write the pictures of a lesson (a :class:`~shapeshaper.lesson.teach.LessonSummary`) into
     folder ``out``: ``demonstration.png``, ``mental_montage.png``, ``joints_gains.png`` (the learned
-    simulation of the stroke with the most TBGs) and, if it drew, ``ink_over_demo.png``. Returns name -> path.
+    simulation of the stroke with the most TBGs) and, if it drew, ``ink_over_demo.png`` (the sheet of the
+    drawing kept, as ``ink.png``). Returns name -> path.
 
     ``snapshots``: the mental simulations to show (default: each stroke's learned one, replayed
     by :func:`~shapeshaper.learning.learned_simulations`)."""
@@ -433,6 +436,8 @@ def lesson_pictures(summary, out, *, snapshots=None, body=None) -> dict:
             paths["joints_gains_png"] = str(out / "joints_gains.png")
     real = getattr(summary, "real", None)
     if real is not None and demo is not None:
-        ink_over_demo_png(real.ink, demo, None, out / "ink_over_demo.png", cmg=obs.cmg)
+        made = getattr(real, "drawings_made", 1)
+        note = f"attempt {real.kept_attempt} of {made} (kept)" if made > 1 else ""
+        ink_over_demo_png(real.ink, demo, None, out / "ink_over_demo.png", cmg=obs.cmg, note=note)
         paths["ink_over_demo_png"] = str(out / "ink_over_demo.png")
     return paths

@@ -25,14 +25,17 @@ and the robot's judgement while the mental one did not, the robot compares what 
 it imagined and re-plans once or twice (not a second time when the first did not raise what it
 sees): where its imagined pen-down
 path left no ink it presses deeper (a press-depth correction applied through its internal model's
-Jacobian), and where the ink strayed from the imagined path it draws slower. What it did is
-reported.
+Jacobian), and where the ink strayed from the imagined path it draws slower. Each attempt is
+drawn on a sheet of its own (:class:`~shapeshaper.world.Ink` owns its texture; the board shows a
+sheet when the eyes look at it). The drawing returned is the best its eyes saw: its sheet, ink,
+scores and the corrections it was drawn with describe that drawing, and its sheet is on the
+board at the end; the scores of every attempt made are listed apart (``every_attempt``).
 """
 
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -46,8 +49,8 @@ if TYPE_CHECKING:
     from shapeshaper.world.execute import Execution
     from shapeshaper.world.ink import Ink
 
-__all__ = ["DrawingResult", "draw", "draw_once", "ink_amp", "ink_judgement", "ink_score", "ink_trace_mm",
-           "INK_DETAIL_MM", "COVERAGE_TOL_MM"]
+__all__ = ["AttemptScores", "DrawingResult", "draw", "draw_once", "ink_amp", "ink_judgement", "ink_score",
+           "ink_trace_mm", "INK_DETAIL_MM", "COVERAGE_TOL_MM"]
 
 PRESS_STEP_M = 0.0015
 """Extra press depth per correction, m."""
@@ -58,12 +61,32 @@ MIN_GAIN = 0.01
 """A correction that raised the seen score by less than this is not followed by another."""
 
 
+@dataclass(frozen=True)
+class AttemptScores:
+    """The scores of one drawing attempt (the kept one or one thrown away).
+
+    Attributes:
+        attempt: its number, 1 = the first drawing.
+        kept: whether it is the drawing returned.
+        correction: what the robot changed before drawing it (None for the first).
+        ink_score, visual_score, ink_judgement, visual_judgement: as in :class:`DrawingResult`.
+    """
+
+    attempt: int
+    kept: bool
+    correction: str | None
+    ink_score: float
+    visual_score: float | None
+    ink_judgement: float
+    visual_judgement: float | None
+
+
 @dataclass(frozen=True, eq=False)
 class DrawingResult:
     """A real drawing and its scores.
 
     Attributes:
-        ink: the :class:`~shapeshaper.world.Ink` on the paper (strokes, texture, PNG).
+        ink: the :class:`~shapeshaper.world.Ink`, the sheet of this drawing (strokes, texture, PNG).
         ink_strokes_world: ink strokes in the world, m.
         ink_score: Eq. 7 of the ink's AMP against the CMG.
         visual_score: Eq. 7 of the ink as seen by the eyes against the CMG (None if not looked).
@@ -76,11 +99,14 @@ class DrawingResult:
         metrics: evaluation against the placed demonstration (simulator truth): ``frechet_mm``
             (largest over strokes), ``coverage``, ``longest_gap_mm``, ``planarity_mm`` (RMS
             distance of the tip from the paper while drawing), ``planarity_max_mm``.
-        execution: the last :class:`~shapeshaper.world.Execution`.
-        corrections: what the robot changed between attempts (empty: drawn once).
-        attempts: drawings made (1 + corrections).
-        seconds: wall time, s.
-        left, right: the eyes' images of the inked paper (None if not looked).
+        execution: the :class:`~shapeshaper.world.Execution` of this drawing.
+        corrections: what the robot changed from its first drawing to this one (empty: this is
+            the first drawing).
+        kept_attempt: which attempt this drawing is, 1 = the first (``1 + len(corrections)``).
+        every_attempt: the scores of every attempt made, in order, this one included
+            (:class:`AttemptScores`, ``kept`` marks this one); later attempts were thrown away.
+        seconds: wall time of all attempts, s.
+        left, right: the eyes' images of this drawing (None if not looked).
     """
 
     ink: Ink
@@ -93,12 +119,18 @@ class DrawingResult:
     metrics: dict
     execution: Execution
     corrections: tuple[str, ...] = ()
-    attempts: int = 1
+    kept_attempt: int = 1
     seconds: float = 0.0
     left: np.ndarray | None = field(default=None, repr=False)
     right: np.ndarray | None = field(default=None, repr=False)
     ink_judgement: float = float("nan")
     visual_judgement: float | None = None
+    every_attempt: tuple[AttemptScores, ...] = ()
+
+    @property
+    def drawings_made(self) -> int:
+        """Attempts made, the kept one and those thrown away."""
+        return max(1, len(self.every_attempt))
 
 
 INK_DETAIL_MM = 1.0
@@ -214,8 +246,7 @@ def _look(room, ink, calib, cmg):
     lift = lift_pose(room.model, q)
     look = look_pose(room.model)
     execute(room, np.vstack([q, lift, look]), np.array([0.0, 0.4, 1.4]), hold_s=0.2)
-    ink.paint()
-    ink.upload(room.renderer)
+    ink.upload(room.renderer)  # this attempt's sheet is what the eyes see
     left, right = room.render_pair()
     cfg = InkViewConfig(plane_y_m=float(cmg.plane.point[1]))
     seen = see_ink(left, right, calib.left, calib.right, cfg)
@@ -223,7 +254,8 @@ def _look(room, ink, calib, cmg):
 
 
 def draw_once(room, program, *, speed_factor: float = 1.0, press_extra_m: float = 0.0, on_step=None):
-    """Execute a motor program once on a fresh sheet; returns (execution, ink)."""
+    """Execute a motor program once on a fresh sheet (an :class:`~shapeshaper.world.Ink` of its
+    own); returns (execution, ink)."""
     from shapeshaper.world.execute import execute
     from shapeshaper.world.ink import Ink
     from shapeshaper.world.tip_timing import sample_times
@@ -282,6 +314,7 @@ def draw(room, program, cmg: MotorGoal, placement, shape_trace, calib, *, mental
     corrections: list[str] = []
     best = None
     best_eval = -np.inf
+    results: list[DrawingResult] = []
     correct = correct and look  # the robot judges its drawing by what its eyes see, nothing else
     previous_seen = -np.inf
     seen_world: tuple[np.ndarray, ...]
@@ -300,8 +333,8 @@ def draw(room, program, cmg: MotorGoal, placement, shape_trace, calib, *, mental
             seen_judged = ink_judgement(meant_mm, seen_world, cmg.plane)
         metrics = _evaluate(ex, ink_world, placement, shape_trace, program)
         result = DrawingResult(ink, ink_world, ink_score, seen_score, ink_types, seen_types, seen_world, metrics,
-                               ex, tuple(corrections), attempt + 1, time.perf_counter() - t0, left, right,
-                               ink_judged, seen_judged)
+                               ex, tuple(corrections), attempt + 1, 0.0, left, right, ink_judged, seen_judged)
+        results.append(result)
         # the robot's self-evaluation of the drawing its eyes see: the better of Eq. 7 and its judgement
         seen_eval = -np.inf if not look else max(seen_score, seen_judged)
         if best is None or (look and seen_eval > best_eval):  # the best drawing the eyes saw
@@ -324,9 +357,10 @@ def draw(room, program, cmg: MotorGoal, placement, shape_trace, calib, *, mental
         if log:
             log(corrections[-1])
     assert best is not None
-    return DrawingResult(best.ink, best.ink_strokes_world, best.ink_score, best.visual_score, best.amp_ink_types,
-                         best.amp_seen_types, best.seen_strokes_world, best.metrics, best.execution,
-                         tuple(corrections), len(corrections) + 1, time.perf_counter() - t0, best.left, best.right,
-                         best.ink_judgement, best.visual_judgement)
+    if best is not results[-1]:  # the kept sheet back on the board, where the eyes see it
+        best.ink.upload(room.renderer)
+    every = tuple(AttemptScores(r.kept_attempt, r is best, r.corrections[-1] if r.corrections else None, r.ink_score,
+                                r.visual_score, r.ink_judgement, r.visual_judgement) for r in results)
+    return replace(best, seconds=time.perf_counter() - t0, every_attempt=every)
 
 

@@ -4,10 +4,11 @@ the plan, and what a drawing that fell short needs.
 A picture of ink has no time. The robot knows its own plan (the imagined pen-down path of its
 motor program), so the strokes its eyes find on the paper are matched to the planned strokes:
 cut where one seen line runs from one planned stroke into another (:func:`split_by_plan`),
-ordered and turned like the plan, and pieces of one planned stroke joined where the eyes see ink
-all along the plan between them (:func:`order_like_plan`). Laid along the plan, the seen ink
-also tells what to correct (:func:`diagnose`): where the imagined path left no line of ink, a
-deeper press; where the ink strayed from it, slower drawing.
+ordered and turned like the plan, and pieces of one planned stroke that follow each other end to
+start joined (:func:`order_like_plan`). Only what the eyes saw is kept: no point is added (where
+a stroke ran inside another's line and its skeleton followed the other, its pieces stay apart).
+Laid along the plan, the seen ink also tells what to correct (:func:`diagnose`): where the
+imagined path left no line of ink, a deeper press; where the ink strayed from it, slower drawing.
 """
 
 from __future__ import annotations
@@ -26,7 +27,6 @@ __all__ = [
     "JOIN_M",
     "SWITCH_M",
     "MIN_RUN_M",
-    "BAND_M",
     "GAP_TOL_MM",
     "planned_strokes_mm",
     "order_like_plan",
@@ -49,11 +49,6 @@ SWITCH_M = 0.001
 MIN_RUN_M = 0.004
 """A stretch of a seen stroke nearer another planned stroke that is shorter than this (a crossing,
 a junction's blur) is not a stroke of its own, m."""
-BAND_M = 0.0035
-"""Seen pieces of one planned stroke are also one stroke when, all along the plan between them,
-the eyes see ink (a skeleton) within this distance, one line's width (the stroke ran inside
-another's line: two lines touching over a stretch fuse into one band, whose skeleton is one of
-them), m."""
 GAP_TOL_MM = 3.0
 """Ink within this distance of the planned pen-down path is laid onto it to find the breaks in the
 line of ink (:func:`~shapeshaper.metrics.ink_breaks`), mm."""
@@ -70,7 +65,8 @@ def order_like_plan(seen_world: list[np.ndarray], program) -> tuple[np.ndarray, 
 
     A picture of ink has no time: the robot knows its own plan, so each seen stroke is matched to
     the planned pen-down stroke it lies along (mean distance), put in that stroke's place, and
-    turned to start at the end nearer the planned stroke's start.
+    turned to start at the end nearer the planned stroke's start. The strokes returned hold the
+    seen points only (slivers dropped, strokes cut and joined, none added).
     """
     planned = [p / 1000.0 for p in planned_strokes_mm(program)]
     if not planned or not seen_world:
@@ -100,15 +96,10 @@ def order_like_plan(seen_world: list[np.ndarray], program) -> tuple[np.ndarray, 
     keyed.sort(key=lambda t: (t[0], t[1]))
     # a crossing can cut one drawn stroke in two in the picture: join pieces of the same planned
     # stroke that follow each other end to start
-    seen_pts = np.concatenate(seen_world)
     out: list[list] = []
     for k, _, sw in keyed:
         if out and out[-1][0] == k and np.linalg.norm(out[-1][1][-1] - sw[0]) < JOIN_M:
             out[-1][1] = np.vstack([out[-1][1], sw])
-            continue
-        bridge = _inked_bridge(planned[k], out[-1][1][-1], sw[0], seen_pts) if out and out[-1][0] == k else None
-        if bridge is not None:
-            out[-1][1] = np.vstack([out[-1][1], bridge, sw])
         else:
             out.append([k, sw])
     return tuple(sw for _, sw in out)
@@ -154,23 +145,6 @@ def split_by_plan(sw: np.ndarray, planned: list[np.ndarray]) -> list[np.ndarray]
             c -= 1
         cuts[n] = c
     return [piece for piece in np.split(sw, cuts) if len(piece) >= 2]
-
-
-def _inked_bridge(plan_xz: np.ndarray, p_from: np.ndarray, p_to: np.ndarray, seen_pts: np.ndarray):
-    """The seen ink (world points) along a planned stroke (x, z, m) from where one seen piece ends
-    to where the next begins, if the eyes see ink within :data:`BAND_M` all along it; else None."""
-    ia = int(np.argmin(np.linalg.norm(plan_xz - p_from[[0, 2]], axis=1)))
-    ib = int(np.argmin(np.linalg.norm(plan_xz - p_to[[0, 2]], axis=1)))
-    if ib <= ia + 1:
-        return None
-    between = plan_xz[ia + 1: ib]
-    between = between[:: max(1, len(between) // 200)]
-    d = np.linalg.norm(between[:, None, :] - seen_pts[None, :, [0, 2]], axis=2)
-    j = np.argmin(d, axis=1)
-    if d[np.arange(len(j)), j].max() > BAND_M:
-        return None
-    keep = np.r_[True, np.diff(j) != 0]
-    return seen_pts[j[keep]]
 
 
 def diagnose(program, ink_world) -> str:

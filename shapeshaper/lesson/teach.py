@@ -111,8 +111,13 @@ class LessonSummary:
                 "longest_gap_mm": _num(m.get("longest_gap_mm")),
                 "ink_vs_plan_frechet_mm": _num(m.get("ink_vs_plan_frechet_mm")),
                 "ink_strokes": int(m.get("ink_strokes", 0)),
-                "attempts": int(r.attempts),
+                "kept_attempt": int(r.kept_attempt),
                 "corrections": list(r.corrections),
+                "drawings_made": int(r.drawings_made),
+                "every_attempt": [{"attempt": a.attempt, "kept": a.kept, "correction": a.correction,
+                                   "ink_score": round(float(a.ink_score), 4), "visual_score": _num(a.visual_score),
+                                   "ink_judgement": _num(a.ink_judgement),
+                                   "visual_judgement": _num(a.visual_judgement)} for a in r.every_attempt],
                 "robot_time_s": round(float(r.execution.duration_s), 3),
             })
         return out
@@ -266,7 +271,8 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
         seen_j = "" if real.visual_judgement is None else f" (judgement {real.visual_judgement:.3f})"
         say(f"drew it: ink score {real.ink_score:.3f} (judgement {real.ink_judgement:.3f}), as seen by the eyes "
             f"{seen}{seen_j}"
-            + (f" after {len(real.corrections)} correction(s)" if real.corrections else ""))
+            + (f" after {len(real.corrections)} correction(s)" if real.corrections else "")
+            + (f"; kept attempt {real.kept_attempt} of {real.drawings_made}" if real.drawings_made > 1 else ""))
     summary = LessonSummary(
         shape=sh.name, avp=cmg.types, eyes_agree=obs.eyes_agree, mental_simulations=drawing.n_sims,
         best_mental_score=drawing.score, strokes=strokes, pen_up_down=drawing.program.n_pen_up_down, memory=mem,

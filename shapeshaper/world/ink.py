@@ -9,14 +9,17 @@ sponge spring, so the world point is transformed with the paper geom's current p
 (``data.geom_xpos``, ``data.geom_xmat``); the depth along the paper normal is dropped.
 
 Points form strokes: contact lost for more than ``break_steps`` physics steps ends a stroke
-(shorter losses - a bristle bouncing - are bridged). The strokes are painted into the 2-D
-texture ``paper_ink`` of the visual film ``paper_face`` (``scenes/drawing_room.xml``: 800 x 600
-texels over the 400 x 300 mm sheet, 0.5 mm per texel; texel column i, row j has its centre at
-paper (x, y) = (-200 + 0.5 (i + 1/2), 150 - 0.5 (j + 1/2)) mm, row 0 at the top edge) as dark
-anti-aliased lines ``brush_width_mm`` wide. Painting writes ``model.tex_data`` (cheap, done by
-:meth:`Ink.paint`); the eyes see it once the texture is uploaded to their GL context
-(:meth:`Ink.upload`, a 1.4 MB copy: do it at the end of a drawing, or every few frames if the
-eyes watch).
+(shorter losses - a bristle bouncing - are bridged). The strokes are painted as dark anti-aliased
+lines ``brush_width_mm`` wide into the sheet's own texture, shaped like the 2-D texture
+``paper_ink`` of the visual film ``paper_face`` (``scenes/drawing_room.xml``: 800 x 600 texels
+over the 400 x 300 mm sheet, 0.5 mm per texel; texel column i, row j has its centre at paper
+(x, y) = (-200 + 0.5 (i + 1/2), 150 - 0.5 (j + 1/2)) mm, row 0 at the top edge).
+
+Each :class:`Ink` is one sheet: it owns its texture (several sheets of one room - the attempts
+of a drawing - never overwrite each other). The board shows a sheet once it is put there:
+:meth:`Ink.to_model` copies the sheet into ``model.tex_data`` (what every renderer of the model
+uploads), :meth:`Ink.upload` also sends it to a renderer's GL context (a 1.4 MB copy: do it when
+the eyes look, or every few frames if they watch).
 
 The ink is the simulator's record of the drawing (what the paper would show); the robot itself
 only ever sees it through its eyes (:mod:`shapeshaper.vision.ink_view`).
@@ -120,12 +123,12 @@ def brush_paper_contact(model: mujoco.MjModel, data: mujoco.MjData, tip_id: int,
 
 
 class Ink:
-    """The ink on the paper of one drawing room. Creating one puts a fresh sheet on the board
-    (the texture is reset to blank; upload it for the eyes to see that).
+    """One sheet of paper on the board of a drawing room and the ink on it. Creating one takes a
+    fresh sheet with its own texture; the model's texture (what the eyes render) is left as it
+    is until the sheet is put on the board (:meth:`to_model`, :meth:`upload`).
 
     Args:
-        model: the room's model (its ``tex_data`` is painted in place: give each room its own
-            model, as :class:`~shapeshaper.world.DrawingRoom` does).
+        model: the room's model (the sheet's frames, and the texture :meth:`to_model` writes).
         cfg: thresholds and brush width.
 
     Attributes (after drawing):
@@ -146,10 +149,11 @@ class Ink:
         self.nchannel = int(model.tex_nchannel[self.tex_id])
         adr = int(model.tex_adr[self.tex_id])
         n = self.width_tx * self.height_tx * self.nchannel
-        self._tex = model.tex_data[adr:adr + n].reshape(self.height_tx, self.width_tx, self.nchannel)
-        if not np.shares_memory(self._tex, model.tex_data):  # pragma: no cover - binding change
-            raise RuntimeError("model.tex_data slicing made a copy: cannot paint in place")
-        self._blank = np.full_like(self._tex, 255)  # a fresh sheet: white texels (the material tints them)
+        self._tex_model = model.tex_data[adr:adr + n].reshape(self.height_tx, self.width_tx, self.nchannel)
+        if not np.shares_memory(self._tex_model, model.tex_data):  # pragma: no cover - binding change
+            raise RuntimeError("model.tex_data slicing made a copy: cannot put a sheet on the board")
+        self._blank = np.full_like(self._tex_model, 255)  # a fresh sheet: white texels (the material tints them)
+        self._tex = self._blank.copy()  # this sheet's texture
         face = model.geom(PAPER_FACE_GEOM)
         self.paper_size_mm = (2000.0 * float(face.size[0]), 2000.0 * float(face.size[2]))
         self.mm_per_texel = (self.paper_size_mm[0] / self.width_tx, self.paper_size_mm[1] / self.height_tx)
@@ -158,7 +162,8 @@ class Ink:
 
     # -- recording ------------------------------------------------------------------------------
     def clear(self) -> None:
-        """Remove all ink (strokes and texture; upload again for the eyes to see a clean sheet)."""
+        """Remove all ink from this sheet (strokes and texture; put it on the board again,
+        :meth:`upload`, for the eyes to see a clean sheet)."""
         self.strokes: list[np.ndarray] = []
         self.strokes_force: list[np.ndarray] = []
         self.strokes_time: list[np.ndarray] = []
@@ -264,7 +269,7 @@ class Ink:
 
     # -- the texture ----------------------------------------------------------------------------
     def paint(self) -> int:
-        """Paint the ink not painted yet into ``model.tex_data``; returns the texels that changed.
+        """Paint the ink not painted yet into this sheet's texture; returns the texels that changed.
 
         Each ink segment covers the texels whose centre lies within half the brush width of it
         (a round brush), with a one-texel linear edge (anti-aliasing).
@@ -295,18 +300,25 @@ class Ink:
         self._tex[changed] = np.round(self._blank[changed] * (1.0 - a) + ink * a).astype(np.uint8)
         return int(changed.sum())
 
-    def upload(self, renderer) -> None:
-        """Paint and send the texture to a renderer's GL context (a ``StereoRenderer``)."""
+    def to_model(self) -> None:
+        """Put this sheet on the board: paint, then copy its texture into ``model.tex_data`` (the
+        paper every renderer of the model uploads; another sheet there is replaced)."""
         self.paint()
+        self._tex_model[...] = self._tex
+
+    def upload(self, renderer) -> None:
+        """Put this sheet on the board (:meth:`to_model`) and send it to a renderer's GL context
+        (a ``StereoRenderer``): what the eyes see from then on."""
+        self.to_model()
         renderer.upload_texture(self.tex_id)
 
     def texture_image(self) -> np.ndarray:
-        """The painted paper texture (H, W, 3) RGB uint8, row 0 at the paper's top edge (a copy)."""
+        """This sheet's painted texture (H, W, 3) RGB uint8, row 0 at the paper's top edge (a copy)."""
         self.paint()
         return self._tex[..., :3].copy()
 
     def save_png(self, path: str | os.PathLike) -> Path:
-        """Write the paper (the texture, 0.5 mm per pixel) as a PNG, atomically; returns the path."""
+        """Write this sheet (its texture, 0.5 mm per pixel) as a PNG, atomically; returns the path."""
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         img = cv2.cvtColor(self.texture_image(), cv2.COLOR_RGB2BGR)
