@@ -4,8 +4,9 @@
 For each shape: a fresh long-term memory (calibration cached in a shared home), the whole lesson —
 demonstration, perception, learning, execution on the actuators, ink, the eyes looking at the
 drawing — and its figures: mental simulations and score, ink score (AMP of the ink vs the CMG,
-Eq. 7), visual score and judgement (the ink as the eyes see it), which attempt was kept of the drawings made, and against the demonstration as placed on the
-paper (simulator truth): discrete Fréchet distance, coverage, longest gap, planarity; and the
+Eq. 7), visual score and judgement (the ink as the eyes see it), which attempt was kept of the
+drawings made, and against the demonstration as placed on the paper (simulator truth): discrete
+Fréchet distance, coverage, longest gap, planarity; and the
 ink's Fréchet distance from the robot's own imagined path (what execution adds). Then the
 `S` at 100 mm tall, and `teach --shape S` wall times from a cold and a warm home.
 

@@ -5,13 +5,11 @@ an instant every ``1 / physics_hz`` s of physics and sends them as columns (abou
 with a viewer watching, else when the drawing ends). The ink it logs is that of a
 :class:`~shapeshaper.world.ink.Ink`: the one the execution feeds if the caller passes it
 (:meth:`ExecutionLog.execution_hook`), else one the recording feeds itself from the same physics
-states on a copy of the model (the same contact rule, so the same strokes; the real sheet's
-texture is not touched).
+states, a sheet of its own (the same contact rule, so the same strokes; each
+:class:`~shapeshaper.world.ink.Ink` owns its texture, so the real sheet is not touched).
 """
 
 from __future__ import annotations
-
-import copy
 
 import mujoco
 import numpy as np
@@ -83,8 +81,7 @@ class ExecutionLog(SceneLog):
 
         ``ink``: the :class:`~shapeshaper.world.Ink` the execution feeds, if the caller has it;
         otherwise (e.g. :func:`shapeshaper.lesson.draw.draw`, which makes its own sheet) the
-        recording follows the brush with a shadow :class:`~shapeshaper.world.Ink` of its own on a
-        copy of the model."""
+        recording follows the brush with a shadow :class:`~shapeshaper.world.Ink` of its own."""
         self._ink = ink
         return self.on_step
 
@@ -118,7 +115,7 @@ class ExecutionLog(SceneLog):
         self._next_log_t = -np.inf
         if self._ink is None:
             if self._shadow is None:
-                self._shadow = Ink(copy.deepcopy(room.model))
+                self._shadow = Ink(room.model)
             else:
                 self._shadow.clear()
         self._episode_marks.append((len(self.episodes), self.episodes[-1][0]))
