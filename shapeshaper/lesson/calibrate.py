@@ -21,8 +21,9 @@ import numpy as np
 from shapeshaper import config
 from shapeshaper.errors import UserError
 from shapeshaper.home import CALIBRATION_FILE, resolve_home
+from shapeshaper.lesson.touch import TouchConfig, TouchResult, touch_sheet
 from shapeshaper.vision.calib_io import StereoCalibration, load_cached_calibration, save_calibration, values_fingerprint
-from shapeshaper.vision.dlt import reconstruct, reprojection_errors, solve_dlt
+from shapeshaper.vision.dlt import back_project_to_plane, project, reconstruct, reprojection_errors, solve_dlt
 from shapeshaper.vision.tracking import BRUSH_MARKER, locate
 
 __all__ = ["BabbleConfig", "BabbleResult", "babble", "calibrate", "get_calibration"]
@@ -45,6 +46,9 @@ class BabbleConfig:
         board_clearance_m: reject poses whose predicted brush tip is closer than this to the paper.
         outlier_px: after a first fit, samples reprojecting worse than this are dropped (a marker
             half hidden by the hand biases its centroid).
+        touch: after babbling, touch a calibration sheet at a grid over the drawing area and add
+            the ink dots' pairs to the fit (:mod:`shapeshaper.lesson.touch`); None: babbling only
+            (the paper's Appendix A).
     """
 
     n_poses: int = 80
@@ -54,6 +58,7 @@ class BabbleConfig:
     settle_s: float = 0.15
     board_clearance_m: float = 0.015
     outlier_px: float = 1.5
+    touch: TouchConfig | None = TouchConfig()
 
     def __post_init__(self) -> None:
         if self.n_poses < 6:
@@ -147,15 +152,26 @@ def babble(room, cfg: BabbleConfig = BabbleConfig()) -> BabbleResult:
         raise UserError(f"calibration failed: the brush marker was seen by both eyes in only {len(xyz_seen)} of "
                         f"{len(poses)} poses (need 6)")
     xyz, uvl, uvr, truth = (np.asarray(a, float) for a in (xyz_seen, uvl_seen, uvr_seen, truth_seen))
-    keep = np.ones(len(xyz), bool)
-    for _ in range(2):  # fit, drop the samples the fit cannot explain, refit
-        fl, fr = solve_dlt(xyz[keep], uvl[keep]), solve_dlt(xyz[keep], uvr[keep])
-        err = np.maximum(reprojection_errors(fl.L, xyz, uvl), reprojection_errors(fr.L, xyz, uvr))
-        new_keep = err < max(cfg.outlier_px, 3.0 * np.median(err))
-        if new_keep.sum() < 6 or np.array_equal(new_keep, keep):
-            break
-        keep = new_keep
+    keep = _fit_keep(xyz, uvl, uvr, np.ones(len(xyz)), cfg.outlier_px)
     fl, fr = solve_dlt(xyz[keep], uvl[keep]), solve_dlt(xyz[keep], uvr[keep])
+    touch_meta: dict = {}
+    if cfg.touch is not None:
+        touched = touch_sheet(room, tip_chain, marker_chain, fl.L, fr.L, cfg.touch)
+        touch_meta = _touch_meta(touched)
+        if len(touched.p_contact_world) >= 4:
+            n_b = len(xyz)
+            xyz = np.concatenate([xyz, touched.p_contact_world])
+            uvl = np.concatenate([uvl, touched.uv_left])
+            uvr = np.concatenate([uvr, touched.uv_right])
+            truth = np.concatenate([truth, np.full_like(touched.p_contact_world, np.nan)])
+            w = np.concatenate([np.ones(n_b), np.full(len(touched.p_contact_world), float(cfg.touch.weight))])
+            keep = _fit_keep(xyz, uvl, uvr, w, cfg.outlier_px)
+            rep = np.repeat(np.flatnonzero(keep), w[keep].astype(int))
+            fl, fr = solve_dlt(xyz[rep], uvl[rep]), solve_dlt(xyz[rep], uvr[rep])
+            touch_meta["used"] = int(keep[n_b:].sum())
+            keep_b = keep.copy()
+            keep_b[n_b:] = False
+            xyz, uvl, uvr, truth, keep = xyz[:n_b], uvl[:n_b], uvr[:n_b], truth[:n_b], keep_b[:n_b]
     seconds = time.perf_counter() - t0
     calib = StereoCalibration(
         left=fl.L,
@@ -163,12 +179,34 @@ def babble(room, cfg: BabbleConfig = BabbleConfig()) -> BabbleResult:
         scene_fingerprint=calibration_fingerprint(cfg),
         n_points=int(keep.sum()),
         reprojection_rms_px=(fl.rms_px, fr.rms_px),
-        meta={"seed": cfg.seed, "n_poses": cfg.n_poses, "n_seen": int(len(xyz)), "spread_rad": cfg.spread_rad},
+        meta={"seed": cfg.seed, "n_poses": cfg.n_poses, "n_seen": int(len(xyz)), "spread_rad": cfg.spread_rad,
+              **({"touch": touch_meta} if touch_meta else {})},
     )
     ev = evaluate(room, calib, xyz[keep], truth[keep], uvl[keep], uvr[keep])
     calib = StereoCalibration(calib.left, calib.right, calib.scene_fingerprint, calib.n_points,
                               calib.reprojection_rms_px, meta={**calib.meta, "eval": ev})
     return BabbleResult(calib, xyz[keep], uvl[keep], uvr[keep], len(poses), seconds, ev)
+
+
+def _fit_keep(xyz: np.ndarray, uvl: np.ndarray, uvr: np.ndarray, weight: np.ndarray, outlier_px: float
+              ) -> np.ndarray:
+    """The samples a DLT fit can explain: fit (each sample ``weight`` times), drop those
+    reprojecting worse than ``max(outlier_px, 3 x the median)`` in either eye, refit (twice)."""
+    keep = np.ones(len(xyz), bool)
+    for _ in range(2):
+        rep = np.repeat(np.flatnonzero(keep), weight[keep].astype(int))
+        fl, fr = solve_dlt(xyz[rep], uvl[rep]), solve_dlt(xyz[rep], uvr[rep])
+        err = np.maximum(reprojection_errors(fl.L, xyz, uvl), reprojection_errors(fr.L, xyz, uvr))
+        new_keep = err < max(outlier_px, 3.0 * np.median(err))
+        if new_keep.sum() < 6 or np.array_equal(new_keep, keep):
+            break
+        keep = new_keep
+    return keep
+
+
+def _touch_meta(t: TouchResult) -> dict:
+    return {"targets": t.n_targets, "touched": t.n_touched, "dots_seen": int(len(t.p_contact_world)),
+            "stiffness_n_m": float(np.median(t.stiffness_n_m)) if len(t.stiffness_n_m) else None}
 
 
 def evaluate(room, calib: StereoCalibration, xyz_model, xyz_true, uvl, uvr) -> dict:
@@ -188,11 +226,23 @@ def evaluate(room, calib: StereoCalibration, xyz_model, xyz_true, uvl, uvr) -> d
     cam_l, cam_r = room.true_camera("left_eye"), room.true_camera("right_eye")
     grid_rec = reconstruct(calib.left, calib.right, cam_l.project(grid), cam_r.project(grid))
     rms = lambda d: float(1000.0 * np.sqrt(np.mean(np.sum(np.square(d), axis=-1))))  # noqa: E731
+    # the drawing volume: the paper plane and 2 cm in front of it (toward the robot), where the
+    # teacher's pen and the robot's brush are while it matters
+    volume = np.concatenate([grid, grid - np.array([0.0, 0.02, 0.0])])
+    reproj = np.concatenate([project(L, volume) - cam.project(volume)
+                             for L, cam in ((calib.left, cam_l), (calib.right, cam_r))])
+    bias = {}
+    for eye, L, cam in (("left", calib.left, cam_l), ("right", calib.right, cam_r)):
+        # one eye's ray through the true image of a paper point, met with the true paper plane
+        d = back_project_to_plane(L, cam.project(grid), grid[0], np.array([0.0, 1.0, 0.0])) - grid
+        bias[eye] = float(1000.0 * np.linalg.norm(d.mean(axis=0)))
     return {
         "model_vs_true_mm": rms(xyz_model - xyz_true),
         "calib_points_3d_rms_mm": rms(rec - xyz_true),
         "area_grid_3d_rms_mm": rms(grid_rec - grid),
         "area_grid_in_plane_rms_mm": rms((grid_rec - grid)[:, [0, 2]]),
+        "area_reprojection_rms_px": float(np.sqrt(np.mean(np.sum(np.square(reproj), axis=-1)))),
+        "paper_backprojection_bias_mm": bias,
     }
 
 
@@ -201,7 +251,7 @@ def calibration_fingerprint(cfg: BabbleConfig) -> str:
     from shapeshaper.world.model import model_files_fingerprint
 
     return values_fingerprint(model_files_fingerprint(), cfg.n_poses, cfg.seed, cfg.spread_rad, cfg.move_s,
-                              cfg.settle_s)
+                              cfg.settle_s, repr(cfg.touch))
 
 
 def calibrate(room=None, cfg: BabbleConfig = BabbleConfig()) -> BabbleResult:

@@ -30,6 +30,7 @@ from shapeshaper.errors import CalibrationError, InvalidArgumentError
 
 __all__ = [
     "DltFit",
+    "back_project_to_plane",
     "MIN_POINTS",
     "solve_dlt",
     "project",
@@ -233,6 +234,18 @@ def reconstruct_in_plane(L_left: np.ndarray, L_right: np.ndarray, uv_left: np.nd
     Atb = np.einsum("nki,nk->ni", AB, b)
     a = np.linalg.solve(AtA, Atb[..., None])[..., 0]
     return p0 + a @ B.T
+
+
+def back_project_to_plane(L: np.ndarray, uv: np.ndarray, point: np.ndarray, normal: np.ndarray) -> np.ndarray:
+    """World points (N, 3), m, where one eye's rays through pixels ``uv`` (N, 2) meet the plane
+    through ``point`` (m) with ``normal``: the eye's two equations of Eq. A.4 and the plane's."""
+    L = np.asarray(L, dtype=float).reshape(11)
+    uv = np.atleast_2d(np.asarray(uv, dtype=float))
+    n = np.asarray(normal, dtype=float)
+    u, v = uv[:, :1], uv[:, 1:2]
+    A = np.stack([L[0:3] - u * L[8:11], L[4:7] - v * L[8:11], np.broadcast_to(n, (len(uv), 3))], axis=1)
+    b = np.stack([u[:, 0] - L[3], v[:, 0] - L[7], np.full(len(uv), float(n @ np.asarray(point, float)))], axis=1)
+    return np.linalg.solve(A, b[..., None])[..., 0]
 
 
 def _stereo_system(L_left, L_right, uv_left, uv_right) -> tuple[np.ndarray, np.ndarray]:

@@ -97,6 +97,11 @@ class DrawingRoom:
         """The robot's joint encoders: driven joint angles (10,), rad."""
         return self.data.qpos[self.qpos_adr].copy()
 
+    def joint_torques(self) -> np.ndarray:
+        """The driven joints' torques (10,), N m: what the arm's joint torque sensing reads (the
+        iCub estimates them from its arms' force/torque sensors; here the actuators' efforts)."""
+        return self.data.actuator_force[self.actuator_ids].copy()
+
     def command(self, q_target: np.ndarray) -> None:
         """Position targets for the 10 driven joints (clipped to the actuators' ctrl range), rad."""
         q = np.asarray(q_target, float).reshape(len(self.joint_names))

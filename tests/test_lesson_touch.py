@@ -1,0 +1,88 @@
+"""Touch calibration: ink dots on a calibration sheet, found where the body model says.
+
+Independent truth: MuJoCo's own cameras (``DrawingRoom.true_camera``) and the paper's real
+position in the scene (its front face at y = 0.32 m at rest).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from shapeshaper.errors import InvalidArgumentError
+from shapeshaper.lesson.calibrate import BabbleConfig, babble
+from shapeshaper.lesson.touch import TouchConfig, touch_sheet
+from shapeshaper.motor.chain import chain_from_model
+
+PAPER_Y_M = 0.32  # the scene's paper front face at rest (scenes/drawing_room.xml); truth for the test
+
+
+@pytest.fixture(scope="module")
+def room():
+    from shapeshaper.world.room import DrawingRoom
+
+    r = DrawingRoom()
+    yield r
+    r.close()
+
+
+@pytest.fixture(scope="module")
+def babbled(room):
+    return babble(room, BabbleConfig(touch=None))
+
+
+@pytest.fixture(scope="module")
+def touched(room, babbled):
+    c = babbled.calibration
+    return touch_sheet(room, chain_from_model(room.model, "brush_tip"), chain_from_model(room.model, "brush_marker"),
+                       c.left, c.right, TouchConfig())
+
+
+@pytest.mark.slow
+def test_every_touch_is_felt_and_its_dot_seen_by_both_eyes(touched):
+    assert touched.n_targets == 20
+    assert touched.n_touched == 20
+    assert len(touched.p_contact_world) >= 17  # a touch that felt unlike the others is dropped
+    # the felt force grows with the travel as the sponge (500 N/m) and the bristles (300 N/m) in
+    # series do (the estimate from the joint torques is rougher where the arm is stretched)
+    assert abs(np.median(touched.stiffness_n_m) - 187.5) < 0.15 * 187.5
+
+
+@pytest.mark.slow
+def test_the_felt_touch_is_on_the_paper(touched):
+    # where the body model says the bristle ball met the paper, against the paper's true face
+    assert np.max(np.abs(touched.p_contact_world[:, 1] - PAPER_Y_M)) < 0.0008
+
+
+@pytest.mark.slow
+def test_dots_are_found_where_the_true_cameras_see_the_touch(room, touched):
+    for eye, uv in (("left_eye", touched.uv_left), ("right_eye", touched.uv_right)):
+        err = np.linalg.norm(uv - room.true_camera(eye).project(touched.p_contact_world), axis=1)
+        assert np.median(err) < 0.3  # sub-pixel
+        assert np.max(err) < 1.5
+
+
+@pytest.mark.slow
+def test_the_paper_is_blank_after_touching(room, touched):
+    left, right = room.render_pair()
+    room.reset(fresh_paper=True)
+    l2, r2 = room.render_pair()
+    assert np.array_equal(left, l2) and np.array_equal(right, r2)
+
+
+@pytest.mark.slow
+def test_touch_calibration_holds_at_the_paper(room):
+    """The learned DLTs against MuJoCo's camera model over the drawing area (the paper plane and
+    2 cm in front of it): babbling alone vs babbling + touching."""
+    alone = babble(room, BabbleConfig(touch=None)).eval
+    both = babble(room, BabbleConfig()).eval
+    assert both["area_reprojection_rms_px"] <= 0.3 < alone["area_reprojection_rms_px"]
+    assert max(both["paper_backprojection_bias_mm"].values()) <= 0.5
+    assert max(alone["paper_backprojection_bias_mm"].values()) > 1.0
+
+
+def test_touch_config_refuses_nonsense():
+    with pytest.raises(InvalidArgumentError, match="grid"):
+        TouchConfig(grid=(0, 4))
+    with pytest.raises(InvalidArgumentError, match="fit_force_n"):
+        TouchConfig(fit_force_n=(0.5, 0.1))
