@@ -7,8 +7,9 @@ over its drawing area, and the eyes find the ink dots:
 
 1. **Where to touch**: a grid over the drawing area (``grid`` points, ``area_frac`` of its half
    sizes), reached in the robot's own body frame. The robot does not know where the paper is: it
-   hovers at its home pose's depth (the brush ~3 cm short of the paper) and moves forward along its
-   own y axis (a guarded move, ``approach_speed_m_s``), at most ``max_travel_m``.
+   hovers ``hover_back_m`` behind its home pose's depth (the brush ~4.5 cm short of the paper)
+   and moves forward along its own y axis (a guarded move, ``approach_speed_m_s``), at most
+   ``max_travel_m``.
 2. **Feeling the touch**: from its joint torques (the iCub's arms estimate them from their
    force/torque sensors; here the position actuators' efforts) and the Jacobian of its internal
    body model it estimates the force on the brush tip, ``F = -(J^T)^+ (tau - tau_free)``, where
@@ -52,6 +53,9 @@ class TouchConfig:
         area_frac: the grid spans this fraction of the drawing area's half sizes.
         approach_speed_m_s: speed of the guarded move toward the paper, m/s.
         max_travel_m: the guarded move gives up after this much travel, m.
+        hover_back_m: the guarded moves start this far behind the home pose's brush depth (toward
+            the robot), m: the paper may be nearer than the home pose expects (a board moved or
+            tilted toward the robot), and the free approach needs ~16 mm before the touch.
         stop_force_n: estimated tip force at which the move stops, N.
         fit_force_n: (low, high) force band of the samples whose line gives the touch, N.
         hold_s: time held at ``stop_force_n`` (the ink dot forms), s.
@@ -65,7 +69,8 @@ class TouchConfig:
     grid: tuple[int, int] = (5, 4)
     area_frac: float = 0.85
     approach_speed_m_s: float = 0.02
-    max_travel_m: float = 0.06
+    max_travel_m: float = 0.08
+    hover_back_m: float = 0.015
     stop_force_n: float = 0.6
     fit_force_n: tuple[float, float] = (0.1, 0.5)
     hold_s: float = 0.15
@@ -79,8 +84,10 @@ class TouchConfig:
             raise InvalidArgumentError(f"the touch grid must be 1..20 points each way, got {self.grid}")
         if not (0.0 < self.area_frac <= 1.0):
             raise InvalidArgumentError(f"area_frac must be in (0, 1], got {self.area_frac}")
-        if not (0.0 < self.approach_speed_m_s <= 0.1 and 0.0 < self.max_travel_m <= 0.15):
-            raise InvalidArgumentError("the guarded move needs 0 < speed <= 0.1 m/s and 0 < travel <= 0.15 m")
+        if not (0.0 < self.approach_speed_m_s <= 0.1 and 0.0 < self.max_travel_m <= 0.15
+                and 0.0 <= self.hover_back_m <= 0.05):
+            raise InvalidArgumentError("the guarded move needs 0 < speed <= 0.1 m/s, 0 < travel <= 0.15 m and "
+                                       "0 <= hover_back <= 0.05 m")
         lo, hi = self.fit_force_n
         if not (0.0 < lo < hi <= self.stop_force_n):
             raise InvalidArgumentError(f"need 0 < fit_force_n low < high <= stop_force_n, got {self.fit_force_n}")
@@ -270,7 +277,7 @@ def touch_sheet(room, tip_chain, marker_chain, L_left: np.ndarray, L_right: np.n
     arm.room.step(int(round(0.1 / room.timestep)))
     sheet.upload(room.renderer)
     blank = room.render_pair()
-    y_hover = float(tip_chain.fk(q_home)[1])
+    y_hover = float(tip_chain.fk(q_home)[1]) - cfg.hover_back_m
     arm.move(q_home, 2 * cfg.move_s)
     targets = _targets(cfg, layout.DRAWING_AREA_CENTER_WORLD, layout.DRAWING_AREA_HALF_M)
     points, stiff = [], []
