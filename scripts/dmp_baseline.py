@@ -247,7 +247,7 @@ def dmp_drawing(room, shape, *, size_mm: float | None = 90.0, n_weights_per_dim:
     reps = [y for _, y in fits]
     demo_mm = [Y for _, Y in demo]
 
-    pmp = PmpConfig(board_y_m=placement.y_paper_m)
+    pmp = PmpConfig(plane_constraint=True, board_y_m=placement.y_paper_m)
     normal = np.array([0.0, 1.0, 0.0])  # the paper's normal, into the board
     lift = LearnConfig().pen_lift_m * normal
     n_reach = LearnConfig().reach_samples

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import typer
 
+from shapeshaper.cli.board import OFFSET_HELP, TILT_HELP, board_pose
 from shapeshaper.errors import UserError
 
 __all__ = ["register"]
@@ -26,25 +27,28 @@ def register(app: typer.Typer) -> None:
         rrd: Path | None = typer.Option(None, "--rrd", help="Also write a rerun recording (.rrd) of the babbling "
                                            "(a cached calibration has no babbling to record: add --force)."),
         spawn: bool = typer.Option(False, "--spawn", help="With --rrd: also open the rerun viewer (needs a display)."),
+        board_tilt: float = typer.Option(0.0, "--board-tilt", help=TILT_HELP),
+        board_offset: float = typer.Option(0.0, "--board-offset", help=OFFSET_HELP),
     ) -> None:
         """Babble the arm, track the brush's marker in both eyes, fit each eye's 11 DLT parameters."""
-        from shapeshaper.home import CALIBRATION_FILE, resolve_home
-        from shapeshaper.lesson.calibrate import BabbleConfig, calibration_fingerprint
+        from shapeshaper.home import resolve_home
+        from shapeshaper.lesson.calibrate import BabbleConfig, calibration_file, calibration_fingerprint
         from shapeshaper.lesson.calibrate import calibrate as run
         from shapeshaper.vision.calib_io import load_cached_calibration, save_calibration
 
         if seed < 0:
             raise UserError(f"--seed must be >= 0, got {seed}")
         cfg = BabbleConfig(n_poses=poses, seed=seed)
+        board = board_pose(board_tilt, board_offset)
         home_dir = resolve_home(home)
-        cache = home_dir / CALIBRATION_FILE
-        calib = None if force else load_cached_calibration(cache, calibration_fingerprint(cfg))
+        cache = home_dir / calibration_file(board)
+        calib = None if force else load_cached_calibration(cache, calibration_fingerprint(cfg, board))
         cached = calib is not None
         seconds = 0.0
         result = None
         if calib is None:
             print("babbling...", file=sys.stderr)
-            result = run(cfg=cfg)
+            result = run(cfg=cfg, board=board)
             calib, seconds = result.calibration, result.seconds
             save_calibration(calib, cache)
         if rrd is not None or spawn:  # --rrd (shapeshaper.inspect)
@@ -54,7 +58,7 @@ def register(app: typer.Typer) -> None:
             from shapeshaper.world.model import load_model
 
             with cli_recording(rrd, spawn) as recording:
-                model = load_model()
+                model = load_model(board=board)
                 data = mujoco.MjData(model)
                 mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
                 mujoco.mj_forward(model, data)

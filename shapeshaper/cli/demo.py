@@ -8,6 +8,8 @@ from pathlib import Path
 
 import typer
 
+from shapeshaper.cli.board import OFFSET_HELP, TILT_HELP, board_pose
+
 __all__ = ["register", "demo_summary"]
 
 
@@ -52,6 +54,8 @@ def register(app: typer.Typer) -> None:
         rrd: Path | None = typer.Option(None, "--rrd", help="Also write a rerun recording (.rrd) of the "
                                            "demonstration."),
         spawn: bool = typer.Option(False, "--spawn", help="With --rrd: also open the rerun viewer (needs a display)."),
+        board_tilt: float = typer.Option(0.0, "--board-tilt", help=TILT_HELP),
+        board_offset: float = typer.Option(0.0, "--board-offset", help=OFFSET_HELP),
     ) -> None:
         """The teacher draws a shape; both eyes film it (30 fps); the robot extracts AVPs and the CMG."""
         from shapeshaper.atomic import write_json
@@ -63,6 +67,7 @@ def register(app: typer.Typer) -> None:
         from shapeshaper.world.room import DrawingRoom
 
         sh = choose_shape(shape, text, shape_file)
+        board = board_pose(board_tilt, board_offset)
         scale, size = check_scale_or_size(scale, size)
         if size is not None:
             scale_for_size(sh.trace, size)  # a shape without extent cannot be sized: refused before any work
@@ -74,7 +79,7 @@ def register(app: typer.Typer) -> None:
         ensure_writable(out, 4 << 20, what="output folder")  # before any work
         from shapeshaper.inspect import cli_recording
 
-        with cli_recording(rrd, spawn) as recording, DrawingRoom() as room:
+        with cli_recording(rrd, spawn) as recording, DrawingRoom(board=board) as room:
             calib, cached = get_calibration(home, room=room)
             if not cached:
                 print("calibrated the eyes by babbling (cached for next time)", file=sys.stderr)

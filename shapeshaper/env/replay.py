@@ -77,7 +77,7 @@ def replay(env, q_traj: np.ndarray, dt_traj, *, servo: ServoCompensation = Servo
     q_now = np.asarray(ts.observation["joint_angles"], float)
     sched = plan_schedule(model, q_now, q_traj, t_s, h, approach_s=approach_s,
                           approach_speed_rad_s=approach_speed_rad_s, pen_down_s=pen_down_s,
-                          pen_down_lift_m=pen_down_lift_m, hold_s=hold_s)
+                          pen_down_lift_m=pen_down_lift_m, hold_s=hold_s, paper=task.cmg.plane)
     n_ticks = sched.n_ticks
     if n_ticks > env.step_limit:
         raise UserError(f"the trajectory needs {n_ticks * h:.2f} s of robot time (approach, drawing, hold); "

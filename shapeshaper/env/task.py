@@ -132,6 +132,10 @@ class EnvConfig:
         done_action: the action ends with the done flag (False: no flag, episodes end only at
             the time limit - e.g. for random exploration, which would otherwise signal done
             half the time).
+        board_tilt_deg: the scene's board tilted about the world x axis, deg (positive: top edge
+            away from the robot; at most 15 either way), :class:`~shapeshaper.world.scene.BoardPose`.
+        board_offset_mm: the scene's board moved toward the robot (world -y), mm (at most 50
+            either way).
     """
 
     shape: object = "line"
@@ -154,6 +158,15 @@ class EnvConfig:
     score_weight: float = 1.0
     home: object = None
     done_action: bool = True
+    board_tilt_deg: float = 0.0
+    board_offset_mm: float = 0.0
+
+    @property
+    def board(self):
+        """The scene's :class:`~shapeshaper.world.scene.BoardPose`."""
+        from shapeshaper.world.scene import BoardPose
+
+        return BoardPose(self.board_tilt_deg, self.board_offset_mm)
 
     def __post_init__(self) -> None:
         obs = (self.observations,) if isinstance(self.observations, str) else tuple(self.observations)
@@ -188,6 +201,13 @@ class EnvConfig:
             object.__setattr__(self, "image_size", hw)
         if not (isinstance(self.max_cps, (int, np.integer)) and 1 <= self.max_cps <= MAX_CPS):
             raise UserError(f"max_cps must be an integer in [1, {MAX_CPS}], got {self.max_cps!r}")
+        from shapeshaper.world.scene import MAX_BOARD_OFFSET_MM, MAX_BOARD_TILT_DEG
+
+        for name, bound in (("board_tilt_deg", MAX_BOARD_TILT_DEG), ("board_offset_mm", MAX_BOARD_OFFSET_MM)):
+            v = getattr(self, name)
+            if not (_finite_real(v) and -bound <= v <= bound):
+                raise UserError(f"{name} must be a number in [{-bound:g}, {bound:g}], got {v!r}")
+            object.__setattr__(self, name, float(v))
 
 
 class InkProgress:
@@ -283,6 +303,8 @@ class DrawTask(control.Task):
         self.body = BodyModel.from_model(room.model)
         self.chain = self.body.chain
         self.shape = resolve_shape(cfg.shape)
+        if room.board != cfg.board:
+            raise UserError(f"the room's board ({room.board.label()}) is not the environment's ({cfg.board.label()})")
         self.calibration, _ = get_calibration(cfg.home, room=room)
         room.reset()
         demo = record_demonstration(room, self.shape, scale=cfg.scale, size_mm=cfg.size_mm)

@@ -29,7 +29,7 @@ from shapeshaper.learning.rehearsal import Rehearsal, StrokeGoal, amp_of_path, s
 from shapeshaper.learning.replay import MentalSnapshot, SimulationLog, explore_stroke, learned_simulations
 from shapeshaper.learning.search import SearchConfig, SearchLevel, SearchResult, multires_search
 from shapeshaper.learning.vias import ViaConfig, ViaPoints, find_via_points
-from shapeshaper.learning.words import even_gap_mm, group_characters, next_offset_mm
+from shapeshaper.learning.words import even_gap_mm, group_characters, is_word, next_offset_mm
 
 __all__ = [
     "LearnConfig",
@@ -69,5 +69,6 @@ __all__ = [
     "find_via_points",
     "even_gap_mm",
     "group_characters",
+    "is_word",
     "next_offset_mm",
 ]

@@ -2,8 +2,12 @@
 
 The paper adds an ad-hoc module that, once the brush is withdrawn after a character, outputs the
 position from which the next one starts, so that the spacing is even and successive characters
-never overlap. Here:
+never overlap. Here, from what the robot perceived (the CMG's strokes on the paper, mm), never
+from the shape's name:
 
+* a drawing is a word when its strokes fall into two or more characters with a gap of at least
+  ``MIN_GAP_MM`` between every two neighbours (:func:`is_word`): text, a signature, or any shape
+  drawn as separate marks side by side;
 * the demonstrated strokes are grouped into characters: a stroke joins the current character
   when its extent along the writing direction (paper x, mm) overlaps the character's (an 'i''s dot
   and stem, a 'b''s stem and bowl), else it starts a new one;
@@ -18,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["MIN_GAP_MM", "group_characters", "even_gap_mm", "next_offset_mm", "gaps_mm"]
+__all__ = ["MIN_GAP_MM", "group_characters", "even_gap_mm", "next_offset_mm", "gaps_mm", "is_word"]
 
 MIN_GAP_MM = 2.0
 """Smallest gap kept between two characters, mm."""
@@ -68,3 +72,15 @@ def next_offset_mm(prev_drawn_right_mm: float, char_strokes_mm, gap_mm: float) -
     character's drawn right edge."""
     left = min(_xrange(s)[0] for s in char_strokes_mm)
     return float(prev_drawn_right_mm + gap_mm - left)
+
+
+def is_word(strokes_mm, min_gap_mm: float = MIN_GAP_MM) -> bool:
+    """The perceived strokes (paper mm, x to the right, in the order drawn) are a word: they group
+    into two or more characters (:func:`group_characters`) and every two neighbouring characters
+    are at least ``min_gap_mm`` apart along x (separate marks side by side, as letters are)."""
+    strokes = [np.asarray(s, dtype=float).reshape(-1, 2) for s in strokes_mm]
+    strokes = [s for s in strokes if len(s)]
+    if len(strokes) < 2:
+        return False
+    groups = group_characters(strokes)
+    return len(groups) >= 2 and min(gaps_mm(strokes, groups)) >= min_gap_mm

@@ -1,7 +1,12 @@
 """Stereo calibration learned from the robot's own arm babbling (paper Appendix A).
 
 The arm moves through random configurations around the home pose (trunk held, so the eyes stay
-where they will be during the demonstration); at each one the robot reads its joint encoders,
+where they will be during the demonstration). Before calibrating, the robot knows no paper plane;
+it knows its body and its home posture, taught to hold the brush just in front of the easel. So
+a pose is kept only when the internal body model predicts the brush tip no more than
+``BabbleConfig.reach_beyond_home_m`` farther forward (along the robot's forward axis) than at
+home, the workspace prior that keeps the babbling off the easel; then a pose in which either eye
+loses the marker (hidden by the hand, out of view) is dropped. At each kept pose the robot reads its joint encoders,
 predicts where the magenta marker on its brush is with its internal body model (the kinematic
 chain of its own MJCF, :mod:`shapeshaper.motor.chain`), and finds the marker in both eyes.
 Those (x, y, z) <-> (u, v) pairs give each eye's 11 DLT parameters (:func:`shapeshaper.vision.dlt.solve_dlt`).
@@ -18,14 +23,13 @@ from pathlib import Path
 
 import numpy as np
 
-from shapeshaper import config
 from shapeshaper.errors import UserError
 from shapeshaper.home import CALIBRATION_FILE, resolve_home
 from shapeshaper.vision.calib_io import StereoCalibration, load_cached_calibration, save_calibration, values_fingerprint
 from shapeshaper.vision.dlt import reconstruct, reprojection_errors, solve_dlt
 from shapeshaper.vision.tracking import BRUSH_MARKER, locate
 
-__all__ = ["BabbleConfig", "BabbleResult", "babble", "calibrate", "get_calibration"]
+__all__ = ["BabbleConfig", "BabbleResult", "babble", "calibrate", "calibration_file", "get_calibration"]
 
 
 MAX_POSES = 2000
@@ -42,7 +46,10 @@ class BabbleConfig:
         spread_rad: half-width of the uniform joint perturbation around home, rad (arm joints).
         move_s: duration of each smooth move between poses, s.
         settle_s: time the arm is held still before looking, s.
-        board_clearance_m: reject poses whose predicted brush tip is closer than this to the paper.
+        reach_beyond_home_m: reject poses whose brush tip the internal body model predicts
+            farther forward (world +y, the robot's forward axis) than this beyond the tip at the
+            home pose, m (the body's workspace prior: the home posture holds the brush 3 cm in
+            front of the easel; no paper plane is known before the eyes are calibrated).
         outlier_px: after a first fit, samples reprojecting worse than this are dropped (a marker
             half hidden by the hand biases its centroid).
     """
@@ -52,7 +59,7 @@ class BabbleConfig:
     spread_rad: float = 0.3
     move_s: float = 0.25
     settle_s: float = 0.15
-    board_clearance_m: float = 0.015
+    reach_beyond_home_m: float = 0.015
     outlier_px: float = 1.5
 
     def __post_init__(self) -> None:
@@ -64,6 +71,8 @@ class BabbleConfig:
             raise UserError(f"the babbling seed must be >= 0 (got {self.seed})")
         if not (0.0 < self.spread_rad <= 1.5):
             raise UserError(f"babbling spread must be in (0, 1.5] rad (got {self.spread_rad})")
+        if not (0.0 <= self.reach_beyond_home_m <= 0.1):
+            raise UserError(f"babbling reach beyond home must be in [0, 0.1] m (got {self.reach_beyond_home_m})")
 
 
 @dataclass(frozen=True)
@@ -93,6 +102,7 @@ def _sample_poses(room, chain, cfg: BabbleConfig) -> np.ndarray:
     q_home = room.q_home
     lo, hi = room.q_min, room.q_max
     margin = 0.02 * (hi - lo)
+    forward_limit = float(chain.fk(q_home)[1]) + cfg.reach_beyond_home_m
     poses: list[np.ndarray] = []
     tries = 0
     while len(poses) < cfg.n_poses and tries < 50 * cfg.n_poses:
@@ -100,8 +110,8 @@ def _sample_poses(room, chain, cfg: BabbleConfig) -> np.ndarray:
         q = q_home.copy()
         q[3:] += rng.uniform(-cfg.spread_rad, cfg.spread_rad, size=7)  # the trunk holds the head still
         q = np.clip(q, lo + margin, hi - margin)
-        if chain.fk(q)[1] > config.BOARD_Y_M - cfg.board_clearance_m:
-            continue  # the internal model predicts the brush would hit the board
+        if chain.fk(q)[1] > forward_limit:
+            continue  # the internal model predicts the brush beyond the home posture's workspace
         poses.append(q)
     return np.array(poses)
 
@@ -125,13 +135,17 @@ def babble(room, cfg: BabbleConfig = BabbleConfig()) -> BabbleResult:
     n_move, n_settle = max(1, int(round(cfg.move_s / dt))), max(1, int(round(cfg.settle_s / dt)))
     xyz_seen, uvl_seen, uvr_seen, truth_seen = [], [], [], []
     q_prev = room.q_home
+    touched = _PaperTouch(room)  # evaluation only: did the babbling touch the paper?
     for q in poses:
         s = np.linspace(0.0, 1.0, n_move + 1)[1:]
         w = minimum_jerk(s)  # a minimum-jerk move (the teacher's profile; pure numpy, no compiled code)
         for wk in w:
             room.command(q_prev + wk * (q - q_prev))
             room.step(1)
-        room.step(n_settle)
+            touched.check()
+        for _ in range(n_settle):
+            room.step(1)
+            touched.check()
         q_prev = q
         q_read = room.joint_readings()  # the encoders, not the command
         left, right = room.render_pair()
@@ -160,15 +174,31 @@ def babble(room, cfg: BabbleConfig = BabbleConfig()) -> BabbleResult:
     calib = StereoCalibration(
         left=fl.L,
         right=fr.L,
-        scene_fingerprint=calibration_fingerprint(cfg),
+        scene_fingerprint=calibration_fingerprint(cfg, room.board),
         n_points=int(keep.sum()),
         reprojection_rms_px=(fl.rms_px, fr.rms_px),
         meta={"seed": cfg.seed, "n_poses": cfg.n_poses, "n_seen": int(len(xyz)), "spread_rad": cfg.spread_rad},
     )
-    ev = evaluate(room, calib, xyz[keep], truth[keep], uvl[keep], uvr[keep])
+    ev = {**evaluate(room, calib, xyz[keep], truth[keep], uvl[keep], uvr[keep]),
+          "paper_touched_steps": touched.steps}
     calib = StereoCalibration(calib.left, calib.right, calib.scene_fingerprint, calib.n_points,
                               calib.reprojection_rms_px, meta={**calib.meta, "eval": ev})
     return BabbleResult(calib, xyz[keep], uvl[keep], uvr[keep], len(poses), seconds, ev)
+
+
+class _PaperTouch:
+    """Counts the physics steps with any contact of the robot with the paper (simulator truth,
+    evaluation only: it reports whether the workspace prior kept the babbling off the easel)."""
+
+    def __init__(self, room):
+        self.room = room
+        self.paper = room.model.geom("paper").id
+        self.steps = 0
+
+    def check(self) -> None:
+        d = self.room.data
+        if any(self.paper in (int(d.contact[i].geom[0]), int(d.contact[i].geom[1])) for i in range(d.ncon)):
+            self.steps += 1
 
 
 def evaluate(room, calib: StereoCalibration, xyz_model, xyz_true, uvl, uvr) -> dict:
@@ -176,15 +206,15 @@ def evaluate(room, calib: StereoCalibration, xyz_model, xyz_true, uvl, uvr) -> d
 
     ``model_vs_true_mm``: the internal model's marker prediction vs the real marker;
     ``calib_points_3d_rms_mm``: stereo reconstruction of the calibration views vs the real marker;
-    ``area_grid_3d_rms_mm``: a 9 x 7 grid over the drawing area, projected by the true cameras and
-    reconstructed with the learned DLT.
+    ``area_grid_3d_rms_mm``: a 9 x 7 grid over the drawing area (on the board where it truly is),
+    projected by the true cameras and reconstructed with the learned DLT.
     """
     from shapeshaper.world import layout
 
     rec = reconstruct(calib.left, calib.right, uvl, uvr)
     c, h = layout.DRAWING_AREA_CENTER_WORLD, layout.DRAWING_AREA_HALF_M
     gx, gz = np.meshgrid(np.linspace(-h[0], h[0], 9), np.linspace(-h[1], h[1], 7))
-    grid = c + np.column_stack([gx.ravel(), np.zeros(gx.size), gz.ravel()])
+    grid = room.board.transform(c + np.column_stack([gx.ravel(), np.zeros(gx.size), gz.ravel()]))
     cam_l, cam_r = room.true_camera("left_eye"), room.true_camera("right_eye")
     grid_rec = reconstruct(calib.left, calib.right, cam_l.project(grid), cam_r.project(grid))
     rms = lambda d: float(1000.0 * np.sqrt(np.mean(np.sum(np.square(d), axis=-1))))  # noqa: E731
@@ -196,32 +226,52 @@ def evaluate(room, calib: StereoCalibration, xyz_model, xyz_true, uvl, uvr) -> d
     }
 
 
-def calibration_fingerprint(cfg: BabbleConfig) -> str:
-    """Identifies the scene and the babbling: a cached calibration is reused while it is unchanged."""
+def calibration_fingerprint(cfg: BabbleConfig, board=None) -> str:
+    """Identifies the scene (its files and where its board stands, a
+    :class:`~shapeshaper.world.scene.BoardPose`; None: nominal) and the babbling: a cached
+    calibration is reused while it is unchanged."""
     from shapeshaper.world.model import model_files_fingerprint
+    from shapeshaper.world.scene import BoardPose
 
-    return values_fingerprint(model_files_fingerprint(), cfg.n_poses, cfg.seed, cfg.spread_rad, cfg.move_s,
-                              cfg.settle_s)
+    scene = model_files_fingerprint(board=BoardPose() if board is None else board)
+    extra = () if cfg.reach_beyond_home_m == 0.015 else (cfg.reach_beyond_home_m,)
+    return values_fingerprint(scene, cfg.n_poses, cfg.seed, cfg.spread_rad, cfg.move_s, cfg.settle_s, *extra)
 
 
-def calibrate(room=None, cfg: BabbleConfig = BabbleConfig()) -> BabbleResult:
-    """Babble in a fresh room (or ``room``) and return the result (nothing is saved)."""
+def calibration_file(board=None) -> str:
+    """The calibration's file name in the home folder for a scene: ``calibration.json`` for the
+    nominal board, a name of its own for another (so switching scenes keeps both caches)."""
+    if board is None or board.nominal:
+        return CALIBRATION_FILE
+    stem, _, ext = CALIBRATION_FILE.rpartition(".")
+    return f"{stem}-board-tilt{board.tilt_deg:g}-offset{board.offset_mm:g}.{ext}"
+
+
+def calibrate(room=None, cfg: BabbleConfig = BabbleConfig(), *, board=None) -> BabbleResult:
+    """Babble in a fresh room (its board at ``board``, None: nominal) or in ``room``, and return
+    the result (nothing is saved)."""
     from shapeshaper.world.room import DrawingRoom
+    from shapeshaper.world.scene import BoardPose
 
     if room is not None:
         return babble(room, cfg)
-    with DrawingRoom() as r:
+    with DrawingRoom(board=BoardPose() if board is None else board) as r:
         return babble(r, cfg)
 
 
-def get_calibration(home=None, *, room=None, cfg: BabbleConfig = BabbleConfig(), force: bool = False
-                    ) -> tuple[StereoCalibration, bool]:
-    """The calibration cached under the home folder, or a new one (then cached); (calib, was_cached)."""
-    path = Path(resolve_home(home)) / CALIBRATION_FILE
+def get_calibration(home=None, *, room=None, cfg: BabbleConfig = BabbleConfig(), force: bool = False,
+                    board=None) -> tuple[StereoCalibration, bool]:
+    """The calibration cached under the home folder, or a new one (then cached); (calib, was_cached).
+
+    The cache is kept per scene: ``room``'s board (or ``board`` without a room) is part of its key.
+    """
+    if room is not None:
+        board = room.board
+    path = Path(resolve_home(home)) / calibration_file(board)
     if not force:
-        cached = load_cached_calibration(path, calibration_fingerprint(cfg))
+        cached = load_cached_calibration(path, calibration_fingerprint(cfg, board))
         if cached is not None:
             return cached, True
-    result = calibrate(room, cfg)
+    result = calibrate(room, cfg, board=board)
     save_calibration(result.calibration, path)
     return result.calibration, False

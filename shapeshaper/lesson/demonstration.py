@@ -2,7 +2,11 @@
 
 Paper Sect. 3. The teacher's pen, a green ball of radius :data:`PEN_MARKER_RADIUS_M` at its tip,
 moves over the drawing area with human-like timing (:func:`shapeshaper.shapes.timing.demonstrate`)
-while the robot holds its home pose and both eyes render every frame at 30 fps. What the robot
+while the robot watches: trunk and head at the home pose (where its eyes were calibrated), its arm
+held out of its eyes' view of the drawing area (:func:`shapeshaper.world.poses.look_pose`, the
+pose it also looks at its own drawing from; at the home pose the brush hangs 2-3 cm in front of
+the paper and hides the teacher's marker where a stroke passes behind it), and both eyes render
+every frame at 30 fps. What the robot
 makes of the frames is :func:`shapeshaper.lesson.observe.observe`.
 """
 
@@ -24,12 +28,24 @@ PEN_MARKER_RADIUS_M = 0.007
 
 
 def drawing_area(model=None) -> DrawingArea:
-    """The scene's drawing area (site ``drawing_area``)."""
+    """The scene's drawing area: where site ``drawing_area`` of ``model`` is at the home keyframe
+    (the teacher draws on the board where it truly stands; None: the nominal scene's area)."""
     from shapeshaper.world import layout
 
     c, h = layout.DRAWING_AREA_CENTER_WORLD, layout.DRAWING_AREA_HALF_M
+    tilt = 0.0
+    if model is not None:
+        import mujoco
+
+        data = mujoco.MjData(model)
+        mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+        mujoco.mj_kinematics(model, data)
+        site = data.site("drawing_area")
+        c = site.xpos.copy()
+        n = site.xmat.reshape(3, 3)[:, 1]  # the sheet's +y: into the board
+        tilt = float(np.arctan2(-n[2], n[1]))
     return DrawingArea(center_m=(float(c[0]), float(c[2])), half_extents_m=(float(h[0]), float(h[1])),
-                       y_m=config.BOARD_Y_M)
+                       y_m=float(c[1]), tilt_rad=tilt)
 
 
 @dataclass(frozen=True)
@@ -68,13 +84,20 @@ def record_demonstration(room, shape, *, scale: float | None = None, size_mm: fl
     ``scale`` (default 1) or at ``size_mm`` (the drawing's longest side, mm; not both), placed by
     :func:`~shapeshaper.shapes.placement.place`.
 
-    The robot holds its home pose (its eyes still) and both eyes render every frame.
+    The robot holds its trunk at the home pose (its eyes still) and its arm out of its eyes' view
+    (the look pose), and both eyes render every frame.
     """
+    from shapeshaper.world.model import joint_addresses
+    from shapeshaper.world.poses import look_pose
+
     t0 = time.perf_counter()
-    placement = place(shape.trace, drawing_area(), scale, size_mm=size_mm)
+    placement = place(shape.trace, drawing_area(room.model), scale, size_mm=size_mm)
     timeline = demonstrate(shape.trace, rate_hz=rate_hz)
     p = timeline.p_world(placement)
     room.reset()
+    q_watch = look_pose(room.model)  # the arm out of the eyes' view (no physics runs while the teacher draws)
+    room.data.qpos[joint_addresses(room.model).qpos_adr] = q_watch
+    room.data.ctrl[room.actuator_ids] = q_watch
     n = len(p)
     left = np.empty((n, room.renderer.height, room.renderer.width, 3), np.uint8)
     right = np.empty_like(left)

@@ -168,14 +168,14 @@ def _evaluate(execution, ink_world, placement, shape_trace, program=None) -> dic
     Against the demonstration as placed on the paper (simulator truth, evaluation only):
     ``frechet_mm`` (largest over the demonstrated strokes, each against its nearest ink stroke),
     ``coverage`` (fraction of the demonstration with ink within 3 mm), ``planarity_mm`` (RMS of the
-    tip's distance from the paper while drawing). Of the execution: ``longest_gap_mm``, the longest
+    tip's distance from the true paper plane while drawing). Of the execution: ``longest_gap_mm``, the longest
     break in the line of ink inside a stroke, along the robot's own planned pen-down path (the brush
     lost the paper; missed stroke ends not counted), and ``ink_vs_plan_frechet_mm``.
     """
     from shapeshaper.metrics import coverage, frechet_distance, ink_breaks
 
-    ref = [placement.to_world(s)[:, [0, 2]] * 1000.0 for s in shape_trace.strokes]
-    ink = [s[:, [0, 2]] * 1000.0 for s in ink_world if len(s) >= 2]
+    ref = [placement.to_paper_mm(placement.to_world(s)) for s in shape_trace.strokes]
+    ink = [placement.to_paper_mm(s) for s in ink_world if len(s) >= 2]
     out: dict = {"ink_strokes": len(ink), "demo_strokes": len(ref)}
     planned = planned_strokes_mm(program) if program is not None else []
     if ink:
@@ -196,7 +196,7 @@ def _evaluate(execution, ink_world, placement, shape_trace, program=None) -> dic
         out.update({"frechet_mm": float("inf"), "coverage": 0.0, "longest_gap_mm": float("inf")})
     drawing = execution.drawing() & (execution.contact_force_n > 0.0)
     if drawing.any():
-        d = (execution.p_tip_world[drawing][:, 1] - placement.y_paper_m) * 1000.0
+        d = placement.distance(execution.p_tip_world[drawing]) * 1000.0  # from the paper as it truly is
         out["planarity_mm"] = float(np.sqrt(np.mean(d**2)))
         out["planarity_max_mm"] = float(np.max(np.abs(d)))
     else:
@@ -211,37 +211,41 @@ def _look(room, ink, calib, cmg):
     from shapeshaper.world.poses import lift_pose, look_pose
 
     q = room.joint_readings()
-    lift = lift_pose(room.model, q)
+    lift = lift_pose(room.model, q, normal_world=cmg.plane.normal)  # off the paper as perceived
     look = look_pose(room.model)
-    execute(room, np.vstack([q, lift, look]), np.array([0.0, 0.4, 1.4]), hold_s=0.2)
+    execute(room, np.vstack([q, lift, look]), np.array([0.0, 0.4, 1.4]), hold_s=0.2, paper=cmg.plane)
     ink.paint()
     ink.upload(room.renderer)
     left, right = room.render_pair()
-    cfg = InkViewConfig(plane_y_m=float(cmg.plane.point[1]))
-    seen = see_ink(left, right, calib.left, calib.right, cfg)
+    seen = see_ink(left, right, calib.left, calib.right, InkViewConfig(), plane=cmg.plane)
     return seen, left, right
 
 
-def draw_once(room, program, *, speed_factor: float = 1.0, press_extra_m: float = 0.0, on_step=None):
-    """Execute a motor program once on a fresh sheet; returns (execution, ink)."""
+def draw_once(room, program, *, speed_factor: float = 1.0, press_extra_m: float = 0.0, on_step=None,
+              paper: PaperPlane | None = None):
+    """Execute a motor program once on a fresh sheet; returns (execution, ink). ``paper``: the
+    perceived paper plane (the CMG's): the pen-down and the deeper press go along its normal."""
     from shapeshaper.world.execute import execute
     from shapeshaper.world.ink import Ink
     from shapeshaper.world.tip_timing import sample_times
 
     q = program.q
     if press_extra_m > 0.0:
-        q = _press_deeper(room.model, q, program.pen_down, press_extra_m)
+        q = _press_deeper(room.model, q, program.pen_down, press_extra_m,
+                          normal_world=None if paper is None else paper.normal)
     t = sample_times(program.p_tip_world, q) / speed_factor
     room.reset()
     ink = Ink(room.model)
-    ex = execute(room, q, t, ink=ink, on_step=on_step)
+    ex = execute(room, q, t, ink=ink, on_step=on_step, paper=paper)
     return ex, ink
 
 
-def _press_deeper(model, q: np.ndarray, pen_down: np.ndarray, extra_m: float, blend: int = 31) -> np.ndarray:
+def _press_deeper(model, q: np.ndarray, pen_down: np.ndarray, extra_m: float, blend: int = 31,
+                  normal_world=None) -> np.ndarray:
     """The joint trajectory with the pen-down samples' tip moved ``extra_m`` further into the
-    paper (+y), through the internal model's Jacobian (damped least squares: the robot's own
-    kinematics), blended in and out over ``blend`` samples so the press does not jump."""
+    paper (along the perceived normal ``normal_world``; None: world +y), through the internal
+    model's Jacobian (damped least squares: the robot's own kinematics), blended in and out over
+    ``blend`` samples so the press does not jump."""
     from shapeshaper.linalg import damped_least_squares
     from shapeshaper.motor.chain import chain_from_model
 
@@ -251,7 +255,8 @@ def _press_deeper(model, q: np.ndarray, pen_down: np.ndarray, extra_m: float, bl
     if not len(idx):
         return q
     _, J = chain_from_model(model).fk_jacobian(q[idx])
-    dx = np.array([0.0, extra_m, 0.0])
+    n = np.array([0.0, 1.0, 0.0]) if normal_world is None else np.asarray(normal_world, float)
+    dx = extra_m * n / np.linalg.norm(n)
     for k, i in enumerate(idx):
         q[i] += w[i] * damped_least_squares(J[k], dx, 1e-4)
     return q
@@ -288,7 +293,8 @@ def draw(room, program, cmg: MotorGoal, placement, shape_trace, calib, *, mental
     seen_types: tuple[str, ...]
     seen_score: Any  # a float when looking, the only case it is compared
     for attempt in range(1 + (MAX_CORRECTIONS if correct else 0)):
-        ex, ink = draw_once(room, program, speed_factor=speed, press_extra_m=press, on_step=on_step)
+        ex, ink = draw_once(room, program, speed_factor=speed, press_extra_m=press, on_step=on_step,
+                            paper=cmg.plane)
         ink_world = tuple(s for s in ink.strokes_world if len(s) >= 2)
         ink_score, ink_types = _score(cmg, ink_world)
         ink_judged = ink_judgement(meant_mm, ink_world, cmg.plane)

@@ -157,7 +157,7 @@ def _num(v):
 def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, seed: int = 0,
           scale: float | None = None, size_mm: float | None = None, mental_only: bool = False, learn_cfg=None,
           room=None, progress: Callable[[str], None] | None = None, on_step: Callable | None = None,
-          observer=None) -> LessonSummary:
+          observer=None, board=None) -> LessonSummary:
     """Teach the robot a shape: demonstration, perception, learning in mental space.
 
     Args:
@@ -172,7 +172,10 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
         mental_only: stop after learning (no execution on the robot, no ink).
         learn_cfg: a :class:`~shapeshaper.learning.LearnConfig` (its search seed is replaced by
             ``seed``).
-        room: a :class:`~shapeshaper.world.room.DrawingRoom` to reuse.
+        room: a :class:`~shapeshaper.world.room.DrawingRoom` to reuse (its board is the scene's).
+        board: without a ``room``: where the board of the lesson's room stands (a
+            :class:`~shapeshaper.world.scene.BoardPose`; None: as the scene file has it). The
+            robot is not told: it perceives the paper from the demonstration.
         progress: called with one line per stage.
         on_step: called as ``on_step(room)`` after every physics step of the real drawing (e.g.
             :meth:`shapeshaper.inspect.LessonRecording.on_step`).
@@ -207,8 +210,9 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     timings = {}
     if room is None:  # the lesson's own room: its renderer (GL context) is closed whatever happens
         from shapeshaper.world.room import DrawingRoom
+        from shapeshaper.world.scene import BoardPose
 
-        with DrawingRoom() as own:
+        with DrawingRoom(board=BoardPose() if board is None else board) as own:
             return teach(sh, home=home_dir, seed=seed, scale=scale, size_mm=size_mm, mental_only=mental_only,
                          learn_cfg=learn_cfg, room=own, progress=progress, on_step=on_step, observer=observer)
     room.reset(fresh_paper=True)  # a new lesson, a new sheet: an earlier drawing's ink is gone
@@ -238,7 +242,9 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     body = BodyModel.from_model(room.model)
     cfg = learn_cfg or LearnConfig()
     cfg = LearnConfig(**{**cfg.__dict__, "search": type(cfg.search)(**{**cfg.search.__dict__, "seed": int(seed)})})
-    as_word = sh.source == "text" or sh.name == "iCub"
+    from shapeshaper.learning.words import is_word
+
+    as_word = is_word([cmg.plane.to_mm(s) for s in cmg.strokes_world])  # separate marks side by side, as perceived
     t = time.perf_counter()
     drawing = learn_drawing(body, q_now, cmg, memory=memory, cfg=cfg, as_word=as_word, shape_name=sh.name,
                             progress=say, observer=getattr(observer, "mental", None))

@@ -49,10 +49,11 @@ def s_scenario(model, n_candidates: int = 256, seed: int = 0) -> SScenario:
     mujoco.mj_kinematics(model, data)
     body = BodyModel.from_model(model)
     q_home = body.chain.q_from_qpos(data.qpos)
-    c = data.site_xpos[model.site("drawing_area").id].copy()
-    cps = np.stack(
-        [c[0] + _S_OFFSETS_XZ[:, 0], np.full(len(_S_OFFSETS_XZ), c[1]), c[2] + _S_OFFSETS_XZ[:, 1]], axis=1
-    )
+    site = model.site("drawing_area").id
+    c = data.site_xpos[site].copy()
+    R = data.site_xmat[site].reshape(3, 3)  # the sheet's axes: x right, y into the board, z up
+    # on the paper, pressed PRESS_DEPTH_M into it along its normal
+    cps = c + config.PRESS_DEPTH_M * R[:, 1] + _S_OFFSETS_XZ[:, :1] * R[:, 0] + _S_OFFSETS_XZ[:, 1:] * R[:, 2]
     reach = imagine(body, q_home, cps[:1], ShapingParams.of([[2.0, 2.0, 2.0]], [0.0], [1.0]), n_samples=2000)
     rng = np.random.default_rng(seed)
     n_cp = len(cps)

@@ -27,9 +27,11 @@ Joint limits: joints moving into the margin (``limit_margin`` x range) lose admi
 ``limit_weight_min``), a bounded repulsion pushes them back out, steps are capped at
 ``max_joint_step_rad`` and ``q`` is clamped to the limits.
 
-Drawing-plane constraint: with ``plane_constraint`` the critical points are put on the plane
-``y = board_y_m + press_depth_m`` (the paper's normal is -y, toward the robot), so the virtual
-trajectory - and the tip that tracks it - stays pressed that depth into the paper; the virtual
+Drawing-plane constraint: by default the critical points are tracked where they are given (the
+learner gives them on the perceived paper plane, pressed along its normal). Asked for
+(``plane_constraint=True`` with ``board_y_m``), the critical points' y is replaced by
+``board_y_m + press_depth_m`` (an upright paper whose normal is -y, toward the robot), so the
+virtual trajectory - and the tip that tracks it - stays pressed that depth into it; the virtual
 start is the tip itself (a start off the plane relaxes onto it through ``Kyy``).
 
 Units: m, rad, N/m (Ke), rad/s/Nm (A), mental time units (TBG times); ``Ke`` and the time scale
@@ -63,8 +65,10 @@ class PmpConfig:
         limit_repulsion: rate (per unit integrated gain, step fraction <= 1 - exp(-rate)) of the
             push out of the margin.
         max_joint_step_rad: largest joint change of one sample, rad.
-        plane_constraint: put the critical points on the pressed drawing plane.
-        board_y_m: the paper's front surface, y = board_y_m, m.
+        plane_constraint: put the critical points on the pressed upright drawing plane
+            ``y = board_y_m + press_depth_m`` (default False: the critical points' own y is kept).
+        board_y_m: the paper's front surface, y = board_y_m, m; required with
+            ``plane_constraint`` (there is no default board: the caller says where its paper is).
         press_depth_m: depth of the tip past the paper surface, m.
     """
 
@@ -76,14 +80,18 @@ class PmpConfig:
     limit_weight_min: float = 0.02
     limit_repulsion: float = 0.05
     max_joint_step_rad: float = 0.05
-    plane_constraint: bool = True
-    board_y_m: float = config.BOARD_Y_M
+    plane_constraint: bool = False
+    board_y_m: float | None = None
     press_depth_m: float = config.PRESS_DEPTH_M
+
+    def __post_init__(self) -> None:
+        if self.plane_constraint and (self.board_y_m is None or not np.isfinite(self.board_y_m)):
+            raise InvalidArgumentError("plane_constraint needs board_y_m: the y of the paper's front surface, m")
 
     @property
     def plane_y_m(self) -> float:
-        """y of the pressed drawing plane, m."""
-        return self.board_y_m + self.press_depth_m
+        """y of the pressed drawing plane, m (NaN without ``board_y_m``)."""
+        return float("nan") if self.board_y_m is None else self.board_y_m + self.press_depth_m
 
 
 @dataclass(frozen=True, eq=False)

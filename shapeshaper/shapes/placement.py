@@ -1,7 +1,11 @@
 """Where a shape lands on the paper (the placement rule).
 
-A trace point (x, y) in mm lands at world (cx + s*x/1000, y_paper, cz + s*y/1000): the robot sees
-the shape as written (trace x along world x, to the robot's right; trace y along world z, up).
+A trace point (x, y) in mm lands at world (cx + s*x/1000, y_paper, cz + s*y/1000) on an upright
+board: the robot sees the shape as written (trace x along world x, to the robot's right; trace y
+along world z, up). On a board tilted by ``tilt_rad`` about the world x axis (top edge away from
+the robot for a positive tilt) through the paper point (x, ``y_paper``, ``pivot_z``), the trace's
+y runs up the paper instead: along e2 = (0, sin tilt, cos tilt), with ``cz`` measured along it as
+a height (so that an upright board is the tilt 0 of the same rule).
 ``(cx, cz)`` is chosen so that the trace's bounding box is centred on the drawing area; the scale
 ``s`` is the user's (default 1), or the one that makes the longest side of the bounding box the
 user's size in mm (``--size``); either is scaled down to fit the drawing area when needed (with a
@@ -37,12 +41,15 @@ class DrawingArea:
     Attributes:
         center_m: (x, z) of the area's centre in the world frame, m.
         half_extents_m: (half width along x, half height along z), m.
-        y_m: the paper's front surface, world y, m.
+        y_m: the paper's front surface at the area's centre, world y, m.
+        tilt_rad: the paper's tilt about the world x axis through the area's centre, rad
+            (positive: the top edge away from the robot).
     """
 
     center_m: tuple[float, float]
     half_extents_m: tuple[float, float]
     y_m: float = BOARD_Y_M
+    tilt_rad: float = 0.0
 
     @property
     def size_mm(self) -> tuple[float, float]:
@@ -62,6 +69,9 @@ class Placement:
         note: a one-line note (e.g. that the shape was scaled down to fit), or ``""``.
         size_mm: the longest side of the drawing asked for (``--size``), mm; ``None`` when a
             scale was asked for instead.
+        tilt_rad: the paper's tilt about the world x axis, rad (positive: top edge away from
+            the robot; module docstring).
+        pivot_z_m: world z where the tilted paper passes through y = ``y_paper_m``, m.
     """
 
     center_m: tuple[float, float]
@@ -70,6 +80,33 @@ class Placement:
     requested_scale: float | None = None
     note: str = ""
     size_mm: float | None = None
+    tilt_rad: float = 0.0
+    pivot_z_m: float = 0.0
+
+    @property
+    def up_world(self) -> np.ndarray:
+        """The paper's in-plane up direction e2 (3,), world."""
+        return np.array([0.0, math.sin(self.tilt_rad), math.cos(self.tilt_rad)])
+
+    @property
+    def normal_world(self) -> np.ndarray:
+        """The paper's normal (3,), into the board (away from the robot), world."""
+        return np.array([0.0, math.cos(self.tilt_rad), -math.sin(self.tilt_rad)])
+
+    def _pivot(self) -> np.ndarray:
+        return np.array([0.0, self.y_paper_m, self.pivot_z_m])
+
+    def distance(self, p_world: np.ndarray) -> np.ndarray:
+        """Signed distance (N,) of world points from the paper's front surface, m (negative: in
+        front of it, toward the robot)."""
+        return (np.atleast_2d(np.asarray(p_world, float)) - self._pivot()) @ self.normal_world
+
+    def to_paper_mm(self, p_world: np.ndarray) -> np.ndarray:
+        """In-plane coordinates (N, 2) of world points, mm: world x, and the height along the paper
+        (world z on an upright board), the normal component dropped."""
+        p = np.atleast_2d(np.asarray(p_world, float))
+        v = self.pivot_z_m + (p - self._pivot()) @ self.up_world
+        return 1000.0 * np.column_stack([p[:, 0], v])
 
     def to_world(self, xy_mm: np.ndarray, lift_m: np.ndarray | float | None = None) -> np.ndarray:
         """World points (N, 3), m, of trace points ``xy_mm`` (N, 2).
@@ -83,21 +120,32 @@ class Placement:
         cx, cz = self.center_m
         out = np.empty((len(p), 3))
         out[:, 0] = cx + self.scale * p[:, 0] / 1000.0
-        out[:, 1] = self.y_paper_m
-        out[:, 2] = cz + self.scale * p[:, 1] / 1000.0
+        if self.tilt_rad == 0.0:
+            out[:, 1] = self.y_paper_m
+            out[:, 2] = cz + self.scale * p[:, 1] / 1000.0
+        else:
+            v = cz - self.pivot_z_m + self.scale * p[:, 1] / 1000.0  # up the paper from the pivot
+            out[:, 1] = self.y_paper_m + v * math.sin(self.tilt_rad)
+            out[:, 2] = self.pivot_z_m + v * math.cos(self.tilt_rad)
         if lift_m is not None:
-            out[:, 1] -= np.broadcast_to(np.asarray(lift_m, dtype=float), (len(p),))
+            lift = np.broadcast_to(np.asarray(lift_m, dtype=float), (len(p),))
+            out -= lift[:, None] * self.normal_world
         return out
 
     def to_trace_mm(self, p_world: np.ndarray) -> np.ndarray:
-        """The inverse on the paper plane: world points (N, 3) -> trace mm (N, 2) (y ignored)."""
+        """The inverse on the paper plane: world points (N, 3) -> trace mm (N, 2) (the distance
+        from the paper ignored)."""
         p = np.asarray(p_world, dtype=float).reshape(-1, 3)
         cx, cz = self.center_m
-        return np.column_stack([(p[:, 0] - cx) * 1000.0 / self.scale, (p[:, 2] - cz) * 1000.0 / self.scale])
+        v = p[:, 2] if self.tilt_rad == 0.0 else self.to_paper_mm(p)[:, 1] / 1000.0
+        return np.column_stack([(p[:, 0] - cx) * 1000.0 / self.scale, (v - cz) * 1000.0 / self.scale])
 
     def to_json(self) -> dict:
         out = {"center": [float(self.center_m[0]), float(self.center_m[1])], "scale": float(self.scale),
                "y_paper": float(self.y_paper_m)}
+        if self.tilt_rad != 0.0:
+            out["tilt_deg"] = math.degrees(self.tilt_rad)
+            out["pivot_z"] = float(self.pivot_z_m)
         if self.size_mm is not None:
             out["size_mm"] = float(self.size_mm)
         if self.note:
@@ -197,4 +245,5 @@ def place(trace: Trace, area: DrawingArea, scale: float | None = None, *, size_m
     cx = area.center_m[0] - s * mid[0] / 1000.0
     cz = area.center_m[1] - s * mid[1] / 1000.0
     return Placement(center_m=(float(cx), float(cz)), scale=float(s), y_paper_m=float(area.y_m),
-                     requested_scale=s_req, note=note, size_mm=size_mm)
+                     requested_scale=s_req, note=note, size_mm=size_mm, tilt_rad=float(area.tilt_rad),
+                     pivot_z_m=float(area.center_m[1]))

@@ -1,12 +1,14 @@
 """The robot looks at its own drawing: ink segmented in both eyes, put back on the paper plane.
 
-The paper plane is known (``y = BOARD_Y_M``, the board the robot draws on); each eye's learned
-DLT (Appendix A) restricted to that plane is a homography: for a plane point (x, y0, z),
+The paper plane is the one the robot perceived (:class:`shapeshaper.goal.PaperPlane`, the CMG's:
+a point and a normal, any tilt); each eye's learned DLT (Appendix A) restricted to that plane is
+a homography. With the plane's in-plane axes e1, e2 (:meth:`PaperPlane.basis`) and a point O on
+it, a plane point X = O + a e1 + b e2 projects to
 
-    u = (L1 x + L3 z + (L2 y0 + L4)) / (L9 x + L11 z + (L10 y0 + 1)),  v likewise with L5..L8,
+    (u w, v w, w) = P (O + a e1 + b e2, 1),   P = [[L1 L2 L3 L4], [L5 L6 L7 L8], [L9 L10 L11 1]],
 
-i.e. the two DLT equations of one eye plus the plane equation, three equations in (x, y, z)
-(:func:`backproject_to_plane` solves them for given pixels). Instead of back-projecting the
+three equations in (a, b) (:func:`backproject_to_plane` solves the upright case y = y0 for given
+pixels). Instead of back-projecting the
 segmented ink pixels one by one, each eye's image is resampled onto a grid of the plane
 (``resolution_mm`` per cell, bilinear) through that homography - the same equations, evaluated
 densely and with sub-pixel interpolation. On the plane grid:
@@ -15,10 +17,10 @@ densely and with sub-pixel interpolation. On the plane grid:
    gradients do not matter; cells an eye does not see are left to the other eye.
 2. *Plane sweep*: a learned DLT is fitted where the arm babbled, in front of the paper, and
    extrapolates to the paper plane with a drift along each eye's viewing ray (measured: ~3 mm
-   on the sheet). The plane (y near the paper's) on which the two eyes' back-projected ink agrees
-   best (normalised correlation) is where stereo puts the ink - a dense triangulation needing no
-   point correspondences; with exact cameras it is the paper plane itself. The strokes are
-   reported at their swept (x, z) and the known paper y.
+   on the sheet). The plane (the perceived one moved along its normal) on which the two eyes'
+   back-projected ink agrees best (normalised correlation) is where stereo puts the ink - a dense
+   triangulation needing no point correspondences; with exact cameras it is the paper plane
+   itself. The strokes are reported at their swept in-plane coordinates, on the perceived plane.
 3. *Fusion*: the two eyes' darkness maps are averaged where both see the cell (a disagreement,
    e.g. the arm in front of the paper in one eye, only lightens the cell).
 4. *Segmentation*: darkness above ``threshold``, tiny specks removed.
@@ -30,9 +32,10 @@ densely and with sub-pixel interpolation. On the plane grid:
    the top-left: how a writer starts), nearest end first, since the ink itself has no time.
 
 Output: :class:`SeenInk`, strokes in world metres on the plane and in mm in the plane frame
-(origin at ``origin_world``, default the drawing-area centre = the sheet's centre; x right,
-y up: the same frame as :class:`shapeshaper.world.ink.Ink`), ready for
-:func:`shapeshaper.ct.analyze`.
+(origin at ``origin_world`` moved onto the plane, default the drawing-area centre = the sheet's
+centre; x along e1 (right), y along e2 (up): on an upright sheet the frame of
+:class:`shapeshaper.world.ink.Ink`), ready for :func:`shapeshaper.ct.analyze`. Without a
+perceived plane (``plane=None``, tests and tools) the plane is upright at ``plane_y_m``.
 
 The arm must be out of the eyes' view when they look: at the home pose the hand and brush hide
 part of the lower-left drawing area (and the dark bristles would read as ink). The arm's poses
@@ -48,6 +51,7 @@ import numpy as np
 
 from shapeshaper import config
 from shapeshaper.errors import UserError
+from shapeshaper.goal import PaperPlane
 from shapeshaper.vision.skeleton import skeleton_polylines, thin
 
 __all__ = [
@@ -75,8 +79,8 @@ class InkViewConfig:
             cusp drawn with a 3.5 mm line is a branch of 3-4 mm, which 4 mm would prune, turning
             the cusp into a bump; 2.5 and 3 mm give the same scores on every other built-in).
         smooth_mm: half-width of the moving average along each stroke, mm.
-        plane_y_m: the paper plane's world y, m.
-        depth_search_mm: half-range of the plane sweep around ``plane_y_m``, mm (0: no sweep).
+        plane_y_m: the paper plane's world y when no perceived plane is given (an upright sheet), m.
+        depth_search_mm: half-range of the plane sweep along the plane's normal, mm (0: no sweep).
         depth_step_mm: final step of the (coarse-to-fine) sweep, mm.
     """
 
@@ -109,8 +113,10 @@ class SeenInk:
         mask: (H, W) the segmented ink.
         skeleton: (H, W) its centreline.
         coverage_px: (left, right) fraction of the examined region each eye sees.
-        plane_y_seen_m: the plane (world y) on which the two eyes' ink agrees best (the sweep), m.
+        plane_y_seen_m: world y of the mm frame's origin on the plane where the two eyes' ink
+            agrees best (the sweep), m.
         agreement: normalised correlation of the two eyes' darkness there (1 = identical).
+        plane_offset_seen_m: that plane's distance from the given one along its normal, m.
     """
 
     strokes_mm: list[np.ndarray]
@@ -121,6 +127,7 @@ class SeenInk:
     coverage_px: tuple[float, float]
     plane_y_seen_m: float = float("nan")
     agreement: float = float("nan")
+    plane_offset_seen_m: float = float("nan")
 
 
 # -- geometry ------------------------------------------------------------------------------------
@@ -152,16 +159,28 @@ def backproject_to_plane(L: np.ndarray, uv: np.ndarray, plane_y_m: float) -> np.
     return np.column_stack([x, np.full_like(x, y), z])
 
 
-def _grid(cfg: InkViewConfig, origin_world: np.ndarray):
+def _plane(cfg: InkViewConfig, origin_world: np.ndarray, plane: PaperPlane | None) -> PaperPlane:
+    """The plane looked at, its point the mm frame's origin (``origin_world`` moved onto it)."""
+    if plane is None:
+        return PaperPlane(np.array([origin_world[0], cfg.plane_y_m, origin_world[2]]), np.array([0.0, 1.0, 0.0]))
+    n = np.asarray(plane.normal, float) / np.linalg.norm(plane.normal)
+    o = np.asarray(origin_world, float) - float(plane.distance(origin_world)[0]) * n
+    return PaperPlane(o, n)
+
+
+def _grid(cfg: InkViewConfig, plane: PaperPlane):
     r = cfg.resolution_mm
     w = int(round(2 * cfg.half_extent_mm[0] / r)) + 1
     h = int(round(2 * cfg.half_extent_mm[1] / r)) + 1
     x0, y1 = -cfg.half_extent_mm[0], cfg.half_extent_mm[1]
-    # (col i, row j) -> world (x, z, 1): x = ox + (x0 + r i) / 1000, z = oz + (y1 - r j) / 1000
-    A = np.array([[r / 1000.0, 0.0, origin_world[0] + x0 / 1000.0],
-                  [0.0, -r / 1000.0, origin_world[2] + y1 / 1000.0],
-                  [0.0, 0.0, 1.0]])
-    return w, h, x0, y1, A
+    e1, e2 = plane.basis()
+    # (col i, row j, 1) -> world (X, 1): X = O + e1 (x0 + r i) / 1000 + e2 (y1 - r j) / 1000
+    M = np.zeros((4, 3))
+    M[:3, 0] = e1 * r / 1000.0
+    M[:3, 1] = -e2 * r / 1000.0
+    M[:3, 2] = plane.point + e1 * x0 / 1000.0 + e2 * y1 / 1000.0
+    M[3, 2] = 1.0
+    return w, h, x0, y1, M
 
 
 def _cells_to_mm(cells: np.ndarray, cfg: InkViewConfig, x0: float, y1: float) -> np.ndarray:
@@ -170,11 +189,17 @@ def _cells_to_mm(cells: np.ndarray, cfg: InkViewConfig, x0: float, y1: float) ->
 
 
 def darkness_on_plane(image: np.ndarray, L: np.ndarray, cfg: InkViewConfig = InkViewConfig(),
-                      origin_world: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """One eye's image resampled on the plane grid: (darkness (H, W) 0..1, seen (H, W) bool)."""
-    origin = _origin(origin_world)
-    w, h, _, _, A = _grid(cfg, origin)
-    H = plane_homography(L, cfg.plane_y_m) @ A
+                      origin_world: np.ndarray | None = None, plane: PaperPlane | None = None
+                      ) -> tuple[np.ndarray, np.ndarray]:
+    """One eye's image resampled on the plane grid: (darkness (H, W) 0..1, seen (H, W) bool).
+
+    ``plane``: the paper plane (None: upright at ``cfg.plane_y_m``); ``origin_world``: the grid's
+    centre, moved onto the plane (default the drawing-area centre)."""
+    pl = _plane(cfg, _origin(origin_world), plane)
+    w, h, _, _, M = _grid(cfg, pl)
+    L11 = np.asarray(L, float).reshape(11)
+    P = np.vstack([L11[0:4], L11[4:8], np.r_[L11[8:11], 1.0]])
+    H = P @ M
     img = np.asarray(image)
     if img.ndim != 3 or img.shape[2] != 3:
         raise UserError(f"an eye image must be (H, W, 3) RGB, got shape {img.shape}")
@@ -234,19 +259,20 @@ def _order(strokes: list[np.ndarray], start: np.ndarray) -> list[np.ndarray]:
 # -- the whole view ------------------------------------------------------------------------------
 def see_ink(left: np.ndarray, right: np.ndarray, L_left: np.ndarray, L_right: np.ndarray,
             cfg: InkViewConfig = InkViewConfig(), *, origin_world: np.ndarray | None = None,
-            start_hint_mm: tuple[float, float] | None = None) -> SeenInk:
+            start_hint_mm: tuple[float, float] | None = None, plane: PaperPlane | None = None) -> SeenInk:
     """Find the ink in both eyes' images and reconstruct it on the paper plane.
 
     Args:
         left, right: (H, W, 3) RGB images of the eyes.
         L_left, L_right: the eyes' (11,) DLT parameters (learned by babbling).
         cfg: grid, thresholds.
-        origin_world: origin of the mm frame on the plane (default the drawing-area centre).
+        origin_world: origin of the mm frame, moved onto the plane (default the drawing-area centre).
         start_hint_mm: where the first stroke should start (default the region's top-left).
+        plane: the paper plane as the robot perceived it (the CMG's); None: upright at
+            ``cfg.plane_y_m``.
     """
-    origin = _origin(origin_world)
-    origin = np.array([origin[0], cfg.plane_y_m, origin[2]])
-    y_seen, agreement, (dl, sl, dr, sr) = _sweep(left, right, L_left, L_right, cfg, origin)
+    pl = _plane(cfg, _origin(origin_world), plane)
+    d_seen, agreement, (dl, sl, dr, sr) = _sweep(left, right, L_left, L_right, cfg, pl)
     both = sl & sr
     dark = np.where(both, 0.5 * (dl + dr), np.where(sl, dl, dr)).astype(np.float32)
     mask = (dark > cfg.threshold) & (sl | sr)
@@ -257,7 +283,7 @@ def see_ink(left: np.ndarray, right: np.ndarray, L_left: np.ndarray, L_right: np
     keep[1:] = stats[1:, cv2.CC_STAT_AREA] >= min_cells
     mask = keep[lab]
     sk = thin(mask)
-    w, h, x0, y1, _ = _grid(cfg, origin)
+    w, h, x0, y1, _ = _grid(cfg, pl)
     cells = skeleton_polylines(sk, spur_cells=cfg.spur_mm / cfg.resolution_mm,
                                min_cells=2.0 / cfg.resolution_mm)
     half = int(round(cfg.smooth_mm / cfg.resolution_mm))
@@ -265,10 +291,11 @@ def see_ink(left: np.ndarray, right: np.ndarray, L_left: np.ndarray, L_right: np
     strokes_mm += _dots(mask, cells, cfg, x0, y1)
     hint = np.array([x0, y1]) if start_hint_mm is None else np.asarray(start_hint_mm, float)
     strokes_mm = _order(strokes_mm, hint)
-    strokes_world = [np.column_stack([origin[0] + s[:, 0] / 1000.0, np.full(len(s), cfg.plane_y_m),
-                                      origin[2] + s[:, 1] / 1000.0]) for s in strokes_mm]
+    e1, e2 = pl.basis()
+    strokes_world = [pl.point + np.outer(s[:, 0] / 1000.0, e1) + np.outer(s[:, 1] / 1000.0, e2) for s in strokes_mm]
+    y_seen = float(pl.point[1] + d_seen * pl.normal[1])
     return SeenInk(strokes_mm, strokes_world, dark, mask, sk, (float(sl.mean()), float(sr.mean())),
-                   float(y_seen), float(agreement))
+                   y_seen, float(agreement), float(d_seen))
 
 
 def _dots(mask: np.ndarray, cells: list[np.ndarray], cfg: InkViewConfig, x0: float, y1: float) -> list[np.ndarray]:
@@ -296,36 +323,34 @@ def _agreement(dl, sl, dr, sr) -> float:
     return float(np.sum(a * b) / den) if den > 0 else 0.0
 
 
-def _sweep(left, right, L_left, L_right, cfg: InkViewConfig, origin: np.ndarray):
-    """Plane sweep: the plane y (near the paper's) where the two eyes' darkness maps agree best.
+def _sweep(left, right, L_left, L_right, cfg: InkViewConfig, plane: PaperPlane):
+    """Plane sweep: the offset along the plane's normal (near the paper's) where the two eyes'
+    darkness maps agree best; returns (offset m, agreement, the four maps there).
 
     A learned DLT is fitted where the arm babbled, in front of the paper; on the paper plane it
     extrapolates, and each eye's back-projection drifts along its own viewing ray. Where the two
     eyes' back-projected ink coincides is where stereo puts it (a dense, correspondence-free
     triangulation); with exact cameras that is the paper plane itself.
     """
-    from dataclasses import replace
 
-    def at(y):
-        c = replace(cfg, plane_y_m=float(y))
-        o = np.array([origin[0], y, origin[2]])
-        dl, sl = darkness_on_plane(left, L_left, c, o)
-        dr, sr = darkness_on_plane(right, L_right, c, o)
+    def at(d):
+        moved = PaperPlane(plane.point + d * plane.normal, plane.normal)
+        dl, sl = darkness_on_plane(left, L_left, cfg, moved.point, moved)
+        dr, sr = darkness_on_plane(right, L_right, cfg, moved.point, moved)
         return _agreement(dl, sl, dr, sr), (dl, sl, dr, sr)
 
-    y0 = cfg.plane_y_m
     if cfg.depth_search_mm <= 0:
-        a, maps = at(y0)
-        return y0, a, maps
-    best_y, best = y0, at(y0)
+        a, maps = at(0.0)
+        return 0.0, a, maps
+    best_d, best = 0.0, at(0.0)
     half, step = cfg.depth_search_mm / 1000.0, max(cfg.depth_search_mm / 10.0, cfg.depth_step_mm) / 1000.0
-    centre = y0
+    centre = 0.0
     while True:
-        for y in centre + np.arange(-half, half + 1e-12, step):
-            r = at(y)
+        for d in centre + np.arange(-half, half + 1e-12, step):
+            r = at(d)
             if r[0] > best[0]:
-                best_y, best = y, r
+                best_d, best = d, r
         if step <= cfg.depth_step_mm / 1000.0 + 1e-12:
             break
-        centre, half, step = best_y, step, max(step / 4.0, cfg.depth_step_mm / 1000.0)
-    return best_y, best[0], best[1]
+        centre, half, step = best_d, step, max(step / 4.0, cfg.depth_step_mm / 1000.0)
+    return best_d, best[0], best[1]

@@ -105,6 +105,7 @@ def execute(
     pen_down_s: float = 0.4,
     pen_down_lift_m: float = 0.01,
     hold_s: float = 0.3,
+    paper=None,
 ) -> Execution:
     """Drive the room's 10 position actuators through the joint trajectory ``q_traj``.
 
@@ -123,9 +124,13 @@ def execute(
             ``q_traj[0]`` (None: from the distance, at a peak speed ``approach_speed_rad_s``;
             no move when already there).
         pen_down_s, pen_down_lift_m: when the first sample has the tip on the paper (by the
-            robot's own kinematics), the approach goes to a pose ``pen_down_lift_m`` above it
-            and comes down in ``pen_down_s`` - a pen-down, instead of landing on the way.
+            robot's own kinematics and ``paper``), the approach goes to a pose
+            ``pen_down_lift_m`` off it and comes down in ``pen_down_s`` - a pen-down, instead of
+            landing on the way.
         hold_s: the last sample is held this long at the end, s.
+        paper: the paper plane as the robot perceived it (a :class:`~shapeshaper.goal.PaperPlane`,
+            the CMG's); None: unknown, then every first sample gets a pen-down along the brush
+            axis (:mod:`~shapeshaper.world.schedule`).
 
     Raises:
         InvalidArgumentError: malformed trajectory or timing. SimulationError: the physics diverged.
@@ -144,7 +149,7 @@ def execute(
     h = n_sub * dt
     sched = plan_schedule(room.model, room.joint_readings(), q_traj, t_s, h, approach_s=approach_s,
                           approach_speed_rad_s=approach_speed_rad_s, pen_down_s=pen_down_s,
-                          pen_down_lift_m=pen_down_lift_m, hold_s=hold_s)
+                          pen_down_lift_m=pen_down_lift_m, hold_s=hold_s, paper=paper)
     ctrl = ServoController(room.model, room.actuator_ids, room.ctrl_min, room.ctrl_max, sched, servo)
     n_ticks, t0_draw = sched.n_ticks, sched.t0_draw
 

@@ -22,6 +22,7 @@ import numpy as np
 from shapeshaper import config
 from shapeshaper.errors import ModelError
 from shapeshaper.world.meshes import ensure_mesh_cache
+from shapeshaper.world.scene import BoardPose
 
 __all__ = [
     "data_root",
@@ -66,37 +67,52 @@ def _mesh_files() -> list[str]:
     return sorted({m.attrib["file"] for m in root.iter("mesh") if m.get("file")})
 
 
-def load_spec(name: str = SCENE) -> mujoco.MjSpec:
-    """The scene as an editable :class:`mujoco.MjSpec`, meshes resolved to the render cache."""
+def load_spec(name: str = SCENE, board: BoardPose = BoardPose()) -> mujoco.MjSpec:
+    """The scene as an editable :class:`mujoco.MjSpec`, meshes resolved to the render cache, the
+    board (body ``board``: board, sponge, paper and its texture) moved to ``board``
+    (:class:`~shapeshaper.world.scene.BoardPose`)."""
     spec = mujoco.MjSpec.from_file(str(scene_path(name)))
     cache = ensure_mesh_cache(_mesh_files())
     for mesh in spec.meshes:
         mesh.file = str(cache / Path(mesh.file).name)
+    if not board.nominal:
+        body = spec.body("board")
+        if body is None:
+            raise ModelError(f"scene {name!r} has no body 'board' to move")
+        if not np.allclose(body.quat, [1.0, 0.0, 0.0, 0.0]):
+            raise ModelError(f"scene {name!r}: the board is already rotated; a board pose applies to an upright one")
+        body.pos = board.transform(np.asarray(body.pos, float))
+        half = -np.radians(board.tilt_deg) / 2.0
+        body.quat = [float(np.cos(half)), float(np.sin(half)), 0.0, 0.0]
     return spec
 
 
 @functools.lru_cache(maxsize=4)
-def _compiled(name: str) -> mujoco.MjModel:
+def _compiled(name: str, board: BoardPose) -> mujoco.MjModel:
     try:
-        return load_spec(name).compile()
+        return load_spec(name, board).compile()
     except ValueError as exc:  # MuJoCo's compile errors
         raise ModelError(f"could not compile scene {name!r}: {exc}") from exc
 
 
-def load_model(name: str = SCENE) -> mujoco.MjModel:
-    """The compiled :class:`mujoco.MjModel` of the drawing room (a fresh copy on every call).
+def load_model(name: str = SCENE, board: BoardPose = BoardPose()) -> mujoco.MjModel:
+    """The compiled :class:`mujoco.MjModel` of the drawing room (a fresh copy on every call), its
+    board where ``board`` puts it (default: as the scene file has it).
 
     The first call decimates the official meshes into the cache folder (a few seconds).
     """
-    return copy.copy(_compiled(name))
+    return copy.copy(_compiled(name, board))
 
 
-def model_files_fingerprint(name: str = SCENE) -> str:
-    """A hash (16 hex digits) of the scene's and the robot's MJCF files: calibration caches are
-    valid while it is unchanged."""
+def model_files_fingerprint(name: str = SCENE, board: BoardPose = BoardPose()) -> str:
+    """A hash (16 hex digits) of the scene's and the robot's MJCF files and of the board's pose:
+    calibration caches are valid while it is unchanged (the nominal board adds nothing, so the
+    nominal scene's hash is the files' alone)."""
     h = hashlib.sha256()
     for path in (scene_path(name), robot_path()):
         h.update(path.read_bytes())
+    if not board.nominal:
+        h.update(f"board tilt {board.tilt_deg!r} deg, offset {board.offset_mm!r} mm".encode())
     return h.hexdigest()[:16]
 
 

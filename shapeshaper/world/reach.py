@@ -150,11 +150,20 @@ def tip_position(model: mujoco.MjModel, q: np.ndarray) -> np.ndarray:
     return _home_data(model, q).site("brush_tip").xpos.copy()
 
 
-def lifted_pose(model: mujoco.MjModel, q: np.ndarray, lift_m: float = 0.01) -> np.ndarray:
-    """Driven joint angles (10,) with the brush tip ``lift_m`` nearer the robot (-y, off the paper)
-    than at ``q``, trunk unchanged (damped least squares on the robot's own kinematics), rad."""
+def lifted_pose(model: mujoco.MjModel, q: np.ndarray, lift_m: float = 0.01,
+                normal_world: ArrayLike | None = None) -> np.ndarray:
+    """Driven joint angles (10,) with the brush tip ``lift_m`` off the paper from where it is at
+    ``q``, trunk unchanged (damped least squares on the robot's own kinematics), rad.
+
+    The tip moves against ``normal_world`` (the perceived paper normal, pointing into the board:
+    a :class:`~shapeshaper.goal.PaperPlane`'s ``normal``); without one, back along the brush's
+    own axis (the tool withdrawn, which needs no knowledge of the paper).
+    """
     q = np.asarray(q, float).reshape(len(config.DRIVEN_JOINTS))
-    target = _home_data(model, q).site("brush_tip").xpos - np.array([0.0, float(lift_m), 0.0])
+    data = _home_data(model, q)
+    away = brush_axis_world(model, data) if normal_world is None else np.asarray(normal_world, float).reshape(3)
+    away = away / np.linalg.norm(away)
+    target = data.site("brush_tip").xpos - float(lift_m) * away
     sol = solve_tip_ik(model, target, axis_world=None, q_init=q, trunk_weight=0.0, posture_gain=0.0)
     out = sol.q.copy()
     out[:3] = q[:3]

@@ -19,6 +19,7 @@ from shapeshaper import config
 from shapeshaper.errors import SimulationError
 from shapeshaper.world.model import joint_addresses, load_model
 from shapeshaper.world.render import EyeCamera, StereoRenderer, true_camera
+from shapeshaper.world.scene import BoardPose
 
 __all__ = ["DrawingRoom", "check_warnings"]
 
@@ -48,11 +49,15 @@ class DrawingRoom:
     """The scene, ready to step and render.
 
     Args:
-        model: a compiled drawing-room model (default: :func:`load_model`).
+        model: a compiled drawing-room model (default: :func:`load_model` with ``board``).
+        board: where the board stands (:class:`~shapeshaper.world.scene.BoardPose`); with a
+            ``model``, say the pose it was built with (it names the scene, e.g. for the
+            calibration cache).
     """
 
-    def __init__(self, model: mujoco.MjModel | None = None):
-        model = load_model() if model is None else model
+    def __init__(self, model: mujoco.MjModel | None = None, *, board: BoardPose = BoardPose()):
+        self.board = board
+        model = load_model(board=board) if model is None else model
         self.physics = dm_mujoco.Physics.from_model(dm_mujoco.wrapper.MjModel(model))
         self.model: mujoco.MjModel = self.physics.model.ptr
         self.data: mujoco.MjData = self.physics.data.ptr

@@ -6,6 +6,12 @@ reference is the trajectory linearly interpolated at the control ticks
 (:meth:`Schedule.reference_at`). Before it, a minimum-jerk approach from the joint readings to
 the first sample, with a pen-down when that sample has the tip on the paper; after it, the last
 sample held.
+
+The paper is the robot's perceived one (a :class:`~shapeshaper.goal.PaperPlane`: the CMG's
+plane): the first sample is on it when the robot's own kinematics put the tip within
+``pen_down_lift_m`` of it (or past it), and the pen comes down along its normal. Without a
+perceived plane the robot cannot tell, and comes down onto every first sample along the brush's
+own axis (a cautious pen-down: a first sample in the air costs a 1 cm detour).
 """
 
 from __future__ import annotations
@@ -15,8 +21,8 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from shapeshaper import config
 from shapeshaper.errors import InvalidArgumentError
+from shapeshaper.goal import PaperPlane
 from shapeshaper.profiles import minimum_jerk
 from shapeshaper.world.reach import lifted_pose, tip_position
 
@@ -101,9 +107,17 @@ def _approach_move(q0: np.ndarray, q1: np.ndarray, duration: float, n: int) -> t
     return s * duration, q0 + minimum_jerk(s)[:, None] * (q1 - q0)
 
 
+def _starts_on_paper(model: mujoco.MjModel, q0: np.ndarray, paper: PaperPlane | None, lift_m: float) -> bool:
+    """The first sample has the tip within ``lift_m`` of the perceived paper (or past it); True
+    when no paper is known (module docstring)."""
+    if paper is None:
+        return True
+    return float(paper.distance(tip_position(model, q0))[0]) > -lift_m
+
+
 def plan_schedule(model: mujoco.MjModel, q_now: np.ndarray, q_traj: np.ndarray, t_s: np.ndarray, h: float, *,
                   approach_s: float | None = None, approach_speed_rad_s: float = 0.6, pen_down_s: float = 0.4,
-                  pen_down_lift_m: float = 0.01, hold_s: float = 0.3) -> Schedule:
+                  pen_down_lift_m: float = 0.01, hold_s: float = 0.3, paper: PaperPlane | None = None) -> Schedule:
     """The reference of an execution from the joint readings ``q_now`` (see
     :func:`~shapeshaper.world.execute.execute` for the arguments)."""
     q_now = np.asarray(q_now, float)
@@ -117,8 +131,8 @@ def plan_schedule(model: mujoco.MjModel, q_now: np.ndarray, q_traj: np.ndarray, 
     if approach_s > 0.0:
         waypoints = [q_now]
         durations = []
-        if pen_down_lift_m > 0 and tip_position(model, q_traj[0])[1] > config.BOARD_Y_M - pen_down_lift_m:
-            q_up = lifted_pose(model, q_traj[0], pen_down_lift_m)
+        if pen_down_lift_m > 0 and _starts_on_paper(model, q_traj[0], paper, pen_down_lift_m):
+            q_up = lifted_pose(model, q_traj[0], pen_down_lift_m, None if paper is None else paper.normal)
             waypoints.append(q_up)
             d_up = float(np.max(np.abs(q_up - q_now)))
             durations.append(max(0.2, 1.875 * d_up / approach_speed_rad_s) if auto else approach_s)
