@@ -15,7 +15,6 @@ demonstration, the perceived paper tilt, and the wall time.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import tempfile
 import time

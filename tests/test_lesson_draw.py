@@ -126,7 +126,7 @@ def _fake_drawings(monkeypatch, seen_scores, seen_judgements=None):
     def judgement(meant_mm, strokes, plane):
         return -1.0 if np.allclose(strokes[0], INK_RECORD) else next(judged)
 
-    def draw_once(room, program, *, speed_factor=1.0, press_extra_m=0.0, on_step=None):
+    def draw_once(room, program, *, speed_factor=1.0, press_extra_m=0.0, on_step=None, paper=None):
         calls.append((speed_factor, press_extra_m))
         return SimpleNamespace(), SimpleNamespace(strokes_world=[INK_RECORD])
 

@@ -60,8 +60,7 @@ def register(app: typer.Typer) -> None:
         """The teacher draws a shape; both eyes film it (30 fps); the robot extracts AVPs and the CMG."""
         from shapeshaper.atomic import write_json
         from shapeshaper.lesson.calibrate import get_calibration
-        from shapeshaper.lesson.demonstration import record_demonstration
-        from shapeshaper.lesson.observe import observe
+        from shapeshaper.lesson.demonstration import watch
         from shapeshaper.media import write_video
         from shapeshaper.shapes import check_scale_or_size, choose_shape, scale_for_size
         from shapeshaper.world.room import DrawingRoom
@@ -83,10 +82,10 @@ def register(app: typer.Typer) -> None:
             calib, cached = get_calibration(home, room=room)
             if not cached:
                 print("calibrated the eyes by babbling (cached for next time)", file=sys.stderr)
-            dem = record_demonstration(room, sh, scale=scale, size_mm=size)
+            dem, obs = watch(room, sh, calib, scale=scale, size_mm=size,
+                             say=lambda line: print(line, file=sys.stderr))  # again, arm away, if it hid the pen
             if dem.placement.note:
                 print(dem.placement.note, file=sys.stderr)
-            obs = observe(dem, calib, robot_model=room.model)
             if recording is not None:  # --rrd (shapeshaper.inspect)
                 room.reset()
                 recording.log_scene(room.model, room.data)

@@ -51,15 +51,16 @@ class ReplayResult:
 
 def replay(env, q_traj: np.ndarray, dt_traj, *, servo: ServoCompensation = ServoCompensation(),
            approach_s: float | None = None, approach_speed_rad_s: float = 0.6, pen_down_s: float = 0.4,
-           pen_down_lift_m: float = 0.01, hold_s: float = 0.3) -> ReplayResult:
+           pen_down_lift_m: float = 0.01, hold_s: float = 0.3, paper=None) -> ReplayResult:
     """Reset ``env`` and play the joint trajectory ``q_traj`` through it; returns the ink's score.
 
     Args:
         env: a :class:`~shapeshaper.env.DrawingEnv` with ``control="joints"`` (and the done flag).
         q_traj: (n, 10) joint trajectory (the motor command set), rad.
         dt_traj: robot seconds between samples, or (n,) increasing sample times, s.
-        servo, approach_s, approach_speed_rad_s, pen_down_s, pen_down_lift_m, hold_s: as
-            :func:`shapeshaper.world.execute`.
+        servo, approach_s, approach_speed_rad_s, pen_down_s, pen_down_lift_m, hold_s, paper: as
+            :func:`shapeshaper.world.execute` (``paper``: e.g. ``env.task.cmg.plane``, the plane
+            the robot perceived).
 
     Raises:
         UserError: a malformed trajectory, an environment in tip control, or a trajectory longer
@@ -77,7 +78,7 @@ def replay(env, q_traj: np.ndarray, dt_traj, *, servo: ServoCompensation = Servo
     q_now = np.asarray(ts.observation["joint_angles"], float)
     sched = plan_schedule(model, q_now, q_traj, t_s, h, approach_s=approach_s,
                           approach_speed_rad_s=approach_speed_rad_s, pen_down_s=pen_down_s,
-                          pen_down_lift_m=pen_down_lift_m, hold_s=hold_s, paper=task.cmg.plane)
+                          pen_down_lift_m=pen_down_lift_m, hold_s=hold_s, paper=paper)
     n_ticks = sched.n_ticks
     if n_ticks > env.step_limit:
         raise UserError(f"the trajectory needs {n_ticks * h:.2f} s of robot time (approach, drawing, hold); "

@@ -291,8 +291,7 @@ class DrawTask(control.Task):
 
     def __init__(self, room, cfg: EnvConfig = EnvConfig()):
         from shapeshaper.lesson.calibrate import get_calibration
-        from shapeshaper.lesson.demonstration import record_demonstration
-        from shapeshaper.lesson.observe import observe
+        from shapeshaper.lesson.demonstration import watch
         from shapeshaper.lesson.teach import resolve_shape
         from shapeshaper.motor import BodyModel
         from shapeshaper.world.ink import Ink
@@ -307,8 +306,7 @@ class DrawTask(control.Task):
             raise UserError(f"the room's board ({room.board.label()}) is not the environment's ({cfg.board.label()})")
         self.calibration, _ = get_calibration(cfg.home, room=room)
         room.reset()
-        demo = record_demonstration(room, self.shape, scale=cfg.scale, size_mm=cfg.size_mm)
-        obs = observe(demo, self.calibration, robot_model=room.model)
+        demo, obs = watch(room, self.shape, self.calibration, scale=cfg.scale, size_mm=cfg.size_mm)
         room.reset()
         self.ink = Ink(room.model)
         ref = tuple(self.ink.world_to_paper_mm(room.data, demo.placement.to_world(s))

@@ -2,11 +2,14 @@
 
 Paper Sect. 3. The teacher's pen, a green ball of radius :data:`PEN_MARKER_RADIUS_M` at its tip,
 moves over the drawing area with human-like timing (:func:`shapeshaper.shapes.timing.demonstrate`)
-while the robot watches: trunk and head at the home pose (where its eyes were calibrated), its arm
-held out of its eyes' view of the drawing area (:func:`shapeshaper.world.poses.look_pose`, the
-pose it also looks at its own drawing from; at the home pose the brush hangs 2-3 cm in front of
-the paper and hides the teacher's marker where a stroke passes behind it), and both eyes render
-every frame at 30 fps. What the robot
+while the robot holds its home pose and both eyes render every frame at 30 fps.
+
+At the home pose the brush hangs 2-3 cm in front of the paper and can hide the teacher's marker
+where a stroke passes just behind it. :func:`watch` is how the robot watches: when its eyes lost
+the pen on the paper for longer than perception can bridge (the observation says so in its
+``notes``), it moves its arm out of its eyes' view of the drawing area
+(:func:`shapeshaper.world.poses.look_pose`, the pose it also looks at its own drawing from; trunk
+and head at home, where the eyes were calibrated) and asks the teacher to draw again. What the robot
 makes of the frames is :func:`shapeshaper.lesson.observe.observe`.
 """
 
@@ -21,7 +24,7 @@ from shapeshaper import config
 from shapeshaper.shapes.placement import DrawingArea, Placement, place
 from shapeshaper.shapes.timing import PenTimeline, demonstrate
 
-__all__ = ["PEN_MARKER_RADIUS_M", "Demonstration", "drawing_area", "record_demonstration"]
+__all__ = ["PEN_MARKER_RADIUS_M", "Demonstration", "drawing_area", "record_demonstration", "watch"]
 
 PEN_MARKER_RADIUS_M = 0.007
 """Radius of the green ball at the teacher's pen tip: its centre is this far off the paper, m."""
@@ -79,13 +82,13 @@ class Demonstration:
 
 
 def record_demonstration(room, shape, *, scale: float | None = None, size_mm: float | None = None,
-                         rate_hz: float = config.DEMO_FPS) -> Demonstration:
+                         rate_hz: float = config.DEMO_FPS, arm_out_of_view: bool = False) -> Demonstration:
     """The teacher draws ``shape`` (a :class:`~shapeshaper.shapes.library.Shape`) in ``room``, at
     ``scale`` (default 1) or at ``size_mm`` (the drawing's longest side, mm; not both), placed by
     :func:`~shapeshaper.shapes.placement.place`.
 
-    The robot holds its trunk at the home pose (its eyes still) and its arm out of its eyes' view
-    (the look pose), and both eyes render every frame.
+    The robot holds its home pose (its eyes still; with ``arm_out_of_view`` the arm at the look
+    pose, trunk at home) and both eyes render every frame.
     """
     from shapeshaper.world.model import joint_addresses
     from shapeshaper.world.poses import look_pose
@@ -95,9 +98,10 @@ def record_demonstration(room, shape, *, scale: float | None = None, size_mm: fl
     timeline = demonstrate(shape.trace, rate_hz=rate_hz)
     p = timeline.p_world(placement)
     room.reset()
-    q_watch = look_pose(room.model)  # the arm out of the eyes' view (no physics runs while the teacher draws)
-    room.data.qpos[joint_addresses(room.model).qpos_adr] = q_watch
-    room.data.ctrl[room.actuator_ids] = q_watch
+    if arm_out_of_view:  # the arm held at the look pose (no physics runs while the teacher draws)
+        q_watch = look_pose(room.model)
+        room.data.qpos[joint_addresses(room.model).qpos_adr] = q_watch
+        room.data.ctrl[room.actuator_ids] = q_watch
     n = len(p)
     left = np.empty((n, room.renderer.height, room.renderer.width, 3), np.uint8)
     right = np.empty_like(left)
@@ -106,3 +110,25 @@ def record_demonstration(room, shape, *, scale: float | None = None, size_mm: fl
         left[i], right[i] = room.render_pair()
     room.set_pen(None)
     return Demonstration(shape.name, placement, timeline, left, right, p, time.perf_counter() - t0)
+
+
+def watch(room, shape, calib, *, scale: float | None = None, size_mm: float | None = None, say=None):
+    """The robot watches the teacher draw ``shape`` and perceives it; returns (demonstration,
+    observation).
+
+    When its eyes lost the pen on the paper for longer than can be bridged (a note of the
+    observation), it moves its arm out of its eyes' view and watches the teacher draw again; that
+    second look is kept (and its notes, if any). ``say``: optional ``say(line)`` for progress.
+    """
+    from shapeshaper.lesson.observe import observe
+
+    demo = record_demonstration(room, shape, scale=scale, size_mm=size_mm)
+    obs = observe(demo, calib, robot_model=room.model)
+    if obs.notes:
+        if say:
+            for note in obs.notes:
+                say(f"observation: {note}")
+            say("observation: the arm moved out of the eyes' view; the teacher draws again")
+        demo = record_demonstration(room, shape, scale=scale, size_mm=size_mm, arm_out_of_view=True)
+        obs = observe(demo, calib, robot_model=room.model)
+    return demo, obs

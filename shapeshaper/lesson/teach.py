@@ -187,8 +187,7 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     from shapeshaper.home import ensure_writable, resolve_home
     from shapeshaper.learning import LearnConfig, LongTermMemory, learn_drawing
     from shapeshaper.lesson.calibrate import get_calibration
-    from shapeshaper.lesson.demonstration import record_demonstration
-    from shapeshaper.lesson.observe import observe
+    from shapeshaper.lesson.demonstration import watch
     from shapeshaper.motor import BodyModel
     from shapeshaper.shapes.placement import check_scale_or_size, scale_for_size
 
@@ -222,15 +221,12 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     say(f"calibration: {'cached' if cached else 'learned from arm babbling'}")
     t = time.perf_counter()
     room.reset()
-    demo = record_demonstration(room, sh, scale=scale, size_mm=size_mm)
-    timings["demonstration_s"] = time.perf_counter() - t
+    demo, obs = watch(room, sh, calib, scale=scale, size_mm=size_mm, say=say)  # again, arm away, if it hid the pen
+    timings["demonstration_s"] = time.perf_counter() - t  # the teacher drawing and the robot perceiving
     say(f"demonstration: {demo.n_frames} frames seen by both eyes")
     if demo.placement.note:  # the requested scale did not fit the drawing area
         say(f"demonstration: {demo.placement.note}")
-    t = time.perf_counter()
-    obs = observe(demo, calib, robot_model=room.model)
-    timings["observation_s"] = time.perf_counter() - t
-    for note in obs.notes:  # what the eyes could not see well (a lost pen, an occluded eye)
+    for note in obs.notes:  # what the eyes could not see well even so (a lost pen, an occluded eye)
         say(f"observation: {note}")
     if hasattr(observer, "observed"):
         observer.observed(demo, obs)

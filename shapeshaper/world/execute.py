@@ -129,8 +129,8 @@ def execute(
             landing on the way.
         hold_s: the last sample is held this long at the end, s.
         paper: the paper plane as the robot perceived it (a :class:`~shapeshaper.goal.PaperPlane`,
-            the CMG's); None: unknown, then every first sample gets a pen-down along the brush
-            axis (:mod:`~shapeshaper.world.schedule`).
+            the CMG's); None: unknown, then every first sample gets a pen-down along the robot's
+            forward axis (:mod:`~shapeshaper.world.schedule`).
 
     Raises:
         InvalidArgumentError: malformed trajectory or timing. SimulationError: the physics diverged.

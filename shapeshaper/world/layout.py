@@ -21,8 +21,12 @@ __all__ = [
 ]
 
 DRAWING_AREA_CENTER_WORLD = np.array([-0.20, config.BOARD_Y_M, -0.06])
-"""Centre of the drawing area on the paper, m: in front of the left hip: the
-upper arm hanging, the forearm forward, as a child draws on an easel at its waist."""
+"""Centre of the drawing area on the paper of the nominal scene, m: in front of the left hip: the
+upper arm hanging, the forearm forward, as a child draws on an easel at its waist. The robot's
+set-up was made for it (home pose, gaze); in its own path the robot uses it only as the origin of
+its mm frame, moved onto the paper plane it perceives. Where the board of a scene variant truly
+is, the world's side reads from the model (site ``drawing_area``,
+:func:`shapeshaper.lesson.demonstration.drawing_area`)."""
 DRAWING_AREA_HALF_M = np.array([0.10, 0.075])
 """Half width (along x) and half height (along z) of the drawing area, m (200 x 150 mm)."""
 GRASP_POS_HAND = np.array([0.06, 0.0, 0.03])

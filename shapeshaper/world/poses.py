@@ -41,6 +41,6 @@ def look_pose(model) -> np.ndarray:
 
 def lift_pose(model, q_from: np.ndarray, lift_m: float = 0.03, normal_world=None) -> np.ndarray:
     """Driven joint angles (10,) with the brush tip ``lift_m`` off the paper from where it is at
-    ``q_from`` (against the perceived paper normal ``normal_world``; without one, back along the
-    brush axis), trunk unchanged: the pen-up before moving away, rad."""
+    ``q_from`` (against the perceived paper normal ``normal_world``; without one, toward the robot
+    along its forward axis), trunk unchanged: the pen-up before moving away, rad."""
     return lifted_pose(model, q_from, lift_m, normal_world)

@@ -17,7 +17,11 @@ from shapeshaper import config
 from shapeshaper.linalg import damped_least_squares
 from shapeshaper.world.model import joint_addresses
 
-__all__ = ["ReachResult", "solve_tip_ik", "brush_axis_world", "tip_position", "lifted_pose"]
+__all__ = ["ReachResult", "solve_tip_ik", "brush_axis_world", "tip_position", "lifted_pose", "FORWARD_WORLD"]
+
+FORWARD_WORLD = np.array([0.0, 1.0, 0.0])
+"""The robot's forward axis (world +y): its prior of where a board faces it from, before it has
+perceived one (as the plane estimate's prior, :mod:`shapeshaper.lesson.observe`)."""
 
 
 @dataclass(frozen=True)
@@ -156,12 +160,12 @@ def lifted_pose(model: mujoco.MjModel, q: np.ndarray, lift_m: float = 0.01,
     ``q``, trunk unchanged (damped least squares on the robot's own kinematics), rad.
 
     The tip moves against ``normal_world`` (the perceived paper normal, pointing into the board:
-    a :class:`~shapeshaper.goal.PaperPlane`'s ``normal``); without one, back along the brush's
-    own axis (the tool withdrawn, which needs no knowledge of the paper).
+    a :class:`~shapeshaper.goal.PaperPlane`'s ``normal``); without one, against the robot's prior
+    of a board in front of it, :data:`FORWARD_WORLD` (toward the robot).
     """
     q = np.asarray(q, float).reshape(len(config.DRIVEN_JOINTS))
     data = _home_data(model, q)
-    away = brush_axis_world(model, data) if normal_world is None else np.asarray(normal_world, float).reshape(3)
+    away = FORWARD_WORLD if normal_world is None else np.asarray(normal_world, float).reshape(3)
     away = away / np.linalg.norm(away)
     target = data.site("brush_tip").xpos - float(lift_m) * away
     sol = solve_tip_ik(model, target, axis_world=None, q_init=q, trunk_weight=0.0, posture_gain=0.0)

@@ -10,8 +10,9 @@ sample held.
 The paper is the robot's perceived one (a :class:`~shapeshaper.goal.PaperPlane`: the CMG's
 plane): the first sample is on it when the robot's own kinematics put the tip within
 ``pen_down_lift_m`` of it (or past it), and the pen comes down along its normal. Without a
-perceived plane the robot cannot tell, and comes down onto every first sample along the brush's
-own axis (a cautious pen-down: a first sample in the air costs a 1 cm detour).
+perceived plane the robot cannot tell, and comes down onto every first sample along its forward
+axis (its prior of a board in front of it; a cautious pen-down: a first sample in the air costs a
+1 cm detour).
 """
 
 from __future__ import annotations
