@@ -76,3 +76,26 @@ def test_a_lesson_on_the_tilted_board_draws_as_on_the_nominal_one(tmp_path, name
     pts = np.concatenate(r.ink_strokes_world)
     d_mm = 1000.0 * s.demonstration.placement.distance(pts)  # the true tilted paper (evaluation)
     assert np.abs(d_mm).max() <= 2.5 and np.sqrt(np.mean(d_mm**2)) <= 1.5
+
+
+def test_the_environment_builds_on_the_tilted_board(tmp_path):
+    """``board_tilt_deg`` / ``board_offset_mm`` build the environment's room on the tilted board;
+    the demonstration is placed on it, and a room of another scene is refused in one line."""
+    from shapeshaper.env import drawing_env
+    from shapeshaper.errors import UserError
+    from shapeshaper.world.room import DrawingRoom
+
+    env = drawing_env("line", home=tmp_path, board_tilt_deg=5.0, board_offset_mm=10.0)
+    try:
+        assert env.room.board == TILTED
+        pl = env.task.demonstration.placement
+        assert pl.tilt_rad == pytest.approx(math.radians(5.0)) and pl.y_paper_m == pytest.approx(0.31)
+        ts = env.reset()
+        for _ in range(3):
+            ts = env.step(np.concatenate([ts.observation["joint_angles"], [0.0]]))
+        assert np.all(np.isfinite(ts.observation["joint_angles"]))
+    finally:
+        env.close()
+    with DrawingRoom() as nominal, pytest.raises(UserError) as e:
+        drawing_env("line", home=tmp_path, room=nominal, board_tilt_deg=5.0)
+    assert "\n" not in str(e.value)

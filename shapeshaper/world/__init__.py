@@ -27,6 +27,7 @@ from shapeshaper.world.poses import LOOK_TIP_WORLD, lift_pose, look_pose
 from shapeshaper.world.reach import ReachResult, brush_axis_world, lifted_pose, solve_tip_ik, tip_position
 from shapeshaper.world.render import EYES, EyeCamera, StereoRenderer, true_camera, world_to_pixel
 from shapeshaper.world.room import DrawingRoom, check_warnings
+from shapeshaper.world.scene import BoardPose
 from shapeshaper.world.servo import ServoCompensation
 from shapeshaper.world.tip_timing import sample_period, sample_times
 
@@ -67,4 +68,5 @@ __all__ = [
     "true_camera",
     "DrawingRoom",
     "check_warnings",
+    "BoardPose",
 ]
