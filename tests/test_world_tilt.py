@@ -201,3 +201,14 @@ def test_the_pen_down_and_lift_go_along_the_perceived_normal(tilted_room):
     assert np.allclose(dp_prior, [0.0, -0.01, 0.0], atol=3e-4)
     none = plan_schedule(room.model, room.q_home, q_traj, np.array([0.0, 0.1]), 0.01)
     assert none.t0_draw > off.t0_draw  # no plane: a pen-down all the same
+
+
+@pytest.mark.parametrize("cmd", [["teach", "--shape", "S"], ["demo", "--shape", "S", "--out", "OUT"], ["calibrate"]])
+@pytest.mark.parametrize("opt", [["--board-tilt", "99"], ["--board-offset", "-51"], ["--board-tilt", "nan"]])
+def test_board_options_out_of_bounds_exit_2_in_one_line(cmd, opt, tmp_path, capsys):
+    from shapeshaper.cli import main
+
+    argv = [str(tmp_path / "out") if a == "OUT" else a for a in cmd] + opt + ["--home", str(tmp_path)]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("shapeshaper: error: the board") and "\n" not in err
