@@ -39,7 +39,9 @@ def _kept_message(home_dir: Path, before: int | None) -> str:
     else:
         new = "" if before is None else f", {max(0, after - before)} new from this lesson"
         mem = f"long-term memory {home_dir / MEMORY_FILE} kept with {after} associations{new}"
-    cal = "calibration cached" if (home_dir / CALIBRATION_FILE).is_file() else "no calibration cached yet"
+    stem, _, ext = CALIBRATION_FILE.rpartition(".")
+    cached = any(home_dir.glob(f"{stem}*.{ext}"))  # one per scene (lesson.calibrate.calibration_file)
+    cal = "calibration cached" if cached else "no calibration cached yet"
     return f"{mem}; {cal}; nothing half-written"
 
 
