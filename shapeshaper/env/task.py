@@ -6,8 +6,9 @@
 1. **The lesson.** The teacher draws the shape in front of the robot's still eyes
    (:func:`~shapeshaper.lesson.demonstration.watch`: again with the arm out of view if its eyes
    lost the pen); the robot perceives it with its learned stereo calibration
-   (:func:`~shapeshaper.lesson.observe.observe`): the AVPs and the Concrete Motor Goal (CMG). The teacher is deterministic, so the demonstration and its perception
-   are computed once per task and shown again, identical, at every episode.
+   (:func:`~shapeshaper.lesson.observe.observe`): the AVPs and the Concrete Motor Goal (CMG). The
+   teacher is deterministic, so the demonstration and its perception are computed once per task
+   and shown again, identical, at every episode.
 2. **The robot acts** from its home pose (optionally perturbed, ``start_noise_rad``, drawn from the
    task's random state: same seed, same episode) on a fresh sheet of paper. An action is either
    the 10 joint position targets (``control="joints"``) or a brush-tip displacement
