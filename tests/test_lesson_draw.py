@@ -140,7 +140,7 @@ def _fake_drawings(monkeypatch, seen_scores, seen_judgements=None):
     def judgement(meant_mm, strokes, plane):
         return -1.0 if np.allclose(strokes[0], INK_RECORD) else next(judged)
 
-    def draw_once(room, program, *, speed_factor=1.0, press_extra_m=0.0, on_step=None):
+    def draw_once(room, program, *, speed_factor=1.0, press_extra_m=0.0, on_step=None, paper=None):
         calls.append((speed_factor, press_extra_m))
         return SimpleNamespace(), SimpleNamespace(strokes_world=[INK_RECORD])
 
@@ -213,7 +213,7 @@ def test_the_drawing_kept_is_the_sheet_the_files_and_the_eyes_show(monkeypatch, 
     lines_mm = [np.column_stack([x, np.full_like(x, 20.0)]), np.column_stack([x, np.full_like(x, -20.0)])]
     inks, looked = [], []
 
-    def draw_once(room_, program, *, speed_factor=1.0, press_extra_m=0.0, on_step=None):
+    def draw_once(room_, program, *, speed_factor=1.0, press_extra_m=0.0, on_step=None, paper=None):
         room_.reset()
         ink = Ink(room_.model)
         xy = lines_mm[len(inks)]

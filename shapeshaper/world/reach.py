@@ -17,7 +17,11 @@ from shapeshaper import config
 from shapeshaper.linalg import damped_least_squares
 from shapeshaper.world.model import joint_addresses
 
-__all__ = ["ReachResult", "solve_tip_ik", "brush_axis_world", "tip_position", "lifted_pose"]
+__all__ = ["ReachResult", "solve_tip_ik", "brush_axis_world", "tip_position", "lifted_pose", "FORWARD_WORLD"]
+
+FORWARD_WORLD = np.array([0.0, 1.0, 0.0])
+"""The robot's forward axis (world +y): its prior of where a board faces it from, before it has
+perceived one (as the plane estimate's prior, :mod:`shapeshaper.lesson.observe`)."""
 
 
 @dataclass(frozen=True)
@@ -150,11 +154,20 @@ def tip_position(model: mujoco.MjModel, q: np.ndarray) -> np.ndarray:
     return _home_data(model, q).site("brush_tip").xpos.copy()
 
 
-def lifted_pose(model: mujoco.MjModel, q: np.ndarray, lift_m: float = 0.01) -> np.ndarray:
-    """Driven joint angles (10,) with the brush tip ``lift_m`` nearer the robot (-y, off the paper)
-    than at ``q``, trunk unchanged (damped least squares on the robot's own kinematics), rad."""
+def lifted_pose(model: mujoco.MjModel, q: np.ndarray, lift_m: float = 0.01,
+                normal_world: ArrayLike | None = None) -> np.ndarray:
+    """Driven joint angles (10,) with the brush tip ``lift_m`` off the paper from where it is at
+    ``q``, trunk unchanged (damped least squares on the robot's own kinematics), rad.
+
+    The tip moves against ``normal_world`` (the perceived paper normal, pointing into the board:
+    a :class:`~shapeshaper.goal.PaperPlane`'s ``normal``); without one, against the robot's prior
+    of a board in front of it, :data:`FORWARD_WORLD` (toward the robot).
+    """
     q = np.asarray(q, float).reshape(len(config.DRIVEN_JOINTS))
-    target = _home_data(model, q).site("brush_tip").xpos - np.array([0.0, float(lift_m), 0.0])
+    data = _home_data(model, q)
+    away = FORWARD_WORLD if normal_world is None else np.asarray(normal_world, float).reshape(3)
+    away = away / np.linalg.norm(away)
+    target = data.site("brush_tip").xpos - float(lift_m) * away
     sol = solve_tip_ik(model, target, axis_world=None, q_init=q, trunk_weight=0.0, posture_gain=0.0)
     out = sol.q.copy()
     out[:3] = q[:3]
