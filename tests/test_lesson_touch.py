@@ -86,3 +86,49 @@ def test_touch_config_refuses_nonsense():
         TouchConfig(grid=(0, 4))
     with pytest.raises(InvalidArgumentError, match="fit_force_n"):
         TouchConfig(fit_force_n=(0.5, 0.1))
+
+
+@pytest.mark.slow
+def test_the_felt_plane_is_the_paper(touched):
+    n = touched.paper_normal_world
+    assert np.degrees(np.arccos(abs(n[1]))) < 0.2  # the true paper's normal is world +y
+    assert abs(touched.paper_point_world[1] - PAPER_Y_M) < 0.0005
+    assert touched.plane_rms_mm < 0.3
+
+
+def test_the_felt_plane_of_known_points():
+    from shapeshaper.lesson.touch import felt_plane
+
+    rng = np.random.default_rng(0)
+    n_true = np.array([0.0, np.cos(0.1), -np.sin(0.1)])
+    basis = np.array([[1.0, 0.0, 0.0], [0.0, np.sin(0.1), np.cos(0.1)]])
+    p = np.array([0.0, 0.32, 0.0]) + rng.uniform(-0.1, 0.1, (20, 2)) @ basis
+    c, n, rms = felt_plane(p)
+    assert np.allclose(n, n_true, atol=1e-9) and rms < 1e-9
+    assert np.all(np.isnan(felt_plane(p[:2])[1]))
+
+
+@pytest.mark.slow
+def test_observe_keeps_the_felt_normal_unless_the_board_moved(room, babbled):
+    """The CMG's plane takes the paper's orientation the brush felt; a felt normal 10 deg off the
+    demonstration's plane (as if the board had moved since) is not used, and the notes say so."""
+    from shapeshaper.lesson.demonstration import record_demonstration
+    from shapeshaper.lesson.observe import observe
+    from shapeshaper.shapes import get_shape
+    from shapeshaper.vision.calib_io import StereoCalibration
+
+    c = babbled.calibration
+    demo = record_demonstration(room, get_shape("bump-up"))
+    felt = np.array([0.001, 1.0, 0.0005])
+    felt /= np.linalg.norm(felt)
+    tilted = np.array([0.0, np.cos(np.radians(10)), -np.sin(np.radians(10))])
+    for normal, kept in ((felt, True), (tilted, False)):
+        calib = StereoCalibration(c.left, c.right, c.scene_fingerprint, c.n_points, c.reprojection_rms_px,
+                                  meta={**c.meta, "touch": {"paper_normal": list(normal)}})
+        obs = observe(demo, calib)
+        if kept:
+            assert np.allclose(obs.cmg.plane.normal, normal, atol=1e-12)
+            assert not obs.notes
+        else:
+            assert np.degrees(np.arccos(obs.cmg.plane.normal @ tilted)) > 5.0
+            assert any("felt" in note for note in obs.notes)

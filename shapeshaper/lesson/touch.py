@@ -41,7 +41,7 @@ import numpy as np
 from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.linalg import damped_least_squares
 
-__all__ = ["TouchConfig", "TouchResult", "touch_sheet"]
+__all__ = ["TouchConfig", "TouchResult", "felt_plane", "touch_sheet"]
 
 
 @dataclass(frozen=True)
@@ -106,6 +106,9 @@ class TouchResult:
             dot both eyes found and whose touch felt like the others.
         n_targets: touch points tried.
         stiffness_n_m: per touch, the slope of force over travel after the touch, N/m.
+        paper_point_world, paper_normal_world: the plane through the touches (least squares), m;
+            the normal points away from the robot. NaN with fewer than 3 touches.
+        plane_rms_mm: the touches' distances from that plane, RMS, mm.
     """
 
     p_contact_world: np.ndarray
@@ -114,6 +117,21 @@ class TouchResult:
     n_touched: int
     n_targets: int
     stiffness_n_m: np.ndarray
+    paper_point_world: np.ndarray
+    paper_normal_world: np.ndarray
+    plane_rms_mm: float
+
+
+def felt_plane(p_world: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+    """The plane through touched points (N, 3), m: (point, unit normal toward +y, RMS distance mm)."""
+    p = np.asarray(p_world, float).reshape(-1, 3)
+    if len(p) < 3:
+        nan = np.full(3, np.nan)
+        return nan, nan, float("nan")
+    c = p.mean(axis=0)
+    _, _, vt = np.linalg.svd(p - c, full_matrices=False)
+    n = vt[2] if vt[2][1] >= 0 else -vt[2]
+    return c, n, float(1000.0 * np.sqrt(np.mean(((p - c) @ n) ** 2)))
 
 
 def _targets(cfg: TouchConfig, center_world: np.ndarray, half_m: np.ndarray) -> np.ndarray:
@@ -254,6 +272,12 @@ def _guarded_touch(arm: _Arm, q_hover: np.ndarray, p_hover: np.ndarray, cfg: Tou
     return _contact_point(arm, q0, d, radius_m), float(k_n_m)
 
 
+def _consistent(stiffness_n_m: np.ndarray, cfg: TouchConfig) -> np.ndarray:
+    """Touches whose felt stiffness is within ``cfg.stiffness_tolerance`` of the sheet's median."""
+    k = np.asarray(stiffness_n_m, float)
+    return np.abs(k - np.median(k)) <= cfg.stiffness_tolerance * np.median(k)
+
+
 def touch_sheet(room, tip_chain, marker_chain, L_left: np.ndarray, L_right: np.ndarray,
                 cfg: TouchConfig = TouchConfig()) -> TouchResult:
     """Touch a fresh calibration sheet in ``room`` at a grid over the drawing area and find the dots.
@@ -301,13 +325,15 @@ def touch_sheet(room, tip_chain, marker_chain, L_left: np.ndarray, L_right: np.n
         found = find_dots(img, ref)
         idx = match_dots(found, project(L, P), cfg.match_px) if len(P) else np.zeros(0, int)
         uv.append((found, idx))
-    ok = (uv[0][1] >= 0) & (uv[1][1] >= 0)
+    ok = (uv[0][1] >= 0) & (uv[1][1] >= 0)  # the dot seen by both eyes
     # every touch of one sheet feels the same sponge: a touch that felt it much softer or stiffer
     # than the others was not a clean press along the approach (the brush slid, or the torque
     # estimate was off), and its point is not trusted
     k = np.array(stiff, float)
     if len(k):
-        ok &= np.abs(k - np.median(k)) <= cfg.stiffness_tolerance * np.median(k)
+        ok &= _consistent(k, cfg)
     room.reset(fresh_paper=True)
+    # the felt plane: every touch that felt like the others (the eyes need not have seen its dot)
+    c, n, rms = felt_plane(P[_consistent(k, cfg)] if len(k) else P)
     return TouchResult(P[ok], uv[0][0][uv[0][1][ok]], uv[1][0][uv[1][1][ok]], len(P), len(targets),
-                       np.array(stiff, float)[ok])
+                       k[ok], c, n, rms)
