@@ -220,7 +220,7 @@ def _fit_keep(xyz: np.ndarray, uvl: np.ndarray, uvr: np.ndarray, weight: np.ndar
 
 
 def _touch_meta(t: TouchResult) -> dict:
-    out = {"targets": t.n_targets, "touched": t.n_touched, "dots_seen": int(len(t.p_contact_world)),
+    out: dict = {"targets": t.n_targets, "touched": t.n_touched, "dots_seen": int(len(t.p_contact_world)),
            "stiffness_n_m": float(np.median(t.stiffness_n_m)) if len(t.stiffness_n_m) else None}
     if np.all(np.isfinite(t.paper_normal_world)):
         out.update(paper_point=[float(v) for v in t.paper_point_world],
