@@ -38,7 +38,7 @@ def lesson_row(shape: str, board, home) -> dict:
         "visual_score": r.visual_score, "ink_planarity_rms_mm": float(np.sqrt(np.mean(d_mm ** 2))),
         "ink_planarity_max_mm": float(np.max(np.abs(d_mm))), "tip_planarity_rms_mm": r.metrics["planarity_mm"],
         "frechet_mm": r.metrics["frechet_mm"], "coverage": r.metrics["coverage"],
-        "perceived_tilt_deg": tilt_seen, "attempts": r.attempts, "wall_s": time.perf_counter() - t0,
+        "perceived_tilt_deg": tilt_seen, "attempts": r.drawings_made, "wall_s": time.perf_counter() - t0,
     }
 
 

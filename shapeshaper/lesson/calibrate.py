@@ -221,7 +221,7 @@ def _fit_keep(xyz: np.ndarray, uvl: np.ndarray, uvr: np.ndarray, weight: np.ndar
 
 def _touch_meta(t: TouchResult) -> dict:
     out: dict = {"targets": t.n_targets, "touched": t.n_touched, "dots_seen": int(len(t.p_contact_world)),
-           "stiffness_n_m": float(np.median(t.stiffness_n_m)) if len(t.stiffness_n_m) else None}
+                 "stiffness_n_m": float(np.median(t.stiffness_n_m)) if len(t.stiffness_n_m) else None}
     if np.all(np.isfinite(t.paper_normal_world)):
         out.update(paper_point=[float(v) for v in t.paper_point_world],
                    paper_normal=[float(v) for v in t.paper_normal_world], plane_rms_mm=t.plane_rms_mm)
