@@ -151,3 +151,24 @@ def test_contact_learned_where_the_teacher_touched(body_q):
     cos = [cp for cp in amp.points if cp.type == "Co"]
     assert len(cos) == 1 and np.hypot(*cos[0].pos) < 1.5
     assert d.strokes[1].score >= config.S_TG and d.score >= config.S_TG
+
+
+def test_stroke_score_is_eq7_and_the_path_penalty_is_reported_apart(body_q):
+    """The learned stroke's ``score`` is Eq. 7 of its predicted path against its AVP, computed
+    here from the path alone; the search's tie-break is ``path_penalty`` (0.01 per mm of the
+    path's mean deviation), never in ``score``."""
+    from shapeshaper.learning.rehearsal import Rehearsal, path_mm, score_graphs
+
+    body, q = body_q
+    cmg = goal_of("bump-up")
+    d = learn_drawing(body, q, cmg, cfg=FAST)
+    sl = d.strokes[0]
+    goal = stroke_goals(cmg)[0]
+    amp = analyze([path_mm(cmg.plane, sl.p_tip_world)], y_up=True, units="mm")
+    assert sl.score == pytest.approx(score_graphs(goal.template, amp), abs=1e-12)
+    reh = Rehearsal(body, q, goal, samples_per_target=FAST.samples_per_target)
+    dev = reh.path_deviation_mm(sl.p_tip_world, 0, len(goal.template.points) - 1)
+    assert dev > 0.0
+    assert sl.path_penalty == pytest.approx(FAST.path_tiebreak_per_mm * dev, rel=1e-9)
+    j = sl.to_json()
+    assert j["score"] == round(sl.score, 4) and j["path_penalty"] == round(sl.path_penalty, 4)

@@ -106,11 +106,15 @@ class StrokeLearning:
         genes: (n_motor_targets, 4) learned parameters, one row per target of the virtual
             trajectory: the target CPs and, if the line-following added any, the via points in
             drawing order (``vias``); empty for a dot.
-        score: Eq. 7 score of the whole stroke's AMP against its AVP.
+        score: Eq. 7 score of the whole stroke's AMP against its AVP (no tie-break or penalty in it).
         n_sims: mental simulations spent on it.
-        first_score: score of the first mental simulation (the recalled stroke, if any).
+        first_score: the search's objective on the first mental simulation (the recalled stroke, if
+            any): as ``windows``' objective.
         recalled: targets whose starting gene came from memory (``"stroke"``, ``"cp"`` or None each).
-        windows: (initial CP, target 2 CP, sims, score) of each FIFO window learned.
+        windows: (initial CP, target 2 CP, sims, objective) of each FIFO window learned, the
+            objective being what the search maximised (:meth:`~shapeshaper.learning.Rehearsal.evaluate`):
+            Eq. 7, or the judgement capped at ``S_TG`` where that is higher, minus ``path_penalty``'s
+            tie-break - not Eq. 7.
         t, q, p_tip_world: the learned stroke's mental time (n,), joint trajectory (n, 10) and
             predicted tip path (n, 3).
         seconds: wall time, s.
@@ -124,6 +128,9 @@ class StrokeLearning:
             together with its via points'; alone, it is what Eq. 7 found).
         judgement: the robot's judgement of the learned stroke against the perceived one
             (:mod:`~shapeshaper.learning.judgement`; Eq. 7 for a dot, NaN if not judged).
+        path_penalty: the tie-break the search subtracted from the learned stroke's Eq. 7
+            (``LearnConfig.path_tiebreak_per_mm`` times its mean deviation from the perceived
+            stroke, mm; 0 when off or for a dot); reported apart, never in ``score``.
     """
 
     stroke: int
@@ -144,6 +151,7 @@ class StrokeLearning:
     vias: ViaPoints = ViaPoints.none()
     memory_genes: np.ndarray = None  # type: ignore[assignment]  # None: the genes, set in __post_init__
     judgement: float = float("nan")
+    path_penalty: float = 0.0
 
     @property
     def learned(self) -> bool:
@@ -163,6 +171,7 @@ class StrokeLearning:
         via_rows = set(int(r) for r in self.vias.via_rows())
         params = [{**gene_to_dict(g), **({"via": True} if i in via_rows else {})} for i, g in enumerate(self.genes)]
         out = {"stroke": self.stroke, "types": list(self.types), "score": round(float(self.score), 4),
+               "path_penalty": round(float(self.path_penalty), 4),
                "mental_simulations": int(self.n_sims), "first_score": round(float(self.first_score), 4),
                "recalled": [r for r in self.recalled], "windows": [list(w) for w in self.windows],
                "params": params, "seconds": round(self.seconds, 3),
@@ -228,7 +237,7 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
         sim = imagine(body, q_start, reh.p_start[None], to_shaping_params(g), n_samples=cfg.samples_per_target + 1,
                       pmp=reh.pmp)
         assert sim.q is not None
-        s = float(reh.score_simulation(sim, g[None])[0])
+        s = float(reh.score_simulation(sim, g[None], tiebreak=False)[0])
         return StrokeLearning(goal.stroke, goal.template.types, np.zeros((0, 4)), s, 1, s, (), (), sim.t,
                               sim.q[0], sim.p_tip_world[0], time.perf_counter() - t0,
                               judgement=s if cfg.judgement is not None else float("nan"))
@@ -306,7 +315,8 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
             final = reh.with_vias(vias)
     sim = final.simulate(genes[None], store=True)
     assert sim.q is not None
-    score = float(final.score_simulation(sim, genes[None])[0])
+    score = float(final.score_simulation(sim, genes[None], tiebreak=False)[0])  # Eq. 7 alone
+    penalty = cfg.path_tiebreak_per_mm * final.path_deviation_mm(sim.p_tip_world[0], 0, len(goal.template.points) - 1)
     judged = float("nan") if cfg.judgement is None else float(final.judge_simulation(sim, genes[None])[0])
     verdict = "" if np.isnan(judged) else f", judgement {judged:.3f}"
     say(f"stroke {goal.stroke}: learned {''.join(goal.template.types)}: S = {score:.3f}{verdict} in {sims} "
@@ -315,7 +325,8 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
                                      "line_error_mm": line.error_mm}
     return StrokeLearning(goal.stroke, goal.template.types, genes, score, sims, float(first), sources,
                           tuple(windows), sim.t, sim.q[0], sim.p_tip_world[0], time.perf_counter() - t0, **extra,
-                          vias=vias, memory_genes=search_genes if len(vias) else genes, judgement=judged)
+                          vias=vias, memory_genes=search_genes if len(vias) else genes, judgement=judged,
+                          path_penalty=float(penalty))
 
 
 def _follow(reh: Rehearsal, goal: StrokeGoal, genes: np.ndarray, cfg: LearnConfig, s_tg: float, progress):
@@ -516,7 +527,8 @@ def learn_drawing(body: BodyModel, q_now, cmg, *, memory: LongTermMemory | None 
         min_gap = float(min(words.gaps_mm(pred_mm, groups)))
     added = 0
     if memory is not None:  # keep what works
-        # a stroke is kept when Eq. 7 reached S_TG, or when the judgement did
+        # a stroke is kept when Eq. 7 reached S_TG, or when the judgement did; kept with the better
+        # of the two (the path tie-break is not in either)
         new = [a for goal_k, sl in zip(goals, learned) if len(sl.genes) and (sl.score >= cfg.search.s_tg or sl.learned)
                for a in memory.associations(goal_k.template, sl.memory_genes,
                                             sl.score if np.isnan(sl.judgement) else max(sl.score, sl.judgement),

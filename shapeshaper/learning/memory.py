@@ -117,8 +117,12 @@ def stroke_key(template) -> tuple[tuple, tuple, np.ndarray]:
 @dataclass(frozen=True, eq=False)
 class MemoryEntry:
     """One association: kind (``cp`` or ``stroke``), types, orientations, normalised geometry,
-    genes (1 for a ``cp``, one per target for a ``stroke``), the score it reached, the shape it
-    was learned on and a write counter (recency)."""
+    genes (1 for a ``cp``, one per target for a ``stroke``), the score the stroke reached, the
+    shape it was learned on and a write counter (recency).
+
+    ``score`` is the learned stroke's Eq. 7 score, or its judgement
+    (:mod:`~shapeshaper.learning.judgement`) where that is higher; the search's path tie-break is
+    not in it (``StrokeLearning.path_penalty``)."""
 
     kind: str
     types: tuple

@@ -15,6 +15,14 @@ sequence). A starting guess (from long-term memory, or from the previous FIFO st
 the coarse map: it is tried first, alone, then refined with small maps around it whose size is
 given per parameter (a parameter the memory knows is varied a little, an unknown one widely).
 Every evaluated point is one mental simulation; the count is reported.
+
+The search maximises whatever ``evaluate`` returns and stops on it. In learning that is the
+rehearsal's self-evaluation (:meth:`~shapeshaper.learning.Rehearsal.evaluate`), which departs from
+the paper's Eq. 7 in two ways stated in docs/learning.md: a tie-break of 0.01 per mm of the
+imagined path's mean deviation from the perceived stroke is subtracted, and below ``S_TG`` the
+robot's judgement stands in where it is higher. ``SearchResult.best_score`` is that objective, not
+Eq. 7; learning reports the learned stroke's Eq. 7 and the tie-break apart
+(``StrokeLearning.score``, ``StrokeLearning.path_penalty``).
 """
 
 from __future__ import annotations
@@ -95,11 +103,11 @@ class SearchResult:
 
     Attributes:
         best: (D,) best parameter vector found.
-        best_score: its score.
+        best_score: its value of ``evaluate`` (the caller's objective).
         n_sims: mental simulations run (points evaluated).
         reached: the best reached ``s_tg``.
         levels: the maps, in order.
-        first_score: score of the first point evaluated (the starting guess, if any).
+        first_score: ``evaluate`` of the first point evaluated (the starting guess, if any).
     """
 
     best: np.ndarray
@@ -129,7 +137,8 @@ def multires_search(
     """Search the box ``[lo, hi]`` for a point scoring at least ``cfg.s_tg``.
 
     Args:
-        evaluate: ``(B, D) -> (B,)`` scores (one mental simulation per row).
+        evaluate: ``(B, D) -> (B,)`` objective values (one mental simulation per row); the
+            search stops when one reaches ``cfg.s_tg``.
         lo, hi: (D,) bounds (a dimension with ``lo == hi`` is fixed).
         start: (D,) a starting guess (tried first), or None for a coarse map.
         start_width: (D,) half-width of the maps around ``start``, as fractions of ``hi - lo``

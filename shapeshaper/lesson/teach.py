@@ -39,7 +39,9 @@ class LessonSummary:
         eyes_agree: both eyes' AVPs had the same types.
         mental_simulations: explorative mental simulations run while learning.
         best_mental_score: Eq. 7 score of the learned drawing's AMP against the CMG.
-        strokes: per stroke: types, score, mental simulations, recalled from memory, parameters.
+        strokes: per stroke: types, score (Eq. 7), path_penalty (the search's tie-break, apart),
+            mental simulations, recalled from memory, parameters
+            (:meth:`~shapeshaper.learning.StrokeLearning.to_json`).
         pen_up_down: PUPD movements between strokes.
         memory: long-term memory file, entries before and after, associations added.
         timings: seconds per stage.
