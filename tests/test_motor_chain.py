@@ -76,7 +76,8 @@ def room():
 
 
 def _matches_mujoco_and_finite_differences(model, data, chain, site, *, seed, n=20):
-    """FK and Jacobian at ``n`` random postures equal MuJoCo's (mj_jacSite) and finite differences."""
+    """FK and Jacobian at ``n`` random postures equal MuJoCo's (mj_jacSite; measured <= 2e-15)
+    and central finite differences (h = 1e-6; measured <= 1.3e-10, the differences' own round-off)."""
     rng = np.random.default_rng(seed)
     for _ in range(n):
         q = rng.uniform(chain.q_lower, chain.q_upper)
@@ -84,7 +85,7 @@ def _matches_mujoco_and_finite_differences(model, data, chain, site, *, seed, n=
         p, jac = chain.fk_jacobian(q)
         np.testing.assert_allclose(p, p_mj, atol=1e-12)
         np.testing.assert_allclose(jac, j_mj, atol=1e-12)
-        np.testing.assert_allclose(jac, _fd_jacobian(chain, q), atol=1e-8)
+        np.testing.assert_allclose(jac, _fd_jacobian(chain, q), atol=5e-10)
 
 
 def test_small_arm_fk_and_jacobian_match_mujoco_and_finite_differences(arm):

@@ -11,7 +11,7 @@ from shapeshaper import config
 from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.motor.bench import s_scenario
 from shapeshaper.motor.pmp import PmpConfig, ShapingParams, imagine
-from shapeshaper.motor.reference import imagine_reference
+from shapeshaper.motor.reference import imagine_continuous, imagine_reference
 
 
 @pytest.fixture(scope="module")
@@ -102,7 +102,32 @@ def test_per_candidate_critical_points_equal_the_shared_ones(scenario, s_batch):
     assert r.q is None
 
 
-def test_kernel_matches_the_mujoco_per_step_reference(model, scenario):
+def test_simulation_matches_the_papers_equations_integrated_independently(model, scenario):
+    """The paper's Eq. 6 and Eqs. C.1-C.5 integrated by scipy's Radau on MuJoCo's kinematics
+    (:func:`~shapeshaper.motor.reference.imagine_continuous`: its own TBG gain, field, admittances
+    and integrator) against the simulator at the paper's 7500 samples, overlapping TBG windows.
+    Measured: virtual point and tip 0.03 mm RMS apart, 0.31 mm at worst (on a deadline step, first
+    order in the step: 2.0 mm at 1500 samples, 0.09 mm at 30000); both end on the last CP."""
+    sc = scenario
+    one = sc.params.candidate(2)
+    pmp = PmpConfig(plane_constraint=False)
+    r = imagine(sc.body, sc.q_start, sc.p_cp_world, one, duration=sc.duration, pmp=pmp)
+    assert r.t.size == config.N_SAMPLES_S
+    v, p, q = imagine_continuous(model, sc.q_start, sc.p_cp_world, one.stiffness[0], one.t_start[0],
+                                 one.t_len[0], r.t, ke_n_per_m=pmp.ke_n_per_m)
+    for mine, ref in ((r.p_virtual_world[0], v), (r.p_tip_world[0], p)):
+        d = np.linalg.norm(mine - ref, axis=1)
+        assert np.sqrt(np.mean(d * d)) < 5e-5 and d.max() < 5e-4 and d[-1] < 1e-6, (d.max(), d[-1])
+    assert np.abs(r.q[0] - q).max() < 2e-3
+    assert np.linalg.norm(p[-1] - sc.p_cp_world[-1]) < 1e-6
+    chain = sc.body.chain  # the reference has no joint-limit terms: none acted here
+    margin = pmp.limit_margin * (chain.q_upper - chain.q_lower)
+    assert np.all(np.minimum(r.q[0] - chain.q_lower, chain.q_upper - r.q[0]) > margin)
+
+
+def test_kernel_matches_the_same_scheme_on_mujoco_kinematics(model, scenario):
+    """The compiled chain and kernels against the same discrete scheme written in numpy around
+    ``mj_kinematics`` / ``mj_jacSite`` (the benchmark's baseline; not an independent method)."""
     sc = scenario
     one = sc.params.candidate(2)
     r = imagine(sc.body, sc.q_start, sc.p_cp_world, one, n_samples=1500, duration=sc.duration)

@@ -1,8 +1,18 @@
-"""A straightforward reference of the mental simulation: MuJoCo's kinematics every step, from Python.
+"""Two references of the mental simulation, from Python, on MuJoCo's own kinematics.
 
-Same equations and scheme as :func:`shapeshaper.motor.pmp.imagine` (see that module), written as
-plain numpy matrix algebra around ``mj_kinematics`` + ``mj_jacSite`` instead of the compiled
-chain. It is the benchmark's baseline and the tests' independent check of the kernels.
+* :func:`imagine_continuous` - the paper's equations as written, integrated by a general-purpose
+  stiff ODE solver (``scipy.integrate.solve_ivp``, Radau): the TBGs of Eq. B.1 (gain
+  ``gamma = xi_dot / (1 - xi)`` formed directly), the VTGS of Eq. 6 and the PMP of Eqs. C.1-C.5
+  (``F = Ke (x_v - x_tip)``, ``tau = J^T F``, ``q_dot = gamma A tau``), with MuJoCo's
+  ``mj_kinematics`` + ``mj_jacSite`` for the forward model and Jacobian. It shares no code with
+  the package's simulator (no TBG step, VTGS step, gain control or chain of
+  :mod:`shapeshaper.motor`): the tests' independent check of :func:`~shapeshaper.motor.pmp.imagine`.
+  It has no joint-limit terms: compare where the limits do not act.
+* :func:`imagine_reference` - the package's own discrete scheme (same TBG step, VTGS step and gain
+  control as :func:`~shapeshaper.motor.pmp.imagine`) written as plain numpy algebra around MuJoCo's
+  kinematics instead of the compiled chain: the benchmark's baseline (per-step MuJoCo calls from
+  Python), and a check of the compiled chain and kernels against the same scheme, not of the
+  scheme itself.
 """
 
 from __future__ import annotations
@@ -10,13 +20,14 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from shapeshaper import config
 from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.motor.kernels import ERR_FLOOR_M, GAIN_DOWN, GAIN_UP
 from shapeshaper.motor.pmp import BodyModel, PmpConfig, ShapingParams, time_grid
 from shapeshaper.motor.tbg import step_log_gain
 from shapeshaper.motor.vtgs import vtgs_step
 
-__all__ = ["imagine_reference"]
+__all__ = ["imagine_continuous", "imagine_reference"]
 
 
 def _pmp_step_numpy(q, p, jac, x_target, h, rel_cur, body: BodyModel, pmp: PmpConfig, dq_prev):
@@ -117,3 +128,111 @@ def imagine_reference(
                 rel_cur = min(rel_cur * GAIN_UP, pmp.rel_gain_max)
         out_v[kk + 1], out_p[kk + 1], out_q[kk + 1] = x, p, q
     return t, out_v, out_p, out_q
+
+
+def _tbg_gain(t: float, t_start: float, t_len: float, cut: float) -> float:
+    """Eq. B.1's terminal-attractor gain ``gamma = xi_dot / (1 - xi)`` of one TBG at time ``t``,
+    with ``xi = 10 s^3 - 15 s^4 + 6 s^5``, ``s = (t - t_start) / t_len``: 0 outside the window and
+    from ``s = 1 - cut`` on (the gain diverges at the deadline; the solver stops short of it)."""
+    s = (t - t_start) / t_len
+    if s <= 0.0 or s >= 1.0 - cut:
+        return 0.0
+    xi_dot = 30.0 * s * s * (1.0 - s) ** 2 / t_len
+    one_minus_xi = (1.0 - s) ** 3 * (1.0 + 3.0 * s + 6.0 * s * s)  # 1 - xi, factored (exact algebra)
+    return xi_dot / one_minus_xi
+
+
+def imagine_continuous(model, q0, p_cp_world, stiffness, t_start, t_len, t, *, ke_n_per_m=None,
+                       site: str = "brush_tip", joints=config.DRIVEN_JOINTS, p_start_world=None,
+                       cut: float = 1e-6, rtol: float = 1e-9, atol: float = 1e-12):
+    """Integrate the paper's VTGS and PMP equations for one candidate (see the module docstring).
+
+    State ``(x_v, q)``:
+
+        dx_v/dt = sum_i gamma_i(t) K_i (x_CPi - x_v)                          (Eq. 6)
+        dq/dt   = Gamma(t) A J(q)^T Ke (x_v - fk(q)),  Gamma = sum_i gamma_i   (Eqs. C.1-C.3)
+        x_tip   = fk(q)                                                        (Eqs. C.4-C.5)
+
+    with ``A`` the paper's admittances (``config.A_TRUNK`` for the trunk joints, ``config.A_ARM``
+    for the arm), piecewise between the windows' starts and (just short of) their deadlines.
+
+    Args:
+        model: the MuJoCo model (its ``qpos0`` for the joints not driven).
+        q0: (nq,) start joint configuration of ``joints``, rad.
+        p_cp_world: (n_cp, 3) critical points, m.
+        stiffness: (n_cp, 3) diagonal (Kxx, Kyy, Kzz).
+        t_start, t_len: (n_cp,) TBG windows, mental time units.
+        t: (n,) increasing output times, from 0.
+        ke_n_per_m: (3,) diagonal Ke, N/m (default ``config.PMP_KE_N_PER_M`` on each axis).
+        site: the tip site; joints: the driven joints (hinges), in ``q``'s order.
+        p_start_world: start of the virtual point (default: the tip at ``q0``).
+        cut: each gain is switched off at ``s = 1 - cut`` (what the virtual point still had to
+            travel there is ``(1 - xi)^K`` of its distance: ~1e-17^K for the default).
+        rtol, atol: the solver's tolerances.
+
+    Returns:
+        (p_virtual_world (n, 3), p_tip_world (n, 3), q (n, nq)).
+    """
+    from scipy.integrate import solve_ivp
+
+    data = mujoco.MjData(model)
+    data.qpos[:] = model.qpos0
+    sid = model.site(site).id
+    qadr = np.array([model.joint(j).qposadr[0] for j in joints])
+    dadr = np.array([model.joint(j).dofadr[0] for j in joints])
+    adm = np.array([config.A_TRUNK if j in config.TRUNK_JOINTS else config.A_ARM for j in joints])
+    ke = np.full(3, config.PMP_KE_N_PER_M) if ke_n_per_m is None else np.asarray(ke_n_per_m, dtype=float)
+    p_cp = np.asarray(p_cp_world, dtype=float).reshape(-1, 3)
+    k = np.asarray(stiffness, dtype=float).reshape(-1, 3)
+    t0 = np.asarray(t_start, dtype=float).reshape(-1)
+    tl = np.asarray(t_len, dtype=float).reshape(-1)
+    t = np.asarray(t, dtype=float)
+    nq = len(joints)
+    jp = np.zeros((3, model.nv))
+
+    def fk_jac(q):
+        data.qpos[qadr] = q
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_comPos(model, data)
+        mujoco.mj_jacSite(model, data, jp, None, sid)
+        return data.site_xpos[sid].copy(), jp[:, dadr].copy()
+
+    def gains(tt):
+        return np.array([_tbg_gain(tt, t0[i], tl[i], cut) for i in range(len(t0))])
+
+    def rhs(tt, z):
+        x, q = z[:3], z[3:]
+        g = gains(tt)
+        p, jac = fk_jac(q)
+        dx = (g[:, None] * k * (p_cp - x)).sum(axis=0)
+        dq = g.sum() * adm * (jac.T @ (ke * (x - p)))
+        return np.concatenate([dx, dq])
+
+    def jacobian(tt, z):  # Gauss-Newton: the curvature term of fk, which is O(|x_v - x_tip|), left out
+        q = z[3:]
+        g = gains(tt)
+        _, jac = fk_jac(q)
+        out = np.zeros((3 + nq, 3 + nq))
+        out[:3, :3] = -np.diag((g[:, None] * k).sum(axis=0))
+        a_jt_ke = g.sum() * adm[:, None] * jac.T * ke[None, :]
+        out[3:, :3] = a_jt_ke
+        out[3:, 3:] = -a_jt_ke @ jac
+        return out
+
+    q = np.asarray(q0, dtype=float).reshape(nq)
+    x = fk_jac(q)[0] if p_start_world is None else np.asarray(p_start_world, dtype=float).reshape(3)
+    z = np.concatenate([x, q])
+    cuts = np.unique(np.concatenate([[t[0], t[-1]], t0, t0 + tl * (1.0 - cut)]))
+    cuts = cuts[(cuts >= t[0]) & (cuts <= t[-1])]
+    out = np.empty((t.size, 3 + nq))
+    out[0] = z
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        inside = (t > a) & (t <= b)
+        t_eval = np.unique(np.r_[t[inside], b])  # the piece's samples and its end
+        sol = solve_ivp(rhs, (a, b), z, method="Radau", t_eval=t_eval, jac=jacobian, rtol=rtol, atol=atol)
+        if not sol.success:
+            raise RuntimeError(f"the reference integration failed on [{a}, {b}]: {sol.message}")
+        out[inside] = sol.y.T[: int(inside.sum())]
+        z = sol.y[:, -1]
+    p_tip = np.array([fk_jac(row[3:])[0] for row in out])
+    return out[:, :3], p_tip, out[:, 3:]
