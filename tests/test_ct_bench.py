@@ -26,13 +26,39 @@ def test_small_benchmark_is_json_and_complete():
     json.dumps(r)
     assert set(r["per_type"]) == set(CP_TYPES)
     assert r["corpus"]["items"] > 100 and r["corpus"]["hershey_glyphs"] >= 10
-    for v in r["per_type"].values():
-        assert v["truth"] > 0 and 0.0 <= v["precision"] <= 1.0 and 0.0 <= v["recall"] <= 1.0
+    for v in r["per_type"].values():  # the figures are the counts' ratios
+        assert v["truth"] > 0 and v["tp"] <= min(v["truth"], v["detected"])
+        assert v["recall"] == pytest.approx(v["tp"] / v["truth"])
+        assert v["precision"] == pytest.approx(v["tp"] / v["detected"] if v["detected"] else 0.0)
+
+
+# docs/benchmarks.md, "Shape analysis": the default corpus (seed 0, the one the tolerances were
+# tuned on), precision and recall per type, %
+DOCUMENTED_SEED_0 = {"E": (100.0, 100.0), "B": (99.5, 99.9), "W": (98.8, 100.0), "D": (100.0, 100.0),
+                     "X": (100.0, 99.4), "C": (99.7, 97.6), "T": (100.0, 100.0), "S": (100.0, 100.0),
+                     "Co": (97.6, 100.0), "P": (100.0, 100.0), "A": (100.0, 100.0)}
+
+
+def _per_type_pct(r) -> dict:
+    return {t: (100.0 * v["precision"], 100.0 * v["recall"]) for t, v in r["per_type"].items()}
 
 
 @pytest.mark.slow
-def test_default_corpus_meets_97_percent_per_type():
+def test_default_corpus_gives_the_documented_figures():
+    """Seed 0: every type at least as good as docs/benchmarks.md states (to its rounding)."""
     r = corpus_benchmark()
-    low = {t: (round(v["precision"], 3), round(v["recall"], 3))
-           for t, v in r["per_type"].items() if min(v["precision"], v["recall"]) < 0.97}
+    assert r["corpus"]["items"] == 1350 and r["corpus"]["critical_points"] == 6258
+    got = _per_type_pct(r)
+    worse = {t: (round(got[t][0], 1), round(got[t][1], 1), want) for t, want in DOCUMENTED_SEED_0.items()
+             if got[t][0] < want[0] - 0.05 or got[t][1] < want[1] - 0.05}
+    assert not worse, worse
+
+
+@pytest.mark.slow
+def test_a_corpus_the_tolerances_were_not_tuned_on_meets_97_percent_per_type():
+    """Seed 1 (fresh shapes, positions, noise): >= 97 % precision and recall for every type, and
+    the overall figures docs/ct.md states (99.86 % precision, 99.87 % recall)."""
+    r = corpus_benchmark(seed=1)
+    low = {t: (round(p, 1), round(q, 1)) for t, (p, q) in _per_type_pct(r).items() if min(p, q) < 97.0}
     assert not low, low
+    assert r["overall"]["precision"] >= 0.9985 and r["overall"]["recall"] >= 0.9985

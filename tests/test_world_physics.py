@@ -53,9 +53,10 @@ def test_non_finite_command_is_refused(room):
         room.command(q)
 
 
-def _press(room: DrawingRoom, depth_m: float) -> tuple[int, float, float]:
-    """Bring the tip ``depth_m`` beyond the paper at the area centre; (contacts, force N, sponge m)."""
-    target = layout.DRAWING_AREA_CENTER_WORLD + np.array([0.0, depth_m, 0.0])
+def _press(room: DrawingRoom, depth_m: float, offset_xz_m=(0.0, 0.0)) -> tuple[int, float, float]:
+    """Bring the tip ``depth_m`` beyond the paper at the area centre (plus ``offset_xz_m`` along
+    world x and z); (contacts, force N, sponge m)."""
+    target = layout.DRAWING_AREA_CENTER_WORLD + np.array([offset_xz_m[0], depth_m, offset_xz_m[1]])
     sol = reach.solve_tip_ik(room.model, target, q_init=room.q_home, axis_tolerance_rad=np.radians(15))
     assert sol.position_error_m < 1e-3
     for q in np.linspace(room.q_home, sol.q, 500):
@@ -75,13 +76,25 @@ def _press(room: DrawingRoom, depth_m: float) -> tuple[int, float, float]:
 
 
 def test_pressing_the_brush_compresses_the_sponge(room):
-    """6 mm of commanded press: a contact of about 1 N (0.5-2 N) compresses the sponge 1-3 mm."""
+    """6 mm of commanded press at the area centre: a contact of 1.2 N compresses the sponge 2.1 mm
+    and the bristles 2.6 mm (docs/world.md; measured 1.175 N, 2.098 mm, 2.617 mm: deterministic,
+    the bounds are the rounding)."""
     n, force, sponge = _press(room, 0.006)
     assert n >= 1
-    assert 0.5 <= force <= 2.0
-    assert 0.001 <= sponge <= 0.003
-    # the bristles give too (the brush's compliant tip)
-    assert room.data.joint("brush_bristle_slide").qpos[0] < -0.001
+    assert 1.15 <= force <= 1.25
+    assert 0.00205 <= sponge <= 0.00215
+    assert 0.00255 <= -room.data.joint("brush_bristle_slide").qpos[0] <= 0.00265
+
+
+@pytest.mark.parametrize("offset", [(0.05, 0.0), (-0.05, 0.0), (0.0, 0.04), (0.0, -0.04)])
+def test_press_across_the_drawing_area(room, offset):
+    """The same press 4-5 cm off centre: 1.05-1.2 N, sponge 2.0-2.2 mm (docs/world.md; measured
+    1.09-1.18 N and 2.01-2.16 mm at these four points), bristles 2.6-3.7 mm (measured 2.9-3.6)."""
+    n, force, sponge = _press(room, 0.006, offset)
+    assert n >= 1
+    assert 1.05 <= force <= 1.2
+    assert 0.0020 <= sponge <= 0.0022
+    assert 0.0026 <= -room.data.joint("brush_bristle_slide").qpos[0] <= 0.0037
 
 
 def test_brush_in_the_air_touches_nothing(room):

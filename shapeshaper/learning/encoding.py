@@ -40,13 +40,14 @@ class ParamBox:
     """Bounds of the explored gene (the coarse map spans them).
 
     Attributes:
-        k_min, k_max: stiffness range of Kxx and Kzz (explored in log); ratios from
-            ``k_min / k_max`` to ``k_max / k_min`` (the paper's Fig. 12: 1/9 to 9).
+        k_min, k_max: stiffness range of Kxx and Kzz (explored in log); Kxx/Kzz ratios from
+            ``k_min / k_max`` to ``k_max / k_min``: by default 1/9 to 9, the paper's range
+            (Fig. 12), centred on ``NORMAL_STIFFNESS`` (equal stiffness: a straight segment).
         lead_max: largest lead of a TBG before the previous deadline, segment units.
         dur_min, dur_max: range of a segment's duration, time units.
     """
 
-    k_min: float = 0.3
+    k_min: float = 1.0
     k_max: float = 9.0
     lead_max: float = 0.9
     dur_min: float = 0.7
