@@ -54,11 +54,19 @@ def test_default_corpus_gives_the_documented_figures():
     assert not worse, worse
 
 
+# docs/ct.md: corpora the tolerances were not tuned on, as measured: every type >= 97 % but on
+# seed 2 the W recall (95.3 %, 81 of 85); overall precision / recall
+NOT_TUNED = {1: ({}, (0.9985, 0.9985)), 2: ({"W": (97.0, 95.0)}, (0.9975, 0.9975))}
+
+
 @pytest.mark.slow
-def test_a_corpus_the_tolerances_were_not_tuned_on_meets_97_percent_per_type():
-    """Seed 1 (fresh shapes, positions, noise): >= 97 % precision and recall for every type, and
-    the overall figures docs/ct.md states (99.86 % precision, 99.87 % recall)."""
-    r = corpus_benchmark(seed=1)
-    low = {t: (round(p, 1), round(q, 1)) for t, (p, q) in _per_type_pct(r).items() if min(p, q) < 97.0}
+@pytest.mark.parametrize("seed", sorted(NOT_TUNED))
+def test_corpora_the_tolerances_were_not_tuned_on_give_the_documented_figures(seed):
+    """Fresh shapes, positions and noise (seeds 1 and 2): precision and recall per type at least
+    what docs/ct.md states (97 %, with the one shortfall stated), and the overall figures."""
+    floors, (precision, recall) = NOT_TUNED[seed]
+    r = corpus_benchmark(seed=seed)
+    low = {t: (round(p, 1), round(q, 1)) for t, (p, q) in _per_type_pct(r).items()
+           if p < floors.get(t, (97.0, 97.0))[0] or q < floors.get(t, (97.0, 97.0))[1]}
     assert not low, low
-    assert r["overall"]["precision"] >= 0.9985 and r["overall"]["recall"] >= 0.9985
+    assert r["overall"]["precision"] >= precision and r["overall"]["recall"] >= recall
