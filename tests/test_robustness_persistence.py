@@ -14,6 +14,7 @@ import time
 
 import numpy as np
 import pytest
+from sigint_child import MARKER
 
 from shapeshaper.home import CALIBRATION_FILE
 from shapeshaper.learning.memory import LongTermMemory
@@ -84,7 +85,18 @@ def test_two_teach_runs_share_one_home(tmp_path):
     assert not [f for f in os.listdir(home) if f.endswith(".tmp")]
 
 
+CHILD = os.path.join(os.path.dirname(__file__), "sigint_child.py")
+
+
+def _teach_until(state: str, home, *args) -> subprocess.Popen:
+    """``shapeshaper teach`` that stops at ``state`` and waits there for the signal
+    (``tests/sigint_child.py``)."""
+    return subprocess.Popen([sys.executable, CHILD, state, "teach", "--home", str(home), *args],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV)
+
+
 def _wait_for(p: subprocess.Popen, needle: str, timeout: float) -> list[str]:
+    """Read the child's stderr until a line holds ``needle`` (its state marker)."""
     lines, t0 = [], time.time()
     while time.time() - t0 < timeout:
         line = p.stderr.readline()
@@ -93,21 +105,29 @@ def _wait_for(p: subprocess.Popen, needle: str, timeout: float) -> list[str]:
         lines.append(line)
         if needle in line:
             return lines
+    p.kill()
     raise AssertionError(f"{needle!r} not seen: {''.join(lines)}")
+
+
+def _interrupt_at(p: subprocess.Popen, state: str) -> tuple[list[str], str]:
+    """Wait for the child to report ``state``, send SIGINT; (stderr lines before, stderr after)."""
+    before = _wait_for(p, MARKER + state, 300)
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=60)
+    assert p.returncode == 130, "".join(before) + err
+    assert "Traceback" not in err
+    return before, err
 
 
 @pytest.mark.slow
 def test_ctrl_c_stops_cleanly_and_says_what_was_kept(taught_home, tmp_path):
+    """Ctrl-C during the real drawing (the memory written): exit 130, one line saying what was kept."""
     home = tmp_path / "home"
     shutil.copytree(taught_home, home)
     before = _keys(LongTermMemory.open(home))
-    p = _teach(home, "--shape", "S")  # learns, then draws for real
-    _wait_for(p, "learned:", 120)  # the memory has been written; the real drawing starts
-    time.sleep(0.3)
-    p.send_signal(signal.SIGINT)
-    out, err = p.communicate(timeout=60)
-    assert p.returncode == 130, err
-    assert "Traceback" not in err
+    p = _teach_until("drawing", home, "--shape", "line")  # learns (memory written), then draws for real
+    lines, err = _interrupt_at(p, "drawing")
+    assert any(line.startswith("learned:") or "learned:" in line for line in lines)
     last = err.strip().splitlines()[-1]
     assert last.startswith("shapeshaper: interrupted: long-term memory "), last
     m = _assert_kept(home, before)
@@ -116,21 +136,15 @@ def test_ctrl_c_stops_cleanly_and_says_what_was_kept(taught_home, tmp_path):
 
 @pytest.mark.slow
 def test_ctrl_c_during_calibration(tmp_path):
+    """Ctrl-C while babbling, nothing cached yet: exit 130, one line; the memory still loads."""
     home = tmp_path / "fresh"
-    p = _teach(home, "--shape", "line", "--mental-only")
-    t0 = time.time()
-    while not (home / "memory.json.lock").exists():  # the lesson opened its memory: babbling is next
-        assert time.time() - t0 < 60 and p.poll() is None
-        time.sleep(0.02)
-    time.sleep(0.2)
-    p.send_signal(signal.SIGINT)
-    out, err = p.communicate(timeout=60)
-    assert p.returncode == 130, err
-    assert "Traceback" not in err
+    p = _teach_until("babbling", home, "--shape", "line", "--mental-only")
+    _, err = _interrupt_at(p, "babbling")
     last = err.strip().splitlines()[-1]
     assert last.startswith("shapeshaper: interrupted: long-term memory ") and "no calibration cached yet" in last
     assert len(LongTermMemory.open(home)) == 0  # loads: nothing was learned, nothing half-written
     assert not [f for f in os.listdir(home) if f.endswith(".tmp")]
+    assert not (home / CALIBRATION_FILE).exists()
 
 
 def _in_private_mount(script: str) -> subprocess.CompletedProcess | None:
