@@ -211,7 +211,8 @@ def test_pen_down_lands_on_the_first_sample(room, plan):
 def test_a_pmp_command_set_draws_its_predicted_path(room):
     """The benchmark 'S' of the PMP (7500 x 10 samples), time-scaled by sample_times and executed:
     the ink follows the forward model's predicted path (Fréchet < 2.5 mm, full coverage at 2 mm,
-    no gap), the tip within 1 mm on average; it runs > 10x faster than real time."""
+    no gap), the tip within 1 mm on average. (Its speed is a benchmark: ``shapeshaper bench --only
+    execution``.)"""
     from shapeshaper.metrics import coverage, frechet_distance, ink_gaps
     from shapeshaper.motor import imagine
     from shapeshaper.motor.bench import s_scenario
@@ -232,4 +233,3 @@ def test_a_pmp_command_set_draws_its_predicted_path(room):
     assert frechet_distance(ink.strokes[0], ref, resample=0.5) < 2.5
     assert coverage(ref, ink.strokes, 2.0) == 1.0
     assert ink_gaps(ref, ink.strokes, 2.0).n_gaps == 0
-    assert ex.wall_per_robot_s < 0.1
