@@ -54,13 +54,13 @@ def test_bad_shape_is_a_user_error(home):
 
 
 PRIMITIVES = ("line", "bump-up", "bump-down", "bump-left", "bump-right", "cusp", "wiggle", "dot", "cross",
-              "tee", "star", "peck", "angle")
+              "tee", "star", "contact", "peck", "angle")
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", PRIMITIVES)
 def test_every_primitive_is_learned_in_mental_space(home, name):
-    """Each built-in primitive (contact aside: its learning takes ~2000 simulations, in the
-    benchmark) reaches S_TG from scratch in mental space."""
+    """Each built-in primitive reaches S_TG from scratch in mental space, every stroke learned."""
     s = teach(name, home=home, mental_only=True, learn_cfg=LearnConfig(use_memory=False))
     assert s.best_mental_score >= 0.86, (name, s.best_mental_score)
+    assert s.drawing.strokes_not_learned == 0, name
