@@ -27,8 +27,20 @@ def _truth(demo, shape):
     return analyze([demo.placement.to_world(s)[:, [0, 2]] * 1000.0 for s in shape.trace.strokes])
 
 
-@pytest.mark.parametrize("name", ["line", "bump-up", "bump-left", "cusp", "cross", "tee", "angle", "S"])
+FAST_SHAPES = ("line", "bump-up", "bump-left", "cusp", "cross", "tee", "angle", "S")
+TYPES_DIFFER = {"gandhi"}
+"""Known: the CMG of ``gandhi`` has an extra T and C (docs/benchmarks.md); no CP-to-CP comparison."""
+BOUND_MM = {"eight": (3.0, 3.5)}
+"""Per-shape bounds (paper plane, 3-D) where docs/benchmarks.md states an exception; every other
+built-in: 1.5 mm in the paper plane (measured 0.41-1.42 mm) and 2.5 mm in 3-D (1.32-2.13 mm);
+``eight`` measured 2.74 mm and 3.02 mm."""
+
+
+@pytest.mark.parametrize("name", [n if n in FAST_SHAPES else pytest.param(n, marks=pytest.mark.slow)
+                                  for n in sorted(set(BUILTIN_NAMES) - TYPES_DIFFER)])
 def test_cmg_matches_where_the_teacher_drew(setup, name):
+    """The CMG's CPs against the CPs of the trace where the teacher drew it (simulator truth):
+    same types, RMS distance within the shape's bound."""
     room, calib = setup
     shape = get_shape(name)
     demo = record_demonstration(room, shape)
@@ -39,8 +51,9 @@ def test_cmg_matches_where_the_teacher_drew(setup, name):
     t = np.array([[cp.pos[0] / 1000, 0.32, cp.pos[1] / 1000] for cp in truth.points])
     in_plane = 1000 * np.sqrt(np.mean(np.sum((p - t)[:, [0, 2]] ** 2, axis=1)))
     full = 1000 * np.sqrt(np.mean(np.sum((p - t) ** 2, axis=1)))
-    assert in_plane <= 2.5, in_plane  # benchmark target 1.5 mm RMS over all shapes (README)
-    assert full <= 6.0
+    plane_mm, full_mm = BOUND_MM.get(name, (1.5, 2.5))
+    assert in_plane <= plane_mm, in_plane
+    assert full <= full_mm, full
     assert np.all(np.isfinite(obs.marker_world))
 
 
