@@ -5,7 +5,8 @@ For each shape: a fresh long-term memory (calibration cached in a shared home), 
 demonstration, perception, learning, execution on the actuators, ink, the eyes looking at the
 drawing — and its figures: mental simulations and score, ink score (AMP of the ink vs the CMG,
 Eq. 7), visual score (the ink as the eyes see it), and against the demonstration as placed on the
-paper (simulator truth): discrete Fréchet distance, coverage, longest gap, planarity; and the
+paper (simulator truth): discrete Fréchet distance, coverage, longest gap, planarity (the tip's RMS
+and largest distance from the paper plane while drawing); and the
 ink's Fréchet distance from the robot's own imagined path (what execution adds). Then the
 `S` at 100 mm tall, and `teach --shape S` wall times from a cold and a warm home.
 
@@ -31,7 +32,7 @@ def row(name, j):
             f"{j['ink_score']:.3f} | "
             f"{j['visual_score'] if j['visual_score'] is None else format(j['visual_score'], '.3f')} | "
             f"{j['ink_strokes']} | {j['frechet_mm']} | {j['ink_vs_plan_frechet_mm']} | {j['coverage']} | "
-            f"{j['longest_gap_mm']} | {j['planarity_mm']} | "
+            f"{j['longest_gap_mm']} | {j['planarity_mm']} / {j['planarity_max_mm']} | "
             f"{j['wall_s']:.1f} |")
 
 
@@ -49,7 +50,7 @@ def main() -> None:
     calib_home = base / "calib"
     results = {}
     print("| shape | CMG | mental sims | line sims | mental S | ink S | visual S | ink strokes | Fréchet mm | "
-          "ink vs plan mm | coverage | longest gap mm | planarity mm | wall s |")
+          "ink vs plan mm | coverage | longest gap mm | planarity mm (RMS / max) | wall s |")
     print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     with DrawingRoom() as room:
         for name in names + ["S@100mm"]:
