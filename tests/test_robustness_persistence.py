@@ -14,12 +14,12 @@ import time
 
 import numpy as np
 import pytest
-from sigint_child import MARKER
 
 from shapeshaper.home import CALIBRATION_FILE
 from shapeshaper.learning.memory import LongTermMemory
 from shapeshaper.lesson.calibrate import BabbleConfig, calibration_fingerprint
 from shapeshaper.vision.calib_io import load_cached_calibration
+from sigint_child import MARKER
 
 ENV = {**os.environ, "MUJOCO_GL": "egl", "PYTHONUNBUFFERED": "1"}
 

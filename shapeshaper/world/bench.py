@@ -58,6 +58,7 @@ def execution_benchmark() -> dict:
     with DrawingRoom() as room:
         sc = s_scenario(room.model, n_candidates=1)
         sim = imagine(sc.body, sc.q_start, sc.p_cp_world, sc.params.candidate(0), duration=sc.duration)
+        assert sim.q is not None
         q, p = sim.q[0], sim.p_tip_world[0]
         ex = execute(room, q, sample_times(p, q), ink=Ink(room.model))
         steps = int(round(ex.duration_s / ex.physics_dt))
