@@ -65,8 +65,9 @@ class LearnConfig:
             the teacher drew them (default: within the drawing so far).
         path_tiebreak_per_mm: beyond the paper, at no cost in simulations: among candidates that
             Eq. 7 scores alike, prefer the one whose imagined path keeps closer to the
-            demonstrated stroke: the score minus this much per mm of mean deviation (0: Eq. 7
-            alone). It turns near-ties only (1 mm costs 0.01).
+            demonstrated stroke: the search maximises (and stops on) Eq. 7 minus this much per mm
+            of mean deviation (0: Eq. 7 alone). It turns near-ties only (1 mm costs 0.01). The
+            learned stroke's ``score`` stays Eq. 7; the tie-break is its ``path_penalty``.
         line_following: beyond the paper: once the search is done, each stroke is fine-tuned to
             follow the perceived line between its CPs without losing Eq. 7 score
             (:mod:`~shapeshaper.learning.line_following`); its mental simulations are counted apart
