@@ -48,3 +48,12 @@ def test_budget_is_respected():
 def test_bad_config():
     with pytest.raises(InvalidArgumentError):
         SearchConfig(s_min=0.9, s_tg=0.8)
+
+
+def test_the_default_stiffness_box_is_the_papers():
+    """Kxx/Kzz from 1/9 to 9 (Fig. 12), centred on equal stiffness with Kyy (docs/learning.md)."""
+    from shapeshaper.learning.encoding import DEFAULT_BOX, NORMAL_STIFFNESS
+
+    lo, hi = np.exp(DEFAULT_BOX.lo[:2]), np.exp(DEFAULT_BOX.hi[:2])
+    assert hi[0] / lo[1] == pytest.approx(9.0) and lo[0] / hi[1] == pytest.approx(1 / 9)
+    assert np.exp(DEFAULT_BOX.neutral(1)[0, :2]) == pytest.approx([NORMAL_STIFFNESS] * 2)
