@@ -6,7 +6,8 @@ demonstration, perception, learning, execution on the actuators, ink, the eyes l
 drawing — and its figures: mental simulations and score, ink score (AMP of the ink vs the CMG,
 Eq. 7), visual score and judgement (the ink as the eyes see it), which attempt was kept of the
 drawings made, and against the demonstration as placed on the paper (simulator truth): discrete
-Fréchet distance, coverage, longest gap, planarity; and the
+Fréchet distance, coverage, longest gap, planarity (the tip's RMS and largest distance from the
+paper plane while drawing); and the
 ink's Fréchet distance from the robot's own imagined path (what execution adds). Then the
 `S` at 100 mm tall, and `teach --shape S` wall times from a cold and a warm home.
 
@@ -36,7 +37,7 @@ def row(name, j):
             f"{j['ink_score']:.3f} | {_f3(j['visual_score'])} | {_f3(j['visual_judgement'])} | "
             f"{j['kept_attempt']} of {j['drawings_made']} | "
             f"{j['ink_strokes']} | {j['frechet_mm']} | {j['ink_vs_plan_frechet_mm']} | {j['coverage']} | "
-            f"{j['longest_gap_mm']} | {j['planarity_mm']} | "
+            f"{j['longest_gap_mm']} | {j['planarity_mm']} / {j['planarity_max_mm']} | "
             f"{j['wall_s']:.1f} |")
 
 
@@ -54,7 +55,7 @@ def main() -> None:
     calib_home = base / "calib"
     results = {}
     print("| shape | CMG | mental sims | line sims | mental S | ink S | visual S | visual J | kept | ink strokes | "
-          "Fréchet mm | ink vs plan mm | coverage | longest gap mm | planarity mm | wall s |")
+          "Fréchet mm | ink vs plan mm | coverage | longest gap mm | planarity mm (RMS / max) | wall s |")
     print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     with DrawingRoom() as room:
         for name in names + ["S@100mm"]:
