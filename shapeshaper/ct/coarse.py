@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from shapeshaper.ct.kernels import coarse_matrices
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.stroke import ResampledStroke
 
@@ -70,23 +71,12 @@ class CoarsePolyline:
         self.sk = self.k[seg]
         self.s0 = self.s[seg]
         self.s1 = self.s[seg + 1]
-        vx, vy = self.v[:, 0], self.v[:, 1]
-        dx = vx[:, None] - vx[None, :]
-        dy = vy[:, None] - vy[None, :]
-        self.d = np.sqrt(dx * dx + dy * dy)
+        ks = sorted(self.first)
+        self.d, self.exc = coarse_matrices(np.ascontiguousarray(self.v[:, 0]), np.ascontiguousarray(self.v[:, 1]),
+                                           np.array([self.first[k] for k in ks], dtype=np.int64),
+                                           np.array([self.last[k] for k in ks], dtype=np.int64))
         self.seg_len = (float(np.hypot(self.b[:, 0] - self.a[:, 0], self.b[:, 1] - self.a[:, 1]).max())
                         if len(seg) else 0.0)
-        self.exc = np.zeros((n, n))
-        for k in self.first:
-            a0, a1 = self.first[k], self.last[k] + 1
-            d = self.d[a0:a1, a0:a1]
-            up = np.triu(d)
-            np.maximum.accumulate(up, axis=1, out=up)
-            lo = np.ascontiguousarray(np.tril(d)[:, ::-1])
-            np.maximum.accumulate(lo, axis=1, out=lo)
-            low = np.tril_indices(a1 - a0, -1)
-            up[low] = lo[:, ::-1][low]
-            self.exc[a0:a1, a0:a1] = up
 
     def vertex_at(self, k: int, s_val: float) -> int:
         """The vertex of stroke ``k`` nearest to arc position ``s_val``."""

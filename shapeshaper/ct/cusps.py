@@ -15,6 +15,7 @@ from collections.abc import Callable
 import numpy as np
 
 from shapeshaper.ct.extrema import Bump
+from shapeshaper.ct.kernels import chord_cos_kernel, chord_end_kernel
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.stroke import PenSpeed
 
@@ -50,11 +51,8 @@ def turn_cusps(
     if mx <= 2 * k + 1:
         return cusps, cusp_dir
     # cheap pre-filter on chords of a fixed arc length...
-    a = q_light[k:-k] - q_light[: -2 * k]
-    b = q_light[2 * k :] - q_light[k:-k]
-    den = np.hypot(a[:, 0], a[:, 1]) * np.hypot(b[:, 0], b[:, 1])
-    cosang = np.ones(mx)
-    cosang[k:-k] = np.where(den > 0, (a * b).sum(axis=1) / np.where(den > 0, den, 1.0), 1.0)
+    q_light = np.ascontiguousarray(q_light, dtype=float)
+    cosang = chord_cos_kernel(q_light, k)
     cand = np.flatnonzero(cosang < math.cos(math.radians(p.cusp_prefilter_deg)))
     # ...then the turn between chords of a fixed *length* (tremor while the pen is slow adds arc
     # length without moving it), and the pen's slowest speed between their far ends
@@ -62,15 +60,10 @@ def turn_cusps(
     ok = np.zeros(mx, dtype=bool)
     if len(cand):
         kk = 8 * k
-        offs = np.arange(1, kk + 1)
         qx, qy = q_light[:, 0], q_light[:, 1]
 
         def chord_end(sign: int, length: float) -> np.ndarray:
-            j = np.clip(cand[:, None] + sign * offs[None, :], 0, mx - 1)
-            dist = np.hypot(qx[j] - qx[cand][:, None], qy[j] - qy[cand][:, None])
-            hit = dist >= length
-            first = np.argmax(hit, axis=1)
-            return np.where(hit.any(axis=1), j[np.arange(len(cand)), first], j[:, -1])
+            return chord_end_kernel(q_light, cand, sign, float(length), kk)
 
         def turn_at(length: float):
             ib, jf = chord_end(-1, length), chord_end(1, length)

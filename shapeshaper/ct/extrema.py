@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from shapeshaper.ct.kernels import persistent_extrema_kernel
 from shapeshaper.ct.params import CTParams
 
 __all__ = ["Bump", "persistent_extrema", "plateau", "find_bumps"]
@@ -32,35 +33,8 @@ class Bump:
 def persistent_extrema(f: np.ndarray, eps: float) -> list[tuple[int, int]]:
     """Interior extrema of ``f`` that persist above ``eps`` (units of ``f``): list of
     (index, +1 max / -1 min)."""
-    n = len(f)
-    if n < 3:
-        return []
-    df = np.diff(f)
-    sg = np.sign(df)
-    nz = np.flatnonzero(sg)
-    if len(nz) == 0:
-        return []
-    # forward-fill zero slopes (flat runs) with the previous non-zero slope
-    fill = np.maximum.accumulate(np.where(sg != 0, np.arange(len(sg)), 0))
-    sg = sg[fill]
-    sg[: nz[0]] = sg[nz[0]]
-    ch = np.flatnonzero(sg[1:] != sg[:-1]) + 1
-    seq_i = [0] + ch.tolist() + [n - 1]
-    seq_k = [0] + [int(sg[i - 1]) for i in ch] + [0]  # slope + then - -> max (+1)
-    vals = [float(f[i]) for i in seq_i]
-    while len(seq_i) > 2:
-        v = np.asarray(vals)
-        dv = np.abs(np.diff(v))
-        j = int(np.argmin(dv))
-        if dv[j] >= eps:
-            break
-        if j == 0:  # interior extremum next to the start: not significant
-            del seq_i[1], seq_k[1], vals[1]
-        elif j == len(dv) - 1:
-            del seq_i[-2], seq_k[-2], vals[-2]
-        else:
-            del seq_i[j : j + 2], seq_k[j : j + 2], vals[j : j + 2]
-    return list(zip(seq_i[1:-1], seq_k[1:-1]))
+    ii, kk = persistent_extrema_kernel(np.ascontiguousarray(f, dtype=float), float(eps))
+    return list(zip(ii.tolist(), kk.tolist()))
 
 
 def plateau(f: np.ndarray, i: int, kind: int, tol: float) -> tuple[int, int]:

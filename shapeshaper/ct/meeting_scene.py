@@ -14,6 +14,7 @@ from typing import NamedTuple
 import numpy as np
 
 from shapeshaper.ct.coarse import CoarsePolyline
+from shapeshaper.ct.kernels import reach_far
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.sizes import pair_sizes
 from shapeshaper.ct.stroke import ResampledStroke
@@ -44,8 +45,7 @@ def reach_matrix(co: CoarsePolyline, cusp_tips: dict[int, list[tuple[float, np.n
     units) from ``v``, unless they are the two branches of one cusp: the cusp (``cusp_tips``:
     stroke -> [(arc position, tip position)]) lies between them and the path goes no farther than
     to its tip and back (1.25 times the distance to the tip plus 2 ``meet``)."""
-    same_k = co.k[:, None] == co.k[None, :]
-    far = ~same_k | (co.exc > away)
+    far = reach_far(np.ascontiguousarray(co.k, dtype=np.int64), co.exc, float(away))
     if any(cusp_tips.values()):
         branch = np.zeros_like(far)
         n_between = np.zeros(far.shape, dtype=np.int8)

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from shapeshaper.ct.kernels import median_kernel, resample_kernel, smooth_columns_kernel, smooth_odd_reflect_kernel
 from shapeshaper.ct.params import CTParams
 
 __all__ = [
@@ -45,11 +46,8 @@ def smooth_odd_reflect(f: np.ndarray, w: np.ndarray) -> np.ndarray:
         return f.copy()
     if r >= n:  # reflect repeatedly for very short inputs
         pad = np.pad(f, r, mode="reflect", reflect_type="odd")
-    else:
-        left = 2 * f[0] - f[r:0:-1]
-        right = 2 * f[-1] - f[-2 : -r - 2 : -1]
-        pad = np.concatenate((left, f, right))
-    return np.convolve(pad, w, mode="valid")
+        return np.convolve(pad, w, mode="valid")
+    return smooth_odd_reflect_kernel(np.ascontiguousarray(f, dtype=float), w)
 
 
 def gauss_smooth(q: np.ndarray, sigma_pts: float) -> np.ndarray:
@@ -58,6 +56,8 @@ def gauss_smooth(q: np.ndarray, sigma_pts: float) -> np.ndarray:
     if sigma_pts < 0.3 or len(q) < 3:
         return q
     w = gauss_kernel(sigma_pts)
+    if len(w) // 2 < len(q):
+        return smooth_columns_kernel(np.ascontiguousarray(q, dtype=float), w)
     return np.column_stack((smooth_odd_reflect(q[:, 0], w), smooth_odd_reflect(q[:, 1], w)))
 
 
@@ -73,7 +73,7 @@ def relative_speed(raw: np.ndarray, median_step: float | None = None) -> np.ndar
     v = np.empty(n)
     v[1:-1] = 0.5 * (step[1:] + step[:-1])
     v[0], v[-1] = step[0], step[-1]
-    med = float(np.median(v[:: max(1, n // 256)])) if median_step is None else median_step
+    med = float(median_kernel(v[:: max(1, n // 256)])) if median_step is None else median_step
     return v / med if med > 0 else np.ones(n)
 
 
@@ -150,24 +150,18 @@ class ResampledStroke:
 def resample_stroke(k: int, raw: np.ndarray, size: float, p: CTParams) -> ResampledStroke:
     """Uniform arc-length resampling (``size / p.resolution`` apart, at least 9 points) and
     smoothing of stroke ``k``; ``size`` is the shape size in the input's units."""
-    x, y = raw[:, 0], raw[:, 1]
-    d = np.hypot(np.diff(x), np.diff(y))
-    moved = d > 1e-9 * size
-    nz = np.flatnonzero(moved)
     # runs of samples at one position: map the collapsed arc point to the run's middle sample
-    starts = np.concatenate(([0], nz + 1))
-    ends = np.concatenate((starts[1:] - 1, [len(raw) - 1]))
-    mid = 0.5 * (starts + ends)
+    d, nz, x_run, y_run, mid, s_u = resample_kernel(
+        np.ascontiguousarray(raw[:, 0]), np.ascontiguousarray(raw[:, 1]), 1e-9 * size)
     dm = d[nz]
-    s_u = np.concatenate(([0.0], np.cumsum(dm)))
     total = float(s_u[-1])
     h = size / p.resolution
     m = max(int(math.ceil(total / h)) + 1, 9)
     s = np.linspace(0.0, total, m)
-    q0 = np.column_stack((np.interp(s, s_u, x[starts]), np.interp(s, s_u, y[starts])))
+    q0 = np.column_stack((np.interp(s, s_u, x_run), np.interp(s, s_u, y_run)))
     idx = np.interp(s, s_u, mid)
     sub = dm[:: max(1, len(dm) // 256)]  # the median of a subsample is plenty
-    spacing = float(np.median(sub)) if len(sub) else 0.0
+    spacing = float(median_kernel(sub)) if len(sub) else 0.0
     sigma = max(p.smooth_frac * size, p.smooth_spacing * spacing)
     hh = s[1] - s[0] if total > 0 else 1.0
     q = gauss_smooth(q0, sigma / hh if total > 0 else 0.0)

@@ -16,6 +16,7 @@ from collections.abc import Callable
 import numpy as np
 
 from shapeshaper.ct.extrema import Bump, persistent_extrema
+from shapeshaper.ct.kernels import gradient_kernel, unwrap_kernel
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.stroke import gauss_smooth
 
@@ -44,8 +45,8 @@ def find_wiggles(
     mx = len(q)
     extra = math.sqrt(max((p.wiggle_smooth_frac * size) ** 2 - sigma**2, 0.0))
     qw = gauss_smooth(q, extra / h)
-    g = np.gradient(qw, axis=0)
-    thw = np.unwrap(np.arctan2(g[:, 1], g[:, 0]))
+    g = gradient_kernel(np.ascontiguousarray(qw, dtype=float))
+    thw = unwrap_kernel(np.arctan2(g[:, 1], g[:, 0]))  # numpy's arctan2: its rounding is the reference
     axis_tol = math.radians(p.wiggle_axis_deg)
     wmerge = 2.0 * merge_pts
     kr = max(1, int(round(p.wiggle_read_frac * size / h)))

@@ -1,0 +1,309 @@
+"""Numba kernels of the shape analysis: the passes over a stroke's samples, compiled.
+
+Each kernel computes exactly what the numpy expression it replaces computed, in the same
+floating-point order, so the analysis gives bit-for-bit the same critical points (checked against
+frozen results by ``tests/test_ct_golden.py``). Two orders matter:
+
+* ``np.convolve`` sums a kernel of up to :data:`SMALL_CORRELATE` taps sequentially and a longer
+  one with the BLAS dot product; :func:`convolve_valid` does the same (numba's ``np.dot`` calls
+  the same BLAS ``ddot``).
+* ``np.cumsum`` and running maxima are sequential in both.
+
+Everything is compiled with ``cache=True``. Lengths are in the input's units.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+__all__ = [
+    "SMALL_CORRELATE",
+    "convolve_valid",
+    "smooth_odd_reflect_kernel",
+    "resample_kernel",
+    "persistent_extrema_kernel",
+    "coarse_matrices",
+    "reach_far",
+]
+
+SMALL_CORRELATE = 11
+"""Longest kernel numpy's correlation sums term by term (longer ones go to the BLAS dot)."""
+
+
+@njit(cache=True)
+def convolve_valid(pad, w):
+    """``np.convolve(pad, w, mode="valid")`` for ``len(pad) >= len(w)``, bit for bit."""
+    r = w.shape[0]
+    n = pad.shape[0] - r + 1
+    out = np.empty(n)
+    wr = w[::-1].copy()
+    if r <= SMALL_CORRELATE:
+        for k in range(n):
+            s = 0.0
+            for j in range(r):
+                s += pad[k + j] * wr[j]
+            out[k] = s
+    else:
+        for k in range(n):
+            out[k] = np.dot(pad[k : k + r], wr)
+    return out
+
+
+@njit(cache=True)
+def smooth_odd_reflect_kernel(f, w):
+    """:func:`~shapeshaper.ct.stroke.smooth_odd_reflect` for ``len(w) // 2 < len(f)`` (the
+    caller handles shorter inputs): pad by an odd reflection about both ends, convolve."""
+    r = w.shape[0] // 2
+    n = f.shape[0]
+    pad = np.empty(n + 2 * r)
+    for i in range(r):
+        pad[i] = 2 * f[0] - f[r - i]
+        pad[n + r + i] = 2 * f[n - 1] - f[n - 2 - i]
+    pad[r : r + n] = f
+    return convolve_valid(pad, w)
+
+
+@njit(cache=True)
+def resample_kernel(x, y, size_eps):
+    """The arc-length bookkeeping of :func:`~shapeshaper.ct.stroke.resample_stroke`.
+
+    Returns ``(d, nz, xs, ys, mid, s_u)``: the step lengths ``d``; the indices ``nz`` of the steps
+    longer than ``size_eps``; the positions where the pen was at each of those arc positions
+    (``xs``, ``ys``: the first sample of each resting run), the middle sample ``mid`` of each run
+    and the cumulative arc ``s_u`` (starting at 0).
+    """
+    n = x.shape[0]
+    d = np.empty(n - 1)
+    cnt = 0
+    for i in range(n - 1):
+        d[i] = math.hypot(x[i + 1] - x[i], y[i + 1] - y[i])
+        if d[i] > size_eps:
+            cnt += 1
+    nz = np.empty(cnt, dtype=np.int64)
+    j = 0
+    for i in range(n - 1):
+        if d[i] > size_eps:
+            nz[j] = i
+            j += 1
+    m = cnt + 1
+    xs = np.empty(m)
+    ys = np.empty(m)
+    mid = np.empty(m)
+    s_u = np.empty(m)
+    s_u[0] = 0.0
+    acc = 0.0
+    for r in range(m):
+        start = 0 if r == 0 else nz[r - 1] + 1
+        end = nz[r] if r < cnt else n - 1
+        xs[r] = x[start]
+        ys[r] = y[start]
+        mid[r] = 0.5 * (start + end)
+        if r > 0:
+            acc += d[nz[r - 1]]
+            s_u[r] = acc
+    return d, nz, xs, ys, mid, s_u
+
+
+@njit(cache=True)
+def persistent_extrema_kernel(f, eps):
+    """:func:`~shapeshaper.ct.extrema.persistent_extrema`: ``(index, kind)`` arrays of the interior
+    extrema of ``f`` persisting above ``eps`` (kind +1 maximum, -1 minimum)."""
+    n = f.shape[0]
+    empty = np.empty(0, dtype=np.int64)
+    if n < 3:
+        return empty, empty
+    sg = np.empty(n - 1, dtype=np.int64)
+    first = -1
+    for i in range(n - 1):
+        df = f[i + 1] - f[i]
+        s = 1 if df > 0 else (-1 if df < 0 else 0)
+        sg[i] = s
+        if s != 0 and first < 0:
+            first = i
+    if first < 0:
+        return empty, empty
+    # forward-fill flat runs with the previous slope (the leading run with the first slope)
+    prev = sg[first]
+    for i in range(n - 1):
+        if sg[i] == 0:
+            sg[i] = prev
+        else:
+            prev = sg[i]
+    seq_i = np.empty(n + 1, dtype=np.int64)
+    seq_k = np.empty(n + 1, dtype=np.int64)
+    m = 0
+    seq_i[m] = 0
+    seq_k[m] = 0
+    m += 1
+    for i in range(1, n - 1):
+        if sg[i] != sg[i - 1]:
+            seq_i[m] = i
+            seq_k[m] = sg[i - 1]
+            m += 1
+    seq_i[m] = n - 1
+    seq_k[m] = 0
+    m += 1
+    vals = np.empty(m)
+    for i in range(m):
+        vals[i] = f[seq_i[i]]
+    while m > 2:
+        j = 0
+        best = abs(vals[1] - vals[0])
+        for t in range(1, m - 1):
+            dv = abs(vals[t + 1] - vals[t])
+            if dv < best:
+                best = dv
+                j = t
+        if best >= eps:
+            break
+        if j == 0:
+            lo, k = 1, 1
+        elif j == m - 2:
+            lo, k = m - 2, 1
+        else:
+            lo, k = j, 2
+        for t in range(lo, m - k):
+            seq_i[t] = seq_i[t + k]
+            seq_k[t] = seq_k[t + k]
+            vals[t] = vals[t + k]
+        m -= k
+    return seq_i[1 : m - 1].copy(), seq_k[1 : m - 1].copy()
+
+
+@njit(cache=True)
+def coarse_matrices(vx, vy, first, last):
+    """Distances ``d`` (V, V) between the coarse vertices and the excursions ``exc`` (V, V): for
+    two vertices of one stroke (runs ``first[r] .. last[r]``), the farthest the path between them
+    goes from the first; zero across strokes."""
+    n = vx.shape[0]
+    d = np.empty((n, n))
+    for i in range(n):
+        for j in range(n):
+            dx = vx[i] - vx[j]
+            dy = vy[i] - vy[j]
+            d[i, j] = math.sqrt(dx * dx + dy * dy)
+    exc = np.zeros((n, n))
+    for r in range(first.shape[0]):
+        a0 = first[r]
+        a1 = last[r] + 1
+        for i in range(a0, a1):
+            run = 0.0
+            for j in range(i, a1):
+                if d[i, j] > run:
+                    run = d[i, j]
+                exc[i, j] = run
+            run = 0.0
+            for j in range(i, a0 - 1, -1):
+                if d[i, j] > run:
+                    run = d[i, j]
+                exc[i, j] = run
+    return d, exc
+
+
+@njit(cache=True)
+def reach_far(k, exc, away):
+    """``far[v, w]`` before the cusp exception: across strokes, or the path went beyond ``away``."""
+    n = k.shape[0]
+    far = np.empty((n, n), dtype=np.bool_)
+    for i in range(n):
+        for j in range(n):
+            far[i, j] = k[i] != k[j] or exc[i, j] > away
+    return far
+
+
+@njit(cache=True)
+def smooth_columns_kernel(q, w):
+    """Both columns of ``q`` (n, 2) smoothed by :func:`smooth_odd_reflect_kernel` (``len(w) // 2
+    < n``), as a new (n, 2) array."""
+    n = q.shape[0]
+    out = np.empty((n, 2))
+    out[:, 0] = smooth_odd_reflect_kernel(np.ascontiguousarray(q[:, 0]), w)
+    out[:, 1] = smooth_odd_reflect_kernel(np.ascontiguousarray(q[:, 1]), w)
+    return out
+
+
+@njit(cache=True)
+def median_kernel(a):
+    """``np.median`` of a 1-D array: the middle value, or the mean of the two middle ones."""
+    s = np.sort(a)
+    n = s.shape[0]
+    if n % 2:
+        return s[n // 2]
+    return (s[n // 2 - 1] + s[n // 2]) / 2.0
+
+
+@njit(cache=True)
+def gradient_kernel(q):
+    """``np.gradient(q, axis=0)`` of (n >= 2, 2) points at unit spacing."""
+    n = q.shape[0]
+    g = np.empty((n, 2))
+    for c in range(2):
+        g[0, c] = q[1, c] - q[0, c]
+        g[n - 1, c] = q[n - 1, c] - q[n - 2, c]
+        for i in range(1, n - 1):
+            g[i, c] = (q[i + 1, c] - q[i - 1, c]) / 2.0
+    return g
+
+
+@njit(cache=True)
+def unwrap_kernel(p):
+    """``np.unwrap(p)`` (period 2 pi) of a 1-D array of angles, rad."""
+    n = p.shape[0]
+    out = p.copy()
+    period = 2.0 * math.pi
+    hi = period / 2.0
+    lo = -hi
+    acc = 0.0
+    for i in range(1, n):
+        dd = p[i] - p[i - 1]
+        x = dd - lo
+        ddmod = x % period + lo  # Python's float modulo is np.mod's: the sign of the divisor
+        if ddmod == lo and dd > 0:
+            ddmod = hi
+        corr = ddmod - dd
+        if abs(dd) < hi:
+            corr = 0.0
+        acc += corr
+        out[i] = p[i] + acc
+    return out
+
+
+@njit(cache=True)
+def chord_cos_kernel(q, k):
+    """Cosine of the turn between the chords ``q[i] - q[i - k]`` and ``q[i + k] - q[i]`` at every
+    point (1 where either chord is empty or within ``k`` of an end)."""
+    mx = q.shape[0]
+    out = np.ones(mx)
+    for i in range(k, mx - k):
+        ax = q[i, 0] - q[i - k, 0]
+        ay = q[i, 1] - q[i - k, 1]
+        bx = q[i + k, 0] - q[i, 0]
+        by = q[i + k, 1] - q[i, 1]
+        den = math.hypot(ax, ay) * math.hypot(bx, by)
+        if den > 0:
+            out[i] = (ax * bx + ay * by) / den
+    return out
+
+
+@njit(cache=True)
+def chord_end_kernel(q, cand, sign, length, kk):
+    """For each candidate point, the first point within ``kk`` samples along ``sign`` (clipped to
+    the curve) at least ``length`` away from it (the last one looked at if none is)."""
+    mx = q.shape[0]
+    out = np.empty(cand.shape[0], dtype=np.int64)
+    for c in range(cand.shape[0]):
+        i = cand[c]
+        x0 = q[i, 0]
+        y0 = q[i, 1]
+        found = -1
+        j = i
+        for o in range(1, kk + 1):
+            j = min(max(i + sign * o, 0), mx - 1)
+            if math.hypot(q[j, 0] - x0, q[j, 1] - y0) >= length:
+                found = j
+                break
+        out[c] = found if found >= 0 else j
+    return out
