@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from shapeshaper.ct.graph import CriticalPoint
+from shapeshaper.ct.kernels import bbox_kernel
 from shapeshaper.ct.params import CTParams
 
 __all__ = ["is_dot", "dot_cp"]
@@ -14,7 +15,8 @@ def is_dot(raw: np.ndarray, size: float, p: CTParams) -> bool:
     """Whether the stroke ``raw`` (``(N, 2)``) is a dot: its extent (the diagonal of its bounding
     box) is at most ``dot_frac`` of the shape size ``size`` (same units), it has a single point,
     or the whole drawing has no size."""
-    ext = float(np.hypot(np.ptp(raw[:, 0]), np.ptp(raw[:, 1])))
+    lo, hi = bbox_kernel(np.ascontiguousarray(raw, dtype=float))
+    ext = float(np.hypot(hi[0] - lo[0], hi[1] - lo[1]))
     return size == 0 or ext <= p.dot_frac * size or len(raw) < 2
 
 

@@ -5,8 +5,9 @@ floating-point order, so the analysis gives bit-for-bit the same critical points
 frozen results by ``tests/test_ct_golden.py``). Two orders matter:
 
 * ``np.convolve`` sums a kernel of up to :data:`SMALL_CORRELATE` taps sequentially and a longer
-  one with the BLAS dot product; :func:`convolve_valid` does the same (numba's ``np.dot`` calls
-  the same BLAS ``ddot``).
+  one with the BLAS dot product (OpenBLAS ``ddot``; on this machine class, AVX-512, its SkylakeX
+  kernel: fused multiply-adds in blocks of 32 and 16, then a sequential tail); :func:`convolve_valid`
+  does the same in the same order (:func:`_ddot`), without a BLAS call per output sample.
 * ``np.cumsum`` and running maxima are sequential in both.
 
 Everything is compiled with ``cache=True``. Lengths are in the input's units.
@@ -17,7 +18,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, types
+from numba.extending import intrinsic
 
 __all__ = [
     "SMALL_CORRELATE",
@@ -32,6 +34,116 @@ __all__ = [
 SMALL_CORRELATE = 11
 """Longest kernel numpy's correlation sums term by term (longer ones go to the BLAS dot)."""
 
+
+@intrinsic
+def _fma(typingctx, a, b, c):
+    """``a * b + c`` rounded once (the fused multiply-add the BLAS kernels use)."""
+    sig = types.float64(types.float64, types.float64, types.float64)
+
+    def codegen(context, builder, signature, args):
+        return builder.fma(*args)
+
+    return sig, codegen
+
+
+@njit(cache=True)
+def _ddot(x, x0, y, n):
+    """``x[x0 : x0 + n] @ y[:n]`` summed as OpenBLAS' ``ddot`` sums it (SkylakeX kernel): blocks
+    of 32 in four 8-wide FMA accumulators folded to 4-wide, then blocks of 16 in four 4-wide ones,
+    the accumulators added, the halves and pairs added, then the tail by sequential FMAs (scalar
+    accumulators ``a<vector><lane>``: no allocation)."""
+    n1 = n & -16
+    dot = 0.0
+    if n1:
+        a00 = a01 = a02 = a03 = 0.0
+        a10 = a11 = a12 = a13 = 0.0
+        a20 = a21 = a22 = a23 = 0.0
+        a30 = a31 = a32 = a33 = 0.0
+        i = 0
+        n32 = n1 & ~31
+        if n32:
+            w00 = w01 = w02 = w03 = w04 = w05 = w06 = w07 = 0.0
+            w10 = w11 = w12 = w13 = w14 = w15 = w16 = w17 = 0.0
+            w20 = w21 = w22 = w23 = w24 = w25 = w26 = w27 = 0.0
+            w30 = w31 = w32 = w33 = w34 = w35 = w36 = w37 = 0.0
+            while i < n32:
+                p = x0 + i
+                w00 = _fma(x[p + 0], y[i + 0], w00)
+                w01 = _fma(x[p + 1], y[i + 1], w01)
+                w02 = _fma(x[p + 2], y[i + 2], w02)
+                w03 = _fma(x[p + 3], y[i + 3], w03)
+                w04 = _fma(x[p + 4], y[i + 4], w04)
+                w05 = _fma(x[p + 5], y[i + 5], w05)
+                w06 = _fma(x[p + 6], y[i + 6], w06)
+                w07 = _fma(x[p + 7], y[i + 7], w07)
+                w10 = _fma(x[p + 8], y[i + 8], w10)
+                w11 = _fma(x[p + 9], y[i + 9], w11)
+                w12 = _fma(x[p + 10], y[i + 10], w12)
+                w13 = _fma(x[p + 11], y[i + 11], w13)
+                w14 = _fma(x[p + 12], y[i + 12], w14)
+                w15 = _fma(x[p + 13], y[i + 13], w15)
+                w16 = _fma(x[p + 14], y[i + 14], w16)
+                w17 = _fma(x[p + 15], y[i + 15], w17)
+                w20 = _fma(x[p + 16], y[i + 16], w20)
+                w21 = _fma(x[p + 17], y[i + 17], w21)
+                w22 = _fma(x[p + 18], y[i + 18], w22)
+                w23 = _fma(x[p + 19], y[i + 19], w23)
+                w24 = _fma(x[p + 20], y[i + 20], w24)
+                w25 = _fma(x[p + 21], y[i + 21], w25)
+                w26 = _fma(x[p + 22], y[i + 22], w26)
+                w27 = _fma(x[p + 23], y[i + 23], w27)
+                w30 = _fma(x[p + 24], y[i + 24], w30)
+                w31 = _fma(x[p + 25], y[i + 25], w31)
+                w32 = _fma(x[p + 26], y[i + 26], w32)
+                w33 = _fma(x[p + 27], y[i + 27], w33)
+                w34 = _fma(x[p + 28], y[i + 28], w34)
+                w35 = _fma(x[p + 29], y[i + 29], w35)
+                w36 = _fma(x[p + 30], y[i + 30], w36)
+                w37 = _fma(x[p + 31], y[i + 31], w37)
+                i += 32
+            a00 = w00 + w04
+            a01 = w01 + w05
+            a02 = w02 + w06
+            a03 = w03 + w07
+            a10 = w10 + w14
+            a11 = w11 + w15
+            a12 = w12 + w16
+            a13 = w13 + w17
+            a20 = w20 + w24
+            a21 = w21 + w25
+            a22 = w22 + w26
+            a23 = w23 + w27
+            a30 = w30 + w34
+            a31 = w31 + w35
+            a32 = w32 + w36
+            a33 = w33 + w37
+        while i < n1:
+            p = x0 + i
+            a00 = _fma(x[p + 0], y[i + 0], a00)
+            a01 = _fma(x[p + 1], y[i + 1], a01)
+            a02 = _fma(x[p + 2], y[i + 2], a02)
+            a03 = _fma(x[p + 3], y[i + 3], a03)
+            a10 = _fma(x[p + 4], y[i + 4], a10)
+            a11 = _fma(x[p + 5], y[i + 5], a11)
+            a12 = _fma(x[p + 6], y[i + 6], a12)
+            a13 = _fma(x[p + 7], y[i + 7], a13)
+            a20 = _fma(x[p + 8], y[i + 8], a20)
+            a21 = _fma(x[p + 9], y[i + 9], a21)
+            a22 = _fma(x[p + 10], y[i + 10], a22)
+            a23 = _fma(x[p + 11], y[i + 11], a23)
+            a30 = _fma(x[p + 12], y[i + 12], a30)
+            a31 = _fma(x[p + 13], y[i + 13], a31)
+            a32 = _fma(x[p + 14], y[i + 14], a32)
+            a33 = _fma(x[p + 15], y[i + 15], a33)
+            i += 16
+        s0 = ((a00 + a10) + a20) + a30
+        s1 = ((a01 + a11) + a21) + a31
+        s2 = ((a02 + a12) + a22) + a32
+        s3 = ((a03 + a13) + a23) + a33
+        dot = (s0 + s2) + (s1 + s3)
+    for t in range(n1, n):
+        dot = _fma(y[t], x[x0 + t], dot)
+    return dot
 
 @njit(cache=True)
 def convolve_valid(pad, w):
@@ -48,7 +160,7 @@ def convolve_valid(pad, w):
             out[k] = s
     else:
         for k in range(n):
-            out[k] = np.dot(pad[k : k + r], wr)
+            out[k] = _ddot(pad, k, wr, r)
     return out
 
 
@@ -307,3 +419,18 @@ def chord_end_kernel(q, cand, sign, length, kk):
                 break
         out[c] = found if found >= 0 else j
     return out
+
+
+@njit(cache=True)
+def bbox_kernel(a):
+    """``(a.min(axis=0), a.max(axis=0))`` of (n >= 1, 2) points."""
+    lo = a[0].copy()
+    hi = a[0].copy()
+    for i in range(1, a.shape[0]):
+        for c in range(2):
+            v = a[i, c]
+            if v < lo[c]:
+                lo[c] = v
+            if v > hi[c]:
+                hi[c] = v
+    return lo, hi

@@ -12,6 +12,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from shapeshaper.ct.kernels import bbox_kernel
 from shapeshaper.ct.stroke import ResampledStroke
 
 __all__ = ["shape_size", "pair_sizes"]
@@ -19,11 +20,11 @@ __all__ = ["shape_size", "pair_sizes"]
 
 def shape_size(strokes: Sequence[np.ndarray]) -> float:
     """Size of a drawing: the diagonal of the bounding box of all its points (its units)."""
-    arrs = [np.asarray(s, dtype=float).reshape(-1, 2) for s in strokes]
-    x0 = min(float(a[:, 0].min()) for a in arrs)
-    x1 = max(float(a[:, 0].max()) for a in arrs)
-    y0 = min(float(a[:, 1].min()) for a in arrs)
-    y1 = max(float(a[:, 1].max()) for a in arrs)
+    boxes = [bbox_kernel(np.ascontiguousarray(s, dtype=float).reshape(-1, 2)) for s in strokes]
+    x0 = min(float(lo[0]) for lo, _ in boxes)
+    x1 = max(float(hi[0]) for _, hi in boxes)
+    y0 = min(float(lo[1]) for lo, _ in boxes)
+    y1 = max(float(hi[1]) for _, hi in boxes)
     return float(math.hypot(x1 - x0, y1 - y0))
 
 
@@ -37,8 +38,9 @@ def pair_sizes(live: list[ResampledStroke]) -> dict[int, np.ndarray]:
     property of the two parts that meet, so its margins scale with them, not with the whole
     drawing: drawing a letter elsewhere on the page must not turn a stroke end from E into T or A.
     """
-    lo = {st.k: st.raw.min(axis=0) for st in live}
-    hi = {st.k: st.raw.max(axis=0) for st in live}
+    boxes = {st.k: bbox_kernel(np.ascontiguousarray(st.raw)) for st in live}
+    lo = {k: b[0] for k, b in boxes.items()}
+    hi = {k: b[1] for k, b in boxes.items()}
     n = max(lo) + 1
     size = {}
     for k in lo:
