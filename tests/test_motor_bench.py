@@ -11,7 +11,7 @@ from shapeshaper.cli import main
 from shapeshaper.cli.bench import BENCHMARKS, format_table, run_benchmarks
 from shapeshaper.motor.bench import mental_simulation_benchmark
 
-KEYS = {"samples_per_s", "single_candidate_ms", "baseline_ratio", "reference_ms", "tracking_rms_mm_max",
+KEYS = {"samples_per_s", "samples_per_cpu_s_one_core", "ns_per_sample_one_core", "single_candidate_ms", "baseline_ratio", "reference_ms", "tracking_rms_mm_max",
         "normal_motion_mm_max", "mink"}  # fmt: skip
 
 
@@ -20,6 +20,7 @@ def test_small_benchmark_reports_all_three_side_by_side():
     assert KEYS <= set(r)
     assert r["n_candidates"] == 4 and r["n_samples"] == 1500
     assert r["samples_per_s"] > 0 and r["single_candidate_ms"] > 0
+    assert r["samples_per_cpu_s_one_core"] == pytest.approx(1e9 / r["ns_per_sample_one_core"])
     assert r["baseline_ratio"] > 5  # compiled chain vs MuJoCo + numpy per step from Python
     assert r["reference_max_diff_mm"] < 1e-3  # the reference computes the same thing
     assert r["tracking_rms_mm_max"] < 1.0 and r["normal_motion_mm_max"] < 2.0

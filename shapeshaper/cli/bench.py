@@ -18,6 +18,8 @@ BENCHMARKS: dict[str, tuple[str, str]] = {
     "render": ("shapeshaper.world.bench", "render_benchmark"),
     "shape_analysis": ("shapeshaper.ct.corpus.bench", "corpus_benchmark"),
     "perception": ("shapeshaper.lesson.bench", "perception_benchmark"),
+    "analysis_speed": ("shapeshaper.lesson.speed", "analysis_speed_benchmark"),
+    "lesson_stages": ("shapeshaper.lesson.speed", "lesson_stages_benchmark"),
 }
 """Section name -> (module, function returning a JSON-able dict)."""
 
@@ -74,7 +76,8 @@ def register(app: typer.Typer) -> None:
             None, "--only", help=f"Run one benchmark: {', '.join(BENCHMARKS)}."
         ),
     ) -> None:
-        """Run the benchmarks (mental simulation, rendering, shape analysis) and print their figures."""
+        """Run the benchmarks (mental simulation, rendering, shape analysis and its speed, perception,
+        the stages of a lesson) and print their figures."""
         results = run_benchmarks(only)
         if json_out:
             typer.echo(json.dumps(results, indent=2, sort_keys=False))

@@ -16,6 +16,7 @@ import numpy as np
 
 from shapeshaper.ct.coarse import point_segment_distance
 from shapeshaper.ct.graph import CriticalPoint
+from shapeshaper.ct.kernels import nearest_segment
 from shapeshaper.ct.meeting_scene import ArcPoint, Meeting, MeetingScene
 
 __all__ = ["EndHit", "Anchors", "ends_near_parts", "crossings_away_from_ends", "end_meetings", "mark_pecks"]
@@ -131,11 +132,9 @@ def mark_pecks(scene: MeetingScene, cps: list[CriticalPoint], anchors: Anchors) 
         if not ok.any():
             continue
         tip = st.cusp_tips.get(c_idx, cp.pos)
-        dist, tpar = point_segment_distance(tip[None], co.a, co.b)
-        dd = np.where(ok, dist[0], np.inf)
-        j = int(np.argmin(dd))
-        if dd[j] < scene.meet:
-            s_b = co.point_on_segment(j, tpar[0, j])
+        j, dj, tj = nearest_segment(float(tip[0]), float(tip[1]), *scene.segment_ends(), ok)
+        if dj < scene.meet:
+            s_b = co.point_on_segment(j, tj)
             first, second = sorted(((cp.stroke, cp.index), scene.visit(int(co.sk[j]), float(s_b))))
             cps[ci] = CriticalPoint("P", cp.pos, first[0], first[1], None, (second,))
             anchors.add(cp.pos, (st.k, float(s_c)), (int(co.sk[j]), float(s_b)))

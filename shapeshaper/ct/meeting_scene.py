@@ -14,7 +14,7 @@ from typing import NamedTuple
 import numpy as np
 
 from shapeshaper.ct.coarse import CoarsePolyline
-from shapeshaper.ct.kernels import reach_far
+from shapeshaper.ct.kernels import cusp_branches, reach_far
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.sizes import pair_sizes
 from shapeshaper.ct.stroke import ResampledStroke
@@ -46,18 +46,12 @@ def reach_matrix(co: CoarsePolyline, cusp_tips: dict[int, list[tuple[float, np.n
     stroke -> [(arc position, tip position)]) lies between them and the path goes no farther than
     to its tip and back (1.25 times the distance to the tip plus 2 ``meet``)."""
     far = reach_far(np.ascontiguousarray(co.k, dtype=np.int64), co.exc, float(away))
-    if any(cusp_tips.values()):
-        branch = np.zeros_like(far)
-        n_between = np.zeros(far.shape, dtype=np.int8)
-        for k, tips in cusp_tips.items():
-            on_k = co.k == k
-            for s_c, tip in tips:
-                side = np.sign(co.s - s_c)
-                between = on_k[:, None] & on_k[None, :] & (side[:, None] * side[None, :] <= 0)
-                dv = np.hypot(co.v[:, 0] - tip[0], co.v[:, 1] - tip[1])
-                n_between += between
-                branch |= between & (co.exc <= 1.25 * dv[:, None] + 2 * meet)
-        far &= ~(branch & (n_between == 1))
+    tips = [(k, s_c, tip) for k, ts in cusp_tips.items() for s_c, tip in ts]
+    if tips:
+        cusp_branches(far, np.ascontiguousarray(co.k, dtype=np.int64), np.ascontiguousarray(co.s, dtype=float),
+                      np.ascontiguousarray(co.v[:, 0]), np.ascontiguousarray(co.v[:, 1]), co.exc, float(meet),
+                      np.array([t[0] for t in tips], dtype=np.int64), np.array([t[1] for t in tips], dtype=float),
+                      np.array([t[2][0] for t in tips], dtype=float), np.array([t[2][1] for t in tips], dtype=float))
     return far
 
 
@@ -93,6 +87,14 @@ class MeetingScene:
         reach_d = max(self.meet, co.seg_len) * 1.01
         self.seg_far = self.far[:, co.seg_v] if len(co.seg_v) else np.zeros((len(co.v), 0), dtype=bool)
         self.close_any = bool(np.any(self.far & (co.d <= reach_d)))
+        self._seg_ends: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
+
+    def segment_ends(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The coarse segments' ends as contiguous coordinate arrays ``(ax, ay, bx, by)`` (cached)."""
+        if self._seg_ends is None:
+            a, b = self.co.a, self.co.b
+            self._seg_ends = tuple(np.ascontiguousarray(c) for c in (a[:, 0], a[:, 1], b[:, 0], b[:, 1]))
+        return self._seg_ends
 
     def nonlocal_mask(self, k: int, s_val: float, v: int | None = None) -> np.ndarray:
         """Segments that are non-local to the arc point (k, s_val) (coarse vertex ``v``)."""

@@ -290,6 +290,20 @@ class Rehearsal:
             press = self.pmp.press_depth_m * np.asarray(goal.plane.normal, dtype=float)
             self.p_targets = self.vias.motor_targets(self.p_targets, press)
         self.n_sims = 0
+        self._amps: dict[tuple, ShapeGraph | None] = {}
+
+    def _analyze(self, strokes_mm) -> ShapeGraph | None:
+        """The CT analysis of strokes in paper mm (None if it refuses them), once per input: the
+        score and the judgement of a whole stroke analyse the same imagined path. Remembered for
+        the current batch only (:meth:`simulate` forgets)."""
+        arrs = [np.ascontiguousarray(s, dtype=float) for s in strokes_mm]
+        key = tuple((a.shape, a.tobytes()) for a in arrs)
+        if key not in self._amps:
+            try:
+                self._amps[key] = analyze(arrs, y_up=True, units="mm")
+            except ValueError:
+                self._amps[key] = None
+        return self._amps[key]
 
     def with_vias(self, vias) -> Rehearsal:
         """The same rehearsal (body, start, goal, context, observer) with via points added."""
@@ -303,6 +317,7 @@ class Rehearsal:
         if genes.ndim == 2:
             genes = genes[None]
         m = genes.shape[1]
+        self._amps = {}
         sim = imagine(self.body, self.q_start, self.p_targets[:m], to_shaping_params(genes, total=float(m)),
                       n_samples=self.samples_per_target * m + 1, duration=float(m), p_start_world=self.p_start,
                       pmp=self.pmp, store_joints=store, store_gains=store)
@@ -390,9 +405,8 @@ class Rehearsal:
             a = 0 if i0 == 0 else int(round(dead[b, i0 - 1] / dur[b] * (n - 1)))
             z = int(round(dead[b, m_cp - 1] / dur[b] * (n - 1))) if window is not None else n - 1
             c_mm = path_mm(self.goal.plane, sim.p_tip_world[b, a: z + 1])
-            try:
-                amp = analyze([c_mm], y_up=True, units="mm")  # the AMP of the path alone
-            except ValueError:
+            amp = self._analyze([c_mm])  # the AMP of the path alone
+            if amp is None:
                 continue
             out[b] = judge(t_graph, [t_mm], amp, [c_mm], cfg).value
         return out
@@ -452,7 +466,7 @@ class Rehearsal:
         for b in range(nb):
             a = 0 if i0 == 0 else int(round(dead[b, i0 - 1] / dur[b] * (n - 1)))
             z = int(round(dead[b, i2 - 1] / dur[b] * (n - 1)))
-            amp = amp_of_path(self.goal.plane, sim.p_tip_world[b, a: z + 1], prior, later)
+            amp = self._analyze(list(prior) + [path_mm(self.goal.plane, sim.p_tip_world[b, a: z + 1])] + list(later))
             if amp is not None and own is not None:
                 amp = strokes_part(amp, own)
             out[b] = -np.inf if amp is None else score_graphs(tmpl, amp)

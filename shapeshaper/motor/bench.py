@@ -104,6 +104,16 @@ def _best_time(fn, repeats: int) -> float:
     return best
 
 
+def _best_cpu(fn, repeats: int) -> float:
+    """Best CPU time (``time.process_time``, all threads) of ``repeats`` calls, s."""
+    best = np.inf
+    for _ in range(repeats):
+        t0 = time.process_time()
+        fn()
+        best = min(best, time.process_time() - t0)
+    return best
+
+
 def _rms_mm(a, b) -> float:
     d = np.linalg.norm(np.asarray(a) - np.asarray(b), axis=-1)
     return float(np.sqrt(np.mean(d * d)) * 1e3)
@@ -117,7 +127,9 @@ def mental_simulation_benchmark(
 ) -> dict:
     """Measure the mental simulation against the MuJoCo-per-step reference and mink.
 
-    Returns a JSON-able dict: ``samples_per_s`` (batched, candidates x samples per second),
+    Returns a JSON-able dict: ``samples_per_s`` (batched, candidates x samples per second of wall
+    time, all cores), ``samples_per_cpu_s_one_core`` / ``ns_per_sample_one_core`` (the batch on one
+    thread, per second of CPU: what one core does, whatever else shares the machine),
     ``single_candidate_ms``, ``reference_ms``, ``baseline_ratio`` (reference time / ours, one
     candidate), tracking and normal-motion figures (mm), and ``mink`` {speed, tracking error}.
     """
@@ -145,6 +157,12 @@ def mental_simulation_benchmark(
     single()
     single_s = _best_time(single, max(repeats, 5))
     batch_s = _best_time(batch, repeats)
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        one_core_cpu_s = _best_cpu(batch, repeats)
+    finally:
+        numba.set_num_threads(threads)
     res_b = batch()
     res_1 = single()
 
@@ -167,6 +185,8 @@ def mental_simulation_benchmark(
         "setup_s": compile_s,
         "batch_s": batch_s,
         "samples_per_s": n_candidates * n_samples / batch_s,
+        "samples_per_cpu_s_one_core": n_candidates * n_samples / one_core_cpu_s,
+        "ns_per_sample_one_core": one_core_cpu_s / (n_candidates * n_samples) * 1e9,
         "single_candidate_ms": single_s * 1e3,
         "reference_ms": reference_s * 1e3,
         "baseline_ratio": reference_s / single_s,

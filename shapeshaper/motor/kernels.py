@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from shapeshaper.motor.tbg import step_log_gain
+from shapeshaper.motor.tbg import log_survival
 from shapeshaper.motor.vtgs import vtgs_step
 
 __all__ = ["fk_jac", "fk_jac_batch", "pmp_step", "simulate_batch", "GAIN_DOWN", "GAIN_UP", "ERR_FLOOR_M"]
@@ -300,6 +300,11 @@ def simulate_batch(
         wp = np.empty((n_chain, 3))
         wa = np.empty((n_chain, 3))
         g = np.empty(n_cp)
+        # ln(1 - xi) of every TBG at the step's start: each step's end is the next one's start,
+        # so each value is computed once (what step_log_gain computes, without the repeat)
+        ls_a = np.empty(n_cp)
+        for i in range(n_cp):
+            ls_a[i] = log_survival((t[0] - t_start[b, i]) / t_len[b, i])
         dq = np.zeros(nq)
         aeff = np.empty(nq)
         bvec = np.empty(nq)
@@ -321,7 +326,24 @@ def simulate_batch(
             hsum = 0.0
             dead = False
             for i in range(n_cp):
-                gi = step_log_gain(ta, tb, t_start[b, i], t_len[b, i])
+                t0 = t_start[b, i]
+                tl = t_len[b, i]
+                s_a = (ta - t0) / tl
+                s_b = (tb - t0) / tl
+                # step_log_gain(ta, tb, t0, tl), with ln(1 - xi(s_a)) carried from the last step
+                if s_b <= 0.0:
+                    gi = 0.0
+                    ls_b = 0.0
+                elif s_a >= 1.0:
+                    gi = 0.0
+                    ls_b = -math.inf
+                elif s_b >= 1.0:
+                    gi = math.inf
+                    ls_b = -math.inf
+                else:
+                    ls_b = log_survival(s_b)
+                    gi = ls_a[i] - ls_b
+                ls_a[i] = ls_b
                 g[i] = gi
                 if gi == math.inf:
                     dead = True
