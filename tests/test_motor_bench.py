@@ -11,7 +11,8 @@ from shapeshaper.cli import main
 from shapeshaper.cli.bench import BENCHMARKS, format_table, run_benchmarks
 from shapeshaper.motor.bench import mental_simulation_benchmark
 
-KEYS = {"samples_per_s", "samples_per_cpu_s_one_core", "ns_per_sample_one_core", "single_candidate_ms", "baseline_ratio", "reference_ms", "tracking_rms_mm_max",
+KEYS = {"samples_per_s", "samples_per_cpu_s_one_core", "ns_per_sample_one_core",
+        "single_candidate_ms", "baseline_ratio", "reference_ms", "tracking_rms_mm_max",
         "normal_motion_mm_max", "mink"}  # fmt: skip
 
 

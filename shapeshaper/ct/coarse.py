@@ -71,10 +71,10 @@ class CoarsePolyline:
         self.sk = self.k[seg]
         self.s0 = self.s[seg]
         self.s1 = self.s[seg + 1]
-        ks = sorted(self.first)
+        runs = sorted(self.first)
         self.d, self.exc = coarse_matrices(np.ascontiguousarray(self.v[:, 0]), np.ascontiguousarray(self.v[:, 1]),
-                                           np.array([self.first[k] for k in ks], dtype=np.int64),
-                                           np.array([self.last[k] for k in ks], dtype=np.int64))
+                                           np.array([self.first[k] for k in runs], dtype=np.int64),
+                                           np.array([self.last[k] for k in runs], dtype=np.int64))
         self.seg_len = (float(np.hypot(self.b[:, 0] - self.a[:, 0], self.b[:, 1] - self.a[:, 1]).max())
                         if len(seg) else 0.0)
 

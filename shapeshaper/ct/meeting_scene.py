@@ -93,7 +93,8 @@ class MeetingScene:
         """The coarse segments' ends as contiguous coordinate arrays ``(ax, ay, bx, by)`` (cached)."""
         if self._seg_ends is None:
             a, b = self.co.a, self.co.b
-            self._seg_ends = tuple(np.ascontiguousarray(c) for c in (a[:, 0], a[:, 1], b[:, 0], b[:, 1]))
+            c = np.ascontiguousarray
+            self._seg_ends = (c(a[:, 0]), c(a[:, 1]), c(b[:, 0]), c(b[:, 1]))
         return self._seg_ends
 
     def nonlocal_mask(self, k: int, s_val: float, v: int | None = None) -> np.ndarray:

@@ -125,7 +125,7 @@ def lesson_stages_benchmark(shape: str = "S", seed: int = 0) -> dict:
         "shape": shape,
         "wall_s": wall,
         "mental_simulations": int(s.mental_simulations),
-        "line_simulations": int(s.drawing.line_following_sims),
+        "line_simulations": int(s.drawing.line_following_sims) if s.drawing is not None else 0,
         "analyses": ana_t.calls,
         "stages_s": stages,
         "share": {k: v / wall for k, v in stages.items()},
