@@ -1,6 +1,7 @@
 """Catastrophe-theory shape analysis: critical points, the AVP/AMP graph and the score (Eq. 7).
 
-Pure numpy; imports nothing of shapeshaper but :mod:`shapeshaper.config` and :mod:`shapeshaper.errors`.
+numpy, with its passes over the samples compiled by numba (:mod:`shapeshaper.ct.kernels`); imports
+nothing of shapeshaper but :mod:`shapeshaper.config` and :mod:`shapeshaper.errors`.
 It perceives the teacher's shape (AVP) and the robot's own predicted path (AMP) alike.
 :func:`analyze` strings the steps together (see :mod:`shapeshaper.ct.analysis`); the labelled test
 corpus and its benchmark are the subpackage :mod:`shapeshaper.ct.corpus`.

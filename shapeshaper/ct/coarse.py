@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from shapeshaper.ct.kernels import coarse_matrices
+from shapeshaper.ct.meeting_kernels import coarse_matrices
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.stroke import ResampledStroke
 

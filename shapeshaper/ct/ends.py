@@ -16,7 +16,7 @@ import numpy as np
 
 from shapeshaper.ct.coarse import point_segment_distance
 from shapeshaper.ct.graph import CriticalPoint
-from shapeshaper.ct.kernels import nearest_segment
+from shapeshaper.ct.meeting_kernels import nearest_segment
 from shapeshaper.ct.meeting_scene import ArcPoint, Meeting, MeetingScene
 
 __all__ = ["EndHit", "Anchors", "ends_near_parts", "crossings_away_from_ends", "end_meetings", "mark_pecks"]

@@ -14,7 +14,7 @@ from typing import NamedTuple
 import numpy as np
 
 from shapeshaper.ct.coarse import CoarsePolyline
-from shapeshaper.ct.kernels import cusp_branches, reach_far
+from shapeshaper.ct.meeting_kernels import cusp_branches, reach_far
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.sizes import pair_sizes
 from shapeshaper.ct.stroke import ResampledStroke
