@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from shapeshaper.ct.coarse import point_segment_distance
 from shapeshaper.ct.ends import Anchors
 from shapeshaper.ct.graph import CriticalPoint
+from shapeshaper.ct.meeting_kernels import nearest_segments
 from shapeshaper.ct.meeting_scene import ArcPoint, Meeting, MeetingScene
 
 __all__ = ["segment_crossings", "touches", "interior_meetings"]
@@ -67,16 +67,15 @@ def touches(scene: MeetingScene) -> list[Meeting]:
         near_any = (co.exc[v_first, ar] <= scene.ez) | (co.exc[v_last, ar] <= scene.ez)
         vi = np.flatnonzero(~near_any)
         if len(vi):
-            dist, tpar = point_segment_distance(co.v[vi], co.a, co.b)
             okm = scene.seg_far[vi]
             # a segment next to an end of its stroke is the end's business (T, A)
             okm &= ~(near_any[co.seg_v] & near_any[co.seg_v + 1])[None, :]
-            dd = np.where(okm, dist, np.inf)
-            jbest = np.argmin(dd, axis=1)
-            dbest = dd[np.arange(len(vi)), jbest]
+            pv = co.v[vi]
+            jbest, dbest, tbest = nearest_segments(np.ascontiguousarray(pv[:, 0]), np.ascontiguousarray(pv[:, 1]),
+                                                   *scene.segment_ends(), np.ascontiguousarray(okm))
             for row in np.flatnonzero(dbest < scene.meet):
                 v, j = int(vi[row]), int(jbest[row])
-                s_b = co.point_on_segment(j, tpar[row, j])
+                s_b = co.point_on_segment(j, tbest[row])
                 kb = int(co.sk[j])
                 if scene.near_end(kb, s_b) >= 0:
                     continue

@@ -13,7 +13,7 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["coarse_matrices", "reach_far", "cusp_branches", "nearest_segment"]
+__all__ = ["coarse_matrices", "reach_far", "cusp_branches", "nearest_segment", "nearest_segments"]
 
 
 @njit(cache=True)
@@ -117,3 +117,16 @@ def nearest_segment(px, py, ax, ay, bx, by, ok):
             jb = j
             tb = t
     return jb, best, tb
+
+
+@njit(cache=True)
+def nearest_segments(px, py, ax, ay, bx, by, ok):
+    """:func:`nearest_segment` for every point ``(px[r], py[r])`` over the segments where
+    ``ok[r]``: arrays of the index (-1 if none), distance and segment parameter."""
+    n = px.shape[0]
+    jb = np.empty(n, dtype=np.int64)
+    db = np.empty(n)
+    tb = np.empty(n)
+    for r in range(n):
+        jb[r], db[r], tb[r] = nearest_segment(px[r], py[r], ax, ay, bx, by, ok[r])
+    return jb, db, tb
