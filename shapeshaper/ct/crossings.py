@@ -12,7 +12,7 @@ import numpy as np
 
 from shapeshaper.ct.ends import Anchors
 from shapeshaper.ct.graph import CriticalPoint
-from shapeshaper.ct.meeting_kernels import nearest_segments
+from shapeshaper.ct.meeting_kernels import nearest_segments, segment_hits
 from shapeshaper.ct.meeting_scene import ArcPoint, Meeting, MeetingScene
 
 __all__ = ["segment_crossings", "touches", "interior_meetings"]
@@ -25,26 +25,9 @@ def segment_crossings(scene: MeetingScene) -> list[Meeting]:
     events: list[Meeting] = []
     if n < 2 or not scene.close_any:
         return events
-    seg_a, seg_b = np.triu_indices(n, 1)
-    ok = scene.far[co.seg_v[seg_a], co.seg_v[seg_b]]
-    # quick bounding-box rejection
-    ax_, ay_, bx_, by_ = co.a[:, 0], co.a[:, 1], co.b[:, 0], co.b[:, 1]
-    x_lo, x_hi = np.minimum(ax_, bx_), np.maximum(ax_, bx_)
-    y_lo, y_hi = np.minimum(ay_, by_), np.maximum(ay_, by_)
-    ok &= (x_lo[seg_a] <= x_hi[seg_b]) & (x_lo[seg_b] <= x_hi[seg_a])
-    ok &= (y_lo[seg_a] <= y_hi[seg_b]) & (y_lo[seg_b] <= y_hi[seg_a])
-    seg_a, seg_b = seg_a[ok], seg_b[ok]
-    if not len(seg_a):
-        return events
-    rx, ry = bx_[seg_a] - ax_[seg_a], by_[seg_a] - ay_[seg_a]
-    sx, sy = bx_[seg_b] - ax_[seg_b], by_[seg_b] - ay_[seg_b]
-    den = rx * sy - ry * sx
-    qx, qy = ax_[seg_b] - ax_[seg_a], ay_[seg_b] - ay_[seg_a]
-    safe = np.where(den != 0, den, 1.0)
-    t = (qx * sy - qy * sx) / safe
-    u = (qx * ry - qy * rx) / safe
-    hit = (den != 0) & (t >= 0) & (t < 1) & (u >= 0) & (u < 1)
-    for ii, jj, tt, uu in zip(seg_a[hit], seg_b[hit], t[hit], u[hit]):
+    hit_a, hit_b, hit_t, hit_u = segment_hits(*scene.segment_ends(), np.ascontiguousarray(co.seg_v, dtype=np.int64),
+                                              scene.far)
+    for ii, jj, tt, uu in zip(hit_a.tolist(), hit_b.tolist(), hit_t.tolist(), hit_u.tolist()):
         k1, k2 = int(co.sk[ii]), int(co.sk[jj])
         s1 = co.point_on_segment(ii, tt)
         s2 = co.point_on_segment(jj, uu)

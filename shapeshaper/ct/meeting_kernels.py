@@ -13,7 +13,7 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["coarse_matrices", "reach_far", "cusp_branches", "nearest_segment", "nearest_segments"]
+__all__ = ["coarse_matrices", "reach_far", "cusp_branches", "nearest_segment", "nearest_segments", "segment_hits"]
 
 
 @njit(cache=True)
@@ -130,3 +130,54 @@ def nearest_segments(px, py, ax, ay, bx, by, ok):
     for r in range(n):
         jb[r], db[r], tb[r] = nearest_segment(px[r], py[r], ax, ay, bx, by, ok[r])
     return jb, db, tb
+
+
+@njit(cache=True)
+def segment_hits(ax, ay, bx, by, seg_v, far):
+    """Every crossing of two segments ``a -> b`` (``i < j``, in that order) that ``far`` lets meet
+    (``far[seg_v[i], seg_v[j]]``): arrays ``(i, j, t, u)``, ``t`` and ``u`` in [0, 1) the crossing's
+    parameter on each segment."""
+    n = ax.shape[0]
+    cap = 16
+    hi_ = np.empty(cap, dtype=np.int64)
+    hj = np.empty(cap, dtype=np.int64)
+    ht = np.empty(cap)
+    hu = np.empty(cap)
+    m = 0
+    for i in range(n):
+        x_lo_i = min(ax[i], bx[i])
+        x_hi_i = max(ax[i], bx[i])
+        y_lo_i = min(ay[i], by[i])
+        y_hi_i = max(ay[i], by[i])
+        for j in range(i + 1, n):
+            if not far[seg_v[i], seg_v[j]]:
+                continue
+            if not (x_lo_i <= max(ax[j], bx[j]) and min(ax[j], bx[j]) <= x_hi_i):
+                continue
+            if not (y_lo_i <= max(ay[j], by[j]) and min(ay[j], by[j]) <= y_hi_i):
+                continue
+            rx = bx[i] - ax[i]
+            ry = by[i] - ay[i]
+            sx = bx[j] - ax[j]
+            sy = by[j] - ay[j]
+            den = rx * sy - ry * sx
+            if den == 0:
+                continue
+            qx = ax[j] - ax[i]
+            qy = ay[j] - ay[i]
+            t = (qx * sy - qy * sx) / den
+            u = (qx * ry - qy * rx) / den
+            if not (t >= 0 and t < 1 and u >= 0 and u < 1):
+                continue
+            if m == cap:
+                cap *= 2
+                hi_ = np.concatenate((hi_, np.empty(m, dtype=np.int64)))
+                hj = np.concatenate((hj, np.empty(m, dtype=np.int64)))
+                ht = np.concatenate((ht, np.empty(m)))
+                hu = np.concatenate((hu, np.empty(m)))
+            hi_[m] = i
+            hj[m] = j
+            ht[m] = t
+            hu[m] = u
+            m += 1
+    return hi_[:m].copy(), hj[:m].copy(), ht[:m].copy(), hu[:m].copy()
