@@ -1,0 +1,401 @@
+"""Numba kernels of the shape analysis: the passes over a stroke's samples, compiled.
+
+Each kernel computes exactly what the numpy expression it replaces computed, in the same
+floating-point order, so the analysis gives bit-for-bit the same critical points (checked against
+frozen results by ``tests/test_ct_golden.py``). Two orders matter:
+
+* ``np.convolve`` sums a kernel of up to :data:`SMALL_CORRELATE` taps sequentially and a longer
+  one with the BLAS dot product (OpenBLAS ``ddot``; on this machine class, AVX-512, its SkylakeX
+  kernel: fused multiply-adds in blocks of 32 and 16, then a sequential tail); :func:`convolve_valid`
+  does the same in the same order (:func:`_ddot`), without a BLAS call per output sample.
+* ``np.cumsum`` and running maxima are sequential in both.
+
+Everything is compiled with ``cache=True``. Lengths are in the input's units.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, types
+from numba.extending import intrinsic
+
+__all__ = [
+    "SMALL_CORRELATE",
+    "convolve_valid",
+    "smooth_odd_reflect_kernel",
+    "resample_kernel",
+    "persistent_extrema_kernel",
+    "smooth_columns_kernel",
+    "median_kernel",
+    "gradient_kernel",
+    "unwrap_kernel",
+    "chord_cos_kernel",
+    "chord_end_kernel",
+    "bbox_kernel",
+]
+
+SMALL_CORRELATE = 11
+"""Longest kernel numpy's correlation sums term by term (longer ones go to the BLAS dot)."""
+
+
+@intrinsic
+def _fma(typingctx, a, b, c):
+    """``a * b + c`` rounded once (the fused multiply-add the BLAS kernels use)."""
+    sig = types.float64(types.float64, types.float64, types.float64)
+
+    def codegen(context, builder, signature, args):
+        return builder.fma(*args)
+
+    return sig, codegen
+
+
+@njit(cache=True)
+def _ddot(x, x0, y, n):
+    """``x[x0 : x0 + n] @ y[:n]`` summed as OpenBLAS' ``ddot`` sums it (SkylakeX kernel): blocks
+    of 32 in four 8-wide FMA accumulators folded to 4-wide, then blocks of 16 in four 4-wide ones,
+    the accumulators added, the halves and pairs added, then the tail by sequential FMAs (scalar
+    accumulators ``a<vector><lane>``: no allocation)."""
+    n1 = n & -16
+    dot = 0.0
+    if n1:
+        a00 = a01 = a02 = a03 = 0.0
+        a10 = a11 = a12 = a13 = 0.0
+        a20 = a21 = a22 = a23 = 0.0
+        a30 = a31 = a32 = a33 = 0.0
+        i = 0
+        n32 = n1 & ~31
+        if n32:
+            w00 = w01 = w02 = w03 = w04 = w05 = w06 = w07 = 0.0
+            w10 = w11 = w12 = w13 = w14 = w15 = w16 = w17 = 0.0
+            w20 = w21 = w22 = w23 = w24 = w25 = w26 = w27 = 0.0
+            w30 = w31 = w32 = w33 = w34 = w35 = w36 = w37 = 0.0
+            while i < n32:
+                p = x0 + i
+                w00 = _fma(x[p + 0], y[i + 0], w00)
+                w01 = _fma(x[p + 1], y[i + 1], w01)
+                w02 = _fma(x[p + 2], y[i + 2], w02)
+                w03 = _fma(x[p + 3], y[i + 3], w03)
+                w04 = _fma(x[p + 4], y[i + 4], w04)
+                w05 = _fma(x[p + 5], y[i + 5], w05)
+                w06 = _fma(x[p + 6], y[i + 6], w06)
+                w07 = _fma(x[p + 7], y[i + 7], w07)
+                w10 = _fma(x[p + 8], y[i + 8], w10)
+                w11 = _fma(x[p + 9], y[i + 9], w11)
+                w12 = _fma(x[p + 10], y[i + 10], w12)
+                w13 = _fma(x[p + 11], y[i + 11], w13)
+                w14 = _fma(x[p + 12], y[i + 12], w14)
+                w15 = _fma(x[p + 13], y[i + 13], w15)
+                w16 = _fma(x[p + 14], y[i + 14], w16)
+                w17 = _fma(x[p + 15], y[i + 15], w17)
+                w20 = _fma(x[p + 16], y[i + 16], w20)
+                w21 = _fma(x[p + 17], y[i + 17], w21)
+                w22 = _fma(x[p + 18], y[i + 18], w22)
+                w23 = _fma(x[p + 19], y[i + 19], w23)
+                w24 = _fma(x[p + 20], y[i + 20], w24)
+                w25 = _fma(x[p + 21], y[i + 21], w25)
+                w26 = _fma(x[p + 22], y[i + 22], w26)
+                w27 = _fma(x[p + 23], y[i + 23], w27)
+                w30 = _fma(x[p + 24], y[i + 24], w30)
+                w31 = _fma(x[p + 25], y[i + 25], w31)
+                w32 = _fma(x[p + 26], y[i + 26], w32)
+                w33 = _fma(x[p + 27], y[i + 27], w33)
+                w34 = _fma(x[p + 28], y[i + 28], w34)
+                w35 = _fma(x[p + 29], y[i + 29], w35)
+                w36 = _fma(x[p + 30], y[i + 30], w36)
+                w37 = _fma(x[p + 31], y[i + 31], w37)
+                i += 32
+            a00 = w00 + w04
+            a01 = w01 + w05
+            a02 = w02 + w06
+            a03 = w03 + w07
+            a10 = w10 + w14
+            a11 = w11 + w15
+            a12 = w12 + w16
+            a13 = w13 + w17
+            a20 = w20 + w24
+            a21 = w21 + w25
+            a22 = w22 + w26
+            a23 = w23 + w27
+            a30 = w30 + w34
+            a31 = w31 + w35
+            a32 = w32 + w36
+            a33 = w33 + w37
+        while i < n1:
+            p = x0 + i
+            a00 = _fma(x[p + 0], y[i + 0], a00)
+            a01 = _fma(x[p + 1], y[i + 1], a01)
+            a02 = _fma(x[p + 2], y[i + 2], a02)
+            a03 = _fma(x[p + 3], y[i + 3], a03)
+            a10 = _fma(x[p + 4], y[i + 4], a10)
+            a11 = _fma(x[p + 5], y[i + 5], a11)
+            a12 = _fma(x[p + 6], y[i + 6], a12)
+            a13 = _fma(x[p + 7], y[i + 7], a13)
+            a20 = _fma(x[p + 8], y[i + 8], a20)
+            a21 = _fma(x[p + 9], y[i + 9], a21)
+            a22 = _fma(x[p + 10], y[i + 10], a22)
+            a23 = _fma(x[p + 11], y[i + 11], a23)
+            a30 = _fma(x[p + 12], y[i + 12], a30)
+            a31 = _fma(x[p + 13], y[i + 13], a31)
+            a32 = _fma(x[p + 14], y[i + 14], a32)
+            a33 = _fma(x[p + 15], y[i + 15], a33)
+            i += 16
+        s0 = ((a00 + a10) + a20) + a30
+        s1 = ((a01 + a11) + a21) + a31
+        s2 = ((a02 + a12) + a22) + a32
+        s3 = ((a03 + a13) + a23) + a33
+        dot = (s0 + s2) + (s1 + s3)
+    for t in range(n1, n):
+        dot = _fma(y[t], x[x0 + t], dot)
+    return dot
+
+@njit(cache=True)
+def convolve_valid(pad, w):
+    """``np.convolve(pad, w, mode="valid")`` for ``len(pad) >= len(w)``, bit for bit."""
+    r = w.shape[0]
+    n = pad.shape[0] - r + 1
+    out = np.empty(n)
+    wr = w[::-1].copy()
+    if r <= SMALL_CORRELATE:
+        for k in range(n):
+            s = 0.0
+            for j in range(r):
+                s += pad[k + j] * wr[j]
+            out[k] = s
+    else:
+        for k in range(n):
+            out[k] = _ddot(pad, k, wr, r)
+    return out
+
+
+@njit(cache=True)
+def smooth_odd_reflect_kernel(f, w):
+    """:func:`~shapeshaper.ct.stroke.smooth_odd_reflect` for ``len(w) // 2 < len(f)`` (the
+    caller handles shorter inputs): pad by an odd reflection about both ends, convolve."""
+    r = w.shape[0] // 2
+    n = f.shape[0]
+    pad = np.empty(n + 2 * r)
+    for i in range(r):
+        pad[i] = 2 * f[0] - f[r - i]
+        pad[n + r + i] = 2 * f[n - 1] - f[n - 2 - i]
+    pad[r : r + n] = f
+    return convolve_valid(pad, w)
+
+
+@njit(cache=True)
+def resample_kernel(x, y, size_eps):
+    """The arc-length bookkeeping of :func:`~shapeshaper.ct.stroke.resample_stroke`.
+
+    Returns ``(d, nz, xs, ys, mid, s_u)``: the step lengths ``d``; the indices ``nz`` of the steps
+    longer than ``size_eps``; the positions where the pen was at each of those arc positions
+    (``xs``, ``ys``: the first sample of each resting run), the middle sample ``mid`` of each run
+    and the cumulative arc ``s_u`` (starting at 0).
+    """
+    n = x.shape[0]
+    d = np.empty(n - 1)
+    cnt = 0
+    for i in range(n - 1):
+        d[i] = math.hypot(x[i + 1] - x[i], y[i + 1] - y[i])
+        if d[i] > size_eps:
+            cnt += 1
+    nz = np.empty(cnt, dtype=np.int64)
+    j = 0
+    for i in range(n - 1):
+        if d[i] > size_eps:
+            nz[j] = i
+            j += 1
+    m = cnt + 1
+    xs = np.empty(m)
+    ys = np.empty(m)
+    mid = np.empty(m)
+    s_u = np.empty(m)
+    s_u[0] = 0.0
+    acc = 0.0
+    for r in range(m):
+        start = 0 if r == 0 else nz[r - 1] + 1
+        end = nz[r] if r < cnt else n - 1
+        xs[r] = x[start]
+        ys[r] = y[start]
+        mid[r] = 0.5 * (start + end)
+        if r > 0:
+            acc += d[nz[r - 1]]
+            s_u[r] = acc
+    return d, nz, xs, ys, mid, s_u
+
+
+@njit(cache=True)
+def persistent_extrema_kernel(f, eps):
+    """:func:`~shapeshaper.ct.extrema.persistent_extrema`: ``(index, kind)`` arrays of the interior
+    extrema of ``f`` persisting above ``eps`` (kind +1 maximum, -1 minimum)."""
+    n = f.shape[0]
+    empty = np.empty(0, dtype=np.int64)
+    if n < 3:
+        return empty, empty
+    sg = np.empty(n - 1, dtype=np.int64)
+    first = -1
+    for i in range(n - 1):
+        df = f[i + 1] - f[i]
+        s = 1 if df > 0 else (-1 if df < 0 else 0)
+        sg[i] = s
+        if s != 0 and first < 0:
+            first = i
+    if first < 0:
+        return empty, empty
+    # forward-fill flat runs with the previous slope (the leading run with the first slope)
+    prev = sg[first]
+    for i in range(n - 1):
+        if sg[i] == 0:
+            sg[i] = prev
+        else:
+            prev = sg[i]
+    seq_i = np.empty(n + 1, dtype=np.int64)
+    seq_k = np.empty(n + 1, dtype=np.int64)
+    m = 0
+    seq_i[m] = 0
+    seq_k[m] = 0
+    m += 1
+    for i in range(1, n - 1):
+        if sg[i] != sg[i - 1]:
+            seq_i[m] = i
+            seq_k[m] = sg[i - 1]
+            m += 1
+    seq_i[m] = n - 1
+    seq_k[m] = 0  # the ends, and every slope change (slope + then - is a maximum, +1)
+    m += 1
+    vals = np.empty(m)
+    for i in range(m):
+        vals[i] = f[seq_i[i]]
+    # cancel the least prominent neighbouring pair of extrema until every step is >= eps
+    while m > 2:
+        j = 0
+        best = abs(vals[1] - vals[0])
+        for t in range(1, m - 1):
+            dv = abs(vals[t + 1] - vals[t])
+            if dv < best:
+                best = dv
+                j = t
+        if best >= eps:
+            break
+        if j == 0:  # an interior extremum next to the start: not significant
+            lo, k = 1, 1
+        elif j == m - 2:
+            lo, k = m - 2, 1
+        else:
+            lo, k = j, 2
+        for t in range(lo, m - k):
+            seq_i[t] = seq_i[t + k]
+            seq_k[t] = seq_k[t + k]
+            vals[t] = vals[t + k]
+        m -= k
+    return seq_i[1 : m - 1].copy(), seq_k[1 : m - 1].copy()
+
+
+@njit(cache=True)
+def smooth_columns_kernel(q, w):
+    """Both columns of ``q`` (n, 2) smoothed by :func:`smooth_odd_reflect_kernel` (``len(w) // 2
+    < n``), as a new (n, 2) array."""
+    n = q.shape[0]
+    out = np.empty((n, 2))
+    out[:, 0] = smooth_odd_reflect_kernel(np.ascontiguousarray(q[:, 0]), w)
+    out[:, 1] = smooth_odd_reflect_kernel(np.ascontiguousarray(q[:, 1]), w)
+    return out
+
+
+@njit(cache=True)
+def median_kernel(a):
+    """``np.median`` of a 1-D array: the middle value, or the mean of the two middle ones."""
+    s = np.sort(a)
+    n = s.shape[0]
+    if n % 2:
+        return s[n // 2]
+    return (s[n // 2 - 1] + s[n // 2]) / 2.0
+
+
+@njit(cache=True)
+def gradient_kernel(q):
+    """``np.gradient(q, axis=0)`` of (n >= 2, 2) points at unit spacing."""
+    n = q.shape[0]
+    g = np.empty((n, 2))
+    for c in range(2):
+        g[0, c] = q[1, c] - q[0, c]
+        g[n - 1, c] = q[n - 1, c] - q[n - 2, c]
+        for i in range(1, n - 1):
+            g[i, c] = (q[i + 1, c] - q[i - 1, c]) / 2.0
+    return g
+
+
+@njit(cache=True)
+def unwrap_kernel(p):
+    """``np.unwrap(p)`` (period 2 pi) of a 1-D array of angles, rad."""
+    n = p.shape[0]
+    out = p.copy()
+    period = 2.0 * math.pi
+    hi = period / 2.0
+    lo = -hi
+    acc = 0.0
+    for i in range(1, n):
+        dd = p[i] - p[i - 1]
+        x = dd - lo
+        ddmod = x % period + lo  # Python's float modulo is np.mod's: the sign of the divisor
+        if ddmod == lo and dd > 0:
+            ddmod = hi
+        corr = ddmod - dd
+        if abs(dd) < hi:
+            corr = 0.0
+        acc += corr
+        out[i] = p[i] + acc
+    return out
+
+
+@njit(cache=True)
+def chord_cos_kernel(q, k):
+    """Cosine of the turn between the chords ``q[i] - q[i - k]`` and ``q[i + k] - q[i]`` at every
+    point (1 where either chord is empty or within ``k`` of an end)."""
+    mx = q.shape[0]
+    out = np.ones(mx)
+    for i in range(k, mx - k):
+        ax = q[i, 0] - q[i - k, 0]
+        ay = q[i, 1] - q[i - k, 1]
+        bx = q[i + k, 0] - q[i, 0]
+        by = q[i + k, 1] - q[i, 1]
+        den = math.hypot(ax, ay) * math.hypot(bx, by)
+        if den > 0:
+            out[i] = (ax * bx + ay * by) / den
+    return out
+
+
+@njit(cache=True)
+def chord_end_kernel(q, cand, sign, length, kk):
+    """For each candidate point, the first point within ``kk`` samples along ``sign`` (clipped to
+    the curve) at least ``length`` away from it (the last one looked at if none is)."""
+    mx = q.shape[0]
+    out = np.empty(cand.shape[0], dtype=np.int64)
+    for c in range(cand.shape[0]):
+        i = cand[c]
+        x0 = q[i, 0]
+        y0 = q[i, 1]
+        found = -1
+        j = i
+        for o in range(1, kk + 1):
+            j = min(max(i + sign * o, 0), mx - 1)
+            if math.hypot(q[j, 0] - x0, q[j, 1] - y0) >= length:
+                found = j
+                break
+        out[c] = found if found >= 0 else j
+    return out
+
+
+@njit(cache=True)
+def bbox_kernel(a):
+    """``(a.min(axis=0), a.max(axis=0))`` of (n >= 1, 2) points."""
+    lo = a[0].copy()
+    hi = a[0].copy()
+    for i in range(1, a.shape[0]):
+        for c in range(2):
+            v = a[i, c]
+            if v < lo[c]:
+                lo[c] = v
+            if v > hi[c]:
+                hi[c] = v
+    return lo, hi
