@@ -16,6 +16,7 @@ All lengths are in the units of the input (mm for paper coordinates). Curves are
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -36,6 +37,7 @@ __all__ = [
     "ink_breaks",
     "PlanarityReport",
     "planarity",
+    "two_way_mm",
 ]
 
 
@@ -365,3 +367,43 @@ def planarity(p_tip_world: np.ndarray, plane_point: np.ndarray, plane_normal: np
         raise InvalidArgumentError("no tip samples to measure planarity on")
     return PlanarityReport(float(d.mean()), float(np.sqrt(np.mean(d * d))), float(np.abs(d).max()),
                            float(np.ptp(d)), int(d.size))
+
+
+def two_way_mm(demo_strokes_mm, ink_strokes_mm, step: float = 0.5) -> tuple[float, float]:
+    """The two-way distance between a demonstration and a drawing, in their (common) units, mm.
+
+    Both drawings are resampled every ``step`` of arc length
+    (:func:`shapeshaper.metrics.resample_polyline`); each point's distance to the nearest segment of
+    the other drawing is exact (:func:`shapeshaper.metrics.distances_to_polylines`). The means are
+    over the resampled points (uniform in arc length, whatever the drawings' own sampling); the
+    worst is over those and the drawings' own vertices too (a corner between two resampled points
+    counts).
+
+    Args:
+        demo_strokes_mm: the demonstration, a list of (N, 2) strokes (or one array).
+        ink_strokes_mm: the drawing, the same.
+        step: resampling step, mm.
+
+    Returns:
+        ``(mean, worst)``: the symmetric mean (the average of the two one-sided mean distances:
+        demonstration -> drawing, drawing -> demonstration) and the largest distance either way.
+        ``(inf, inf)`` when the drawing is empty.
+
+    Raises:
+        InvalidArgumentError: an empty demonstration, a stroke that is not a finite (N, 2) / (N, 3)
+            array, a step not > 0.
+    """
+    def strokes(s) -> list[np.ndarray]:
+        return [np.asarray(s, float)] if isinstance(s, np.ndarray) else [np.asarray(x, float) for x in s]
+
+    demo, ink = strokes(demo_strokes_mm), strokes(ink_strokes_mm)
+    if not ink:
+        if not demo:
+            distances_to_polylines(np.zeros((1, 2)), demo)  # the same error an empty demonstration raises
+        return math.inf, math.inf
+    means, worst = [], 0.0
+    for a, b in ((demo, ink), (ink, demo)):
+        d = distances_to_polylines(np.concatenate([resample_polyline(s, step) for s in a]), b)
+        means.append(float(d.mean()))
+        worst = max(worst, float(d.max()), float(distances_to_polylines(np.concatenate(a), b).max()))
+    return 0.5 * (means[0] + means[1]), worst
