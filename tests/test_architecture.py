@@ -32,14 +32,16 @@ ALLOWED: dict[str, frozenset[str]] = {
     "inspect": frozenset({"ground", "metrics", "ct", "shapes", "world", "motor", "vision", "learning", "lesson"}),
     "env": frozenset({"ground", "metrics", "ct", "shapes", "world", "motor", "vision", "learning", "lesson",
                       "inspect"}),
+    "curriculum": frozenset({"ground", "metrics", "ct", "shapes", "world", "motor", "vision", "learning", "lesson",
+                             "inspect"}),
     "cli": frozenset({"ground", "metrics", "ct", "shapes", "world", "motor", "vision", "learning", "lesson",
-                      "inspect", "env"}),
+                      "inspect", "env", "curriculum"}),
 }
 """Which rooms each room may import (besides itself): down a floor, or sideways where the
 architecture's must-not-import table does not forbid it. Floors: ``ground``; 1 ``ct``,
 ``shapes``, ``metrics`` (which measures polylines with ``shapes.geometry``); 2 ``world``, ``motor``, ``vision``;
 3 ``learning``; 4 ``lesson``;
-5 ``inspect``, ``env``; top ``cli``."""
+5 ``inspect``, ``env``, ``curriculum``; top ``cli``."""
 
 FORBIDDEN_MODULES: dict[str, frozenset[str]] = {
     "vision": frozenset({"shapeshaper.world.execute", "shapeshaper.world.reach"}),

@@ -185,6 +185,17 @@ class LongTermMemory:
             entries, n = cls._read(path)
         return cls(path, entries, n)
 
+    @classmethod
+    def update(cls, home, change) -> LongTermMemory:
+        """Replace the memory of ``home`` with ``change(current memory)`` (a :class:`LongTermMemory`
+        in RAM), read and written under the exclusive lock in one atomic write; returns it."""
+        path = resolve_home(home) / MEMORY_FILE
+        with cls._lock(path, exclusive=True):
+            entries, n = cls._read(path)
+            new = change(cls(None, entries, n))
+            write_json(path, new.to_json())
+        return cls(path, list(new.entries), new.n_writes)
+
     @staticmethod
     @contextlib.contextmanager
     def _lock(path: Path, *, exclusive: bool):
