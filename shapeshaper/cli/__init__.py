@@ -20,7 +20,8 @@ from shapeshaper.errors import CalibrationError, Interrupted, InvalidArgumentErr
 
 __all__ = ["app", "main", "entry", "COMMAND_MODULES"]
 
-COMMAND_MODULES: tuple[str, ...] = ("shapes", "render", "analyze", "compare", "calibrate", "demo", "teach", "curriculum", "bench")
+COMMAND_MODULES: tuple[str, ...] = ("shapes", "render", "analyze", "compare", "calibrate", "demo", "teach",
+                                    "curriculum", "bench")
 
 app = typer.Typer(
     name="shapeshaper",

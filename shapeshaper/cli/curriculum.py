@@ -49,17 +49,21 @@ def register(app: typer.Typer) -> None:
         def say(line: str) -> None:
             print(f"curriculum: {line}", file=sys.stderr, flush=True)
 
-        engine = make_engine(workers, address, say=say)
-        display = Display(len(p.lessons), engine.slots)
-        try:
-            say(f"{len(p.lessons)} lessons in {len(p.waves)} wave(s) on {engine.name} ({engine.slots} at once)")
-            report = run_curriculum(p, out, home, engine=engine, say=say, rrd=rrd, display=display,
-                                    source=str(plan) if plan is not None else f"--shapes {shapes}")
-        except KeyboardInterrupt:
-            raise Interrupted(f"finished lessons are kept in {out}/lessons; the home folder's memory holds the "
-                              "waves merged so far; run the same command again to go on") from None
-        finally:
-            engine.close()
+        import contextlib
+
+        # Ray's driver prints its workers' faults (a killed worker, a retry) on stdout: stdout is the report's
+        with contextlib.redirect_stdout(sys.stderr):
+            engine = make_engine(workers, address, say=say)
+            display = Display(len(p.lessons), engine.slots)
+            try:
+                say(f"{len(p.lessons)} lessons in {len(p.waves)} wave(s) on {engine.name} ({engine.slots} at once)")
+                report = run_curriculum(p, out, home, engine=engine, say=say, rrd=rrd, display=display,
+                                        source=str(plan) if plan is not None else f"--shapes {shapes}")
+            except KeyboardInterrupt:
+                raise Interrupted(f"finished lessons are kept in {out}/lessons; the home folder's memory holds the "
+                                  "waves merged so far; run the same command again to go on") from None
+            finally:
+                engine.close()
         if as_json:
             typer.echo(json.dumps(report))
             return

@@ -1,11 +1,11 @@
 """A wave's new long-term memory, merged deterministically.
 
 Every lesson of a wave starts from the same memory snapshot (the one the previous waves left) and
-learns into its own copy. What it learned is the list of entries of its final memory that the
-snapshot did not hold (:func:`new_entries`: new associations and improved ones, in the order of
-the lesson's memory). :func:`merge_wave` merges those lists into the snapshot in plan order, one
-write stamp per lesson, with the memory's own rule (:meth:`LongTermMemory.merge`: a better or equal
-score replaces the same association): the result depends on the plan, its seeds and the snapshot
+learns into its own copy. What it learned is the list of entries its writes stamped
+(:func:`new_entries`: new associations and improved ones, in the order of the lesson's memory).
+:func:`merge_wave` merges those lists into the snapshot in plan order, one write stamp per lesson,
+with the memory's own rule (:meth:`LongTermMemory.merge`: a better or equal score replaces the
+same association): the result depends on the plan, its seeds and the snapshot
 only, never on how many workers ran the lessons or in which order they finished.
 """
 
@@ -33,13 +33,13 @@ def memory_from_json(doc: dict | None) -> LongTermMemory:
 
 
 def new_entries(snapshot: dict | None, final: dict) -> list[dict]:
-    """The entries (JSON) of memory document ``final`` that ``snapshot`` does not hold, in
-    ``final``'s order, without their write stamps (the merge gives them new ones)."""
-    def unstamped(e: dict) -> dict:
-        return {k: v for k, v in e.items() if k != "stamp"}
-
-    seen = {canonical(e) for e in (snapshot or {}).get("entries", [])}
-    return [unstamped(e) for e in final.get("entries", []) if canonical(e) not in seen]
+    """The entries (JSON) of memory document ``final`` that a lesson started from ``snapshot``
+    added or improved, in ``final``'s order, without their write stamps (the merge gives them new
+    ones). They are the entries stamped after the snapshot's last write: every write of the
+    lesson's memory stamps what it adds or improves with its own, later, count."""
+    n = int((snapshot or {}).get("n_writes", 0))
+    return [{k: v for k, v in e.items() if k != "stamp"} for e in final.get("entries", [])
+            if int(e.get("stamp", 0)) > n]
 
 
 def merge_wave(snapshot: dict | None, learned: Iterable[tuple[int, Sequence[dict]]]) -> tuple[LongTermMemory, int]:

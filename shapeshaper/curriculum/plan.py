@@ -25,7 +25,8 @@ from pathlib import Path
 
 from shapeshaper.errors import UserError
 
-__all__ = ["PlanError", "LessonSpec", "Plan", "load_plan", "plan_from_shapes", "parse_plan", "check_shapes", "LESSON_KEYS"]
+__all__ = ["PlanError", "LessonSpec", "Plan", "load_plan", "plan_from_shapes", "parse_plan", "check_shapes",
+           "LESSON_KEYS"]
 
 LESSON_KEYS = ("shape", "text", "shape_file", "seed", "scale", "size")
 """The keys a lesson of a plan may have."""
@@ -136,7 +137,8 @@ def _lesson(raw, where: str, wave: int, index: int, base: Path) -> LessonSpec:
         if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float))):
             raise PlanError(f"{where}: {name} must be a number, got {v!r}")
     try:
-        scale, size = check_scale_or_size(None if scale is None else float(scale), None if size is None else float(size))
+        scale, size = check_scale_or_size(None if scale is None else float(scale),
+                                          None if size is None else float(size))
     except UserError as exc:
         raise PlanError(f"{where}: {str(exc).replace('--', '')}") from None
     path = None
@@ -146,7 +148,8 @@ def _lesson(raw, where: str, wave: int, index: int, base: Path) -> LessonSpec:
         if not Path(path).is_file():
             raise PlanError(f"{where}: shape_file {value!r}: no such file")
     return LessonSpec(wave=wave, index=index, shape=value if what == "shape" else None,
-                      text=value if what == "text" else None, shape_file=path, seed=int(seed), scale=scale, size_mm=size)
+                      text=value if what == "text" else None, shape_file=path, seed=int(seed), scale=scale,
+                      size_mm=size)
 
 
 def parse_plan(doc: dict, *, where: str = "plan", base: Path | None = None, mental_only: bool = False) -> Plan:

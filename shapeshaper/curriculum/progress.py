@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from typing import Any
 
 __all__ = ["Display"]
 
@@ -19,12 +20,18 @@ class Display:
     def __init__(self, total: int, slots: int = 1, *, enabled: bool = True):
         self.total, self.slots, self.enabled = total, max(1, slots), enabled
         self.done = self.failed = self.submitted = 0
-        self._progress = None
-        self._task = None
+        self._progress: Any = None
+        self._task: Any = None
         if enabled:
             from rich.console import Console
-            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, \
-                TimeRemainingColumn
+            from rich.progress import (
+                BarColumn,
+                MofNCompleteColumn,
+                Progress,
+                TextColumn,
+                TimeElapsedColumn,
+                TimeRemainingColumn,
+            )
 
             self._console = Console(stderr=True, file=sys.stderr)
             self._progress = Progress(TextColumn("curriculum"), BarColumn(), MofNCompleteColumn(),

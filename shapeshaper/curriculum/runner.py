@@ -22,7 +22,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from shapeshaper.atomic import write_bytes, write_json
-from shapeshaper.curriculum.merge import canonical, merge_wave
+from shapeshaper.curriculum.merge import canonical, memory_from_json, merge_wave
 from shapeshaper.curriculum.plan import LessonSpec, Plan
 from shapeshaper.curriculum.progress import Display
 from shapeshaper.curriculum.report import lesson_row, write_report
@@ -58,7 +58,7 @@ def _claim_run_folder(run: Path, plan: Plan) -> None:
     if path.is_file():
         old = _read_json(path, "run record")
         if not isinstance(old, dict) or old.get("format") != RUN_FORMAT:
-            raise UserError(f"{run} is not a curriculum run folder (its plan.json is something else): use another --out")
+            raise UserError(f"{run} is not a curriculum run folder (its plan.json is another file): use another --out")
         if canonical(old.get("plan")) != canonical(doc["plan"]):
             raise UserError(f"{run} holds a run of another plan (or other options): use another --out to run this one")
         return
@@ -90,7 +90,8 @@ def _write_home_memory(home: Path, start: dict, merged, learned) -> str:
     from shapeshaper.learning.memory import LongTermMemory
 
     how = {"note": "merged"}
-    ok = {canonical(start), canonical(merged.to_json())}
+    ok = {canonical(start), canonical(merged.to_json()),  # the wave's start, or its end (a resumed merge)
+          canonical(memory_from_json(merged.to_json()).to_json())}  # as read back (genes stored as exp(log))
 
     def change(current):
         if canonical(current.to_json()) in ok:
@@ -170,7 +171,7 @@ def run_curriculum(plan: Plan, out, home=None, *, engine, say: Callable[[str], N
                         disp.retried()
                     jobs.append((s.key, run_lesson, (s.to_json(), cal_ref, mem_ref, options)))
 
-            def done(key: str, result: dict) -> None:
+            def done(key: str, result: dict, specs: dict = specs) -> None:
                 spec = specs[key]
                 rec = {"spec": spec.to_json(), **result}
                 data = rec.pop("rrd", None)
