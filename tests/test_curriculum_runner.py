@@ -42,7 +42,8 @@ def _fake_lesson(spec, calibration, memory, options):
                "strokes": [{"recalled": [held > 0, held > 1]}],
                "memory": {"path": "memory.json", "recalled_targets": min(held, 2)}}
     return {"key": "", "status": "done", "summary": summary, "new_entries": [e], "ink_demo_mean_mm": None,
-            "rrd": None, "worker": "w:1", "wall_s": 0.1}
+            "rrd": b"recording of " + spec["shape"].encode() if options.get("rrd") else None, "worker": "w:1",
+            "wall_s": 0.1}
 
 
 def _fake_calibration(calibration):
@@ -130,6 +131,14 @@ class _FailingCusp(SequentialEngine):
         super().run(jobs, on_done, on_start, on_tick)
 
 
+def test_rrd_writes_one_recording_per_lesson_in_the_run_folder(tmp_path, fakes):
+    rep = _run(tmp_path, "r", rrd=True)
+    files = sorted(p.name for p in (tmp_path / "run-r" / "rrd").glob("*.rrd"))
+    assert len(files) == 5 and all(r["status"] == "done" for r in rep["lessons"])
+    rec = json.loads((tmp_path / "run-r" / "lessons" / files[0].replace(".rrd", ".json")).read_text())
+    assert open(rec["rrd"], "rb").read() == b"recording of line"  # the record points at its file, not the bytes
+
+
 def test_a_run_folder_belongs_to_its_plan(tmp_path, fakes):
     _run(tmp_path, "p")
     other = {"wave": [{"lessons": [{"shape": "S", "seed": 9}]}]}
@@ -162,3 +171,21 @@ def test_joining_a_cluster_without_ray_is_one_line(tmp_path, monkeypatch, capsys
     rc = main(["curriculum", "--shapes", "line", "--out", str(tmp_path / "run"), "--address", "127.0.0.1:6379"])
     err = capsys.readouterr().err.strip()
     assert rc == 2 and "--address needs Ray" in err and len(err.splitlines()) == 1
+
+
+def test_entries_another_process_writes_during_a_wave_are_kept(tmp_path, fakes, monkeypatch):
+    home = tmp_path / "home-c"
+    foreign = MemoryEntry("cp", ("E", "foreign", "E"), (None, "Vmax", None), np.array([[-1.0, 0.0], [0.0, 0.0]]),
+                          np.array([[0.1, 0.2, 0.0, 1.0]]), 0.9, "teach")
+
+    def with_a_concurrent_teach(*args):
+        if args[0]["shape"] == "line":  # a `shapeshaper teach` on the same home, during wave 1
+            LongTermMemory.open(home).merge([foreign])
+        return _fake_lesson(*args)
+
+    monkeypatch.setattr(runner, "run_lesson", with_a_concurrent_teach)
+    _run(tmp_path, "c")
+    shapes = sorted(e.shape for e in LongTermMemory.open(home).entries)
+    assert shapes == sorted(["teach", "line", "bump-up", "cusp", "S", "eight"])
+    note = json.loads((tmp_path / "run-c" / "waves" / "0.merged.json").read_text())["note"]
+    assert "another process" in note

@@ -75,8 +75,9 @@ class RayEngine:
             if address is not None:
                 ray.init(address=address, runtime_env={"env_vars": env} if env else None, **kw)
             else:
-                ray.init(num_cpus=int(workers or os.cpu_count() or 1), runtime_env={"env_vars": env} if env else None,
-                         **kw)
+                # "local": a new instance of our own, whatever cluster this machine runs or last ran
+                ray.init(address="local", num_cpus=int(workers or os.cpu_count() or 1),
+                         runtime_env={"env_vars": env} if env else None, **kw)
         except (ConnectionError, RuntimeError, ValueError) as exc:
             where = f"the Ray cluster at {address}" if address else "a local Ray instance"
             raise UserError(f"cannot start or join {where}: {str(exc).strip().splitlines()[0]}") from None
