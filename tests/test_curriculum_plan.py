@@ -5,9 +5,11 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from shapeshaper.cli import main
-from shapeshaper.curriculum.plan import LESSON_KEYS, PlanError, check_shapes, load_plan, plan_from_shapes
+from shapeshaper.curriculum.plan import LESSON_KEYS, PlanError, check_shapes, load_plan, parse_plan, plan_from_shapes
 
 GOOD = """
 mental_only = true
@@ -100,13 +102,32 @@ def test_an_unknown_shape_is_refused_before_any_work():
     (["curriculum", "--shapes", "S", "--out", "RUN", "--workers", "2", "--address", "auto"], "at most one of"),
     (["curriculum", "BAD", "--out", "RUN"], "unknown key 'arm'"),
     (["curriculum", "MISSING", "--out", "RUN"], "no such file"),
+    (["curriculum", "/dev/zero", "--out", "RUN"], "larger than"),
+    (["curriculum", "TMP", "--out", "RUN"], "is a directory"),
 ])
 def test_the_command_exits_2_with_one_line(tmp_path, capsys, args, fragment):
     bad = _write(tmp_path, '[[wave]]\nlessons = [{shape = "S", arm = "right"}]', "bad.toml")
     subst = {"RUN": str(tmp_path / "run"), "BAD": str(bad), "MISSING": str(tmp_path / "missing.toml"),
-             "PLAN": str(bad)}
+             "PLAN": str(bad), "TMP": str(tmp_path)}
     rc = main([subst.get(a, a) for a in args] + ["--home", str(tmp_path / "home")])
     err = capsys.readouterr().err.strip()
     assert rc == 2
     assert fragment in err and len(err.splitlines()) == 1
     assert not (tmp_path / "run" / "plan.json").exists()  # refused before any work
+
+
+_values = st.recursive(st.none() | st.booleans() | st.integers() | st.floats() | st.text(max_size=8),
+                       lambda inner: st.lists(inner, max_size=3) | st.dictionaries(
+                           st.sampled_from(["wave", "lessons", "shape", "text", "seed", "scale", "size", "name",
+                                            "mental_only", "x"]), inner, max_size=4), max_leaves=12)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.dictionaries(st.sampled_from(["wave", "mental_only", "other"]), _values, max_size=3))
+def test_any_document_is_a_plan_or_one_plan_error(doc):
+    try:
+        plan = parse_plan(doc)
+    except PlanError as exc:
+        assert "\n" not in str(exc)
+    else:
+        assert plan.lessons and all(s.seed >= 0 for s in plan.lessons)
