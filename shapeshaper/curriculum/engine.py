@@ -42,6 +42,8 @@ class SequentialEngine:
 
     name = "in-process"
     slots = 1
+    threads_per_task = None
+    """Threads a lesson's parallel loops may use (None: numba's default, every core)."""
 
     def run(self, jobs: Sequence[Job], on_done: Done, on_start: Callable[[str], None] | None = None,
             on_tick: Callable[[], None] | None = None) -> None:
@@ -63,6 +65,9 @@ class RayEngine:
     cluster at ``address`` (then ``workers`` is ignored and the cluster's CPUs count)."""
 
     name = "ray"
+    threads_per_task = 1
+    """Each task asks Ray for one CPU, so its parallel loops (the batched mental simulations) run on
+    one thread: lessons, not threads, share the cores."""
 
     def __init__(self, workers: int | None = None, address: str | None = None):
         import ray
@@ -92,7 +97,8 @@ class RayEngine:
 
     def _task(self, fn):
         if fn not in self._remote:
-            self._remote[fn] = self._ray.remote(num_cpus=1, max_retries=TASK_RETRIES, retry_exceptions=False)(fn)
+            self._remote[fn] = self._ray.remote(num_cpus=self.threads_per_task, max_retries=TASK_RETRIES,
+                                                retry_exceptions=False)(fn)
         return self._remote[fn]
 
     def run(self, jobs: Sequence[Job], on_done: Done, on_start: Callable[[str], None] | None = None,

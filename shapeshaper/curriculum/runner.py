@@ -151,7 +151,8 @@ def run_curriculum(plan: Plan, out, home=None, *, engine, say: Callable[[str], N
     try:
         if todo:
             calibration = _calibration(home_dir / CALIBRATION_FILE, engine, disp)
-        options = {"mental_only": plan.mental_only, "rrd": bool(rrd)}
+        options = {"mental_only": plan.mental_only, "rrd": bool(rrd),
+                   "threads": getattr(engine, "threads_per_task", None)}
         for k, wave in enumerate(plan.waves):
             if merged_waves[k]:
                 continue

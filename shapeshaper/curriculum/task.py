@@ -15,7 +15,7 @@ import time
 import traceback
 from pathlib import Path
 
-__all__ = ["run_lesson", "calibrate_home", "worker_name", "ink_vs_demonstration_mm"]
+__all__ = ["run_lesson", "calibrate_home", "worker_name", "ink_vs_demonstration_mm", "limit_threads"]
 
 
 def worker_name() -> str:
@@ -64,13 +64,25 @@ def ink_vs_demonstration_mm(summary, spec) -> float | None:
     return round(mean, 3) if math.isfinite(mean) else None
 
 
+def limit_threads(n: int | None) -> None:
+    """Run numba's parallel loops (the batched mental simulations) on at most ``n`` threads in this
+    process (None: leave them as they are). The results do not depend on it: every candidate is
+    simulated on its own."""
+    if n is None:
+        return
+    import numba
+
+    numba.set_num_threads(max(1, min(int(n), int(getattr(numba.config, "NUMBA_NUM_THREADS", n)))))
+
+
 def run_lesson(spec: dict, calibration: bytes | None, memory: dict | None, options: dict) -> dict:
     """One lesson of a curriculum (:class:`~shapeshaper.curriculum.plan.LessonSpec` as JSON) in a
     fresh home folder holding ``calibration`` (the file's bytes) and the memory snapshot
     ``memory`` (a memory file's JSON; None: empty).
 
     Args:
-        options: ``mental_only`` (bool), ``rrd`` (bool: also record the lesson).
+        options: ``mental_only`` (bool), ``rrd`` (bool: also record the lesson), ``threads`` (the
+            threads of the lesson's parallel loops, :func:`limit_threads`; None: numba's default).
 
     Returns:
         ``status`` ``"done"`` with ``summary`` (what ``teach --json`` prints), ``new_entries`` (what
@@ -86,6 +98,7 @@ def run_lesson(spec: dict, calibration: bytes | None, memory: dict | None, optio
     from shapeshaper.lesson.teach import teach
 
     t0 = time.perf_counter()
+    limit_threads(options.get("threads"))
     s = LessonSpec.from_json(spec)
     out: dict = {"key": s.key, "worker": worker_name()}
     with tempfile.TemporaryDirectory(prefix="shapeshaper-lesson-") as tmp:
