@@ -47,17 +47,21 @@ def plan_toml(waves: list[tuple[str, tuple[str, ...]]]) -> str:
     return "\n".join(out)
 
 
-def cli(*args: str, env=None, popen: bool = False):
-    cmd = [sys.executable, "-m", "shapeshaper", *args]
+IN_PROCESS = ("import sys; sys.modules['ray'] = None; from shapeshaper.cli import entry; sys.exit(entry())")
+"""The command with Ray hidden: the lessons one after another in its own process."""
+
+
+def cli(*args: str, env=None, popen: bool = False, in_process: bool = False):
+    cmd = [sys.executable, *(("-c", IN_PROCESS) if in_process else ("-m", "shapeshaper")), *args]
     if popen:
         return subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     return subprocess.run(cmd, env=env, capture_output=True, text=True)
 
 
-def run_plan(plan: Path, run: Path, home: Path, *extra: str) -> tuple[dict, float]:
-    """One curriculum run; (its report, wall s)."""
+def run_plan(plan: Path, run: Path, home: Path, *extra: str, in_process: bool = False) -> tuple[dict, float]:
+    """One curriculum run; (its report, wall s of the whole command)."""
     t = time.perf_counter()
-    p = cli("curriculum", str(plan), "--out", str(run), "--home", str(home), "--json", *extra)
+    p = cli("curriculum", str(plan), "--out", str(run), "--home", str(home), "--json", *extra, in_process=in_process)
     wall = time.perf_counter() - t
     if p.returncode != 0:
         raise SystemExit(f"curriculum run failed ({p.returncode}): {p.stderr.strip()[-2000:]}")
@@ -175,20 +179,31 @@ def main() -> int:
         print(f"curriculum: {len(prims)} primitives then {len(comps)} composites, --mental-only", flush=True)
         runs = {}
         if "speedup" not in skip:
-            for w in (1, 2):
-                rep, wall = run_plan(plan, root / f"run{w}", fresh_home(root, f"home{w}", calib), "--workers", str(w))
+            for w in (1, 2, 0):  # 0: in-process, Ray hidden (numba's loops on every core)
+                extra = ("--workers", str(w)) if w else ()
+                rep, wall = run_plan(plan, root / f"run{w}", fresh_home(root, f"home{w}", calib), *extra,
+                                     in_process=not w)
                 runs[w] = (rep, wall)
-                print(f"  {w} worker(s): {wall:.1f} s wall ({rep['totals']['lesson_wall_s']:.1f} s of lessons), "
+                print(f"  {f'{w} Ray worker(s)' if w else 'in-process'}: {wall:.1f} s command, "
+                      f"{rep['totals']['wall_s']:.1f} s run ({rep['totals']['lesson_wall_s']:.1f} s of lessons), "
                       f"memory {rep['memory']['entries']} associations sha256 {rep['memory']['sha256'][:12]}",
                       flush=True)
             same_mem = runs[1][0]["memory"]["sha256"] == runs[2][0]["memory"]["sha256"]
             same_files = (root / "home1/memory.json").read_bytes() == (root / "home2/memory.json").read_bytes()
             same_lessons = lesson_results(root / "run1") == lesson_results(root / "run2")
-            figures["speedup"] = {"wall_1_s": round(runs[1][1], 1), "wall_2_s": round(runs[2][1], 1),
-                                  "speedup": round(runs[1][1] / runs[2][1], 2), "same_memory_file": same_files,
-                                  "same_memory_sha": same_mem, "same_lesson_results": same_lessons}
-            print(f"  speed-up 2 vs 1 workers: {runs[1][1] / runs[2][1]:.2f}x; merged memory identical: "
-                  f"{same_files}; per-lesson results identical: {same_lessons}", flush=True)
+            same_in_process = (root / "home0/memory.json").read_bytes() == (root / "home2/memory.json").read_bytes() \
+                and lesson_results(root / "run0") == lesson_results(root / "run2")
+            run_s = {w: runs[w][0]["totals"]["wall_s"] for w in runs}
+            figures["speedup"] = {"command_s": {w: round(runs[w][1], 1) for w in runs}, "run_s": run_s,
+                                  "speedup_command": round(runs[1][1] / runs[2][1], 2),
+                                  "speedup_run": round(run_s[1] / run_s[2], 2),
+                                  "speedup_vs_in_process": round(runs[0][1] / runs[2][1], 2),
+                                  "same_memory_file": same_files, "same_memory_sha": same_mem,
+                                  "same_lesson_results": same_lessons, "in_process_same": same_in_process}
+            print(f"  speed-up 2 vs 1 workers: {runs[1][1] / runs[2][1]:.2f}x command, {run_s[1] / run_s[2]:.2f}x "
+                  f"run (without Ray's start); 2 workers vs in-process: {runs[0][1] / runs[2][1]:.2f}x; merged memory "
+                  f"identical: {same_files}; per-lesson results identical: {same_lessons}; in-process the same: "
+                  f"{same_in_process}", flush=True)
         if "reuse" not in skip:
             rep0, _ = run_plan(scratch_plan, root / "scratch", fresh_home(root, "home-scratch", calib),
                                "--workers", "2")

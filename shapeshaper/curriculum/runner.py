@@ -62,7 +62,7 @@ def _claim_run_folder(run: Path, plan: Plan) -> None:
         if canonical(old.get("plan")) != canonical(doc["plan"]):
             raise UserError(f"{run} holds a run of another plan (or other options): use another --out to run this one")
         return
-    if run.is_dir() and any(p.name not in (".", "..") for p in run.iterdir() if not p.name.startswith(".")):
+    if run.is_dir() and any(not p.name.startswith(".") for p in run.iterdir()):
         raise UserError(f"{run} is a folder with other files in it: give an empty or new --out")
     write_json(path, doc)
 
@@ -143,6 +143,7 @@ def run_curriculum(plan: Plan, out, home=None, *, engine, say: Callable[[str], N
     ensure_writable(home_dir, 1 << 20, what="home folder")
     records = _records(run, plan)
     disp = display or Display(len(plan.lessons), engine.slots, enabled=False)
+    tell = disp.note if display is not None else say  # one line per wave merged, calibration learned
     merged_waves = [(run / "waves" / f"{k}.merged.json").is_file() for k in range(len(plan.waves))]
     todo = [s for s in plan.lessons if not merged_waves[s.wave] and records.get(s.key, {}).get("status") != "done"]
     disp.start(done=sum(r["status"] == "done" for r in records.values()),
@@ -150,7 +151,7 @@ def run_curriculum(plan: Plan, out, home=None, *, engine, say: Callable[[str], N
     calibration = None
     try:
         if todo:
-            calibration = _calibration(home_dir / CALIBRATION_FILE, engine, disp)
+            calibration = _calibration(home_dir / CALIBRATION_FILE, engine, disp, tell)
         options = {"mental_only": plan.mental_only, "rrd": bool(rrd),
                    "threads": getattr(engine, "threads_per_task", None)}
         for k, wave in enumerate(plan.waves):
@@ -192,14 +193,14 @@ def run_curriculum(plan: Plan, out, home=None, *, engine, say: Callable[[str], N
                 "name": name, "entries_before": len(start.get("entries", [])), "entries_after": len(merged),
                 "changed": changed, "merged": [s.key for s in wave if records.get(s.key, {}).get("status") == "done"],
                 "memory_sha256": memory_sha256(merged.to_json()), "note": note})
-            disp.note(f"wave {k + 1} ({name}): memory {len(start.get('entries', []))} -> {len(merged)} associations "
+            tell(f"wave {k + 1} ({name}): memory {len(start.get('entries', []))} -> {len(merged)} associations "
                       f"({changed} added or improved){'' if note == 'merged' else '; ' + note}")
     finally:
         disp.close()
     return _report(plan, run, home_dir, records, engine, source, time.perf_counter() - t0)
 
 
-def _calibration(path: Path, engine, disp: Display) -> bytes:
+def _calibration(path: Path, engine, disp: Display, tell: Callable[[str], None]) -> bytes:
     """The calibration file's bytes, learned by one task if the home folder has no valid one."""
     cached = path.read_bytes() if path.is_file() else None
     got: dict = {}
@@ -208,7 +209,7 @@ def _calibration(path: Path, engine, disp: Display) -> bytes:
         raise CalibrationError(f"the eyes could not be calibrated: {got.get('error')}")
     data = got["calibration"]
     if not got.get("cached"):
-        disp.note("calibration: learned from arm babbling (cached in the home folder)")
+        tell("calibration: learned from arm babbling (cached in the home folder)")
     if data != cached:
         write_bytes(path, data)
     return data
