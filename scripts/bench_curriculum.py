@@ -16,7 +16,8 @@
 Every run is ``shapeshaper curriculum PLAN --mental-only --json`` in a subprocess, in a fresh home
 seeded with one calibration (learned once, first), so that the timings compare lessons only.
 
-Usage: python scripts/bench_curriculum.py [--quick] [--skip kill,cluster,...] [--json FILE]
+Usage: python scripts/bench_curriculum.py [--quick] [--skip speedup,reuse,kill,cluster] [--json FILE]
+       [--png FILE] [--calibration FILE]
 Needs Ray: pip install -e ".[scale]".
 """
 
@@ -159,6 +160,7 @@ def main() -> int:
     ap.add_argument("--calibration", type=Path, help="a calibration.json to start every home with")
     ap.add_argument("--port", type=int, default=6391, help="the head node's port for the cluster step")
     ap.add_argument("--json", type=Path, help="also write the figures here")
+    ap.add_argument("--png", type=Path, help="copy the 2-worker run's report.png here")
     args = ap.parse_args()
     skip = set(filter(None, args.skip.split(",")))
     prims, comps = (QUICK_PRIMITIVES, QUICK_COMPOSITES) if args.quick else (PRIMITIVES, COMPOSITES)
@@ -188,6 +190,8 @@ def main() -> int:
                       f"{rep['totals']['wall_s']:.1f} s run ({rep['totals']['lesson_wall_s']:.1f} s of lessons), "
                       f"memory {rep['memory']['entries']} associations sha256 {rep['memory']['sha256'][:12]}",
                       flush=True)
+            if args.png:
+                shutil.copy(root / "run2" / "report.png", args.png)
             same_mem = runs[1][0]["memory"]["sha256"] == runs[2][0]["memory"]["sha256"]
             same_files = (root / "home1/memory.json").read_bytes() == (root / "home2/memory.json").read_bytes()
             same_lessons = lesson_results(root / "run1") == lesson_results(root / "run2")
