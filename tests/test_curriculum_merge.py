@@ -74,3 +74,26 @@ def test_new_entries_are_what_the_lesson_stamped():
     assert all("stamp" not in e for e in got)
     assert new_entries(snapshot, snapshot) == []
     assert len(new_entries(None, lesson.to_json())) == 2  # from an empty memory: all of it
+
+
+def test_update_reads_changes_and_writes_a_memory_file_once(tmp_path):
+    """``LongTermMemory.update`` on a memory file as earlier versions wrote it (entries without a
+    stamp): what the change returns is the new file, readable as before."""
+    import json
+
+    legacy = _entry("cp", 0.5, 0.9, "old")  # no "stamp": files of the first format version
+    (tmp_path / "memory.json").write_text(json.dumps({"format": "shapeshaper-motor-memory", "version": 1,
+                                                      "n_writes": 3, "entries": [legacy]}))
+    seen = {}
+
+    def change(current):
+        seen["n"], seen["entries"] = current.n_writes, len(current)
+        merged, _ = merge_wave(current.to_json(), [(0, [_entry("stroke", 0.5, 0.9, "new")])])
+        return merged
+
+    mem = LongTermMemory.update(tmp_path, change)
+    assert seen == {"n": 3, "entries": 1}
+    back = LongTermMemory.open(tmp_path)
+    assert canonical(back.to_json()) == canonical(mem.to_json())
+    assert back.n_writes == 4 and sorted(e.shape for e in back.entries) == ["new", "old"]
+    assert not list(tmp_path.glob(".memory.json.*.tmp"))  # written atomically: no temporary file left
