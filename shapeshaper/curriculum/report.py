@@ -66,7 +66,8 @@ def _csv(rows: list[dict]) -> str:
 
 
 def report_png(rows: list[dict], wave_names=(), path=None, *, bar_px: int = 36, height: int = 420) -> np.ndarray:
-    """Explorative mental simulations per lesson (bars, plan order, waves separated), coloured by
+    """Explorative mental simulations per lesson (bars on a log scale, the count at their foot; plan
+    order, waves separated), coloured by
     reuse (:data:`REUSE_COLOURS`), with the line-following simulations written above each bar
     (``+N``). RGB image."""
     import cv2
@@ -76,21 +77,21 @@ def report_png(rows: list[dict], wave_names=(), path=None, *, bar_px: int = 36, 
     font, aa = cv2.FONT_HERSHEY_SIMPLEX, cv2.LINE_AA
     left, right, top, bottom = 70, 20, 60, 110
     n = max(1, len(rows))
-    width = max(520, left + right + n * bar_px)
+    width = max(620, left + right + n * bar_px)
     img = np.full((height + top + bottom, width, 3), 255, np.uint8)
     mental = [r["mental_simulations"] or 0 for r in rows]
     line = [r["line_simulations"] or 0 for r in rows]
-    vmax = max(mental + [1])
+    top_decade = int(np.ceil(np.log10(max(mental + [10]))))
     y0 = top + height
 
-    def y(v: float) -> int:
-        return int(round(y0 - v / vmax * (height - 40)))
+    def y(v: float) -> int:  # a log scale: 1 simulation and 1000 both readable
+        return int(round(y0 - np.log10(1.0 + v) / top_decade * (height - 40)))
 
-    for frac in (0.0, 0.25, 0.5, 0.75, 1.0):
-        v = frac * vmax
+    for d in range(top_decade + 1):
+        v = 10 ** d
         cv2.line(img, (left, y(v)), (width - right, y(v)), (225, 225, 225), 1)
-        cv2.putText(img, f"{v:.0f}", (8, y(v) + 4), font, 0.4, (80, 80, 80), 1, aa)
-    cv2.putText(img, "explorative mental simulations per lesson (+ line following)", (left, 22),
+        cv2.putText(img, f"{v}", (8, y(v) + 4), font, 0.4, (80, 80, 80), 1, aa)
+    cv2.putText(img, "explorative mental simulations per lesson (log scale; +N: line following)", (left, 22),
                 font, 0.5, (30, 30, 30), 1, aa)
     for i, r in enumerate(rows):
         x = left + i * bar_px
@@ -98,6 +99,7 @@ def report_png(rows: list[dict], wave_names=(), path=None, *, bar_px: int = 36, 
         cv2.rectangle(img, (x + 4, y(mental[i])), (x + bar_px - 4, y0), col, -1)
         if line[i]:
             cv2.putText(img, f"+{line[i]}", (x + 2, y(mental[i]) - 4), font, 0.32, (90, 90, 90), 1, aa)
+        cv2.putText(img, str(mental[i]), (x + 6, y0 - 4), font, 0.32, (255, 255, 255), 1, aa)
         label = np.full((bar_px, bottom - 20, 3), 255, np.uint8)  # the shape's name, written upwards
         cv2.putText(label, str(r["shape"])[:14], (2, bar_px // 2 + 4), font, 0.4, (40, 40, 40), 1, aa)
         img[y0 + 6: y0 + 6 + bottom - 20, x: x + bar_px] = np.rot90(label)
