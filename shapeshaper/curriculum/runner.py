@@ -193,7 +193,8 @@ def run_curriculum(plan: Plan, out, home=None, *, engine, say: Callable[[str], N
                 "name": name, "entries_before": len(start.get("entries", [])), "entries_after": len(merged),
                 "changed": changed, "merged": [s.key for s in wave if records.get(s.key, {}).get("status") == "done"],
                 "memory_sha256": memory_sha256(merged.to_json()), "note": note})
-            tell(f"wave {k + 1} ({name}): memory {len(start.get('entries', []))} -> {len(merged)} associations "
+            label = name if name == f"wave {k + 1}" else f"wave {k + 1} ({name})"
+            tell(f"{label}: memory {len(start.get('entries', []))} -> {len(merged)} associations "
                       f"({changed} added or improved){'' if note == 'merged' else '; ' + note}")
     finally:
         disp.close()
