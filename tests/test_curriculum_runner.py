@@ -189,3 +189,16 @@ def test_entries_another_process_writes_during_a_wave_are_kept(tmp_path, fakes, 
     assert shapes == sorted(["teach", "line", "bump-up", "cusp", "S", "eight"])
     note = json.loads((tmp_path / "run-c" / "waves" / "0.merged.json").read_text())["note"]
     assert "another process" in note
+
+
+def test_an_address_nothing_answers_on_is_one_line(tmp_path, capsys):
+    pytest.importorskip("ray")
+    import socket
+
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))  # a port of ours that nothing listens on
+    port = s.getsockname()[1]
+    s.close()
+    rc = main(["curriculum", "--shapes", "line", "--out", str(tmp_path / "run"), "--address", f"127.0.0.1:{port}"])
+    err = capsys.readouterr().err.strip()
+    assert rc == 2 and "no Ray cluster answers at" in err and len(err.splitlines()) == 1

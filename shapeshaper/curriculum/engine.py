@@ -16,8 +16,8 @@ from typing import Any
 
 from shapeshaper.errors import UserError
 
-__all__ = ["Job", "SequentialEngine", "RayEngine", "ray_available", "make_engine", "TASK_RETRIES",
-           "INSTALL_HINT"]
+__all__ = ["Job", "SequentialEngine", "RayEngine", "ray_available", "make_engine", "check_reachable",
+           "TASK_RETRIES", "INSTALL_HINT"]
 
 TASK_RETRIES = 1
 """Times Ray runs a lesson again after its worker died (killed, out of memory) before it is reported."""
@@ -26,6 +26,21 @@ INSTALL_HINT = "pip install shapeshaper[scale]"
 Job = tuple[str, Callable[..., Any], tuple]
 """(name, function, arguments) of one task."""
 Done = Callable[[str, Any], None]
+
+
+def check_reachable(address: str, timeout_s: float = 5.0) -> None:
+    """Refuse (one line) a ``HOST:PORT`` address nothing answers on, before Ray spends minutes
+    retrying it; other forms (``auto``, ``ray://...``) are left to Ray."""
+    import socket
+
+    host, sep, port = address.rpartition(":")
+    if not sep or not port.isdigit() or "/" in address:
+        return
+    try:
+        socket.create_connection((host or "127.0.0.1", int(port)), timeout=timeout_s).close()
+    except OSError as exc:
+        raise UserError(f"no Ray cluster answers at {address} ({exc.strerror or exc.__class__.__name__}): start one "
+                        "with `ray start --head`, or leave out --address for a local instance") from None
 
 
 def ray_available() -> bool:
@@ -78,6 +93,7 @@ class RayEngine:
                               "configure_logging": True}
         try:
             if address is not None:
+                check_reachable(address)
                 ray.init(address=address, runtime_env={"env_vars": env} if env else None, **kw)
             else:
                 # "local": a new instance of our own, whatever cluster this machine runs or last ran
