@@ -91,6 +91,21 @@ def lesson_results(run: Path) -> dict[str, dict]:
     return out
 
 
+def ideal_speedup(rows: list[dict], slots: int = 2) -> float:
+    """The speed-up ``slots`` workers could reach at most with these lessons' own wall times: each
+    wave's lessons handed in plan order to the first free worker, waves one after another (the
+    merge waits for a wave's last lesson)."""
+    total = makespan = 0.0
+    for wave in sorted({r["wave"] for r in rows}):
+        free = [0.0] * slots
+        for r in (r for r in rows if r["wave"] == wave):
+            i = free.index(min(free))
+            free[i] += r["wall_s"]
+            total += r["wall_s"]
+        makespan += max(free)
+    return total / makespan if makespan else 1.0
+
+
 def ray_lesson_pids() -> list[int]:
     """Process ids of the Ray workers running a lesson now (their title is ``ray::run_lesson``)."""
     pids = []
@@ -198,14 +213,17 @@ def main() -> int:
             same_in_process = (root / "home0/memory.json").read_bytes() == (root / "home2/memory.json").read_bytes() \
                 and lesson_results(root / "run0") == lesson_results(root / "run2")
             run_s = {w: runs[w][0]["totals"]["wall_s"] for w in runs}
+            bound = ideal_speedup(runs[1][0]["lessons"])
             figures["speedup"] = {"command_s": {w: round(runs[w][1], 1) for w in runs}, "run_s": run_s,
                                   "speedup_command": round(runs[1][1] / runs[2][1], 2),
                                   "speedup_run": round(run_s[1] / run_s[2], 2),
                                   "speedup_vs_in_process": round(runs[0][1] / runs[2][1], 2),
+                                  "ideal_speedup_from_lesson_times": round(bound, 2),
                                   "same_memory_file": same_files, "same_memory_sha": same_mem,
                                   "same_lesson_results": same_lessons, "in_process_same": same_in_process}
             print(f"  speed-up 2 vs 1 workers: {runs[1][1] / runs[2][1]:.2f}x command, {run_s[1] / run_s[2]:.2f}x "
-                  f"run (without Ray's start); 2 workers vs in-process: {runs[0][1] / runs[2][1]:.2f}x; merged memory "
+                  f"run (without Ray's start; at most {bound:.2f}x with the 1-worker lesson times and the waves' "
+                  f"barrier); 2 workers vs in-process: {runs[0][1] / runs[2][1]:.2f}x; merged memory "
                   f"identical: {same_files}; per-lesson results identical: {same_lessons}; in-process the same: "
                   f"{same_in_process}", flush=True)
         if "reuse" not in skip:
