@@ -74,7 +74,7 @@ class LessonRecording(ExecutionLog):
             cal = result
             doc = {"points": int(cal.n_points), "reprojection_rms_px": [round(float(v), 4) for v in
                                                                         cal.reprojection_rms_px],
-                   "evaluation_vs_truth": {k: round(float(v), 3) for k, v in cal.meta.get("eval", {}).items()},
+                   "evaluation_vs_truth": _rounded(cal.meta.get("eval", {})),
                    "note": "cached calibration: the babbling views are not in this recording"}
             self.rec.reset_time()
             self._log("calibration", rr.TextDocument("```json\n" + json.dumps(doc, indent=2) + "\n```",
@@ -92,7 +92,7 @@ class LessonRecording(ExecutionLog):
         cal = result.calibration
         doc = {"points": int(cal.n_points), "tried": int(result.n_tried), "seconds": round(float(result.seconds), 3),
                "reprojection_rms_px": [round(float(v), 4) for v in cal.reprojection_rms_px],
-               "evaluation_vs_truth": {k: round(float(v), 3) for k, v in (result.eval or {}).items()}}
+               "evaluation_vs_truth": _rounded(result.eval or {})}
         self.rec.reset_time()
         self._log("calibration", rr.TextDocument("```json\n" + json.dumps(doc, indent=2) + "\n```",
                                                  media_type="text/markdown"), static=True)
@@ -260,3 +260,12 @@ class LessonRecording(ExecutionLog):
         lines += [f"- **{k}**: {v:.4f}" for k, v in scores.items()]
         lines += ["", "```json", json.dumps(doc, indent=2, default=str), "```"]
         self._log("summary", rr.TextDocument("\n".join(lines), media_type="text/markdown"), static=True)
+
+
+def _rounded(v, digits: int = 3):
+    """Numbers (also inside dicts and lists) rounded for a readable JSON document."""
+    if isinstance(v, dict):
+        return {k: _rounded(x, digits) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_rounded(x, digits) for x in v]
+    return round(float(v), digits) if isinstance(v, (int, float)) else v
