@@ -33,6 +33,7 @@ def _rehearsal(tiebreak=0.0):
     reh.goal = _goal()
     reh.context = None
     reh.path_tiebreak_per_mm = tiebreak
+    reh._amps = {}  # the analyses of the current batch
     return reh
 
 

@@ -229,7 +229,9 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     t = time.perf_counter()
     room.reset()
     demo, obs = watch(room, sh, calib, scale=scale, size_mm=size_mm, say=say)  # again, arm away, if it hid the pen
-    timings["demonstration_s"] = time.perf_counter() - t  # the teacher drawing and the robot perceiving
+    # the teacher drawing (and drawing again if the arm hid the pen) and the robot perceiving
+    timings["observation_s"] = obs.seconds
+    timings["demonstration_s"] = time.perf_counter() - t - obs.seconds
     say(f"demonstration: {demo.n_frames} frames seen by both eyes")
     if demo.placement.note:  # the requested scale did not fit the drawing area
         say(f"demonstration: {demo.placement.note}")
