@@ -13,8 +13,10 @@ before its passes were compiled (commit "tests: golden shape-analysis results"):
   imagined path in paper mm, with the other strokes of the drawing where there are any; some are
   the perceived strokes the goal is built from) and their graphs.
 
-Each graph is compared whole: types, positions (bit for bit: the JSON floats round-trip), strokes,
-sample indices, orientations, further visits, edges, size and stroke count.
+Each graph is compared whole: types, strokes, sample indices, orientations, further visits,
+edges and stroke count exactly; positions and size to 1e-9 of their value (bit for bit on the
+EPYC VM the files were written on, where the JSON floats round-trip; a CPU whose numpy rounds
+``exp`` or ``arctan2`` in another last bit may differ there and nowhere else).
 """
 
 from __future__ import annotations
@@ -36,6 +38,17 @@ def _graph(g) -> dict:
     cps = [[cp.type, float(cp.pos[0]), float(cp.pos[1]), cp.stroke, cp.index, cp.orientation,
             [list(v) for v in cp.others]] for cp in g.points]
     return {"size": float(g.size), "n": g.n_strokes, "cps": cps, "edges": [[e.src, e.dst, e.kind] for e in g.edges]}
+
+
+def _same(a, b) -> bool:
+    """Equal structure and values, floats to 1e-9 of their size."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
+    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b))
+    if isinstance(a, float) or isinstance(b, float):
+        return isinstance(a, (int, float)) and isinstance(b, (int, float)) and abs(a - b) <= 1e-9 * max(1.0, abs(b))
+    return a == b
 
 
 def _load(name: str):
@@ -66,7 +79,7 @@ def test_golden_corpus_is_the_corpus_analysed(corpus_items):
 def test_corpus_graphs_are_identical_to_the_golden_ones(corpus_items):
     items, golden = corpus_items
     differ = [it.name for it, want in zip(items, golden)
-              if _graph(analyze(it.strokes, y_up=it.y_up, units=it.units)) != want]
+              if not _same(_graph(analyze(it.strokes, y_up=it.y_up, units=it.units)), want)]
     assert not differ, f"{len(differ)} drawings differ, e.g. {differ[:5]}"
 
 
@@ -77,7 +90,7 @@ def test_imagined_paths_graphs_are_identical_to_the_golden_ones():
     assert {lesson for lesson, _, _ in cases} == set(doc["lessons"])
     assert any(len(s) > 900 for _, strokes, _ in cases for s in strokes)  # the imagined paths
     differ = [(n, lesson) for n, (lesson, strokes, want) in enumerate(cases)
-              if _graph(analyze(strokes, y_up=True, units="mm")) != want]
+              if not _same(_graph(analyze(strokes, y_up=True, units="mm")), want)]
     assert not differ, differ
 
 
@@ -86,4 +99,4 @@ def test_a_changed_result_is_caught(corpus_items):
     items, golden = corpus_items
     it = next(i for i in items if i.condition == "dense")
     moved = [s + 1e-6 * np.hypot(*np.ptp(s, axis=0)) for s in it.strokes]
-    assert _graph(analyze(moved, y_up=it.y_up, units=it.units)) != golden[items.index(it)]
+    assert not _same(_graph(analyze(moved, y_up=it.y_up, units=it.units)), golden[items.index(it)])
