@@ -22,16 +22,9 @@ import time
 
 import numpy as np
 
+from shapeshaper.motor.bench import best_cpu
+
 __all__ = ["analysis_speed_benchmark", "lesson_stages_benchmark"]
-
-
-def _best_cpu(fn, repeats: int) -> float:
-    best = np.inf
-    for _ in range(repeats):
-        t0 = time.process_time()
-        fn()
-        best = min(best, time.process_time() - t0)
-    return best
 
 
 def analysis_speed_benchmark(n_paths: int = 16, repeats: int = 7) -> dict:
@@ -65,8 +58,8 @@ def analysis_speed_benchmark(n_paths: int = 16, repeats: int = 7) -> dict:
     return {
         "samples_per_path": int(sim.p_tip_world.shape[1]),
         "points_analysed": int(len(paths[0])),
-        "imagined_path_ms": 1e3 * _best_cpu(imagined, repeats) / len(paths),
-        "dense_corpus_stroke_ms": 1e3 * _best_cpu(corpus, repeats) / len(dense),
+        "imagined_path_ms": 1e3 * best_cpu(imagined, repeats) / len(paths),
+        "dense_corpus_stroke_ms": 1e3 * best_cpu(corpus, repeats) / len(dense),
         "dense_corpus_strokes": len(dense),
     }
 

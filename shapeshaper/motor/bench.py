@@ -21,7 +21,7 @@ import numpy as np
 from shapeshaper import config
 from shapeshaper.motor.pmp import BodyModel, ShapingParams, imagine
 
-__all__ = ["SScenario", "s_scenario", "mink_track", "mental_simulation_benchmark"]
+__all__ = ["SScenario", "s_scenario", "mink_track", "mental_simulation_benchmark", "best_time", "best_cpu"]
 
 # The paper's 'S' (2 E + 4 B) as offsets (x, z) from the drawing area's centre, m.
 _S_OFFSETS_XZ = np.array(
@@ -96,7 +96,8 @@ def mink_track(model, body: BodyModel, q0, p_virtual_world, dt: float, damping: 
     return tip, per_step
 
 
-def _best_time(fn, repeats: int) -> float:
+def best_time(fn, repeats: int) -> float:
+    """Best wall time (``time.perf_counter``) of ``repeats`` calls, s."""
     best = np.inf
     for _ in range(repeats):
         t0 = time.perf_counter()
@@ -105,7 +106,7 @@ def _best_time(fn, repeats: int) -> float:
     return best
 
 
-def _best_cpu(fn, repeats: int) -> float:
+def best_cpu(fn, repeats: int) -> float:
     """Best CPU time (``time.process_time``, all threads) of ``repeats`` calls, s."""
     best = np.inf
     for _ in range(repeats):
@@ -156,12 +157,12 @@ def mental_simulation_benchmark(
         )  # fmt: skip
 
     single()
-    single_s = _best_time(single, max(repeats, 5))
-    batch_s = _best_time(batch, repeats)
+    single_s = best_time(single, max(repeats, 5))
+    batch_s = best_time(batch, repeats)
     threads = numba.get_num_threads()
     numba.set_num_threads(1)
     try:
-        one_core_cpu_s = _best_cpu(batch, repeats)
+        one_core_cpu_s = best_cpu(batch, repeats)
     finally:
         numba.set_num_threads(threads)
     res_b = batch()
