@@ -60,7 +60,7 @@ def register(app: typer.Typer) -> None:
         """The teacher draws a shape; both eyes film it (30 fps); the robot extracts AVPs and the CMG."""
         from shapeshaper.atomic import write_json
         from shapeshaper.lesson.calibrate import get_calibration
-        from shapeshaper.lesson.demonstration import watch
+        from shapeshaper.lesson.observe import watch
         from shapeshaper.media import write_video
         from shapeshaper.shapes import check_scale_or_size, choose_shape, scale_for_size
         from shapeshaper.world.room import DrawingRoom

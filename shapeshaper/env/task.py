@@ -4,7 +4,7 @@
 :class:`dm_control.mujoco.Physics` (``room.physics``, named access). One episode:
 
 1. **The lesson.** The teacher draws the shape in front of the robot's still eyes
-   (:func:`~shapeshaper.lesson.demonstration.watch`: again with the arm out of view if its eyes
+   (:func:`~shapeshaper.lesson.observe.watch`: again with the arm out of view if its eyes
    lost the pen); the robot perceives it with its learned stereo calibration
    (:func:`~shapeshaper.lesson.observe.observe`): the AVPs and the Concrete Motor Goal (CMG). The
    teacher is deterministic, so the demonstration and its perception are computed once per task
@@ -292,7 +292,7 @@ class DrawTask(control.Task):
 
     def __init__(self, room, cfg: EnvConfig = EnvConfig()):
         from shapeshaper.lesson.calibrate import get_calibration
-        from shapeshaper.lesson.demonstration import watch
+        from shapeshaper.lesson.observe import watch
         from shapeshaper.lesson.teach import resolve_shape
         from shapeshaper.motor import BodyModel
         from shapeshaper.world.ink import Ink

@@ -10,7 +10,8 @@ the pen on the paper for longer than perception can bridge (the observation says
 ``notes``), it moves its arm out of its eyes' view of the drawing area
 (:func:`shapeshaper.world.poses.look_pose`, the pose it also looks at its own drawing from; trunk
 and head at home, where the eyes were calibrated) and asks the teacher to draw again. What the robot
-makes of the frames is :func:`shapeshaper.lesson.observe.observe`.
+makes of the frames is :func:`shapeshaper.lesson.observe.observe` (and
+:func:`shapeshaper.lesson.observe.watch` watches again when the arm hid the pen).
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ from shapeshaper import config
 from shapeshaper.shapes.placement import DrawingArea, Placement, place
 from shapeshaper.shapes.timing import PenTimeline, demonstrate
 
-__all__ = ["PEN_MARKER_RADIUS_M", "Demonstration", "drawing_area", "record_demonstration", "watch"]
+__all__ = ["PEN_MARKER_RADIUS_M", "Demonstration", "drawing_area", "record_demonstration"]
 
 PEN_MARKER_RADIUS_M = 0.007
 """Radius of the green ball at the teacher's pen tip: its centre is this far off the paper, m."""
@@ -110,25 +111,3 @@ def record_demonstration(room, shape, *, scale: float | None = None, size_mm: fl
         left[i], right[i] = room.render_pair()
     room.set_pen(None)
     return Demonstration(shape.name, placement, timeline, left, right, p, time.perf_counter() - t0)
-
-
-def watch(room, shape, calib, *, scale: float | None = None, size_mm: float | None = None, say=None):
-    """The robot watches the teacher draw ``shape`` and perceives it; returns (demonstration,
-    observation).
-
-    When its eyes lost the pen on the paper for longer than can be bridged (a note of the
-    observation), it moves its arm out of its eyes' view and watches the teacher draw again; that
-    second look is kept (and its notes, if any). ``say``: optional ``say(line)`` for progress.
-    """
-    from shapeshaper.lesson.observe import observe
-
-    demo = record_demonstration(room, shape, scale=scale, size_mm=size_mm)
-    obs = observe(demo, calib, robot_model=room.model)
-    if obs.notes:
-        if say:
-            for note in obs.notes:
-                say(f"observation: {note}")
-            say("observation: the arm moved out of the eyes' view; the teacher draws again")
-        demo = record_demonstration(room, shape, scale=scale, size_mm=size_mm, arm_out_of_view=True)
-        obs = observe(demo, calib, robot_model=room.model)
-    return demo, obs

@@ -38,13 +38,14 @@ import numpy as np
 from shapeshaper.ct import ShapeGraph, analyze
 from shapeshaper.errors import UserError
 from shapeshaper.goal import DOT_MM, MotorGoal, MotorGoalPoint, PaperPlane, dot_if_tiny
-from shapeshaper.lesson.demonstration import PEN_MARKER_RADIUS_M, Demonstration
+from shapeshaper.lesson.demonstration import PEN_MARKER_RADIUS_M, Demonstration, record_demonstration
 from shapeshaper.masks import runs
 from shapeshaper.vision.calib_io import StereoCalibration
 from shapeshaper.vision.dlt import project, reconstruct
 from shapeshaper.vision.tracking import GREEN_PEN, Track, track
 
-__all__ = ["RELIABLE_AREA_FRAC", "MAX_BRIDGE_FRAMES", "LIFT_TRIM_M", "PLANE_SEED_M", "Observation", "observe"]
+__all__ = ["RELIABLE_AREA_FRAC", "MAX_BRIDGE_FRAMES", "LIFT_TRIM_M", "PLANE_SEED_M", "FELT_PLANE_MAX_DEG",
+           "Observation", "observe", "watch", "felt_paper_normal"]
 
 RELIABLE_AREA_FRAC = 0.7
 """A marker blob smaller than this fraction of the track's median is half hidden: not trusted."""
@@ -71,6 +72,8 @@ class Observation:
         seconds: wall time of the perception, s.
         notes: what the robot could not see well and what it did about it (e.g. an eye that lost
             the pen for longer than can be bridged while it was on the paper).
+        pen_lost_on_paper: an eye lost the pen on the paper for longer than can be bridged (a
+            stroke may be split there: :func:`watch` watches again).
     """
 
     track_left: Track
@@ -86,6 +89,7 @@ class Observation:
     cmg: MotorGoal
     seconds: float = 0.0
     notes: tuple[str, ...] = ()
+    pen_lost_on_paper: bool = False
 
     @property
     def eyes_agree(self) -> bool:
@@ -194,6 +198,7 @@ def observe(demo: Demonstration, calib: StereoCalibration, *, down_tol_m: float 
     down = (dist > -down_tol_m) & seen
     # bridge frames an eye missed inside a pen-down stretch (a short occlusion, e.g. by the hand)
     down_b = down.copy()
+    pen_lost = False
     for a, b in runs(~seen):
         if a > 0 and b < n and down[a - 1] and down[b]:
             if b - a <= MAX_BRIDGE_FRAMES:
@@ -201,6 +206,7 @@ def observe(demo: Demonstration, calib: StereoCalibration, *, down_tol_m: float 
             else:
                 lost = [e for e, r in (("left", rel_l), ("right", rel_r)) if not r[a:b].all()]
                 who = "both eyes" if len(lost) == 2 else f"the {lost[0]} eye" if lost else "an eye"
+                pen_lost = True
                 notes.append(f"{who} lost the pen for {b - a} frames ({(b - a) / demo.rate_hz:.2f} s, frames "
                              f"{a}-{b - 1}) while it was on the paper: longer than can be bridged, taken as the pen "
                              "lifted")
@@ -252,7 +258,7 @@ def observe(demo: Demonstration, calib: StereoCalibration, *, down_tol_m: float 
         limits = robot_model.jnt_range[joint_addresses(robot_model).ids].copy()
     cmg = MotorGoal(tuple(cps), strokes_world, paper, scale=1.0, joint_limits=limits)
     return Observation(tl, tr, marker, seen, down_b, tuple(strokes_l), tuple(strokes_r), tuple(frames), avp_l,
-                       avp_r, cmg, time.perf_counter() - t0, tuple(notes))
+                       avp_r, cmg, time.perf_counter() - t0, tuple(notes), pen_lost)
 
 
 def _back_project(L: np.ndarray, uv: np.ndarray, plane: PaperPlane) -> np.ndarray:
@@ -319,3 +325,24 @@ def _onto_paper(p_marker: np.ndarray, paper: PaperPlane) -> np.ndarray:
     paper plane. (Forcing the stereo rays onto the plane instead would turn the pen's lift while
     it lands or leaves into a shift along the paper, as the eyes look down at it.)"""
     return p_marker - np.outer(paper.distance(p_marker), paper.normal)
+
+
+def watch(room, shape, calib, *, scale: float | None = None, size_mm: float | None = None, say=None):
+    """The robot watches the teacher draw ``shape`` and perceives it; returns (demonstration,
+    observation).
+
+    When its eyes lost the pen on the paper for longer than can be bridged
+    (:attr:`Observation.pen_lost_on_paper`), it moves its arm out of its eyes' view and watches the
+    teacher draw again; that second look is kept (and its notes, if any). ``say``: optional
+    ``say(line)`` for progress.
+    """
+    demo = record_demonstration(room, shape, scale=scale, size_mm=size_mm)
+    obs = observe(demo, calib, robot_model=room.model)
+    if obs.pen_lost_on_paper:
+        if say:
+            for note in obs.notes:
+                say(f"observation: {note}")
+            say("observation: the arm moved out of the eyes' view; the teacher draws again")
+        demo = record_demonstration(room, shape, scale=scale, size_mm=size_mm, arm_out_of_view=True)
+        obs = observe(demo, calib, robot_model=room.model)
+    return demo, obs

@@ -194,7 +194,7 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     from shapeshaper.home import ensure_writable, resolve_home
     from shapeshaper.learning import LearnConfig, LongTermMemory, learn_drawing
     from shapeshaper.lesson.calibrate import get_calibration
-    from shapeshaper.lesson.demonstration import watch
+    from shapeshaper.lesson.observe import watch
     from shapeshaper.motor import BodyModel
     from shapeshaper.shapes.placement import check_scale_or_size, scale_for_size
 
