@@ -73,9 +73,9 @@ def test_the_paper_is_blank_after_touching(room, touched):
 @pytest.mark.slow
 def test_touch_calibration_holds_at_the_paper(room):
     """The learned DLTs against MuJoCo's camera model over the drawing area (the paper plane and
-    2 cm in front of it): babbling alone vs babbling + touching."""
+    2 cm in front of it): babbling alone vs the DLTs for the paper (babbling + touching)."""
     alone = babble(room, BabbleConfig(touch=None)).eval
-    both = babble(room, BabbleConfig()).eval
+    both = babble(room, BabbleConfig()).eval["paper_dlt"]  # the DLTs for what lies on the paper
     assert both["area_reprojection_rms_px"] <= 0.3 < alone["area_reprojection_rms_px"]
     assert max(both["paper_backprojection_bias_mm"].values()) <= 0.5
     assert max(alone["paper_backprojection_bias_mm"].values()) > 1.0
@@ -108,27 +108,20 @@ def test_the_felt_plane_of_known_points():
     assert np.all(np.isnan(felt_plane(p[:2])[1]))
 
 
-@pytest.mark.slow
-def test_observe_keeps_the_felt_normal_unless_the_board_moved(room, babbled):
-    """The CMG's plane takes the paper's orientation the brush felt; a felt normal 10 deg off the
-    demonstration's plane (as if the board had moved since) is not used, and the notes say so."""
-    from shapeshaper.lesson.demonstration import record_demonstration
-    from shapeshaper.lesson.observe import observe
-    from shapeshaper.shapes import get_shape
+def test_the_felt_plane_is_not_used_when_the_board_moved():
+    from shapeshaper.goal import PaperPlane
+    from shapeshaper.lesson.calibrate import felt_paper_plane
     from shapeshaper.vision.calib_io import StereoCalibration
 
-    c = babbled.calibration
-    demo = record_demonstration(room, get_shape("bump-up"))
-    felt = np.array([0.001, 1.0, 0.0005])
-    felt /= np.linalg.norm(felt)
-    tilted = np.array([0.0, np.cos(np.radians(10)), -np.sin(np.radians(10))])
-    for normal, kept in ((felt, True), (tilted, False)):
-        calib = StereoCalibration(c.left, c.right, c.scene_fingerprint, c.n_points, c.reprojection_rms_px,
-                                  meta={**c.meta, "touch": {"paper_normal": list(normal)}})
-        obs = observe(demo, calib)
-        if kept:
-            assert np.allclose(obs.cmg.plane.normal, normal, atol=1e-12)
-            assert not obs.notes
-        else:
-            assert np.degrees(np.arccos(obs.cmg.plane.normal @ tilted)) > 5.0
-            assert any("felt" in note for note in obs.notes)
+    L = np.arange(11, dtype=float)
+    calib = StereoCalibration(L, L, "x", 20, (0.3, 0.3),
+                              meta={"touch": {"paper_point": [-0.2, 0.32, -0.06], "paper_normal": [0.0, 1.0, 0.0]}})
+    felt = felt_paper_plane(calib)
+    assert felt is not None and np.allclose(felt.normal, [0.0, 1.0, 0.0])
+    here = PaperPlane(np.array([-0.2, 0.3212, -0.06]), np.array([0.0, 1.0, 0.01]))  # 1.2 mm, 0.6 deg off
+    assert felt_paper_plane(calib, here) is not None
+    tilted = PaperPlane(np.array([-0.2, 0.32, -0.06]), np.array([0.0, np.cos(0.1), -np.sin(0.1)]))  # 5.7 deg
+    assert felt_paper_plane(calib, tilted) is None
+    moved = PaperPlane(np.array([-0.2, 0.31, -0.06]), np.array([0.0, 1.0, 0.0]))  # 10 mm nearer
+    assert felt_paper_plane(calib, moved) is None
+    assert felt_paper_plane(StereoCalibration(L, L, "x", 20, (0.3, 0.3))) is None

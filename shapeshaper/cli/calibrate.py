@@ -89,11 +89,12 @@ def register(app: typer.Typer) -> None:
             typer.echo(f"    3-D RMS, calibration views   {ev['calib_points_3d_rms_mm']:.2f} mm")
             typer.echo(f"    3-D RMS, drawing-area grid   {ev['area_grid_3d_rms_mm']:.2f} mm "
                        f"(in the paper plane {ev['area_grid_in_plane_rms_mm']:.2f} mm)")
-            if "area_reprojection_rms_px" in ev:
-                bias = ev.get("paper_backprojection_bias_mm", {})
-                typer.echo(f"    reprojection, drawing volume {ev['area_reprojection_rms_px']:.2f} px RMS; one eye "
-                           f"onto the paper: bias left {bias.get('left', float('nan')):.2f} mm, right "
-                           f"{bias.get('right', float('nan')):.2f} mm")
+            for label, e in (("", ev), ("paper DLT, ", ev.get("paper_dlt") or {})):
+                if "area_reprojection_rms_px" in e:
+                    bias = e.get("paper_backprojection_bias_mm", {})
+                    typer.echo(f"    {label}reprojection over the drawing volume {e['area_reprojection_rms_px']:.2f} "
+                               f"px RMS; one eye onto the paper: bias left {bias.get('left', float('nan')):.2f} mm, "
+                               f"right {bias.get('right', float('nan')):.2f} mm")
         touch = calib.meta.get("touch")
         if touch:
             typer.echo(f"  touched the paper  {touch.get('touched')} of {touch.get('targets')} points, "

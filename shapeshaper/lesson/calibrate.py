@@ -24,13 +24,15 @@ from pathlib import Path
 import numpy as np
 
 from shapeshaper.errors import UserError
+from shapeshaper.goal import PaperPlane
 from shapeshaper.home import CALIBRATION_FILE, resolve_home
 from shapeshaper.lesson.touch import TouchConfig, TouchResult, touch_sheet
 from shapeshaper.vision.calib_io import StereoCalibration, load_cached_calibration, save_calibration, values_fingerprint
 from shapeshaper.vision.dlt import back_project_to_plane, project, reconstruct, reprojection_errors, solve_dlt
 from shapeshaper.vision.tracking import BRUSH_MARKER, locate
 
-__all__ = ["BabbleConfig", "BabbleResult", "babble", "calibrate", "calibration_file", "get_calibration"]
+__all__ = ["BabbleConfig", "BabbleResult", "babble", "calibrate", "calibration_file", "get_calibration", "paper_dlt",
+           "felt_paper_plane", "FELT_PLANE_MAX_DEG", "FELT_PLANE_MAX_MM"]
 
 
 MAX_POSES = 2000
@@ -173,19 +175,22 @@ def babble(room, cfg: BabbleConfig = BabbleConfig()) -> BabbleResult:
         touched = touch_sheet(room, tip_chain, marker_chain, fl.L, fr.L, cfg.touch)
         touch_meta = _touch_meta(touched)
         if len(touched.p_contact_world) >= 4:
+            # the eyes' DLT for what lies on the paper (ink): the babbling pairs and the touches'
+            # dots; the calibration itself stays the babbling's, fitted to the same kind of ball
+            # the teacher's pen carries (a ball's image centroid is biased where the hand or the
+            # pen's shaft hides part of it, the same way for both balls: the babbling DLT maps the
+            # biased centroids back onto the balls' centres)
             n_b = len(xyz)
-            xyz = np.concatenate([xyz, touched.p_contact_world])
-            uvl = np.concatenate([uvl, touched.uv_left])
-            uvr = np.concatenate([uvr, touched.uv_right])
-            truth = np.concatenate([truth, np.full_like(touched.p_contact_world, np.nan)])
+            xyz_p = np.concatenate([xyz, touched.p_contact_world])
+            uvl_p = np.concatenate([uvl, touched.uv_left])
+            uvr_p = np.concatenate([uvr, touched.uv_right])
             w = np.concatenate([np.ones(n_b), np.full(len(touched.p_contact_world), float(cfg.touch.weight))])
-            keep = _fit_keep(xyz, uvl, uvr, w, cfg.outlier_px)
-            rep = np.repeat(np.flatnonzero(keep), w[keep].astype(int))
-            fl, fr = solve_dlt(xyz[rep], uvl[rep]), solve_dlt(xyz[rep], uvr[rep])
-            touch_meta["used"] = int(keep[n_b:].sum())
-            keep_b = keep.copy()
-            keep_b[n_b:] = False
-            xyz, uvl, uvr, truth, keep = xyz[:n_b], uvl[:n_b], uvr[:n_b], truth[:n_b], keep_b[:n_b]
+            keep_p = _fit_keep(xyz_p, uvl_p, uvr_p, w, cfg.outlier_px)
+            rep = np.repeat(np.flatnonzero(keep_p), w[keep_p].astype(int))
+            pl, pr = solve_dlt(xyz_p[rep], uvl_p[rep]), solve_dlt(xyz_p[rep], uvr_p[rep])
+            touch_meta.update(used=int(keep_p[n_b:].sum()), paper_dlt={
+                "left": [float(v) for v in pl.L], "right": [float(v) for v in pr.L],
+                "reprojection_rms_px": [float(pl.rms_px), float(pr.rms_px)]})
     seconds = time.perf_counter() - t0
     calib = StereoCalibration(
         left=fl.L,
@@ -198,6 +203,11 @@ def babble(room, cfg: BabbleConfig = BabbleConfig()) -> BabbleResult:
     )
     ev = {**evaluate(room, calib, xyz[keep], truth[keep], uvl[keep], uvr[keep]),
           "babbling_paper_contact_steps": contact.steps}
+    if "paper_dlt" in touch_meta:
+        paper = StereoCalibration(*paper_dlt(calib), calib.scene_fingerprint, calib.n_points,
+                                  calib.reprojection_rms_px)
+        ev["paper_dlt"] = {k: v for k, v in evaluate(room, paper, xyz[keep], truth[keep], uvl[keep],
+                                                     uvr[keep]).items() if k != "model_vs_true_mm"}
     calib = StereoCalibration(calib.left, calib.right, calib.scene_fingerprint, calib.n_points,
                               calib.reprojection_rms_px, meta={**calib.meta, "eval": ev})
     return BabbleResult(calib, xyz[keep], uvl[keep], uvr[keep], len(poses), seconds, ev)
@@ -217,6 +227,43 @@ def _fit_keep(xyz: np.ndarray, uvl: np.ndarray, uvr: np.ndarray, weight: np.ndar
             break
         keep = new_keep
     return keep
+
+
+def paper_dlt(calib: StereoCalibration) -> tuple[np.ndarray, np.ndarray]:
+    """The eyes' DLTs (left, right) for what lies on the paper: fitted with the touch calibration's
+    ink dots where there are any (:mod:`shapeshaper.lesson.touch`), else the calibration's own."""
+    d = (calib.meta.get("touch") or {}).get("paper_dlt")
+    if d:
+        left, right = np.asarray(d["left"], float), np.asarray(d["right"], float)
+        if left.shape == right.shape == (11,) and np.all(np.isfinite(left)) and np.all(np.isfinite(right)):
+            return left, right
+    return np.asarray(calib.left, float), np.asarray(calib.right, float)
+
+
+FELT_PLANE_MAX_DEG = 3.0
+"""A perceived paper plane farther than this from the one the brush felt while calibrating means
+the board moved since: the felt plane is not used, deg."""
+FELT_PLANE_MAX_MM = 5.0
+"""...or its point farther than this from the felt plane, mm."""
+
+
+def felt_paper_plane(calib: StereoCalibration, perceived: PaperPlane | None = None) -> PaperPlane | None:
+    """The paper's plane the brush felt while calibrating (the touches' plane: its front surface at
+    rest), or None without touches or when ``perceived`` (e.g. the CMG's plane) says the board
+    moved since (:data:`FELT_PLANE_MAX_DEG`, :data:`FELT_PLANE_MAX_MM`)."""
+    t = calib.meta.get("touch") or {}
+    if "paper_point" not in t or "paper_normal" not in t:
+        return None
+    point, normal = np.asarray(t["paper_point"], float), np.asarray(t["paper_normal"], float)
+    if point.shape != (3,) or normal.shape != (3,) or not (np.all(np.isfinite(point)) and np.all(np.isfinite(normal))):
+        return None
+    felt = PaperPlane(point, normal / np.linalg.norm(normal))
+    if perceived is not None:
+        angle = float(np.degrees(np.arccos(np.clip(abs(float(perceived.normal @ felt.normal)), 0.0, 1.0))))
+        offset_mm = 1000.0 * abs(float(felt.distance(perceived.point[None])[0]))
+        if angle > FELT_PLANE_MAX_DEG or offset_mm > FELT_PLANE_MAX_MM:
+            return None
+    return felt
 
 
 def _touch_meta(t: TouchResult) -> dict:

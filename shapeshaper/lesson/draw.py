@@ -43,6 +43,7 @@ import numpy as np
 from shapeshaper import config
 from shapeshaper.ct import analyze, score
 from shapeshaper.goal import MotorGoal, PaperPlane, dot_if_tiny
+from shapeshaper.lesson.calibrate import felt_paper_plane, paper_dlt
 from shapeshaper.lesson.seen_vs_plan import GAP_TOL_MM, diagnose, order_like_plan, planned_strokes_mm
 
 if TYPE_CHECKING:
@@ -248,7 +249,11 @@ def _look(room, ink, calib, cmg):
     execute(room, np.vstack([q, lift, look]), np.array([0.0, 0.4, 1.4]), hold_s=0.2, paper=cmg.plane)
     ink.upload(room.renderer)  # this attempt's sheet is what the eyes see
     left, right = room.render_pair()
-    seen = see_ink(left, right, calib.left, calib.right, InkViewConfig(), plane=cmg.plane)
+    # what lies on the paper is read with the eyes' DLTs for the paper, on the paper as the brush
+    # felt it while calibrating (if the board has not moved since), else as the eyes perceived it
+    L_left, L_right = paper_dlt(calib)
+    paper = felt_paper_plane(calib, cmg.plane) or cmg.plane
+    seen = see_ink(left, right, L_left, L_right, InkViewConfig(), plane=paper)
     return seen, left, right
 
 

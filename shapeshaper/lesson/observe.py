@@ -44,8 +44,8 @@ from shapeshaper.vision.calib_io import StereoCalibration
 from shapeshaper.vision.dlt import project, reconstruct
 from shapeshaper.vision.tracking import GREEN_PEN, Track, track
 
-__all__ = ["RELIABLE_AREA_FRAC", "MAX_BRIDGE_FRAMES", "LIFT_TRIM_M", "PLANE_SEED_M", "FELT_PLANE_MAX_DEG",
-           "Observation", "observe", "watch", "felt_paper_normal"]
+__all__ = ["RELIABLE_AREA_FRAC", "MAX_BRIDGE_FRAMES", "LIFT_TRIM_M", "PLANE_SEED_M", "Observation", "observe",
+           "watch"]
 
 RELIABLE_AREA_FRAC = 0.7
 """A marker blob smaller than this fraction of the track's median is half hidden: not trusted."""
@@ -101,28 +101,12 @@ PLANE_SEED_M = 0.012
 """First guess of the pen on the paper: frames within this of the farthest ones (the pen lifts 3 cm), m."""
 
 
-FELT_PLANE_MAX_DEG = 3.0
-"""A demonstration's own plane farther than this from the paper the brush felt while calibrating
-means the board moved: the demonstration's plane is used (and said in the notes), deg."""
-
-
-def felt_paper_normal(calib: StereoCalibration) -> np.ndarray | None:
-    """The paper's normal the brush felt while calibrating (touching a calibration sheet), or None."""
-    n = (calib.meta.get("touch") or {}).get("paper_normal")
-    if n is None:
-        return None
-    n = np.asarray(n, float)
-    return n / np.linalg.norm(n) if n.shape == (3,) and np.all(np.isfinite(n)) and np.linalg.norm(n) > 0 else None
-
-
-def _estimate_plane(p: np.ndarray, *, down_tol_m: float, prior_normal=(0.0, 1.0, 0.0),
-                    refit_normal: bool = True) -> PaperPlane:
+def _estimate_plane(p: np.ndarray, *, down_tol_m: float, prior_normal=(0.0, 1.0, 0.0)) -> PaperPlane:
     """The plane the pen-down marker centres lie on (robust to the lifted frames).
 
     The board is in front of the robot (prior normal: its forward axis); the frames farthest along
     it are the pen on the paper. A plane is fitted to them (its normal re-estimated when they
-    spread in 2-D and ``refit_normal``, kept at the prior for a line or a dot) and the selection
-    narrowed around it.
+    spread in 2-D, kept at the prior for a line or a dot) and the selection narrowed around it.
     """
     n0 = np.asarray(prior_normal, float)
     n0 = n0 / np.linalg.norm(n0)
@@ -135,7 +119,7 @@ def _estimate_plane(p: np.ndarray, *, down_tol_m: float, prior_normal=(0.0, 1.0,
             break
         c = pts.mean(axis=0)
         _, sv, vt = np.linalg.svd(pts - c, full_matrices=False)
-        if refit_normal and len(pts) >= 6 and sv[1] > 0.2 * sv[0] and sv[1] > 0.003 * np.sqrt(len(pts)):
+        if len(pts) >= 6 and sv[1] > 0.2 * sv[0] and sv[1] > 0.003 * np.sqrt(len(pts)):
             cand = vt[2] if vt[2] @ n0 > 0 else -vt[2]
             if cand @ n0 > np.cos(np.radians(30.0)):  # a board, not a wall beside the robot
                 normal = cand
@@ -183,17 +167,6 @@ def observe(demo: Demonstration, calib: StereoCalibration, *, down_tol_m: float 
         marker[~seen, c] = np.interp(frames_all[~seen], frames_all[seen], marker[seen, c])
     plane_marker = _estimate_plane(marker[seen], down_tol_m=down_tol_m)
     notes = []
-    felt = felt_paper_normal(calib)
-    if felt is not None:
-        # the paper's orientation as the brush felt it while calibrating (20 touches over the
-        # drawing area) is kept unless this demonstration's own plane disagrees (the board moved)
-        angle = float(np.degrees(np.arccos(np.clip(abs(plane_marker.normal @ felt), -1.0, 1.0))))
-        if angle <= FELT_PLANE_MAX_DEG:
-            plane_marker = _estimate_plane(marker[seen], down_tol_m=down_tol_m, prior_normal=felt,
-                                           refit_normal=False)
-        else:
-            notes.append(f"the pen's plane is {angle:.1f} deg from the paper the brush felt while calibrating "
-                         "(the board moved?): the pen's plane is used")
     dist = plane_marker.distance(marker)
     down = (dist > -down_tol_m) & seen
     # bridge frames an eye missed inside a pen-down stretch (a short occlusion, e.g. by the hand)
