@@ -232,7 +232,7 @@ def _fit_keep(xyz: np.ndarray, uvl: np.ndarray, uvr: np.ndarray, weight: np.ndar
 def paper_dlt(calib: StereoCalibration) -> tuple[np.ndarray, np.ndarray]:
     """The eyes' DLTs (left, right) for what lies on the paper: fitted with the touch calibration's
     ink dots where there are any (:mod:`shapeshaper.lesson.touch`), else the calibration's own."""
-    d = (calib.meta.get("touch") or {}).get("paper_dlt")
+    d = ((getattr(calib, "meta", None) or {}).get("touch") or {}).get("paper_dlt")
     if d:
         left, right = np.asarray(d["left"], float), np.asarray(d["right"], float)
         if left.shape == right.shape == (11,) and np.all(np.isfinite(left)) and np.all(np.isfinite(right)):
@@ -251,7 +251,7 @@ def felt_paper_plane(calib: StereoCalibration, perceived: PaperPlane | None = No
     """The paper's plane the brush felt while calibrating (the touches' plane: its front surface at
     rest), or None without touches or when ``perceived`` (e.g. the CMG's plane) says the board
     moved since (:data:`FELT_PLANE_MAX_DEG`, :data:`FELT_PLANE_MAX_MM`)."""
-    t = calib.meta.get("touch") or {}
+    t = (getattr(calib, "meta", None) or {}).get("touch") or {}
     if "paper_point" not in t or "paper_normal" not in t:
         return None
     point, normal = np.asarray(t["paper_point"], float), np.asarray(t["paper_normal"], float)
