@@ -80,6 +80,13 @@ HOOKS = {"babbling": _hook_babbling, "drawing": _hook_drawing}
 
 
 def main() -> int:
+    import signal
+
+    # a Ctrl-C must reach this process whatever its parent left behind: a SIGINT ignored or
+    # blocked there would be inherited, and Python raises KeyboardInterrupt only under its own
+    # handler
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     state, args = sys.argv[1], sys.argv[2:]
     HOOKS[state]()
     from shapeshaper.cli import entry

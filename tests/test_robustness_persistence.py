@@ -113,7 +113,12 @@ def _interrupt_at(p: subprocess.Popen, state: str) -> tuple[list[str], str]:
     """Wait for the child to report ``state``, send SIGINT; (stderr lines before, stderr after)."""
     before = _wait_for(p, MARKER + state, 300)
     p.send_signal(signal.SIGINT)
-    out, err = p.communicate(timeout=60)
+    try:
+        out, err = p.communicate(timeout=60)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        out, err = p.communicate()
+        raise AssertionError(f"no exit within 60 s of the SIGINT at {state}; the child said:\n{err}") from None
     assert p.returncode == 130, "".join(before) + err
     assert "Traceback" not in err
     return before, err
