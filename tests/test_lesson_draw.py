@@ -243,7 +243,7 @@ def test_the_drawing_kept_is_the_sheet_the_files_and_the_eyes_show(monkeypatch, 
     monkeypatch.setattr(draw_mod, "_meant_mm", lambda cmg, offsets_mm=(): [])
     plane = PaperPlane(np.array(centre, float), np.array([0.0, 1.0, 0.0]))
     cmg = SimpleNamespace(plane=plane, strokes_world=())
-    calib = SimpleNamespace(left=None, right=None)
+    calib = SimpleNamespace(left=None, right=None, meta={})  # no touch calibration
     program = _program(*[_world(1000 * centre[0] + s[:, 0], 1000 * centre[2] + s[:, 1]) for s in lines_mm[:1]])
     r = draw_mod.draw(room, program, cmg, None, None, calib, mental_score=0.99)
 

@@ -232,7 +232,7 @@ def _fit_keep(xyz: np.ndarray, uvl: np.ndarray, uvr: np.ndarray, weight: np.ndar
 def paper_dlt(calib: StereoCalibration) -> tuple[np.ndarray, np.ndarray]:
     """The eyes' DLTs (left, right) for what lies on the paper: fitted with the touch calibration's
     ink dots where there are any (:mod:`shapeshaper.lesson.touch`), else the calibration's own."""
-    d = ((getattr(calib, "meta", None) or {}).get("touch") or {}).get("paper_dlt")
+    d = (calib.meta.get("touch") or {}).get("paper_dlt")
     if d:
         left, right = np.asarray(d["left"], float), np.asarray(d["right"], float)
         if left.shape == right.shape == (11,) and np.all(np.isfinite(left)) and np.all(np.isfinite(right)):
@@ -251,7 +251,7 @@ def felt_paper_plane(calib: StereoCalibration, perceived: PaperPlane | None = No
     """The paper's plane the brush felt while calibrating (the touches' plane: its front surface at
     rest), or None without touches or when ``perceived`` (e.g. the CMG's plane) says the board
     moved since (:data:`FELT_PLANE_MAX_DEG`, :data:`FELT_PLANE_MAX_MM`)."""
-    t = (getattr(calib, "meta", None) or {}).get("touch") or {}
+    t = calib.meta.get("touch") or {}
     if "paper_point" not in t or "paper_normal" not in t:
         return None
     point, normal = np.asarray(t["paper_point"], float), np.asarray(t["paper_normal"], float)
@@ -312,10 +312,12 @@ def evaluate(room, calib: StereoCalibration, xyz_model, xyz_true, uvl, uvr) -> d
     volume = np.concatenate([grid, grid - np.array([0.0, 0.02, 0.0])])
     reproj = np.concatenate([project(L, volume) - cam.project(volume)
                              for L, cam in ((calib.left, cam_l), (calib.right, cam_r))])
+    n_true = room.board.transform(c + np.array([0.0, 1.0, 0.0])) - room.board.transform(c)
+    n_true = n_true / np.linalg.norm(n_true)  # the true paper's normal (the board may be tilted)
     bias = {}
     for eye, L, cam in (("left", calib.left, cam_l), ("right", calib.right, cam_r)):
         # one eye's ray through the true image of a paper point, met with the true paper plane
-        d = back_project_to_plane(L, cam.project(grid), grid[0], np.array([0.0, 1.0, 0.0])) - grid
+        d = back_project_to_plane(L, cam.project(grid), grid[0], n_true) - grid
         bias[eye] = float(1000.0 * np.linalg.norm(d.mean(axis=0)))
     return {
         "model_vs_true_mm": rms(xyz_model - xyz_true),

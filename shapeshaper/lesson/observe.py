@@ -41,7 +41,7 @@ from shapeshaper.goal import DOT_MM, MotorGoal, MotorGoalPoint, PaperPlane, dot_
 from shapeshaper.lesson.demonstration import PEN_MARKER_RADIUS_M, Demonstration, record_demonstration
 from shapeshaper.masks import runs
 from shapeshaper.vision.calib_io import StereoCalibration
-from shapeshaper.vision.dlt import project, reconstruct
+from shapeshaper.vision.dlt import back_project_to_plane, project, reconstruct
 from shapeshaper.vision.tracking import GREEN_PEN, Track, track
 
 __all__ = ["RELIABLE_AREA_FRAC", "MAX_BRIDGE_FRAMES", "LIFT_TRIM_M", "PLANE_SEED_M", "Observation", "observe",
@@ -190,7 +190,8 @@ def observe(demo: Demonstration, calib: StereoCalibration, *, down_tol_m: float 
     for L, rel, L_o, uv_o in ((calib.left, rel_l, calib.right, uv_r), (calib.right, rel_r, calib.left, uv_l)):
         m = mono & rel
         if m.any():
-            marker[m] = _back_project(L, (tl if L is calib.left else tr).uv[m], plane_marker)
+            marker[m] = back_project_to_plane(L, (tl if L is calib.left else tr).uv[m], plane_marker.point,
+                                             plane_marker.normal)
             uv_o[m] = project(L_o, marker[m])
     paper = PaperPlane(plane_marker.point + PEN_MARKER_RADIUS_M * plane_marker.normal, plane_marker.normal)
     frames = []
@@ -232,17 +233,6 @@ def observe(demo: Demonstration, calib: StereoCalibration, *, down_tol_m: float 
     cmg = MotorGoal(tuple(cps), strokes_world, paper, scale=1.0, joint_limits=limits)
     return Observation(tl, tr, marker, seen, down_b, tuple(strokes_l), tuple(strokes_r), tuple(frames), avp_l,
                        avp_r, cmg, time.perf_counter() - t0, tuple(notes), pen_lost)
-
-
-def _back_project(L: np.ndarray, uv: np.ndarray, plane: PaperPlane) -> np.ndarray:
-    """World points (N, 3) where one eye's rays through pixels ``uv`` meet ``plane``: the two DLT
-    equations of that eye (Eq. A.4, one camera) and the plane's, solved together."""
-    L = np.asarray(L, float).reshape(11)
-    uv = np.asarray(uv, float).reshape(-1, 2)
-    u, v = uv[:, :1], uv[:, 1:2]
-    A = np.stack([L[0:3] - u * L[8:11], L[4:7] - v * L[8:11], np.broadcast_to(plane.normal, (len(uv), 3))], axis=1)
-    b = np.stack([u[:, 0] - L[3], v[:, 0] - L[7], np.full(len(uv), float(plane.normal @ plane.point))], axis=1)
-    return np.linalg.solve(A, b[..., None])[..., 0]
 
 
 def _cusps_foreshortened(eye_types: tuple[str, ...], paper_types: tuple[str, ...]) -> bool:

@@ -96,24 +96,19 @@ def mink_track(model, body: BodyModel, q0, p_virtual_world, dt: float, damping: 
     return tip, per_step
 
 
-def best_time(fn, repeats: int) -> float:
-    """Best wall time (``time.perf_counter``) of ``repeats`` calls, s."""
+def best_time(fn, repeats: int, clock=time.perf_counter) -> float:
+    """Best time of ``repeats`` calls by ``clock`` (wall: ``time.perf_counter``), s."""
     best = np.inf
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = clock()
         fn()
-        best = min(best, time.perf_counter() - t0)
+        best = min(best, clock() - t0)
     return best
 
 
 def best_cpu(fn, repeats: int) -> float:
     """Best CPU time (``time.process_time``, all threads) of ``repeats`` calls, s."""
-    best = np.inf
-    for _ in range(repeats):
-        t0 = time.process_time()
-        fn()
-        best = min(best, time.process_time() - t0)
-    return best
+    return best_time(fn, repeats, time.process_time)
 
 
 def _rms_mm(a, b) -> float:
