@@ -74,6 +74,16 @@ ARM_JOINTS = (
     "l_wrist_yaw",
 )
 DRIVEN_JOINTS = TRUNK_JOINTS + ARM_JOINTS
+RIGHT_ARM_JOINTS = (
+    "r_shoulder_pitch",
+    "r_shoulder_roll",
+    "r_shoulder_yaw",
+    "r_elbow",
+    "r_wrist_prosup",
+    "r_wrist_pitch",
+    "r_wrist_yaw",
+)
+"""The right arm's joints (URDF names), shoulder to wrist: with the trunk, the chain of ``--arm right``."""
 
 # --- PMP mental simulation (shapeshaper.motor) ----------------------------------------------
 PRESS_DEPTH_M = 0.003
