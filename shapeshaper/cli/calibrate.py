@@ -8,7 +8,7 @@ from pathlib import Path
 
 import typer
 
-from shapeshaper.cli.board import OFFSET_HELP, TILT_HELP, board_pose
+from shapeshaper.cli.board import ARM_HELP, BODY_HELP, OFFSET_HELP, TILT_HELP, TIP_HELP, board_pose, body_choice
 from shapeshaper.errors import UserError
 
 __all__ = ["register"]
@@ -29,6 +29,9 @@ def register(app: typer.Typer) -> None:
         spawn: bool = typer.Option(False, "--spawn", help="With --rrd: also open the rerun viewer (needs a display)."),
         board_tilt: float = typer.Option(0.0, "--board-tilt", help=TILT_HELP),
         board_offset: float = typer.Option(0.0, "--board-offset", help=OFFSET_HELP),
+        arm: str = typer.Option("left", "--arm", help=ARM_HELP),
+        body: str = typer.Option("icub", "--body", help=BODY_HELP),
+        tip: str | None = typer.Option(None, "--tip", help=TIP_HELP),
     ) -> None:
         """Babble the arm, track the brush's marker in both eyes, fit each eye's 11 DLT parameters."""
         from shapeshaper.home import resolve_home
@@ -40,25 +43,26 @@ def register(app: typer.Typer) -> None:
             raise UserError(f"--seed must be >= 0, got {seed}")
         cfg = BabbleConfig(n_poses=poses, seed=seed)
         board = board_pose(board_tilt, board_offset)
+        drawer = body_choice(arm, body, tip)  # the eyes of its scene; an iCub arm babbles for them
         home_dir = resolve_home(home)
-        cache = home_dir / calibration_file(board)
-        calib = None if force else load_cached_calibration(cache, calibration_fingerprint(cfg, board))
+        cache = home_dir / calibration_file(board, drawer.scene)
+        calib = None if force else load_cached_calibration(cache, calibration_fingerprint(cfg, board, drawer.scene))
         cached = calib is not None
         seconds = 0.0
         result = None
         if calib is None:
             print("babbling...", file=sys.stderr)
-            result = run(cfg=cfg, board=board)
+            result = run(cfg=cfg, board=board, body=drawer)
             calib, seconds = result.calibration, result.seconds
             save_calibration(calib, cache)
         if rrd is not None or spawn:  # --rrd (shapeshaper.inspect)
             import mujoco
 
             from shapeshaper.inspect import cli_recording
-            from shapeshaper.world.model import load_model
+            from shapeshaper.world.bodies import load_body_model
 
             with cli_recording(rrd, spawn) as recording:
-                model = load_model(board=board)
+                model = load_body_model(drawer.calibration_choice, board)
                 data = mujoco.MjData(model)
                 mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
                 mujoco.mj_forward(model, data)

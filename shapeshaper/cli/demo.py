@@ -8,7 +8,7 @@ from pathlib import Path
 
 import typer
 
-from shapeshaper.cli.board import OFFSET_HELP, TILT_HELP, board_pose
+from shapeshaper.cli.board import ARM_HELP, BODY_HELP, OFFSET_HELP, TILT_HELP, TIP_HELP, board_pose, body_choice
 
 __all__ = ["register", "demo_summary"]
 
@@ -56,6 +56,9 @@ def register(app: typer.Typer) -> None:
         spawn: bool = typer.Option(False, "--spawn", help="With --rrd: also open the rerun viewer (needs a display)."),
         board_tilt: float = typer.Option(0.0, "--board-tilt", help=TILT_HELP),
         board_offset: float = typer.Option(0.0, "--board-offset", help=OFFSET_HELP),
+        arm: str = typer.Option("left", "--arm", help=ARM_HELP),
+        body: str = typer.Option("icub", "--body", help=BODY_HELP),
+        tip: str | None = typer.Option(None, "--tip", help=TIP_HELP),
     ) -> None:
         """The teacher draws a shape; both eyes film it (30 fps); the robot extracts AVPs and the CMG."""
         from shapeshaper.atomic import write_json
@@ -67,6 +70,7 @@ def register(app: typer.Typer) -> None:
 
         sh = choose_shape(shape, text, shape_file)
         board = board_pose(board_tilt, board_offset)
+        drawer = body_choice(arm, body, tip)
         scale, size = check_scale_or_size(scale, size)
         if size is not None:
             scale_for_size(sh.trace, size)  # a shape without extent cannot be sized: refused before any work
@@ -78,7 +82,7 @@ def register(app: typer.Typer) -> None:
         ensure_writable(out, 4 << 20, what="output folder")  # before any work
         from shapeshaper.inspect import cli_recording
 
-        with cli_recording(rrd, spawn) as recording, DrawingRoom(board=board) as room:
+        with cli_recording(rrd, spawn) as recording, DrawingRoom(board=board, body=drawer) as room:
             calib, cached = get_calibration(home, room=room)
             if not cached:
                 print("calibrated the eyes by babbling (cached for next time)", file=sys.stderr)

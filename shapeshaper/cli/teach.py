@@ -8,7 +8,7 @@ from pathlib import Path
 
 import typer
 
-from shapeshaper.cli.board import OFFSET_HELP, TILT_HELP, board_pose
+from shapeshaper.cli.board import ARM_HELP, BODY_HELP, OFFSET_HELP, TILT_HELP, TIP_HELP, board_pose, body_choice
 from shapeshaper.errors import Interrupted, UserError
 
 __all__ = ["register"]
@@ -66,6 +66,9 @@ def register(app: typer.Typer) -> None:
         spawn: bool = typer.Option(False, "--spawn", help="With --rrd: also open the rerun viewer (needs a display)."),
         board_tilt: float = typer.Option(0.0, "--board-tilt", help=TILT_HELP),
         board_offset: float = typer.Option(0.0, "--board-offset", help=OFFSET_HELP),
+        arm: str = typer.Option("left", "--arm", help=ARM_HELP),
+        body: str = typer.Option("icub", "--body", help=BODY_HELP),
+        tip: str | None = typer.Option(None, "--tip", help=TIP_HELP),
     ) -> None:
         """Teach the robot a shape: it watches the teacher, learns in mental space, and draws it."""
         from shapeshaper.lesson.teach import teach
@@ -77,6 +80,7 @@ def register(app: typer.Typer) -> None:
 
         scale, size = check_scale_or_size(scale, size)  # bad options before any work
         board = board_pose(board_tilt, board_offset)
+        drawer = body_choice(arm, body, tip)
         from shapeshaper.home import ensure_writable, resolve_home
 
         if out is not None:  # before any work: a full or read-only output folder is a clear error now
@@ -94,7 +98,7 @@ def register(app: typer.Typer) -> None:
             with cli_recording(rrd, spawn) as recording:
                 observer = None if recording is None else LessonObserver(recording)
                 summary = teach(shape, text=text, shape_file=shape_file, home=home_dir, seed=seed, scale=scale,
-                                size_mm=size, mental_only=mental_only, progress=progress, board=board,
+                                size_mm=size, mental_only=mental_only, progress=progress, board=board, body=drawer,
                                 on_step=None if recording is None else recording.on_step, observer=observer)
                 if recording is not None:
                     record_lesson(recording, summary, observer=observer)

@@ -135,7 +135,7 @@ def drawing_env(shape="line", *, seed: int | None = 0, observations=("avp",), co
         raise UserError(f"unknown environment option {bad[0]!r}: choose from {', '.join(sorted(known))}")
     cfg = EnvConfig(shape=shape, seed=seed, observations=observations, control=control, **options)
     own = room is None
-    room = DrawingRoom(board=cfg.board) if own else room
+    room = DrawingRoom(board=cfg.board, body=cfg.body_choice) if own else room
     try:
         return DrawingEnv(room, DrawTask(room, cfg))
     except BaseException:

@@ -18,7 +18,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shapeshaper import config
 from shapeshaper.errors import UserError
 from shapeshaper.world.schedule import plan_schedule, trajectory_times
 from shapeshaper.world.servo import ServoCompensation, ServoController
@@ -70,7 +69,7 @@ def replay(env, q_traj: np.ndarray, dt_traj, *, servo: ServoCompensation = Servo
     if task.cfg.control != "joints" or not task.cfg.done_action:
         raise UserError("replay needs an environment with control='joints' and done_action=True")
     q_traj = np.asarray(q_traj, float)
-    t_s = trajectory_times(q_traj, dt_traj, len(config.DRIVEN_JOINTS))
+    t_s = trajectory_times(q_traj, dt_traj, len(task.room.joint_names))
     model = env.physics.model.ptr
     h = env.control_timestep
 

@@ -137,6 +137,8 @@ class EnvConfig:
             away from the robot; at most 15 either way), :class:`~shapeshaper.world.scene.BoardPose`.
         board_offset_mm: the scene's board moved toward the robot (world -y), mm (at most 50
             either way).
+        arm, body, tip: which body draws (:class:`~shapeshaper.world.bodies.BodyChoice`: the
+            iCub's ``left`` or ``right`` arm, ``planar3``, or an MJCF file with its tip site).
     """
 
     shape: object = "line"
@@ -161,6 +163,16 @@ class EnvConfig:
     done_action: bool = True
     board_tilt_deg: float = 0.0
     board_offset_mm: float = 0.0
+    arm: str = "left"
+    body: str = "icub"
+    tip: str | None = None
+
+    @property
+    def body_choice(self):
+        """The :class:`~shapeshaper.world.bodies.BodyChoice` that draws."""
+        from shapeshaper.world.bodies import BodyChoice
+
+        return BodyChoice(arm=self.arm, body=self.body, tip=self.tip)
 
     @property
     def board(self):
@@ -305,6 +317,8 @@ class DrawTask(control.Task):
         self.shape = resolve_shape(cfg.shape)
         if room.board != cfg.board:
             raise UserError(f"the room's board ({room.board.label()}) is not the environment's ({cfg.board.label()})")
+        if room.choice != cfg.body_choice:
+            raise UserError(f"the room's body ({room.choice.name}) is not the environment's ({cfg.body_choice.name})")
         self.calibration, _ = get_calibration(cfg.home, room=room)
         room.reset()
         demo, obs = watch(room, self.shape, self.calibration, scale=cfg.scale, size_mm=cfg.size_mm)
@@ -366,7 +380,8 @@ class DrawTask(control.Task):
         room.reset()
         if self.cfg.start_noise_rad > 0:
             q = room.q_home
-            q[3:] += self.random.uniform(-self.cfg.start_noise_rad, self.cfg.start_noise_rad, size=len(q) - 3)
+            arm = np.array([n not in room.body.trunk_joints for n in room.joint_names], dtype=bool)
+            q[arm] += self.random.uniform(-self.cfg.start_noise_rad, self.cfg.start_noise_rad, size=int(arm.sum()))
             q = np.clip(q, np.maximum(room.q_min, room.ctrl_min), np.minimum(room.q_max, room.ctrl_max))
             room.data.qpos[room.qpos_adr] = q
             room.command(q)

@@ -85,6 +85,14 @@ class ExecutionLog(SceneLog):
         self._ink = ink
         return self.on_step
 
+    def _joint_names(self) -> tuple[str, ...]:
+        """The drawing body's driven joints (the scene's model says which)."""
+        if self._model is None:
+            return config.DRIVEN_JOINTS
+        from shapeshaper.world.bodies import body_info
+
+        return body_info(self._model).joints
+
     def on_step(self, room) -> None:
         """``execute(..., on_step=recording.on_step)``: called after every physics step.
 
@@ -175,7 +183,7 @@ class ExecutionLog(SceneLog):
         for k, eye in enumerate(EYE_NAMES):
             self.rec.send_columns(f"world/eyes/{eye}", indexes=idx, columns=rr.Transform3D.columns(
                 translation=cpos[:, k], mat3x3=cmat[:, k].reshape(-1, 3, 3)))
-        for j, name in enumerate(config.DRIVEN_JOINTS):
+        for j, name in enumerate(self._joint_names()):
             self.rec.send_columns(f"robot/joints/J{j}_{name}", indexes=idx, columns=rr.Scalars.columns(scalars=q[:, j]))
         self.rec.send_columns("robot/contact_force", indexes=idx, columns=rr.Scalars.columns(scalars=f))
         for n, mark in self._episode_marks:
@@ -247,7 +255,7 @@ class ExecutionLog(SceneLog):
         t0 = (self.episodes[-1][0] if self.episodes else 0.0) if t0_s is None else float(t0_s)
         t = t0 + np.asarray(execution.t, float)
         idx = [rr.TimeColumn("physics_time", duration=t), rr.TimeColumn("lesson_time", duration=self._lesson0() + t)]
-        for j, name in enumerate(config.DRIVEN_JOINTS):
+        for j, name in enumerate(self._joint_names()):
             self.rec.send_columns(f"robot/q_ref/J{j}_{name}", indexes=idx,
                                   columns=rr.Scalars.columns(scalars=execution.q_ref[:, j]))
         self.rec.send_columns("robot/contact_force_max", indexes=idx,

@@ -321,7 +321,9 @@ def joints_and_gains_png(snapshot, path=None, *, width: int = 1200, time_label: 
                      axes[2]])
     top = _pad_to(top, width)
     q = np.degrees(np.asarray(snapshot.q, float)[::step])
-    names = [f"J{j} {n}" for j, n in enumerate(config.DRIVEN_JOINTS)][: q.shape[1]]
+    joint_names = getattr(snapshot, "joint_names", None) or (
+        config.DRIVEN_JOINTS if q.shape[1] == len(config.DRIVEN_JOINTS) else tuple(f"q{j}" for j in range(q.shape[1])))
+    names = [f"J{j} {n}" for j, n in enumerate(joint_names)][: q.shape[1]]
     joints = _plot((width, 330), t, list(q.T), colors=PALETTE, labels=names,
                    title=f"joint angles (deg) over {time_label}")
     parts = [_title_strip(width, f"{snapshot.label}: S = {snapshot.score:.3f}" if np.isfinite(snapshot.score)

@@ -211,8 +211,9 @@ class LessonRecording(ExecutionLog):
         t = t[::step]
         idx = [rr.TimeColumn("mental_sim", sequence=np.full(len(t), index)), rr.TimeColumn("mental_time", duration=t)]
         if s.q is not None:
-            names = config.DRIVEN_JOINTS
             q = np.asarray(s.q, float)[::step]
+            names = config.DRIVEN_JOINTS if q.shape[1] == len(config.DRIVEN_JOINTS) else tuple(
+                f"q{j}" for j in range(q.shape[1]))
             for j in range(q.shape[1]):
                 self.rec.send_columns(f"{base}/joints/J{j}_{names[j]}", indexes=idx,
                                       columns=rr.Scalars.columns(scalars=q[:, j]))

@@ -132,6 +132,12 @@ class StrokeLearning:
         path_penalty: the tie-break the search subtracted from the learned stroke's Eq. 7
             (``LearnConfig.path_tiebreak_per_mm`` times its mean deviation from the perceived
             stroke, mm; 0 when off or for a dot); reported apart, never in ``score``.
+        learned_by: the body whose lesson the stroke's genes come from: the drawing body's own
+            name when it searched for them, another body's when they were transferred.
+        transferred: the whole stroke was recalled as another body learned it and drawn by this
+            one without exploring (motor equivalence: the genes shape the virtual trajectory in
+            the paper plane; this body's PMP relaxation follows it and the line-following adjusts
+            the path).
     """
 
     stroke: int
@@ -153,6 +159,14 @@ class StrokeLearning:
     memory_genes: np.ndarray = None  # type: ignore[assignment]  # None: the genes, set in __post_init__
     judgement: float = float("nan")
     path_penalty: float = 0.0
+    learned_by: str = ""
+    transferred: bool = False
+
+    @property
+    def explorative_sims(self) -> int:
+        """Mental simulations the search spent exploring (its FIFO windows and whole-stroke
+        searches): ``n_sims`` less the one imagining a recalled stroke as memory had it."""
+        return int(sum(int(w[2]) for w in self.windows))
 
     @property
     def learned(self) -> bool:
@@ -173,7 +187,9 @@ class StrokeLearning:
         params = [{**gene_to_dict(g), **({"via": True} if i in via_rows else {})} for i, g in enumerate(self.genes)]
         out = {"stroke": self.stroke, "types": list(self.types), "score": round(float(self.score), 4),
                "path_penalty": round(float(self.path_penalty), 4),
-               "mental_simulations": int(self.n_sims), "first_score": round(float(self.first_score), 4),
+               "mental_simulations": int(self.n_sims), "explorative_simulations": self.explorative_sims,
+               "learned_by": self.learned_by, "transferred": bool(self.transferred),
+               "first_score": round(float(self.first_score), 4),
                "recalled": [r for r in self.recalled], "windows": [list(w) for w in self.windows],
                "params": params, "seconds": round(self.seconds, 3),
                "line_simulations": int(self.line_following_sims),
@@ -204,19 +220,20 @@ def pen_reach(body: BodyModel, q0, p_via_world: np.ndarray, *, n_samples: int = 
 
 
 def _recall(memory: LongTermMemory | None, goal: StrokeGoal):
-    """Recalled genes for a stroke's targets: (genes (n, 4) or None per row, source per target)."""
+    """Recalled genes for a stroke's targets: (genes (n, 4) or None per row, source per target,
+    the body that learned the stroke when it is recalled whole, else None)."""
     n = goal.n_targets
     if memory is None or len(memory) == 0:
-        return [None] * n, (None,) * n
+        return [None] * n, (None,) * n, None
     whole = memory.recall_stroke(goal.template)
     if whole is not None:
-        return [g for g in whole.genes], ("stroke",) * n
+        return [g for g in whole.genes], ("stroke",) * n, whole.entry.body
     genes, src = [], []
     for j in range(1, n + 1):
         r = memory.recall_cp(goal.template, j)
         genes.append(None if r is None else r.genes[0])
         src.append(None if r is None else "cp")
-    return genes, tuple(src)
+    return genes, tuple(src), None
 
 
 def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTermMemory | None = None,
@@ -241,9 +258,12 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
         s = float(reh.score_simulation(sim, g[None], tiebreak=False)[0])
         return StrokeLearning(goal.stroke, goal.template.types, np.zeros((0, 4)), s, 1, s, (), (), sim.t,
                               sim.q[0], sim.p_tip_world[0], time.perf_counter() - t0,
-                              judgement=s if cfg.judgement is not None else float("nan"))
+                              judgement=s if cfg.judgement is not None else float("nan"), learned_by=body.name)
 
-    seeds, sources = _recall(memory if cfg.use_memory else None, goal)
+    seeds, sources, learned_by = _recall(memory if cfg.use_memory else None, goal)
+    # a stroke another body learned is drawn as it was learned: the genes shape the virtual
+    # trajectory in the paper plane, this body's own PMP relaxation follows it (no exploration)
+    transferred = learned_by is not None and learned_by != body.name
     first = np.nan
     genes = None
     windows = []
@@ -259,8 +279,10 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
         trial = box.clip_stroke(np.array(seeds))
         s = float(reh.evaluate(trial[None])[0])
         first = s
-        say(f"stroke {goal.stroke}: recalled from memory, first mental simulation S = {s:.3f}")
-        if s >= s_tg:
+        say(f"stroke {goal.stroke}: recalled from memory"
+            + (f" (learned by the {learned_by} body)" if transferred else "")
+            + f", first mental simulation S = {s:.3f}")
+        if s >= s_tg or transferred:
             genes = trial
     if genes is None and n <= 2:
         lo, hi = box.search_bounds(n)
@@ -327,7 +349,8 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
     return StrokeLearning(goal.stroke, goal.template.types, genes, score, sims, float(first), sources,
                           tuple(windows), sim.t, sim.q[0], sim.p_tip_world[0], time.perf_counter() - t0, **extra,
                           vias=vias, memory_genes=search_genes if len(vias) else genes, judgement=judged,
-                          path_penalty=float(penalty))
+                          path_penalty=float(penalty), learned_by=learned_by if transferred else body.name,
+                          transferred=transferred)
 
 
 def _follow(reh: Rehearsal, goal: StrokeGoal, genes: np.ndarray, cfg: LearnConfig, s_tg: float, progress):
@@ -516,7 +539,7 @@ def learn_drawing(body: BodyModel, q_now, cmg, *, memory: LongTermMemory | None 
     lift = pen_reach(body, q, (p_tip - cfg.pen_lift_m * nrm)[None], n_samples=cfg.reach_samples, pmp=base)
     n_reach += 1
     pieces.append(("reach", len(goals) - 1, lift.t, lift.q[0], lift.p_tip_world[0]))
-    program = assemble_program(pieces)
+    program = assemble_program(pieces, body.joint_names)
     # the whole drawing's AMP (all predicted strokes) against the CMG
     from shapeshaper.ct import analyze
 
@@ -531,9 +554,10 @@ def learn_drawing(body: BodyModel, q_now, cmg, *, memory: LongTermMemory | None 
         # a stroke is kept when Eq. 7 reached S_TG, or when the judgement did; kept with the better
         # of the two (the path tie-break is not in either)
         new = [a for goal_k, sl in zip(goals, learned) if len(sl.genes) and (sl.score >= cfg.search.s_tg or sl.learned)
+               if not sl.transferred  # what another body learned stays its lesson
                for a in memory.associations(goal_k.template, sl.memory_genes,
                                             sl.score if np.isnan(sl.judgement) else max(sl.score, sl.judgement),
-                                            shape_name)]
+                                            shape_name, body.name)]
         if new:
             added = memory.merge(new)
     judged = float("nan")

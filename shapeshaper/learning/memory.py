@@ -118,7 +118,9 @@ def stroke_key(template) -> tuple[tuple, tuple, np.ndarray]:
 class MemoryEntry:
     """One association: kind (``cp`` or ``stroke``), types, orientations, normalised geometry,
     genes (1 for a ``cp``, one per target for a ``stroke``), the score the stroke reached, the
-    shape it was learned on and a write counter (recency).
+    shape it was learned on, a write counter (recency) and the body that learned it (``left``,
+    ``right``, ``planar3``, ``file:<stem>``: provenance only; the genes shape the virtual
+    trajectory in the paper plane, which any body can follow).
 
     ``score`` is the learned stroke's Eq. 7 score, or its judgement
     (:mod:`~shapeshaper.learning.judgement`) where that is higher; the search's path tie-break is
@@ -132,11 +134,12 @@ class MemoryEntry:
     score: float
     shape: str = ""
     stamp: int = 0
+    body: str = "left"
 
     def to_json(self) -> dict:
         return {"kind": self.kind, "types": list(self.types), "orientations": list(self.orientations),
                 "geometry": np.round(self.geometry, 6).tolist(), "genes": [gene_to_dict(g) for g in self.genes],
-                "score": float(self.score), "shape": self.shape, "stamp": int(self.stamp)}
+                "score": float(self.score), "shape": self.shape, "stamp": int(self.stamp), "body": self.body}
 
     @classmethod
     def from_json(cls, d: dict) -> MemoryEntry:
@@ -149,7 +152,7 @@ class MemoryEntry:
         if len(types) != len(orients) or not np.all(np.isfinite(geom)) or not np.all(np.isfinite(genes)):
             raise InvalidArgumentError("inconsistent entry")
         return cls(kind, types, orients, geom, genes, float(d["score"]), str(d.get("shape", "")),
-                   int(d.get("stamp", 0)))
+                   int(d.get("stamp", 0)), str(d.get("body", "left")))
 
 
 @dataclass(frozen=True, eq=False)
@@ -288,21 +291,22 @@ class LongTermMemory:
         return best
 
     # -- learn --------------------------------------------------------------------------------
-    def learn(self, template, genes: np.ndarray, score: float, shape: str = "") -> int:
-        """Store what a learned stroke taught: one ``stroke`` association and one ``cp``
-        association per target. Saved at once (if the memory has a file). Returns the number of
-        associations added or improved."""
-        return self.merge(self.associations(template, genes, score, shape))
+    def learn(self, template, genes: np.ndarray, score: float, shape: str = "", body: str = "left") -> int:
+        """Store what a learned stroke taught (``body``: the body that learned it): one ``stroke``
+        association and one ``cp`` association per target. Saved at once (if the memory has a
+        file). Returns the number of associations added or improved."""
+        return self.merge(self.associations(template, genes, score, shape, body))
 
     @staticmethod
-    def associations(template, genes: np.ndarray, score: float, shape: str = "") -> list[MemoryEntry]:
+    def associations(template, genes: np.ndarray, score: float, shape: str = "",
+                     body: str = "left") -> list[MemoryEntry]:
         """The ``stroke`` and ``cp`` associations a learned stroke yields (not stored)."""
         genes = np.asarray(genes, dtype=float).reshape(-1, 4)
         types, orients, geom = stroke_key(template)
-        new = [MemoryEntry("stroke", types, orients, geom, genes, score, shape)]
+        new = [MemoryEntry("stroke", types, orients, geom, genes, score, shape, body=body)]
         for j in range(1, len(template.points)):
             t, o, gm = cp_context(template, j)
-            new.append(MemoryEntry("cp", t, o, gm, genes[j - 1: j], score, shape))
+            new.append(MemoryEntry("cp", t, o, gm, genes[j - 1: j], score, shape, body=body))
         return new
 
     def merge(self, new: list[MemoryEntry]) -> int:
@@ -324,7 +328,7 @@ def _merge(entries: list[MemoryEntry], new: list[MemoryEntry], stamp: int) -> tu
     out = list(entries)
     changed = 0
     for e in new:
-        e = MemoryEntry(e.kind, e.types, e.orientations, e.geometry, e.genes, e.score, e.shape, stamp)
+        e = MemoryEntry(e.kind, e.types, e.orientations, e.geometry, e.genes, e.score, e.shape, stamp, e.body)
         same = [i for i, o in enumerate(out) if o.kind == e.kind and o.types == e.types
                 and o.orientations == e.orientations and _geom_cost(o.geometry, e.geometry) < SAME_GEOMETRY
                 and len(o.genes) == len(e.genes)]

@@ -18,7 +18,7 @@ class MotorProgram:
 
     Attributes:
         t: (N,) mental time of each sample (increasing; the spacing differs between segments).
-        q: (N, 10) joint trajectory (J0-J2 trunk, J3-J9 left arm), rad.
+        q: (N, n) joint trajectory of the drawing body (the left arm's: J0-J2 trunk, J3-J9 arm), rad.
         p_tip_world: (N, 3) brush tip predicted by the forward model, m.
         pen_down: (N,) bool, the brush is meant to be on the paper (a stroke being drawn).
         segments: ``(kind, stroke, start, stop)`` sample ranges; kind ``"reach"`` (pen up/down)
@@ -47,8 +47,10 @@ class MotorProgram:
                 "segments": [list(s) for s in self.segments], "joint_names": list(self.joint_names)}
 
 
-def assemble_program(pieces: list[tuple[str, int, np.ndarray, np.ndarray, np.ndarray]]) -> MotorProgram:
-    """Concatenate ``(kind, stroke, t, q, p_tip)`` pieces (reaches and strokes) into one program.
+def assemble_program(pieces: list[tuple[str, int, np.ndarray, np.ndarray, np.ndarray]],
+                     joint_names: tuple[str, ...] = config.DRIVEN_JOINTS) -> MotorProgram:
+    """Concatenate ``(kind, stroke, t, q, p_tip)`` pieces (reaches and strokes) into one program
+    of the body whose driven joints are ``joint_names`` (the ``q`` columns).
     Each piece's first sample repeats the previous piece's last and is dropped."""
     ts, qs, ps, pens, segs = [], [], [], [], []
     t_off = 0.0
@@ -63,4 +65,5 @@ def assemble_program(pieces: list[tuple[str, int, np.ndarray, np.ndarray, np.nda
         segs.append((kind, int(stroke), n, n + len(tt)))
         n += len(tt)
         t_off = float(tt[-1]) if len(tt) else t_off
-    return MotorProgram(np.concatenate(ts), np.concatenate(qs), np.concatenate(ps), np.concatenate(pens), tuple(segs))
+    return MotorProgram(np.concatenate(ts), np.concatenate(qs), np.concatenate(ps), np.concatenate(pens), tuple(segs),
+                        joint_names=tuple(joint_names))

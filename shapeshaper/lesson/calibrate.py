@@ -30,6 +30,7 @@ from shapeshaper.lesson.touch import TouchConfig, TouchResult, touch_sheet
 from shapeshaper.vision.calib_io import StereoCalibration, load_cached_calibration, save_calibration, values_fingerprint
 from shapeshaper.vision.dlt import back_project_to_plane, project, reconstruct, reprojection_errors, solve_dlt
 from shapeshaper.vision.tracking import BRUSH_MARKER, locate
+from shapeshaper.world.model import SCENE
 
 __all__ = ["BabbleConfig", "BabbleResult", "babble", "calibrate", "calibration_file", "get_calibration", "paper_dlt",
            "felt_paper_plane", "FELT_PLANE_MAX_DEG", "FELT_PLANE_MAX_MM"]
@@ -110,12 +111,13 @@ def _sample_poses(room, chain, cfg: BabbleConfig) -> np.ndarray:
     lo, hi = room.q_min, room.q_max
     margin = 0.02 * (hi - lo)
     forward_limit = float(chain.fk(q_home)[1]) + cfg.reach_beyond_home_m
+    arm = np.array([n not in room.body.trunk_joints for n in room.joint_names], dtype=bool)
     poses: list[np.ndarray] = []
     tries = 0
     while len(poses) < cfg.n_poses and tries < 50 * cfg.n_poses:
         tries += 1
         q = q_home.copy()
-        q[3:] += rng.uniform(-cfg.spread_rad, cfg.spread_rad, size=7)  # the trunk holds the head still
+        q[arm] += rng.uniform(-cfg.spread_rad, cfg.spread_rad, size=int(arm.sum()))  # the trunk holds the head still
         q = np.clip(q, lo + margin, hi - margin)
         if chain.fk(q)[1] > forward_limit:
             continue  # the internal model predicts the brush beyond the home posture's workspace
@@ -195,7 +197,7 @@ def babble(room, cfg: BabbleConfig = BabbleConfig()) -> BabbleResult:
     calib = StereoCalibration(
         left=fl.L,
         right=fr.L,
-        scene_fingerprint=calibration_fingerprint(cfg, room.board),
+        scene_fingerprint=calibration_fingerprint(cfg, room.board, room.choice.scene),
         n_points=int(keep.sum()),
         reprojection_rms_px=(fl.rms_px, fr.rms_px),
         meta={"seed": cfg.seed, "n_poses": cfg.n_poses, "n_seen": int(len(xyz)), "spread_rad": cfg.spread_rad,
@@ -298,10 +300,8 @@ def evaluate(room, calib: StereoCalibration, xyz_model, xyz_true, uvl, uvr) -> d
     ``area_grid_3d_rms_mm``: a 9 x 7 grid over the drawing area (on the board where it truly is),
     projected by the true cameras and reconstructed with the learned DLT.
     """
-    from shapeshaper.world import layout
-
     rec = reconstruct(calib.left, calib.right, uvl, uvr)
-    c, h = layout.DRAWING_AREA_CENTER_WORLD, layout.DRAWING_AREA_HALF_M
+    c, h = np.array(room.body.area_center_world), np.array(room.body.area_half_m)
     gx, gz = np.meshgrid(np.linspace(-h[0], h[0], 9), np.linspace(-h[1], h[1], 7))
     grid = room.board.transform(c + np.column_stack([gx.ravel(), np.zeros(gx.size), gz.ravel()]))
     cam_l, cam_r = room.true_camera("left_eye"), room.true_camera("right_eye")
@@ -329,53 +329,66 @@ def evaluate(room, calib: StereoCalibration, xyz_model, xyz_true, uvl, uvr) -> d
     }
 
 
-def calibration_fingerprint(cfg: BabbleConfig, board=None) -> str:
-    """Identifies the scene (its files and where its board stands, a
-    :class:`~shapeshaper.world.scene.BoardPose`; None: nominal) and the babbling: a cached
-    calibration is reused while it is unchanged."""
+def calibration_fingerprint(cfg: BabbleConfig, board=None, scene: str = SCENE) -> str:
+    """Identifies the scene (its files, ``scene`` the scene file's name, and where its board
+    stands, a :class:`~shapeshaper.world.scene.BoardPose`; None: nominal) and the babbling: a
+    cached calibration is reused while it is unchanged. The eyes are the scene's: one calibration
+    serves every body that draws in it."""
     from shapeshaper.world.model import model_files_fingerprint
     from shapeshaper.world.scene import BoardPose
 
-    scene = model_files_fingerprint(board=BoardPose() if board is None else board)
+    scene = model_files_fingerprint(scene, board=BoardPose() if board is None else board)
     extra = () if cfg.reach_beyond_home_m == 0.015 else (cfg.reach_beyond_home_m,)
     return values_fingerprint(scene, cfg.n_poses, cfg.seed, cfg.spread_rad, cfg.move_s, cfg.settle_s, *extra,
                               repr(cfg.touch))
 
 
-def calibration_file(board=None) -> str:
+def calibration_file(board=None, scene: str = SCENE) -> str:
     """The calibration's file name in the home folder for a scene: ``calibration.json`` for the
-    nominal board, a name of its own for another (so switching scenes keeps both caches)."""
-    if board is None or board.nominal:
-        return CALIBRATION_FILE
+    nominal drawing room, a name of its own for another scene file or board (so switching scenes
+    keeps both caches)."""
     stem, _, ext = CALIBRATION_FILE.rpartition(".")
+    if scene != SCENE:
+        stem = f"{stem}-{scene.removeprefix('drawing_room_')}"
+    if board is None or board.nominal:
+        return f"{stem}.{ext}"
     return f"{stem}-board-tilt{board.tilt_deg:g}-offset{board.offset_mm:g}.{ext}"
 
 
-def calibrate(room=None, cfg: BabbleConfig = BabbleConfig(), *, board=None) -> BabbleResult:
-    """Babble in a fresh room (its board at ``board``, None: nominal) or in ``room``, and return
-    the result (nothing is saved)."""
+def calibrate(room=None, cfg: BabbleConfig = BabbleConfig(), *, board=None, body=None) -> BabbleResult:
+    """Babble in ``room`` or in a fresh room (its board at ``board``, None: nominal; ``body`` a
+    :class:`~shapeshaper.world.bodies.BodyChoice`, None: the left arm), and return the result
+    (nothing is saved). A body that holds no marked brush (not an iCub arm) does not babble: the
+    eyes of its scene are calibrated by the iCub arm that draws there
+    (``BodyChoice.calibration_choice``)."""
+    from shapeshaper.world.bodies import BodyChoice
     from shapeshaper.world.room import DrawingRoom
     from shapeshaper.world.scene import BoardPose
 
-    if room is not None:
+    if room is not None and room.body.is_icub_arm:
         return babble(room, cfg)
-    with DrawingRoom(board=BoardPose() if board is None else board) as r:
+    if room is not None:
+        board, body = room.board, room.choice
+    choice = (BodyChoice() if body is None else body).calibration_choice
+    with DrawingRoom(board=BoardPose() if board is None else board, body=choice) as r:
         return babble(r, cfg)
 
 
 def get_calibration(home=None, *, room=None, cfg: BabbleConfig = BabbleConfig(), force: bool = False,
-                    board=None) -> tuple[StereoCalibration, bool]:
+                    board=None, body=None) -> tuple[StereoCalibration, bool]:
     """The calibration cached under the home folder, or a new one (then cached); (calib, was_cached).
 
-    The cache is kept per scene: ``room``'s board (or ``board`` without a room) is part of its key.
+    The cache is kept per scene: ``room``'s scene file and board (or ``body``'s scene and
+    ``board`` without a room) are part of its key; every body drawing in a scene shares it.
     """
+    scene = SCENE if body is None else body.scene
     if room is not None:
-        board = room.board
-    path = Path(resolve_home(home)) / calibration_file(board)
+        board, scene = room.board, room.choice.scene
+    path = Path(resolve_home(home)) / calibration_file(board, scene)
     if not force:
-        cached = load_cached_calibration(path, calibration_fingerprint(cfg, board))
+        cached = load_cached_calibration(path, calibration_fingerprint(cfg, board, scene))
         if cached is not None:
             return cached, True
-    result = calibrate(room, cfg, board=board)
+    result = calibrate(room, cfg, board=board, body=body)
     save_calibration(result.calibration, path)
     return result.calibration, False

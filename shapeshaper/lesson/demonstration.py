@@ -46,6 +46,7 @@ def drawing_area(model=None) -> DrawingArea:
         mujoco.mj_kinematics(model, data)
         site = data.site("drawing_area")
         c = site.xpos.copy()
+        h = model.site_size[site.id][[0, 2]].copy()
         n = site.xmat.reshape(3, 3)[:, 1]  # the sheet's +y: into the board
         tilt = float(np.arctan2(-n[2], n[1]))
     return DrawingArea(center_m=(float(c[0]), float(c[2])), half_extents_m=(float(h[0]), float(h[1])),

@@ -253,7 +253,8 @@ def _look(room, ink, calib, cmg):
     # felt it while calibrating (if the board has not moved since), else as the eyes perceived it
     L_left, L_right = paper_dlt(calib)
     paper = felt_paper_plane(calib, cmg.plane) or cmg.plane
-    seen = see_ink(left, right, L_left, L_right, InkViewConfig(), plane=paper)
+    seen = see_ink(left, right, L_left, L_right, InkViewConfig(), plane=paper,
+                   origin_world=np.array(room.body.area_center_world))
     return seen, left, right
 
 

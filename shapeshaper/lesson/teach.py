@@ -48,6 +48,8 @@ class LessonSummary:
         wall_s: wall time of the lesson, s.
         seed, scale, mental_only: the lesson's settings (``scale``: the one asked for, or made from
             ``--size``; the placement gives the one used after fitting the drawing area).
+        body: the body that drew (``left``, ``right``, ``planar3``, ``file:<stem>``); ``to_json``'s
+            ``body`` adds which bodies learned its strokes.
         motor_program: the learned motor command set (:class:`~shapeshaper.learning.MotorProgram`)
             for execution.
         drawing: the full learning result (:class:`~shapeshaper.learning.LearnedDrawing`).
@@ -67,11 +69,18 @@ class LessonSummary:
     seed: int
     scale: float
     mental_only: bool
+    body: str = "left"
     motor_program: MotorProgram | None = field(repr=False, default=None)
     drawing: LearnedDrawing | None = field(repr=False, default=None)
     observation: Observation | None = field(repr=False, default=None)
     demonstration: Demonstration | None = field(repr=False, default=None)
     real: DrawingResult | None = field(repr=False, default=None)
+
+    def _body_json(self) -> dict:
+        """Which body drew, and which bodies' lessons its strokes come from."""
+        learned_by = [s.get("learned_by") or self.body for s in self.strokes]
+        return {"drew": self.body, "learned_by": sorted(set(learned_by)),
+                "transferred_strokes": int(sum(bool(s.get("transferred")) for s in self.strokes))}
 
     def to_json(self) -> dict:
         out = {
@@ -91,6 +100,7 @@ class LessonSummary:
             "seed": int(self.seed),
             "scale": float(self.scale),
             "mental_only": bool(self.mental_only),
+            "body": self._body_json(),
         }
         if self.demonstration is not None:  # where the shape went on the paper, at what scale
             out["placement"] = self.demonstration.placement.to_json()
@@ -164,7 +174,7 @@ def _num(v):
 def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, seed: int = 0,
           scale: float | None = None, size_mm: float | None = None, mental_only: bool = False, learn_cfg=None,
           room=None, progress: Callable[[str], None] | None = None, on_step: Callable | None = None,
-          observer=None, board=None) -> LessonSummary:
+          observer=None, board=None, body=None) -> LessonSummary:
     """Teach the robot a shape: demonstration, perception, learning in mental space.
 
     Args:
@@ -183,6 +193,9 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
         board: without a ``room``: where the board of the lesson's room stands (a
             :class:`~shapeshaper.world.scene.BoardPose`; None: as the scene file has it). The
             robot is not told: it perceives the paper from the demonstration.
+        body: without a ``room``: which body draws (a :class:`~shapeshaper.world.bodies.BodyChoice`;
+            None: the iCub's left arm). What it recalls from long-term memory may have been learned
+            by another body: such a stroke is drawn without exploring (``transferred``).
         progress: called with one line per stage.
         on_step: called as ``on_step(room)`` after every physics step of the real drawing (e.g.
             :meth:`shapeshaper.inspect.LessonRecording.on_step`).
@@ -215,10 +228,12 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     n_before = len(memory)
     timings = {}
     if room is None:  # the lesson's own room: its renderer (GL context) is closed whatever happens
+        from shapeshaper.world.bodies import BodyChoice
         from shapeshaper.world.room import DrawingRoom
         from shapeshaper.world.scene import BoardPose
 
-        with DrawingRoom(board=BoardPose() if board is None else board) as own:
+        with DrawingRoom(board=BoardPose() if board is None else board,
+                         body=BodyChoice() if body is None else body) as own:
             return teach(sh, home=home_dir, seed=seed, scale=scale, size_mm=size_mm, mental_only=mental_only,
                          learn_cfg=learn_cfg, room=own, progress=progress, on_step=on_step, observer=observer)
     room.reset(fresh_paper=True)  # a new lesson, a new sheet: an earlier drawing's ink is gone
@@ -285,8 +300,8 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
         timings=timings, wall_s=time.perf_counter() - t_all, seed=int(seed),
         scale=float(demo.placement.requested_scale if demo.placement.requested_scale is not None
                     else demo.placement.scale),
-        mental_only=bool(mental_only), motor_program=drawing.program, drawing=drawing, observation=obs,
-        demonstration=demo, real=real)
+        mental_only=bool(mental_only), body=room.body.name, motor_program=drawing.program, drawing=drawing,
+        observation=obs, demonstration=demo, real=real)
     return summary
 
 

@@ -151,7 +151,8 @@ class _Arm:
         self.tip = tip_chain
         self.marker = marker_chain
         self.q_cmd = room.joint_readings()
-        self.arm = np.arange(3, len(self.q_cmd))  # the trunk holds the head (and the eyes) still
+        # the trunk holds the head (and the eyes) still
+        self.arm = np.flatnonzero([n not in room.body.trunk_joints for n in room.joint_names])
 
     def ik(self, p_world: np.ndarray, q0: np.ndarray, iterations: int = 200) -> np.ndarray:
         q = q0.copy()
@@ -287,7 +288,6 @@ def touch_sheet(room, tip_chain, marker_chain, L_left: np.ndarray, L_right: np.n
     """
     from shapeshaper.vision.dlt import project
     from shapeshaper.vision.dots import find_dots, match_dots
-    from shapeshaper.world import layout
     from shapeshaper.world.ink import Ink
     from shapeshaper.world.poses import look_pose
 
@@ -303,7 +303,8 @@ def touch_sheet(room, tip_chain, marker_chain, L_left: np.ndarray, L_right: np.n
     blank = room.render_pair()
     y_hover = float(tip_chain.fk(q_home)[1]) - cfg.hover_back_m
     arm.move(q_home, 2 * cfg.move_s)
-    targets = _targets(cfg, layout.DRAWING_AREA_CENTER_WORLD, layout.DRAWING_AREA_HALF_M)
+    area = room.body  # where this body draws: the robot's set-up knowledge, not the board's true pose
+    targets = _targets(cfg, np.array(area.area_center_world), np.array(area.area_half_m))
     points, stiff = [], []
     q = q_home
     for x, z in targets:

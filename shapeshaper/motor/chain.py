@@ -4,8 +4,8 @@ The chain runs from the world down to a site (the brush tip) through the bodies'
 ``body_pos`` / ``body_quat``, the joints' ``jnt_pos`` / ``jnt_axis`` / ``jnt_range`` and the site's
 ``site_pos`` / ``site_quat`` - the same MJCF, and the same formulas, the simulator uses (MuJoCo
 rotates a hinge by ``qpos - qpos0`` about its anchor; a slide translates by ``qpos - qpos0``).
-The driven joints (``shapeshaper.config.DRIVEN_JOINTS`` by default) form the vector ``q`` in that
-order; every other joint on the chain (e.g. the brush's passive bristle slide) is held at its
+The driven joints (the model's own, :func:`shapeshaper.world.bodies.body_info`, by default) form
+the vector ``q`` in that order; every other joint on the chain (e.g. the brush's passive bristle slide) is held at its
 ``qpos0``, i.e. folded into the fixed transforms.
 
 Representation: for chain joint ``k`` (base to tip) a fixed transform ``(rot[k], pos[k])`` from the
@@ -20,7 +20,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shapeshaper import config
 from shapeshaper.errors import InvalidArgumentError, ModelError
 
 __all__ = ["KinematicChain", "chain_from_model", "HINGE", "SLIDE"]
@@ -129,8 +128,9 @@ class KinematicChain:
         return np.clip(np.asarray(q, dtype=float), self.q_lower, self.q_upper)
 
 
-def chain_from_model(model, site: str = "brush_tip", joints=config.DRIVEN_JOINTS) -> KinematicChain:
-    """Read the chain from the world to ``site`` out of a compiled ``mujoco.MjModel``.
+def chain_from_model(model, site: str = "brush_tip", joints=None) -> KinematicChain:
+    """Read the chain from the world to ``site`` out of a compiled ``mujoco.MjModel``; ``joints``
+    default the model's driven joints (:func:`shapeshaper.world.bodies.body_info`).
 
     Raises:
         ModelError: unknown site or joint, a driven joint that is not on the chain or is neither
@@ -140,6 +140,10 @@ def chain_from_model(model, site: str = "brush_tip", joints=config.DRIVEN_JOINTS
 
     from shapeshaper.world.model import joint_addresses
 
+    if joints is None:
+        from shapeshaper.world.bodies import body_info
+
+        joints = body_info(model).joints
     sid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, site)
     if sid < 0:
         raise ModelError(f"site {site!r} not found in the model")

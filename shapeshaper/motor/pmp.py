@@ -96,19 +96,24 @@ class PmpConfig:
 
 @dataclass(frozen=True, eq=False)
 class BodyModel:
-    """The internal body model: the kinematic chain and the joint admittances ``A`` (rad/s/Nm)."""
+    """The internal body model: the kinematic chain, the joint admittances ``A`` (rad/s/Nm) and
+    the body's name (``left``, ``right``, ``planar3``, ``file:<stem>``: who learns and draws)."""
 
     chain: KinematicChain
     admittance: np.ndarray
+    name: str = "left"
 
     @classmethod
     def from_model(cls, model, site: str = "brush_tip") -> BodyModel:
-        """Torso + left arm + brush read from ``model``, with the paper's ``A_T`` and ``A_J``."""
-        chain = chain_from_model(model, site=site, joints=config.DRIVEN_JOINTS)
-        adm = np.array(
-            [config.A_TRUNK if n in config.TRUNK_JOINTS else config.A_ARM for n in chain.joint_names]
-        )
-        return cls(chain=chain, admittance=adm)
+        """The drawing body's chain read from ``model`` (the trunk and the arm holding the brush, or
+        whichever body the model says draws: :func:`shapeshaper.world.bodies.body_info`), with the
+        paper's admittances ``A_T`` for its trunk joints and ``A_J`` for the others."""
+        from shapeshaper.world.bodies import body_info
+
+        info = body_info(model)
+        chain = chain_from_model(model, site=site, joints=info.joints)
+        adm = np.array([config.A_TRUNK if n in info.trunk_joints else config.A_ARM for n in chain.joint_names])
+        return cls(chain=chain, admittance=adm, name=info.name)
 
     @property
     def joint_names(self) -> tuple[str, ...]:

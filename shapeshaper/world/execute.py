@@ -1,4 +1,4 @@
-"""Execution: the robot drives its 10 joints through a motor command set, for real, in the room.
+"""Execution: the robot drives its joints through a motor command set, for real, in the room.
 
 :func:`execute` plays a joint trajectory in robot time (its sample times from
 :mod:`~shapeshaper.world.tip_timing`) along the reference of :mod:`~shapeshaper.world.schedule`
@@ -107,7 +107,7 @@ def execute(
     hold_s: float = 0.3,
     paper=None,
 ) -> Execution:
-    """Drive the room's 10 position actuators through the joint trajectory ``q_traj``.
+    """Drive the room's position actuators of the driven joints through the joint trajectory ``q_traj``.
 
     Args:
         room: a :class:`~shapeshaper.world.DrawingRoom` (its state is advanced, not reset).

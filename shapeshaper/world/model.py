@@ -19,7 +19,6 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from shapeshaper import config
 from shapeshaper.errors import ModelError
 from shapeshaper.world.meshes import ensure_mesh_cache
 from shapeshaper.world.scene import BoardPose
@@ -105,11 +104,14 @@ def load_model(name: str = SCENE, board: BoardPose = BoardPose()) -> mujoco.MjMo
 
 
 def model_files_fingerprint(name: str = SCENE, board: BoardPose = BoardPose()) -> str:
-    """A hash (16 hex digits) of the scene's and the robot's MJCF files and of the board's pose:
+    """A hash (16 hex digits) of the scene's MJCF file and the files it includes (the robot's) and of
+    the board's pose:
     calibration caches are valid while it is unchanged (the nominal board adds nothing, so the
     nominal scene's hash is the files' alone)."""
     h = hashlib.sha256()
-    for path in (scene_path(name), robot_path()):
+    scene = scene_path(name)
+    includes = [(scene.parent / e.attrib["file"]).resolve() for e in ET.parse(scene).getroot().iter("include")]
+    for path in (scene, *includes):
         h.update(path.read_bytes())
     if not board.nominal:
         h.update(f"board tilt {board.tilt_deg!r} deg, offset {board.offset_mm!r} mm".encode())
@@ -131,13 +133,17 @@ class JointAddresses:
     dof_adr: np.ndarray
 
 
-def joint_addresses(model: mujoco.MjModel, joints: tuple[str, ...] = config.DRIVEN_JOINTS) -> JointAddresses:
-    """The ids and ``qpos`` / dof addresses of the joints named ``joints`` (default the 10 driven
-    joints, in ``config.DRIVEN_JOINTS`` order).
+def joint_addresses(model: mujoco.MjModel, joints: tuple[str, ...] | None = None) -> JointAddresses:
+    """The ids and ``qpos`` / dof addresses of the joints named ``joints`` (default the model's
+    driven joints, :func:`shapeshaper.world.bodies.body_info`, in ``q`` order).
 
     Raises:
         ModelError: a joint that is not in the model.
     """
+    if joints is None:
+        from shapeshaper.world.bodies import body_info
+
+        joints = body_info(model).joints
     ids = []
     for name in joints:
         jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)

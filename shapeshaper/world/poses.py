@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from shapeshaper.world import reach
+from shapeshaper.world.bodies import body_info
 from shapeshaper.world.model import joint_addresses
 from shapeshaper.world.reach import lifted_pose
 
@@ -23,24 +24,30 @@ LOOK_TIP_WORLD = np.array([-0.45, 0.10, -0.10])
 
 
 def look_pose(model) -> np.ndarray:
-    """Driven joint angles (10,) with the brush out of the eyes' view of the drawing area and the
+    """Driven joint angles (n,) with the brush out of the eyes' view of the drawing area and the
     trunk at the home posture - where the eyes were calibrated (the trunk carries the head: a
     drawing that moved the trunk would otherwise leave the eyes where their DLT does not hold), rad.
 
     Uses the robot's own kinematic model (damped least squares on the brush tip from the home
-    pose, trunk frozen) to put the tip at :data:`LOOK_TIP_WORLD`.
+    pose, trunk frozen) to put the tip at :data:`LOOK_TIP_WORLD` (the right arm: its mirror about
+    the robot's mid-plane); a body that is not an iCub arm looks from its ``home`` posture, which is
+    out of the eyes' view.
     """
+    info = body_info(model)
     home = model.key_qpos[model.key("home").id]
-    q_home = home[joint_addresses(model).qpos_adr]
-    sol = reach.solve_tip_ik(model, LOOK_TIP_WORLD, axis_world=None, q_init=q_home, iterations=500,
-                             trunk_weight=0.0)
+    q_home = home[joint_addresses(model, info.joints).qpos_adr]
+    if not info.is_icub_arm:  # another body's home is out of the eyes' view (world.foreign)
+        return q_home.copy()
+    target = LOOK_TIP_WORLD if info.name == "left" else LOOK_TIP_WORLD * np.array([-1.0, 1.0, 1.0])
+    sol = reach.solve_tip_ik(model, target, axis_world=None, q_init=q_home, iterations=500, trunk_weight=0.0)
     q = sol.q.copy()
-    q[:3] = q_home[:3]
+    trunk = np.array([n in info.trunk_joints for n in info.joints], dtype=bool)
+    q[trunk] = q_home[trunk]
     return q
 
 
 def lift_pose(model, q_from: np.ndarray, lift_m: float = 0.03, normal_world=None) -> np.ndarray:
-    """Driven joint angles (10,) with the brush tip ``lift_m`` off the paper from where it is at
+    """Driven joint angles (n,) with the brush tip ``lift_m`` off the paper from where it is at
     ``q_from`` (against the perceived paper normal ``normal_world``; without one, toward the robot
     along its forward axis), trunk unchanged: the pen-up before moving away, rad."""
     return lifted_pose(model, q_from, lift_m, normal_world)

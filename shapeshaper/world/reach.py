@@ -13,8 +13,8 @@ import mujoco
 import numpy as np
 from numpy.typing import ArrayLike
 
-from shapeshaper import config
 from shapeshaper.linalg import damped_least_squares
+from shapeshaper.world.bodies import body_info
 from shapeshaper.world.model import joint_addresses
 
 __all__ = ["ReachResult", "solve_tip_ik", "brush_axis_world", "tip_position", "lifted_pose", "FORWARD_WORLD"]
@@ -29,7 +29,7 @@ class ReachResult:
     """Outcome of :func:`solve_tip_ik`.
 
     Attributes:
-        q: driven joint angles (10,), rad, within the joint limits.
+        q: driven joint angles (n,), rad, within the joint limits.
         p_tip_world: brush-tip position reached, m.
         position_error_m: distance from the target, m.
         axis_angle_rad: angle between the brush axis and the wanted direction, rad.
@@ -44,10 +44,12 @@ class ReachResult:
 
 
 def _ids(model: mujoco.MjModel):
-    adr = joint_addresses(model)
+    info = body_info(model)
+    adr = joint_addresses(model, info.joints)
     lo = model.jnt_range[adr.ids, 0].copy()
     hi = model.jnt_range[adr.ids, 1].copy()
-    return adr.qpos_adr, adr.dof_adr, lo, hi
+    trunk = np.array([n in info.trunk_joints for n in info.joints], dtype=bool)
+    return adr.qpos_adr, adr.dof_adr, lo, hi, trunk, info.brush_axis
 
 
 def brush_axis_world(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
@@ -70,13 +72,14 @@ def solve_tip_ik(
     posture_gain: float = 0.1,
     q_posture: np.ndarray | None = None,
 ) -> ReachResult:
-    """Damped least-squares IK of the ``brush_tip`` site over the 10 driven joints.
+    """Damped least-squares IK of the ``brush_tip`` site over the drawing body's driven joints.
 
     Args:
         model: the drawing-room model.
         target_world: wanted tip position (3,), m.
-        axis_world: wanted brush direction (handle to tip), or None to ignore orientation.
-        q_init: starting driven joint angles (10,), default the ``home`` keyframe.
+        axis_world: wanted brush direction (handle to tip), or None to ignore orientation (a body
+            whose tip has no approach axis, ``BodyInfo.brush_axis`` False, ignores it too).
+        q_init: starting driven joint angles (n,), default the ``home`` keyframe.
         axis_weight: metres of tip error worth one radian of brush-axis error.
         trunk_weight: relative step size of the trunk joints (the trunk moves less).
         iterations, tol_m, damping: solver settings.
@@ -86,22 +89,22 @@ def solve_tip_ik(
         q_posture: preferred posture, default trunk upright and arm joints mid-range.
     """
     data = mujoco.MjData(model)
-    qadr, dadr, lo, hi = _ids(model)
+    qadr, dadr, lo, hi, trunk, has_axis = _ids(model)
     key = model.key("home").id
     data.qpos[:] = model.key_qpos[key]
     if q_init is not None:
         data.qpos[qadr] = q_init
     site = model.site("brush_tip").id
-    brush = model.body("brush").id
     target = np.asarray(target_world, float)
-    want = None if axis_world is None else np.asarray(axis_world, float) / np.linalg.norm(axis_world)
+    want = None if axis_world is None or not has_axis else np.asarray(axis_world, float) / np.linalg.norm(axis_world)
+    brush = model.body("brush").id if want is not None else -1
     jacp = np.zeros((3, model.nv))
     jacr = np.zeros((3, model.nv))
     scale = np.ones(len(qadr))
-    scale[:3] = trunk_weight
+    scale[trunk] = trunk_weight
     if q_posture is None:
         q_posture = (lo + hi) / 2.0
-        q_posture[:3] = 0.0
+        q_posture[trunk] = 0.0
     it = 0
     for it in range(1, iterations + 1):
         mujoco.mj_kinematics(model, data)
@@ -133,14 +136,13 @@ def solve_tip_ik(
             dq *= 0.2 / step
         data.qpos[qadr] = np.clip(data.qpos[qadr] + dq, lo, hi)
     mujoco.mj_kinematics(model, data)
-    axis = data.xmat[brush].reshape(3, 3)[:, 2]
-    ang = 0.0 if want is None else float(np.arccos(np.clip(axis @ want, -1.0, 1.0)))
+    ang = 0.0 if want is None else float(np.arccos(np.clip(data.xmat[brush].reshape(3, 3)[:, 2] @ want, -1.0, 1.0)))
     p = data.site_xpos[site].copy()
     return ReachResult(data.qpos[qadr].copy(), p, float(np.linalg.norm(p - target)), ang, it)
 
 
 def _home_data(model: mujoco.MjModel, q: np.ndarray) -> mujoco.MjData:
-    """Kinematics of the ``home`` keyframe with the driven joints at ``q`` (10,), rad."""
+    """Kinematics of the ``home`` keyframe with the driven joints at ``q`` (n,), rad."""
     data = mujoco.MjData(model)
     data.qpos[:] = model.key_qpos[model.key("home").id]
     data.qpos[joint_addresses(model).qpos_adr] = q
@@ -149,26 +151,27 @@ def _home_data(model: mujoco.MjModel, q: np.ndarray) -> mujoco.MjData:
 
 
 def tip_position(model: mujoco.MjModel, q: np.ndarray) -> np.ndarray:
-    """The ``brush_tip`` site (3,) in the world with the driven joints at ``q`` (10,), m (the
+    """The ``brush_tip`` site (3,) in the world with the driven joints at ``q`` (n,), m (the
     robot's own kinematics, the rest of the body at the ``home`` keyframe)."""
     return _home_data(model, q).site("brush_tip").xpos.copy()
 
 
 def lifted_pose(model: mujoco.MjModel, q: np.ndarray, lift_m: float = 0.01,
                 normal_world: ArrayLike | None = None) -> np.ndarray:
-    """Driven joint angles (10,) with the brush tip ``lift_m`` off the paper from where it is at
+    """Driven joint angles (n,) with the brush tip ``lift_m`` off the paper from where it is at
     ``q``, trunk unchanged (damped least squares on the robot's own kinematics), rad.
 
     The tip moves against ``normal_world`` (the perceived paper normal, pointing into the board:
     a :class:`~shapeshaper.goal.PaperPlane`'s ``normal``); without one, against the robot's prior
     of a board in front of it, :data:`FORWARD_WORLD` (toward the robot).
     """
-    q = np.asarray(q, float).reshape(len(config.DRIVEN_JOINTS))
+    qadr, _, _, _, trunk, _ = _ids(model)
+    q = np.asarray(q, float).reshape(len(qadr))
     data = _home_data(model, q)
     away = FORWARD_WORLD if normal_world is None else np.asarray(normal_world, float).reshape(3)
     away = away / np.linalg.norm(away)
     target = data.site("brush_tip").xpos - float(lift_m) * away
     sol = solve_tip_ik(model, target, axis_world=None, q_init=q, trunk_weight=0.0, posture_gain=0.0)
     out = sol.q.copy()
-    out[:3] = q[:3]
+    out[trunk] = q[trunk]
     return out

@@ -2,8 +2,9 @@
 
 :class:`DrawingRoom` wraps a :class:`dm_control.mujoco.Physics` of the scene (named access:
 ``room.physics.named.data.qpos["l_elbow"]``) and adds what the loop needs: the robot's joint
-readings and position commands on its 10 driven joints, checked stepping (a diverging simulation
-raises instead of silently resetting), the stereo renderer, and the teacher's pen.
+readings and position commands on its driven joints (the drawing body's, ``room.body``), checked
+stepping (a diverging simulation raises instead of silently resetting), the stereo renderer, and
+the teacher's pen.
 
 Simulator ground truth (``p_tip_world_true``, ``true_camera``) is for evaluation and tests; the
 learner uses only joint readings, its commands and the eyes' images.
@@ -15,9 +16,9 @@ import mujoco
 import numpy as np
 from dm_control import mujoco as dm_mujoco
 
-from shapeshaper import config
 from shapeshaper.errors import SimulationError
-from shapeshaper.world.model import joint_addresses, load_model
+from shapeshaper.world.bodies import BodyChoice, body_info, load_body_model
+from shapeshaper.world.model import joint_addresses
 from shapeshaper.world.render import EyeCamera, StereoRenderer, true_camera
 from shapeshaper.world.scene import BoardPose
 
@@ -49,24 +50,31 @@ class DrawingRoom:
     """The scene, ready to step and render.
 
     Args:
-        model: a compiled drawing-room model (default: :func:`load_model` with ``board``).
+        model: a compiled drawing-room model (default: the room with ``body`` drawing and the
+            board at ``board``, :func:`~shapeshaper.world.bodies.load_body_model`).
         board: where the board stands (:class:`~shapeshaper.world.scene.BoardPose`); with a
             ``model``, say the pose it was built with (it names the scene, e.g. for the
             calibration cache).
+        body: which body draws (:class:`~shapeshaper.world.bodies.BodyChoice`); with a ``model``,
+            say the one it was built with. The model itself says which joints it drives
+            (``room.body``, a :class:`~shapeshaper.world.bodies.BodyInfo`).
     """
 
-    def __init__(self, model: mujoco.MjModel | None = None, *, board: BoardPose = BoardPose()):
+    def __init__(self, model: mujoco.MjModel | None = None, *, board: BoardPose = BoardPose(),
+                 body: BodyChoice = BodyChoice()):
         self.board = board
-        model = load_model(board=board) if model is None else model
+        self.choice = body
+        model = load_body_model(body, board) if model is None else model
         self.physics = dm_mujoco.Physics.from_model(dm_mujoco.wrapper.MjModel(model))
         self.model: mujoco.MjModel = self.physics.model.ptr
         self.data: mujoco.MjData = self.physics.data.ptr
-        adr = joint_addresses(self.model)
+        self.body = body_info(self.model)
+        adr = joint_addresses(self.model, self.body.joints)
         jids = adr.ids
-        self.joint_names = config.DRIVEN_JOINTS
+        self.joint_names = self.body.joints
         self.qpos_adr = adr.qpos_adr
         self.dof_adr = adr.dof_adr
-        self.actuator_ids = np.array([self.model.actuator(n).id for n in config.DRIVEN_JOINTS])
+        self.actuator_ids = np.array([self.model.actuator(n).id for n in self.joint_names])
         self.q_min = self.model.jnt_range[jids, 0].copy()
         self.q_max = self.model.jnt_range[jids, 1].copy()
         self.ctrl_min = self.model.actuator_ctrlrange[self.actuator_ids, 0].copy()
@@ -95,20 +103,20 @@ class DrawingRoom:
 
     @property
     def q_home(self) -> np.ndarray:
-        """Driven joint angles of the ``home`` keyframe (10,), rad."""
+        """Driven joint angles of the ``home`` keyframe (n,), rad."""
         return self.model.key_qpos[self.model.key("home").id][self.qpos_adr].copy()
 
     def joint_readings(self) -> np.ndarray:
-        """The robot's joint encoders: driven joint angles (10,), rad."""
+        """The robot's joint encoders: driven joint angles (n,), rad."""
         return self.data.qpos[self.qpos_adr].copy()
 
     def joint_torques(self) -> np.ndarray:
-        """The driven joints' torques (10,), N m: what the arm's joint torque sensing reads (the
+        """The driven joints' torques (n,), N m: what the arm's joint torque sensing reads (the
         iCub estimates them from its arms' force/torque sensors; here the actuators' efforts)."""
         return self.data.actuator_force[self.actuator_ids].copy()
 
     def command(self, q_target: np.ndarray) -> None:
-        """Position targets for the 10 driven joints (clipped to the actuators' ctrl range), rad."""
+        """Position targets for the n driven joints (clipped to the actuators' ctrl range), rad."""
         q = np.asarray(q_target, float).reshape(len(self.joint_names))
         if not np.all(np.isfinite(q)):
             raise SimulationError("non-finite joint command")

@@ -90,7 +90,7 @@ class Schedule:
         return PHASE_DRAW if t <= self.t_end_draw + 1e-12 else PHASE_HOLD
 
     def reference_at(self, t: float) -> np.ndarray:
-        """The joint reference (10,) at time ``t`` from the start, rad: linear between the
+        """The joint reference (n,) at time ``t`` from the start, rad: linear between the
         samples, the first / last sample held outside."""
         t_s, q = self.t, self.q
         if t <= t_s[0]:

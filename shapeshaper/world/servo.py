@@ -51,8 +51,8 @@ class ServoController:
 
     Args:
         model: the drawing-room model (its actuators' gains are the servo gains).
-        actuator_ids: (10,) the driven joints' position actuators.
-        ctrl_min, ctrl_max: (10,) the actuators' command ranges, rad.
+        actuator_ids: (n,) the driven joints' position actuators.
+        ctrl_min, ctrl_max: (n,) the actuators' command ranges, rad.
         schedule: the reference to follow.
         servo: the lag compensation.
     """
