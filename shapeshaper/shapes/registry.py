@@ -12,8 +12,9 @@ __all__ = ["get_shape", "list_shapes", "shape_from_text", "shape_from_file", "ch
 
 
 def get_shape(name: str) -> Shape:
-    """The built-in shape ``name``, or a dataset shape ``lasa:NAME[/K]`` / ``kanji:字``
-    (:mod:`shapeshaper.shapes.datasets`, the optional extra ``[datasets]``).
+    """The built-in shape ``name``, a dataset shape ``lasa:NAME[/K]`` / ``kanji:字``
+    (:mod:`shapeshaper.shapes.datasets`, the optional extra ``[datasets]``), or a symmetric
+    drawing for two hands ``pair:NAME`` (:mod:`shapeshaper.shapes.pairs`).
 
     Raises:
         UnknownNameError: not a built-in name (the message lists the closest ones), or an unknown
@@ -22,8 +23,12 @@ def get_shape(name: str) -> Shape:
     """
     from shapeshaper.shapes.datasets import dataset_shape, is_dataset_name
 
+    from shapeshaper.shapes.pairs import is_pair_name, pair_shape
+
     if is_dataset_name(name):
         return dataset_shape(name)
+    if is_pair_name(name):
+        return pair_shape(name)
     if name not in BUILTIN_NAMES:
         raise UnknownNameError("shape", name, BUILTIN_NAMES)
     return builtin(name)

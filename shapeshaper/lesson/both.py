@@ -1,0 +1,299 @@
+"""Both hands at once (``teach --arm both``): a drawing symmetric about a vertical axis, each
+hand drawing one half, mirrored, at the same time.
+
+The lesson, after the teacher's demonstration and the robot's perception of it (the CMG):
+
+1. **Symmetry.** The perceived strokes are paired: each stroke left of the drawing's vertical
+   axis with the stroke right of it that is its mirror image (either direction). A drawing
+   that cannot be paired within :data:`SYMMETRY_TOL_MM` is refused (UserError, exit 2).
+2. **Learning** the left halves with the left arm (trunk + left arm, the usual lesson in mental
+   space: long-term memory, the search, line following).
+3. **One network for both hands.** Each stroke's motor targets and their mirror images about
+   the axis drive the two-armed PMP network (:mod:`shapeshaper.motor.coupled`): one TBG for
+   both, the trunk shared, so the hands arrive at each target at the same time and neither
+   pulls the trunk away from the other. The reaches between strokes are coupled the same way.
+4. **Drawing**: one joint trajectory for the trunk and both arms on the position actuators;
+   each brush leaves its own ink; the eyes read both from one sheet.
+
+The report (:class:`BothHands`) has the two hands' timing mismatch per stroke (first and last
+ink contact, ms), the ink's Eq. 7 and judgement against the CMG, the ink's distance from the
+demonstration (simulator truth, for evaluation), and the trunk's motion with both hands against
+that of the left arm drawing its half alone (mental).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from shapeshaper import config
+from shapeshaper.errors import UserError
+from shapeshaper.goal import MotorGoal, PaperPlane
+
+__all__ = ["SYMMETRY_TOL_MM", "RIGHT_TIP_SITE", "RIGHT_TIP_GEOM", "MirrorPairs", "pair_strokes", "BothHands",
+           "draw_with_both_hands"]
+
+SYMMETRY_TOL_MM = 3.0
+"""Largest two-way mean distance between a right stroke and the mirror image of its left partner,
+mm (the eyes' reconstruction is good to ~1 mm; a drawing off by more is not symmetric)."""
+RIGHT_TIP_SITE = "r_brush_tip"
+"""The right brush's tip site in the two-handed scene (the left one is ``brush_tip``)."""
+RIGHT_TIP_GEOM = "r_brush_tip_geom"
+"""The right brush's inking geom in the two-handed scene."""
+
+
+@dataclass(frozen=True)
+class MirrorPairs:
+    """How a perceived drawing splits into mirrored halves.
+
+    Attributes:
+        axis_mm: x of the vertical axis in the paper plane's mm.
+        pairs: (left stroke, right stroke) indices of the CMG, in drawing order of the left ones.
+        reversed: per pair, the right stroke runs the other way round than the mirrored left one.
+        mismatch_mm: per pair, the two-way mean distance between the right stroke and the mirror
+            image of the left one, mm.
+    """
+
+    axis_mm: float
+    pairs: tuple[tuple[int, int], ...]
+    reversed: tuple[bool, ...]
+    mismatch_mm: tuple[float, ...]
+
+    def mirror_world(self, plane: PaperPlane, p_world: np.ndarray) -> np.ndarray:
+        """World points (..., 3) mirrored about the plane through the axis, normal to ``e1``."""
+        e1 = plane.basis()[0]
+        p = np.asarray(p_world, float)
+        d = (p - plane.point) @ e1 - self.axis_mm / 1000.0
+        return p - 2.0 * d[..., None] * e1
+
+
+def _two_way_mean_mm(a: np.ndarray, b: np.ndarray) -> float:
+    from shapeshaper.metrics import distances_to_polylines
+
+    return 0.5 * (float(np.mean(distances_to_polylines(a, [b]))) + float(np.mean(distances_to_polylines(b, [a]))))
+
+
+def pair_strokes(cmg: MotorGoal, tol_mm: float = SYMMETRY_TOL_MM) -> MirrorPairs:
+    """Pair the CMG's strokes into mirror images about a vertical axis (see the module doc).
+
+    Raises:
+        UserError: an odd number of strokes, or a stroke without a mirror partner within ``tol_mm``.
+    """
+    strokes = [cmg.plane.to_mm(s) for s in cmg.strokes_world]
+    n = len(strokes)
+    if n == 0 or n % 2:
+        raise UserError(f"--arm both draws a drawing symmetric about a vertical axis, as pairs of mirrored strokes; "
+                        f"this one has {n} stroke(s)")
+    axis = float(np.mean(np.concatenate(strokes)[:, 0]))
+    for _ in range(2):  # the axis, then again from the pairs' own midpoints
+        left = [k for k in range(n) if np.mean(strokes[k][:, 0]) < axis]
+        right = [k for k in range(n) if k not in left]
+        if len(left) != len(right):
+            raise UserError(f"--arm both: the drawing is not symmetric about a vertical axis ({len(left)} stroke(s) "
+                            f"left of it, {len(right)} right)")
+        mirror = lambda s: s * np.array([-1.0, 1.0]) + np.array([2.0 * axis, 0.0])  # noqa: E731
+        pairs, rev, miss = [], [], []
+        free = set(right)
+        for k in left:
+            best = min(free, key=lambda j: _two_way_mean_mm(strokes[j], mirror(strokes[k])))
+            free.discard(best)
+            m = mirror(strokes[k])
+            pairs.append((k, best))
+            miss.append(_two_way_mean_mm(strokes[best], m))
+            rev.append(bool(np.linalg.norm(strokes[best][0] - m[0]) > np.linalg.norm(strokes[best][0] - m[-1])))
+        axis = float(np.mean([0.5 * (np.mean(strokes[a][:, 0]) + np.mean(strokes[b][:, 0])) for a, b in pairs]))
+    worst = int(np.argmax(miss))
+    if miss[worst] > tol_mm:
+        a, b = pairs[worst]
+        raise UserError(f"--arm both: the drawing is not symmetric about a vertical axis: stroke {b + 1} lies "
+                        f"{miss[worst]:.1f} mm from the mirror image of stroke {a + 1} (at most {tol_mm:g} mm)")
+    return MirrorPairs(axis, tuple(pairs), tuple(rev), tuple(float(m) for m in miss))
+
+
+def _sub_goal(cmg: MotorGoal, strokes: list[int]) -> MotorGoal:
+    """The CMG of some of its strokes, renumbered from 0 in the order given."""
+    new = {k: i for i, k in enumerate(strokes)}
+    from dataclasses import replace
+
+    cps = tuple(replace(cp, stroke=new[cp.stroke]) for cp in cmg.critical_points if cp.stroke in new)
+    return MotorGoal(cps, tuple(cmg.strokes_world[k] for k in strokes), cmg.plane, chain=cmg.chain, tool=cmg.tool,
+                     scale=cmg.scale)
+
+
+@dataclass(frozen=True, eq=False)
+class BothHands:
+    """What drawing with both hands did (``to_json`` goes in the lesson summary as ``both_hands``).
+
+    Attributes:
+        pairs: the mirror pairing of the perceived strokes.
+        timing_mismatch_ms: per stroke pair, the larger of the two hands' differences in first and
+            last ink contact, ms (NaN where a hand left no ink).
+        ink_score, ink_judgement: Eq. 7 of both hands' ink against the CMG; the robot's judgement
+            of it against the perceived drawing.
+        trunk_ptp_deg: the trunk joints' peak-to-peak motion with both hands (mental), deg.
+        trunk_ptp_one_arm_deg: the same, the left arm drawing its half alone (mental), deg.
+        imagined_mismatch_mm: per hand, the two-way mean distance of its imagined pen-down path
+            from the perceived strokes it draws, mm.
+        ink_strokes_world: both hands' ink strokes (world m), left hand's first.
+        program_q: the joint trajectory executed (trunk, left arm, right arm), rad.
+    """
+
+    pairs: MirrorPairs
+    timing_mismatch_ms: tuple[float, ...]
+    ink_score: float
+    ink_judgement: float
+    trunk_ptp_deg: tuple[float, ...]
+    trunk_ptp_one_arm_deg: tuple[float, ...]
+    imagined_mismatch_mm: tuple[float, float]
+    ink_strokes_world: tuple[np.ndarray, ...]
+    program_q: np.ndarray
+    ink: object = None
+
+    def to_json(self) -> dict:
+        r = lambda v: None if not np.isfinite(v) else round(float(v), 3)  # noqa: E731
+        return {"axis_mm": r(self.pairs.axis_mm), "pairs": [list(p) for p in self.pairs.pairs],
+                "symmetry_mismatch_mm": [r(v) for v in self.pairs.mismatch_mm],
+                "timing_mismatch_ms": [r(v) for v in self.timing_mismatch_ms],
+                "ink_score": r(self.ink_score), "ink_judgement": r(self.ink_judgement),
+                "trunk_ptp_deg": [r(v) for v in self.trunk_ptp_deg],
+                "trunk_ptp_one_arm_deg": [r(v) for v in self.trunk_ptp_one_arm_deg],
+                "imagined_mismatch_mm": [r(v) for v in self.imagined_mismatch_mm],
+                "ink_strokes": len(self.ink_strokes_world)}
+
+
+def _coupled_reach(body2, q, p_from, p_via, n_samples: int, pmp):
+    """A two-handed PMP reach through ``p_via`` (k, 2, 3) in turn (one TBG per via point)."""
+    from shapeshaper.learning.compose import REACH_STIFFNESS
+    from shapeshaper.motor.coupled import imagine_coupled
+    from shapeshaper.motor.pmp import ShapingParams
+
+    k = p_via.shape[0]
+    params = ShapingParams.of(np.full((k, 3), REACH_STIFFNESS), np.arange(k, dtype=float), np.ones(k))
+    return imagine_coupled(body2, q, np.swapaxes(p_via, 0, 1), params, n_samples=k * n_samples + 1,
+                           p_start_world=p_from, pmp=pmp)
+
+
+def draw_with_both_hands(room, cmg: MotorGoal, *, memory=None, cfg=None, shape_name: str = "", say=None,
+                         mental_only: bool = False):
+    """Learn the left halves, imagine both hands together, draw (unless ``mental_only``).
+
+    Returns ``(learned left-half drawing, BothHands or None)``.
+    """
+    from shapeshaper.learning import LearnConfig, learn_drawing
+    from shapeshaper.learning.encoding import to_shaping_params
+    from shapeshaper.learning.program import assemble_program
+    from shapeshaper.learning.rehearsal import Rehearsal, stroke_goals
+    from shapeshaper.motor.chain import chain_from_model
+    from shapeshaper.motor.coupled import CoupledBody, imagine_coupled
+    from shapeshaper.motor.pmp import BodyModel, PmpConfig
+
+    say = say or (lambda s: None)
+    cfg = cfg or LearnConfig()
+    pairs = pair_strokes(cmg)
+    say(f"both hands: {len(pairs.pairs)} mirrored stroke pair(s), axis at x = {pairs.axis_mm:.1f} mm, "
+        f"symmetric within {max(pairs.mismatch_mm):.1f} mm")
+    model = room.model
+    trunk, left_arm, right_arm = config.TRUNK_JOINTS, config.ARM_JOINTS, config.RIGHT_ARM_JOINTS
+    left_chain = chain_from_model(model, site="brush_tip", joints=trunk + left_arm)
+    left = BodyModel(left_chain, np.array([config.A_TRUNK] * 3 + [config.A_ARM] * 7), name="left")
+    body2 = CoupledBody.from_model(model, ("brush_tip", RIGHT_TIP_SITE), (left_arm, right_arm), trunk)
+    q_now = room.joint_readings()  # trunk, left arm, right arm
+    half = _sub_goal(cmg, [a for a, _ in pairs.pairs])
+    learned = learn_drawing(left, q_now[:10], half, memory=memory, cfg=cfg, shape_name=shape_name, progress=say)
+    if mental_only:
+        return learned, None
+
+    plane = cmg.plane
+    nrm = np.asarray(plane.normal, float)
+    base = PmpConfig()
+    mirror = lambda p: pairs.mirror_world(plane, p)  # noqa: E731
+    pieces, tips = [], []
+    q = q_now.copy()
+    tip = body2.fk(q)
+    pen_down = False
+    paths = ([], [])
+    for k, (goal, sl) in enumerate(zip(stroke_goals(half), learned.strokes)):
+        start_l = goal.pressed(base.press_depth_m)[0]
+        start = np.stack([start_l, mirror(start_l)])
+        via = ([tip - cfg.pen_lift_m * nrm] if pen_down else []) + [start - cfg.pen_lift_m * nrm, start]
+        reach = _coupled_reach(body2, q, tip, np.array(via), cfg.reach_samples, PmpConfig(plane_constraint=False))
+        pieces.append(("reach", k, reach.t, reach.q, reach.p_tip_world[0]))
+        tips.append(reach.p_tip_world)
+        q = reach.q_final
+        if len(sl.genes):
+            reh = Rehearsal(left, q[:10], goal, pmp=base, samples_per_target=cfg.samples_per_target)
+            if len(sl.vias):
+                reh = reh.with_vias(sl.vias)
+            m = len(sl.genes)
+            targets = reh.p_targets[:m]
+            sim = imagine_coupled(body2, q, np.stack([targets, mirror(targets)]), to_shaping_params(sl.genes, total=float(m)),
+                                  n_samples=cfg.samples_per_target * m + 1, duration=float(m),
+                                  p_start_world=np.stack([reh.p_start, mirror(reh.p_start)]), pmp=base)
+        else:  # a dab with both hands
+            sim = _coupled_reach(body2, q, start, start[None], cfg.samples_per_target, base)
+        pieces.append(("stroke", k, sim.t, sim.q, sim.p_tip_world[0]))
+        tips.append(sim.p_tip_world)
+        for h in range(2):
+            paths[h].append(sim.p_tip_world[h])
+        q, tip, pen_down = sim.q_final, sim.p_tip_world[:, -1], True
+        say(f"both hands: stroke pair {k + 1} imagined together (tracking {1000 * sim.tracking_rms_m().max():.2f} mm)")
+    lift = _coupled_reach(body2, q, tip, (tip - cfg.pen_lift_m * nrm)[None], cfg.reach_samples,
+                          PmpConfig(plane_constraint=False))
+    pieces.append(("reach", len(pairs.pairs) - 1, lift.t, lift.q, lift.p_tip_world[0]))
+    program = assemble_program(pieces, body2.joint_names)
+    right_tip = np.concatenate([p[1][1 if i else 0:] for i, p in enumerate(tips)] + [lift.p_tip_world[1][1:]])
+    imagined = []
+    for h, strokes in enumerate(paths):
+        ks = [pairs.pairs[i][h] for i in range(len(strokes))]
+        imagined.append(float(np.mean([_two_way_mean_mm(plane.to_mm(s), plane.to_mm(cmg.strokes_world[j]))
+                                       for s, j in zip(strokes, ks)])))
+    return learned, _execute_both(room, program, right_tip, cmg, pairs, learned, imagined)
+
+
+def _execute_both(room, program, right_tip, cmg, pairs, learned, imagined) -> BothHands:
+    from shapeshaper.lesson.draw import ink_judgement, ink_score
+    from shapeshaper.world.execute import execute
+    from shapeshaper.world.ink import Ink, InkConfig
+    from shapeshaper.world.tip_timing import sample_times
+
+    # the pace of whichever hand would move faster: the two run mirrored paths, one clock
+    fast_l = sample_times(program.p_tip_world, program.q)
+    fast_r = sample_times(right_tip, program.q)
+    t = np.maximum(fast_l, fast_r)
+    room.reset()
+    ink_l, ink_r = Ink(room.model), Ink(room.model, InkConfig(tip_geom=RIGHT_TIP_GEOM))
+    execution = execute(room, program.q, t, ink=ink_l, on_step=lambda r: ink_r.on_step(r.data), paper=cmg.plane)
+    ink_r.finish()
+    segments = [(s[2], s[3]) for s in program.segments if s[0] == "stroke"]
+    mismatch = []
+    t_exec = np.asarray(execution.t, float)
+    for a, b in segments:  # the physics time span of each stroke segment
+        ta, tb = _segment_times(execution, a, b)
+        ends = []
+        for ink in (ink_l, ink_r):
+            times = np.concatenate([s for s in ink.strokes_time if len(s) and s[-1] >= ta and s[0] <= tb] or [[]])
+            ends.append((times.min(), times.max()) if times.size else (np.nan, np.nan))
+        mismatch.append(1000.0 * max(abs(ends[0][0] - ends[1][0]), abs(ends[0][1] - ends[1][1])))
+    del t_exec
+    strokes_world = tuple(ink_l.strokes_world) + tuple(ink_r.strokes_world)
+    for s in ink_r.strokes:  # one sheet: the eyes read both hands' ink from it
+        ink_l.add_stroke(s)
+    meant = [cmg.plane.to_mm(s) for s in cmg.strokes_world]
+    trunk = program.q[:, :3]
+    one = learned.program.q[:, :3]
+    return BothHands(pairs, tuple(mismatch), ink_score(cmg, strokes_world),
+                     ink_judgement(meant, strokes_world, cmg.plane),
+                     tuple(float(v) for v in np.degrees(np.ptp(trunk, axis=0))),
+                     tuple(float(v) for v in np.degrees(np.ptp(one, axis=0))),
+                     (imagined[0], imagined[1]), strokes_world, program.q, ink_l)
+
+
+def _segment_times(execution, a: int, b: int) -> tuple[float, float]:
+    """Physics time span (s) over which the execution followed program samples ``a..b``."""
+    idx = np.asarray(execution.sample_index, float)
+    t = np.asarray(execution.t, float)
+    inside = (idx >= a) & (idx <= b)
+    if not inside.any():
+        return np.nan, np.nan
+    return float(t[inside].min()), float(t[inside].max())
