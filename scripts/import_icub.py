@@ -29,10 +29,13 @@ Run from the repository root: ``python scripts/import_icub.py``.
 
 from __future__ import annotations
 
+import argparse
+import contextlib
 import os
 import sys
 import tempfile
 import xml.etree.ElementTree as ET
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -46,7 +49,9 @@ sys.path.insert(0, str(ROOT))
 from shapeshaper import config  # noqa: E402
 from shapeshaper.world.meshes import official_mesh_dir, read_stl  # noqa: E402
 
-OUT = ROOT / "assets" / "icub_mjcf" / "icub_upper_body.xml"
+ASSETS = ROOT / "assets" / "icub_mjcf"
+OUT = ASSETS / "icub_upper_body.xml"
+OUT_BIMANUAL = ASSETS / "icub_bimanual.xml"
 URDF_MODEL = "iCubGazeboV2_5"
 
 # -- Poses chosen for the drawing task (radians) -----------------------------------------------
@@ -62,6 +67,15 @@ RIGHT_ARM_PARK = {
     "r_wrist_yaw": 0.0,
 }
 """The right arm hanging at the robot's right side, out of the eyes' view of the board."""
+LEFT_ARM_PARK = {"l" + j[1:]: v for j, v in RIGHT_ARM_PARK.items()}
+"""The left arm parked as the right one: the arms' joint angles are mirror images (the URDF's
+arms mirror each other about the mid-plane at equal angles, within 0.3 mm)."""
+BIMANUAL_NECK_POSE = {"neck_pitch": -0.52, "neck_roll": 0.0, "neck_yaw": 0.0}
+"""The bimanual robot's neck: bent forward as the upper body's, looking straight ahead at the
+paper's centre between the two drawing areas."""
+HAND_MIRROR = np.diag([-1.0, 1.0, 1.0])
+"""The ``r_hand`` frame is the mirror image of the ``l_hand`` frame with its x axis reversed:
+a point ``p`` in ``l_hand`` mirrors to ``HAND_MIRROR @ p`` in ``r_hand`` (measured on the URDF)."""
 
 DROP_BODIES = ("r_hip_1", "l_hip_1", "base_link")
 
@@ -77,6 +91,12 @@ EYE_HIDDEN_BODIES = (
     "r_hand",
 )
 """Bodies whose visual geoms are in group 3, which the eye cameras do not render (the overview does)."""
+BIMANUAL_EYE_HIDDEN_BODIES = (
+    "head", "neck_1", "neck_2", "torso_1", "torso_2", "chest",
+    "l_shoulder_1", "l_shoulder_2", "l_shoulder_3", "l_upper_arm", "l_elbow_1",
+    "r_shoulder_1", "r_shoulder_2", "r_shoulder_3", "r_upper_arm", "r_elbow_1",
+)
+"""As :data:`EYE_HIDDEN_BODIES`, both arms drawing: their forearms and hands are drawn."""
 
 # Position-actuator gains per joint group (torque limits of the real iCub's joints, N m).
 ACTUATOR_CLASSES = {
@@ -97,11 +117,44 @@ JOINT_CLASS = {
     "l_wrist_pitch": "wrist",
     "l_wrist_yaw": "wrist",
 }
+JOINT_CLASS.update({"r" + j[1:]: cls for j, cls in JOINT_CLASS.items() if j.startswith("l_")})
 
 # Eye centres at zero pose in root_link (x back, y right, z up), from the official visuomanip model.
 LEFT_EYE_ROOT = np.array([-0.056, -0.034, 0.347])
 RIGHT_EYE_ROOT = np.array([-0.056, 0.034, 0.347])
 
+
+
+@dataclass(frozen=True, eq=False)
+class Robot:
+    """One robot file the script writes.
+
+    Attributes:
+        out: the MJCF file.
+        model: its ``<mujoco model=...>``.
+        title: what it is, for the file's header.
+        fixed: joints removed, their angle (rad) folded into the child body.
+        driven: joints with a position actuator, in the actuators' order.
+        hidden: bodies whose visual geoms the eyes do not draw (group 3).
+        brushes: (hand body, name prefix) of each brush.
+    """
+
+    out: Path
+    model: str
+    title: str
+    fixed: dict[str, float]
+    driven: tuple[str, ...]
+    hidden: tuple[str, ...]
+    brushes: tuple[tuple[str, str], ...]
+
+
+UPPER_BODY = Robot(OUT, "icub_upper_body", "iCub upper body", {**NECK_POSE, **RIGHT_ARM_PARK}, config.DRIVEN_JOINTS,
+                   EYE_HIDDEN_BODIES, (("l_hand", ""),))
+"""The paper's robot: torso and left arm, a brush in the left hand."""
+BIMANUAL = Robot(OUT_BIMANUAL, "icub_bimanual", "iCub upper body with both arms", BIMANUAL_NECK_POSE,
+                 config.DRIVEN_JOINTS + config.RIGHT_ARM_JOINTS, BIMANUAL_EYE_HIDDEN_BODIES,
+                 (("l_hand", "l_"), ("r_hand", "r_")))
+"""Both arms free, a brush in each hand (``l_brush...``, ``r_brush...``)."""
 
 def _fmt(x) -> str:
     return " ".join(f"{v:.6g}" if abs(v) > 1e-12 else "0" for v in np.ravel(x))
@@ -207,8 +260,9 @@ def fit_capsule(verts_body: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
     return mid - a * half, mid + a * half, max(r, 0.005)
 
 
-def convert_geoms(root: ET.Element, root_link: ET.Element) -> list[str]:
-    """Step 4: visual mesh geoms (class visual) and primitive collision geoms (class collision)."""
+def convert_geoms(root: ET.Element, root_link: ET.Element, hidden: tuple[str, ...]) -> list[str]:
+    """Step 4: visual mesh geoms (class visual) and primitive collision geoms (class collision);
+    the visual geoms of the bodies in ``hidden`` go to group 3 (see :data:`EYE_HIDDEN_BODIES`)."""
     mesh_files = {}
     for mesh in root.find("asset").findall("mesh"):
         mesh_files[mesh.get("name")] = Path(mesh.get("file")).name
@@ -231,7 +285,7 @@ def convert_geoms(root: ET.Element, root_link: ET.Element) -> list[str]:
             new.set("quat", g.get("quat", "1 0 0 0"))
             if g.get("rgba"):
                 new.set("material", _material_for(g.get("rgba")))
-            if body.get("name") in EYE_HIDDEN_BODIES:
+            if body.get("name") in hidden:
                 new.set("group", "3")  # not drawn by the eye cameras (see EYE_HIDDEN_BODIES)
             body.insert(insert_at, new)
             insert_at += 1
@@ -284,35 +338,37 @@ def tidy_joints(root_link: ET.Element) -> None:
             body.insert(0, inertial)
 
 
-def add_brush(root_link: ET.Element, grasp_pos: np.ndarray, grasp_quat: np.ndarray) -> None:
-    """Step 6: the brush, welded in the left hand (no finger joints in the model)."""
-    hand = next(b for b in root_link.iter("body") if b.get("name") == "l_hand")
+def add_brush(root_link: ET.Element, grasp_pos: np.ndarray, grasp_quat: np.ndarray, hand_name: str = "l_hand",
+              prefix: str = "") -> None:
+    """Step 6: the brush, welded in a hand (no finger joints in the model); its bodies, geoms,
+    joint and sites are named ``brush...`` with ``prefix`` before."""
+    hand = next(b for b in root_link.iter("body") if b.get("name") == hand_name)
     L = config.BRUSH_LENGTH_M
     bristle_len = 0.018
-    brush = ET.SubElement(hand, "body", name="brush", pos=_fmt(grasp_pos), quat=_fmt(grasp_quat), gravcomp="1")
+    brush = ET.SubElement(hand, "body", name=f"{prefix}brush", pos=_fmt(grasp_pos), quat=_fmt(grasp_quat), gravcomp="1")
     ET.SubElement(brush, "inertial", pos=f"0 0 {L * 0.4:.4g}", mass="0.012", diaginertia="1.6e-5 1.6e-5 2e-7")
     # the handle: from 3 cm behind the grasp point to the ferrule (brush axis = body z)
-    ET.SubElement(brush, "geom", name="brush_handle", type="capsule", fromto=f"0 0 -0.03 0 0 {L - bristle_len:.4g}",
+    ET.SubElement(brush, "geom", name=f"{prefix}brush_handle", type="capsule", fromto=f"0 0 -0.03 0 0 {L - bristle_len:.4g}",
                   size="0.0045", material="brush_wood", attrib={"class": "collision"})
-    ET.SubElement(brush, "geom", name="brush_handle_visual", type="capsule",
+    ET.SubElement(brush, "geom", name=f"{prefix}brush_handle_visual", type="capsule",
                   fromto=f"0 0 -0.03 0 0 {L - bristle_len:.4g}", size="0.0045", material="brush_wood",
                   attrib={"class": "visual"})
-    ET.SubElement(brush, "geom", name="brush_ferrule", type="cylinder", pos=f"0 0 {L - bristle_len - 0.006:.4g}",
+    ET.SubElement(brush, "geom", name=f"{prefix}brush_ferrule", type="cylinder", pos=f"0 0 {L - bristle_len - 0.006:.4g}",
                   size="0.005 0.006", material="brush_metal", attrib={"class": "visual"})
-    ET.SubElement(brush, "geom", name="brush_marker", type="sphere", pos=f"0 0 {L - bristle_len - 0.018:.4g}",
+    ET.SubElement(brush, "geom", name=f"{prefix}brush_marker", type="sphere", pos=f"0 0 {L - bristle_len - 0.018:.4g}",
                   size="0.0065", material="marker_magenta", attrib={"class": "visual"})
     # the marker's centre, for the internal body model's forward kinematics during calibration
-    ET.SubElement(brush, "site", name="brush_marker", pos=f"0 0 {L - bristle_len - 0.018:.4g}", size="0.001",
+    ET.SubElement(brush, "site", name=f"{prefix}brush_marker", pos=f"0 0 {L - bristle_len - 0.018:.4g}", size="0.001",
                   group="5")
-    bristles = ET.SubElement(brush, "body", name="brush_bristles", pos=f"0 0 {L - bristle_len:.4g}")
+    bristles = ET.SubElement(brush, "body", name=f"{prefix}brush_bristles", pos=f"0 0 {L - bristle_len:.4g}")
     ET.SubElement(bristles, "inertial", pos=f"0 0 {bristle_len / 2:.4g}", mass="0.002", diaginertia="1e-7 1e-7 1e-8")
-    ET.SubElement(bristles, "joint", name="brush_bristle_slide", attrib={"class": "bristle"})
-    ET.SubElement(bristles, "geom", name="brush_bristles_visual", type="capsule",
+    ET.SubElement(bristles, "joint", name=f"{prefix}brush_bristle_slide", attrib={"class": "bristle"})
+    ET.SubElement(bristles, "geom", name=f"{prefix}brush_bristles_visual", type="capsule",
                   fromto=f"0 0 0 0 0 {bristle_len - 0.003:.4g}", size="0.003", material="brush_ink",
                   attrib={"class": "visual"})
-    ET.SubElement(bristles, "geom", name="brush_tip_geom", type="sphere", pos=f"0 0 {bristle_len - 0.003:.4g}",
+    ET.SubElement(bristles, "geom", name=f"{prefix}brush_tip_geom", type="sphere", pos=f"0 0 {bristle_len - 0.003:.4g}",
                   size="0.003", material="brush_ink", attrib={"class": "tip"})
-    ET.SubElement(bristles, "site", name="brush_tip", pos=f"0 0 {bristle_len:.4g}", size="0.002", rgba="1 0 1 1")
+    ET.SubElement(bristles, "site", name=f"{prefix}brush_tip", pos=f"0 0 {bristle_len:.4g}", size="0.002", rgba="1 0 1 1")
 
 
 def eye_positions_head(head_T_zero) -> dict[str, np.ndarray]:
@@ -321,7 +377,7 @@ def eye_positions_head(head_T_zero) -> dict[str, np.ndarray]:
     return {"left_eye": R0.T @ (LEFT_EYE_ROOT - p0), "right_eye": R0.T @ (RIGHT_EYE_ROOT - p0)}
 
 
-def verged_cameras(model: mujoco.MjModel, q_home: np.ndarray, eyes_head: dict[str, np.ndarray],
+def verged_cameras(model: mujoco.MjModel, home: dict[str, float], eyes_head: dict[str, np.ndarray],
                    target_world: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """Step 7: camera poses in the head frame so that, at the home pose, each eye looks at the target.
 
@@ -332,7 +388,7 @@ def verged_cameras(model: mujoco.MjModel, q_home: np.ndarray, eyes_head: dict[st
     robot this is the neck's roll with the eyes' tilt, version and vergence.)
     """
     data = mujoco.MjData(model)
-    for j, v in zip(config.DRIVEN_JOINTS, q_home):
+    for j, v in home.items():
         data.joint(j).qpos = v
     mujoco.mj_kinematics(model, data)
     p_world_head = data.body("head").xpos.copy()
@@ -359,23 +415,32 @@ def add_eyes(root_link: ET.Element, cameras: dict[str, tuple[np.ndarray, np.ndar
                       resolution=f"{config.EYE_WIDTH_PX} {config.EYE_HEIGHT_PX}")
 
 
-def build(grasp_pos, grasp_quat, home: dict[str, float], cameras=None) -> tuple[str, dict]:
-    """The robot MJCF text, and the eye centres in the head frame (for :func:`verged_cameras`)."""
+def build(robot: Robot, grasps: dict[str, tuple[np.ndarray, np.ndarray]], keys: dict[str, dict[str, float]],
+          cameras=None) -> tuple[str, dict]:
+    """The MJCF text of ``robot``, and the eye centres in the head frame (for :func:`verged_cameras`).
+
+    Args:
+        robot: which file.
+        grasps: per hand of ``robot.brushes``, the brush's grasp point and orientation in the hand frame.
+        keys: keyframes by name, each the joint angles it sets (others 0), rad.
+        cameras: eye poses in the head frame (default provisional: looking straight ahead).
+    """
     root = load_urdf_as_mjcf()
     root_link = strip_tree(root)
     eyes_head = eye_positions_head(_head_pose(root_link))
-    fold_fixed_joints(root_link, {**NECK_POSE, **RIGHT_ARM_PARK})
-    used = convert_geoms(root, root_link)
+    fold_fixed_joints(root_link, robot.fixed)
+    used = convert_geoms(root, root_link, robot.hidden)
     tidy_joints(root_link)
     # root_link: x back, y right, z up  ->  world: x right, y forward, z up
     R_root = np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
     root_link.set("quat", _fmt(mat_to_quat(R_root)))
     root_link.set("childclass", "icub")
-    add_brush(root_link, grasp_pos, grasp_quat)
+    for hand, prefix in robot.brushes:
+        add_brush(root_link, *grasps[hand], hand_name=hand, prefix=prefix)
     if cameras is None:  # provisional: looking straight ahead
         cameras = {n: (p, np.array([0.5, 0.5, -0.5, -0.5])) for n, p in eyes_head.items()}
     add_eyes(root_link, cameras)
-    return _write(root_link, used, home), eyes_head
+    return _write(robot, root_link, used, keys), eyes_head
 
 
 def _head_pose(root_link: ET.Element) -> tuple[np.ndarray, np.ndarray]:
@@ -396,8 +461,8 @@ def _head_pose(root_link: ET.Element) -> tuple[np.ndarray, np.ndarray]:
     return p, R
 
 
-def _write(root_link: ET.Element, used: list[tuple[str, str]], home: dict[str, float]) -> str:
-    m = ET.Element("mujoco", model="icub_upper_body")
+def _write(robot: Robot, root_link: ET.Element, used: list[tuple[str, str]], keys: dict[str, dict[str, float]]) -> str:
+    m = ET.Element("mujoco", model=robot.model)
     ET.SubElement(m, "compiler", angle="radian", meshdir="meshes", autolimits="true")
     ET.SubElement(m, "option", timestep="0.002", integrator="implicitfast")
     default = ET.SubElement(m, "default")
@@ -432,14 +497,16 @@ def _write(root_link: ET.Element, used: list[tuple[str, str]], home: dict[str, f
     wb = ET.SubElement(m, "worldbody")
     wb.append(root_link)
     act = ET.SubElement(m, "actuator")
-    for j in config.DRIVEN_JOINTS:
+    for j in robot.driven:
         ET.SubElement(act, "position", name=j, joint=j, attrib={"class": JOINT_CLASS[j]})
     kf = ET.SubElement(m, "keyframe")
-    q = [home.get(j, 0.0) for j in config.DRIVEN_JOINTS]
-    ET.SubElement(kf, "key", name="home", qpos=_fmt(q + [0.0]), ctrl=_fmt(q))
+    qpos_joints = [j.get("name") for j in root_link.iter("joint")]  # MuJoCo's qpos order (one tree)
+    for name, pose in keys.items():
+        ET.SubElement(kf, "key", name=name, qpos=_fmt([pose.get(j, 0.0) for j in qpos_joints]),
+                      ctrl=_fmt([pose.get(j, 0.0) for j in robot.driven]))
     ET.indent(m, space="  ")
     header = (
-        "<!--\n  iCub upper body for shapeshaper, derived from the official iCubGazeboV2_5 URDF of the\n"
+        f"<!--\n  {robot.title} for shapeshaper, derived from the official iCubGazeboV2_5 URDF of the\n"
         "  icub-models package by scripts/import_icub.py (see README.md beside this file).\n"
         "  Licence: CC BY-SA 4.0, as the official model (see LICENSE). Do not edit by hand: re-run the script.\n-->\n"
     )
@@ -456,14 +523,16 @@ def quat_from_z(direction) -> np.ndarray:
     return axis_quat(axis / s, np.arctan2(s, c))
 
 
-def main() -> None:
+def write_upper_body() -> None:
+    """The paper's robot (``icub_upper_body.xml``), its home and eyes fitted in ``drawing_room``."""
     from shapeshaper.world import layout, model, reach
 
     grasp_quat = quat_from_z(layout.GRASP_AXIS_HAND)
+    grasps = {"l_hand": (layout.GRASP_POS_HAND, grasp_quat)}
     OUT.parent.mkdir(parents=True, exist_ok=True)
     # pass 1: a provisional home and eyes, to have the kinematics in the scene itself
     provisional = {"l_shoulder_pitch": 0.1, "l_shoulder_roll": 0.4, "l_elbow": 0.9}
-    text, eyes_head = build(layout.GRASP_POS_HAND, grasp_quat, provisional)
+    text, eyes_head = build(UPPER_BODY, grasps, {"home": provisional})
     OUT.write_text(text)
     m = model.load_spec().compile()
     # the home pose: brush tip in front of the drawing-area centre, brush within 15 deg of the
@@ -476,10 +545,81 @@ def main() -> None:
         raise RuntimeError(f"home pose not reachable: {res}")
     home = {j: round(float(v), 4) for j, v in zip(config.DRIVEN_JOINTS, res.q)}
     # pass 2: the eyes verged on the drawing area from the home pose
-    cameras = verged_cameras(m, np.array(list(home.values())), eyes_head, layout.GAZE_TARGET_WORLD)
-    text, _ = build(layout.GRASP_POS_HAND, grasp_quat, home, cameras)
+    cameras = verged_cameras(m, home, eyes_head, layout.GAZE_TARGET_WORLD)
+    text, _ = build(UPPER_BODY, grasps, {"home": home}, cameras)
     OUT.write_text(text)
     print(f"wrote {OUT.relative_to(ROOT)}; home = {home}")
+
+
+@contextlib.contextmanager
+def ik_over_body_joints():
+    """Within: :func:`shapeshaper.world.reach.solve_tip_ik` moves the joints a model names as its
+    drawing body's (:func:`shapeshaper.world.bodies.body_info`) instead of the left arm's."""
+    from shapeshaper.world import bodies, model, reach
+
+    original = reach.joint_addresses
+
+    def addresses(m: mujoco.MjModel, joints: tuple[str, ...] | None = None) -> model.JointAddresses:
+        return model.joint_addresses(m, bodies.body_info(m).joints if joints is None else joints)
+
+    reach.joint_addresses = addresses
+    try:
+        yield
+    finally:
+        reach.joint_addresses = original
+
+
+def write_bimanual() -> None:
+    """The bimanual robot (``icub_bimanual.xml``): keyframes and eyes fitted in ``drawing_room_bimanual``.
+
+    The right brush is the left one mirrored (:data:`HAND_MIRROR`). Each arm's home puts its brush
+    tip 3 cm in front of its area's centre, brush within 15 deg of the paper normal, trunk upright
+    (shared by both arms, so not moved); ``home`` has both arms so, ``home_left`` / ``home_right``
+    one of them, the other parked. The eyes verge on the paper between the areas.
+    """
+    from shapeshaper.world import bimanual, layout, reach
+
+    axis = layout.GRASP_AXIS_HAND
+    grasps = {"l_hand": (layout.GRASP_POS_HAND, quat_from_z(axis)),
+              "r_hand": (HAND_MIRROR @ layout.GRASP_POS_HAND, quat_from_z(HAND_MIRROR @ axis))}
+    arm_joints = {"left": config.ARM_JOINTS, "right": config.RIGHT_ARM_JOINTS}
+    provisional = {"shoulder_pitch": 0.1, "shoulder_roll": 0.4, "elbow": 0.9}
+    provisional = {f"{side}_{j}": v for j, v in provisional.items() for side in "lr"}
+    text, eyes_head = build(BIMANUAL, grasps, dict.fromkeys(("home", "home_left", "home_right"), provisional))
+    OUT_BIMANUAL.write_text(text)
+    trunk = dict.fromkeys(config.TRUNK_JOINTS, 0.0)
+    arms, centres = {}, {}
+    with ik_over_body_joints():
+        for side, joints in arm_joints.items():
+            m = bimanual.arm_spec(side).compile()
+            data = mujoco.MjData(m)
+            mujoco.mj_kinematics(m, data)
+            centres[side] = data.site("drawing_area").xpos.copy()
+            target = centres[side] - np.array([0.0, layout.HOME_STANDOFF_M, 0.0])
+            q0 = np.array([0.0, 0.0, 0.0] + [provisional.get(j, 0.0) for j in joints])
+            res = reach.solve_tip_ik(m, target, axis_world=(0.0, 1.0, 0.0), q_init=q0, iterations=800,
+                                     axis_tolerance_rad=np.radians(15.0), trunk_weight=0.0)
+            if res.position_error_m > 1e-4:
+                raise RuntimeError(f"{side} home pose not reachable: {res}")
+            arms[side] = {j: round(float(v), 4) for j, v in zip(joints, res.q[3:])}
+    keys = {"home": trunk | arms["left"] | arms["right"],
+            "home_left": trunk | arms["left"] | RIGHT_ARM_PARK,
+            "home_right": trunk | LEFT_ARM_PARK | arms["right"]}
+    cameras = verged_cameras(m, keys["home"], eyes_head, (centres["left"] + centres["right"]) / 2.0)
+    text, _ = build(BIMANUAL, grasps, keys, cameras)
+    OUT_BIMANUAL.write_text(text)
+    print(f"wrote {OUT_BIMANUAL.relative_to(ROOT)}; home = {keys['home']}")
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--robot", choices=("upper_body", "bimanual", "all"), default="all",
+                        help="which file to write (default: both)")
+    args = parser.parse_args(argv)
+    if args.robot in ("upper_body", "all"):
+        write_upper_body()
+    if args.robot in ("bimanual", "all"):
+        write_bimanual()
 
 
 if __name__ == "__main__":

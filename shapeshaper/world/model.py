@@ -57,13 +57,19 @@ def scene_path(name: str = SCENE) -> Path:
     return path
 
 
-def robot_path() -> Path:
-    """Path of the iCub upper-body MJCF derived from the official URDF."""
-    return data_root() / "assets" / "icub_mjcf" / "icub_upper_body.xml"
+def robot_path(name: str = SCENE) -> Path:
+    """Path of the robot MJCF (derived from the official URDF) that scene ``name`` includes
+    (default: the drawing room's, the iCub upper body)."""
+    scene = scene_path(name)
+    for include in ET.parse(scene).getroot().iter("include"):
+        path = (scene.parent / include.attrib["file"]).resolve()
+        if path.parent.name == "icub_mjcf":
+            return path
+    raise ModelError(f"scene {name!r} includes no robot of assets/icub_mjcf")
 
 
-def _mesh_files() -> list[str]:
-    root = ET.parse(robot_path()).getroot()
+def _mesh_files(name: str = SCENE) -> list[str]:
+    root = ET.parse(robot_path(name)).getroot()
     return sorted({m.attrib["file"] for m in root.iter("mesh") if m.get("file")})
 
 
@@ -72,7 +78,7 @@ def load_spec(name: str = SCENE, board: BoardPose = BoardPose()) -> mujoco.MjSpe
     board (body ``board``: board, sponge, paper and its texture) moved to ``board``
     (:class:`~shapeshaper.world.scene.BoardPose`)."""
     spec = mujoco.MjSpec.from_file(str(scene_path(name)))
-    cache = ensure_mesh_cache(_mesh_files())
+    cache = ensure_mesh_cache(_mesh_files(name))
     for mesh in spec.meshes:
         mesh.file = str(cache / Path(mesh.file).name)
     if not board.nominal:
@@ -109,7 +115,7 @@ def model_files_fingerprint(name: str = SCENE, board: BoardPose = BoardPose()) -
     calibration caches are valid while it is unchanged (the nominal board adds nothing, so the
     nominal scene's hash is the files' alone)."""
     h = hashlib.sha256()
-    for path in (scene_path(name), robot_path()):
+    for path in (scene_path(name), robot_path(name)):
         h.update(path.read_bytes())
     if not board.nominal:
         h.update(f"board tilt {board.tilt_deg!r} deg, offset {board.offset_mm!r} mm".encode())

@@ -1,0 +1,89 @@
+"""The bimanual drawing room: both iCub arms free, a brush in each hand, one drawing area per arm.
+
+``scenes/drawing_room_bimanual.xml`` (robot ``assets/icub_mjcf/icub_bimanual.xml``) names its
+two brushes' items with a prefix (``l_brush``, ``l_brush_tip``, ``r_brush_tip_geom`` ...) and its
+two areas ``drawing_area_left`` / ``drawing_area_right``, mirrored about the robot's mid-plane
+x = 0 on the paper plane y = ``BOARD_Y_M``. Its keyframes are ``home`` (both brushes 3 cm in
+front of their areas' centres) and ``home_left`` / ``home_right`` (that arm so, the other parked
+at the robot's side, out of the eyes' view of the paper).
+
+Making one arm the drawing body (:mod:`shapeshaper.world.bodies`) renames that arm's brush items
+and area to the canonical names (``brush``, ``brush_tip``, ``brush_tip_geom``, ``brush_marker``,
+``drawing_area``) and its keyframe to ``home`` (the file's ``home`` becomes ``home_both``); the
+other arm keeps its prefixed names and is parked.
+"""
+
+from __future__ import annotations
+
+import mujoco
+
+from shapeshaper import config
+from shapeshaper.errors import ModelError
+from shapeshaper.world.bodies import BodyInfo, mark_body
+from shapeshaper.world.model import load_spec
+from shapeshaper.world.scene import BoardPose
+
+__all__ = [
+    "SCENE_BIMANUAL",
+    "SIDES",
+    "BRUSH_ITEMS",
+    "arm_spec",
+    "left_arm_bimanual_spec",
+    "right_arm_spec",
+]
+
+SCENE_BIMANUAL = "drawing_room_bimanual"
+"""The scene file's name (``scenes/drawing_room_bimanual.xml``)."""
+SIDES = ("left", "right")
+"""The arms, as in the areas' names; their brush items are prefixed ``l_`` / ``r_``."""
+BRUSH_ITEMS = {
+    "body": ("brush", "brush_bristles"),
+    "geom": ("brush_handle", "brush_handle_visual", "brush_ferrule", "brush_marker", "brush_bristles_visual",
+             "brush_tip_geom"),
+    "joint": ("brush_bristle_slide",),
+    "site": ("brush_marker", "brush_tip"),
+}
+"""Canonical names of a brush's items, by kind of spec element (the file prefixes each)."""
+
+_ARM_JOINTS = {"left": config.ARM_JOINTS, "right": config.RIGHT_ARM_JOINTS}
+_BODY_NAMES = {"left": "left-bimanual", "right": "right"}
+
+
+def _rename(spec: mujoco.MjSpec, kind: str, old: str, new: str) -> None:
+    element = getattr(spec, kind)(old)
+    if element is None:
+        raise ModelError(f"scene {SCENE_BIMANUAL!r} has no {kind} {old!r}")
+    element.name = new
+
+
+def arm_spec(side: str, board: BoardPose = BoardPose()) -> mujoco.MjSpec:
+    """The bimanual room with the ``side`` arm (``left`` / ``right``) drawing, as an editable spec:
+    its brush and area under the canonical names, keyframe ``home`` with it in front of its area
+    and the other arm parked, and the body's custom texts (:func:`~shapeshaper.world.bodies.mark_body`).
+    The board stands where ``board`` puts it (as :func:`~shapeshaper.world.model.load_spec`).
+
+    Raises:
+        ModelError: an unknown side, or a scene without the items named above.
+    """
+    if side not in SIDES:
+        raise ModelError(f"the bimanual room has arms {SIDES}, not {side!r}")
+    spec = load_spec(SCENE_BIMANUAL, board)
+    prefix = side[0] + "_"
+    for kind, names in BRUSH_ITEMS.items():
+        for name in names:
+            _rename(spec, kind, prefix + name, name)
+    _rename(spec, "site", f"drawing_area_{side}", "drawing_area")
+    _rename(spec, "key", "home", "home_both")
+    _rename(spec, "key", f"home_{side}", "home")
+    mark_body(spec, BodyInfo(_BODY_NAMES[side], config.TRUNK_JOINTS + _ARM_JOINTS[side], config.TRUNK_JOINTS, True))
+    return spec
+
+
+def right_arm_spec(board: BoardPose = BoardPose()) -> mujoco.MjSpec:
+    """The bimanual room with the right arm drawing (body ``right``; see :func:`arm_spec`)."""
+    return arm_spec("right", board)
+
+
+def left_arm_bimanual_spec(board: BoardPose = BoardPose()) -> mujoco.MjSpec:
+    """The bimanual room with the left arm drawing (body ``left-bimanual``; see :func:`arm_spec`)."""
+    return arm_spec("left", board)
