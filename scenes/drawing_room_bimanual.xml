@@ -86,6 +86,6 @@
       <site name="teacher_pen_tip" pos="0 0 0" size="0.001"/>
     </body>
 
-    <camera name="overview" pos="-0.95 -0.25 0.45" xyaxes="0.435 -0.901 0 0.380 0.184 0.906" fovy="45"/>
+    <camera name="overview" pos="-0.85 -0.55 0.5" xyaxes="0.636 -0.772 0 0.345 0.284 0.895" fovy="45"/>
   </worldbody>
 </mujoco>

@@ -67,9 +67,14 @@ RIGHT_ARM_PARK = {
     "r_wrist_yaw": 0.0,
 }
 """The right arm hanging at the robot's right side, out of the eyes' view of the board."""
-LEFT_ARM_PARK = {"l" + j[1:]: v for j, v in RIGHT_ARM_PARK.items()}
-"""The left arm parked as the right one: the arms' joint angles are mirror images (the URDF's
-arms mirror each other about the mid-plane at equal angles, within 0.3 mm)."""
+BIMANUAL_PARK = {"shoulder_pitch": 0.10, "shoulder_roll": 0.80, "shoulder_yaw": 0.0, "elbow": 0.30,
+                 "wrist_prosup": 0.0, "wrist_pitch": 0.0, "wrist_yaw": 0.0}
+"""An arm of the bimanual robot not drawing: spread out to the robot's side, brush down, out of
+the eyes' view even with their field of view 30 % wider (its forearm and hand are drawn, unlike
+the upper body's parked right arm). The URDF's arms mirror each other about the mid-plane at
+equal joint angles (within 0.3 mm), so both arms park at the same angles."""
+LEFT_ARM_PARK = {f"l_{j}": v for j, v in BIMANUAL_PARK.items()}
+RIGHT_ARM_PARK_BIMANUAL = {f"r_{j}": v for j, v in BIMANUAL_PARK.items()}
 BIMANUAL_NECK_POSE = {"neck_pitch": -0.52, "neck_roll": 0.0, "neck_yaw": 0.0}
 """The bimanual robot's neck: bent forward as the upper body's, looking straight ahead at the
 paper's centre between the two drawing areas."""
@@ -603,7 +608,7 @@ def write_bimanual() -> None:
                 raise RuntimeError(f"{side} home pose not reachable: {res}")
             arms[side] = {j: round(float(v), 4) for j, v in zip(joints, res.q[3:])}
     keys = {"home": trunk | arms["left"] | arms["right"],
-            "home_left": trunk | arms["left"] | RIGHT_ARM_PARK,
+            "home_left": trunk | arms["left"] | RIGHT_ARM_PARK_BIMANUAL,
             "home_right": trunk | LEFT_ARM_PARK | arms["right"]}
     cameras = verged_cameras(m, keys["home"], eyes_head, (centres["left"] + centres["right"]) / 2.0)
     text, _ = build(BIMANUAL, grasps, keys, cameras)

@@ -42,8 +42,6 @@
   <asset>
     <material name="icub_2" rgba="1 1 1 1" specular="0.2" shininess="0.3" />
     <material name="icub_3" rgba="1 1 1 1" specular="0.2" shininess="0.3" />
-    <material name="icub_4" rgba="1 1 1 1" specular="0.2" shininess="0.3" />
-    <material name="icub_5" rgba="1 1 1 1" specular="0.2" shininess="0.3" />
     <material name="icub_red" rgba="0.635 0.137 0.114 1" specular="0.2" shininess="0.3" />
     <material name="icub_white" rgba="0.9 0.9 0.9 1" specular="0.2" shininess="0.3" />
     <material name="brush_wood" rgba="0.55 0.32 0.12 1" />
@@ -104,7 +102,7 @@
                 <geom class="collision" name="neck_2_collision" type="capsule" fromto="-8.71598e-05 0.0100085 -0.0151791 -4.49731e-05 0.0528472 -0.0228998" size="0.02241" />
                 <body name="head" pos="0 -0.022344 -0.0208" quat="1 0 0 0" gravcomp="1">
                   <inertial pos="-0.000574158 0.113511 -0.0075392" quat="0.995846 0.0892117 -0.0175278 -0.005068" mass="1.50691" diaginertia="0.00680747 0.00640004 0.00472579" />
-                  <geom class="visual" mesh="head" pos="0 -0.067153 -0.0295008" quat="1 0 0 0" material="icub_5" group="3" />
+                  <geom class="visual" mesh="head" pos="0 -0.067153 -0.0295008" quat="1 0 0 0" material="icub_3" group="3" />
                   <geom class="collision" name="head_collision" type="capsule" fromto="-0.00267711 0.118191 -0.0235782 -0.0019224 0.112378 -0.0025631" size="0.09268" />
                   <camera name="left_eye" pos="0.034 0.105047 0.0451907" quat="0.034777 0.00986631 0.961405 0.272752" fovy="38.5527" resolution="320 240" />
                   <camera name="right_eye" pos="-0.034 0.105047 0.0451907" quat="-0.034777 -0.00986631 0.961405 0.272752" fovy="38.5527" resolution="320 240" />
@@ -261,7 +259,7 @@
   </actuator>
   <keyframe>
     <key name="home" qpos="0 0 0 0.1227 0.579 0.8332 1.2248 -0.1537 -0.617 0.0743 0 0.1229 0.5794 0.8334 1.2242 -0.1527 -0.6175 0.075 0" ctrl="0 0 0 0.1229 0.5794 0.8334 1.2242 -0.1527 -0.6175 0.075 0.1227 0.579 0.8332 1.2248 -0.1537 -0.617 0.0743" />
-    <key name="home_left" qpos="0 0 0 0.1 0.35 0 0.45 0 0 0 0 0.1229 0.5794 0.8334 1.2242 -0.1527 -0.6175 0.075 0" ctrl="0 0 0 0.1229 0.5794 0.8334 1.2242 -0.1527 -0.6175 0.075 0.1 0.35 0 0.45 0 0 0" />
-    <key name="home_right" qpos="0 0 0 0.1227 0.579 0.8332 1.2248 -0.1537 -0.617 0.0743 0 0.1 0.35 0 0.45 0 0 0 0" ctrl="0 0 0 0.1 0.35 0 0.45 0 0 0 0.1227 0.579 0.8332 1.2248 -0.1537 -0.617 0.0743" />
+    <key name="home_left" qpos="0 0 0 0.1 0.8 0 0.3 0 0 0 0 0.1229 0.5794 0.8334 1.2242 -0.1527 -0.6175 0.075 0" ctrl="0 0 0 0.1229 0.5794 0.8334 1.2242 -0.1527 -0.6175 0.075 0.1 0.8 0 0.3 0 0 0" />
+    <key name="home_right" qpos="0 0 0 0.1227 0.579 0.8332 1.2248 -0.1537 -0.617 0.0743 0 0.1 0.8 0 0.3 0 0 0 0" ctrl="0 0 0 0.1 0.8 0 0.3 0 0 0 0.1227 0.579 0.8332 1.2248 -0.1537 -0.617 0.0743" />
   </keyframe>
 </mujoco>
