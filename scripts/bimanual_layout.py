@@ -49,8 +49,9 @@ def area_figures(model: mujoco.MjModel, label: str) -> None:
                      uv[:, 1].min() + 0.5, cam.height - 0.5 - uv[:, 1].max())
         mm_x = 1.0 / np.linalg.norm(cam.project(c + [1e-3, 0, 0]) - cam.project(c))
         mm_z = 1.0 / np.linalg.norm(cam.project(c + [0, 0, 1e-3]) - cam.project(c))
-        print(f"  {eye}: u {uv[:, 0].min():.0f}..{uv[:, 0].max():.0f}, v {uv[:, 1].min():.0f}..{uv[:, 1].max():.0f} px, "
-              f"margin {margin:.1f} px; {mm_x:.2f} mm/px along x, {mm_z:.2f} mm/px along z")
+        print(f"  {eye}: u {uv[:, 0].min():.0f}..{uv[:, 0].max():.0f}, "
+              f"v {uv[:, 1].min():.0f}..{uv[:, 1].max():.0f} px, margin {margin:.1f} px; "
+              f"{mm_x:.2f} mm/px along x, {mm_z:.2f} mm/px along z")
     err, ang = [], []
     with ik_over_body_joints():
         for dz in np.linspace(-h[2], h[2], GRID[1]):

@@ -353,13 +353,15 @@ def add_brush(root_link: ET.Element, grasp_pos: np.ndarray, grasp_quat: np.ndarr
     brush = ET.SubElement(hand, "body", name=f"{prefix}brush", pos=_fmt(grasp_pos), quat=_fmt(grasp_quat), gravcomp="1")
     ET.SubElement(brush, "inertial", pos=f"0 0 {L * 0.4:.4g}", mass="0.012", diaginertia="1.6e-5 1.6e-5 2e-7")
     # the handle: from 3 cm behind the grasp point to the ferrule (brush axis = body z)
-    ET.SubElement(brush, "geom", name=f"{prefix}brush_handle", type="capsule", fromto=f"0 0 -0.03 0 0 {L - bristle_len:.4g}",
-                  size="0.0045", material="brush_wood", attrib={"class": "collision"})
+    ET.SubElement(brush, "geom", name=f"{prefix}brush_handle", type="capsule",
+                  fromto=f"0 0 -0.03 0 0 {L - bristle_len:.4g}", size="0.0045", material="brush_wood",
+                  attrib={"class": "collision"})
     ET.SubElement(brush, "geom", name=f"{prefix}brush_handle_visual", type="capsule",
                   fromto=f"0 0 -0.03 0 0 {L - bristle_len:.4g}", size="0.0045", material="brush_wood",
                   attrib={"class": "visual"})
-    ET.SubElement(brush, "geom", name=f"{prefix}brush_ferrule", type="cylinder", pos=f"0 0 {L - bristle_len - 0.006:.4g}",
-                  size="0.005 0.006", material="brush_metal", attrib={"class": "visual"})
+    ET.SubElement(brush, "geom", name=f"{prefix}brush_ferrule", type="cylinder",
+                  pos=f"0 0 {L - bristle_len - 0.006:.4g}", size="0.005 0.006", material="brush_metal",
+                  attrib={"class": "visual"})
     ET.SubElement(brush, "geom", name=f"{prefix}brush_marker", type="sphere", pos=f"0 0 {L - bristle_len - 0.018:.4g}",
                   size="0.0065", material="marker_magenta", attrib={"class": "visual"})
     # the marker's centre, for the internal body model's forward kinematics during calibration
@@ -373,7 +375,8 @@ def add_brush(root_link: ET.Element, grasp_pos: np.ndarray, grasp_quat: np.ndarr
                   attrib={"class": "visual"})
     ET.SubElement(bristles, "geom", name=f"{prefix}brush_tip_geom", type="sphere", pos=f"0 0 {bristle_len - 0.003:.4g}",
                   size="0.003", material="brush_ink", attrib={"class": "tip"})
-    ET.SubElement(bristles, "site", name=f"{prefix}brush_tip", pos=f"0 0 {bristle_len:.4g}", size="0.002", rgba="1 0 1 1")
+    ET.SubElement(bristles, "site", name=f"{prefix}brush_tip", pos=f"0 0 {bristle_len:.4g}", size="0.002",
+                  rgba="1 0 1 1")
 
 
 def eye_positions_head(head_T_zero) -> dict[str, np.ndarray]:
@@ -532,6 +535,7 @@ def write_upper_body() -> None:
     """The paper's robot (``icub_upper_body.xml``), its home and eyes fitted in ``drawing_room``."""
     from shapeshaper.world import layout, model, reach
 
+    _MATERIALS.clear()  # material names depend on what was met before: each file from scratch
     grasp_quat = quat_from_z(layout.GRASP_AXIS_HAND)
     grasps = {"l_hand": (layout.GRASP_POS_HAND, grasp_quat)}
     OUT.parent.mkdir(parents=True, exist_ok=True)
@@ -584,6 +588,7 @@ def write_bimanual() -> None:
     """
     from shapeshaper.world import bimanual, layout, reach
 
+    _MATERIALS.clear()  # material names depend on what was met before: each file from scratch
     axis = layout.GRASP_AXIS_HAND
     grasps = {"l_hand": (layout.GRASP_POS_HAND, quat_from_z(axis)),
               "r_hand": (HAND_MIRROR @ layout.GRASP_POS_HAND, quat_from_z(HAND_MIRROR @ axis))}

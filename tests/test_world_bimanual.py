@@ -168,9 +168,11 @@ def test_areas_mirror_each_other_on_the_paper(right):
     assert p_right[0] - half[0] > 0.0  # the areas do not overlap
     # the paper covers both, and its texture keeps 0.5 mm per texel
     face = right.geom("paper_face")
-    assert face.size[0] >= p_right[0] + half[0] and face.size[2] >= abs(p_right[2] - data.geom("paper").xpos[2]) + half[2]
+    assert face.size[0] >= p_right[0] + half[0]
+    assert face.size[2] >= abs(p_right[2] - data.geom("paper_face").xpos[2]) + half[2]
     tex = right.texture("paper_ink")
-    assert 2 * face.size[0] / tex.width[0] == pytest.approx(5e-4) and 2 * face.size[2] / tex.height[0] == pytest.approx(5e-4)
+    assert 2 * face.size[0] / tex.width[0] == pytest.approx(5e-4)
+    assert 2 * face.size[2] / tex.height[0] == pytest.approx(5e-4)
 
 
 def test_brushes_mirror_each_other_at_home(right):
