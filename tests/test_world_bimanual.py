@@ -275,3 +275,59 @@ def test_default_scene_unchanged():
     for path in (scene_path(), robot_path()):
         assert hashlib.sha256(path.read_bytes()).hexdigest()[:16] == DEFAULT_FILE_SHA[path.name]
     assert robot_path(bimanual.SCENE_BIMANUAL).name == "icub_bimanual.xml"
+
+
+def test_bodies_the_eyes_do_not_draw_are_never_in_their_view(right):
+    """The visual geoms in group 3 (besides the head the eyes sit in: trunk, shoulders, upper
+    arms) are culled from the eyes' renders: no vertex of theirs enters either eye's image over 40
+    random poses of both arms around ``home_both`` (±0.35 rad, as tests/test_world_render.py)."""
+    model = right
+    data = _at_key(model, "home_both")
+    head = {model.body(n).id for n in ("head", "neck_1", "neck_2")}
+    culled = [g for g in range(model.ngeom) if model.geom_group[g] == 3
+              and model.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH and model.geom_bodyid[g] not in head]
+    assert {model.body(model.geom_bodyid[g]).name for g in culled} >= {"l_upper_arm", "r_upper_arm", "chest"}
+    arms = joint_addresses(model, config.ARM_JOINTS + config.RIGHT_ARM_JOINTS)
+    lo, hi = model.jnt_range[arms.ids].T
+    q_home = data.qpos[arms.qpos_adr].copy()
+    cams = [true_camera(model, data, e) for e in EYES]  # the trunk stays: the eyes do not move
+    rng = np.random.default_rng(0)
+    for _ in range(40):
+        data.qpos[arms.qpos_adr] = np.clip(q_home + rng.uniform(-0.35, 0.35, q_home.size), lo, hi)
+        mujoco.mj_kinematics(model, data)
+        for g in culled:
+            mid = model.geom_dataid[g]
+            a, n = model.mesh_vertadr[mid], model.mesh_vertnum[mid]
+            v = model.mesh_vert[a:a + n] @ data.geom_xmat[g].reshape(3, 3).T + data.geom_xpos[g]
+            for cam in cams:
+                front = cam.depth(v) > 0.01
+                if not front.any():
+                    continue
+                uv = cam.project(v[front])
+                inside = ((uv[:, 0] > -0.5) & (uv[:, 0] < cam.width - 0.5)
+                          & (uv[:, 1] > -0.5) & (uv[:, 1] < cam.height - 0.5))
+                assert not inside.any(), model.body(model.geom_bodyid[g]).name
+
+
+def test_right_brush_inks_the_paper_through_its_compliant_tip(right, monkeypatch):
+    """Commanded 3 mm into the paper at the area's centre, the right brush's tip geom touches the
+    paper, its bristles give, and the sponge takes the rest (no warning)."""
+    data = _at_key(right)
+    target = data.site("drawing_area").xpos + [0.0, config.PRESS_DEPTH_M, 0.0]
+    with _ik_over_body_joints(monkeypatch):
+        res = reach.solve_tip_ik(right, target, axis_world=(0.0, 1.0, 0.0), axis_tolerance_rad=np.radians(15.0))
+    assert res.position_error_m < 1e-4
+    ctrl = right.key("home").ctrl.copy()
+    names = [right.actuator(a).name for a in range(right.nu)]
+    for j, v in zip(RIGHT_CHAIN, res.q):
+        ctrl[names.index(j)] = v
+    data.ctrl[:] = ctrl
+    for _ in range(750):
+        mujoco.mj_step(right, data)
+    check_warnings(data, strict=True)
+    tip, paper = right.geom("brush_tip_geom").id, right.geom("paper").id
+    touching = [c for c in data.contact[:data.ncon] if {int(c.geom1), int(c.geom2)} == {tip, paper}]
+    assert touching
+    assert data.joint("brush_bristle_slide").qpos[0] < -2e-4  # the bristles gave (m)
+    assert data.joint("sponge").qpos[0] > 0.0  # and the sponge
+    assert data.joint("l_brush_bristle_slide").qpos[0] == pytest.approx(0.0, abs=1e-4)  # the parked brush: free
