@@ -1,7 +1,9 @@
 #!/usr/bin/env python
 """Derive the shapeshaper iCub upper-body MJCF from the official URDF of ``icub-models``.
 
-Output: ``assets/icub_mjcf/icub_upper_body.xml`` (committed). Steps (also in the folder's README):
+Output (committed): ``assets/icub_mjcf/icub_upper_body.xml``, the paper's robot, and
+``assets/icub_mjcf/icub_bimanual.xml``, both arms free (see :func:`write_bimanual`). Steps for the
+first (also in the folder's README; the second differs as the README's "bimanual robot" says):
 
 1. Load ``iCubGazeboV2_5/model.urdf`` with MuJoCo's URDF importer (``package://iCub/`` resolved to
    the installed package, ``fusestatic="false"``, ``discardvisual="false"``, ``balanceinertia``)
@@ -24,7 +26,8 @@ Output: ``assets/icub_mjcf/icub_upper_body.xml`` (committed). Steps (also in the
    on the head where the official visuomanip model has them and verged on the drawing area.
 8. A ``home`` keyframe (ctrl = qpos) with the brush in front of the drawing area.
 
-Run from the repository root: ``python scripts/import_icub.py``.
+Run from the repository root: ``python scripts/import_icub.py [--robot upper_body|bimanual]``
+(default: both).
 """
 
 from __future__ import annotations
