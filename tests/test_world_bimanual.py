@@ -277,6 +277,13 @@ def test_default_scene_unchanged():
     assert robot_path(bimanual.SCENE_BIMANUAL).name == "icub_bimanual.xml"
 
 
+def test_right_arm_choice_names_the_bimanual_scene_and_its_files():
+    from shapeshaper.world.model import model_files_fingerprint
+
+    assert BodyChoice(arm="right").scene == bimanual.SCENE_BIMANUAL
+    assert model_files_fingerprint(bimanual.SCENE_BIMANUAL) != model_files_fingerprint()
+
+
 def test_bodies_the_eyes_do_not_draw_are_never_in_their_view(right):
     """The visual geoms in group 3 (besides the head the eyes sit in: trunk, shoulders, upper
     arms) are culled from the eyes' renders: no vertex of theirs enters either eye's image over 40
