@@ -569,16 +569,19 @@ def ik_over_body_joints():
     drawing body's (:func:`shapeshaper.world.bodies.body_info`) instead of the left arm's."""
     from shapeshaper.world import bodies, model, reach
 
-    original = reach.joint_addresses
+    original = reach.__dict__.get("joint_addresses")
 
     def addresses(m: mujoco.MjModel, joints: tuple[str, ...] | None = None) -> model.JointAddresses:
         return model.joint_addresses(m, bodies.body_info(m).joints if joints is None else joints)
 
-    reach.joint_addresses = addresses
+    reach.joint_addresses = addresses  # a no-op where reach already reads the body's joints
     try:
         yield
     finally:
-        reach.joint_addresses = original
+        if original is None:
+            del reach.joint_addresses
+        else:
+            reach.joint_addresses = original
 
 
 def write_bimanual() -> None:

@@ -54,7 +54,8 @@ def _ik_over_body_joints(monkeypatch):
     """``reach.solve_tip_ik`` over the joints the model names as its body's (as the import script)."""
     with monkeypatch.context() as patch:
         patch.setattr(reach, "joint_addresses",
-                      lambda m, joints=None: joint_addresses(m, body_info(m).joints if joints is None else joints))
+                      lambda m, joints=None: joint_addresses(m, body_info(m).joints if joints is None else joints),
+                      raising=False)  # a no-op where reach already reads the body's joints
         yield
 
 
