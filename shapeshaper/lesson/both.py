@@ -92,8 +92,12 @@ def pair_strokes(cmg: MotorGoal, tol_mm: float = SYMMETRY_TOL_MM) -> MirrorPairs
         if len(left) != len(right):
             raise UserError(f"--arm both: the drawing is not symmetric about a vertical axis ({len(left)} stroke(s) "
                             f"left of it, {len(right)} right)")
-        mirror = lambda s: s * np.array([-1.0, 1.0]) + np.array([2.0 * axis, 0.0])  # noqa: E731
         pairs, rev, miss = [], [], []
+        flip = np.array([2.0 * axis, 0.0])
+
+        def mirror(s, flip=flip):
+            return s * np.array([-1.0, 1.0]) + flip
+
         free = set(right)
         for k in left:
             best = min(free, key=lambda j: _two_way_mean_mm(strokes[j], mirror(strokes[k])))
@@ -227,7 +231,8 @@ def draw_with_both_hands(room, cmg: MotorGoal, *, memory=None, cfg=None, shape_n
                 reh = reh.with_vias(sl.vias)
             m = len(sl.genes)
             targets = reh.p_targets[:m]
-            sim = imagine_coupled(body2, q, np.stack([targets, mirror(targets)]), to_shaping_params(sl.genes, total=float(m)),
+            sim = imagine_coupled(body2, q, np.stack([targets, mirror(targets)]),
+                                  to_shaping_params(sl.genes, total=float(m)),
                                   n_samples=cfg.samples_per_target * m + 1, duration=float(m),
                                   p_start_world=np.stack([reh.p_start, mirror(reh.p_start)]), pmp=base)
         else:  # a dab with both hands

@@ -22,7 +22,6 @@ def get_shape(name: str) -> Shape:
         UserError: a dataset name without the extra installed (the message names the install command).
     """
     from shapeshaper.shapes.datasets import dataset_shape, is_dataset_name
-
     from shapeshaper.shapes.pairs import is_pair_name, pair_shape
 
     if is_dataset_name(name):

@@ -46,8 +46,8 @@ __all__ = [
     "mark_body",
 ]
 
-ARMS = ("left", "right")
-"""The iCub's arms that can draw (``--arm``)."""
+ARMS = ("left", "right", "both")
+"""The iCub's arms that can draw (``--arm``): one, or both at once (a symmetric drawing)."""
 BODIES = ("icub", "planar3")
 """Named bodies (``--body``); any other value is an MJCF file."""
 
@@ -87,8 +87,8 @@ class BodyInfo:
 
     @property
     def is_icub_arm(self) -> bool:
-        """An iCub arm (it can babble for the eyes' calibration: it holds a marked brush)."""
-        return self.name in ARMS
+        """One iCub arm (it can babble for the eyes' calibration: it holds a marked brush)."""
+        return self.name in ("left", "right")
 
 
 def _text(model: mujoco.MjModel, name: str) -> str | None:
@@ -129,7 +129,7 @@ class BodyChoice:
     """Which body draws: ``--arm`` and ``--body`` / ``--tip`` of the command line.
 
     Attributes:
-        arm: ``left`` or ``right`` (the iCub's arm; only with ``body="icub"``).
+        arm: ``left``, ``right`` or ``both`` (the iCub's arms; only with ``body="icub"``).
         body: ``icub``, ``planar3``, or the path of an MJCF file holding an arm.
         tip: with an MJCF file, the name of its site at the drawing tip.
     """
@@ -175,12 +175,14 @@ class BodyChoice:
         """The scene file the body draws in (the eyes are this scene's)."""
         from shapeshaper.world.model import SCENE
 
-        return "drawing_room_bimanual" if self.name == "right" else SCENE
+        return "drawing_room_bimanual" if self.name in ("right", "both") else SCENE
 
     @property
     def calibration_choice(self) -> BodyChoice:
         """The body that calibrates the eyes of this body's scene: an iCub arm (it holds the marked
         brush); the eyes are the scene's, whichever body then draws."""
+        if self.name == "both":
+            return BodyChoice(arm="right")
         return self if self.body == "icub" else BodyChoice()
 
     def key(self) -> tuple:
@@ -198,10 +200,10 @@ def body_spec(choice: BodyChoice = BodyChoice(), board: BoardPose = BoardPose())
 
     if choice.name == "left":
         return load_spec(board=board)
-    if choice.name == "right":
-        from shapeshaper.world.bimanual import right_arm_spec
+    if choice.name in ("right", "both"):
+        from shapeshaper.world.bimanual import both_arms_spec, right_arm_spec
 
-        return right_arm_spec(board)
+        return right_arm_spec(board) if choice.name == "right" else both_arms_spec(board)
     from shapeshaper.world.foreign import file_body_spec, planar3_spec
 
     if choice.body == "planar3":
