@@ -54,8 +54,8 @@ def wave_shape():
 def choice(body: str):
     from shapeshaper.world.bodies import BodyChoice
 
-    if body == "right":
-        return BodyChoice(arm="right")
+    if body in ("left", "right"):
+        return BodyChoice(arm=body)
     if body == "arm6":
         return BodyChoice(body=str(ROOT / "tests" / "assets" / "arm6.xml"), tip="pen_tip")
     return BodyChoice(body=body)
