@@ -1,0 +1,176 @@
+"""Bodies other than the iCub's arms drawing in the room: the planar 3-DoF arm and an MJCF arm.
+
+Both are scenes built from the default room (:func:`shapeshaper.world.model.load_spec`): the iCub
+stays, its torso at its home (so its eyes see the paper exactly as they did when they were
+calibrated), its left arm parked down at its side, out of both eyes' view (:data:`PARK_LEFT_ARM`,
+held there by its own actuators) with its brush renamed ``l_brush*`` (it touches nothing). The
+new arm is attached (``MjSpec.attach``) in a frame on the board, so it moves with the board (a
+tilted or moved board carries its plotter along):
+
+* its *mount frame*: x along the paper's rows (the robot's right), y the paper's normal into
+  the board, z up the paper (for the nominal board: the world's axes), origin in front of and
+  below the drawing area, at the drawing-area centre + :data:`PLANAR3_MOUNT_IN_AREA` (the
+  plotter) or + :data:`FILE_MOUNT_IN_AREA` (an arm from a file), m;
+* the arm's tip site becomes the canonical ``brush_tip`` (its z out of the tip, toward the
+  paper; a site without orientation has its body's); the inking ball ``brush_tip_geom``, a 3 mm
+  sphere with the contact of the iCub's bristle ball (class ``tip``: it collides with the paper
+  only), sits 3 mm behind it along that z;
+* every joint on the chain from the arm's base to its tip is driven, by a position actuator
+  named as the joint; the arm's own geoms collide with nothing (the eyes see them; only the
+  inking ball touches the paper) and its bodies are gravity-compensated, as the iCub's.
+
+The scene's ``home`` keyframe holds every joint (the actuated ones' ``ctrl`` = their ``qpos``).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from shapeshaper import config
+from shapeshaper.errors import ModelError, UserError
+from shapeshaper.world.area_reach import check_area_reach, tip_ik
+from shapeshaper.world.bodies import BodyInfo, mark_body
+from shapeshaper.world.model import data_root, load_spec
+from shapeshaper.world.scene import BoardPose
+
+__all__ = [
+    "PARK_LEFT_ARM",
+    "PLANAR3_JOINTS",
+    "PLANAR3_HOME",
+    "PLANAR3_MOUNT_IN_AREA",
+    "FILE_MOUNT_IN_AREA",
+    "FILE_REST_IN_AREA",
+    "FILE_PREFIX",
+    "TIP_STIFFNESS_N_PER_M",
+    "DRIVE_BANDWIDTH_RAD_S",
+    "planar3_spec",
+    "file_body_spec",
+    "check_area_reach",
+]
+
+PARK_LEFT_ARM = (0.17, 0.2, 0.0, 0.27, -1.0, -1.0, 0.0)
+"""The iCub's left arm (``config.DRIVEN_JOINTS[3:]`` order) hanging at its side, the brush turned
+back: out of both eyes' images (its hand, wrist and brush > 150 px outside them), rad."""
+PLANAR3_JOINTS = ("planar3_shoulder", "planar3_elbow", "planar3_wrist", "planar3_pen_lift")
+"""The plotter's driven joints: three hinges about the paper's normal, then the pen lift (a
+slide along the normal, positive toward the paper; 0.02 m puts the pen on the paper)."""
+PLANAR3_HOME = (-1.745, 2.443, 0.873, 0.0)
+"""The plotter folded below the drawing area (tip 5 cm below its bottom edge, pen 20 mm off the
+paper): out of the eyes' view of the area, rad and m."""
+PLANAR3_MOUNT_IN_AREA = (0.0, -0.06, -0.21)
+"""The plotter's base (first hinge) from the drawing-area centre, mount frame, m: 0.21 m below the
+centre, its links' plane 60 mm in front of the paper."""
+FILE_MOUNT_IN_AREA = (0.0, -0.20, -0.25)
+"""An arm from a file: where its world frame is placed, from the drawing-area centre, mount
+frame, m (0.20 m in front of the paper, 0.25 m below the area's centre)."""
+FILE_REST_IN_AREA = (0.0, -0.06, -0.14)
+"""An arm from a file: where its tip rests at ``home``, from the drawing-area centre, mount frame,
+m (below the area, 60 mm off the paper)."""
+FILE_PREFIX = "body_"
+"""Prefix of every name of an arm from a file (its joints are ``body_<name>``)."""
+TIP_STIFFNESS_N_PER_M = 1000.0
+"""The stiffness an arm from a file is given at its tip: joint ``i``'s position gain is this times
+the square of its distance to the tip at home (at least 50 mm), N m/rad (N/m for a slide)."""
+DRIVE_BANDWIDTH_RAD_S = 60.0
+"""An arm from a file: a joint's armature is raised (if lower) to its gain / this squared, so that
+no joint rings faster than this under its position gain (the iCub's shoulder: 63 rad/s); the
+velocity gain makes each joint critically damped at home, rad/s."""
+_TIP_BALL_M = 0.003
+_BRUSH_PARTS = ("brush",)
+
+
+def _room(board: BoardPose) -> tuple[mujoco.MjSpec, np.ndarray]:
+    """The default room with the iCub's brush renamed, and the drawing-area centre in the board's
+    frame, m."""
+    spec = load_spec(board=board)
+    for items in (spec.bodies, spec.geoms, spec.sites, spec.joints):
+        for item in items:
+            item.name = _renamed(item.name)
+    sheet, area = spec.body("sheet"), spec.site("drawing_area")
+    if sheet is None or area is None:
+        raise ModelError("the drawing room has no body 'sheet' with site 'drawing_area'")
+    return spec, np.asarray(sheet.pos, float) + np.asarray(area.pos, float)
+
+
+def _renamed(name: str) -> str:
+    """The name of a part of the default room in the scenes here (the iCub's brush: ``l_brush*``)."""
+    return "l_" + name if name.startswith(_BRUSH_PARTS) else name
+
+
+def _attach(spec: mujoco.MjSpec, child: mujoco.MjSpec, mount_board: np.ndarray, prefix: str) -> None:
+    board = spec.body("board")
+    frame = board.add_frame(pos=[float(v) for v in mount_board])
+    spec.attach(child, prefix=prefix, frame=frame)
+
+
+def _add_tip(spec: mujoco.MjSpec, child_model: mujoco.MjModel, tip: str, prefix: str) -> None:
+    """The canonical ``brush_tip`` site and ``brush_tip_geom`` ball at the attached arm's site
+    ``tip`` (its frame as ``child_model``, the arm's file compiled alone, resolves it)."""
+    sid = child_model.site(tip).id
+    pos, quat = child_model.site_pos[sid].copy(), child_model.site_quat[sid].copy()
+    z = np.zeros(3)
+    mujoco.mju_rotVecQuat(z, np.array([0.0, 0.0, 1.0]), quat)
+    body = spec.body(prefix + child_model.body(int(child_model.site_bodyid[sid])).name)
+    body.add_site(name="brush_tip", pos=list(pos), quat=list(quat), size=[0.002, 0, 0], rgba=[1, 0, 1, 1])
+    body.add_geom(spec.find_default("tip"), name="brush_tip_geom", type=mujoco.mjtGeom.mjGEOM_SPHERE,
+                  pos=list(pos - _TIP_BALL_M * z), size=[_TIP_BALL_M, 0, 0], material="brush_ink")
+
+
+def _set_home(spec: mujoco.MjSpec, body_home: dict[str, float]) -> mujoco.MjModel:
+    """Write keyframe ``home``: the default room's home, the left arm parked, the body's joints at
+    ``body_home``; every actuator's ctrl at its joint's qpos. Returns the compiled model."""
+    default = load_spec().compile()
+    model = _compile(spec)
+    qpos = model.qpos0.copy()
+    key = default.key("home").id
+    for j in range(default.njnt):
+        name = _renamed(default.joint(j).name)
+        qpos[model.joint(name).qposadr[0]] = default.key_qpos[key][default.jnt_qposadr[j]]
+    for name, value in [*zip(config.DRIVEN_JOINTS[3:], PARK_LEFT_ARM), *body_home.items()]:
+        qpos[model.joint(name).qposadr[0]] = value
+    ctrl = np.zeros(model.nu)
+    for a in range(model.nu):
+        if model.actuator_trntype[a] != mujoco.mjtTrn.mjTRN_JOINT:
+            raise ModelError(f"actuator {model.actuator(a).name!r} does not drive a joint")
+        ctrl[a] = qpos[model.jnt_qposadr[model.actuator_trnid[a, 0]]]
+    home = spec.key("home")
+    home.qpos, home.ctrl = list(qpos), list(ctrl)
+    return _compile(spec)
+
+
+def _mark(spec: mujoco.MjSpec, info: BodyInfo) -> None:
+    """:func:`~shapeshaper.world.bodies.mark_body`, an empty text written as one space (MuJoCo
+    refuses empty custom texts; :func:`~shapeshaper.world.bodies.body_info` reads it as empty)."""
+    mark_body(spec, info)
+    for text in spec.texts:
+        if not text.data:
+            text.data = " "
+
+
+def _compile(spec: mujoco.MjSpec) -> mujoco.MjModel:
+    try:
+        return spec.compile()
+    except ValueError as exc:
+        raise ModelError(f"could not compile the scene: {_first_line(exc)}") from exc
+
+
+def _first_line(exc: BaseException) -> str:
+    lines = [ln.strip() for ln in str(exc).splitlines() if ln.strip()]
+    return lines[0] if lines else type(exc).__name__
+
+
+def planar3_spec(board: BoardPose = BoardPose()) -> mujoco.MjSpec:
+    """The room with the 3-DoF planar plotter (``assets/planar3/planar3.xml``) drawing: three
+    hinges about the paper's normal and a pen lift, base :data:`PLANAR3_MOUNT_IN_AREA` from the
+    drawing-area centre, home :data:`PLANAR3_HOME` (see the module doc)."""
+    spec, area_board = _room(board)
+    child = mujoco.MjSpec.from_file(str(data_root() / "assets" / "planar3" / "planar3.xml"))
+    child_model = child.compile()
+    _attach(spec, child, area_board + np.asarray(PLANAR3_MOUNT_IN_AREA), prefix="planar3_")
+    _add_tip(spec, child_model, "pen_tip", "planar3_")
+    _mark(spec, BodyInfo("planar3", PLANAR3_JOINTS, (), brush_axis=False))
+    _set_home(spec, dict(zip(PLANAR3_JOINTS, PLANAR3_HOME)))
+    return spec
