@@ -174,3 +174,160 @@ def planar3_spec(board: BoardPose = BoardPose()) -> mujoco.MjSpec:
     _mark(spec, BodyInfo("planar3", PLANAR3_JOINTS, (), brush_axis=False))
     _set_home(spec, dict(zip(PLANAR3_JOINTS, PLANAR3_HOME)))
     return spec
+
+
+def _read_arm(path: Path) -> tuple[mujoco.MjSpec, mujoco.MjModel]:
+    """The user's MJCF, its asset files made absolute, and its model compiled alone.
+
+    Raises:
+        UserError: an unreadable file, not MJCF, a missing asset file, a model that does not compile.
+    """
+    what = f"body file {path}"
+    try:
+        child = mujoco.MjSpec.from_file(str(path))
+    except (ValueError, OSError) as exc:
+        raise UserError(f"{what} is not a readable MJCF model: {_first_line(exc)}") from None
+    base = Path(child.modelfiledir or path.parent)
+    for kind, items, folder in (("mesh", child.meshes, child.meshdir), ("texture", child.textures, child.texturedir),
+                                ("height field", child.hfields, child.meshdir), ("skin", child.skins, child.meshdir)):
+        for item in items:
+            if not item.file:
+                continue
+            file = Path(item.file)
+            if not file.is_absolute():
+                file = base / (folder or "") / file
+            if not file.is_file():
+                raise UserError(f"{what}: {kind} file {item.file} not found (looked for {file})")
+            item.file = str(file.resolve())
+    try:
+        model = child.compile()
+    except ValueError as exc:
+        raise UserError(f"{what} does not compile: {_first_line(exc)}") from None
+    return child, model
+
+
+def _tip_chain(model: mujoco.MjModel, tip: str, what: str) -> list[int]:
+    """Ids of the hinge and slide joints from the arm's base to site ``tip``, base first.
+
+    Raises:
+        UserError: no such site, a ball or free joint on the chain, no joint on it, one without a range.
+    """
+    if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, tip) < 0:
+        sites = [model.site(i).name or f"#{i}" for i in range(model.nsite)]
+        raise UserError(f"{what} has no site {tip!r} (its sites: {', '.join(sites) or 'none'})")
+    chain: list[int] = []
+    b = int(model.site_bodyid[model.site(tip).id])
+    while b != 0:
+        adr, n = int(model.body_jntadr[b]), int(model.body_jntnum[b])
+        chain[:0] = range(adr, adr + n)
+        b = int(model.body_parentid[b])
+    names = {j: model.joint(j).name or f"#{j}" for j in chain}
+    for j in chain:
+        if model.jnt_type[j] in (mujoco.mjtJoint.mjJNT_BALL, mujoco.mjtJoint.mjJNT_FREE):
+            kind = "ball" if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_BALL else "free"
+            raise UserError(f"{what}: joint {names[j]!r} on the chain to site {tip!r} is a {kind} joint "
+                            "(only hinges and slides can be driven)")
+        if not model.jnt_limited[j]:
+            raise UserError(f"{what}: joint {names[j]!r} on the chain to site {tip!r} has no range "
+                            "(give it one: range=\"lo hi\")")
+        if not model.joint(j).name:
+            raise UserError(f"{what}: a joint on the chain to site {tip!r} has no name")
+    if not chain:
+        raise UserError(f"{what}: no hinge or slide joint on the chain from its base to site {tip!r}")
+    return chain
+
+
+def _drive_gains(model: mujoco.MjModel, joints: list[str]) -> dict[str, tuple[float, float, float]]:
+    """(kp, kv, armature) per joint of the attached arm at ``home`` (see
+    :data:`TIP_STIFFNESS_N_PER_M`, :data:`DRIVE_BANDWIDTH_RAD_S`)."""
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+    mujoco.mj_forward(model, data)
+    mass = np.zeros((model.nv, model.nv))
+    mujoco.mj_fullM(model, data, mass)
+    p_tip = data.site("brush_tip").xpos
+    out = {}
+    for name in joints:
+        j = model.joint(name)
+        dof = int(j.dofadr[0])
+        if model.jnt_type[j.id] == mujoco.mjtJoint.mjJNT_SLIDE:
+            kp = TIP_STIFFNESS_N_PER_M
+        else:
+            r = float(np.linalg.norm(np.cross(data.xaxis[j.id], p_tip - data.xanchor[j.id])))
+            kp = TIP_STIFFNESS_N_PER_M * max(r, 0.05) ** 2
+        armature = max(float(model.dof_armature[dof]), kp / DRIVE_BANDWIDTH_RAD_S ** 2)
+        inertia = float(mass[dof, dof]) - float(model.dof_armature[dof]) + armature
+        out[name] = (kp, 2.0 * np.sqrt(kp * inertia), armature)
+    return out
+
+
+def file_body_spec(path: Path, tip: str, board: BoardPose = BoardPose()) -> mujoco.MjSpec:
+    """The room with the arm of an MJCF file drawing, its site ``tip`` the drawing tip.
+
+    Mount: the file's world frame at :data:`FILE_MOUNT_IN_AREA` from the drawing-area centre in
+    the board's frame (0.20 m in front of the paper, 0.25 m below the area's centre), its +z up the
+    paper, its +y toward the paper (into the board), its +x along the paper's rows (the robot's
+    right). Every name of the file gets the prefix :data:`FILE_PREFIX`.
+
+    Joints: the hinges and slides on the chain from the arm's base to ``tip`` are the driven
+    joints (base first), each with a position actuator named as the joint, ctrl range = its range,
+    gains by :data:`TIP_STIFFNESS_N_PER_M` and :data:`DRIVE_BANDWIDTH_RAD_S`. The file's own
+    actuators, sensors and contact pairs are dropped, its keyframes too (its ``home``, if any,
+    starts the search for the arm's home); its geoms collide with nothing, its bodies are
+    gravity-compensated. Home: the tip at :data:`FILE_REST_IN_AREA` from the area's centre (below
+    the area, 60 mm off the paper) or as near as the arm gets.
+
+    Raises:
+        UserError: (one line) the file cannot be read as MJCF or does not compile, a mesh (or other
+            asset) file is missing, it has no site ``tip`` (the message lists its sites), a ball or
+            free joint on the chain to the tip, no hinge or slide on it, a joint there without a
+            range, or a tip that cannot reach the drawing area (:func:`check_area_reach`).
+    """
+    path = Path(path)
+    what = f"body file {path}"
+    child, child_model = _read_arm(path)
+    chain = _tip_chain(child_model, tip, what)
+    start = dict.fromkeys((child_model.joint(j).name for j in chain), 0.0)
+    for i, j in enumerate(chain):
+        lo, hi = child_model.jnt_range[j]
+        start[child_model.joint(j).name] = float(np.clip(child_model.qpos0[child_model.jnt_qposadr[j]], lo, hi))
+    if child_model.nkey and mujoco.mj_name2id(child_model, mujoco.mjtObj.mjOBJ_KEY, "home") >= 0:
+        key = child_model.key("home").id
+        for j in chain:
+            start[child_model.joint(j).name] = float(child_model.key_qpos[key][child_model.jnt_qposadr[j]])
+    for items in (list(child.actuators), list(child.sensors), list(child.pairs), list(child.keys)):
+        for item in items:
+            child.delete(item)
+    for geom in child.geoms:
+        geom.contype, geom.conaffinity = 0, 0
+    for body in child.bodies:
+        if body.name != "world":
+            body.gravcomp = 1.0
+
+    spec, area_board = _room(board)
+    _attach(spec, child, area_board + np.asarray(FILE_MOUNT_IN_AREA), prefix=FILE_PREFIX)
+    _add_tip(spec, child_model, tip, FILE_PREFIX)
+    joints = [FILE_PREFIX + name for name in start]
+    for name in joints:
+        act = spec.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        act.set_to_position(kp=1.0, inheritrange=True)
+    info = BodyInfo(f"file:{path.stem}", tuple(joints), (), brush_axis=False)
+    _mark(spec, info)
+    model = _set_home(spec, {FILE_PREFIX + name: v for name, v in start.items()})
+    for name, (kp, kv, armature) in _drive_gains(model, joints).items():
+        spec.actuator(name).set_to_position(kp=kp, kv=kv, inheritrange=True)
+        spec.joint(name).armature = armature
+    model = _compile(spec)
+    rest = _board_point(model, area_board + np.asarray(FILE_REST_IN_AREA))
+    q_home, _ = tip_ik(model, rest, info.joints)
+    model = _set_home(spec, dict(zip(joints, (float(v) for v in q_home))))
+    check_area_reach(model)
+    return spec
+
+
+def _board_point(model: mujoco.MjModel, p_board: np.ndarray) -> np.ndarray:
+    """A point given in body ``board``'s frame, in the world, m."""
+    b = model.body("board").id
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    return data.xpos[b] + data.xmat[b].reshape(3, 3) @ p_board

@@ -58,6 +58,6 @@
     <jointpos name="elbow_angle" joint="elbow_pitch"/>
   </sensor>
   <keyframe>
-    <key name="home" qpos="0 30 90 0 40 0"/>
+    <key name="home" qpos="0 0.5 1.6 0 0.7 0"/>  <!-- keyframes are in radians -->
   </keyframe>
 </mujoco>
