@@ -158,8 +158,9 @@ def _compile(spec: mujoco.MjSpec) -> mujoco.MjModel:
 
 
 def _first_line(exc: BaseException) -> str:
+    """MuJoCo's message on one line."""
     lines = [ln.strip() for ln in str(exc).splitlines() if ln.strip()]
-    return lines[0] if lines else type(exc).__name__
+    return " ".join(lines) if lines else type(exc).__name__
 
 
 def planar3_spec(board: BoardPose = BoardPose()) -> mujoco.MjSpec:
@@ -223,8 +224,9 @@ def _tip_chain(model: mujoco.MjModel, tip: str, what: str) -> list[int]:
         b = int(model.body_parentid[b])
     names = {j: model.joint(j).name or f"#{j}" for j in chain}
     for j in chain:
-        if model.jnt_type[j] in (mujoco.mjtJoint.mjJNT_BALL, mujoco.mjtJoint.mjJNT_FREE):
-            kind = "ball" if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_BALL else "free"
+        jtype = int(model.jnt_type[j])
+        if jtype in (int(mujoco.mjtJoint.mjJNT_BALL), int(mujoco.mjtJoint.mjJNT_FREE)):
+            kind = "ball" if jtype == int(mujoco.mjtJoint.mjJNT_BALL) else "free"
             raise UserError(f"{what}: joint {names[j]!r} on the chain to site {tip!r} is a {kind} joint "
                             "(only hinges and slides can be driven)")
         if not model.jnt_limited[j]:
@@ -250,7 +252,7 @@ def _drive_gains(model: mujoco.MjModel, joints: list[str]) -> dict[str, tuple[fl
     for name in joints:
         j = model.joint(name)
         dof = int(j.dofadr[0])
-        if model.jnt_type[j.id] == mujoco.mjtJoint.mjJNT_SLIDE:
+        if int(model.jnt_type[j.id]) == int(mujoco.mjtJoint.mjJNT_SLIDE):
             kp = TIP_STIFFNESS_N_PER_M
         else:
             r = float(np.linalg.norm(np.cross(data.xaxis[j.id], p_tip - data.xanchor[j.id])))
@@ -288,7 +290,7 @@ def file_body_spec(path: Path, tip: str, board: BoardPose = BoardPose()) -> mujo
     child, child_model = _read_arm(path)
     chain = _tip_chain(child_model, tip, what)
     start = dict.fromkeys((child_model.joint(j).name for j in chain), 0.0)
-    for i, j in enumerate(chain):
+    for j in chain:
         lo, hi = child_model.jnt_range[j]
         start[child_model.joint(j).name] = float(np.clip(child_model.qpos0[child_model.jnt_qposadr[j]], lo, hi))
     if child_model.nkey and mujoco.mj_name2id(child_model, mujoco.mjtObj.mjOBJ_KEY, "home") >= 0:
