@@ -314,7 +314,7 @@ def test_a_mesh_beside_the_file_is_found(tmp_path):
 
 
 def test_an_arm_too_short_for_the_area_is_refused(tmp_path):
-    message = _refused(_arm(tmp_path, l3="0.05"))
+    message = _refused(_arm(tmp_path, l3="0.02"))
     assert "cannot reach its drawing area" in message and "corner" in message
 
 

@@ -69,11 +69,18 @@ def tip_ik(model: mujoco.MjModel, target_world: np.ndarray, joints: tuple[str, .
         if np.linalg.norm(err) < tol_m:
             break
         mujoco.mj_jacSite(model, data, jac, None, sid)
-        dq = damped_least_squares(jac[:, adr.dof_adr], err, damping)
+        q = data.qpos[adr.qpos_adr]
+        J = jac[:, adr.dof_adr].copy()
+        dq = damped_least_squares(J, err, damping)
+        # joints at a limit that the step pushes further out drop out of the step (active set)
+        blocked = ((q <= lo) & (dq < 0)) | ((q >= hi) & (dq > 0))
+        if blocked.any():
+            J[:, blocked] = 0.0
+            dq = damped_least_squares(J, err, damping)
         step = np.max(np.abs(dq))
         if step > 0.2:
             dq *= 0.2 / step
-        data.qpos[adr.qpos_adr] = np.clip(data.qpos[adr.qpos_adr] + dq, lo, hi)
+        data.qpos[adr.qpos_adr] = np.clip(q + dq, lo, hi)
     mujoco.mj_kinematics(model, data)
     return data.qpos[adr.qpos_adr].copy(), float(np.linalg.norm(target - data.site_xpos[sid]))
 
@@ -100,6 +107,20 @@ def area_grid_world(model: mujoco.MjModel, depth_m: float = 0.0) -> tuple[np.nda
     return data.site_xpos[site.id] + local @ R.T, xz
 
 
+def _starts(model: mujoco.MjModel, joints: tuple[str, ...], n_random: int = 6) -> list[np.ndarray | None]:
+    """Where :func:`check_area_reach` starts the IK again when a point is missed: the ``home``
+    keyframe (None), the joints' mid-ranges and ``n_random`` postures drawn (seed 0) within the
+    ranges (an unlimited joint within +-pi, or +-0.1 m for a slide)."""
+    adr = joint_addresses(model, joints)
+    limited = model.jnt_limited[adr.ids].astype(bool)
+    slide = model.jnt_type[adr.ids] == int(mujoco.mjtJoint.mjJNT_SLIDE)
+    span = np.where(slide, 0.1, np.pi)
+    lo = np.where(limited, model.jnt_range[adr.ids, 0], -span)
+    hi = np.where(limited, model.jnt_range[adr.ids, 1], span)
+    rng = np.random.default_rng(0)
+    return [None, (lo + hi) / 2.0, *(rng.uniform(lo, hi) for _ in range(n_random))]
+
+
 def _where(xz: np.ndarray, half: tuple[float, float]) -> str:
     sx, sz = np.sign(np.round(xz / np.asarray(half), 6))
     if sx and sz:
@@ -113,7 +134,8 @@ def check_area_reach(model: mujoco.MjModel, *, tol_m: float = AREA_TOL_M) -> Non
     Every point of an :data:`AREA_GRID` grid over site ``drawing_area``, pressed
     ``config.PRESS_DEPTH_M`` into the paper and lifted :data:`AREA_LIFT_M` off it, must be reached
     by site ``brush_tip`` within ``tol_m`` (:func:`tip_ik` over the model's driven joints, from the
-    neighbouring point's solution and, failing that, from the ``home`` keyframe).
+    neighbouring point's solution and, failing that, from the ``home`` keyframe, the mid-ranges
+    and a few postures drawn with a fixed seed).
 
     Raises:
         UserError: one line naming the body and the farthest point it misses (a corner by name).
@@ -123,14 +145,17 @@ def check_area_reach(model: mujoco.MjModel, *, tol_m: float = AREA_TOL_M) -> Non
     info = body_info(model)
     site = model.site("drawing_area").id
     half = (float(model.site_size[site][0]), float(model.site_size[site][2]))
+    starts = _starts(model, info.joints)
     worst: tuple[float, np.ndarray, np.ndarray] | None = None
     for depth in (config.PRESS_DEPTH_M, -AREA_LIFT_M):
         points, xz = area_grid_world(model, depth)
         q = None
         for p, where in zip(points, xz):
             q_next, err = tip_ik(model, p, info.joints, q_init=q)
-            if err > tol_m:
-                q_next, err = min((q_next, err), tip_ik(model, p, info.joints), key=lambda r: r[1])
+            for start in starts:
+                if err <= tol_m:
+                    break
+                q_next, err = min((q_next, err), tip_ik(model, p, info.joints, q_init=start), key=lambda r: r[1])
             q = q_next if err <= tol_m else None
             if err > tol_m and (worst is None or err > worst[0]):
                 worst = (err, p, where)

@@ -63,9 +63,9 @@ paper): out of the eyes' view of the area, rad and m."""
 PLANAR3_MOUNT_IN_AREA = (0.0, -0.06, -0.21)
 """The plotter's base (first hinge) from the drawing-area centre, mount frame, m: 0.21 m below the
 centre, its links' plane 60 mm in front of the paper."""
-FILE_MOUNT_IN_AREA = (0.0, -0.20, -0.25)
+FILE_MOUNT_IN_AREA = (0.0, -0.15, -0.28)
 """An arm from a file: where its world frame is placed, from the drawing-area centre, mount
-frame, m (0.20 m in front of the paper, 0.25 m below the area's centre)."""
+frame, m (0.15 m in front of the paper, 0.28 m below the area's centre)."""
 FILE_REST_IN_AREA = (0.0, -0.06, -0.14)
 """An arm from a file: where its tip rests at ``home``, from the drawing-area centre, mount frame,
 m (below the area, 60 mm off the paper)."""
@@ -267,7 +267,7 @@ def file_body_spec(path: Path, tip: str, board: BoardPose = BoardPose()) -> mujo
     """The room with the arm of an MJCF file drawing, its site ``tip`` the drawing tip.
 
     Mount: the file's world frame at :data:`FILE_MOUNT_IN_AREA` from the drawing-area centre in
-    the board's frame (0.20 m in front of the paper, 0.25 m below the area's centre), its +z up the
+    the board's frame (0.15 m in front of the paper, 0.28 m below the area's centre), its +z up the
     paper, its +y toward the paper (into the board), its +x along the paper's rows (the robot's
     right). Every name of the file gets the prefix :data:`FILE_PREFIX`.
 
@@ -277,7 +277,8 @@ def file_body_spec(path: Path, tip: str, board: BoardPose = BoardPose()) -> mujo
     actuators, sensors and contact pairs are dropped, its keyframes too (its ``home``, if any,
     starts the search for the arm's home); its geoms collide with nothing, its bodies are
     gravity-compensated. Home: the tip at :data:`FILE_REST_IN_AREA` from the area's centre (below
-    the area, 60 mm off the paper) or as near as the arm gets.
+    the area, 60 mm off the paper) or, if the arm cannot get there within 5 mm, as near as it gets
+    to the point 60 mm off the area's centre.
 
     Raises:
         UserError: (one line) the file cannot be read as MJCF or does not compile, a mesh (or other
@@ -320,10 +321,12 @@ def file_body_spec(path: Path, tip: str, board: BoardPose = BoardPose()) -> mujo
         spec.actuator(name).set_to_position(kp=kp, kv=kv, inheritrange=True)
         spec.joint(name).armature = armature
     model = _compile(spec)
-    rest = _board_point(model, area_board + np.asarray(FILE_REST_IN_AREA))
-    q_home, _ = tip_ik(model, rest, info.joints)
-    model = _set_home(spec, dict(zip(joints, (float(v) for v in q_home))))
     check_area_reach(model)
+    q_home, err = tip_ik(model, _board_point(model, area_board + np.asarray(FILE_REST_IN_AREA)), info.joints)
+    if err > 0.005:
+        centre_off = _board_point(model, area_board + np.array([0.0, FILE_REST_IN_AREA[1], 0.0]))
+        q_home = min((q_home, err), tip_ik(model, centre_off, info.joints), key=lambda r: r[1])[0]
+    _set_home(spec, dict(zip(joints, (float(v) for v in q_home))))
     return spec
 
 

@@ -21,19 +21,19 @@
         <body name="link2" pos="0 0 0.06">
           <joint name="shoulder_pitch" axis="-1 0 0" range="-90 120"/>
           <inertial pos="0 0 0.11" mass="1.0" diaginertia="0.005 0.005 0.0006"/>
-          <geom name="upper_arm" fromto="0 0 0 0 0 0.22" size="0.03"/>
+          <geom name="upper_arm" fromto="0 0 0 0 0 0.22" size="0.022"/>
           <body name="link3" pos="0 0 0.22">
             <joint name="elbow_pitch" axis="-1 0 0" range="-150 150"/>
             <inertial pos="0 0 0.05" mass="0.6" diaginertia="0.0012 0.0012 0.0002"/>
-            <geom name="forearm_a" fromto="0 0 0 0 0 0.10" size="0.025"/>
+            <geom name="forearm_a" fromto="0 0 0 0 0 0.10" size="0.02"/>
             <body name="link4" pos="0 0 0.10">
               <joint name="forearm_roll" axis="0 0 1" range="-175 175"/>
               <inertial pos="0 0 0.05" mass="0.4" diaginertia="0.0008 0.0008 0.0001"/>
-              <geom name="forearm_b" fromto="0 0 0 0 0 0.10" size="0.022"/>
+              <geom name="forearm_b" fromto="0 0 0 0 0 0.10" size="0.018"/>
               <body name="link5" pos="0 0 0.10">
                 <joint name="wrist_pitch" axis="-1 0 0" range="-120 120"/>
                 <inertial pos="0 0 0.02" mass="0.25" diaginertia="0.0001 0.0001 0.00005"/>
-                <geom name="wrist" fromto="0 0 0 0 0 0.04" size="0.02"/>
+                <geom name="wrist" fromto="0 0 0 0 0 0.04" size="0.016"/>
                 <body name="link6" pos="0 0 0.04">
                   <joint name="wrist_roll" axis="0 0 1" range="-175 175"/>
                   <inertial pos="0 0 0.03" mass="0.08" diaginertia="3e-5 3e-5 5e-6"/>
