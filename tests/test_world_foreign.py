@@ -183,8 +183,9 @@ def test_the_plotter_covers_the_area_with_a_margin():
     R = data.site_xmat[site].reshape(3, 3)
     for sx in (-1, 1):
         for sz in (-1, 1):
-            p = data.site_xpos[site] + R @ np.array([sx * (hx + 0.03), config.PRESS_DEPTH_M, sz * (hz + 0.03)])
-            assert tip_ik(model, p, PLANAR3_JOINTS)[1] < 1e-4
+            for depth in (config.PRESS_DEPTH_M, -0.01):
+                p = data.site_xpos[site] + R @ np.array([sx * (hx + 0.03), depth, sz * (hz + 0.03)])
+                assert tip_ik(model, p, PLANAR3_JOINTS)[1] < 1e-4
 
 
 @pytest.mark.parametrize("board", [BoardPose(tilt_deg=15.0, offset_mm=50.0),

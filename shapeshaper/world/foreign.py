@@ -33,7 +33,7 @@ from shapeshaper import config
 from shapeshaper.errors import ModelError, UserError
 from shapeshaper.world.area_reach import check_area_reach, tip_ik
 from shapeshaper.world.bodies import BodyInfo, mark_body
-from shapeshaper.world.model import data_root, load_spec
+from shapeshaper.world.model import data_root, load_model, load_spec
 from shapeshaper.world.scene import BoardPose
 
 __all__ = [
@@ -122,7 +122,7 @@ def _add_tip(spec: mujoco.MjSpec, child_model: mujoco.MjModel, tip: str, prefix:
 def _set_home(spec: mujoco.MjSpec, body_home: dict[str, float]) -> mujoco.MjModel:
     """Write keyframe ``home``: the default room's home, the left arm parked, the body's joints at
     ``body_home``; every actuator's ctrl at its joint's qpos. Returns the compiled model."""
-    default = load_spec().compile()
+    default = load_model()
     model = _compile(spec)
     qpos = model.qpos0.copy()
     key = default.key("home").id
