@@ -329,3 +329,29 @@ def test_building_is_deterministic():
     a, b = file_body_spec(ARM6, "pen_tip").compile(), file_body_spec(ARM6, "pen_tip").compile()
     np.testing.assert_array_equal(a.key_qpos, b.key_qpos)
     np.testing.assert_array_equal(a.actuator_gainprm, b.actuator_gainprm)
+
+
+def test_a_gantry_of_slides_is_driven(tmp_path):
+    path = tmp_path / "gantry.xml"
+    path.write_text("""<mujoco><worldbody>
+      <body name="carriage" pos="0 0.1 0.28"><joint name="x" type="slide" axis="1 0 0" range="-0.2 0.2"/>
+        <geom type="box" size="0.02 0.02 0.02"/>
+        <body name="lift"><joint name="z" type="slide" axis="0 0 1" range="-0.2 0.2"/>
+          <geom type="box" size="0.01 0.01 0.01"/>
+          <body name="pen"><joint name="y" type="slide" axis="0 1 0" range="-0.1 0.1"/>
+            <geom type="capsule" fromto="0 0 0 0 0.04 0" size="0.004"/>
+            <site name="tip" pos="0 0.05 0" zaxis="0 1 0"/>
+          </body></body></body></worldbody></mujoco>""")
+    model = file_body_spec(path, "tip").compile()
+    info = body_info(model)
+    assert info.joints == ("body_x", "body_z", "body_y")
+    for name in info.joints:
+        assert _kp(model, name) == pytest.approx(1000.0)
+    data = _home(model)
+    mujoco.mj_step(model, data, nstep=500)
+    check_warnings(data, strict=True)
+    assert data.ncon == 0
+
+
+def _kp(model, name: str) -> float:
+    return float(model.actuator_gainprm[model.actuator(name).id, 0])
