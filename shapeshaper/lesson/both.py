@@ -216,7 +216,7 @@ def draw_with_both_hands(room, cmg: MotorGoal, *, memory=None, cfg=None, shape_n
     q = q_now.copy()
     tip = body2.fk(q)
     pen_down = False
-    paths = ([], [])
+    paths: tuple[list[np.ndarray], list[np.ndarray]] = ([], [])
     for k, (goal, sl) in enumerate(zip(stroke_goals(half), learned.strokes)):
         start_l = goal.pressed(base.press_depth_m)[0]
         start = np.stack([start_l, mirror(start_l)])
@@ -272,15 +272,14 @@ def _execute_both(room, program, right_tip, cmg, pairs, learned, imagined) -> Bo
     ink_r.finish()
     segments = [(s[2], s[3]) for s in program.segments if s[0] == "stroke"]
     mismatch = []
-    t_exec = np.asarray(execution.t, float)
     for a, b in segments:  # the physics time span of each stroke segment
         ta, tb = _segment_times(execution, a, b)
         ends = []
         for ink in (ink_l, ink_r):
-            times = np.concatenate([s for s in ink.strokes_time if len(s) and s[-1] >= ta and s[0] <= tb] or [[]])
+            spans = [s for s in ink.strokes_time if len(s) and s[-1] >= ta and s[0] <= tb]
+            times = np.concatenate(spans) if spans else np.zeros(0)
             ends.append((times.min(), times.max()) if times.size else (np.nan, np.nan))
         mismatch.append(1000.0 * max(abs(ends[0][0] - ends[1][0]), abs(ends[0][1] - ends[1][1])))
-    del t_exec
     strokes_world = tuple(ink_l.strokes_world) + tuple(ink_r.strokes_world)
     for s in ink_r.strokes:  # one sheet: the eyes read both hands' ink from it
         ink_l.add_stroke(s)

@@ -121,7 +121,7 @@ def mark_body(spec: mujoco.MjSpec, info: BodyInfo) -> None:
                        (_TEXT_AREA, " ".join(repr(float(v)) for v in (*info.area_center_world, *info.area_half_m)))):
         text = spec.add_text()
         text.name = name
-        text.data = data
+        text.data = data or " "  # MuJoCo refuses an empty text; read back as empty
 
 
 @dataclass(frozen=True)
