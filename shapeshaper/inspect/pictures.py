@@ -420,6 +420,7 @@ def lesson_pictures(summary, out, *, snapshots=None, body=None) -> dict:
         demonstration_png(demo, obs, out / "demonstration.png")
         paths["demonstration_png"] = str(out / "demonstration.png")
     if snapshots is None and summary.drawing is not None:
+        body = body or getattr(summary, "body_model", None)
         if body is None:
             from shapeshaper.motor import BodyModel
             from shapeshaper.world.model import load_model

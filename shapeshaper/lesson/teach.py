@@ -25,6 +25,7 @@ if TYPE_CHECKING:
     from shapeshaper.lesson.demonstration import Demonstration
     from shapeshaper.lesson.draw import DrawingResult
     from shapeshaper.lesson.observe import Observation
+    from shapeshaper.motor.pmp import BodyModel
 
 __all__ = ["LessonSummary", "teach", "resolve_shape", "write_outputs"]
 
@@ -50,6 +51,7 @@ class LessonSummary:
             ``--size``; the placement gives the one used after fitting the drawing area).
         body: the body that drew (``left``, ``right``, ``planar3``, ``file:<stem>``); ``to_json``'s
             ``body`` adds which bodies learned its strokes.
+        body_model: its internal body model (what the pictures re-imagine the learned strokes with).
         motor_program: the learned motor command set (:class:`~shapeshaper.learning.MotorProgram`)
             for execution.
         drawing: the full learning result (:class:`~shapeshaper.learning.LearnedDrawing`).
@@ -70,6 +72,7 @@ class LessonSummary:
     scale: float
     mental_only: bool
     body: str = "left"
+    body_model: BodyModel | None = field(repr=False, default=None)
     motor_program: MotorProgram | None = field(repr=False, default=None)
     drawing: LearnedDrawing | None = field(repr=False, default=None)
     observation: Observation | None = field(repr=False, default=None)
@@ -300,8 +303,8 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
         timings=timings, wall_s=time.perf_counter() - t_all, seed=int(seed),
         scale=float(demo.placement.requested_scale if demo.placement.requested_scale is not None
                     else demo.placement.scale),
-        mental_only=bool(mental_only), body=room.body.name, motor_program=drawing.program, drawing=drawing,
-        observation=obs, demonstration=demo, real=real)
+        mental_only=bool(mental_only), body=room.body.name, body_model=body, motor_program=drawing.program,
+        drawing=drawing, observation=obs, demonstration=demo, real=real)
     return summary
 
 
