@@ -144,6 +144,11 @@ def register(app: typer.Typer) -> None:
                                      + (" (kept)" if a["kept"] else "") for a in doc["every_attempt"])
                     typer.echo(f"  kept attempt {doc['kept_attempt']} of {doc['drawings_made']}, the best the eyes "
                                f"saw (seen score per attempt {seen}); the pictures and ink.json are of it")
+            if "ink_score" in doc.get("both_hands", {}):
+                h = doc["both_hands"]
+                typer.echo(f"drawn with both hands: ink score {h['ink_score']}, seen by the eyes {h['visual_score']}; "
+                           f"ink vs demonstration {h['ink_vs_demo_mean_mm']} mm mean, {h['ink_vs_demo_worst_mm']} mm "
+                           f"worst; the hands' timing differs by {h['timing_mismatch_ms']} ms per stroke pair")
             if folder is not None:
                 typer.echo(f"wrote {folder}")
 

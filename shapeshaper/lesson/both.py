@@ -30,6 +30,8 @@ import numpy as np
 from shapeshaper import config
 from shapeshaper.errors import UserError
 from shapeshaper.goal import MotorGoal, PaperPlane
+from shapeshaper.learning.program import MotorProgram
+from shapeshaper.world.ink import Ink
 
 __all__ = ["SYMMETRY_TOL_MM", "RIGHT_TIP_SITE", "RIGHT_TIP_GEOM", "MirrorPairs", "pair_strokes", "BothHands",
            "draw_with_both_hands"]
@@ -37,6 +39,11 @@ __all__ = ["SYMMETRY_TOL_MM", "RIGHT_TIP_SITE", "RIGHT_TIP_GEOM", "MirrorPairs",
 SYMMETRY_TOL_MM = 3.0
 """Largest two-way mean distance between a right stroke and the mirror image of its left partner,
 mm (the eyes' reconstruction is good to ~1 mm; a drawing off by more is not symmetric)."""
+AXIS_CROSSING_MM = 2.0
+"""A stroke may reach at most this far across the axis into the other hand's half, mm."""
+HAND_CLEARANCE_MM = 12.0
+"""The two brush tips keep at least this far apart while drawing (imagined), mm: two bristle
+balls (6 mm each) with a margin; the simulator does not collide the brushes, a real pair would."""
 RIGHT_TIP_SITE = "r_brush_tip"
 """The right brush's tip site in the two-handed scene (the left one is ``brush_tip``)."""
 RIGHT_TIP_GEOM = "r_brush_tip_geom"
@@ -107,6 +114,12 @@ def pair_strokes(cmg: MotorGoal, tol_mm: float = SYMMETRY_TOL_MM) -> MirrorPairs
             miss.append(_two_way_mean_mm(strokes[best], m))
             rev.append(bool(np.linalg.norm(strokes[best][0] - m[0]) > np.linalg.norm(strokes[best][0] - m[-1])))
         axis = float(np.mean([0.5 * (np.mean(strokes[a][:, 0]) + np.mean(strokes[b][:, 0])) for a, b in pairs]))
+    for a, b in pairs:
+        over = max(float(np.max(strokes[a][:, 0])) - axis, axis - float(np.min(strokes[b][:, 0])))
+        if over > AXIS_CROSSING_MM:
+            raise UserError(f"--arm both: strokes {a + 1} and {b + 1} cross the drawing's vertical axis by "
+                            f"{over:.0f} mm "
+                            f"(at most {AXIS_CROSSING_MM:g}): each hand draws its own half, the hands would cross")
     worst = int(np.argmax(miss))
     if miss[worst] > tol_mm:
         a, b = pairs[worst]
@@ -131,39 +144,78 @@ class BothHands:
 
     Attributes:
         pairs: the mirror pairing of the perceived strokes.
-        timing_mismatch_ms: per stroke pair, the larger of the two hands' differences in first and
-            last ink contact, ms (NaN where a hand left no ink).
-        ink_score, ink_judgement: Eq. 7 of both hands' ink against the CMG; the robot's judgement
-            of it against the perceived drawing.
+        program: the two-handed motor program (trunk, left arm, right arm; its ``p_tip_world`` the
+            left tip's).
+        paths_world: per hand, its imagined pen-down paths (world m), in drawing order.
+        mental_score, mental_judgement: Eq. 7 of both hands' imagined paths against the CMG; the
+            robot's judgement of them against the perceived drawing.
+        imagined_mismatch_mm: per hand, the two-way mean distance of its imagined pen-down paths
+            from the perceived strokes it draws, mm.
         trunk_ptp_deg: the trunk joints' peak-to-peak motion with both hands (mental), deg.
         trunk_ptp_one_arm_deg: the same, the left arm drawing its half alone (mental), deg.
-        imagined_mismatch_mm: per hand, the two-way mean distance of its imagined pen-down path
-            from the perceived strokes it draws, mm.
-        ink_strokes_world: both hands' ink strokes (world m), left hand's first.
-        program_q: the joint trajectory executed (trunk, left arm, right arm), rad.
+        timing_mismatch_ms: per stroke pair, the larger of the two hands' differences in first and
+            last ink contact, ms (NaN where a hand left no ink); empty in mental space.
+        ink_score, ink_judgement: Eq. 7 of both hands' ink against the CMG; the robot's judgement
+            of it (NaN in mental space).
+        visual_score, visual_judgement: the same of the ink as the eyes see it afterwards (both
+            arms out of their view).
+        ink_strokes_world: both hands' ink strokes (world m), the left hand's first.
+        ink: the sheet with both hands' ink; seen_left, seen_right: the eyes' images of it.
+        ink_vs_demo_mm: (mean, worst) two-way distance of the ink from the demonstration as placed,
+            paper mm (simulator truth, for evaluation; set by the lesson).
     """
 
     pairs: MirrorPairs
-    timing_mismatch_ms: tuple[float, ...]
-    ink_score: float
-    ink_judgement: float
+    program: MotorProgram
+    paths_world: tuple[tuple[np.ndarray, ...], tuple[np.ndarray, ...]]
+    mental_score: float
+    mental_judgement: float
+    imagined_mismatch_mm: tuple[float, float]
     trunk_ptp_deg: tuple[float, ...]
     trunk_ptp_one_arm_deg: tuple[float, ...]
-    imagined_mismatch_mm: tuple[float, float]
-    ink_strokes_world: tuple[np.ndarray, ...]
-    program_q: np.ndarray
-    ink: object = None
+    timing_mismatch_ms: tuple[float, ...] = ()
+    ink_score: float = float("nan")
+    ink_judgement: float = float("nan")
+    visual_score: float = float("nan")
+    visual_judgement: float = float("nan")
+    ink_strokes_world: tuple[np.ndarray, ...] = ()
+    ink: Ink | None = None
+    seen_left: np.ndarray | None = None
+    seen_right: np.ndarray | None = None
+    ink_vs_demo_mm: tuple[float, float] = (float("nan"), float("nan"))
 
     def to_json(self) -> dict:
-        r = lambda v: None if not np.isfinite(v) else round(float(v), 3)  # noqa: E731
-        return {"axis_mm": r(self.pairs.axis_mm), "pairs": [list(p) for p in self.pairs.pairs],
-                "symmetry_mismatch_mm": [r(v) for v in self.pairs.mismatch_mm],
-                "timing_mismatch_ms": [r(v) for v in self.timing_mismatch_ms],
-                "ink_score": r(self.ink_score), "ink_judgement": r(self.ink_judgement),
-                "trunk_ptp_deg": [r(v) for v in self.trunk_ptp_deg],
-                "trunk_ptp_one_arm_deg": [r(v) for v in self.trunk_ptp_one_arm_deg],
-                "imagined_mismatch_mm": [r(v) for v in self.imagined_mismatch_mm],
-                "ink_strokes": len(self.ink_strokes_world)}
+        r = lambda v: None if v is None or not np.isfinite(v) else round(float(v), 3)  # noqa: E731
+        out = {"axis_mm": r(self.pairs.axis_mm), "pairs": [list(p) for p in self.pairs.pairs],
+               "symmetry_mismatch_mm": [r(v) for v in self.pairs.mismatch_mm],
+               "mental_score": r(self.mental_score), "mental_judgement": r(self.mental_judgement),
+               "imagined_mismatch_mm": [r(v) for v in self.imagined_mismatch_mm],
+               "trunk_ptp_deg": [r(v) for v in self.trunk_ptp_deg],
+               "trunk_ptp_one_arm_deg": [r(v) for v in self.trunk_ptp_one_arm_deg]}
+        if self.ink is not None:
+            out.update({"timing_mismatch_ms": [r(v) for v in self.timing_mismatch_ms],
+                        "ink_score": r(self.ink_score), "ink_judgement": r(self.ink_judgement),
+                        "visual_score": r(self.visual_score), "visual_judgement": r(self.visual_judgement),
+                        "ink_vs_demo_mean_mm": r(self.ink_vs_demo_mm[0]),
+                        "ink_vs_demo_worst_mm": r(self.ink_vs_demo_mm[1]),
+                        "ink_strokes": len(self.ink_strokes_world)})
+        return out
+
+
+@dataclass(frozen=True)
+class _Plan:
+    """The imagined pen-down paths of both hands as one plan (what ``order_like_plan`` reads)."""
+
+    p_tip_world: np.ndarray
+    pen_down: np.ndarray
+
+    @classmethod
+    def of(cls, paths) -> _Plan:
+        ps, pens = [], []
+        for p in paths:
+            ps += [p, p[-1:]]
+            pens += [np.ones(len(p), bool), np.zeros(1, bool)]
+        return cls(np.concatenate(ps), np.concatenate(pens))
 
 
 def _coupled_reach(body2, q, p_from, p_via, n_samples: int, pmp):
@@ -178,11 +230,11 @@ def _coupled_reach(body2, q, p_from, p_via, n_samples: int, pmp):
                            p_start_world=p_from, pmp=pmp)
 
 
-def draw_with_both_hands(room, cmg: MotorGoal, *, memory=None, cfg=None, shape_name: str = "", say=None,
+def draw_with_both_hands(room, cmg: MotorGoal, calib, *, memory=None, cfg=None, shape_name: str = "", say=None,
                          mental_only: bool = False):
     """Learn the left halves, imagine both hands together, draw (unless ``mental_only``).
 
-    Returns ``(learned left-half drawing, BothHands or None)``.
+    Returns ``(learned left-half drawing, BothHands)`` (in mental space: without the ink).
     """
     from shapeshaper.learning import LearnConfig, learn_drawing
     from shapeshaper.learning.encoding import to_shaping_params
@@ -205,8 +257,6 @@ def draw_with_both_hands(room, cmg: MotorGoal, *, memory=None, cfg=None, shape_n
     q_now = room.joint_readings()  # trunk, left arm, right arm
     half = _sub_goal(cmg, [a for a, _ in pairs.pairs])
     learned = learn_drawing(left, q_now[:10], half, memory=memory, cfg=cfg, shape_name=shape_name, progress=say)
-    if mental_only:
-        return learned, None
 
     plane = cmg.plane
     nrm = np.asarray(plane.normal, float)
@@ -246,33 +296,60 @@ def draw_with_both_hands(room, cmg: MotorGoal, *, memory=None, cfg=None, shape_n
     lift = _coupled_reach(body2, q, tip, (tip - cfg.pen_lift_m * nrm)[None], cfg.reach_samples,
                           PmpConfig(plane_constraint=False))
     pieces.append(("reach", len(pairs.pairs) - 1, lift.t, lift.q, lift.p_tip_world[0]))
+    tips.append(lift.p_tip_world)
     program = assemble_program(pieces, body2.joint_names)
-    right_tip = np.concatenate([p[1][1 if i else 0:] for i, p in enumerate(tips)] + [lift.p_tip_world[1][1:]])
-    imagined = []
-    for h, strokes in enumerate(paths):
-        ks = [pairs.pairs[i][h] for i in range(len(strokes))]
-        imagined.append(float(np.mean([_two_way_mean_mm(plane.to_mm(s), plane.to_mm(cmg.strokes_world[j]))
-                                       for s, j in zip(strokes, ks)])))
-    return learned, _execute_both(room, program, right_tip, cmg, pairs, learned, imagined)
+    right_tip = np.concatenate([p[1][1 if i else 0:] for i, p in enumerate(tips)])
+    gap_mm = 1000.0 * float(np.min(np.linalg.norm(program.p_tip_world - right_tip, axis=1)))
+    if gap_mm < HAND_CLEARANCE_MM:
+        raise UserError(f"--arm both: the two brushes would come {gap_mm:.0f} mm close (at least "
+                        f"{HAND_CLEARANCE_MM:g} mm apart): draw the two halves further apart")
+    hands = _imagined(cmg, pairs, program, paths, learned)
+    say(f"both hands: imagined together, Eq. 7 {hands.mental_score:.3f}, judgement {hands.mental_judgement:.3f}")
+    if mental_only:
+        return learned, hands
+    return learned, _execute_both(room, hands, right_tip, cmg, calib)
 
 
-def _execute_both(room, program, right_tip, cmg, pairs, learned, imagined) -> BothHands:
-    from shapeshaper.lesson.draw import ink_judgement, ink_score
+def _imagined(cmg, pairs, program, paths, learned) -> BothHands:
+    """Both hands' imagined drawing, judged against the CMG."""
+    from shapeshaper.ct import analyze
+    from shapeshaper.ct.score import score as score_graphs
+    from shapeshaper.learning.judgement import judge_drawings
+    from shapeshaper.learning.rehearsal import path_mm
+
+    plane = cmg.plane
+    order = sorted([(pairs.pairs[i][h], paths[h][i]) for h in range(2) for i in range(len(paths[h]))],
+                   key=lambda x: x[0])  # the strokes in the demonstration's order
+    mm = [path_mm(plane, p) for _, p in order]
+    mental = float(score_graphs(cmg.graph_mm(), analyze(mm, y_up=True, units="mm")))
+    judged = float(judge_drawings([plane.to_mm(s) for s in cmg.strokes_world], mm).value)
+    imagined = tuple(float(np.mean([_two_way_mean_mm(plane.to_mm(p), plane.to_mm(cmg.strokes_world[pairs.pairs[i][h]]))
+                                    for i, p in enumerate(paths[h])])) for h in range(2))
+    return BothHands(pairs, program, (tuple(paths[0]), tuple(paths[1])), mental, judged,
+                     (imagined[0], imagined[1]),
+                     tuple(float(v) for v in np.degrees(np.ptp(program.q[:, :3], axis=0))),
+                     tuple(float(v) for v in np.degrees(np.ptp(learned.program.q[:, :3], axis=0))))
+
+
+def _execute_both(room, hands: BothHands, right_tip, cmg, calib) -> BothHands:
+    """Draw both hands' program on the actuators, each brush inking, and look at the sheet."""
+    from dataclasses import replace
+
+    from shapeshaper.lesson.draw import _look, _score, ink_judgement, ink_score
+    from shapeshaper.lesson.seen_vs_plan import order_like_plan
     from shapeshaper.world.execute import execute
-    from shapeshaper.world.ink import Ink, InkConfig
+    from shapeshaper.world.ink import InkConfig
     from shapeshaper.world.tip_timing import sample_times
 
-    # the pace of whichever hand would move faster: the two run mirrored paths, one clock
-    fast_l = sample_times(program.p_tip_world, program.q)
-    fast_r = sample_times(right_tip, program.q)
-    t = np.maximum(fast_l, fast_r)
+    program = hands.program
+    # one clock, paced by whichever hand would move faster (their paths are mirror images)
+    t = np.maximum(sample_times(program.p_tip_world, program.q), sample_times(right_tip, program.q))
     room.reset()
     ink_l, ink_r = Ink(room.model), Ink(room.model, InkConfig(tip_geom=RIGHT_TIP_GEOM))
     execution = execute(room, program.q, t, ink=ink_l, on_step=lambda r: ink_r.on_step(r.data), paper=cmg.plane)
     ink_r.finish()
-    segments = [(s[2], s[3]) for s in program.segments if s[0] == "stroke"]
     mismatch = []
-    for a, b in segments:  # the physics time span of each stroke segment
+    for a, b in [(s[2], s[3]) for s in program.segments if s[0] == "stroke"]:
         ta, tb = _segment_times(execution, a, b)
         ends = []
         for ink in (ink_l, ink_r):
@@ -284,20 +361,19 @@ def _execute_both(room, program, right_tip, cmg, pairs, learned, imagined) -> Bo
     for s in ink_r.strokes:  # one sheet: the eyes read both hands' ink from it
         ink_l.add_stroke(s)
     meant = [cmg.plane.to_mm(s) for s in cmg.strokes_world]
-    trunk = program.q[:, :3]
-    one = learned.program.q[:, :3]
-    return BothHands(pairs, tuple(mismatch), ink_score(cmg, strokes_world),
-                     ink_judgement(meant, strokes_world, cmg.plane),
-                     tuple(float(v) for v in np.degrees(np.ptp(trunk, axis=0))),
-                     tuple(float(v) for v in np.degrees(np.ptp(one, axis=0))),
-                     (imagined[0], imagined[1]), strokes_world, program.q, ink_l)
+    seen, left, right = _look(room, ink_l, calib, cmg)  # both arms out of the eyes' view
+    plan = _Plan.of([p for i in range(len(hands.paths_world[0])) for p in (hands.paths_world[0][i],
+                                                                          hands.paths_world[1][i])])
+    seen_world = list(order_like_plan([s for s in seen.strokes_world if len(s) >= 2], plan))
+    return replace(hands, timing_mismatch_ms=tuple(mismatch), ink_score=ink_score(cmg, strokes_world),
+                   ink_judgement=ink_judgement(meant, strokes_world, cmg.plane),
+                   visual_score=_score(cmg, seen_world)[0],
+                   visual_judgement=ink_judgement(meant, seen_world, cmg.plane),
+                   ink_strokes_world=strokes_world, ink=ink_l, seen_left=left, seen_right=right)
 
 
 def _segment_times(execution, a: int, b: int) -> tuple[float, float]:
-    """Physics time span (s) over which the execution followed program samples ``a..b``."""
-    idx = np.asarray(execution.sample_index, float)
-    t = np.asarray(execution.t, float)
-    inside = (idx >= a) & (idx <= b)
-    if not inside.any():
-        return np.nan, np.nan
-    return float(t[inside].min()), float(t[inside].max())
+    """Robot time span (s, from the execution's start: the physics clock after the room's reset)
+    over which the execution followed program samples ``a`` to ``b - 1``."""
+    t = np.asarray(execution.t_draw, float)
+    return float(t[a]), float(t[b - 1])

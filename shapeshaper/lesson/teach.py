@@ -22,6 +22,7 @@ from shapeshaper.errors import UserError
 if TYPE_CHECKING:
     from shapeshaper.learning.compose import LearnedDrawing
     from shapeshaper.learning.program import MotorProgram
+    from shapeshaper.lesson.both import BothHands
     from shapeshaper.lesson.demonstration import Demonstration
     from shapeshaper.lesson.draw import DrawingResult
     from shapeshaper.lesson.observe import Observation
@@ -52,6 +53,10 @@ class LessonSummary:
         body: the body that drew (``left``, ``right``, ``planar3``, ``file:<stem>``); ``to_json``'s
             ``body`` adds which bodies learned its strokes.
         body_model: its internal body model (what the pictures re-imagine the learned strokes with).
+        hands: with both hands (``--arm both``): what drawing with both did
+            (:class:`~shapeshaper.lesson.both.BothHands`; ``to_json``'s ``both_hands``); the
+            drawing and strokes are then the left halves as learned, the motor program both
+            hands' and the best mental score their imagined drawing's against the whole CMG.
         motor_program: the learned motor command set (:class:`~shapeshaper.learning.MotorProgram`)
             for execution.
         drawing: the full learning result (:class:`~shapeshaper.learning.LearnedDrawing`).
@@ -73,6 +78,7 @@ class LessonSummary:
     mental_only: bool
     body: str = "left"
     body_model: BodyModel | None = field(repr=False, default=None)
+    hands: BothHands | None = field(repr=False, default=None)
     motor_program: MotorProgram | None = field(repr=False, default=None)
     drawing: LearnedDrawing | None = field(repr=False, default=None)
     observation: Observation | None = field(repr=False, default=None)
@@ -105,6 +111,8 @@ class LessonSummary:
             "mental_only": bool(self.mental_only),
             "body": self._body_json(),
         }
+        if self.hands is not None:
+            out["both_hands"] = self.hands.to_json()
         if self.demonstration is not None:  # where the shape went on the paper, at what scale
             out["placement"] = self.demonstration.placement.to_json()
         if self.motor_program is not None:
@@ -261,10 +269,13 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     say(f"AVP (CMG): {' '.join(cmg.types)}")
     room.reset()
     q_now = room.joint_readings()
-    _check_reach(room.model, q_now, cmg)
-    body = BodyModel.from_model(room.model)
     cfg = learn_cfg or LearnConfig()
     cfg = LearnConfig(**{**cfg.__dict__, "search": type(cfg.search)(**{**cfg.search.__dict__, "seed": int(seed)})})
+    if room.body.name == "both":  # two hands at once, a symmetric drawing (lesson.both)
+        return _teach_both(room, sh, demo, obs, calib, memory, cfg, seed=seed, mental_only=mental_only, say=say,
+                           timings=timings, t_all=t_all, n_before=n_before)
+    _check_reach(room.model, q_now, cmg)
+    body = BodyModel.from_model(room.model)
     from shapeshaper.learning.words import is_word
 
     as_word = is_word([cmg.plane.to_mm(s) for s in cmg.strokes_world])  # separate marks side by side, as perceived
@@ -306,6 +317,45 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
         mental_only=bool(mental_only), body=room.body.name, body_model=body, motor_program=drawing.program,
         drawing=drawing, observation=obs, demonstration=demo, real=real)
     return summary
+
+
+def _teach_both(room, sh, demo, obs, calib, memory, cfg, *, seed, mental_only, say, timings, t_all,
+                n_before) -> LessonSummary:
+    """The rest of a lesson with both hands (:func:`shapeshaper.lesson.both.draw_with_both_hands`)."""
+    from dataclasses import replace
+
+    import numpy as np
+
+    from shapeshaper.lesson.both import draw_with_both_hands
+    from shapeshaper.lesson.draw import INK_DETAIL_MM, ink_trace_mm
+    from shapeshaper.metrics import centreline, two_way_mm
+
+    t = time.perf_counter()
+    drawing, hands = draw_with_both_hands(room, obs.cmg, calib, memory=memory, cfg=cfg, shape_name=sh.name,
+                                          say=say, mental_only=mental_only)
+    timings["learning_and_drawing_s"] = time.perf_counter() - t
+    if hands.ink is not None:  # the ink against the demonstration as placed (simulator truth: evaluation)
+        pl = demo.placement
+        ink_mm = [centreline(np.asarray(s) * pl.scale, INK_DETAIL_MM)
+                  for s in ink_trace_mm(hands.ink_strokes_world, pl) if len(s) >= 2]
+        if ink_mm:
+            hands = replace(hands, ink_vs_demo_mm=two_way_mm([np.asarray(s) * pl.scale for s in sh.trace.strokes],
+                                                              ink_mm))
+        say(f"drew it with both hands: ink score {hands.ink_score:.3f} (judgement {hands.ink_judgement:.3f}), "
+            f"as seen by the eyes {hands.visual_score:.3f}; the hands' timing differs by at most "
+            f"{np.nanmax(hands.timing_mismatch_ms):.0f} ms")
+    strokes = tuple(s.to_json(obs.cmg.plane) for s in drawing.strokes)
+    mem = {"path": str(memory.path), "entries_before": n_before, "entries_after": len(memory),
+           "associations_added": int(drawing.memory_added),
+           "recalled_targets": int(sum(1 for s in drawing.strokes for r in s.recalled if r))}
+    return LessonSummary(
+        shape=sh.name, avp=obs.cmg.types, eyes_agree=obs.eyes_agree, mental_simulations=drawing.n_sims,
+        best_mental_score=hands.mental_score, strokes=strokes, pen_up_down=hands.program.n_pen_up_down, memory=mem,
+        timings=timings, wall_s=time.perf_counter() - t_all, seed=int(seed),
+        scale=float(demo.placement.requested_scale if demo.placement.requested_scale is not None
+                    else demo.placement.scale),
+        mental_only=bool(mental_only), body="both", motor_program=hands.program, drawing=drawing,
+        observation=obs, demonstration=demo, real=None, hands=hands)
 
 
 REACH_TOL_M = 0.003
@@ -359,6 +409,17 @@ def write_outputs(summary: LessonSummary, out) -> dict:
     if demo is not None:
         for eye, frames in (("left", demo.frames_left), ("right", demo.frames_right)):
             paths[f"demo_{eye}"] = str(write_video(out / f"demo_{eye}_eye.mp4", frames, demo.rate_hz))
+    hands = summary.hands
+    if hands is not None and hands.ink is not None and demo is not None:  # both hands: one sheet with both hands' ink
+        paths["ink_png"] = str(hands.ink.save_png(out / "ink.png"))
+        strokes = [s for s in ink_trace_mm(hands.ink_strokes_world, demo.placement) if len(s) >= 2]
+        if strokes:
+            save_trace(Trace(tuple(strokes), units="mm", name=f"{summary.shape} (ink, both hands)"), out / "ink.json")
+            paths["ink_json"] = str(out / "ink.json")
+        if hands.seen_left is not None and hands.seen_right is not None:
+            cv2.imwrite(str(out / "seen.png"), cv2.cvtColor(np.hstack([hands.seen_left, hands.seen_right]),
+                                                           cv2.COLOR_RGB2BGR))
+            paths["seen_png"] = str(out / "seen.png")
     real = summary.real
     if real is not None:
         assert demo is not None

@@ -2,7 +2,8 @@
 
 Each is two strokes, the second the mirror image of the first about the vertical line x = 0
 (mm, y up): the teacher draws the left half, then the right half, each from the top down (or, for
-the arch, from the ground up). Named ``pair:heart``, ``pair:vase`` and ``pair:arch``.
+the arch, from the ground up). The halves keep at least 14 mm apart, so that the two brushes
+never meet. Named ``pair:heart``, ``pair:vase`` and ``pair:arch``.
 """
 
 from __future__ import annotations
@@ -27,11 +28,12 @@ def mirrored(stroke: np.ndarray) -> np.ndarray:
 
 def _heart_left() -> np.ndarray:
     # the classic heart curve (x = 16 sin^3 t, y = 13 cos t - 5 cos 2t - 2 cos 3t - cos 4t),
-    # 2 mm per unit: its left half from the dip at the top to the point at the bottom
+    # 2 mm per unit: its left half from the dip at the top to the point at the bottom, moved 7 mm
+    # out to the left (the two halves 14 mm apart down the middle)
     t = np.linspace(0.0, np.pi, 600)
     x = -16.0 * np.sin(t) ** 3
     y = 13.0 * np.cos(t) - 5.0 * np.cos(2 * t) - 2.0 * np.cos(3 * t) - np.cos(4 * t)
-    return densify(2.0 * np.column_stack([x, y]), _STEP_MM)
+    return densify(2.0 * np.column_stack([x, y]) - np.array([7.0, 0.0]), _STEP_MM)
 
 
 def _vase_left() -> np.ndarray:
@@ -42,8 +44,8 @@ def _vase_left() -> np.ndarray:
 
 
 def _arch_left() -> np.ndarray:
-    # a round arch on two feet: from the left foot up to the keystone
-    a = np.linspace(np.pi, np.pi / 2.0 + 0.04, 400)
+    # a round arch on two feet: from the left foot up to the keystone's side (15 mm gap at the top)
+    a = np.linspace(np.pi, np.pi / 2.0 + 0.25, 400)
     return densify(np.column_stack([30.0 * np.cos(a), -25.0 + 50.0 * np.sin(a)]), _STEP_MM)
 
 

@@ -36,6 +36,8 @@ def look_pose(model) -> np.ndarray:
     info = body_info(model)
     home = model.key_qpos[model.key("home").id]
     q_home = home[joint_addresses(model, info.joints).qpos_adr]
+    if info.name == "both":  # each arm to its own side
+        return _look_both(model, info, q_home)
     if not info.is_icub_arm:  # another body's home is out of the eyes' view (world.foreign)
         return q_home.copy()
     target = LOOK_TIP_WORLD if info.name == "left" else LOOK_TIP_WORLD * np.array([-1.0, 1.0, 1.0])
@@ -43,6 +45,20 @@ def look_pose(model) -> np.ndarray:
     q = sol.q.copy()
     trunk = np.array([n in info.trunk_joints for n in info.joints], dtype=bool)
     q[trunk] = q_home[trunk]
+    return q
+
+
+def _look_both(model, info, q_home: np.ndarray) -> np.ndarray:
+    """Both arms out of the eyes' view: the left brush at :data:`LOOK_TIP_WORLD`, the right one at
+    its mirror image, the trunk at home."""
+    from shapeshaper import config
+
+    q = q_home.copy()
+    for arm, site, sign in ((config.ARM_JOINTS, "brush_tip", 1.0), (config.RIGHT_ARM_JOINTS, "r_brush_tip", -1.0)):
+        idx = np.array([info.joints.index(n) for n in arm])
+        sol = reach.solve_tip_ik(model, LOOK_TIP_WORLD * np.array([sign, 1.0, 1.0]), axis_world=None,
+                                 q_init=q_home[idx], iterations=500, site=site, joints=arm)
+        q[idx] = sol.q
     return q
 
 

@@ -43,12 +43,13 @@ class ReachResult:
     iterations: int
 
 
-def _ids(model: mujoco.MjModel):
+def _ids(model: mujoco.MjModel, joints: tuple[str, ...] | None = None):
     info = body_info(model)
-    adr = joint_addresses(model, info.joints)
+    joints = info.joints if joints is None else tuple(joints)
+    adr = joint_addresses(model, joints)
     lo = model.jnt_range[adr.ids, 0].copy()
     hi = model.jnt_range[adr.ids, 1].copy()
-    trunk = np.array([n in info.trunk_joints for n in info.joints], dtype=bool)
+    trunk = np.array([n in info.trunk_joints for n in joints], dtype=bool)
     return adr.qpos_adr, adr.dof_adr, lo, hi, trunk, info.brush_axis
 
 
@@ -71,6 +72,8 @@ def solve_tip_ik(
     axis_tolerance_rad: float = 0.0,
     posture_gain: float = 0.1,
     q_posture: np.ndarray | None = None,
+    site: str = "brush_tip",
+    joints: tuple[str, ...] | None = None,
 ) -> ReachResult:
     """Damped least-squares IK of the ``brush_tip`` site over the drawing body's driven joints.
 
@@ -87,14 +90,16 @@ def solve_tip_ik(
             ``axis_world`` at no cost (the brush "roughly normal" to the paper).
         posture_gain: pull toward ``q_posture`` in the task's null space (per iteration).
         q_posture: preferred posture, default trunk upright and arm joints mid-range.
+        site, joints: the tip site and the joints moved (default: the drawing body's tip and
+            driven joints); with other joints, ``q_init`` and the result are theirs.
     """
     data = mujoco.MjData(model)
-    qadr, dadr, lo, hi, trunk, has_axis = _ids(model)
+    qadr, dadr, lo, hi, trunk, has_axis = _ids(model, joints)
     key = model.key("home").id
     data.qpos[:] = model.key_qpos[key]
     if q_init is not None:
         data.qpos[qadr] = q_init
-    site = model.site("brush_tip").id
+    site = model.site(site).id
     target = np.asarray(target_world, float)
     want = None if axis_world is None or not has_axis else np.asarray(axis_world, float) / np.linalg.norm(axis_world)
     brush = model.body("brush").id if want is not None else -1
