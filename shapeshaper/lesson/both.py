@@ -94,6 +94,7 @@ def pair_strokes(cmg: MotorGoal, tol_mm: float = SYMMETRY_TOL_MM) -> MirrorPairs
                         f"this one has {n} stroke(s)")
     axis = float(np.mean(np.concatenate(strokes)[:, 0]))
     for _ in range(2):  # the axis, then again from the pairs' own midpoints
+        _check_sides(strokes, axis)
         left = [k for k in range(n) if np.mean(strokes[k][:, 0]) < axis]
         right = [k for k in range(n) if k not in left]
         if len(left) != len(right):
@@ -114,18 +115,23 @@ def pair_strokes(cmg: MotorGoal, tol_mm: float = SYMMETRY_TOL_MM) -> MirrorPairs
             miss.append(_two_way_mean_mm(strokes[best], m))
             rev.append(bool(np.linalg.norm(strokes[best][0] - m[0]) > np.linalg.norm(strokes[best][0] - m[-1])))
         axis = float(np.mean([0.5 * (np.mean(strokes[a][:, 0]) + np.mean(strokes[b][:, 0])) for a, b in pairs]))
-    for a, b in pairs:
-        over = max(float(np.max(strokes[a][:, 0])) - axis, axis - float(np.min(strokes[b][:, 0])))
-        if over > AXIS_CROSSING_MM:
-            raise UserError(f"--arm both: strokes {a + 1} and {b + 1} cross the drawing's vertical axis by "
-                            f"{over:.0f} mm "
-                            f"(at most {AXIS_CROSSING_MM:g}): each hand draws its own half, the hands would cross")
+    _check_sides(strokes, axis)
     worst = int(np.argmax(miss))
     if miss[worst] > tol_mm:
         a, b = pairs[worst]
         raise UserError(f"--arm both: the drawing is not symmetric about a vertical axis: stroke {b + 1} lies "
                         f"{miss[worst]:.1f} mm from the mirror image of stroke {a + 1} (at most {tol_mm:g} mm)")
     return MirrorPairs(axis, tuple(pairs), tuple(rev), tuple(float(m) for m in miss))
+
+
+def _check_sides(strokes: list[np.ndarray], axis: float) -> None:
+    """Refuse a stroke reaching across the axis by more than :data:`AXIS_CROSSING_MM` on both of
+    its sides (each hand draws its own half)."""
+    for k, s in enumerate(strokes):
+        over = min(float(np.max(s[:, 0])) - axis, axis - float(np.min(s[:, 0])))
+        if over > AXIS_CROSSING_MM:
+            raise UserError(f"--arm both: stroke {k + 1} crosses the drawing's vertical axis by {over:.0f} mm "
+                            f"(at most {AXIS_CROSSING_MM:g}): each hand draws its own half, the hands would cross")
 
 
 def _sub_goal(cmg: MotorGoal, strokes: list[int]) -> MotorGoal:

@@ -10,7 +10,10 @@ tip; the trunk joints are shared, so the torques of both hands add up on them:
 with ``q`` = trunk, left arm, right arm (a hand's Jacobian has zero columns for the other arm's
 joints) and ``gamma`` one TBG for both hands: the network has one clock, so both hands arrive at
 each critical point at the same mental time. A hand cannot pull the trunk away from the other:
-the trunk moves only as the sum of both hands' torques asks.
+the trunk moves only as the sum of both hands' torques asks. The trunk's admittance is the
+paper's ``A_T`` shared between the hands (``A_T / 2`` each: :data:`TRUNK_SHARE`), so that two
+hands pressing and pulling alike move it as far as one hand alone does; mirrored pulls cancel on
+its roll and yaw.
 
 Integration: the same linearly implicit Euler step as :mod:`~shapeshaper.motor.pmp`, on the
 stacked 6 x nq Jacobian ``J = [J_L; J_R]``:
@@ -38,7 +41,10 @@ from shapeshaper.motor.pmp import PmpConfig, ShapingParams, time_grid
 from shapeshaper.motor.tbg import log_survival
 from shapeshaper.motor.vtgs import vtgs_step
 
-__all__ = ["CoupledBody", "CoupledSimulation", "imagine_coupled"]
+__all__ = ["TRUNK_SHARE", "CoupledBody", "CoupledSimulation", "imagine_coupled"]
+
+TRUNK_SHARE = 0.5
+"""Fraction of the paper's trunk admittance ``A_T`` each of the two hands' torques drives."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -48,7 +54,7 @@ class CoupledBody:
     Attributes:
         chains: (left, right) chains over the common ``q`` (their ``qindex`` point into it).
         joint_names: the common ``q``'s joints: the trunk, then each arm's own.
-        admittance: (nq,) ``A_T`` for the trunk joints, ``A_J`` for the arms', rad/s/Nm.
+        admittance: (nq,) ``TRUNK_SHARE * A_T`` for the trunk joints, ``A_J`` for the arms', rad/s/Nm.
         q_lower, q_upper: (nq,) joint limits, rad.
     """
 
@@ -70,7 +76,7 @@ class CoupledBody:
             to_full = np.array([names.index(n) for n in c.joint_names], dtype=np.int64)
             lo[to_full], hi[to_full] = c.q_lower, c.q_upper
             chains.append(replace(c, qindex=to_full[c.qindex]))
-        adm = np.array([config.A_TRUNK if n in trunk else config.A_ARM for n in names])
+        adm = np.array([TRUNK_SHARE * config.A_TRUNK if n in trunk else config.A_ARM for n in names])
         return cls((chains[0], chains[1]), names, adm, lo, hi)
 
     @property

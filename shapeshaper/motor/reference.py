@@ -27,7 +27,7 @@ from shapeshaper.motor.pmp import BodyModel, PmpConfig, ShapingParams, time_grid
 from shapeshaper.motor.tbg import step_log_gain
 from shapeshaper.motor.vtgs import vtgs_step
 
-__all__ = ["imagine_continuous", "imagine_reference"]
+__all__ = ["imagine_continuous", "imagine_continuous_pair", "imagine_reference"]
 
 
 def _pmp_step_numpy(q, p, jac, x_target, h, rel_cur, body: BodyModel, pmp: PmpConfig, dq_prev):
@@ -236,3 +236,75 @@ def imagine_continuous(model, q0, p_cp_world, stiffness, t_start, t_len, t, *, k
         z = sol.y[:, -1]
     p_tip = np.array([fk_jac(row[3:])[0] for row in out])
     return out[:, :3], p_tip, out[:, 3:]
+
+
+def imagine_continuous_pair(model, q0, p_cp_world, stiffness, t_start, t_len, t, *, sites=("brush_tip", "r_brush_tip"),
+                            joints, trunk=config.TRUNK_JOINTS, trunk_share: float = 0.5, cut: float = 1e-6,
+                            rtol: float = 1e-9, atol: float = 1e-12):
+    """The two-handed PMP network's equations (:mod:`shapeshaper.motor.coupled`) as written,
+    integrated like :func:`imagine_continuous`: one TBG gating both hands' VTGS and the joints,
+
+        dx_k/dt = sum_i gamma_i(t) K_i (x_CPi,k - x_k)                     (Eq. 6, each hand k)
+        dq/dt   = Gamma(t) A sum_k J_k(q)^T Ke (x_k - fk_k(q))             (Eqs. C.1-C.3, summed)
+
+    on MuJoCo's own kinematics (``mj_jacSite`` of each tip site over ``joints``).
+
+    Args:
+        p_cp_world: (2, n_cp, 3) each hand's critical points, m.
+        sites: the two tip sites; joints: the driven joints (hinges) in ``q``'s order; trunk: those
+            with the trunk's admittance, ``trunk_share * config.A_TRUNK``.
+        The rest as :func:`imagine_continuous`.
+
+    Returns:
+        (p_virtual_world (2, n, 3), p_tip_world (2, n, 3), q (n, nq)).
+    """
+    from scipy.integrate import solve_ivp
+
+    data = mujoco.MjData(model)
+    data.qpos[:] = model.qpos0
+    sids = [model.site(s).id for s in sites]
+    qadr = np.array([model.joint(j).qposadr[0] for j in joints])
+    dadr = np.array([model.joint(j).dofadr[0] for j in joints])
+    adm = np.array([trunk_share * config.A_TRUNK if j in trunk else config.A_ARM for j in joints])
+    ke = np.full(3, config.PMP_KE_N_PER_M)
+    p_cp = np.asarray(p_cp_world, dtype=float).reshape(2, -1, 3)
+    k = np.asarray(stiffness, dtype=float).reshape(-1, 3)
+    t0 = np.asarray(t_start, dtype=float).reshape(-1)
+    tl = np.asarray(t_len, dtype=float).reshape(-1)
+    t = np.asarray(t, dtype=float)
+    nq = len(joints)
+    jp = np.zeros((3, model.nv))
+
+    def fk_jac(q):
+        data.qpos[qadr] = q
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_comPos(model, data)
+        out = []
+        for sid in sids:
+            mujoco.mj_jacSite(model, data, jp, None, sid)
+            out.append((data.site_xpos[sid].copy(), jp[:, dadr].copy()))
+        return out
+
+    def rhs(tt, z):
+        x, q = z[:6].reshape(2, 3), z[6:]
+        g = np.array([_tbg_gain(tt, t0[i], tl[i], cut) for i in range(len(t0))])
+        dx = np.stack([(g[:, None] * k * (p_cp[h] - x[h])).sum(axis=0) for h in range(2)])
+        tau = sum(jac.T @ (ke * (x[h] - p)) for h, (p, jac) in enumerate(fk_jac(q)))
+        return np.concatenate([dx.ravel(), g.sum() * adm * tau])
+
+    q = np.asarray(q0, dtype=float).reshape(nq)
+    z = np.concatenate([np.concatenate([p for p, _ in fk_jac(q)]), q])
+    cuts = np.unique(np.concatenate([[t[0], t[-1]], t0, t0 + tl * (1.0 - cut)]))
+    cuts = cuts[(cuts >= t[0]) & (cuts <= t[-1])]
+    out = np.empty((t.size, 6 + nq))
+    out[0] = z
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        inside = (t > a) & (t <= b)
+        t_eval = np.unique(np.r_[t[inside], b])
+        sol = solve_ivp(rhs, (a, b), z, method="Radau", t_eval=t_eval, rtol=rtol, atol=atol)
+        if not sol.success:
+            raise RuntimeError(f"the reference integration failed on [{a}, {b}]: {sol.message}")
+        out[inside] = sol.y.T[: int(inside.sum())]
+        z = sol.y[:, -1]
+    tips = np.array([[p for p, _ in fk_jac(row[6:])] for row in out])  # (n, 2, 3)
+    return np.swapaxes(out[:, :6].reshape(-1, 2, 3), 0, 1), np.swapaxes(tips, 0, 1), out[:, 6:]
