@@ -9,10 +9,18 @@ tip site ``pen_tip``). Per lesson: explorative and line-following mental simulat
 transferred, the ink's Eq. 7 and judgement, ink <-> demonstration two-way mean and worst distance
 (paper mm, simulator truth: evaluation only), wall time.
 
-Targets: 0 explorative simulations on every transfer, ink Eq. 7 >= 0.94 for ``S`` and >= 0.90
-for the others, ink within 2 mm mean of the demonstration.
+Then both hands at once (``--arm both``) on the three symmetric drawings (``pair:heart``,
+``pair:vase``, ``pair:arch``), each in a fresh home: the hands' timing mismatch per stroke pair
+(first and last ink contact, ms), the ink's Eq. 7, ink <-> demonstration mean and worst (mm), and
+the trunk's peak-to-peak motion (mental, deg) with both hands against the left arm drawing its
+half alone.
 
-Usage: python scripts/bench_bodies.py [--shapes S,wave] [--bodies right,planar3,arm6] [--json FILE]
+Targets: 0 explorative simulations on every transfer, ink Eq. 7 >= 0.94 for ``S`` and >= 0.90
+for the others, ink within 2 mm mean of the demonstration; with both hands, the hands within
+20 ms of each other, ink within 2 mm mean, the trunk moving no more than with one arm.
+
+Usage: python scripts/bench_bodies.py [--shapes S,wave] [--bodies right,planar3,arm6]
+       [--pairs heart,vase,arch | --pairs none] [--json FILE]
 """
 
 from __future__ import annotations
@@ -74,6 +82,15 @@ def run(shape, body: str, home: Path) -> dict:
     return r
 
 
+def run_both(pair: str, home: Path) -> dict:
+    from shapeshaper.lesson.teach import teach
+    from shapeshaper.world.bodies import BodyChoice
+
+    t = time.perf_counter()
+    s = teach(f"pair:{pair}", home=home, body=BodyChoice(arm="both"))
+    return {"shape": f"pair:{pair}", **s.to_json()["both_hands"], "wall_s": round(time.perf_counter() - t, 1)}
+
+
 def meets(r: dict) -> bool:
     eq7 = TARGET_EQ7.get(r["shape"], TARGET_EQ7_OTHER)
     return r["explorative"] == 0 and r["ink_eq7"] >= eq7 and r["mean_mm"] <= TARGET_MEAN_MM
@@ -83,6 +100,7 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--shapes", default=",".join(SHAPES))
     ap.add_argument("--bodies", default=",".join(BODIES))
+    ap.add_argument("--pairs", default="heart,vase,arch")
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
     from shapeshaper.shapes import get_shape
@@ -106,8 +124,21 @@ def main() -> None:
             print(_row(r, "met" if meets(r) else "NOT met"), flush=True)
     transfers = [r for r in rows if r["body"] != "left"]
     print(f"\ntransfers meeting every target: {sum(meets(r) for r in transfers)} of {len(transfers)}")
+    both = [] if args.pairs == "none" else [run_both(p, base / f"both-{p}") for p in args.pairs.split(",")]
+    if both:
+        print("\n| drawing | timing mismatch ms | ink Eq.7 | seen Eq.7 | mean mm | worst mm | trunk ptp deg "
+              "(pitch, roll, yaw) both hands | one arm | wall s | target |")
+        print("|---|---:|---:|---:|---:|---:|---|---|---:|---|")
+        for r in both:
+            ok = (max(r["timing_mismatch_ms"]) <= 20.0 and r["ink_vs_demo_mean_mm"] <= 2.0
+                  and max(r["trunk_ptp_deg"]) <= max(r["trunk_ptp_one_arm_deg"]))
+            print(f"| {r['shape']} | {max(r['timing_mismatch_ms']):.0f} | {r['ink_score']:.3f} | "
+                  f"{r['visual_score']:.3f} | {r['ink_vs_demo_mean_mm']:.2f} | {r['ink_vs_demo_worst_mm']:.2f} | "
+                  f"{', '.join(f'{v:.2f}' for v in r['trunk_ptp_deg'])} | "
+                  f"{', '.join(f'{v:.2f}' for v in r['trunk_ptp_one_arm_deg'])} | {r['wall_s']:.1f} | "
+                  f"{'met' if ok else 'NOT met'} |", flush=True)
     if args.json:
-        Path(args.json).write_text(json.dumps(rows, indent=1))
+        Path(args.json).write_text(json.dumps({"transfers": rows, "both_hands": both}, indent=1))
     shutil.rmtree(base, ignore_errors=True)
 
 

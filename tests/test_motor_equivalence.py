@@ -49,3 +49,17 @@ def test_the_same_body_recalling_its_own_stroke_is_no_transfer(tmp_path):
     again = teach("bump-up", home=tmp_path, mental_only=True, learn_cfg=FAST).to_json()
     s = again["strokes"][0]
     assert s["recalled"] == ["stroke", "stroke"] and not s["transferred"] and s["learned_by"] == "left"
+
+
+@pytest.mark.slow
+def test_the_right_arm_draws_what_the_left_arm_learned(tmp_path):
+    from shapeshaper.world.bodies import BodyChoice
+
+    teach("bump-up", home=tmp_path, mental_only=True, learn_cfg=FAST)
+    s = teach("bump-up", home=tmp_path, learn_cfg=FAST, body=BodyChoice(arm="right"))
+    j = s.to_json()
+    st = j["strokes"][0]
+    assert st["transferred"] and st["learned_by"] == "left" and st["explorative_simulations"] == 0
+    assert j["body"]["drew"] == "right" and s.motor_program.joint_names[3:] == tuple(
+        n for n in s.motor_program.joint_names if n.startswith("r_"))
+    assert j["ink_score"] >= 0.90 and j["frechet_mm"] <= 3.0
