@@ -409,7 +409,7 @@ def write_outputs(summary: LessonSummary, out) -> dict:
     if demo is not None:
         for eye, frames in (("left", demo.frames_left), ("right", demo.frames_right)):
             paths[f"demo_{eye}"] = str(write_video(out / f"demo_{eye}_eye.mp4", frames, demo.rate_hz))
-    hands = summary.hands
+    hands = getattr(summary, "hands", None)
     if hands is not None and hands.ink is not None and demo is not None:  # both hands: one sheet with both hands' ink
         paths["ink_png"] = str(hands.ink.save_png(out / "ink.png"))
         strokes = [s for s in ink_trace_mm(hands.ink_strokes_world, demo.placement) if len(s) >= 2]
