@@ -36,7 +36,7 @@ from numba import njit
 from shapeshaper import config
 from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.motor.chain import KinematicChain, chain_from_model
-from shapeshaper.motor.kernels import ERR_FLOOR_M, GAIN_DOWN, GAIN_UP, fk_jac
+from shapeshaper.motor.kernels import ERR_FLOOR_M, GAIN_DOWN, GAIN_UP, carried_log_gain, fk_jac
 from shapeshaper.motor.pmp import PmpConfig, ShapingParams, time_grid
 from shapeshaper.motor.tbg import log_survival
 from shapeshaper.motor.vtgs import vtgs_step
@@ -162,15 +162,7 @@ def _simulate_pair(ra, pa, ta, ia, qa, sa, rb, pb, tb_, ib, qb, sb, q0, x0, p_cp
         for i in range(n_cp):
             s_a = (t[k] - t_start[i]) / t_len[i]
             s_b = (t[k + 1] - t_start[i]) / t_len[i]
-            if s_b <= 0.0:
-                gi, ls_b = 0.0, 0.0
-            elif s_a >= 1.0:
-                gi, ls_b = 0.0, -math.inf
-            elif s_b >= 1.0:
-                gi, ls_b = math.inf, -math.inf
-            else:
-                ls_b = log_survival(s_b)
-                gi = ls_a[i] - ls_b
+            gi, ls_b = carried_log_gain(s_a, s_b, ls_a[i])
             ls_a[i] = ls_b
             g[i] = gi
             if gi == math.inf:

@@ -17,7 +17,8 @@ from numba import njit, prange
 from shapeshaper.motor.tbg import log_survival
 from shapeshaper.motor.vtgs import vtgs_step
 
-__all__ = ["fk_jac", "fk_jac_batch", "pmp_step", "simulate_batch", "GAIN_DOWN", "GAIN_UP", "ERR_FLOOR_M"]
+__all__ = ["carried_log_gain", "fk_jac", "fk_jac_batch", "pmp_step", "simulate_batch", "GAIN_DOWN", "GAIN_UP",
+           "ERR_FLOOR_M"]
 
 GAIN_DOWN = 0.5
 """Factor on the PMP gain bound after a step that did not reduce the (Ke-weighted) tip error."""
@@ -33,6 +34,21 @@ def _ke_err2(x, p, ke):
     d1 = x[1] - p[1]
     d2 = x[2] - p[2]
     return ke[0] * d0 * d0 + ke[1] * d1 * d1 + ke[2] * d2 * d2
+
+
+@njit(cache=True, inline="always")
+def carried_log_gain(s_a: float, s_b: float, ls_a: float) -> tuple[float, float]:
+    """:func:`~shapeshaper.motor.tbg.step_log_gain` over a step from phase ``s_a`` to ``s_b`` of one
+    TBG, with ``ls_a`` = ln(1 - xi(s_a)) carried from the previous step (each step's end is the
+    next one's start, so each value is computed once): (integrated gain, ln(1 - xi(s_b)))."""
+    if s_b <= 0.0:
+        return 0.0, 0.0
+    if s_a >= 1.0:
+        return 0.0, -math.inf
+    if s_b >= 1.0:
+        return math.inf, -math.inf
+    ls_b = log_survival(s_b)
+    return ls_a - ls_b, ls_b
 
 
 @njit(cache=True)
@@ -330,19 +346,7 @@ def simulate_batch(
                 tl = t_len[b, i]
                 s_a = (ta - t0) / tl
                 s_b = (tb - t0) / tl
-                # step_log_gain(ta, tb, t0, tl), with ln(1 - xi(s_a)) carried from the last step
-                if s_b <= 0.0:
-                    gi = 0.0
-                    ls_b = 0.0
-                elif s_a >= 1.0:
-                    gi = 0.0
-                    ls_b = -math.inf
-                elif s_b >= 1.0:
-                    gi = math.inf
-                    ls_b = -math.inf
-                else:
-                    ls_b = log_survival(s_b)
-                    gi = ls_a[i] - ls_b
+                gi, ls_b = carried_log_gain(s_a, s_b, ls_a[i])
                 ls_a[i] = ls_b
                 g[i] = gi
                 if gi == math.inf:

@@ -142,6 +142,26 @@ def _tbg_gain(t: float, t_start: float, t_len: float, cut: float) -> float:
     return xi_dot / one_minus_xi
 
 
+def _integrate_pieces(rhs, z, t, t0, tl, cut: float, rtol: float, atol: float, jac=None) -> np.ndarray:
+    """Integrate ``dz/dt = rhs(t, z)`` (Radau) piecewise between the TBG windows' starts and (just
+    short of) their deadlines, where the gains jump; the state (len(t), len(z)) at times ``t``."""
+    from scipy.integrate import solve_ivp
+
+    cuts = np.unique(np.concatenate([[t[0], t[-1]], t0, t0 + tl * (1.0 - cut)]))
+    cuts = cuts[(cuts >= t[0]) & (cuts <= t[-1])]
+    out = np.empty((t.size, z.size))
+    out[0] = z
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        inside = (t > a) & (t <= b)
+        t_eval = np.unique(np.r_[t[inside], b])  # the piece's samples and its end
+        sol = solve_ivp(rhs, (a, b), z, method="Radau", t_eval=t_eval, jac=jac, rtol=rtol, atol=atol)
+        if not sol.success:
+            raise RuntimeError(f"the reference integration failed on [{a}, {b}]: {sol.message}")
+        out[inside] = sol.y.T[: int(inside.sum())]
+        z = sol.y[:, -1]
+    return out
+
+
 def imagine_continuous(model, q0, p_cp_world, stiffness, t_start, t_len, t, *, ke_n_per_m=None,
                        site: str = "brush_tip", joints=config.DRIVEN_JOINTS, p_start_world=None,
                        cut: float = 1e-6, rtol: float = 1e-9, atol: float = 1e-12):
@@ -173,7 +193,6 @@ def imagine_continuous(model, q0, p_cp_world, stiffness, t_start, t_len, t, *, k
     Returns:
         (p_virtual_world (n, 3), p_tip_world (n, 3), q (n, nq)).
     """
-    from scipy.integrate import solve_ivp
 
     data = mujoco.MjData(model)
     data.qpos[:] = model.qpos0
@@ -222,18 +241,7 @@ def imagine_continuous(model, q0, p_cp_world, stiffness, t_start, t_len, t, *, k
     q = np.asarray(q0, dtype=float).reshape(nq)
     x = fk_jac(q)[0] if p_start_world is None else np.asarray(p_start_world, dtype=float).reshape(3)
     z = np.concatenate([x, q])
-    cuts = np.unique(np.concatenate([[t[0], t[-1]], t0, t0 + tl * (1.0 - cut)]))
-    cuts = cuts[(cuts >= t[0]) & (cuts <= t[-1])]
-    out = np.empty((t.size, 3 + nq))
-    out[0] = z
-    for a, b in zip(cuts[:-1], cuts[1:]):
-        inside = (t > a) & (t <= b)
-        t_eval = np.unique(np.r_[t[inside], b])  # the piece's samples and its end
-        sol = solve_ivp(rhs, (a, b), z, method="Radau", t_eval=t_eval, jac=jacobian, rtol=rtol, atol=atol)
-        if not sol.success:
-            raise RuntimeError(f"the reference integration failed on [{a}, {b}]: {sol.message}")
-        out[inside] = sol.y.T[: int(inside.sum())]
-        z = sol.y[:, -1]
+    out = _integrate_pieces(rhs, z, t, t0, tl, cut, rtol, atol, jac=jacobian)
     p_tip = np.array([fk_jac(row[3:])[0] for row in out])
     return out[:, :3], p_tip, out[:, 3:]
 
@@ -258,7 +266,6 @@ def imagine_continuous_pair(model, q0, p_cp_world, stiffness, t_start, t_len, t,
     Returns:
         (p_virtual_world (2, n, 3), p_tip_world (2, n, 3), q (n, nq)).
     """
-    from scipy.integrate import solve_ivp
 
     data = mujoco.MjData(model)
     data.qpos[:] = model.qpos0
@@ -294,17 +301,6 @@ def imagine_continuous_pair(model, q0, p_cp_world, stiffness, t_start, t_len, t,
 
     q = np.asarray(q0, dtype=float).reshape(nq)
     z = np.concatenate([np.concatenate([p for p, _ in fk_jac(q)]), q])
-    cuts = np.unique(np.concatenate([[t[0], t[-1]], t0, t0 + tl * (1.0 - cut)]))
-    cuts = cuts[(cuts >= t[0]) & (cuts <= t[-1])]
-    out = np.empty((t.size, 6 + nq))
-    out[0] = z
-    for a, b in zip(cuts[:-1], cuts[1:]):
-        inside = (t > a) & (t <= b)
-        t_eval = np.unique(np.r_[t[inside], b])
-        sol = solve_ivp(rhs, (a, b), z, method="Radau", t_eval=t_eval, rtol=rtol, atol=atol)
-        if not sol.success:
-            raise RuntimeError(f"the reference integration failed on [{a}, {b}]: {sol.message}")
-        out[inside] = sol.y.T[: int(inside.sum())]
-        z = sol.y[:, -1]
+    out = _integrate_pieces(rhs, z, t, t0, tl, cut, rtol, atol)
     tips = np.array([[p for p, _ in fk_jac(row[6:])] for row in out])  # (n, 2, 3)
     return np.swapaxes(out[:, :6].reshape(-1, 2, 3), 0, 1), np.swapaxes(tips, 0, 1), out[:, 6:]
