@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import contextlib
 import hashlib
-import xml.etree.ElementTree as ET
 
 import mujoco
 import numpy as np
@@ -23,7 +22,7 @@ from shapeshaper.world.model import joint_addresses, load_model, robot_path, sce
 from shapeshaper.world.render import EYES, true_camera
 from shapeshaper.world.room import check_warnings
 from shapeshaper.world.scene import BoardPose
-from test_world_model import R_WORLD_ROOT, _urdf_joint_frame
+from test_world_model import assert_joint_frame_is_the_urdfs, urdf  # noqa: F401  (a fixture)
 
 RIGHT_CHAIN = config.TRUNK_JOINTS + config.RIGHT_ARM_JOINTS
 MIRROR = np.diag([-1.0, 1.0, 1.0])
@@ -131,30 +130,10 @@ def test_right_chain_matches_mujoco_and_finite_differences(right):
         np.testing.assert_allclose(j_chain, fd, atol=5e-9)
 
 
-@pytest.fixture(scope="module")
-def urdf():
-    import icub_models
-
-    root = ET.parse(icub_models.get_model_file("iCubGazeboV2_5")).getroot()
-    joints = {j.get("name"): j for j in root.findall("joint")}
-    by_child = {j.find("child").get("link"): j for j in root.findall("joint")}
-    return joints, by_child
-
-
 @pytest.mark.parametrize("name", config.RIGHT_ARM_JOINTS)
-def test_right_arm_joints_match_the_urdf(right, urdf, name):
+def test_right_arm_joints_match_the_urdf(right, urdf, name):  # noqa: F811  (the fixture)
     """At the zero pose each right-arm joint's axis, anchor and limits are the official URDF's."""
-    joints, _ = urdf
-    data = mujoco.MjData(right)
-    data.qpos[:] = 0.0
-    mujoco.mj_kinematics(right, data)
-    j = right.joint(name)
-    p, R = _urdf_joint_frame(urdf, name)
-    axis = np.array([float(v) for v in joints[name].find("axis").get("xyz").split()])
-    np.testing.assert_allclose(data.xaxis[j.id], R_WORLD_ROOT @ (R @ axis) / np.linalg.norm(axis), atol=1e-5)
-    np.testing.assert_allclose(data.xanchor[j.id], R_WORLD_ROOT @ p, atol=2e-5)
-    lim = joints[name].find("limit")
-    np.testing.assert_allclose(right.jnt_range[j.id], [float(lim.get("lower")), float(lim.get("upper"))], atol=1e-5)
+    assert_joint_frame_is_the_urdfs(right, urdf, name)
 
 
 def test_areas_mirror_each_other_on_the_paper(right):

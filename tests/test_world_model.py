@@ -75,9 +75,8 @@ def test_only_torso_and_left_arm_move(model):
             model.body(body)
 
 
-@pytest.mark.parametrize("name", config.DRIVEN_JOINTS)
-def test_joint_axis_anchor_and_limits_match_urdf(model, urdf, name):
-    """With all joints at zero, each joint's axis and anchor in the world equal the URDF's."""
+def assert_joint_frame_is_the_urdfs(model, urdf, name):
+    """With all joints at zero, the joint's axis and anchor in the world and its limits equal the URDF's."""
     joints, _ = urdf
     data = mujoco.MjData(model)
     data.qpos[:] = 0.0
@@ -91,6 +90,12 @@ def test_joint_axis_anchor_and_limits_match_urdf(model, urdf, name):
     lim = joints[name].find("limit")
     np.testing.assert_allclose(model.jnt_range[j.id], [float(lim.get("lower")), float(lim.get("upper"))], atol=1e-5)
     assert model.jnt_limited[j.id]
+
+
+@pytest.mark.parametrize("name", config.DRIVEN_JOINTS)
+def test_joint_axis_anchor_and_limits_match_urdf(model, urdf, name):
+    """With all joints at zero, each joint's axis, anchor and limits in the world equal the URDF's."""
+    assert_joint_frame_is_the_urdfs(model, urdf, name)
 
 
 def test_link_masses_match_urdf(model):
