@@ -11,7 +11,13 @@ from shapeshaper.errors import UserError
 from shapeshaper.motor.chain import chain_from_model
 from shapeshaper.world.area_reach import area_grid_world, check_area_reach, tip_ik
 from shapeshaper.world.bodies import BodyChoice, body_info, load_body_model
-from shapeshaper.world.foreign import PLANAR3_JOINTS, file_body_spec, planar3_spec
+from shapeshaper.world.foreign import (
+    FILE_TIP_BALL_M,
+    PLANAR3_JOINTS,
+    TIP_STIFFNESS_N_PER_M,
+    file_body_spec,
+    planar3_spec,
+)
 from shapeshaper.world.model import load_model
 from shapeshaper.world.render import true_camera
 from shapeshaper.world.room import check_warnings
@@ -225,6 +231,52 @@ def test_the_pen_presses_into_and_lifts_off_the_paper(name):
             assert data.ncon == n  # nothing but the inking ball touches anything
 
 
+@pytest.mark.parametrize("seed", [0, 1])
+def test_the_ink_falls_under_the_tip_site_at_any_tilt(seed):
+    """A file arm's ball is centred on its tip site (any posture); the plotter's pen, normal to
+    the paper by its mechanism, has the site on its ball's surface along the pen."""
+    rng = np.random.default_rng(seed)
+    for name in BODIES:
+        model = load_body_model(_choice(name))
+        info = body_info(model)
+        data = _home(model)
+        adr = [model.joint(j).qposadr[0] for j in info.joints]
+        lo, hi = model.jnt_range[[model.joint(j).id for j in info.joints]].T
+        site, ball = model.site("brush_tip").id, model.geom("brush_tip_geom").id
+        for _ in range(5):
+            data.qpos[adr] = rng.uniform(lo, hi)
+            mujoco.mj_kinematics(model, data)
+            gap = data.site_xpos[site] - data.geom_xpos[ball]
+            if name == "arm6":
+                assert model.geom_size[ball, 0] == FILE_TIP_BALL_M
+                np.testing.assert_allclose(gap, 0.0, atol=1e-12)
+            else:
+                z = data.site_xmat[site].reshape(3, 3)[:, 2]
+                np.testing.assert_allclose(gap, model.geom_size[ball, 0] * z, atol=1e-12)
+
+
+def test_a_file_arms_joint_damping_is_compensated_by_the_servo():
+    """arm6's joints are damped (0.5 N m s/rad in its file): that damping is the drive's, so the
+    servo's velocity lead (kv / kp) cancels it and a joint follows a ramp without lag."""
+    model = load_body_model(_choice("arm6"))
+    name = "body_forearm_roll"  # the softest drive with a lever on the tip
+    j, a = model.joint(name), model.actuator(name)
+    assert model.dof_damping[j.dofadr[0]] == 0.0
+    kp, kv = _kp(model, name), -float(model.actuator_biasprm[a.id, 2])
+    assert kv > 0.5
+    lead = kv / kp  # the servo's velocity lead, s (world.servo)
+    data = _home(model)
+    q0, rate = float(data.qpos[j.qposadr[0]]), 0.5  # rad, rad/s
+    for k in range(500):  # 1 s
+        t = k * model.opt.timestep
+        data.ctrl[a.id] = q0 + rate * t + lead * rate
+        mujoco.mj_step(model, data)
+    check_warnings(data, strict=True)
+    lag = q0 + rate * 500 * model.opt.timestep - data.qpos[j.qposadr[0]]
+    assert abs(lag) < 2e-4  # the file's damping uncompensated would leave 0.5 / kp x 0.5 rad/s
+    assert 0.5 / kp * rate > 10 * abs(lag)
+
+
 # -- refusals -----------------------------------------------------------------------------------
 
 _ARM = """<mujoco>{assets}
@@ -346,7 +398,7 @@ def test_a_gantry_of_slides_is_driven(tmp_path):
     info = body_info(model)
     assert info.joints == ("body_x", "body_z", "body_y")
     for name in info.joints:
-        assert _kp(model, name) == pytest.approx(1000.0)
+        assert _kp(model, name) == pytest.approx(TIP_STIFFNESS_N_PER_M)
     data = _home(model)
     mujoco.mj_step(model, data, nstep=500)
     check_warnings(data, strict=True)

@@ -12,9 +12,14 @@ tilted or moved board carries its plotter along):
   below the drawing area, at the drawing-area centre + :data:`PLANAR3_MOUNT_IN_AREA` (the
   plotter) or + :data:`FILE_MOUNT_IN_AREA` (an arm from a file), m;
 * the arm's tip site becomes the canonical ``brush_tip`` (its z out of the tip, toward the
-  paper; a site without orientation has its body's); the inking ball ``brush_tip_geom``, a 3 mm
-  sphere with the contact of the iCub's bristle ball (class ``tip``: it collides with the paper
-  only), sits 3 mm behind it along that z;
+  paper; a site without orientation has its body's); the inking ball ``brush_tip_geom`` has the
+  contact of the iCub's bristle ball (class ``tip``: it collides with the paper only). The
+  plotter's pen is held normal to the paper by its mechanism: a 3 mm ball 3 mm behind the site
+  along z (the site on its surface along the approach, as the iCub's brush). An arm from a file
+  holds its pen at whatever tilt its posture gives (its internal model places the tip, not the
+  pen's axis; arm6 draws with the pen 50-105 deg from the paper's normal): a ball behind the
+  site would ink ``r sin(tilt)`` beside it (2.3-3 mm for 3 mm), so its ball, of radius
+  :data:`FILE_TIP_BALL_M`, is centred on the site: the ink falls under the site at any tilt;
 * every joint on the chain from the arm's base to its tip is driven, by a position actuator
   named as the joint; the arm's own geoms collide with nothing (the eyes see them; only the
   inking ball touches the paper) and its bodies are gravity-compensated, as the iCub's.
@@ -46,6 +51,7 @@ __all__ = [
     "FILE_PREFIX",
     "TIP_STIFFNESS_N_PER_M",
     "DRIVE_BANDWIDTH_RAD_S",
+    "FILE_TIP_BALL_M",
     "planar3_spec",
     "file_body_spec",
     "check_area_reach",
@@ -71,13 +77,22 @@ FILE_REST_IN_AREA = (0.0, -0.06, -0.14)
 m (below the area, 60 mm off the paper)."""
 FILE_PREFIX = "body_"
 """Prefix of every name of an arm from a file (its joints are ``body_<name>``)."""
-TIP_STIFFNESS_N_PER_M = 1000.0
+TIP_STIFFNESS_N_PER_M = 10000.0
 """The stiffness an arm from a file is given at its tip: joint ``i``'s position gain is this times
-the square of its distance to the tip at home (at least 50 mm), N m/rad (N/m for a slide)."""
+the square of its distance to the tip at home (at least 50 mm), N m/rad (N/m for a slide). A
+stiff position-controlled arm (the iCub's tip: about 2000-3000 N/m): each joint's lag under the
+drawing's loads (the paper's friction, the joint's own damping) is a tenth of what 1000 N/m
+leaves (arm6 drawing ``S``: the ink 0.4 mm Fréchet from its imagined path, 1.4 mm at 1000 N/m)."""
 DRIVE_BANDWIDTH_RAD_S = 60.0
 """An arm from a file: a joint's armature is raised (if lower) to its gain / this squared, so that
 no joint rings faster than this under its position gain (the iCub's shoulder: 63 rad/s); the
-velocity gain makes each joint critically damped at home, rad/s."""
+velocity gain makes each joint critically damped at home, rad/s. The joint's own viscous damping
+(the file's ``damping``) is moved into the drive's velocity gain (the same force, ``-d q'``, the
+same implicit integration): the controller's velocity lead ``kv / kp``
+(:class:`~shapeshaper.world.servo.ServoController`) then compensates it too."""
+FILE_TIP_BALL_M = 0.0015
+"""Radius of the inking ball of an arm from a file, centred on its tip site, m: with the tip
+pressed ``config.PRESS_DEPTH_M`` past the paper's face it overlaps the paper by that + this."""
 _TIP_BALL_M = 0.003
 _BRUSH_PARTS = ("brush",)
 
@@ -106,9 +121,11 @@ def _attach(spec: mujoco.MjSpec, child: mujoco.MjSpec, mount_board: np.ndarray, 
     spec.attach(child, prefix=prefix, frame=frame)
 
 
-def _add_tip(spec: mujoco.MjSpec, child_model: mujoco.MjModel, tip: str, prefix: str) -> None:
-    """The canonical ``brush_tip`` site and ``brush_tip_geom`` ball at the attached arm's site
-    ``tip`` (its frame as ``child_model``, the arm's file compiled alone, resolves it)."""
+def _add_tip(spec: mujoco.MjSpec, child_model: mujoco.MjModel, tip: str, prefix: str, *,
+             radius_m: float = _TIP_BALL_M, behind_m: float = _TIP_BALL_M) -> None:
+    """The canonical ``brush_tip`` site and ``brush_tip_geom`` ball (``radius_m``, its centre
+    ``behind_m`` behind the site along the site's z) at the attached arm's site ``tip`` (its frame
+    as ``child_model``, the arm's file compiled alone, resolves it)."""
     sid = child_model.site(tip).id
     pos, quat = child_model.site_pos[sid].copy(), child_model.site_quat[sid].copy()
     z = np.zeros(3)
@@ -116,7 +133,7 @@ def _add_tip(spec: mujoco.MjSpec, child_model: mujoco.MjModel, tip: str, prefix:
     body = spec.body(prefix + child_model.body(int(child_model.site_bodyid[sid])).name)
     body.add_site(name="brush_tip", pos=list(pos), quat=list(quat), size=[0.002, 0, 0], rgba=[1, 0, 1, 1])
     body.add_geom(spec.find_default("tip"), name="brush_tip_geom", type=mujoco.mjtGeom.mjGEOM_SPHERE,
-                  pos=list(pos - _TIP_BALL_M * z), size=[_TIP_BALL_M, 0, 0], material="brush_ink")
+                  pos=list(pos - behind_m * z), size=[radius_m, 0, 0], material="brush_ink")
 
 
 def _set_home(spec: mujoco.MjSpec, body_home: dict[str, float]) -> mujoco.MjModel:
@@ -232,7 +249,8 @@ def _tip_chain(model: mujoco.MjModel, tip: str, what: str) -> list[int]:
 
 def _drive_gains(model: mujoco.MjModel, joints: list[str]) -> dict[str, tuple[float, float, float]]:
     """(kp, kv, armature) per joint of the attached arm at ``home`` (see
-    :data:`TIP_STIFFNESS_N_PER_M`, :data:`DRIVE_BANDWIDTH_RAD_S`)."""
+    :data:`TIP_STIFFNESS_N_PER_M`, :data:`DRIVE_BANDWIDTH_RAD_S`); kv includes the joint's own
+    damping, which the caller then sets to 0."""
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
     mujoco.mj_forward(model, data)
@@ -250,7 +268,7 @@ def _drive_gains(model: mujoco.MjModel, joints: list[str]) -> dict[str, tuple[fl
             kp = TIP_STIFFNESS_N_PER_M * max(r, 0.05) ** 2
         armature = max(float(model.dof_armature[dof]), kp / DRIVE_BANDWIDTH_RAD_S ** 2)
         inertia = float(mass[dof, dof]) - float(model.dof_armature[dof]) + armature
-        out[name] = (kp, 2.0 * np.sqrt(kp * inertia), armature)
+        out[name] = (kp, 2.0 * np.sqrt(kp * inertia) + float(model.dof_damping[dof]), armature)
     return out
 
 
@@ -264,7 +282,9 @@ def file_body_spec(path: Path, tip: str, board: BoardPose = BoardPose()) -> mujo
 
     Joints: the hinges and slides on the chain from the arm's base to ``tip`` are the driven
     joints (base first), each with a position actuator named as the joint, ctrl range = its range,
-    gains by :data:`TIP_STIFFNESS_N_PER_M` and :data:`DRIVE_BANDWIDTH_RAD_S`. The file's own
+    gains by :data:`TIP_STIFFNESS_N_PER_M` and :data:`DRIVE_BANDWIDTH_RAD_S` (the joint's own
+    linear damping moved into the drive's velocity gain); the inking ball (:data:`FILE_TIP_BALL_M`)
+    centred on the tip site. The file's own
     actuators, sensors and contact pairs are dropped, its keyframes too (its ``home``, if any,
     starts the search for the arm's home); its geoms collide with nothing, its bodies are
     gravity-compensated. Home: the tip at :data:`FILE_REST_IN_AREA` from the area's centre (below
@@ -300,7 +320,7 @@ def file_body_spec(path: Path, tip: str, board: BoardPose = BoardPose()) -> mujo
 
     spec, area_board = _room(board)
     _attach(spec, child, area_board + np.asarray(FILE_MOUNT_IN_AREA), prefix=FILE_PREFIX)
-    _add_tip(spec, child_model, tip, FILE_PREFIX)
+    _add_tip(spec, child_model, tip, FILE_PREFIX, radius_m=FILE_TIP_BALL_M, behind_m=0.0)
     joints = [FILE_PREFIX + name for name in start]
     for name in joints:
         act = spec.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
@@ -311,6 +331,8 @@ def file_body_spec(path: Path, tip: str, board: BoardPose = BoardPose()) -> mujo
     for name, (kp, kv, armature) in _drive_gains(model, joints).items():
         spec.actuator(name).set_to_position(kp=kp, kv=kv, inheritrange=True)
         spec.joint(name).armature = armature
+        damping = list(spec.joint(name).damping)
+        spec.joint(name).damping = [0.0, *damping[1:]]  # its linear term is now in the drive's kv
     model = _compile(spec)
     check_area_reach(model)
     q_home, err = tip_ik(model, _board_point(model, area_board + np.asarray(FILE_REST_IN_AREA)), info.joints)
