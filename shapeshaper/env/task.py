@@ -319,6 +319,10 @@ class DrawTask(control.Task):
             raise UserError(f"the room's board ({room.board.label()}) is not the environment's ({cfg.board.label()})")
         if room.choice != cfg.body_choice:
             raise UserError(f"the room's body ({room.choice.name}) is not the environment's ({cfg.body_choice.name})")
+        if room.body.name not in ("left", "right", "both"):  # a body that cannot reach the area: refused
+            from shapeshaper.world.area_reach import check_area_reach
+
+            check_area_reach(room.model)
         self.calibration, _ = get_calibration(cfg.home, room=room)
         room.reset()
         demo, obs = watch(room, self.shape, self.calibration, scale=cfg.scale, size_mm=cfg.size_mm)

@@ -240,6 +240,10 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
             return teach(sh, home=home_dir, seed=seed, scale=scale, size_mm=size_mm, mental_only=mental_only,
                          learn_cfg=learn_cfg, room=own, progress=progress, on_step=on_step, observer=observer)
     room.reset(fresh_paper=True)  # a new lesson, a new sheet: an earlier drawing's ink is gone
+    if room.body.name not in ("left", "right", "both"):  # a body that cannot reach the area learns nothing
+        from shapeshaper.world.area_reach import check_area_reach
+
+        check_area_reach(room.model)
     t = time.perf_counter()
     calib, cached = get_calibration(home_dir, room=room)
     timings["calibration_s"] = time.perf_counter() - t

@@ -135,7 +135,8 @@ def check_area_reach(model: mujoco.MjModel, *, tol_m: float = AREA_TOL_M) -> Non
     ``config.PRESS_DEPTH_M`` into the paper and lifted :data:`AREA_LIFT_M` off it, must be reached
     by site ``brush_tip`` within ``tol_m`` (:func:`tip_ik` over the model's driven joints, from the
     neighbouring point's solution and, failing that, from the ``home`` keyframe, the mid-ranges
-    and a few postures drawn with a fixed seed).
+    and a few postures drawn with a fixed seed; once a point is missed, the body is refused and
+    the points after it are tried from the neighbour and ``home`` only, to name the farthest).
 
     Raises:
         UserError: one line naming the body and the farthest point it misses (a corner by name).
@@ -152,7 +153,7 @@ def check_area_reach(model: mujoco.MjModel, *, tol_m: float = AREA_TOL_M) -> Non
         q = None
         for p, where in zip(points, xz):
             q_next, err = tip_ik(model, p, info.joints, q_init=q)
-            for start in starts:
+            for start in starts if worst is None else starts[:1]:  # refused anyway: only the worst to name
                 if err <= tol_m:
                     break
                 q_next, err = min((q_next, err), tip_ik(model, p, info.joints, q_init=start), key=lambda r: r[1])
