@@ -203,3 +203,19 @@ def test_config_refuses_bad_values(kw, msg):
 def test_too_many_critical_points_for_the_observation(home):
     with pytest.raises(UserError, match="raise max_cps"):
         drawing_env("bump-up", home=home, max_cps=2)
+
+
+def test_a_body_out_of_reach_is_refused_before_calibrating(tmp_path):
+    """A plotter mounted 0.4 m too low (its scene built here, so that no builder checked it)."""
+    from shapeshaper.env.task import DrawTask
+    from shapeshaper.world.bodies import BodyChoice
+    from shapeshaper.world.foreign import planar3_spec
+    from shapeshaper.world.room import DrawingRoom
+
+    spec = planar3_spec()
+    base = spec.body("planar3_base")
+    base.pos = [base.pos[0], base.pos[1], base.pos[2] - 0.4]
+    with DrawingRoom(spec.compile(), body=BodyChoice(body="planar3")) as room:
+        with pytest.raises(UserError, match="cannot reach its drawing area"):
+            DrawTask(room, EnvConfig(shape="line", body="planar3", home=tmp_path))
+    assert not (tmp_path / "calibration.json").exists()
