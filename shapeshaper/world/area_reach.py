@@ -141,7 +141,7 @@ def check_area_reach(model: mujoco.MjModel, *, tol_m: float = AREA_TOL_M) -> Non
     Raises:
         UserError: one line naming the body and the farthest point it misses (a corner by name).
     """
-    from shapeshaper.world.bodies import body_info
+    from shapeshaper.world.body_info import body_info
 
     info = body_info(model)
     site = model.site("drawing_area").id

@@ -19,7 +19,7 @@ import mujoco
 
 from shapeshaper import config
 from shapeshaper.errors import ModelError
-from shapeshaper.world.bodies import BodyInfo, mark_body
+from shapeshaper.world.body_info import BodyInfo, mark_body
 from shapeshaper.world.model import load_spec
 from shapeshaper.world.scene import BoardPose
 

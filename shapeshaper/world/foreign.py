@@ -37,7 +37,7 @@ import numpy as np
 from shapeshaper import config
 from shapeshaper.errors import ModelError, UserError
 from shapeshaper.world.area_reach import check_area_reach, tip_ik
-from shapeshaper.world.bodies import BodyInfo, mark_body
+from shapeshaper.world.body_info import BodyInfo, mark_body
 from shapeshaper.world.model import data_root, load_model, load_spec
 from shapeshaper.world.scene import BoardPose
 

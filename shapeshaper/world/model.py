@@ -147,7 +147,7 @@ def joint_addresses(model: mujoco.MjModel, joints: tuple[str, ...] | None = None
         ModelError: a joint that is not in the model.
     """
     if joints is None:
-        from shapeshaper.world.bodies import body_info
+        from shapeshaper.world.body_info import body_info
 
         joints = body_info(model).joints
     ids = []

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from shapeshaper.world import reach
-from shapeshaper.world.bodies import body_info
+from shapeshaper.world.body_info import body_info
 from shapeshaper.world.model import joint_addresses
 from shapeshaper.world.reach import lifted_pose
 

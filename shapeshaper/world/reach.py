@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from shapeshaper.linalg import damped_least_squares
-from shapeshaper.world.bodies import body_info
+from shapeshaper.world.body_info import body_info
 from shapeshaper.world.model import joint_addresses
 
 __all__ = ["ReachResult", "solve_tip_ik", "brush_axis_world", "tip_position", "lifted_pose", "FORWARD_WORLD"]
