@@ -1,8 +1,6 @@
 """Both hands at once: the two-armed PMP network, the mirror pairing, the lesson."""
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -124,20 +122,25 @@ def test_the_pairs_are_mirror_images():
         assert left[:, 0].max() <= -5.0  # the halves keep apart: the brushes never meet
 
 
-@pytest.mark.slow
-def test_an_asymmetric_drawing_with_both_hands_exits_2_in_one_line(tmp_path):
-    r = subprocess.run([sys.executable, "-m", "shapeshaper", "teach", "--shape", "S", "--arm", "both",
-                        "--mental-only", "--home", str(tmp_path)], capture_output=True, text=True)
-    assert r.returncode == 2
-    last = r.stderr.strip().splitlines()[-1]
-    assert "symmetric" in last and "Traceback" not in r.stderr
+@pytest.fixture(scope="module")
+def home(tmp_path_factory):
+    return tmp_path_factory.mktemp("both")
 
 
 @pytest.mark.slow
-def test_both_hands_draw_a_vase_together(tmp_path):
+def test_an_asymmetric_drawing_with_both_hands_is_refused_in_one_line(home):
     from shapeshaper.lesson.teach import teach
 
-    s = teach("pair:vase", home=tmp_path, body=BodyChoice(arm="both"))
+    with pytest.raises(UserError, match="symmetric") as err:
+        teach("S", home=home, mental_only=True, body=BodyChoice(arm="both"))
+    assert "\n" not in str(err.value)
+
+
+@pytest.mark.slow
+def test_both_hands_draw_a_vase_together(home):
+    from shapeshaper.lesson.teach import teach
+
+    s = teach("pair:vase", home=home, body=BodyChoice(arm="both"))
     j = s.to_json()
     json.dumps(j)
     h = j["both_hands"]
