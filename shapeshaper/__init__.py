@@ -36,6 +36,7 @@ _LAZY = {
     "observe": ("shapeshaper.lesson.observe", "observe"),
     "record_demonstration": ("shapeshaper.lesson.demonstration", "record_demonstration"),
     "teach": ("shapeshaper.lesson.teach", "teach"),
+    "BodyChoice": ("shapeshaper.world.bodies", "BodyChoice"),
     "drawing_env": ("shapeshaper.env", "drawing_env"),
 }
 """The public API, imported on first use: importing the package (e.g. for the CLI or the pure-numpy
