@@ -72,6 +72,43 @@ def test_follow_the_line_is_deterministic_and_off_when_its_budget_is_zero(body_q
     assert np.array_equal(z.genes, DEFAULT_BOX.clip(g)) and z.error_mm == z.error0_mm and z.n_sims == 1
 
 
+def test_it_stops_once_the_path_is_within_what_execution_reproduces(body_q, bump_both):  # noqa: F811
+    body, _ = body_q
+    cmg, off, _ = bump_both
+    reh = Rehearsal(body, off.strokes[0].q[0], stroke_goals(cmg)[0], samples_per_target=FAST.samples_per_target)
+    g = off.strokes[0].genes
+
+    def follow(good_enough_mm, **kw):
+        return follow_line(reh, g, DEFAULT_BOX, s_tg=config.S_TG, seed=3,
+                           cfg=LineFollowingConfig(good_enough_mm=good_enough_mm), **kw)
+
+    finest = follow(0.0)  # never good enough: budget or patience end it
+    assert finest.error_mm < finest.error0_mm - 0.3
+    enough = 0.5 * (finest.error0_mm + finest.error_mm)
+    early = follow(enough)  # the same search, ended on its first path within ``enough``
+    assert finest.error_mm <= early.error_mm <= enough and early.n_sims < finest.n_sims
+    assert early.kept and early.score >= config.S_TG
+    # a path already good enough is kept as it is: the one simulation that measured it, or none
+    # when its score and error are known
+    kept = follow(finest.error0_mm + 0.01)
+    assert np.array_equal(kept.genes, DEFAULT_BOX.clip_stroke(g)) and kept.n_sims == 1
+    assert kept.error_mm == kept.error0_mm == finest.error0_mm
+    known = follow(finest.error0_mm + 0.01, start=(kept.score, kept.error0_mm))
+    assert np.array_equal(known.genes, kept.genes) and known.n_sims == 0
+
+
+def test_a_stroke_already_near_its_line_is_not_followed_further(body_q, bump_both):  # noqa: F811
+    body, q = body_q
+    cmg, off, on = bump_both
+    lax = LearnConfig(**{**FAST.__dict__, "line_following": LineFollowingConfig(good_enough_mm=50.0)})
+    a = learn_drawing(body, q, cmg, cfg=lax)
+    s = a.strokes[0]
+    assert np.array_equal(s.genes, off.strokes[0].genes) and len(s.vias) == 0  # the search's genes
+    assert s.line_error_mm == s.line_error0_mm
+    # measured and judged (once keeping Eq. 7, once keeping the judgement), never fine-tuned
+    assert s.line_following_sims <= 4 < on.line_following_sims
+
+
 def test_the_error_it_minimises_is_mean_plus_a_share_of_the_largest(body_q, bump_both):  # noqa: F811
     body, q = body_q
     cmg, off, _ = bump_both
@@ -84,7 +121,8 @@ def test_the_error_it_minimises_is_mean_plus_a_share_of_the_largest(body_q, bump
 
 
 @pytest.mark.parametrize("bad", [dict(sims_per_target=-1), dict(elite=0), dict(elite=32, population=32),
-                                 dict(sigma=0.0), dict(max_loss=-0.1), dict(patience=0)])
+                                 dict(sigma=0.0), dict(max_loss=-0.1), dict(patience=0),
+                                 dict(good_enough_mm=-0.1)])
 def test_bad_line_following_numbers_are_refused(bad):
     with pytest.raises(InvalidArgumentError):
         LineFollowingConfig(**bad)

@@ -34,7 +34,7 @@ import numpy as np
 from shapeshaper import config
 from shapeshaper.learning.encoding import DEFAULT_BOX, ParamBox, to_shaping_params
 from shapeshaper.learning.judgement import JudgementConfig, judge_drawings
-from shapeshaper.learning.line_following import LineFollowingConfig, follow_line
+from shapeshaper.learning.line_following import LineFollowingConfig, follow_line, good_enough
 from shapeshaper.learning.memory import LongTermMemory
 from shapeshaper.learning.program import MotorProgram, assemble_program
 from shapeshaper.learning.rehearsal import Rehearsal, StrokeGoal, drawing_template, path_mm, score_graphs
@@ -348,11 +348,12 @@ def _follow(reh: Rehearsal, goal: StrokeGoal, genes: np.ndarray, cfg: LearnConfi
     fcfg = cfg.line_following
     if reh.judgement is None:
         return _follow_keeping(reh, goal, genes, cfg, s_tg, progress, spent=0)
-    eq7 = float(reh.judging(None).score_and_path_error(genes[None], max_weight=fcfg.max_weight)[0][0])
+    eq7, err = (float(v[0]) for v in reh.judging(None).score_and_path_error(genes[None], max_weight=fcfg.max_weight))
     spent = 1
     tried = []
     if eq7 >= s_tg:
-        line, vias = _follow_keeping(reh.judging(None), goal, genes, cfg, s_tg, progress, spent=spent)
+        line, vias = _follow_keeping(reh.judging(None), goal, genes, cfg, s_tg, progress, spent=spent,
+                                     known=(eq7, err))
         judged = (reh.with_vias(vias) if len(vias) else reh).judge_genes(line.genes)
         spent = line.n_sims + 1
         if judged >= max(s_tg, cfg.line_done_judgement):
@@ -374,26 +375,31 @@ def _follow(reh: Rehearsal, goal: StrokeGoal, genes: np.ndarray, cfg: LearnConfi
 
 
 def _follow_keeping(reh: Rehearsal, goal: StrokeGoal, genes: np.ndarray, cfg: LearnConfig, s_tg: float, progress,
-                    *, spent: int):
+                    *, spent: int, known: tuple[float, float] | None = None):
     """Line following keeping ``reh``'s score (Eq. 7, or Eq. 7 with the judgement): via points
-    first, where there are any, else (or if they do not help) the CP targets alone; ``spent``
-    simulations already counted."""
+    first, where there are any, else (or if they do not help) the CP targets alone; none at all
+    when the given genes' path is already good enough
+    (:func:`~shapeshaper.learning.line_following.good_enough`). ``spent`` simulations already
+    counted; ``known``: the given genes' (score, path error) under ``reh``, if already simulated."""
     from dataclasses import replace
 
     fcfg = cfg.line_following
     seed = cfg.search.seed * 1000 + 17 * goal.stroke + 7
-    found = find_via_points(goal, fcfg.vias)
+    if known is None:
+        s_b, e_b = reh.score_and_path_error(genes[None], max_weight=fcfg.max_weight)
+        known = (float(s_b[0]), float(e_b[0]))
+        spent += 1
+    s_ref, e_ref = known
+    found = ViaPoints.none() if good_enough(s_ref, e_ref, s_tg=s_tg, cfg=fcfg) else find_via_points(goal, fcfg.vias)
     if len(found):
-        s_ref, e_ref = (float(v[0]) for v in reh.score_and_path_error(genes[None],
-                                                                      max_weight=fcfg.max_weight))
         via = follow_line(reh.with_vias(found), found.split_genes(genes, cfg.box), cfg.box, s_tg=s_tg, cfg=fcfg,
                           seed=seed, keep_score=s_ref)
-        spent += 1 + via.n_sims
+        spent += via.n_sims
         if via.kept and via.error_mm < e_ref - fcfg.min_gain_mm:
             progress(f"stroke {goal.stroke}: following the teacher's line through {len(found)} via point(s): "
                      f"path error {e_ref:.2f} -> {via.error_mm:.2f} mm ({spent} mental simulations)")
             return replace(via, error0_mm=e_ref, n_sims=spent), found
-    line = follow_line(reh, genes, cfg.box, s_tg=s_tg, cfg=fcfg, seed=seed)
+    line = follow_line(reh, genes, cfg.box, s_tg=s_tg, cfg=fcfg, seed=seed, start=(s_ref, e_ref))
     progress(f"stroke {goal.stroke}: following the teacher's line: path error {line.error0_mm:.2f} -> "
              f"{line.error_mm:.2f} mm ({spent + line.n_sims} mental simulations)")
     return replace(line, n_sims=spent + line.n_sims), ViaPoints.none()

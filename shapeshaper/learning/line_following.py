@@ -14,7 +14,9 @@ Eq. 7 score fall at most a little (``max_loss``) below what the search reached, 
 ``S_TG`` once reached, and charging every lost point of score in the path error: a
 cross-entropy search over the genes (a population drawn around the current mean, the best fraction
 kept, the mean and spread moved to them), seeded, within a budget of mental simulations that is
-reported apart from the paper's exploration count.
+reported apart from the paper's exploration count. It stops as soon as the imagined path is
+within what execution reproduces (``good_enough_mm``): the brush's ink runs from the imagined path
+by about as much as the path error it would still remove, so imagining finer is waste.
 
 Where the perceived line bends more than once between two CPs, one power-law bend per segment
 cannot follow it: :func:`follow_line` is then given a rehearsal with interior via points
@@ -35,7 +37,14 @@ import numpy as np
 from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.learning.vias import ViaConfig
 
-__all__ = ["LineFollowingConfig", "LineFollowingResult", "follow_line"]
+__all__ = ["GOOD_ENOUGH_MM", "LineFollowingConfig", "LineFollowingResult", "follow_line", "good_enough"]
+
+GOOD_ENOUGH_MM = 0.5
+"""Path error (mean + ``max_weight`` x largest, mm) within which execution reproduces the imagined path
+no better: the ink of a real drawing runs this far from the robot's own imagined path in the same
+measure, 0.46-0.98 mm (median 0.68; two-way mean 0.26-0.75 mm, largest 0.59-1.36 mm, Fréchet
+0.69-1.35 mm) over the 19 strokes of 13 built-ins (docs/learning.md, 2026-12-18): 0.5 mm is about
+the least the execution added to any of them."""
 
 
 @dataclass(frozen=True)
@@ -54,6 +63,9 @@ class LineFollowingConfig:
         max_loss: the Eq. 7 score may fall at most this much below the search's, and never below
             ``S_TG`` if the search reached it.
         patience: iterations without a better path before stopping.
+        good_enough_mm: a path error (charged as the search's cost: with the score lost, and short of
+            ``S_TG``, in mm) at or below this ends the fine-tuning, or skips it
+            (:data:`GOOD_ENOUGH_MM`: execution reproduces the imagined path no better; 0: never).
         min_gain_mm: a path error improvement smaller than this is no progress, mm.
         vias: where interior via points are added (:class:`~shapeshaper.learning.vias.ViaConfig`).
     """
@@ -67,6 +79,7 @@ class LineFollowingConfig:
     patience: int = 5
     min_gain_mm: float = 0.02
     max_loss: float = 0.02
+    good_enough_mm: float = GOOD_ENOUGH_MM
     vias: ViaConfig = ViaConfig()
 
     def __post_init__(self) -> None:
@@ -78,9 +91,9 @@ class LineFollowingConfig:
         if not (0.0 < self.sigma <= 0.5):
             raise InvalidArgumentError(f"line-following sigma must be in (0, 0.5] (got {self.sigma})")
         if (self.max_weight < 0 or self.score_weight < 0 or self.min_gain_mm < 0 or self.max_loss < 0
-                or self.patience < 1):
-            raise InvalidArgumentError("line-following weights, min_gain_mm and max_loss must be >= 0 "
-                                       "and patience >= 1")
+                or self.good_enough_mm < 0 or self.patience < 1):
+            raise InvalidArgumentError("line-following weights, min_gain_mm, max_loss and good_enough_mm must "
+                                       "be >= 0 and patience >= 1")
 
 
 @dataclass(frozen=True, eq=False)
@@ -104,9 +117,27 @@ class LineFollowingResult:
     kept: bool = True
 
 
+def good_enough(score: float, error_mm: float, *, s_tg: float, cfg: LineFollowingConfig) -> bool:
+    """Whether a path of this score and path error needs no line following (kept as it is): its
+    error, with what the score is short of ``s_tg`` charged as :func:`follow_line` charges it, is
+    within ``cfg.good_enough_mm``."""
+    if not (np.isfinite(score) and np.isfinite(error_mm)):
+        return False
+    return bool(_cost(score, error_mm, score, s_tg, cfg) <= cfg.good_enough_mm)
+
+
+def _cost(s, e, s_ref: float, s_tg: float, cfg: LineFollowingConfig):
+    """Path error plus ``score_weight`` per unit of score lost from ``s_ref`` and short of ``s_tg``, mm."""
+    return e + cfg.score_weight * (np.maximum(s_ref - s, 0.0) + np.maximum(float(s_tg) - s, 0.0))
+
+
 def follow_line(reh, genes, box, *, s_tg: float, cfg: LineFollowingConfig = LineFollowingConfig(),
-                    seed: int = 0, keep_score: float | None = None) -> LineFollowingResult:
+                    seed: int = 0, keep_score: float | None = None,
+                    start: tuple[float, float] | None = None) -> LineFollowingResult:
     """Fine-tune a whole stroke's genes (n_motor_targets, 4) toward the perceived line.
+
+    Stops when the budget is spent, after ``patience`` iterations without progress, or as soon as
+    the best path is good enough (:func:`good_enough`; then at once if the given genes are).
 
     Args:
         reh: the stroke's :class:`~shapeshaper.learning.rehearsal.Rehearsal` (its context, if any,
@@ -117,35 +148,42 @@ def follow_line(reh, genes, box, *, s_tg: float, cfg: LineFollowingConfig = Line
         cfg: budget and search numbers.
         seed: random seed (same seed, same result).
         keep_score: the Eq. 7 score to keep (``max_loss``); default: the given genes' score.
+        start: the given genes' (score, path error) from ``reh.score_and_path_error`` if already
+            known (not simulated again; ``n_sims`` then counts the fine-tuning's own only).
     """
     g0 = box.clip_stroke(np.asarray(genes, dtype=float))
     n = g0.shape[0]
-    s0, e0 = reh.score_and_path_error(g0[None], max_weight=cfg.max_weight)
-    s0, e0 = float(s0[0]), float(e0[0])
+    if start is None:
+        s0, e0 = reh.score_and_path_error(g0[None], max_weight=cfg.max_weight)
+        s0, e0, sims = float(s0[0]), float(e0[0]), 1
+    else:
+        (s0, e0), sims = (float(v) for v in start), 0
     s_ref = s0 if keep_score is None else float(keep_score)
     budget = cfg.sims_per_target * n
     floor = s_ref - cfg.max_loss
     if s_ref >= s_tg:
         floor = max(floor, float(s_tg))
     floor -= 1e-9
-    if budget == 0 or not np.isfinite(e0):
-        return LineFollowingResult(g0, s0, e0, e0, 1, bool(s0 >= floor))
+    kept = bool(s0 >= floor)
+    if budget == 0 or not np.isfinite(e0) or (kept and _cost(s0, e0, s_ref, s_tg, cfg) <= cfg.good_enough_mm):
+        return LineFollowingResult(g0, s0, e0, e0, sims, kept)
     lo, hi = box.search_bounds(n)
     span = hi - lo
 
     def cost(s, e):
-        return e + cfg.score_weight * (np.maximum(s_ref - s, 0.0) + np.maximum(float(s_tg) - s, 0.0))
+        return _cost(s, e, s_ref, s_tg, cfg)
 
     rng = np.random.default_rng([int(seed), 0xF1DE])
     best_g, best_s, best_e = g0, s0, e0
-    kept = bool(s0 >= floor)
     best_c = float(cost(s0, e0)) if kept else np.inf
     mu = g0.copy()
     sig = cfg.sigma * span
-    sims, stall = 1, 0
-    while sims + cfg.population <= budget + 1 and stall < cfg.patience:
+    budget += 1  # the given genes' simulation, known or not, is not the fine-tuning's
+    spent, stall = 1, 0
+    while spent + cfg.population <= budget and stall < cfg.patience and best_c > cfg.good_enough_mm:
         pop = np.clip(mu + sig * rng.standard_normal((cfg.population, n, 4)), lo, hi)
         s, e = reh.score_and_path_error(pop, max_weight=cfg.max_weight)
+        spent += len(pop)
         sims += len(pop)
         s = np.where(np.isfinite(s), s, -np.inf)
         e = np.where(np.isfinite(e), e, np.inf)
