@@ -42,9 +42,9 @@ __all__ = ["GOOD_ENOUGH_MM", "LineFollowingConfig", "LineFollowingResult", "foll
 GOOD_ENOUGH_MM = 0.5
 """Path error (mean + ``max_weight`` x largest, mm) within which execution reproduces the imagined path
 no better: the ink of a real drawing runs this far from the robot's own imagined path in the same
-measure, 0.46-0.98 mm (median 0.68; two-way mean 0.26-0.75 mm, largest 0.59-1.36 mm, Fréchet
-0.69-1.35 mm) over the 19 strokes of 13 built-ins (docs/learning.md, 2026-12-18): 0.5 mm is about
-the least the execution added to any of them."""
+measure, 0.46-0.97 mm (median 0.68; two-way mean 0.26-0.75 mm, largest 0.58-1.35 mm, Fréchet
+0.67-1.35 mm) over the 19 strokes of 13 built-ins (``scripts/ink_vs_plan.py``, docs/learning.md,
+2026-12-18): 0.5 mm is about the least the execution added to any of them."""
 
 
 @dataclass(frozen=True)
