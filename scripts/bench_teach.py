@@ -11,7 +11,7 @@ paper plane while drawing); and the
 ink's Fréchet distance from the robot's own imagined path (what execution adds). Then the
 `S` at 100 mm tall, and `teach --shape S` wall times from a cold and a warm home.
 
-Usage: python scripts/bench_teach.py [--shapes S,line,...] [--json FILE]
+Usage: python scripts/bench_teach.py [--shapes S,line,...] [--json FILE] [--look closer|home] [--no-cli]
 """
 
 from __future__ import annotations
@@ -45,7 +45,13 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--shapes", default=None)
     ap.add_argument("--json", default=None)
+    ap.add_argument("--look", choices=("closer", "home"), default="closer",
+                    help="how the eyes read the drawing: leaning in closer (default) or the single home view")
+    ap.add_argument("--no-cli", action="store_true", help="skip the command's cold and warm wall times")
     args = ap.parse_args()
+    from shapeshaper.lesson.look import LookConfig, set_default_look
+
+    set_default_look(LookConfig(closer=args.look == "closer"))
     from shapeshaper.lesson.teach import teach
     from shapeshaper.shapes import get_shape, list_shapes
     from shapeshaper.world.room import DrawingRoom
@@ -74,6 +80,11 @@ def main() -> None:
             j = s.to_json()
             results[name] = j
             print(row(name, j), flush=True)
+    if args.no_cli:
+        if args.json:
+            Path(args.json).write_text(json.dumps(results, indent=1))
+        shutil.rmtree(base, ignore_errors=True)
+        return
     # wall time of the command itself, cold (empty home, empty mesh/numba caches kept) and warm
     env = dict(os.environ)
     cold_home = base / "cold"

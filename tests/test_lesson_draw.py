@@ -149,8 +149,8 @@ def _fake_drawings(monkeypatch, seen_scores, seen_judgements=None):
         return (0.95 if is_record else next(scores)), ("E", "E")
 
     monkeypatch.setattr(draw_mod, "draw_once", draw_once)
-    monkeypatch.setattr(draw_mod, "_look", lambda room, ink, calib, cmg: (SimpleNamespace(strokes_world=[LINE]),
-                                                                           None, None))
+    monkeypatch.setattr(draw_mod, "_look", lambda room, ink, calib, cmg, *a: (SimpleNamespace(strokes_world=[LINE]),
+                                                                               None, None, None))
     monkeypatch.setattr(draw_mod, "_evaluate", lambda *a, **k: {})
     monkeypatch.setattr(draw_mod, "_score", score)
     monkeypatch.setattr(draw_mod, "ink_judgement", judgement)

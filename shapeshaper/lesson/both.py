@@ -367,7 +367,7 @@ def _execute_both(room, hands: BothHands, right_tip, cmg, calib) -> BothHands:
     for s in ink_r.strokes:  # one sheet: the eyes read both hands' ink from it
         ink_l.add_stroke(s)
     meant = [cmg.plane.to_mm(s) for s in cmg.strokes_world]
-    seen, left, right = _look(room, ink_l, calib, cmg)  # both arms out of the eyes' view
+    seen, left, right, _ = _look(room, ink_l, calib, cmg)  # both arms out of the eyes' view
     plan = _Plan.of([p for i in range(len(hands.paths_world[0])) for p in (hands.paths_world[0][i],
                                                                           hands.paths_world[1][i])])
     seen_world = list(order_like_plan([s for s in seen.strokes_world if len(s) >= 2], plan))

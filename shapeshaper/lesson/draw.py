@@ -3,7 +3,8 @@
 The motor program (:class:`~shapeshaper.learning.MotorProgram`) drives the position actuators
 (:func:`shapeshaper.world.execute`, 100 Hz, commands and encoders only); every physics step the
 brush-paper contact leaves ink (:class:`shapeshaper.world.Ink`). Then the robot lifts the brush,
-moves it out of sight and looks at the paper with both eyes (:func:`shapeshaper.vision.see_ink`).
+moves it out of sight and looks at the paper with both eyes, leaning its trunk in toward the
+drawing (:mod:`shapeshaper.lesson.look`, :func:`shapeshaper.vision.see_ink`).
 
 Scores:
 
@@ -43,7 +44,6 @@ import numpy as np
 from shapeshaper import config
 from shapeshaper.ct import analyze, score
 from shapeshaper.goal import MotorGoal, PaperPlane, dot_if_tiny
-from shapeshaper.lesson.calibrate import felt_paper_plane, paper_dlt
 from shapeshaper.lesson.seen_vs_plan import GAP_TOL_MM, diagnose, order_like_plan, planned_strokes_mm
 
 if TYPE_CHECKING:
@@ -108,6 +108,8 @@ class DrawingResult:
             (:class:`AttemptScores`, ``kept`` marks this one); later attempts were thrown away.
         seconds: wall time of all attempts, s.
         left, right: the eyes' images of this drawing (None if not looked).
+        gaze: where the eyes looked from (:meth:`shapeshaper.lesson.look.Gaze.to_json`: the
+            trunk's angles, whether home, mm per pixel on the paper along x and z per eye).
     """
 
     ink: Ink
@@ -127,6 +129,7 @@ class DrawingResult:
     ink_judgement: float = float("nan")
     visual_judgement: float | None = None
     every_attempt: tuple[AttemptScores, ...] = ()
+    gaze: dict | None = None
 
     @property
     def drawings_made(self) -> int:
@@ -237,25 +240,13 @@ def _evaluate(execution, ink_world, placement, shape_trace, program=None) -> dic
     return out
 
 
-def _look(room, ink, calib, cmg):
-    """Lift, move the brush out of sight, look at the paper with both eyes, see the ink."""
-    from shapeshaper.vision.ink_view import InkViewConfig, see_ink
-    from shapeshaper.world.execute import execute
-    from shapeshaper.world.poses import lift_pose, look_pose
+def _look(room, ink, calib, cmg, program=None, look_config=None):
+    """Lift, move the brush out of sight, look at the paper with both eyes (from home or leaning in
+    closer, :mod:`shapeshaper.lesson.look`), see the ink: (seen, left, right, gaze)."""
+    from shapeshaper.lesson.look import look_at_drawing
 
-    q = room.joint_readings()
-    lift = lift_pose(room.model, q, normal_world=cmg.plane.normal)  # off the paper as perceived
-    look = look_pose(room.model)
-    execute(room, np.vstack([q, lift, look]), np.array([0.0, 0.4, 1.4]), hold_s=0.2, paper=cmg.plane)
-    ink.upload(room.renderer)  # this attempt's sheet is what the eyes see
-    left, right = room.render_pair()
-    # what lies on the paper is read with the eyes' DLTs for the paper, on the paper as the brush
-    # felt it while calibrating (if the board has not moved since), else as the eyes perceived it
-    L_left, L_right = paper_dlt(calib)
-    paper = felt_paper_plane(calib, cmg.plane) or cmg.plane
-    seen = see_ink(left, right, L_left, L_right, InkViewConfig(), plane=paper,
-                   origin_world=np.array(room.body.area_center_world))
-    return seen, left, right
+    r = look_at_drawing(room, ink, calib, cmg, program, look_config)
+    return r.seen, r.left, r.right, r.gaze
 
 
 def draw_once(room, program, *, speed_factor: float = 1.0, press_extra_m: float = 0.0, on_step=None,
@@ -301,7 +292,8 @@ def _press_deeper(model, q: np.ndarray, pen_down: np.ndarray, extra_m: float, bl
 
 
 def draw(room, program, cmg: MotorGoal, placement, shape_trace, calib, *, mental_score: float | None = None,
-         look: bool = True, correct: bool = True, on_step=None, log=None, offsets_mm=()) -> DrawingResult:
+         look: bool = True, correct: bool = True, on_step=None, log=None, offsets_mm=(),
+         look_config=None) -> DrawingResult:
     """Draw the learned program for real, look at the ink, score it, correct if needed.
 
     Args:
@@ -318,6 +310,8 @@ def draw(room, program, cmg: MotorGoal, placement, shape_trace, calib, *, mental
         log: optional ``log(message)`` for progress.
         offsets_mm: per stroke, the shift along the paper x the word layout gave it, mm (the
             drawing the robot meant is the perceived one, laid out).
+        look_config: how the eyes look (:class:`shapeshaper.lesson.look.LookConfig`; None: its
+            :data:`~shapeshaper.lesson.look.DEFAULT_LOOK`, closer).
     """
     t0 = time.perf_counter()
     meant_mm = _meant_mm(cmg, offsets_mm)
@@ -338,14 +332,16 @@ def draw(room, program, cmg: MotorGoal, placement, shape_trace, calib, *, mental
         ink_score, ink_types = _score(cmg, ink_world)
         ink_judged = ink_judgement(meant_mm, ink_world, cmg.plane)
         seen_world, seen_score, seen_types, left, right, seen_judged = (), None, (), None, None, None
+        gaze = None
         if look:
-            seen, left, right = _look(room, ink, calib, cmg)
+            seen, left, right, gaze = _look(room, ink, calib, cmg, program, look_config)
             seen_world = order_like_plan([s for s in seen.strokes_world if len(s) >= 2], program)
             seen_score, seen_types = _score(cmg, seen_world)
             seen_judged = ink_judgement(meant_mm, seen_world, cmg.plane)
         metrics = _evaluate(ex, ink_world, placement, shape_trace, program)
         result = DrawingResult(ink, ink_world, ink_score, seen_score, ink_types, seen_types, seen_world, metrics,
-                               ex, tuple(corrections), attempt + 1, 0.0, left, right, ink_judged, seen_judged)
+                               ex, tuple(corrections), attempt + 1, 0.0, left, right, ink_judged, seen_judged,
+                               gaze=None if gaze is None else gaze.to_json())
         results.append(result)
         # the robot's self-evaluation of the drawing its eyes see: the better of Eq. 7 and its judgement
         seen_eval = -np.inf if not look else max(seen_score, seen_judged)

@@ -1,0 +1,257 @@
+"""Looking at its own drawing, from home or leaning in closer (beyond the paper).
+
+After drawing, the robot lifts the brush and moves its arm out of the eyes' view
+(:func:`shapeshaper.world.poses.look_pose`). From there it reads its ink either
+
+* from the home posture (``LookConfig(closer=False)``), where the eyes were calibrated, or
+* **closer** (the default): the neck is fixed, but the head rides on the trunk, so the robot
+  leans and turns its trunk (``torso_pitch``, ``torso_roll``, ``torso_yaw``, its position
+  actuators) toward the drawing. It chooses the posture with its own knowledge only: the region
+  of the paper its drawing occupies (the plan's pen-down path and the perceived demonstration,
+  with a margin for the line's width), the paper plane it felt, its eyes' learned DLTs and the
+  forward kinematics of its own head chain. For a trunk posture, each eye's DLT is the home DLT
+  carried along the head's rigid motion (:func:`shapeshaper.vision.gaze.dlt_at_gaze`) - the
+  home DLT first refitted as a square-pixel, skew-free pinhole over the volume it was learned in
+  (:func:`shapeshaper.vision.gaze.square_pixel_dlt`: the DLT's two extra parameters absorb
+  errors that cancel at home and not at another gaze; measured 0.35-0.45 against 0.5-0.6 px RMS
+  at a gaze leaning 25 deg); the
+  posture kept is the one where the worse eye resolves the most at the region's centre (the
+  smallest geometric mean of mm per pixel along the paper's x and z), with every point of the
+  region inside both images (``margin_px`` to spare) and the head's collision capsule at least
+  ``clearance_m`` from the paper. The search is a grid over the trunk's joint ranges, then a
+  finer grid around the best. The arm keeps its look posture relative to the chest, which
+  carries the eyes too, so it stays out of their view at every trunk posture. At the posture
+  reached, the encoders give the head's pose (the robot's own model: the actuators leave a
+  small error, which the readings include) and the eyes' DLTs there; the ink is read with them
+  (:func:`shapeshaper.vision.see_ink`), and the robot returns its trunk to home.
+
+Bodies other than the left arm (the right arm, both arms, other bodies) look from home.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from shapeshaper.errors import UserError
+from shapeshaper.goal import PaperPlane
+
+__all__ = ["LookConfig", "Gaze", "LookResult", "choose_gaze", "drawing_region", "look_at_drawing",
+           "DEFAULT_LOOK", "set_default_look"]
+
+
+@dataclass(frozen=True)
+class LookConfig:
+    """How the robot looks at its drawing.
+
+    Attributes:
+        closer: lean the trunk in toward the drawing (False: the single home view).
+        margin_px: the drawing's region must lie this far inside both images, px.
+        region_margin_mm: the region is the drawing's bounding box on the paper grown by this, mm
+            (the line's width and how far the ink may stray from the plan).
+        clearance_m: the head's collision geoms stay at least this far from the paper, m.
+        grid: points per trunk joint of the coarse search.
+        move_s: duration of the trunk's move to the gaze and back, s.
+        hold_s: the gaze is held this long before the eyes look (the trunk settles), s.
+        depth_search_mm: the plane sweep's half-range for the closer view
+            (:class:`~shapeshaper.vision.InkViewConfig`), mm; 0: the two eyes' ink is fused on the
+            felt paper itself. Seen from above at a lean, a sweep's offset along the paper's normal
+            moves the ink along the steep rays, ~2 mm up or down the sheet per mm of offset.
+    """
+
+    closer: bool = True
+    margin_px: float = 8.0
+    region_margin_mm: float = 10.0
+    clearance_m: float = 0.03
+    grid: int = 9
+    move_s: float = 1.0
+    hold_s: float = 0.3
+    depth_search_mm: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not (self.margin_px >= 0 and self.region_margin_mm >= 0 and self.clearance_m >= 0):
+            raise UserError("look margins and clearance must be >= 0")
+        if self.grid < 2 or not (self.move_s > 0 and self.hold_s >= 0):
+            raise UserError("look grid must be >= 2 and the move's duration > 0")
+
+
+DEFAULT_LOOK = LookConfig()
+"""The look a lesson uses when it is not given one (:func:`set_default_look`)."""
+
+
+def set_default_look(cfg: LookConfig) -> None:
+    """Make ``cfg`` the look of every later lesson that is not given one (benchmarks compare the
+    home view with the closer one through it)."""
+    global DEFAULT_LOOK
+    if not isinstance(cfg, LookConfig):
+        raise UserError("set_default_look takes a LookConfig")
+    DEFAULT_LOOK = cfg
+
+
+@dataclass(frozen=True)
+class Gaze:
+    """A posture of the eyes and what they resolve there.
+
+    Attributes:
+        trunk: the trunk's joint angles (torso pitch, roll, yaw), rad.
+        L_left, L_right: the eyes' DLTs at this posture (11,).
+        resolution_mm_px: per eye (left, right), mm per pixel along the paper's x and z at the
+            region's centre.
+        home: whether this is the home posture (where the eyes were calibrated).
+    """
+
+    trunk: np.ndarray
+    L_left: np.ndarray
+    L_right: np.ndarray
+    resolution_mm_px: tuple[tuple[float, float], tuple[float, float]]
+    home: bool = False
+
+    def to_json(self) -> dict:
+        return {"trunk_rad": [float(v) for v in self.trunk], "home": self.home,
+                "mm_per_px": {"left": {"x": self.resolution_mm_px[0][0], "z": self.resolution_mm_px[0][1]},
+                              "right": {"x": self.resolution_mm_px[1][0], "z": self.resolution_mm_px[1][1]}}}
+
+
+@dataclass(frozen=True, eq=False)
+class LookResult:
+    """What one look gave: the seen ink, the images, the gaze it was seen from."""
+
+    seen: object
+    left: np.ndarray
+    right: np.ndarray
+    gaze: Gaze
+
+
+def drawing_region(plane: PaperPlane, strokes_world, margin_mm: float) -> np.ndarray:
+    """A 3 x 3 grid of points (9, 3) on ``plane`` spanning the bounding box (in the plane's
+    in-plane axes) of the points of ``strokes_world`` grown by ``margin_mm``, world m."""
+    pts = np.vstack([np.asarray(s, float).reshape(-1, 3) for s in strokes_world if len(s)])
+    mm = plane.to_mm(pts)
+    lo, hi = mm.min(axis=0) - margin_mm, mm.max(axis=0) + margin_mm
+    e1, e2 = plane.basis()
+    out = [plane.point + (a * e1 + b * e2) / 1000.0
+           for a in np.linspace(lo[0], hi[0], 3) for b in np.linspace(lo[1], hi[1], 3)]
+    return np.array(out)
+
+
+def _score_gaze(model, q_look, trunk, L_home, T_home, plane, region, size, cfg: LookConfig):
+    """(worse eye's mm/px geometric mean, DLTs, resolutions) of a trunk posture, or None when the
+    region leaves a view or the head comes too near the paper."""
+    from shapeshaper.vision.gaze import dlt_at_gaze, in_view, resolution_on_plane
+    from shapeshaper.world.gaze import head_clearance, head_pose_world, with_trunk
+
+    q = with_trunk(model, q_look, trunk)
+    if head_clearance(model, q, plane.point, plane.normal) < cfg.clearance_m:
+        return None
+    T = head_pose_world(model, q)
+    Ls = [dlt_at_gaze(L, T_home, T) for L in L_home]
+    if not all(in_view(L, region, size[0], size[1], cfg.margin_px).all() for L in Ls):
+        return None
+    centre = region[len(region) // 2]
+    res = [resolution_on_plane(L, plane, centre) for L in Ls]
+    return max(float(np.sqrt(r[0] * r[1])) for r in res), Ls, res
+
+
+def choose_gaze(model, L_left, L_right, plane: PaperPlane, region_world: np.ndarray, q_look: np.ndarray,
+                size: tuple[int, int], cfg: LookConfig = LookConfig()) -> Gaze:
+    """The trunk posture from which both eyes see ``region_world`` (N, 3) best (module docstring),
+    with the arm at ``q_look``; the home posture when none is better. ``size``: image (width,
+    height), px."""
+    from shapeshaper.world.bodies import body_info
+    from shapeshaper.world.gaze import head_pose_world, trunk_index
+    from shapeshaper.world.model import joint_addresses
+
+    ti = trunk_index(model)
+    q_home = model.key_qpos[model.key("home").id]
+    adr = joint_addresses(model, body_info(model).joints)
+    q_home_driven = q_home[adr.qpos_adr]
+    lo, hi = model.jnt_range[adr.ids[ti], 0], model.jnt_range[adr.ids[ti], 1]
+    T_home = head_pose_world(model, q_home_driven)
+    L_home = (np.asarray(L_left, float), np.asarray(L_right, float))
+    home_trunk = q_home_driven[ti]
+    best = _score_gaze(model, q_look, home_trunk, L_home, T_home, plane, region_world, size, cfg)
+    best_trunk, is_home = home_trunk.copy(), True
+    axes = [np.linspace(lo[j], hi[j], cfg.grid) for j in range(len(ti))]
+    step = (hi - lo) / (cfg.grid - 1)
+    for _ in range(3):  # coarse grid, then finer grids around the best
+        for trunk in np.array(np.meshgrid(*axes, indexing="ij")).reshape(len(ti), -1).T:
+            r = _score_gaze(model, q_look, trunk, L_home, T_home, plane, region_world, size, cfg)
+            if r is not None and (best is None or r[0] < best[0]):
+                best, best_trunk, is_home = r, trunk.copy(), False
+        step = step / 3.0
+        axes = [np.clip(best_trunk[j] + step[j] * np.arange(-2, 3), lo[j], hi[j]) for j in range(len(ti))]
+    if best is None:  # the region is not in view even from home: look from home all the same
+        from shapeshaper.vision.gaze import resolution_on_plane
+
+        res = [resolution_on_plane(L, plane, region_world[len(region_world) // 2]) for L in L_home]
+        return Gaze(home_trunk.copy(), L_home[0], L_home[1], (res[0], res[1]), home=True)
+    _, Ls, res = best
+    return Gaze(best_trunk, Ls[0], Ls[1], (res[0], res[1]), home=is_home)
+
+
+def _calibrated_volume(paper: PaperPlane) -> np.ndarray:
+    """Points (252, 3) where the eyes' DLTs for the paper were learned: a 9 x 7 grid over the
+    drawing area on the paper and 2, 4 and 8 cm in front of it (toward the robot), world m."""
+    e1, e2 = paper.basis()
+    grid = np.array([paper.point + (a * e1 + b * e2) / 1000.0
+                     for a in np.linspace(-100.0, 100.0, 9) for b in np.linspace(-75.0, 75.0, 7)])
+    return np.vstack([grid - d * paper.normal for d in (0.0, 0.02, 0.04, 0.08)])
+
+
+def look_at_drawing(room, ink, calib, cmg, program=None, cfg: LookConfig | None = None) -> LookResult:
+    """Lift, move the arm out of sight, look at the paper (from home or closer: module
+    docstring), see the ink; the trunk ends at home, the arm in its look posture."""
+    from shapeshaper.lesson.calibrate import felt_paper_plane, paper_dlt
+    from shapeshaper.vision.gaze import dlt_at_gaze, resolution_on_plane, square_pixel_dlt
+    from shapeshaper.vision.ink_view import InkViewConfig, see_ink
+    from shapeshaper.world.execute import execute
+    from shapeshaper.world.gaze import head_pose_world, trunk_index, with_trunk
+    from shapeshaper.world.poses import lift_pose, look_pose
+
+    cfg = DEFAULT_LOOK if cfg is None else cfg
+    q = room.joint_readings()
+    lift = lift_pose(room.model, q, normal_world=cmg.plane.normal)  # off the paper as perceived
+    look = look_pose(room.model)
+    # what lies on the paper is read with the eyes' DLTs for the paper, on the paper as the brush
+    # felt it while calibrating (if the board has not moved since), else as the eyes perceived it
+    L_left, L_right = paper_dlt(calib)
+    paper = felt_paper_plane(calib, cmg.plane) or cmg.plane
+    origin = np.array(room.body.area_center_world)
+    strokes = [s for s in cmg.strokes_world if len(s)]
+    if program is not None and np.any(program.pen_down):
+        strokes.append(np.asarray(program.p_tip_world)[np.asarray(program.pen_down, bool)])
+    region = drawing_region(paper, strokes, cfg.region_margin_mm) if strokes else np.array([paper.point])
+    centre = region[len(region) // 2]
+    gaze = None
+    if cfg.closer and room.body.name == "left":
+        # the eyes as square-pixel pinholes agreeing with their DLTs where these were learned
+        L_left, L_right = (square_pixel_dlt(L, _calibrated_volume(paper)) for L in (L_left, L_right))
+        size = (room.renderer.width, room.renderer.height)
+        gaze = choose_gaze(room.model, L_left, L_right, paper, region, look, size, cfg)
+    if gaze is None or gaze.home:
+        L_left, L_right = paper_dlt(calib)
+        execute(room, np.vstack([q, lift, look]), np.array([0.0, 0.4, 1.4]), hold_s=0.2, paper=cmg.plane)
+        res = [resolution_on_plane(L, paper, centre) for L in (L_left, L_right)]
+        trunk = room.joint_readings()[trunk_index(room.model)] if room.body.trunk_joints else np.zeros(0)
+        gaze = Gaze(trunk, L_left, L_right, (res[0], res[1]), home=True)
+        ink.upload(room.renderer)
+        left, right = room.render_pair()
+        seen = see_ink(left, right, L_left, L_right, InkViewConfig(), plane=paper, origin_world=origin)
+        return LookResult(seen, left, right, gaze)
+    q_gaze = with_trunk(room.model, look, gaze.trunk)
+    execute(room, np.vstack([q, lift, look, q_gaze]), np.array([0.0, 0.4, 1.4, 1.4 + cfg.move_s]),
+            hold_s=cfg.hold_s, paper=cmg.plane)
+    # the eyes' DLTs where the encoders say the trunk is (the robot's own head chain)
+    T_home = head_pose_world(room.model, room.q_home)
+    T_gaze = head_pose_world(room.model, room.joint_readings())
+    L_gl, L_gr = dlt_at_gaze(L_left, T_home, T_gaze), dlt_at_gaze(L_right, T_home, T_gaze)
+    ink.upload(room.renderer)
+    left, right = room.render_pair()
+    # the region both eyes see from here (the drawing's, with its margin), no farther
+    half = 0.5 * np.ptp(paper.to_mm(region), axis=0) + 2.0
+    view = InkViewConfig(half_extent_mm=(float(half[0]), float(half[1])), depth_search_mm=cfg.depth_search_mm)
+    seen = see_ink(left, right, L_gl, L_gr, view, plane=paper, origin_world=centre)
+    execute(room, np.vstack([room.joint_readings(), look]), np.array([0.0, cfg.move_s]), hold_s=0.1)
+    res = [resolution_on_plane(L, paper, centre) for L in (L_gl, L_gr)]
+    return LookResult(seen, left, right, Gaze(gaze.trunk, L_gl, L_gr, (res[0], res[1]), home=False))

@@ -1,0 +1,95 @@
+"""The head chain of the robot's own body model: where its eyes are when the trunk moves.
+
+The iCub's neck is fixed in this model; the eyes ride on the chest, which the three trunk joints
+(``torso_pitch``, ``torso_roll``, ``torso_yaw``) turn and lean. Everything here is forward
+kinematics of the robot's own MJCF (``mujoco.mj_kinematics`` on a fresh ``MjData`` of the model,
+the rest of the body at the ``home`` keyframe), what the robot knows of its body, never the
+simulator's state: :func:`head_pose_world` gives the head's frame, which carries both eyes
+rigidly (:mod:`shapeshaper.vision.gaze` turns it into the eyes' DLT at that posture), and
+:func:`head_clearance` how far the head's collision capsule is from a plane (the paper: the head
+must not touch the board when it leans in).
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from shapeshaper.world.bodies import body_info
+from shapeshaper.world.model import joint_addresses
+
+__all__ = ["HEAD_BODY", "head_pose_world", "head_clearance", "trunk_index", "with_trunk"]
+
+HEAD_BODY = "head"
+"""The body that carries both eye cameras."""
+
+
+class _Kinematics:
+    """Forward kinematics of the driven joints on the model's ``home`` keyframe (one MjData)."""
+
+    def __init__(self, model: mujoco.MjModel):
+        self.model = model
+        self.data = mujoco.MjData(model)
+        self.home = model.key_qpos[model.key("home").id].copy()
+        self.qadr = joint_addresses(model, body_info(model).joints).qpos_adr
+        self.head = model.body(HEAD_BODY).id
+
+    def at(self, q: np.ndarray) -> mujoco.MjData:
+        self.data.qpos[:] = self.home
+        self.data.qpos[self.qadr] = np.asarray(q, float).reshape(len(self.qadr))
+        mujoco.mj_kinematics(self.model, self.data)
+        return self.data
+
+
+_CACHE: dict[int, _Kinematics] = {}
+
+
+def _kin(model: mujoco.MjModel) -> _Kinematics:
+    k = _CACHE.get(id(model))
+    if k is None or k.model is not model:
+        k = _CACHE[id(model)] = _Kinematics(model)
+    return k
+
+
+def head_pose_world(model: mujoco.MjModel, q: np.ndarray) -> np.ndarray:
+    """T_world_head (4x4, m) with the driven joints at ``q`` (n,), rad: the robot's own model."""
+    k = _kin(model)
+    d = k.at(q)
+    T = np.eye(4)
+    T[:3, :3] = d.xmat[k.head].reshape(3, 3)
+    T[:3, 3] = d.xpos[k.head]
+    return T
+
+
+def head_clearance(model: mujoco.MjModel, q: np.ndarray, point_world, normal_world) -> float:
+    """Distance (m) from the plane (``point_world``, ``normal_world`` pointing away from the robot)
+    to the nearest point of the head's collision geoms at ``q``, toward the robot (negative: the
+    head would pass the plane)."""
+    k = _kin(model)
+    d = k.at(q)
+    n = np.asarray(normal_world, float) / np.linalg.norm(normal_world)
+    p0 = np.asarray(point_world, float)
+    best = np.inf
+    for g in np.nonzero(model.geom_bodyid == k.head)[0]:
+        if model.geom_contype[g] == 0 and model.geom_conaffinity[g] == 0:
+            continue  # a visual geom
+        c = d.geom_xpos[g]
+        axis = d.geom_xmat[g].reshape(3, 3)[:, 2]
+        r = float(model.geom_size[g, 0])
+        half = float(model.geom_size[g, 1]) if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE else 0.0
+        for end in (c - half * axis, c + half * axis):
+            best = min(best, float((p0 - end) @ n) - r)
+    return best
+
+
+def trunk_index(model: mujoco.MjModel) -> np.ndarray:
+    """Indices of the trunk joints in the driven joints' ``q`` order."""
+    info = body_info(model)
+    return np.array([info.joints.index(n) for n in info.trunk_joints], dtype=int)
+
+
+def with_trunk(model: mujoco.MjModel, q: np.ndarray, trunk: np.ndarray) -> np.ndarray:
+    """``q`` (n,) with its trunk joints set to ``trunk``, rad."""
+    out = np.array(q, float)
+    out[trunk_index(model)] = trunk
+    return out
