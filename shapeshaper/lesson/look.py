@@ -58,6 +58,9 @@ class LookConfig:
             (:class:`~shapeshaper.vision.InkViewConfig`), mm; 0: the two eyes' ink is fused on the
             felt paper itself. Seen from above at a lean, a sweep's offset along the paper's normal
             moves the ink along the steep rays, ~2 mm up or down the sheet per mm of offset.
+        fuse_home: read the ink from both postures' four images together (the home view taken
+            on the way, :func:`shapeshaper.vision.ink_view.see_ink_views`), each weighted by its
+            pixels per mm^2 on the paper; False: from the closer gaze's two images alone.
     """
 
     closer: bool = True
@@ -68,6 +71,7 @@ class LookConfig:
     move_s: float = 1.0
     hold_s: float = 0.3
     depth_search_mm: float = 0.0
+    fuse_home: bool = True
 
     def __post_init__(self) -> None:
         if not (self.margin_px >= 0 and self.region_margin_mm >= 0 and self.clearance_m >= 0):
@@ -99,6 +103,8 @@ class Gaze:
         resolution_mm_px: per eye (left, right), mm per pixel along the paper's x and z at the
             region's centre.
         home: whether this is the home posture (where the eyes were calibrated).
+        neck: the neck's joint angles from its home bend (pitch, roll, yaw), rad; None: the
+            neck does not move (the default robot).
     """
 
     trunk: np.ndarray
@@ -106,9 +112,11 @@ class Gaze:
     L_right: np.ndarray
     resolution_mm_px: tuple[tuple[float, float], tuple[float, float]]
     home: bool = False
+    neck: np.ndarray | None = None
 
     def to_json(self) -> dict:
         return {"trunk_rad": [float(v) for v in self.trunk], "home": self.home,
+                "neck_rad": None if self.neck is None else [float(v) for v in self.neck],
                 "mm_per_px": {"left": {"x": self.resolution_mm_px[0][0], "z": self.resolution_mm_px[0][1]},
                               "right": {"x": self.resolution_mm_px[1][0], "z": self.resolution_mm_px[1][1]}}}
 
@@ -135,16 +143,18 @@ def drawing_region(plane: PaperPlane, strokes_world, margin_mm: float) -> np.nda
     return np.array(out)
 
 
-def _score_gaze(model, q_look, trunk, L_home, T_home, plane, region, size, cfg: LookConfig):
-    """(worse eye's mm/px geometric mean, DLTs, resolutions) of a trunk posture, or None when the
-    region leaves a view or the head comes too near the paper."""
+def _score_gaze(model, q_look, x, L_home, T_home, plane, region, size, cfg: LookConfig):
+    """(worse eye's mm/px geometric mean, DLTs, resolutions) of a posture ``x`` (the trunk's 3
+    angles, then the neck's 3 when it moves), or None when the region leaves a view or the head
+    comes too near the paper."""
     from shapeshaper.vision.gaze import dlt_at_gaze, in_view, resolution_on_plane
     from shapeshaper.world.gaze import head_clearance, head_pose_world, with_trunk
 
-    q = with_trunk(model, q_look, trunk)
-    if head_clearance(model, q, plane.point, plane.normal) < cfg.clearance_m:
+    q = with_trunk(model, q_look, x[:3])
+    neck = x[3:] if len(x) > 3 else None
+    if head_clearance(model, q, plane.point, plane.normal, neck) < cfg.clearance_m:
         return None
-    T = head_pose_world(model, q)
+    T = head_pose_world(model, q, neck)
     Ls = [dlt_at_gaze(L, T_home, T) for L in L_home]
     if not all(in_view(L, region, size[0], size[1], cfg.margin_px).all() for L in Ls):
         return None
@@ -155,39 +165,68 @@ def _score_gaze(model, q_look, trunk, L_home, T_home, plane, region, size, cfg: 
 
 def choose_gaze(model, L_left, L_right, plane: PaperPlane, region_world: np.ndarray, q_look: np.ndarray,
                 size: tuple[int, int], cfg: LookConfig = LookConfig()) -> Gaze:
-    """The trunk posture from which both eyes see ``region_world`` (N, 3) best (module docstring),
-    with the arm at ``q_look``; the home posture when none is better. ``size``: image (width,
-    height), px."""
+    """The posture (trunk, and neck when it moves) from which both eyes see ``region_world``
+    (N, 3) best (module docstring), with the arm at ``q_look``; the home posture when none is
+    better. ``size``: image (width, height), px.
+
+    Search: a grid over the joints' ranges (trunk only: ``cfg.grid`` points per joint; with the
+    neck: ``cfg.grid - 3`` over the trunk's pitch and yaw and the neck's pitch and yaw, rolls at
+    home), then a pattern search over every joint from the best (steps halved 5 times)."""
     from shapeshaper.world.bodies import body_info
     from shapeshaper.world.gaze import head_pose_world, trunk_index
     from shapeshaper.world.model import joint_addresses
+    from shapeshaper.world.neck import NECK_JOINTS, has_neck
 
     ti = trunk_index(model)
     q_home = model.key_qpos[model.key("home").id]
     adr = joint_addresses(model, body_info(model).joints)
     q_home_driven = q_home[adr.qpos_adr]
-    lo, hi = model.jnt_range[adr.ids[ti], 0], model.jnt_range[adr.ids[ti], 1]
+    ids = list(adr.ids[ti])
+    neck = has_neck(model)
+    if neck:
+        ids += [model.joint(n).id for n in NECK_JOINTS]
+    lo, hi = model.jnt_range[ids, 0], model.jnt_range[ids, 1]
     T_home = head_pose_world(model, q_home_driven)
     L_home = (np.asarray(L_left, float), np.asarray(L_right, float))
-    home_trunk = q_home_driven[ti]
-    best = _score_gaze(model, q_look, home_trunk, L_home, T_home, plane, region_world, size, cfg)
-    best_trunk, is_home = home_trunk.copy(), True
-    axes = [np.linspace(lo[j], hi[j], cfg.grid) for j in range(len(ti))]
-    step = (hi - lo) / (cfg.grid - 1)
-    for _ in range(3):  # coarse grid, then finer grids around the best
-        for trunk in np.array(np.meshgrid(*axes, indexing="ij")).reshape(len(ti), -1).T:
-            r = _score_gaze(model, q_look, trunk, L_home, T_home, plane, region_world, size, cfg)
-            if r is not None and (best is None or r[0] < best[0]):
-                best, best_trunk, is_home = r, trunk.copy(), False
-        step = step / 3.0
-        axes = [np.clip(best_trunk[j] + step[j] * np.arange(-2, 3), lo[j], hi[j]) for j in range(len(ti))]
+    x_home = np.concatenate([q_home_driven[ti], np.zeros(3) if neck else np.zeros(0)])
+
+    def evaluate(x):
+        return _score_gaze(model, q_look, x, L_home, T_home, plane, region_world, size, cfg)
+
+    best = evaluate(x_home)
+    best_x, is_home = x_home.copy(), True
+    if neck:  # trunk pitch, trunk yaw, neck pitch, neck yaw; the rolls at home
+        free = [0, 2, 3, 5]
+        n = max(2, cfg.grid - 3)
+    else:
+        free = list(range(len(ids)))
+        n = cfg.grid
+    axes = [np.linspace(lo[j], hi[j], n) if j in free else np.array([x_home[j]]) for j in range(len(ids))]
+    for x in np.array(np.meshgrid(*axes, indexing="ij")).reshape(len(ids), -1).T:
+        r = evaluate(x)
+        if r is not None and (best is None or r[0] < best[0]):
+            best, best_x, is_home = r, x.copy(), False
+    step = (hi - lo) / (n - 1) / 2.0
+    for _ in range(5):  # pattern search: a step along each joint either way while it improves
+        improved = True
+        while improved and best is not None:
+            improved = False
+            for j in range(len(ids)):
+                for sgn in (-1.0, 1.0):
+                    x = best_x.copy()
+                    x[j] = np.clip(x[j] + sgn * step[j], lo[j], hi[j])
+                    r = evaluate(x)
+                    if r is not None and r[0] < best[0] - 1e-9:
+                        best, best_x, is_home, improved = r, x, False, True
+        step = step / 2.0
     if best is None:  # the region is not in view even from home: look from home all the same
         from shapeshaper.vision.gaze import resolution_on_plane
 
         res = [resolution_on_plane(L, plane, region_world[len(region_world) // 2]) for L in L_home]
-        return Gaze(home_trunk.copy(), L_home[0], L_home[1], (res[0], res[1]), home=True)
+        return Gaze(x_home[:3].copy(), L_home[0], L_home[1], (res[0], res[1]), home=True)
     _, Ls, res = best
-    return Gaze(best_trunk, Ls[0], Ls[1], (res[0], res[1]), home=is_home)
+    return Gaze(best_x[:3], Ls[0], Ls[1], (res[0], res[1]), home=is_home,
+                neck=best_x[3:].copy() if neck else None)
 
 
 def _calibrated_volume(paper: PaperPlane) -> np.ndarray:
@@ -204,9 +243,10 @@ def look_at_drawing(room, ink, calib, cmg, program=None, cfg: LookConfig | None 
     docstring), see the ink; the trunk ends at home, the arm in its look posture."""
     from shapeshaper.lesson.calibrate import felt_paper_plane, paper_dlt
     from shapeshaper.vision.gaze import dlt_at_gaze, resolution_on_plane, square_pixel_dlt
-    from shapeshaper.vision.ink_view import InkViewConfig, see_ink
+    from shapeshaper.vision.ink_view import InkViewConfig, see_ink, see_ink_views
     from shapeshaper.world.execute import execute
     from shapeshaper.world.gaze import head_pose_world, trunk_index, with_trunk
+    from shapeshaper.world.neck import NeckMove, neck_readings
     from shapeshaper.world.poses import lift_pose, look_pose
 
     cfg = DEFAULT_LOOK if cfg is None else cfg
@@ -239,19 +279,32 @@ def look_at_drawing(room, ink, calib, cmg, program=None, cfg: LookConfig | None 
         left, right = room.render_pair()
         seen = see_ink(left, right, L_left, L_right, InkViewConfig(), plane=paper, origin_world=origin)
         return LookResult(seen, left, right, gaze)
-    q_gaze = with_trunk(room.model, look, gaze.trunk)
-    execute(room, np.vstack([q, lift, look, q_gaze]), np.array([0.0, 0.4, 1.4, 1.4 + cfg.move_s]),
-            hold_s=cfg.hold_s, paper=cmg.plane)
-    # the eyes' DLTs where the encoders say the trunk is (the robot's own head chain)
-    T_home = head_pose_world(room.model, room.q_home)
-    T_gaze = head_pose_world(room.model, room.joint_readings())
-    L_gl, L_gr = dlt_at_gaze(L_left, T_home, T_gaze), dlt_at_gaze(L_right, T_home, T_gaze)
+    L_home = paper_dlt(calib)
+    execute(room, np.vstack([q, lift, look]), np.array([0.0, 0.4, 1.4]), hold_s=0.2, paper=cmg.plane)
     ink.upload(room.renderer)
+    home_left, home_right = room.render_pair()
+    q_gaze = with_trunk(room.model, look, gaze.trunk)
+    neck_move = None if gaze.neck is None else NeckMove(room, gaze.neck, cfg.move_s)
+    execute(room, np.vstack([room.joint_readings(), q_gaze]), np.array([0.0, cfg.move_s]), hold_s=cfg.hold_s,
+            on_step=neck_move)
+    # the eyes' DLTs where the encoders say the trunk (and neck) are: the robot's own head chain
+    T_home = head_pose_world(room.model, room.q_home)
+    T_gaze = head_pose_world(room.model, room.joint_readings(), None if gaze.neck is None else neck_readings(room))
+    L_gl, L_gr = dlt_at_gaze(L_left, T_home, T_gaze), dlt_at_gaze(L_right, T_home, T_gaze)
     left, right = room.render_pair()
     # the region both eyes see from here (the drawing's, with its margin), no farther
     half = 0.5 * np.ptp(paper.to_mm(region), axis=0) + 2.0
     view = InkViewConfig(half_extent_mm=(float(half[0]), float(half[1])), depth_search_mm=cfg.depth_search_mm)
-    seen = see_ink(left, right, L_gl, L_gr, view, plane=paper, origin_world=centre)
-    execute(room, np.vstack([room.joint_readings(), look]), np.array([0.0, cfg.move_s]), hold_s=0.1)
+    if cfg.fuse_home:  # both gazes' four images, each weighted by its pixels per mm^2 of paper
+        Ls = [L_home[0], L_home[1], L_gl, L_gr]
+        w = [1.0 / float(np.prod(resolution_on_plane(L, paper, centre))) for L in Ls]
+        seen = see_ink_views([home_left, home_right, left, right], Ls, view, weights=w, plane=paper,
+                             origin_world=centre)
+    else:
+        seen = see_ink(left, right, L_gl, L_gr, view, plane=paper, origin_world=centre)
+    neck_back = None if gaze.neck is None else NeckMove(room, np.zeros(3), cfg.move_s)
+    execute(room, np.vstack([room.joint_readings(), look]), np.array([0.0, cfg.move_s]), hold_s=0.1,
+            on_step=neck_back)
     res = [resolution_on_plane(L, paper, centre) for L in (L_gl, L_gr)]
-    return LookResult(seen, left, right, Gaze(gaze.trunk, L_gl, L_gr, (res[0], res[1]), home=False))
+    return LookResult(seen, left, right, Gaze(gaze.trunk, L_gl, L_gr, (res[0], res[1]), home=False,
+                                              neck=gaze.neck))

@@ -17,7 +17,7 @@ from shapeshaper.vision.dlt import (
     reprojection_errors,
     solve_dlt,
 )
-from shapeshaper.vision.ink_view import InkViewConfig, SeenInk, see_ink
+from shapeshaper.vision.ink_view import InkViewConfig, SeenInk, see_ink, see_ink_views
 from shapeshaper.vision.tracking import (
     BRUSH_MARKER,
     GREEN_PEN,
@@ -34,6 +34,7 @@ from shapeshaper.vision.tracking import (
 
 __all__ = [
     "see_ink",
+    "see_ink_views",
     "SeenInk",
     "InkViewConfig",
     "solve_dlt",

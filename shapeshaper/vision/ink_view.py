@@ -58,6 +58,7 @@ __all__ = [
     "InkViewConfig",
     "SeenInk",
     "see_ink",
+    "see_ink_views",
     "plane_homography",
     "backproject_to_plane",
     "darkness_on_plane",
@@ -275,7 +276,50 @@ def see_ink(left: np.ndarray, right: np.ndarray, L_left: np.ndarray, L_right: np
     d_seen, agreement, (dl, sl, dr, sr) = _sweep(left, right, L_left, L_right, cfg, pl)
     both = sl & sr
     dark = np.where(both, 0.5 * (dl + dr), np.where(sl, dl, dr)).astype(np.float32)
-    mask = (dark > cfg.threshold) & (sl | sr)
+    strokes_mm, strokes_world, mask, sk = _strokes(dark, sl | sr, cfg, pl, start_hint_mm)
+    y_seen = float(pl.point[1] + d_seen * pl.normal[1])
+    return SeenInk(strokes_mm, strokes_world, dark, mask, sk, (float(sl.mean()), float(sr.mean())),
+                   y_seen, float(agreement), float(d_seen))
+
+
+def see_ink_views(images, Ls, cfg: InkViewConfig = InkViewConfig(), *, weights=None,
+                  origin_world: np.ndarray | None = None, start_hint_mm: tuple[float, float] | None = None,
+                  plane: PaperPlane | None = None) -> SeenInk:
+    """The ink seen by several views at once (eyes at several gazes), on the plane itself.
+
+    Each image (H, W, 3) with its eye's DLT (11,) at the posture it was taken from is resampled
+    onto the plane grid (:func:`darkness_on_plane`); the darkness maps are averaged where they see
+    each cell, with ``weights`` (one per view, default equal: e.g. a view's pixels per mm^2 on the
+    paper, so a closer view counts more), then segmented and thinned as in :func:`see_ink`. No
+    plane sweep: the DLTs are taken to hold on ``plane`` (the paper the brush felt).
+    ``coverage_px`` holds the fraction of the region each view sees; ``agreement`` the normalised
+    correlation of the first two views' darkness where both see.
+    """
+    images, Ls = list(images), list(Ls)
+    if not images or len(images) != len(Ls):
+        raise UserError(f"see_ink_views needs one DLT per image, got {len(images)} images and {len(Ls)} DLTs")
+    w = np.ones(len(images)) if weights is None else np.asarray(weights, float).reshape(len(images))
+    if not (np.all(np.isfinite(w)) and np.all(w > 0)):
+        raise UserError("view weights must be finite and > 0")
+    pl = _plane(cfg, _origin(origin_world), plane)
+    maps = [darkness_on_plane(img, L, cfg, pl.point, pl) for img, L in zip(images, Ls)]
+    num = np.zeros_like(maps[0][0], dtype=np.float64)
+    den = np.zeros_like(num)
+    for (d, seen), wk in zip(maps, w):
+        num += np.where(seen, wk * d, 0.0)
+        den += np.where(seen, wk, 0.0)
+    seen_any = den > 0
+    dark = np.where(seen_any, num / np.maximum(den, 1e-12), 0.0).astype(np.float32)
+    strokes_mm, strokes_world, mask, sk = _strokes(dark, seen_any, cfg, pl, start_hint_mm)
+    agreement = _agreement(*maps[0], *maps[1]) if len(maps) > 1 else float("nan")
+    return SeenInk(strokes_mm, strokes_world, dark, mask, sk, tuple(float(m[1].mean()) for m in maps),  # type: ignore[arg-type]
+                   float(pl.point[1]), float(agreement), 0.0)
+
+
+def _strokes(dark: np.ndarray, seen: np.ndarray, cfg: InkViewConfig, pl: PaperPlane, start_hint_mm):
+    """Segment, thin and trace fused darkness on the plane grid: (strokes mm, strokes world, mask,
+    skeleton)."""
+    mask = (dark > cfg.threshold) & seen
     mask = cv2.morphologyEx(mask.astype(np.uint8), cv2.MORPH_CLOSE, np.ones((3, 3), np.uint8))
     n, lab, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
     min_cells = cfg.min_blob_mm2 / cfg.resolution_mm**2
@@ -293,9 +337,7 @@ def see_ink(left: np.ndarray, right: np.ndarray, L_left: np.ndarray, L_right: np
     strokes_mm = _order(strokes_mm, hint)
     e1, e2 = pl.basis()
     strokes_world = [pl.point + np.outer(s[:, 0] / 1000.0, e1) + np.outer(s[:, 1] / 1000.0, e2) for s in strokes_mm]
-    y_seen = float(pl.point[1] + d_seen * pl.normal[1])
-    return SeenInk(strokes_mm, strokes_world, dark, mask, sk, (float(sl.mean()), float(sr.mean())),
-                   y_seen, float(agreement), float(d_seen))
+    return strokes_mm, strokes_world, mask, sk
 
 
 def _dots(mask: np.ndarray, cells: list[np.ndarray], cfg: InkViewConfig, x0: float, y1: float) -> list[np.ndarray]:

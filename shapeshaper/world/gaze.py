@@ -1,7 +1,8 @@
 """The head chain of the robot's own body model: where its eyes are when the trunk moves.
 
-The iCub's neck is fixed in this model; the eyes ride on the chest, which the three trunk joints
-(``torso_pitch``, ``torso_roll``, ``torso_yaw``) turn and lean. Everything here is forward
+The iCub's neck is fixed in the default model; the eyes ride on the chest, which the three trunk
+joints (``torso_pitch``, ``torso_roll``, ``torso_yaw``) turn and lean; in the scene variant of
+:mod:`shapeshaper.world.neck` the neck's three joints turn the head on the chest too. Everything here is forward
 kinematics of the robot's own MJCF (``mujoco.mj_kinematics`` on a fresh ``MjData`` of the model,
 the rest of the body at the ``home`` keyframe), what the robot knows of its body, never the
 simulator's state: :func:`head_pose_world` gives the head's frame, which carries both eyes
@@ -15,8 +16,10 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from shapeshaper.errors import ModelError
 from shapeshaper.world.bodies import body_info
 from shapeshaper.world.model import joint_addresses
+from shapeshaper.world.neck import NECK_JOINTS, has_neck
 
 __all__ = ["HEAD_BODY", "head_pose_world", "head_clearance", "trunk_index", "with_trunk"]
 
@@ -33,10 +36,17 @@ class _Kinematics:
         self.home = model.key_qpos[model.key("home").id].copy()
         self.qadr = joint_addresses(model, body_info(model).joints).qpos_adr
         self.head = model.body(HEAD_BODY).id
+        self.neck_adr = None
+        if has_neck(model):
+            self.neck_adr = np.array([model.jnt_qposadr[model.joint(n).id] for n in NECK_JOINTS])
 
-    def at(self, q: np.ndarray) -> mujoco.MjData:
+    def at(self, q: np.ndarray, neck=None) -> mujoco.MjData:
         self.data.qpos[:] = self.home
         self.data.qpos[self.qadr] = np.asarray(q, float).reshape(len(self.qadr))
+        if neck is not None:
+            if self.neck_adr is None:
+                raise ModelError("this model's neck does not move (world.neck.neck_model has one that does)")
+            self.data.qpos[self.neck_adr] = np.asarray(neck, float).reshape(3)
         mujoco.mj_kinematics(self.model, self.data)
         return self.data
 
@@ -51,22 +61,23 @@ def _kin(model: mujoco.MjModel) -> _Kinematics:
     return k
 
 
-def head_pose_world(model: mujoco.MjModel, q: np.ndarray) -> np.ndarray:
-    """T_world_head (4x4, m) with the driven joints at ``q`` (n,), rad: the robot's own model."""
+def head_pose_world(model: mujoco.MjModel, q: np.ndarray, neck=None) -> np.ndarray:
+    """T_world_head (4x4, m) with the driven joints at ``q`` (n,) and, in a model whose neck moves,
+    the neck at ``neck`` (3,; None: its home bend), rad: the robot's own model."""
     k = _kin(model)
-    d = k.at(q)
+    d = k.at(q, neck)
     T = np.eye(4)
     T[:3, :3] = d.xmat[k.head].reshape(3, 3)
     T[:3, 3] = d.xpos[k.head]
     return T
 
 
-def head_clearance(model: mujoco.MjModel, q: np.ndarray, point_world, normal_world) -> float:
+def head_clearance(model: mujoco.MjModel, q: np.ndarray, point_world, normal_world, neck=None) -> float:
     """Distance (m) from the plane (``point_world``, ``normal_world`` pointing away from the robot)
-    to the nearest point of the head's collision geoms at ``q``, toward the robot (negative: the
-    head would pass the plane)."""
+    to the nearest point of the head's collision geoms at ``q`` (and ``neck``), toward the robot
+    (negative: the head would pass the plane)."""
     k = _kin(model)
-    d = k.at(q)
+    d = k.at(q, neck)
     n = np.asarray(normal_world, float) / np.linalg.norm(normal_world)
     p0 = np.asarray(point_world, float)
     best = np.inf
