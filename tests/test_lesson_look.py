@@ -57,24 +57,28 @@ def _worse(gaze):
     return max(np.sqrt(x * z) for x, z in gaze.resolution_mm_px)
 
 
-def test_looking_closer_resolves_more_and_sees_the_known_ink(room):
-    """A stroke put on the paper (no brush): seen from the closer gaze, the worse eye resolves
-    more of the paper per pixel than at home, the seen line lies on the known one, and its Eq. 7
-    score against the known ink's analysis passes S_TG; the trunk is back home afterwards."""
+@pytest.mark.parametrize("fuse", [True, False])
+def test_looking_closer_resolves_more_and_sees_the_known_ink(room, fuse):
+    """A stroke put on the paper (no brush): seen from the closer gaze (its two images alone, or
+    fused with the home view's), the worse eye resolves more of the paper per pixel than at home,
+    the seen line lies on the known one, and its Eq. 7 score against the known ink's analysis
+    passes S_TG; the trunk is back home afterwards."""
     calib = _calib_true(room)
     mm = _s_mm()
     home, plane = _look(room, calib, mm, closer=False)
-    near, _ = _look(room, calib, mm, closer=True)
+    near, _ = _look(room, calib, mm, LookConfig(fuse_home=fuse))
     assert home.gaze.home and not near.gaze.home
     assert np.allclose(room.joint_readings()[:3], room.q_home[:3], atol=0.01)  # trunk back home
     assert _worse(near.gaze) < 0.85 * _worse(home.gaze)
+    (hx, hz), (nx, nz) = home.gaze.resolution_mm_px[0], near.gaze.resolution_mm_px[0]
+    assert nx < 0.75 * hx and nz < 0.95 * hz  # both axes of the paper, the left eye
     known = analyze([mm], y_up=True, units="mm")
     c_mm = plane.to_mm(np.array(room.body.area_center_world)[None])[0]
     for r in (home, near):
         seen = [plane.to_mm(s) - c_mm for s in r.seen.strokes_world if len(s) >= 2]
         assert len(seen) == 1
         d = distances_to_polylines(seen[0], [mm])
-        assert d.mean() < 0.8 and d.max() < 2.5
+        assert d.mean() < 0.5 and d.max() < 2.0
         assert score(known, analyze(seen, y_up=True, units="mm")) >= config.S_TG
 
 
@@ -86,6 +90,14 @@ def test_the_drawing_region_spans_the_strokes_with_its_margin():
     mm = plane.to_mm(r)
     assert np.allclose(mm.min(axis=0), plane.to_mm(s).min(axis=0) - 10.0)
     assert np.allclose(mm.max(axis=0), plane.to_mm(s).max(axis=0) + 10.0)
+
+
+def test_other_bodies_and_the_flag_look_from_home(room):
+    """``LookConfig(closer=False)`` is the single home view: the trunk never moves."""
+    calib = _calib_true(room)
+    r, _ = _look(room, calib, _s_mm(), closer=False)
+    assert r.gaze.home and r.gaze.neck is None
+    assert np.allclose(r.gaze.trunk, room.q_home[:3], atol=0.01)
 
 
 @pytest.mark.slow

@@ -170,8 +170,9 @@ def choose_gaze(model, L_left, L_right, plane: PaperPlane, region_world: np.ndar
     better. ``size``: image (width, height), px.
 
     Search: a grid over the joints' ranges (trunk only: ``cfg.grid`` points per joint; with the
-    neck: ``cfg.grid - 3`` over the trunk's pitch and yaw and the neck's pitch and yaw, rolls at
-    home), then a pattern search over every joint from the best (steps halved 5 times)."""
+    neck: that grid with the neck at its home bend, and ``cfg.grid - 3`` points over the trunk's
+    pitch and yaw and the neck's pitch and yaw, the rolls at home), then a pattern search over
+    every joint from the best (steps halved 5 times)."""
     from shapeshaper.world.bodies import body_info
     from shapeshaper.world.gaze import head_pose_world, trunk_index
     from shapeshaper.world.model import joint_addresses
@@ -201,11 +202,14 @@ def choose_gaze(model, L_left, L_right, plane: PaperPlane, region_world: np.ndar
     else:
         free = list(range(len(ids)))
         n = cfg.grid
-    axes = [np.linspace(lo[j], hi[j], n) if j in free else np.array([x_home[j]]) for j in range(len(ids))]
-    for x in np.array(np.meshgrid(*axes, indexing="ij")).reshape(len(ids), -1).T:
-        r = evaluate(x)
-        if r is not None and (best is None or r[0] < best[0]):
-            best, best_x, is_home = r, x.copy(), False
+    grids = [[np.linspace(lo[j], hi[j], n) if j in free else np.array([x_home[j]]) for j in range(len(ids))]]
+    if neck:  # and the trunk alone, the neck at its home bend
+        grids.append([np.linspace(lo[j], hi[j], cfg.grid) if j < 3 else np.array([0.0]) for j in range(len(ids))])
+    for axes in grids:
+        for x in np.array(np.meshgrid(*axes, indexing="ij")).reshape(len(ids), -1).T:
+            r = evaluate(x)
+            if r is not None and (best is None or r[0] < best[0]):
+                best, best_x, is_home = r, x.copy(), False
     step = (hi - lo) / (n - 1) / 2.0
     for _ in range(5):  # pattern search: a step along each joint either way while it improves
         improved = True
