@@ -245,7 +245,10 @@ def test_the_drawing_kept_is_the_sheet_the_files_and_the_eyes_show(monkeypatch, 
     cmg = SimpleNamespace(plane=plane, strokes_world=())
     calib = SimpleNamespace(left=None, right=None, meta={})  # no touch calibration
     program = _program(*[_world(1000 * centre[0] + s[:, 0], 1000 * centre[2] + s[:, 1]) for s in lines_mm[:1]])
-    r = draw_mod.draw(room, program, cmg, None, None, calib, mental_score=0.99)
+    from shapeshaper.lesson.look import LookConfig
+
+    # the single home view (the see_ink above stands in for it)
+    r = draw_mod.draw(room, program, cmg, None, None, calib, mental_score=0.99, look_config=LookConfig(closer=False))
 
     assert len(inks) == 2 and r.ink is inks[0]
     assert r.kept_attempt == 1 and r.corrections == () and r.drawings_made == 2

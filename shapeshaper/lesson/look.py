@@ -233,6 +233,14 @@ def choose_gaze(model, L_left, L_right, plane: PaperPlane, region_world: np.ndar
                 neck=best_x[3:].copy() if neck else None)
 
 
+def _is_dlt(L) -> bool:
+    try:
+        a = np.asarray(L, float)
+    except (TypeError, ValueError):
+        return False
+    return a.shape == (11,) and bool(np.all(np.isfinite(a)))
+
+
 def _calibrated_volume(paper: PaperPlane) -> np.ndarray:
     """Points (252, 3) where the eyes' DLTs for the paper were learned: a 9 x 7 grid over the
     drawing area on the paper and 2, 4 and 8 cm in front of it (toward the robot), world m."""
@@ -276,7 +284,8 @@ def look_at_drawing(room, ink, calib, cmg, program=None, cfg: LookConfig | None 
     if gaze is None or gaze.home:
         L_left, L_right = paper_dlt(calib)
         execute(room, np.vstack([q, lift, look]), np.array([0.0, 0.4, 1.4]), hold_s=0.2, paper=cmg.plane)
-        res = [resolution_on_plane(L, paper, centre) for L in (L_left, L_right)]
+        nan = (float("nan"), float("nan"))
+        res = [resolution_on_plane(L, paper, centre) if _is_dlt(L) else nan for L in (L_left, L_right)]
         trunk = room.joint_readings()[trunk_index(room.model)] if room.body.trunk_joints else np.zeros(0)
         gaze = Gaze(trunk, L_left, L_right, (res[0], res[1]), home=True)
         ink.upload(room.renderer)
