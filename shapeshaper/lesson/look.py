@@ -3,27 +3,30 @@
 After drawing, the robot lifts the brush and moves its arm out of the eyes' view
 (:func:`shapeshaper.world.poses.look_pose`). From there it reads its ink either
 
-* from the home posture (``LookConfig(closer=False)``), where the eyes were calibrated, or
-* **closer** (the default): the neck is fixed, but the head rides on the trunk, so the robot
-  leans and turns its trunk (``torso_pitch``, ``torso_roll``, ``torso_yaw``, its position
-  actuators) toward the drawing. It chooses the posture with its own knowledge only: the region
-  of the paper its drawing occupies (the plan's pen-down path and the perceived demonstration,
-  with a margin for the line's width), the paper plane it felt, its eyes' learned DLTs and the
-  forward kinematics of its own head chain. For a trunk posture, each eye's DLT is the home DLT
-  carried along the head's rigid motion (:func:`shapeshaper.vision.gaze.dlt_at_gaze`) - the
-  home DLT first refitted as a square-pixel, skew-free pinhole over the volume it was learned in
-  (:func:`shapeshaper.vision.gaze.square_pixel_dlt`: the DLT's two extra parameters absorb
-  errors that cancel at home and not at another gaze; measured 0.35-0.45 against 0.5-0.6 px RMS
-  at a gaze leaning 25 deg); the
-  posture kept is the one where the worse eye resolves the most at the region's centre (the
-  smallest geometric mean of mm per pixel along the paper's x and z), with every point of the
-  region inside both images (``margin_px`` to spare) and the head's collision capsule at least
-  ``clearance_m`` from the paper. The search is a grid over the trunk's joint ranges, then a
-  finer grid around the best. The arm keeps its look posture relative to the chest, which
-  carries the eyes too, so it stays out of their view at every trunk posture. At the posture
-  reached, the encoders give the head's pose (the robot's own model: the actuators leave a
-  small error, which the readings include) and the eyes' DLTs there; the ink is read with them
-  (:func:`shapeshaper.vision.see_ink`), and the robot returns its trunk to home.
+* from the home posture alone (``LookConfig(closer=False)``), where the eyes were calibrated
+  (:func:`shapeshaper.vision.see_ink`, with its plane sweep), or
+* **closer** (the default): the head rides on the trunk, so the robot leans and turns its trunk
+  (``torso_pitch``, ``torso_roll``, ``torso_yaw``, its position actuators; and the neck in the
+  scene variant whose neck moves, :mod:`shapeshaper.world.neck`) toward the drawing.
+
+The closer posture is chosen with the robot's own knowledge only: the region of the paper its
+drawing occupies (the plan's pen-down path and the perceived demonstration, grown by a margin for
+the line's width), the paper plane it felt, its eyes' learned DLTs for the paper and the forward
+kinematics of its own head chain. At a posture, each eye's DLT is the home one carried along the
+head's rigid motion (:func:`shapeshaper.vision.gaze.dlt_at_gaze`), after a refit as a
+square-pixel, skew-free pinhole over the volume it was learned in
+(:func:`shapeshaper.vision.gaze.square_pixel_dlt`: a DLT's two extra parameters absorb errors
+that cancel at home and not at another gaze). The posture kept has the worse eye resolving the
+most at the region's centre (the smallest geometric mean of mm per pixel along the paper's x and
+z), every point of the region inside both images (``margin_px`` to spare) and the head's
+collision geoms at least ``clearance_m`` from the paper (:func:`choose_gaze`: a grid, then a
+pattern search). The arm keeps its look posture relative to the chest, which carries the eyes too,
+so it stays out of their view at every trunk posture.
+
+The home view is taken on the way; at the closer posture the encoders give the head's pose and
+the eyes' DLTs there; the four images are read together on the felt paper
+(:func:`shapeshaper.vision.ink_view.see_ink_views`, each weighted by its pixels per mm^2 of
+paper; ``fuse_home=False``: the closer pair alone), and the trunk returns home.
 
 Bodies other than the left arm (the right arm, both arms, other bodies) look from home.
 """
