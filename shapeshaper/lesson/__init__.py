@@ -4,6 +4,7 @@
 :mod:`~shapeshaper.lesson.demonstration` (the teacher draws, both eyes film),
 :mod:`~shapeshaper.lesson.observe` (perception: tracks, paper plane, AVPs, the CMG),
 :mod:`~shapeshaper.lesson.draw` (execution, ink, the eyes' look at it, scores, corrections),
+:mod:`~shapeshaper.lesson.look` (the look: from home, or leaning in closer),
 :mod:`~shapeshaper.lesson.seen_vs_plan` (the seen ink against the plan),
 :mod:`~shapeshaper.lesson.teach` (the whole lesson). The modules are imported on use (they load
 MuJoCo and the learning); this package imports none of them.

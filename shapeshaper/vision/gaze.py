@@ -24,7 +24,7 @@ from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.goal import PaperPlane
 from shapeshaper.vision.dlt import _from_matrix, dlt_matrix, project
 
-__all__ = ["dlt_at_gaze", "rigid_motion", "resolution_on_plane", "in_view"]
+__all__ = ["dlt_at_gaze", "rigid_motion", "resolution_on_plane", "in_view", "square_pixel_dlt"]
 
 
 def _pose(T) -> np.ndarray:

@@ -4,6 +4,7 @@ Knows neither learning nor scoring.
 """
 
 from shapeshaper.world.execute import Execution, execute
+from shapeshaper.world.gaze import head_clearance, head_pose_world
 from shapeshaper.world.ink import Ink, InkConfig
 from shapeshaper.world.layout import (
     DRAWING_AREA_CENTER_WORLD,
@@ -23,6 +24,7 @@ from shapeshaper.world.model import (
     robot_path,
     scene_path,
 )
+from shapeshaper.world.neck import NECK_JOINTS, NeckMove, has_neck, neck_model, neck_readings
 from shapeshaper.world.poses import LOOK_TIP_WORLD, lift_pose, look_pose
 from shapeshaper.world.reach import ReachResult, brush_axis_world, lifted_pose, solve_tip_ik, tip_position
 from shapeshaper.world.render import EYES, EyeCamera, StereoRenderer, true_camera, world_to_pixel
@@ -69,4 +71,11 @@ __all__ = [
     "DrawingRoom",
     "check_warnings",
     "BoardPose",
+    "head_pose_world",
+    "head_clearance",
+    "NECK_JOINTS",
+    "NeckMove",
+    "has_neck",
+    "neck_model",
+    "neck_readings",
 ]
