@@ -263,7 +263,7 @@ def test_the_drawing_kept_is_the_sheet_the_files_and_the_eyes_show(monkeypatch, 
     demo = SimpleNamespace(frames_left=np.zeros((1, 240, 320, 3), np.uint8),
                            frames_right=np.zeros((1, 240, 320, 3), np.uint8), rate_hz=10.0,
                            placement=Placement(center_m=(float(centre[0]), float(centre[2])), scale=1.0))
-    summary = SimpleNamespace(demonstration=demo, real=r, shape="two lines", to_json=lambda: {})
+    summary = SimpleNamespace(demonstration=demo, real=r, hands=None, shape="two lines", to_json=lambda: {})
     paths = write_outputs(summary, tmp_path)
     img = cv2.imread(paths["ink_png"])
     dark_r, dark_c = np.nonzero(img.astype(int).sum(axis=2) < 3 * 128)
