@@ -149,8 +149,8 @@ def _fake_drawings(monkeypatch, seen_scores, seen_judgements=None):
         return (0.95 if is_record else next(scores)), ("E", "E")
 
     monkeypatch.setattr(draw_mod, "draw_once", draw_once)
-    monkeypatch.setattr(draw_mod, "_look", lambda room, ink, calib, cmg: (SimpleNamespace(strokes_world=[LINE]),
-                                                                           None, None))
+    monkeypatch.setattr(draw_mod, "_look", lambda room, ink, calib, cmg, *a: (SimpleNamespace(strokes_world=[LINE]),
+                                                                               None, None, None))
     monkeypatch.setattr(draw_mod, "_evaluate", lambda *a, **k: {})
     monkeypatch.setattr(draw_mod, "_score", score)
     monkeypatch.setattr(draw_mod, "ink_judgement", judgement)
@@ -245,7 +245,10 @@ def test_the_drawing_kept_is_the_sheet_the_files_and_the_eyes_show(monkeypatch, 
     cmg = SimpleNamespace(plane=plane, strokes_world=())
     calib = SimpleNamespace(left=None, right=None, meta={})  # no touch calibration
     program = _program(*[_world(1000 * centre[0] + s[:, 0], 1000 * centre[2] + s[:, 1]) for s in lines_mm[:1]])
-    r = draw_mod.draw(room, program, cmg, None, None, calib, mental_score=0.99)
+    from shapeshaper.lesson.look import LookConfig
+
+    # the single home view (the see_ink above stands in for it)
+    r = draw_mod.draw(room, program, cmg, None, None, calib, mental_score=0.99, look_config=LookConfig(closer=False))
 
     assert len(inks) == 2 and r.ink is inks[0]
     assert r.kept_attempt == 1 and r.corrections == () and r.drawings_made == 2
@@ -260,7 +263,7 @@ def test_the_drawing_kept_is_the_sheet_the_files_and_the_eyes_show(monkeypatch, 
     demo = SimpleNamespace(frames_left=np.zeros((1, 240, 320, 3), np.uint8),
                            frames_right=np.zeros((1, 240, 320, 3), np.uint8), rate_hz=10.0,
                            placement=Placement(center_m=(float(centre[0]), float(centre[2])), scale=1.0))
-    summary = SimpleNamespace(demonstration=demo, real=r, shape="two lines", to_json=lambda: {})
+    summary = SimpleNamespace(demonstration=demo, real=r, hands=None, shape="two lines", to_json=lambda: {})
     paths = write_outputs(summary, tmp_path)
     img = cv2.imread(paths["ink_png"])
     dark_r, dark_c = np.nonzero(img.astype(int).sum(axis=2) < 3 * 128)
