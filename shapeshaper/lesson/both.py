@@ -33,14 +33,19 @@ from shapeshaper.goal import MotorGoal, PaperPlane
 from shapeshaper.learning.program import MotorProgram
 from shapeshaper.world.ink import Ink
 
-__all__ = ["SYMMETRY_TOL_MM", "RIGHT_TIP_SITE", "RIGHT_TIP_GEOM", "MirrorPairs", "pair_strokes", "BothHands",
-           "draw_with_both_hands"]
+__all__ = ["SYMMETRY_TOL_MM", "AXIS_CROSSING_MM", "HAND_CLEARANCE_MM", "PRESS_FACTOR", "RIGHT_TIP_SITE",
+           "RIGHT_TIP_GEOM", "MirrorPairs", "pair_strokes", "BothHands", "draw_with_both_hands"]
 
 SYMMETRY_TOL_MM = 3.0
 """Largest two-way mean distance between a right stroke and the mirror image of its left partner,
 mm (the eyes' reconstruction is good to ~1 mm; a drawing off by more is not symmetric)."""
 AXIS_CROSSING_MM = 2.0
 """A stroke may reach at most this far across the axis into the other hand's half, mm."""
+PRESS_FACTOR = 1.5
+"""Both brushes press ``PRESS_FACTOR * config.PRESS_DEPTH_M`` into the paper: they press one sheet
+on one sponge, which recedes under both forces; pressed as one brush presses, the first to land
+lost its contact when the other landed (``pair:arch``: the hands 384 ms apart at the start,
+12 ms at 1.5)."""
 HAND_CLEARANCE_MM = 12.0
 """The two brush tips keep at least this far apart while drawing (imagined), mm: two bristle
 balls (6 mm each) with a margin; the simulator does not collide the brushes, a real pair would."""
@@ -266,7 +271,7 @@ def draw_with_both_hands(room, cmg: MotorGoal, calib, *, memory=None, cfg=None, 
 
     plane = cmg.plane
     nrm = np.asarray(plane.normal, float)
-    base = PmpConfig()
+    base = PmpConfig(press_depth_m=PRESS_FACTOR * config.PRESS_DEPTH_M)
     mirror = lambda p: pairs.mirror_world(plane, p)  # noqa: E731
     pieces, tips = [], []
     q = q_now.copy()
