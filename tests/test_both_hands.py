@@ -148,4 +148,17 @@ def test_both_hands_draw_a_vase_together(home):
     assert max(h["timing_mismatch_ms"]) <= 20.0  # the hands start and finish together
     assert h["ink_vs_demo_mean_mm"] <= 2.0 and h["ink_score"] >= 0.8
     # neither hand pulls the trunk away from the other: no more trunk motion than one arm alone
-    assert max(h["trunk_ptp_deg"]) <= max(h["trunk_ptp_one_arm_deg"]) + 0.5
+    assert max(h["trunk_ptp_deg"]) <= max(h["trunk_ptp_one_arm_deg"])
+    assert max(h["trunk_ptp_deg"][1:]) < 0.05  # mirrored pulls cancel on the trunk's roll and yaw
+
+
+def test_a_point_out_of_a_hands_reach_is_refused_in_one_line(model):
+    from shapeshaper.lesson.both import MirrorPairs, _check_reach
+
+    near = _goal([np.column_stack([np.linspace(-30, -10, 20), np.linspace(0, 20, 20)])])
+    pairs = MirrorPairs(0.0, ((0, 1),), (False,), (0.0,))
+    _check_reach(model, near, pairs)  # both hands reach it and its mirror image
+    far = _goal([np.column_stack([np.linspace(-30, -10, 20), np.linspace(900, 920, 20)])])
+    with pytest.raises(UserError, match="left hand cannot reach") as err:
+        _check_reach(model, far, pairs)
+    assert "\n" not in str(err.value)

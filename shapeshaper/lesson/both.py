@@ -129,6 +129,30 @@ def pair_strokes(cmg: MotorGoal, tol_mm: float = SYMMETRY_TOL_MM) -> MirrorPairs
     return MirrorPairs(axis, tuple(pairs), tuple(rev), tuple(float(m) for m in miss))
 
 
+REACH_TOL_M = 0.003
+"""A critical point a hand's tip cannot be brought nearer than this to is out of its reach, m."""
+
+
+def _check_reach(model, half: MotorGoal, pairs: MirrorPairs) -> None:
+    """Refuse (UserError) a drawing whose left half's critical points the left hand, or whose
+    mirror images the right hand, cannot reach, before learning: damped least squares on the
+    robot's own kinematics, each hand's trunk and arm (the tip's position alone)."""
+    from shapeshaper.world.reach import solve_tip_ik
+
+    for site, arm, mirror in (("brush_tip", config.ARM_JOINTS, False), (RIGHT_TIP_SITE, config.RIGHT_ARM_JOINTS, True)):
+        joints = config.TRUNK_JOINTS + arm
+        idx = np.array([model.joint(n).qposadr[0] for n in joints])
+        q = model.key_qpos[model.key("home").id][idx]
+        for cp in half.critical_points:
+            p = pairs.mirror_world(half.plane, cp.pos) if mirror else cp.pos
+            sol = solve_tip_ik(model, p, axis_world=None, q_init=q, site=site, joints=joints)
+            if sol.position_error_m > REACH_TOL_M:
+                hand = "right" if mirror else "left"
+                raise UserError(f"--arm both: the {hand} hand cannot reach the drawing: its {cp.type} point stays "
+                                f"{sol.position_error_m * 1000:.0f} mm out of reach; draw it smaller (--scale)")
+            q = sol.q
+
+
 def _check_sides(strokes: list[np.ndarray], axis: float) -> None:
     """Refuse a stroke reaching across the axis by more than :data:`AXIS_CROSSING_MM` on both of
     its sides (each hand draws its own half)."""
@@ -267,6 +291,7 @@ def draw_with_both_hands(room, cmg: MotorGoal, calib, *, memory=None, cfg=None, 
     body2 = CoupledBody.from_model(model, ("brush_tip", RIGHT_TIP_SITE), (left_arm, right_arm), trunk)
     q_now = room.joint_readings()  # trunk, left arm, right arm
     half = _sub_goal(cmg, [a for a, _ in pairs.pairs])
+    _check_reach(model, half, pairs)
     learned = learn_drawing(left, q_now[:10], half, memory=memory, cfg=cfg, shape_name=shape_name, progress=say)
 
     plane = cmg.plane

@@ -294,9 +294,7 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
     say(f"learned: S = {drawing.score:.3f}{judged} in {drawing.n_sims} mental simulations"
         + (f"; {failed} stroke(s) not learned within the budget" if failed else ""))
     strokes = tuple(s.to_json(cmg.plane) for s in drawing.strokes)
-    mem = {"path": str(memory.path), "entries_before": n_before, "entries_after": len(memory),
-           "associations_added": int(drawing.memory_added),
-           "recalled_targets": int(sum(1 for s in drawing.strokes for r in s.recalled if r))}
+    mem = _memory_report(memory, n_before, drawing)
     real = None
     if not mental_only:
         from shapeshaper.lesson.draw import draw
@@ -321,6 +319,14 @@ def teach(shape=None, *, text: str | None = None, shape_file=None, home=None, se
         mental_only=bool(mental_only), body=room.body.name, body_model=body, motor_program=drawing.program,
         drawing=drawing, observation=obs, demonstration=demo, real=real)
     return summary
+
+
+def _memory_report(memory, n_before: int, drawing) -> dict:
+    """The summary's ``memory``: the file, its entries before and after, what the lesson added and
+    how many targets started from a recalled gene."""
+    return {"path": str(memory.path), "entries_before": n_before, "entries_after": len(memory),
+            "associations_added": int(drawing.memory_added),
+            "recalled_targets": int(sum(1 for s in drawing.strokes for r in s.recalled if r))}
 
 
 def _teach_both(room, sh, demo, obs, calib, memory, cfg, *, seed, mental_only, say, timings, t_all,
@@ -349,9 +355,7 @@ def _teach_both(room, sh, demo, obs, calib, memory, cfg, *, seed, mental_only, s
             f"as seen by the eyes {hands.visual_score:.3f}; the hands' timing differs by at most "
             f"{np.nanmax(hands.timing_mismatch_ms):.0f} ms")
     strokes = tuple(s.to_json(obs.cmg.plane) for s in drawing.strokes)
-    mem = {"path": str(memory.path), "entries_before": n_before, "entries_after": len(memory),
-           "associations_added": int(drawing.memory_added),
-           "recalled_targets": int(sum(1 for s in drawing.strokes for r in s.recalled if r))}
+    mem = _memory_report(memory, n_before, drawing)
     return LessonSummary(
         shape=sh.name, avp=obs.cmg.types, eyes_agree=obs.eyes_agree, mental_simulations=drawing.n_sims,
         best_mental_score=hands.mental_score, strokes=strokes, pen_up_down=hands.program.n_pen_up_down, memory=mem,

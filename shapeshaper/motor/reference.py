@@ -142,6 +142,35 @@ def _tbg_gain(t: float, t_start: float, t_len: float, cut: float) -> float:
     return xi_dot / one_minus_xi
 
 
+def _site_kinematics(model, joints, sites):
+    """``f(q)``: [(position (3,), Jacobian (3, nq))] of each site with ``joints`` at ``q`` and the
+    other joints at ``qpos0``, by MuJoCo's own kinematics (``mj_kinematics`` + ``mj_jacSite``)."""
+    data = mujoco.MjData(model)
+    data.qpos[:] = model.qpos0
+    sids = [model.site(s).id for s in sites]
+    qadr = np.array([model.joint(j).qposadr[0] for j in joints])
+    dadr = np.array([model.joint(j).dofadr[0] for j in joints])
+    jp = np.zeros((3, model.nv))
+
+    def fk_jac(q):
+        data.qpos[qadr] = q
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_comPos(model, data)
+        out = []
+        for sid in sids:
+            mujoco.mj_jacSite(model, data, jp, None, sid)
+            out.append((data.site_xpos[sid].copy(), jp[:, dadr].copy()))
+        return out
+
+    return fk_jac
+
+
+def _windows(stiffness, t_start, t_len, t):
+    """The candidate's (n_cp, 3) stiffness, (n_cp,) TBG starts and lengths, and the output times."""
+    return (np.asarray(stiffness, dtype=float).reshape(-1, 3), np.asarray(t_start, dtype=float).reshape(-1),
+            np.asarray(t_len, dtype=float).reshape(-1), np.asarray(t, dtype=float))
+
+
 def _integrate_pieces(rhs, z, t, t0, tl, cut: float, rtol: float, atol: float, jac=None) -> np.ndarray:
     """Integrate ``dz/dt = rhs(t, z)`` (Radau) piecewise between the TBG windows' starts and (just
     short of) their deadlines, where the gains jump; the state (len(t), len(z)) at times ``t``."""
@@ -194,27 +223,15 @@ def imagine_continuous(model, q0, p_cp_world, stiffness, t_start, t_len, t, *, k
         (p_virtual_world (n, 3), p_tip_world (n, 3), q (n, nq)).
     """
 
-    data = mujoco.MjData(model)
-    data.qpos[:] = model.qpos0
-    sid = model.site(site).id
-    qadr = np.array([model.joint(j).qposadr[0] for j in joints])
-    dadr = np.array([model.joint(j).dofadr[0] for j in joints])
+    tips = _site_kinematics(model, joints, (site,))
     adm = np.array([config.A_TRUNK if j in config.TRUNK_JOINTS else config.A_ARM for j in joints])
     ke = np.full(3, config.PMP_KE_N_PER_M) if ke_n_per_m is None else np.asarray(ke_n_per_m, dtype=float)
     p_cp = np.asarray(p_cp_world, dtype=float).reshape(-1, 3)
-    k = np.asarray(stiffness, dtype=float).reshape(-1, 3)
-    t0 = np.asarray(t_start, dtype=float).reshape(-1)
-    tl = np.asarray(t_len, dtype=float).reshape(-1)
-    t = np.asarray(t, dtype=float)
+    k, t0, tl, t = _windows(stiffness, t_start, t_len, t)
     nq = len(joints)
-    jp = np.zeros((3, model.nv))
 
     def fk_jac(q):
-        data.qpos[qadr] = q
-        mujoco.mj_kinematics(model, data)
-        mujoco.mj_comPos(model, data)
-        mujoco.mj_jacSite(model, data, jp, None, sid)
-        return data.site_xpos[sid].copy(), jp[:, dadr].copy()
+        return tips(q)[0]
 
     def gains(tt):
         return np.array([_tbg_gain(tt, t0[i], tl[i], cut) for i in range(len(t0))])
@@ -267,30 +284,12 @@ def imagine_continuous_pair(model, q0, p_cp_world, stiffness, t_start, t_len, t,
         (p_virtual_world (2, n, 3), p_tip_world (2, n, 3), q (n, nq)).
     """
 
-    data = mujoco.MjData(model)
-    data.qpos[:] = model.qpos0
-    sids = [model.site(s).id for s in sites]
-    qadr = np.array([model.joint(j).qposadr[0] for j in joints])
-    dadr = np.array([model.joint(j).dofadr[0] for j in joints])
+    fk_jac = _site_kinematics(model, joints, sites)
     adm = np.array([trunk_share * config.A_TRUNK if j in trunk else config.A_ARM for j in joints])
     ke = np.full(3, config.PMP_KE_N_PER_M)
     p_cp = np.asarray(p_cp_world, dtype=float).reshape(2, -1, 3)
-    k = np.asarray(stiffness, dtype=float).reshape(-1, 3)
-    t0 = np.asarray(t_start, dtype=float).reshape(-1)
-    tl = np.asarray(t_len, dtype=float).reshape(-1)
-    t = np.asarray(t, dtype=float)
+    k, t0, tl, t = _windows(stiffness, t_start, t_len, t)
     nq = len(joints)
-    jp = np.zeros((3, model.nv))
-
-    def fk_jac(q):
-        data.qpos[qadr] = q
-        mujoco.mj_kinematics(model, data)
-        mujoco.mj_comPos(model, data)
-        out = []
-        for sid in sids:
-            mujoco.mj_jacSite(model, data, jp, None, sid)
-            out.append((data.site_xpos[sid].copy(), jp[:, dadr].copy()))
-        return out
 
     def rhs(tt, z):
         x, q = z[:6].reshape(2, 3), z[6:]
