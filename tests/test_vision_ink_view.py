@@ -89,6 +89,61 @@ def test_a_cross_gives_two_crossing_strokes():
         assert abs(abs(d[0]) - abs(d[1])) < 6
 
 
+def _thick_polyline_mask(shape, pts, width):
+    """A mask (rows, cols) of a polyline (col, row) painted with a round brush of ``width`` cells."""
+    import cv2
+
+    m = np.zeros(shape, np.uint8)
+    cv2.polylines(m, [np.rint(np.asarray(pts) * 16).astype(np.int32)], False, 1, thickness=int(width),
+                  lineType=cv2.LINE_AA, shift=4)
+    return m.astype(bool)
+
+
+def test_thick_lines_crossing_at_a_shallow_angle_continue_straight_through():
+    """Two 8-cell lines crossing at 60 deg thin into two three-way junctions ~14 cells apart;
+    with ``merge_cells`` two lines' widths they are one crossing: two straight strokes, side to
+    side (without it, the short branch between the junctions breaks the pairing)."""
+    a = [(10.0, 25.0), (150.0, 106.0)]  # 30 deg above the horizontal
+    b = [(10.0, 106.0), (150.0, 25.0)]
+    mask = _thick_polyline_mask((131, 161), a, 8) | _thick_polyline_mask((131, 161), b, 8)
+    sk = thin(mask)
+    width = mask.sum() / sk.sum()
+    assert len(skeleton_polylines(sk)) == 3  # the two junctions left apart: the pairing breaks
+    lines = skeleton_polylines(sk, merge_cells=2.0 * width)
+    assert len(lines) == 2
+    for ln in lines:
+        ends = sorted([tuple(ln[0]), tuple(ln[-1])])
+        assert ends[0][0] < 20 and ends[1][0] > 140  # from one side to the other
+        assert abs(ends[0][1] - ends[1][1]) > 70  # along a diagonal, not turning back at the crossing
+
+
+def test_an_eight_in_one_stroke_is_read_as_one_stroke():
+    """A figure eight drawn in one stroke, its end stopping just short of its start: one polyline
+    through its crossing (the ink of the ``eight`` lesson split in two at its crossing before)."""
+    t = np.linspace(0.05, 2 * np.pi - 0.25, 400)
+    pts = np.column_stack([80 + 30 * np.sin(2 * t), 100 + 70 * np.sin(t)])  # (col, row), a lemniscate
+    mask = _thick_polyline_mask((200, 160), pts, 8)
+    sk = thin(mask)
+    lines = skeleton_polylines(sk, spur_cells=6, min_cells=4, merge_cells=2.0 * mask.sum() / sk.sum())
+    assert len(lines) == 1
+    assert np.ptp(lines[0][:, 1]) > 120
+
+
+def test_seen_stroke_ends_are_where_the_brush_centre_was(room):
+    """A straight 80 mm line of ink on the paper, seen through the true cameras: the seen stroke
+    runs 80 mm within 0.6 mm, end to end (the skeleton alone stops ~1.5 mm short of each end: it
+    ends a line's width inside the ink's tip, the brush's centre half a width inside it)."""
+    ink = Ink(room.model)
+    ink.add_stroke(np.column_stack([np.linspace(-40.0, 40.0, 200), np.full(200, 10.0)]))
+    left, right = _look_at(room, ink)
+    seen = see_ink(left, right, *_true_dlts(room))
+    assert len(seen.strokes_mm) == 1
+    s = seen.strokes_mm[0]
+    assert abs(float(np.linalg.norm(s[-1] - s[0])) - 80.0) < 0.6
+    skeleton_cells = np.argwhere(seen.skeleton)
+    assert np.ptp(skeleton_cells[:, 1]) * 0.5 < 78.0  # what thinning alone gives
+
+
 def test_a_blank_sheet_shows_no_ink(room):
     ink = Ink(room.model)
     left, right = _look_at(room, ink)

@@ -41,7 +41,7 @@ from shapeshaper.errors import UserError
 from shapeshaper.goal import PaperPlane
 
 __all__ = ["LookConfig", "Gaze", "LookResult", "choose_gaze", "drawing_region", "look_at_drawing",
-           "DEFAULT_LOOK", "set_default_look"]
+           "DEFAULT_LOOK", "set_default_look", "start_hint_mm"]
 
 
 @dataclass(frozen=True)
@@ -253,6 +253,22 @@ def _calibrated_volume(paper: PaperPlane) -> np.ndarray:
     return np.vstack([grid - d * paper.normal for d in (0.0, 0.02, 0.04, 0.08)])
 
 
+def start_hint_mm(paper: PaperPlane, origin_world, cmg, program=None) -> np.ndarray | None:
+    """Where the robot began its drawing, in the mm frame of an ink view centred at
+    ``origin_world`` on ``paper``: its motor program's first pen-down point (what its internal
+    model planned), else the start of the perceived demonstration. The ink has no time: this is
+    what orients and orders the strokes the eyes read, as a writer knows where they began."""
+    start = None
+    if program is not None and np.any(program.pen_down):
+        start = np.asarray(program.p_tip_world)[int(np.argmax(np.asarray(program.pen_down, bool)))]
+    else:
+        first = [s for s in cmg.strokes_world if len(s)]
+        start = np.asarray(first[0])[0] if first else None
+    if start is None:
+        return None
+    return (paper.to_mm(start) - paper.to_mm(np.asarray(origin_world, float)))[0]
+
+
 def look_at_drawing(room, ink, calib, cmg, program=None, cfg: LookConfig | None = None) -> LookResult:
     """Lift, move the arm out of sight, look at the paper (from home or closer: module
     docstring), see the ink; the trunk ends at home, the arm in its look posture."""
@@ -293,7 +309,8 @@ def look_at_drawing(room, ink, calib, cmg, program=None, cfg: LookConfig | None 
         gaze = Gaze(trunk, L_left, L_right, (res[0], res[1]), home=True)
         ink.upload(room.renderer)
         left, right = room.render_pair()
-        seen = see_ink(left, right, L_left, L_right, InkViewConfig(), plane=paper, origin_world=origin)
+        seen = see_ink(left, right, L_left, L_right, InkViewConfig(), plane=paper, origin_world=origin,
+                       start_hint_mm=start_hint_mm(paper, origin, cmg, program))
         return LookResult(seen, left, right, gaze)
     L_home = paper_dlt(calib)
     execute(room, np.vstack([q, lift, look]), np.array([0.0, 0.4, 1.4]), hold_s=0.2, paper=cmg.plane)
@@ -310,14 +327,15 @@ def look_at_drawing(room, ink, calib, cmg, program=None, cfg: LookConfig | None 
     left, right = room.render_pair()
     # the region both eyes see from here (the drawing's, with its margin), no farther
     half = 0.5 * np.ptp(paper.to_mm(region), axis=0) + 2.0
+    hint = start_hint_mm(paper, centre, cmg, program)
     view = InkViewConfig(half_extent_mm=(float(half[0]), float(half[1])), depth_search_mm=cfg.depth_search_mm)
     if cfg.fuse_home:  # both gazes' four images, each weighted by its pixels per mm^2 of paper
         Ls = [L_home[0], L_home[1], L_gl, L_gr]
         w = [1.0 / float(np.prod(resolution_on_plane(L, paper, centre))) for L in Ls]
         seen = see_ink_views([home_left, home_right, left, right], Ls, view, weights=w, plane=paper,
-                             origin_world=centre)
+                             origin_world=centre, start_hint_mm=hint)
     else:
-        seen = see_ink(left, right, L_gl, L_gr, view, plane=paper, origin_world=centre)
+        seen = see_ink(left, right, L_gl, L_gr, view, plane=paper, origin_world=centre, start_hint_mm=hint)
     neck_back = None if gaze.neck is None else NeckMove(room, np.zeros(3), cfg.move_s)
     execute(room, np.vstack([room.joint_readings(), look]), np.array([0.0, cfg.move_s]), hold_s=0.1,
             on_step=neck_back)

@@ -80,6 +80,8 @@ class InkViewConfig:
             cusp drawn with a 3.5 mm line is a branch of 3-4 mm, which 4 mm would prune, turning
             the cusp into a bump; 2.5 and 3 mm give the same scores on every other built-in).
         smooth_mm: half-width of the moving average along each stroke, mm.
+        brush_radius_mm: half the width of the line the robot's brush paints, mm (its own tool:
+            a stroke's seen end lies this far inside the ink's tip).
         plane_y_m: the paper plane's world y when no perceived plane is given (an upright sheet), m.
         depth_search_mm: half-range of the plane sweep along the plane's normal, mm (0: no sweep).
         depth_step_mm: final step of the (coarse-to-fine) sweep, mm.
@@ -92,6 +94,7 @@ class InkViewConfig:
     min_blob_mm2: float = 4.0
     spur_mm: float = 3.0
     smooth_mm: float = 1.5
+    brush_radius_mm: float = 1.75
     plane_y_m: float = config.BOARD_Y_M
     depth_search_mm: float = 20.0
     depth_step_mm: float = 0.25
@@ -99,6 +102,8 @@ class InkViewConfig:
     def __post_init__(self) -> None:
         if not (self.resolution_mm > 0 and min(self.half_extent_mm) > 0):
             raise UserError("ink view resolution and extent must be > 0")
+        if not (self.brush_radius_mm >= 0):
+            raise UserError(f"brush radius must be >= 0 mm, got {self.brush_radius_mm}")
         if not (0.0 < self.threshold < 1.0):
             raise UserError(f"ink darkness threshold must be in (0, 1), got {self.threshold}")
 
@@ -328,8 +333,12 @@ def _strokes(dark: np.ndarray, seen: np.ndarray, cfg: InkViewConfig, pl: PaperPl
     mask = keep[lab]
     sk = thin(mask)
     w, h, x0, y1, _ = _grid(cfg, pl)
+    # the line's width, from the ink itself: its area over its centreline's length
+    width_cells = float(mask.sum()) / max(float(sk.sum()), 1.0)
     cells = skeleton_polylines(sk, spur_cells=cfg.spur_mm / cfg.resolution_mm,
-                               min_cells=2.0 / cfg.resolution_mm)
+                               min_cells=2.0 / cfg.resolution_mm, merge_cells=2.0 * width_cells)
+    free = _free_ends(sk)
+    cells = [_extend_ends(c, dark, width_cells, cfg.brush_radius_mm / cfg.resolution_mm, free) for c in cells]
     half = int(round(cfg.smooth_mm / cfg.resolution_mm))
     strokes_mm = [_smooth(_cells_to_mm(c, cfg, x0, y1), half) for c in cells]
     strokes_mm += _dots(mask, cells, cfg, x0, y1)
@@ -338,6 +347,75 @@ def _strokes(dark: np.ndarray, seen: np.ndarray, cfg: InkViewConfig, pl: PaperPl
     e1, e2 = pl.basis()
     strokes_world = [pl.point + np.outer(s[:, 0] / 1000.0, e1) + np.outer(s[:, 1] / 1000.0, e2) for s in strokes_mm]
     return strokes_mm, strokes_world, mask, sk
+
+
+def _bilinear(img: np.ndarray, p: np.ndarray) -> float:
+    """``img`` at the (col, row) point ``p``, bilinear; 0 outside."""
+    h, w = img.shape
+    c, r = float(p[0]), float(p[1])
+    if not (0.0 <= c <= w - 1 and 0.0 <= r <= h - 1):
+        return 0.0
+    c0, r0 = min(int(c), w - 2), min(int(r), h - 2)
+    fc, fr = c - c0, r - r0
+    top = (1 - fc) * img[r0, c0] + fc * img[r0, c0 + 1]
+    bot = (1 - fc) * img[r0 + 1, c0] + fc * img[r0 + 1, c0 + 1]
+    return float((1 - fr) * top + fr * bot)
+
+
+def _half_max_reach(dark: np.ndarray, p: np.ndarray, t: np.ndarray, level: float, limit: float) -> float:
+    """How far from ``p`` along ``t`` (cells) the darkness falls below ``level`` (interpolated
+    within the last quarter-cell step; ``limit`` at most)."""
+    prev, s = _bilinear(dark, p), 0.0
+    while s < limit:
+        cur = _bilinear(dark, p + t * (s + 0.25))
+        if cur < level:
+            return s + 0.25 * (prev - level) / max(prev - cur, 1e-9)
+        prev, s = cur, s + 0.25
+    return limit
+
+
+def _free_ends(sk: np.ndarray) -> set[tuple[int, int]]:
+    """The (col, row) cells where the skeleton ends: one skeleton neighbour at most."""
+    s = sk.astype(np.uint8)
+    nb = cv2.filter2D(s, -1, np.ones((3, 3), np.float32), borderType=cv2.BORDER_CONSTANT) - s
+    rows, cols = np.nonzero(sk & (nb <= 1))
+    return {(int(c), int(r)) for r, c in zip(rows, cols)}
+
+
+def _extend_ends(cells: np.ndarray, dark: np.ndarray, width_cells: float, radius_cells: float,
+                 free: set[tuple[int, int]] | None = None) -> np.ndarray:
+    """A polyline of (col, row) cells with each end moved out to where the brush's centre was.
+
+    Thinning stops short of a line's end: the skeleton ends about a line's width inside the ink's
+    tip, but a round brush leaves its centre one brush radius (``radius_cells``) inside it. At
+    each end, along the stroke's own direction there (over two widths), the ink's tip is where the
+    darkness falls to half the line's (a blurred edge's own place; across the line the eyes blur
+    more than along it, so the radius is the brush's, not measured); the end moves out to the tip
+    less the radius. Only the skeleton's own ends move (``free``: (col, row) cells; None: both
+    ends): an end at a junction, where another line goes on, and a closed stroke stay as they are.
+    """
+    c = np.asarray(cells, float)
+    if len(c) < 3 or np.allclose(c[0], c[-1]) or width_cells <= 0:
+        return c
+    reach = int(max(2, round(2.0 * width_cells)))
+    ends = []
+    for e in (c, c[::-1]):
+        p, q = e[0], e[min(len(e) - 1, reach)]
+        if free is not None and (int(round(p[0])), int(round(p[1]))) not in free:
+            ends.append(None)
+            continue
+        d = p - q
+        norm = float(np.hypot(*d))
+        if norm < 1e-9:
+            ends.append(None)
+            continue
+        t = d / norm
+        core = max(_bilinear(dark, p), _bilinear(dark, q))
+        ext = _half_max_reach(dark, p, t, 0.5 * core, 4.0 * width_cells) - radius_cells
+        ends.append(p + t * ext if ext > 0.25 else None)
+    head, tail = ends
+    parts = ([head[None]] if head is not None else []) + [c] + ([tail[None]] if tail is not None else [])
+    return np.vstack(parts)
 
 
 def _dots(mask: np.ndarray, cells: list[np.ndarray], cfg: InkViewConfig, x0: float, y1: float) -> list[np.ndarray]:

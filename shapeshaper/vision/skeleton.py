@@ -140,9 +140,16 @@ def _length(path) -> float:
     return path_length(path)
 
 
-def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: float = 4.0) -> list[np.ndarray]:
+def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: float = 4.0,
+                       merge_cells: float = 0.0) -> list[np.ndarray]:
     """Polylines (N_i, 2) of (col, row) cells along a skeleton: branches cut at nodes, spurs
-    pruned, branches joined through junctions by the straightest continuation."""
+    pruned, branches joined through junctions by the straightest continuation.
+
+    Two lines crossing thin into two three-way junctions a few cells apart, joined by a short
+    branch, rather than one four-way junction: junctions joined by a branch shorter than
+    ``merge_cells`` (about a line's width) are one junction, and that branch is dropped, so the
+    crossing lines continue straight through it.
+    """
     sk = np.asarray(sk, bool).copy()
     # prune free spurs (end point to junction, short), repeatedly
     for _ in range(3):
@@ -174,8 +181,16 @@ def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: fl
         for q in _neighbours(sk, p):
             if q in junction:
                 clusters[find(p)] = find(q)
+    bridges = set()
+    for k, b in enumerate(branches):
+        a, z = (tuple(int(v) for v in c) for c in (b[0], b[-1]))
+        if a in junction and z in junction and find(a) != find(z) and _length(b) < merge_cells:
+            clusters[find(a)] = find(z)
+            bridges.add(k)
     ends: dict = {}
     for k, b in enumerate(branches):
+        if k in bridges:
+            continue
         for side in (0, 1):
             cell = tuple(int(v) for v in (b[0] if side == 0 else b[-1]))
             if cell in junction:
@@ -205,7 +220,7 @@ def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: fl
             free.remove(pair[0])
             free.remove(pair[1])
     # walk chains of linked branches
-    used = [False] * len(branches)
+    used = [k in bridges for k in range(len(branches))]
     out = []
     def walk(k, side):
         """Start at branch k entering from its ``side`` end; follow links from the other end."""
