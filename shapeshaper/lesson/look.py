@@ -253,7 +253,7 @@ def _calibrated_volume(paper: PaperPlane) -> np.ndarray:
     return np.vstack([grid - d * paper.normal for d in (0.0, 0.02, 0.04, 0.08)])
 
 
-def start_hint_mm(paper: PaperPlane, origin_world, cmg, program=None) -> np.ndarray | None:
+def start_hint_mm(paper: PaperPlane, origin_world, cmg, program=None) -> tuple[float, float] | None:
     """Where the robot began its drawing, in the mm frame of an ink view centred at
     ``origin_world`` on ``paper``: its motor program's first pen-down point (what its internal
     model planned), else the start of the perceived demonstration. The ink has no time: this is
@@ -266,7 +266,8 @@ def start_hint_mm(paper: PaperPlane, origin_world, cmg, program=None) -> np.ndar
         start = np.asarray(first[0])[0] if first else None
     if start is None:
         return None
-    return (paper.to_mm(start) - paper.to_mm(np.asarray(origin_world, float)))[0]
+    d = (paper.to_mm(start) - paper.to_mm(np.asarray(origin_world, float)))[0]
+    return float(d[0]), float(d[1])
 
 
 def look_at_drawing(room, ink, calib, cmg, program=None, cfg: LookConfig | None = None) -> LookResult:

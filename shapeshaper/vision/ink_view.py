@@ -398,7 +398,7 @@ def _extend_ends(cells: np.ndarray, dark: np.ndarray, width_cells: float, radius
     if len(c) < 3 or np.allclose(c[0], c[-1]) or width_cells <= 0:
         return c
     reach = int(max(2, round(2.0 * width_cells)))
-    ends = []
+    ends: list[np.ndarray | None] = []
     for e in (c, c[::-1]):
         p, q = e[0], e[min(len(e) - 1, reach)]
         if free is not None and (int(round(p[0])), int(round(p[1]))) not in free:

@@ -183,7 +183,7 @@ def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: fl
                 clusters[find(p)] = find(q)
     bridges = set()
     for k, b in enumerate(branches):
-        a, z = (tuple(int(v) for v in c) for c in (b[0], b[-1]))
+        a, z = ((int(b[0][0]), int(b[0][1])), (int(b[-1][0]), int(b[-1][1])))
         if a in junction and z in junction and find(a) != find(z) and _length(b) < merge_cells:
             clusters[find(a)] = find(z)
             bridges.add(k)
