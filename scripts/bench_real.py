@@ -83,6 +83,7 @@ def lesson_row(name: str, shape, summary) -> dict:
             "direction": direction, "mean_mm": round(mean, 2), "worst_mm": round(worst, 2),
             "mental_eq7": j["best_mental_score"], "mental_judgement": j["mental_judgement"],
             "ink_eq7": j["ink_score"], "ink_judgement": j["ink_judgement"],
+            "seen_eq7": j["visual_score"], "seen_judgement": j["visual_judgement"],
             "mental_sims": j["mental_simulations"], "line_sims": j["line_simulations"],
             "budget_hits": j["strokes_not_learned"], "wall_s": round(j["wall_s"], 1), "scale": round(pl.scale, 3)}
 
@@ -107,7 +108,8 @@ def print_row(r: dict) -> None:
     print(f"| {r['shape']} | {r['demo_strokes']}/{r['ink_strokes']} | {'yes' if r['order'] else 'NO'} | "
           f"{'yes' if r['direction'] else 'NO'} | {r['mean_mm']:.2f} | {r['worst_mm']:.2f} | "
           f"{_fmt(r['mental_eq7'])} | {_fmt(r['mental_judgement'])} | {_fmt(r['ink_eq7'])} | "
-          f"{_fmt(r['ink_judgement'])} | {r['mental_sims']} + {r['line_sims']} | {r['budget_hits']} | "
+          f"{_fmt(r['ink_judgement'])} | {_fmt(r.get('seen_eq7'))} | {_fmt(r.get('seen_judgement'))} | "
+          f"{r['mental_sims']} + {r['line_sims']} | {r['budget_hits']} | "
           f"{r['wall_s']:.1f} | {dmp_cells} |", flush=True)
 
 
@@ -117,10 +119,13 @@ def summarise(kind: str, rows: list[dict]) -> str:
     mean_t, worst_t = TARGETS[kind]
     within = [r for r in rows if r["mean_mm"] <= mean_t and r["worst_mm"] <= worst_t]
     judged = [r for r in within if (r["mental_judgement"] or -1) >= 0.86 and (r["ink_judgement"] or -1) >= 0.86]
+    seen = [r for r in within if (r.get("seen_eq7") or -1) >= 0.86]
+    seen_j = [r for r in within if (r.get("seen_judgement") or -1) >= 0.86]
     walls = [r["wall_s"] for r in rows]
     structure = sum(r["demo_strokes"] == r["ink_strokes"] and r["order"] and r["direction"] for r in rows)
     line = (f"{kind}: {len(rows)} lessons; ink within {mean_t} mm mean and {worst_t} mm worst: {len(within)}; "
-            f"of those judged >= S_TG (mental and ink): {len(judged)}; strokes, order and direction right: "
+            f"of those judged >= S_TG (mental and ink): {len(judged)}; of those seen by the eyes >= S_TG: "
+            f"Eq. 7 {len(seen)}, judgement {len(seen_j)}; strokes, order and direction right: "
             f"{structure}; budget hits: {sum(r['budget_hits'] for r in rows)} strokes in "
             f"{sum(r['budget_hits'] > 0 for r in rows)} lessons; mean mm median "
             f"{statistics.median(r['mean_mm'] for r in rows):.2f} worst {max(r['mean_mm'] for r in rows):.2f}; "
@@ -163,8 +168,8 @@ def main() -> None:
             + [("kanji", f"kanji:{c}", args.kanji_size) for c in _names(args.kanji, KYOIKU_GRADE1, "kanji")])
     print(f"home {home}; {time.strftime('%Y-%m-%d')}; {len(plan)} lessons", flush=True)
     print("| shape | strokes demo/ink | order | direction | mean mm | worst mm | mental Eq.7 | mental J | ink Eq.7 | "
-          "ink J | mental sims (+ line) | budget hits | wall s | DMP mean mm | DMP worst mm |")
-    print("|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+          "ink J | seen Eq.7 | seen J | mental sims (+ line) | budget hits | wall s | DMP mean mm | DMP worst mm |")
+    print("|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     rows: dict[str, list[dict]] = {"lasa": [], "kanji": []}
     with DrawingRoom() as room:
         for kind, name, size in plan:

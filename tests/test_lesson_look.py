@@ -10,7 +10,7 @@ import pytest
 from shapeshaper import config
 from shapeshaper.ct import analyze, score
 from shapeshaper.goal import PaperPlane
-from shapeshaper.lesson.look import LookConfig, drawing_region, look_at_drawing
+from shapeshaper.lesson.look import LookConfig, drawing_region, look_at_drawing, start_hint_mm
 from shapeshaper.metrics import distances_to_polylines
 from shapeshaper.vision.dlt import dlt_from_pinhole, project
 from shapeshaper.vision.gaze import in_view
@@ -80,6 +80,35 @@ def test_looking_closer_resolves_more_and_sees_the_known_ink(room, fuse):
         d = distances_to_polylines(seen[0], [mm])
         assert d.mean() < 0.5 and d.max() < 2.0
         assert score(known, analyze(seen, y_up=True, units="mm")) >= config.S_TG
+
+
+@pytest.mark.parametrize("closer", [False, True])
+def test_the_seen_stroke_starts_where_the_drawing_began(room, closer):
+    """A loop whose ends lie 6 mm apart at its bottom, begun at the right end: the seen stroke
+    starts there, from home and from closer (ink has no time: the start comes from the drawing
+    meant; the top-left corner of the region would pick the left end)."""
+    calib = _calib_true(room)
+    a = np.linspace(np.deg2rad(-82.0), np.deg2rad(-82.0 + 344.0), 600)
+    mm = np.column_stack([25.0 * np.cos(a), 25.0 * np.sin(a)])  # counter-clockwise from the right end
+    assert mm[0, 0] > 0 > mm[-1, 0] and np.linalg.norm(mm[0] - mm[-1]) < 8.0
+    r, plane = _look(room, calib, mm, closer=closer)
+    c_mm = plane.to_mm(np.array(room.body.area_center_world)[None])[0]
+    seen = [plane.to_mm(sw) - c_mm for sw in r.seen.strokes_world if len(sw) >= 2]
+    assert len(seen) == 1
+    assert np.linalg.norm(seen[0][0] - mm[0]) < 2.5 and np.linalg.norm(seen[0][-1] - mm[-1]) < 2.5
+
+
+def test_the_start_hint_is_the_plans_first_pen_down_point_in_the_views_frame():
+    """:func:`start_hint_mm`: the plan's first pen-down point (else the demonstration's start),
+    in mm on the paper from the view's origin."""
+    plane = PaperPlane(np.array([-0.2, PAPER_Y_M, -0.06]), np.array([0.0, 1.0, 0.0]))
+    origin = np.array([-0.19, PAPER_Y_M + 0.003, -0.05])  # off the plane: projected onto it
+    tip = np.array([[-0.3, 0.30, 0.0], [-0.25, PAPER_Y_M, -0.08], [-0.15, PAPER_Y_M, -0.02]])
+    program = SimpleNamespace(p_tip_world=tip, pen_down=np.array([False, True, True]))
+    cmg = SimpleNamespace(strokes_world=[np.array([[-0.21, PAPER_Y_M, -0.04]])])
+    assert np.allclose(start_hint_mm(plane, origin, cmg, program), [-60.0, -30.0])
+    assert np.allclose(start_hint_mm(plane, origin, cmg, None), [-20.0, 10.0])
+    assert start_hint_mm(plane, origin, SimpleNamespace(strokes_world=[]), None) is None
 
 
 def test_the_drawing_region_spans_the_strokes_with_its_margin():

@@ -37,9 +37,9 @@ __all__ = [
 UNSEEN_FRAC = 0.05
 """Press deeper when more than this fraction of the imagined pen-down path has no seen ink."""
 END_SHORT_MM = 2.5
-"""Missed ends up to this long are not missing ink, mm: the seen strokes end ~2 mm inside the
-planned ends (measured on the built-ins), as the brush lands and lifts over its path's first and
-last millimetres and the eyes, at ~1 mm per pixel, lose the thin end of a line."""
+"""Missed ends up to this long are not missing ink, mm: the brush lands and lifts over its path's
+first and last millimetres, and the eyes, at ~1 mm per pixel along x and ~2 along z, place a
+line's end to a millimetre or two."""
 SLIVER_M = 0.005
 """A seen piece shorter than this lying on a longer stroke is a skeleton artefact, m."""
 JOIN_M = 0.008

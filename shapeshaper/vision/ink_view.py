@@ -26,10 +26,16 @@ densely and with sub-pixel interpolation. On the plane grid:
 4. *Segmentation*: darkness above ``threshold``, tiny specks removed.
 5. *Skeleton*: Zhang-Suen thinning to a one-cell-wide centreline.
 6. *Polylines*: the skeleton's graph (8-neighbours) is cut at end points and junctions into
-   branches; spurs shorter than ``spur_mm`` are pruned; at each junction the branches are joined
-   pairwise by the straightest continuation (so an X gives two crossing strokes); each stroke is
-   smoothed along its length. Strokes are ordered and oriented from ``start_hint_mm`` (default
-   the top-left: how a writer starts), nearest end first, since the ink itself has no time.
+   branches; spurs shorter than ``spur_mm`` are pruned; junctions joined by a branch shorter than
+   two line widths (the ink's area over its skeleton's length) are one junction, as two lines
+   crossing thin into two three-way junctions; at each junction the branches are joined pairwise
+   by the straightest continuation (so an X gives two crossing strokes). Each free end is moved
+   out to where the brush's centre was: the skeleton stops a line's width inside the ink's tip,
+   the brush's centre lies ``brush_radius_mm`` inside it (the tip found where the darkness along
+   the stroke falls to half the line's). Each stroke is smoothed along its length. Strokes are
+   ordered and oriented from ``start_hint_mm`` (default the top-left: how a writer starts; a
+   lesson passes where its own plan put the pen down), nearest end first, since the ink itself
+   has no time.
 
 Output: :class:`SeenInk`, strokes in world metres on the plane and in mm in the plane frame
 (origin at ``origin_world`` moved onto the plane, default the drawing-area centre = the sheet's
