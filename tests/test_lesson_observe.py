@@ -8,7 +8,7 @@ import pytest
 from shapeshaper.ct import analyze
 from shapeshaper.lesson.calibrate import BabbleConfig, babble
 from shapeshaper.lesson.demonstration import record_demonstration
-from shapeshaper.lesson.observe import observe
+from shapeshaper.lesson.observe import SMOOTH_FRAMES, observe, smooth_in_time
 from shapeshaper.shapes import BUILTIN_NAMES, get_shape
 
 
@@ -30,10 +30,10 @@ def _truth(demo, shape):
 FAST_SHAPES = ("line", "bump-up", "bump-left", "cusp", "cross", "tee", "angle", "S")
 TYPES_DIFFER = {"gandhi"}
 """Known: the CMG of ``gandhi`` has an extra T and C (docs/benchmarks.md); no CP-to-CP comparison."""
-BOUND_MM = {"eight": (3.0, 3.5)}
-"""Per-shape bounds (paper plane, 3-D) where docs/benchmarks.md states an exception; every other
-built-in: 1.5 mm in the paper plane (measured 0.41-1.42 mm) and 2.5 mm in 3-D (1.32-2.13 mm);
-``eight`` measured 2.74 mm and 3.02 mm."""
+BOUND_MM: dict[str, tuple[float, float]] = {}
+"""Per-shape bounds (paper plane, 3-D) where docs/benchmarks.md states an exception; every
+built-in: 1.5 mm in the paper plane (measured 0.44-1.39 mm, the track smoothed over time) and
+2.5 mm in 3-D (1.31-2.00 mm)."""
 
 
 @pytest.mark.parametrize("name", [n if n in FAST_SHAPES else pytest.param(n, marks=pytest.mark.slow)
@@ -106,3 +106,19 @@ def test_lost_marker_frames_never_give_nan(setup):
     assert np.all(np.isfinite(obs.track_left.uv)) and np.all(np.isfinite(obs.marker_world))
     assert np.all(np.isfinite(obs.cmg.positions_world))
     assert obs.cmg.types[0] == "E" and obs.cmg.types[-1] == "E"
+
+
+def test_smoothing_in_time_keeps_lines_ends_and_stops_and_lowers_noise():
+    """:func:`smooth_in_time`: a track moving at constant velocity is unchanged (a Gaussian of a
+    linear function is itself, and point reflection keeps the ends' line); frames where the pen
+    stopped stay where it stopped; frame-to-frame noise of 1 mm is lowered below 0.6 mm."""
+    t = np.arange(40.0)
+    line = np.column_stack([2.0 * t, -0.5 * t + 3.0, np.full_like(t, 0.32)])
+    assert np.allclose(smooth_in_time(line, SMOOTH_FRAMES), line, atol=1e-12)
+    stop = np.vstack([line[:20], np.repeat(line[19:20], 10, axis=0), line[20:]])  # 10 frames at rest
+    sm = smooth_in_time(stop, SMOOTH_FRAMES)
+    assert np.allclose(sm[23:27], stop[23:27], atol=1e-3)  # 3 frames inside the stop: it stays put
+    assert np.allclose(sm[[0, -1]], stop[[0, -1]])
+    noise = np.random.default_rng(0).normal(0.0, 1.0, line.shape)
+    err = smooth_in_time(line + noise, SMOOTH_FRAMES) - line
+    assert np.sqrt(np.mean(err[3:-3] ** 2)) < 0.6

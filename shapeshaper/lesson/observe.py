@@ -44,13 +44,16 @@ from shapeshaper.vision.calib_io import StereoCalibration
 from shapeshaper.vision.dlt import back_project_to_plane, project, reconstruct
 from shapeshaper.vision.tracking import GREEN_PEN, Track, track
 
-__all__ = ["RELIABLE_AREA_FRAC", "MAX_BRIDGE_FRAMES", "LIFT_TRIM_M", "PLANE_SEED_M", "Observation", "observe",
-           "watch"]
+__all__ = ["RELIABLE_AREA_FRAC", "MAX_BRIDGE_FRAMES", "SMOOTH_FRAMES", "LIFT_TRIM_M", "PLANE_SEED_M", "Observation",
+           "observe", "watch", "smooth_in_time"]
 
 RELIABLE_AREA_FRAC = 0.7
 """A marker blob smaller than this fraction of the track's median is half hidden: not trusted."""
 MAX_BRIDGE_FRAMES = 12
 """Frames an eye may miss inside a pen-down stretch and still be bridged (0.4 s at 30 fps)."""
+SMOOTH_FRAMES = 1.0
+"""The perceived pen track is smoothed over time by a Gaussian of this many frames
+(:func:`smooth_in_time`)."""
 LIFT_TRIM_M = 0.001
 """At a stroke's ends, frames already this far off the paper are the pen landing or leaving, m."""
 
@@ -215,7 +218,7 @@ def observe(demo: Demonstration, calib: StereoCalibration, *, down_tol_m: float 
             strokes_r[k] = np.repeat(strokes_r[k].mean(axis=0, keepdims=True), len(strokes_r[k]), axis=0)
     avp_l = analyze(strokes_l, y_up=False, units="px")
     avp_r = analyze(strokes_r, y_up=False, units="px")
-    strokes_world = tuple(_onto_paper(marker[a:b], paper) for a, b in frames)
+    strokes_world = tuple(_onto_paper(smooth_in_time(marker[a:b], SMOOTH_FRAMES), paper) for a, b in frames)
     avp_paper = analyze([dot_if_tiny(paper.to_mm(sw)) for sw in strokes_world], y_up=True, units="mm")
     e = paper.basis()
     cps = [MotorGoalPoint(cp.type, paper.point + (np.asarray(cp.pos, float) / 1000.0) @ e, cp.stroke,
@@ -281,6 +284,24 @@ def _interp_unreliable(uv: np.ndarray, reliable: np.ndarray) -> np.ndarray:
     for c in (0, 1):
         out[~reliable, c] = np.interp(f[~reliable], f[reliable], out[reliable, c])
     return out
+
+
+def smooth_in_time(p: np.ndarray, sigma_frames: float) -> np.ndarray:
+    """A track (N, d), one point a frame, smoothed by a Gaussian of ``sigma_frames`` over time.
+
+    The eyes place the pen ~1 mm apart from frame to frame at ~1-2 mm per pixel; the pen itself
+    moves smoothly. Smoothing along time, not along the path, keeps a corner where the pen stops
+    (its frames crowd there). The ends are padded by point reflection (``2 p_0 - p_k``), which
+    keeps a stroke's ends and its direction there."""
+    p = np.asarray(p, float)
+    half = int(np.ceil(3.0 * sigma_frames))
+    if sigma_frames <= 0 or len(p) < 3 or half < 1:
+        return p.copy()
+    half = min(half, len(p) - 1)
+    k = np.exp(-0.5 * (np.arange(-half, half + 1) / sigma_frames) ** 2)
+    k /= k.sum()
+    ext = np.vstack([2 * p[0] - p[half:0:-1], p, 2 * p[-1] - p[-2:-half - 2:-1]])
+    return np.column_stack([np.convolve(ext[:, c], k, mode="valid") for c in range(p.shape[1])])
 
 
 def _onto_paper(p_marker: np.ndarray, paper: PaperPlane) -> np.ndarray:
