@@ -146,9 +146,10 @@ def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: fl
     pruned, branches joined through junctions by the straightest continuation.
 
     Two lines crossing thin into two three-way junctions a few cells apart, joined by a short
-    branch, rather than one four-way junction: junctions joined by a branch shorter than
-    ``merge_cells`` (about a line's width) are one junction, and that branch is dropped, so the
-    crossing lines continue straight through it.
+    branch, rather than one four-way junction: two three-way junctions joined by a branch shorter
+    than ``merge_cells`` (about two lines' widths) are one crossing, and that branch is dropped,
+    so the crossing lines continue straight through it. Junctions of more lines (strokes leaving
+    from a crossing) are left as they are.
     """
     sk = np.asarray(sk, bool).copy()
     # prune free spurs (end point to junction, short), repeatedly
@@ -181,10 +182,21 @@ def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: fl
         for q in _neighbours(sk, p):
             if q in junction:
                 clusters[find(p)] = find(q)
+    def end_cells(b):
+        return (int(b[0][0]), int(b[0][1])), (int(b[-1][0]), int(b[-1][1]))
+
+    n_ends: dict = {}
+    for b in branches:
+        for c in end_cells(b):
+            if c in junction:
+                n_ends[find(c)] = n_ends.get(find(c), 0) + 1
+    # a crossing: two three-way junctions joined by a short branch (and nothing else merged in)
     bridges = set()
     for k, b in enumerate(branches):
-        a, z = ((int(b[0][0]), int(b[0][1])), (int(b[-1][0]), int(b[-1][1])))
-        if a in junction and z in junction and find(a) != find(z) and _length(b) < merge_cells:
+        a, z = end_cells(b)
+        if (a in junction and z in junction and find(a) != find(z) and _length(b) < merge_cells
+                and n_ends.get(find(a)) == 3 and n_ends.get(find(z)) == 3):
+            n_ends[find(a)] = n_ends[find(z)] = 0  # each junction is merged once
             clusters[find(a)] = find(z)
             bridges.add(k)
     ends: dict = {}
