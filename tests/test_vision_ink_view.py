@@ -129,6 +129,23 @@ def test_an_eight_in_one_stroke_is_read_as_one_stroke():
     assert np.ptp(lines[0][:, 1]) > 120
 
 
+def test_a_sharp_corner_keeps_its_tip():
+    """A V of an 8-cell line with a 41 deg opening (its apex at row 30): thinning leaves its tip
+    as a short spur (5 cells), which pruning would cut, rounding the corner 5 cells low; kept as a
+    corner's tip, the one polyline runs up to the skeleton's top and back, and ``tip_out`` moves
+    that tip out along the spur."""
+    mask = _thick_polyline_mask((130, 140), [(40.0, 110.0), (70.0, 30.0), (100.0, 110.0)], 8)
+    sk = thin(mask)
+    top = int(np.nonzero(sk)[0].min())
+    kw = dict(spur_cells=6, min_cells=4, merge_cells=2.0 * mask.sum() / sk.sum())
+    lines = skeleton_polylines(sk, **kw)
+    assert len(lines) == 1 and lines[0][:, 1].min() == top
+    i = int(np.argmin(lines[0][:, 1]))
+    assert lines[0][:i, 0].mean() < 70.0 < lines[0][i + 1:, 0].mean()  # one arm, the tip, the other arm
+    moved = skeleton_polylines(sk, **kw, tip_out=lambda tip, t: np.asarray(tip) + 5.0 * np.asarray(t))
+    assert len(moved) == 1 and moved[0][:, 1].min() == pytest.approx(top - 5.0)
+
+
 def test_seen_stroke_ends_are_where_the_brush_centre_was(room):
     """A straight 80 mm line of ink on the paper, seen through the true cameras: the seen stroke
     runs 80 mm within 0.6 mm, end to end (the skeleton alone stops ~1.5 mm short of each end: it

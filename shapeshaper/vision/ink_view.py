@@ -28,7 +28,8 @@ densely and with sub-pixel interpolation. On the plane grid:
 6. *Polylines*: the skeleton's graph (8-neighbours) is cut at end points and junctions into
    branches; spurs shorter than ``spur_mm`` are pruned; junctions joined by a branch shorter than
    two line widths (the ink's area over its skeleton's length) are one junction, as two lines
-   crossing thin into two three-way junctions; at each junction the branches are joined pairwise
+   crossing thin into two three-way junctions; a short spur at the tip of a corner sharper than a
+   right angle is kept, moved out to the apex, and drawn there and back; at each junction the branches are joined pairwise
    by the straightest continuation (so an X gives two crossing strokes). Each free end is moved
    out to where the brush's centre was: the skeleton stops a line's width inside the ink's tip,
    the brush's centre lies ``brush_radius_mm`` inside it (the tip found where the darkness along
@@ -82,9 +83,9 @@ class InkViewConfig:
         white_window_mm: width of the local paper-white max filter, mm (> 2 brush widths).
         threshold: darkness (0 paper .. 1 black) above which a cell is ink.
         min_blob_mm2: connected ink regions smaller than this are noise, mm^2.
-        spur_mm: skeleton branches ending free and shorter than this are pruned, mm (the tip of a
-            cusp drawn with a 3.5 mm line is a branch of 3-4 mm, which 4 mm would prune, turning
-            the cusp into a bump; 2.5 and 3 mm give the same scores on every other built-in).
+        spur_mm: skeleton branches ending free and shorter than this are pruned, mm, but for a
+            corner's tip (a cusp's, or where two strokes meet: a spur pointing away from two arms
+            less than 90 deg apart), which is kept and moved out to the corner's apex.
         smooth_mm: half-width of the moving average along each stroke, mm.
         brush_radius_mm: half the width of the line the robot's brush paints, mm (its own tool:
             a stroke's seen end lies this far inside the ink's tip).
@@ -341,10 +342,18 @@ def _strokes(dark: np.ndarray, seen: np.ndarray, cfg: InkViewConfig, pl: PaperPl
     w, h, x0, y1, _ = _grid(cfg, pl)
     # the line's width, from the ink itself: its area over its centreline's length
     width_cells = float(mask.sum()) / max(float(sk.sum()), 1.0)
+    radius_cells = cfg.brush_radius_mm / cfg.resolution_mm
+
+    def tip_out(tip, t):  # a corner's apex: where the brush's centre was, as at a stroke's end
+        tip, t = np.asarray(tip, float), np.asarray(t, float)
+        core = _bilinear(dark, tip)
+        ext = _half_max_reach(dark, tip, t, 0.5 * core, 4.0 * width_cells) - radius_cells
+        return tip + t * ext if ext > 0.25 else tip
+
     cells = skeleton_polylines(sk, spur_cells=cfg.spur_mm / cfg.resolution_mm,
-                               min_cells=2.0 / cfg.resolution_mm, merge_cells=2.0 * width_cells)
+                               min_cells=2.0 / cfg.resolution_mm, merge_cells=2.0 * width_cells, tip_out=tip_out)
     free = _free_ends(sk)
-    cells = [_extend_ends(c, dark, width_cells, cfg.brush_radius_mm / cfg.resolution_mm, free) for c in cells]
+    cells = [_extend_ends(c, dark, width_cells, radius_cells, free) for c in cells]
     half = int(round(cfg.smooth_mm / cfg.resolution_mm))
     strokes_mm = [_smooth(_cells_to_mm(c, cfg, x0, y1), half) for c in cells]
     strokes_mm += _dots(mask, cells, cfg, x0, y1)

@@ -140,8 +140,38 @@ def _length(path) -> float:
     return path_length(path)
 
 
+def _leaving(cb, n: int = 6) -> np.ndarray:
+    """Unit direction along a branch (a list of (row, col) cells) from its first cell, over ``n``."""
+    b = np.asarray(cb, float)
+    d = b[min(len(b) - 1, n)] - b[0]
+    return d / max(float(np.hypot(*d)), 1e-9)
+
+
+def _corner_tip(spur, cell_branches, arm_cells: int = 6) -> bool:
+    """Whether a short spur (free end first) is the tip of a corner rather than a blot: at its
+    junction exactly two other branches leave, less than 90 deg apart over ``arm_cells`` (a turn
+    sharper than a right angle; near the junction thinning rounds the corner), and the spur
+    points away from both (a cusp's tip, or two strokes' meeting, which a thick line fills in and
+    thinning leaves as a spur)."""
+    j = spur[-1]
+    arms = []
+    for cb in cell_branches:
+        if cb is spur or cb[::-1] == list(spur):
+            continue
+        for end, body in ((cb[0], cb), (cb[-1], cb[::-1])):
+            if max(abs(end[0] - j[0]), abs(end[1] - j[1])) <= 1:
+                arms.append(body)
+    if len(arms) != 2:
+        return False
+    a, b = _leaving(arms[0], arm_cells), _leaving(arms[1], arm_cells)
+    if float(a @ b) <= 0.0:
+        return False
+    mean = (a + b) / max(float(np.hypot(*(a + b))), 1e-9)
+    return float(_leaving(spur[::-1]) @ mean) < -0.5
+
+
 def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: float = 4.0,
-                       merge_cells: float = 0.0) -> list[np.ndarray]:
+                       merge_cells: float = 0.0, tip_out=None) -> list[np.ndarray]:
     """Polylines (N_i, 2) of (col, row) cells along a skeleton: branches cut at nodes, spurs
     pruned, branches joined through junctions by the straightest continuation.
 
@@ -150,9 +180,16 @@ def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: fl
     than ``merge_cells`` (about two lines' widths) are one crossing, and that branch is dropped,
     so the crossing lines continue straight through it. Junctions of more lines (strokes leaving
     from a crossing) are left as they are.
+
+    A short spur at the tip of a corner sharper than a right angle (:func:`_corner_tip`: a cusp's
+    tip, or where two strokes meet, filled in by the line's width) is not pruned: the line is
+    drawn up to it and back, the corner's two arms joined through it. ``tip_out((col, row),
+    (dcol, drow))``, if given, moves the tip cell outward along the spur's direction to the
+    corner's apex (the ink view: where the brush's centre was).
     """
     sk = np.asarray(sk, bool).copy()
-    # prune free spurs (end point to junction, short), repeatedly
+    # prune free spurs (end point to junction, short), repeatedly; the tip of a corner is kept
+    tips: set = set()
     for _ in range(3):
         cell_branches, nodes = _branches(sk)
         deg = {p: len(_neighbours(sk, p)) for p in nodes}
@@ -161,13 +198,32 @@ def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: fl
             a, z = cb[0], cb[-1]
             one_free = (deg.get(a, 2) == 1) != (deg.get(z, 2) == 1)  # one end free, the other a junction
             if one_free and _length(cb) < spur_cells:
-                for p in (cb if deg.get(a) == 1 else cb[::-1])[:-1]:  # keep the junction cell
+                spur = cb if deg.get(a) == 1 else cb[::-1]  # free end first
+                if _corner_tip(spur, cell_branches, int(max(6.0, merge_cells))):
+                    tips.add(spur[0])
+                    continue
+                for p in spur[:-1]:  # keep the junction cell
                     sk[p] = False
                 removed = True
         if not removed:
             break
     cell_branches, nodes = _branches(sk)
-    branches = [np.asarray(b, float) for b in cell_branches if len(b) >= 2]
+    # a corner's tip is drawn there and back: the spur becomes a loop at its junction, which the
+    # pairing below joins to the corner's two arms
+    branches = []
+    for cb in cell_branches:
+        if len(cb) < 2:
+            continue
+        if tips & {cb[0], cb[-1]}:
+            out = np.asarray(cb if cb[-1] in tips else cb[::-1], float)  # junction to tip
+            if tip_out is not None:
+                d = out[-1] - out[max(0, len(out) - 7)]
+                d = d / max(float(np.hypot(*d)), 1e-9)
+                apex = np.asarray(tip_out(out[-1][::-1], d[::-1]), float)[::-1]  # (col, row) -> (row, col)
+                out = np.vstack([out, apex[None]])
+            branches.append(np.vstack([out, out[-2::-1]]))
+        else:
+            branches.append(np.asarray(cb, float))
     # join branches at junctions: group branch ends by the junction cluster they touch
     junction = {p for p in nodes if len(_neighbours(sk, p)) >= 3}
     clusters: dict = {}
