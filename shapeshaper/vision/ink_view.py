@@ -29,8 +29,9 @@ densely and with sub-pixel interpolation. On the plane grid:
    branches; spurs shorter than ``spur_mm`` are pruned; junctions joined by a branch shorter than
    two line widths (the ink's area over its skeleton's length) are one junction, as two lines
    crossing thin into two three-way junctions; a short spur at the tip of a corner sharper than a
-   right angle is kept, moved out to the apex, and drawn there and back; at each junction the branches are joined pairwise
-   by the straightest continuation (so an X gives two crossing strokes). Each free end is moved
+   right angle is kept, moved out to the apex, and drawn there and back; at each junction the
+   branches are joined pairwise by the straightest continuation (so an X gives two crossing
+   strokes). Each free end is moved
    out to where the brush's centre was: the skeleton stops a line's width inside the ink's tip,
    the brush's centre lies ``brush_radius_mm`` inside it (the tip found where the darkness along
    the stroke falls to half the line's). Each stroke is smoothed along its length. Strokes are

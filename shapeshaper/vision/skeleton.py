@@ -215,13 +215,13 @@ def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: fl
         if len(cb) < 2:
             continue
         if tips & {cb[0], cb[-1]}:
-            out = np.asarray(cb if cb[-1] in tips else cb[::-1], float)  # junction to tip
+            tip_arm = np.asarray(cb if cb[-1] in tips else cb[::-1], float)  # junction to tip
             if tip_out is not None:
-                d = out[-1] - out[max(0, len(out) - 7)]
+                d = tip_arm[-1] - tip_arm[max(0, len(tip_arm) - 7)]
                 d = d / max(float(np.hypot(*d)), 1e-9)
-                apex = np.asarray(tip_out(out[-1][::-1], d[::-1]), float)[::-1]  # (col, row) -> (row, col)
-                out = np.vstack([out, apex[None]])
-            branches.append(np.vstack([out, out[-2::-1]]))
+                apex = np.asarray(tip_out(tip_arm[-1][::-1], d[::-1]), float)[::-1]  # (col, row) -> (row, col)
+                tip_arm = np.vstack([tip_arm, apex[None]])
+            branches.append(np.vstack([tip_arm, tip_arm[-2::-1]]))
         else:
             branches.append(np.asarray(cb, float))
     # join branches at junctions: group branch ends by the junction cluster they touch
