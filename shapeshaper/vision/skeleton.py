@@ -214,7 +214,8 @@ def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: fl
     for cb in cell_branches:
         if len(cb) < 2:
             continue
-        if tips & {cb[0], cb[-1]}:
+        at_junction = len(_neighbours(sk, cb[0])) >= 3 or len(_neighbours(sk, cb[-1])) >= 3
+        if tips & {cb[0], cb[-1]} and at_junction and _length(cb) < spur_cells:  # still a corner's spur
             tip_arm = np.asarray(cb if cb[-1] in tips else cb[::-1], float)  # junction to tip
             if tip_out is not None:
                 d = tip_arm[-1] - tip_arm[max(0, len(tip_arm) - 7)]
