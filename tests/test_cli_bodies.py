@@ -5,27 +5,11 @@ from pathlib import Path
 
 import pytest
 
+from arms import write_arm
 from shapeshaper.cli import main
 
 ARM6 = Path(__file__).parent / "assets" / "arm6.xml"
 
-_SHORT_ARM = """<mujoco>
-  <worldbody>
-    <body name="turret" pos="0 0 0.05">
-      <joint name="j1" axis="0 0 1" range="-170 170"/>
-      <geom type="cylinder" fromto="0 0 0 0 0 0.03" size="0.03"/>
-      <body name="upper" pos="0 0 0.03">
-        <joint name="j2" axis="-1 0 0" range="-90 120"/>
-        <geom type="capsule" fromto="0 0 0 0 0 0.06" size="0.02"/>
-        <body name="lower" pos="0 0 0.06">
-          <joint name="j3" axis="-1 0 0" range="-150 150"/>
-          <geom type="capsule" fromto="0 0 0 0 0 0.06" size="0.02"/>
-          <site name="tip" pos="0 0 0.06"/>
-        </body>
-      </body>
-    </body>
-  </worldbody>
-</mujoco>"""
 
 
 def _refused(capsys, args: list[str], home: Path) -> str:
@@ -78,8 +62,7 @@ def test_an_arm_for_the_plotter_is_refused(tmp_path, capsys):
 
 
 def test_an_arm_too_short_to_reach_the_area_is_refused(tmp_path, capsys):
-    path = tmp_path / "short.xml"
-    path.write_text(_SHORT_ARM)
+    path = write_arm(tmp_path / "short.xml", l2="0.06", l3="0.06")  # 12 cm of arm
     line = _refused(capsys, ["--body", str(path), "--tip", "tip"], tmp_path / "home")
     assert "cannot reach its drawing area" in line
     home = tmp_path / "home"

@@ -6,6 +6,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from arms import write_arm
 from shapeshaper import config
 from shapeshaper.errors import UserError
 from shapeshaper.motor.chain import chain_from_model
@@ -279,30 +280,8 @@ def test_a_file_arms_joint_damping_is_compensated_by_the_servo():
 
 # -- refusals -----------------------------------------------------------------------------------
 
-_ARM = """<mujoco>{assets}
-  <worldbody>{world}
-    <body name="turret" pos="0 0 0.05">
-      <joint name="j1" {j1}/>
-      <geom {geom}/>
-      <body name="upper" pos="0 0 0.03">
-        <joint name="j2" axis="-1 0 0" range="-90 120"/>
-        <geom type="capsule" fromto="0 0 0 0 0 0.25" size="0.02"/>
-        <body name="lower" pos="0 0 0.25">
-          <joint name="j3" axis="-1 0 0" range="-150 150"/>
-          <geom type="capsule" fromto="0 0 0 0 0 {l3}" size="0.02"/>
-          <site name="tip" pos="0 0 {l3}"/>
-        </body>
-      </body>
-    </body>
-  </worldbody>
-</mujoco>"""
-
-
-def _arm(tmp_path, name="arm.xml", *, assets="", world="", j1='axis="0 0 1" range="-170 170"',
-         geom='type="cylinder" fromto="0 0 0 0 0 0.03" size="0.03"', l3="0.25"):
-    path = tmp_path / name
-    path.write_text(_ARM.format(assets=assets, world=world, j1=j1, geom=geom, l3=l3))
-    return path
+def _arm(tmp_path, name="arm.xml", **kw):
+    return write_arm(tmp_path / name, **kw)
 
 
 def _refused(path, tip="tip") -> str:

@@ -16,7 +16,7 @@ __all__ = ["register", "BENCHMARKS", "run_benchmarks", "format_table"]
 BENCHMARKS: dict[str, tuple[str, str]] = {
     "mental_simulation": ("shapeshaper.motor.bench", "mental_simulation_benchmark"),
     "render": ("shapeshaper.world.bench", "render_benchmark"),
-    "execution": ("shapeshaper.world.bench", "execution_benchmark"),
+    "execution": ("shapeshaper.lesson.bench", "execution_benchmark"),
     "shape_analysis": ("shapeshaper.ct.corpus.bench", "corpus_benchmark"),
     "perception": ("shapeshaper.lesson.bench", "perception_benchmark"),
     "analysis_speed": ("shapeshaper.lesson.speed", "analysis_speed_benchmark"),

@@ -1,4 +1,5 @@
-"""Benchmark of perception: calibration by babbling, a demonstration, the CMG vs the truth."""
+"""Benchmarks of a lesson's stages: perception (calibration by babbling, a demonstration, the CMG
+vs the truth) and the real drawing's speed (wall-clock seconds per second of robot motion)."""
 
 from __future__ import annotations
 
@@ -6,7 +7,7 @@ import time
 
 import numpy as np
 
-__all__ = ["perception_benchmark"]
+__all__ = ["perception_benchmark", "execution_benchmark"]
 
 
 def perception_benchmark(shapes: tuple[str, ...] | None = None) -> dict:
@@ -70,3 +71,25 @@ def perception_benchmark(shapes: tuple[str, ...] | None = None) -> dict:
     out["cmg_3d_rms_mm"] = float(1000 * np.sqrt(np.mean(sq_full))) if sq_full else float("nan")
     out["cmg_points"] = n_cp
     return out
+
+
+def execution_benchmark() -> dict:
+    """Execute the mental-simulation benchmark's 'S' (7500 x 10 samples, time-scaled for the
+    brush) in the room, with ink; return ``{"robot_s", "wall_s", "wall_per_robot_s",
+    "physics_steps"}`` (``wall_per_robot_s`` < 1: faster than real time)."""
+    from shapeshaper.motor import imagine
+    from shapeshaper.motor.bench import s_scenario
+    from shapeshaper.world.execute import execute
+    from shapeshaper.world.ink import Ink
+    from shapeshaper.world.room import DrawingRoom
+    from shapeshaper.world.tip_timing import sample_times
+
+    with DrawingRoom() as room:
+        sc = s_scenario(room.model, n_candidates=1)
+        sim = imagine(sc.body, sc.q_start, sc.p_cp_world, sc.params.candidate(0), duration=sc.duration)
+        assert sim.q is not None
+        q, p = sim.q[0], sim.p_tip_world[0]
+        ex = execute(room, q, sample_times(p, q), ink=Ink(room.model))
+        steps = int(round(ex.duration_s / ex.physics_dt))
+    return {"robot_s": float(ex.duration_s), "wall_s": float(ex.wall_s),
+            "wall_per_robot_s": float(ex.wall_per_robot_s), "physics_steps": steps}

@@ -141,10 +141,11 @@ def _length(path) -> float:
 
 
 def _leaving(cb, n: int = 6) -> np.ndarray:
-    """Unit direction along a branch (a list of (row, col) cells) from its first cell, over ``n``."""
+    """Unit direction along a branch ((row, col) cells, a list or an array) from its first cell,
+    over ``n`` cells."""
     b = np.asarray(cb, float)
     d = b[min(len(b) - 1, n)] - b[0]
-    return d / max(float(np.hypot(*d)), 1e-9)
+    return d / max(float(np.linalg.norm(d)), 1e-9)
 
 
 def _corner_tip(spur, cell_branches, arm_cells: int = 6) -> bool:
@@ -266,10 +267,7 @@ def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: fl
                 ends.setdefault(find(cell), []).append((k, side))
     # direction leaving the junction along each branch (over ~6 cells)
     def out_dir(k, side):
-        b = branches[k] if side == 0 else branches[k][::-1]
-        m = min(len(b) - 1, 6)
-        d = b[m] - b[0]
-        return d / max(np.linalg.norm(d), 1e-9)
+        return _leaving(branches[k] if side == 0 else branches[k][::-1])
     link: dict = {}
     for _, members in ends.items():
         free = list(members)

@@ -1,5 +1,4 @@
-"""Benchmarks of the room: stereo pairs rendered per second at 320x240 (headless), and the real
-drawing's speed (wall-clock seconds per second of robot motion)."""
+"""Benchmark of the room: stereo pairs rendered per second at 320x240 (headless)."""
 
 from __future__ import annotations
 
@@ -7,7 +6,7 @@ import time
 
 import numpy as np
 
-__all__ = ["render_benchmark", "execution_benchmark"]
+__all__ = ["render_benchmark"]
 
 
 def render_benchmark(n_pairs: int = 400, warmup: int = 20) -> dict:
@@ -42,25 +41,3 @@ def render_benchmark(n_pairs: int = 400, warmup: int = 20) -> dict:
         "faces": faces,
         "size": size,
     }
-
-
-def execution_benchmark() -> dict:
-    """Execute the mental-simulation benchmark's 'S' (7500 x 10 samples, time-scaled for the
-    brush) in the room, with ink; return ``{"robot_s", "wall_s", "wall_per_robot_s",
-    "physics_steps"}`` (``wall_per_robot_s`` < 1: faster than real time)."""
-    from shapeshaper.motor import imagine
-    from shapeshaper.motor.bench import s_scenario
-    from shapeshaper.world.execute import execute
-    from shapeshaper.world.ink import Ink
-    from shapeshaper.world.room import DrawingRoom
-    from shapeshaper.world.tip_timing import sample_times
-
-    with DrawingRoom() as room:
-        sc = s_scenario(room.model, n_candidates=1)
-        sim = imagine(sc.body, sc.q_start, sc.p_cp_world, sc.params.candidate(0), duration=sc.duration)
-        assert sim.q is not None
-        q, p = sim.q[0], sim.p_tip_world[0]
-        ex = execute(room, q, sample_times(p, q), ink=Ink(room.model))
-        steps = int(round(ex.duration_s / ex.physics_dt))
-    return {"robot_s": float(ex.duration_s), "wall_s": float(ex.wall_s),
-            "wall_per_robot_s": float(ex.wall_per_robot_s), "physics_steps": steps}
