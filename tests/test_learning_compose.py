@@ -61,6 +61,28 @@ def test_memory_reuse_needs_fewer_simulations(body_q, tmp_path):
     assert again.n_sims < first.n_sims and again.strokes[0].score >= config.S_TG
 
 
+def test_a_stroke_recalled_whole_is_drawn_along_the_line_memory_followed(body_q, tmp_path):
+    """The S learned once (its line followed through via points) and seen again: memory gives
+    the followed line back, checked in one simulation, and the same stroke is learned."""
+    body, q = body_q
+    first = learn_drawing(body, q, goal_of("S"), cfg=FAST, memory=LongTermMemory.open(tmp_path))
+    s1 = first.strokes[0]
+    assert len(s1.vias) and s1.line_following_sims > 1
+    again = learn_drawing(body, q, goal_of("S"), cfg=FAST, memory=LongTermMemory.open(tmp_path))
+    s2 = again.strokes[0]
+    assert s2.recalled[0] == "stroke" and s2.line_following_sims == 1
+    np.testing.assert_allclose(s2.genes, s1.genes, rtol=0, atol=1e-12)  # as kept in JSON: exp / log
+    np.testing.assert_array_equal(s2.vias.before_cp, s1.vias.before_cp)
+    assert s2.score == pytest.approx(s1.score, abs=1e-6)
+    assert s2.line_error_mm == pytest.approx(s1.line_error_mm, abs=1e-6)
+    # with the line forgotten, the same recall follows the line anew
+    plain = LongTermMemory.open(tmp_path)
+    plain.entries = [e if e.kind == "cp" else type(e)(e.kind, e.types, e.orientations, e.geometry, e.genes, e.score)
+                     for e in plain.entries]
+    anew = learn_drawing(body, q, goal_of("S"), cfg=FAST, memory=LongTermMemory(None, plain.entries))
+    assert anew.strokes[0].recalled[0] == "stroke" and anew.strokes[0].line_following_sims > 1
+
+
 def test_S_composed_from_bump_knowledge(body_q, tmp_path):
     body, q = body_q
     mem = LongTermMemory.open(tmp_path)

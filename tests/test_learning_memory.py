@@ -11,7 +11,7 @@ import pytest
 from shapeshaper.ct import CriticalPoint, ShapeGraph
 from shapeshaper.errors import UserError
 from shapeshaper.learning import memory as memmod
-from shapeshaper.learning.memory import MEMORY_FILE, SYMMETRIES, LongTermMemory
+from shapeshaper.learning.memory import MEMORY_FILE, SYMMETRIES, LineMemory, LongTermMemory
 
 
 def _graph(items):
@@ -32,6 +32,37 @@ def test_missing_file_is_empty_and_roundtrip(tmp_path):
     assert len(m2) == 3  # one stroke + two CP associations
     r = m2.recall_stroke(BUMP_UP)
     assert r is not None and np.allclose(r.genes, GENES)
+
+
+LINE = LineMemory((1,), np.array([0.4]), np.vstack([GENES[:1], GENES]), 0.57, 0.996, 0.999)
+
+
+def test_a_followed_line_is_kept_recalled_and_mapped_by_symmetry(tmp_path):
+    m = LongTermMemory.open(tmp_path)
+    m.learn(BUMP_UP, GENES, 0.97, "bump-up", line=LINE)
+    r = LongTermMemory.open(tmp_path).recall_stroke(BUMP_UP)
+    assert r is not None and r.line is not None
+    assert r.line.before_cp == (1,) and np.allclose(r.line.time_frac, [0.4])
+    assert np.allclose(r.line.genes, LINE.genes) and r.line.error_mm == pytest.approx(0.57)
+    assert r.line.score == pytest.approx(0.996) and r.line.judgement == pytest.approx(0.999)
+    assert LongTermMemory.open(tmp_path).recall_cp(BUMP_UP, 1) is not None  # CP entries keep no line
+    # the bump seen as a bump-left: the line's genes swap Kxx and Kzz as the stroke's do
+    left = _graph([("E", (10, -30), None), ("B", (-20, 0), "Umin"), ("E", (10, 30), None)])
+    r = LongTermMemory.open(tmp_path).recall_stroke(left)
+    assert r is not None and r.line is not None
+    assert np.allclose(r.line.genes[:, [1, 0]], LINE.genes[:, :2]) and np.allclose(r.line.genes[:, 2:], LINE.genes[:, 2:])
+
+
+def test_a_line_that_does_not_fit_its_stroke_is_refused(tmp_path):
+    m = LongTermMemory.open(tmp_path)
+    m.learn(BUMP_UP, GENES, 0.97, line=LINE)
+    path = tmp_path / MEMORY_FILE
+    obj = json.loads(path.read_text())
+    stroke = next(e for e in obj["entries"] if e["kind"] == "stroke")
+    stroke["line"]["genes"] = stroke["line"]["genes"][:2]  # 2 targets + 1 via point need 3 genes
+    path.write_text(json.dumps(obj))
+    with pytest.raises(UserError, match="corrupt"):
+        LongTermMemory.open(tmp_path)
 
 
 def test_recall_bump_left_from_bump_up_swaps_stiffness(tmp_path):

@@ -10,7 +10,7 @@ from scipy.optimize import least_squares
 from shapeshaper import config
 from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.motor.bench import s_scenario
-from shapeshaper.motor.pmp import PmpConfig, ShapingParams, imagine
+from shapeshaper.motor.pmp import PmpConfig, ShapingParams, imagine, relaxed_samples
 from shapeshaper.motor.reference import imagine_continuous, imagine_reference
 
 
@@ -47,9 +47,15 @@ def _mujoco_tip(model, chain):
 
 def test_outputs_shapes_and_the_paper_s_motor_command_set(scenario, s_batch):
     r = s_batch
-    assert r.q.shape == (8, config.N_SAMPLES_S, 10)  # 7500 x 10 per candidate
-    assert r.p_tip_world.shape == r.p_virtual_world.shape == (8, config.N_SAMPLES_S, 3)
-    assert r.tbg_gain.shape == (8, config.N_SAMPLES_S, 6)
+    n = relaxed_samples(config.N_SAMPLES_S, config.PMP_RELAX_EVERY).size  # the VTGS's 7500, relaxed every 3rd
+    assert n == 2501
+    assert r.q.shape == (8, n, 10)
+    assert r.p_tip_world.shape == r.p_virtual_world.shape == (8, n, 3)
+    assert r.tbg_gain.shape == (8, n, 6)
+    sc = scenario
+    full = imagine(sc.body, sc.q_start, sc.p_cp_world, sc.params.candidate(0), duration=sc.duration,
+                   pmp=PmpConfig(relax_every=1))
+    assert full.q.shape == (1, config.N_SAMPLES_S, 10)  # the paper's 7500 x 10
     assert r.joint_names == config.DRIVEN_JOINTS
     for arr in (r.q, r.p_tip_world, r.p_virtual_world, r.tbg_gain):
         assert np.all(np.isfinite(arr))
@@ -69,19 +75,19 @@ def test_predicted_tip_tracks_the_virtual_trajectory_and_stays_on_the_paper(scen
 
 def test_forward_model_agrees_with_the_simulator_kinematics(model, scenario, s_batch):
     tip = _mujoco_tip(model, scenario.body.chain)
-    for k in (0, 1000, 4000, 7499):
+    for k in (0, 1000, 2000, s_batch.t.size - 1):
         np.testing.assert_allclose(s_batch.p_tip_world[3, k], tip(s_batch.q[3, k]), atol=1e-12)
 
 
 def test_tbg_gains_finite_bounded_and_reach_one_over_dt_at_each_deadline(scenario, s_batch):
     g = s_batch.tbg_gain
-    dt = s_batch.t[1] - s_batch.t[0]
-    assert np.all(g >= 0) and np.all(g <= (1 + 1e-12) / dt)
+    dt = np.diff(s_batch.t)  # the step ending at sample k is dt[k - 1] long
+    assert np.all(g >= 0) and np.all(g[:, 1:] <= (1 + 1e-12) / dt[None, :, None])
     p = scenario.params
     for b in range(2):
         for i in range(p.n_cp):
             k = int(np.searchsorted(s_batch.t, p.t_start[b, i] + p.t_len[b, i]))
-            assert g[b, k, i] == pytest.approx(1.0 / dt)
+            assert g[b, k, i] == pytest.approx(1.0 / dt[k - 1])
 
 
 def test_batched_equals_one_at_a_time(scenario, s_batch):
@@ -112,7 +118,7 @@ def test_simulation_matches_the_papers_equations_integrated_independently(model,
     one = sc.params.candidate(2)
     pmp = PmpConfig(plane_constraint=False)
     r = imagine(sc.body, sc.q_start, sc.p_cp_world, one, duration=sc.duration, pmp=pmp)
-    assert r.t.size == config.N_SAMPLES_S
+    assert r.t.size == relaxed_samples(config.N_SAMPLES_S, pmp.relax_every).size
     v, p, q = imagine_continuous(model, sc.q_start, sc.p_cp_world, one.stiffness[0], one.t_start[0],
                                  one.t_len[0], r.t, ke_n_per_m=pmp.ke_n_per_m)
     for mine, ref in ((r.p_virtual_world[0], v), (r.p_tip_world[0], p)):
@@ -219,3 +225,28 @@ def test_bad_inputs_raise_user_errors(scenario):
         ShapingParams.of([[1.0, -1.0, 1.0]], [0.0], [1.0])
     with pytest.raises(InvalidArgumentError, match="n_samples"):
         imagine(sc.body, sc.q_start, sc.p_cp_world, sc.params, n_samples=1)
+
+
+def test_relaxing_every_third_sample_keeps_the_virtual_trajectory_and_the_tracking(scenario, s_batch):
+    """The VTGS on the paper's 7500 samples, the PMP relaxing at every 3rd: the virtual trajectory is
+    the every-sample one's, bit for bit, at the relaxed samples; the tip tracks it within 0.05 mm
+    RMS (measured 0.026-0.031 mm) and lies within 0.2 mm of the every-sample tip (measured 0.12)."""
+    sc = scenario
+    assert s_batch.t.size < config.N_SAMPLES_S
+    full = imagine(sc.body, sc.q_start, sc.p_cp_world, sc.params, duration=sc.duration,
+                   pmp=PmpConfig(relax_every=1), store_joints=False, store_gains=False)
+    idx = relaxed_samples(config.N_SAMPLES_S, config.PMP_RELAX_EVERY)
+    np.testing.assert_array_equal(s_batch.t, full.t[idx])
+    np.testing.assert_array_equal(s_batch.p_virtual_world, full.p_virtual_world[:, idx])
+    assert np.all(s_batch.tracking_rms_m() < 5e-5)
+    assert np.all(full.tracking_rms_m() < s_batch.tracking_rms_m())
+    d = np.linalg.norm(s_batch.p_tip_world - full.p_tip_world[:, idx], axis=-1)
+    assert d.max() < 2e-4 and d[:, -1].max() < 1e-5
+
+
+def test_relax_every_must_be_a_positive_integer():
+    for bad in (0, -3, 1.5):
+        with pytest.raises(InvalidArgumentError, match="relax_every"):
+            PmpConfig(relax_every=bad)
+    np.testing.assert_array_equal(relaxed_samples(10, 3), [0, 3, 6, 9])
+    np.testing.assert_array_equal(relaxed_samples(11, 3), [0, 3, 6, 9, 10])

@@ -92,17 +92,24 @@ def register(app: typer.Typer) -> None:
             def progress(line: str) -> None:
                 print(f"teach: {line}", file=sys.stderr, flush=True)
 
-            # -- inspect (--rrd, --spawn; pictures in --out): shapeshaper.inspect --------------------
-            from shapeshaper.inspect import LessonObserver, cli_recording, record_lesson
+            def run(recording=None, observer=None):
+                return teach(shape, text=text, shape_file=shape_file, home=home_dir, seed=seed, scale=scale,
+                             size_mm=size, mental_only=mental_only, progress=progress, board=board, body=drawer,
+                             on_step=None if recording is None else recording.on_step, observer=observer)
 
-            with cli_recording(rrd, spawn) as recording:
-                observer = None if recording is None else LessonObserver(recording)
-                summary = teach(shape, text=text, shape_file=shape_file, home=home_dir, seed=seed, scale=scale,
-                                size_mm=size, mental_only=mental_only, progress=progress, board=board, body=drawer,
-                                on_step=None if recording is None else recording.on_step, observer=observer)
-                if recording is not None:
-                    record_lesson(recording, summary, observer=observer)
-            # -- end inspect ---------------------------------------------------------------------------
+            recording = None
+            if rrd is None and not spawn:  # no recording: the inspect room (rerun) is not even imported
+                summary = run()
+            else:
+                # -- inspect (--rrd, --spawn; pictures in --out): shapeshaper.inspect ----------------
+                from shapeshaper.inspect import LessonObserver, cli_recording, record_lesson
+
+                with cli_recording(rrd, spawn) as recording:
+                    observer = None if recording is None else LessonObserver(recording)
+                    summary = run(recording, observer)
+                    if recording is not None:
+                        record_lesson(recording, summary, observer=observer)
+                # -- end inspect -----------------------------------------------------------------------
             outputs = {}
             if out is not None:
                 from shapeshaper.lesson.teach import write_outputs

@@ -34,8 +34,8 @@ import numpy as np
 from shapeshaper import config
 from shapeshaper.learning.encoding import DEFAULT_BOX, ParamBox, to_shaping_params
 from shapeshaper.learning.judgement import JudgementConfig, judge_drawings
-from shapeshaper.learning.line_following import LineFollowingConfig, follow_line, good_enough
-from shapeshaper.learning.memory import LongTermMemory
+from shapeshaper.learning.line_following import LineFollowingConfig, LineFollowingResult, follow_line, good_enough
+from shapeshaper.learning.memory import LineMemory, LongTermMemory
 from shapeshaper.learning.program import MotorProgram, assemble_program
 from shapeshaper.learning.rehearsal import Rehearsal, StrokeGoal, drawing_template, path_mm, score_graphs
 from shapeshaper.learning.search import SearchConfig, multires_search
@@ -221,19 +221,73 @@ def pen_reach(body: BodyModel, q0, p_via_world: np.ndarray, *, n_samples: int = 
 
 def _recall(memory: LongTermMemory | None, goal: StrokeGoal):
     """Recalled genes for a stroke's targets: (genes (n, 4) or None per row, source per target,
-    the body that learned the stroke when it is recalled whole, else None)."""
+    the body that learned the stroke when it is recalled whole, else None, and its followed line
+    when memory kept one, else None)."""
     n = goal.n_targets
     if memory is None or len(memory) == 0:
-        return [None] * n, (None,) * n, None
+        return [None] * n, (None,) * n, None, None
     whole = memory.recall_stroke(goal.template)
     if whole is not None:
-        return [g for g in whole.genes], ("stroke",) * n, whole.entry.body
+        return [g for g in whole.genes], ("stroke",) * n, whole.entry.body, whole.line
     genes, src = [], []
     for j in range(1, n + 1):
         r = memory.recall_cp(goal.template, j)
         genes.append(None if r is None else r.genes[0])
         src.append(None if r is None else "cp")
-    return genes, tuple(src), None
+    return genes, tuple(src), None, None
+
+
+LINE_RECALL_TIME_TOL = 0.05
+"""A remembered via point is where this stroke's own is when their time fractions (between the CPs
+around it) differ by at most this."""
+LINE_RECALL_SLACK_MM = 0.05
+"""A remembered line is drawn as it was followed when its path error here is within this of the
+error it was remembered with, mm (else the line is followed anew)."""
+LINE_RECALL_SCORE_SLACK = 0.005
+"""... and its Eq. 7 and judgement within this of what they were (or of ``S_TG``, if lower)."""
+
+
+def _deeper_vias(cfg: LearnConfig) -> LearnConfig:
+    """The learning settings whose line following looks for more via points: along rounded corners,
+    and at bows half as deep (what following the line keeping the judgement uses)."""
+    from dataclasses import replace
+
+    fcfg = cfg.line_following
+    v = fcfg.vias
+    return replace(cfg, line_following=replace(fcfg, vias=replace(
+        v, split_bows=True, deep_frac=v.deep_frac / 2, cross_frac=v.cross_frac / 2)))
+
+
+def _recalled_line(reh: Rehearsal, goal: StrokeGoal, line: LineMemory, cfg: LearnConfig, s_tg: float,
+                   progress) -> tuple[LineFollowingResult, ViaPoints] | None:
+    """The stroke drawn along its line as memory kept it, when this perceived stroke puts its via
+    points where they were (:data:`LINE_RECALL_TIME_TOL`) and, imagined once, the path comes as
+    near this perceived line and scores as well as it did when it was learned
+    (:data:`LINE_RECALL_SLACK_MM`, :data:`LINE_RECALL_SCORE_SLACK`); else None (one simulation
+    spent when the via points matched)."""
+    fcfg = cfg.line_following
+    for vcfg in (fcfg.vias, _deeper_vias(cfg).line_following.vias):
+        vias = find_via_points(goal, vcfg)
+        if (tuple(int(c) for c in vias.before_cp) == line.before_cp
+                and np.all(np.abs(np.asarray(vias.time_frac) - line.time_frac) <= LINE_RECALL_TIME_TOL)):
+            break
+    else:
+        return None
+    r = reh.with_vias(vias) if len(vias) else reh
+    genes = cfg.box.clip(np.asarray(line.genes, dtype=float))[None]
+    sim = r.simulate(genes)
+    eq7 = float(r.score_simulation(sim, genes, tiebreak=False)[0])
+    err = r.path_error_mm(sim.p_tip_world[0], 0, len(goal.template.points) - 1, max_weight=fcfg.max_weight)
+    ok = err <= line.error_mm + LINE_RECALL_SLACK_MM
+    ok = ok and eq7 >= min(line.score, s_tg) - LINE_RECALL_SCORE_SLACK
+    if reh.judgement is not None and np.isfinite(line.judgement):
+        judged = float(r.judge_simulation(sim, genes)[0])
+        ok = ok and judged >= min(line.judgement, max(s_tg, cfg.line_done_judgement)) - LINE_RECALL_SCORE_SLACK
+    if not ok:
+        return None
+    progress(f"stroke {goal.stroke}: drawn along the line as memory followed it ({len(vias)} via point(s)): "
+             f"path error {err:.2f} mm")
+    return LineFollowingResult(genes[0], eq7, err, err, 1), vias
 
 
 def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTermMemory | None = None,
@@ -260,7 +314,7 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
                               sim.q[0], sim.p_tip_world[0], time.perf_counter() - t0,
                               judgement=s if cfg.judgement is not None else float("nan"), learned_by=body.name)
 
-    seeds, sources, learned_by = _recall(memory if cfg.use_memory else None, goal)
+    seeds, sources, learned_by, recalled_line = _recall(memory if cfg.use_memory else None, goal)
     # a stroke another body learned is drawn as it was learned: the genes shape the virtual
     # trajectory in the paper plane, this body's own PMP relaxation follows it (no exploration)
     transferred = learned_by is not None and learned_by != body.name
@@ -332,7 +386,10 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
     search_genes = genes
     line, vias, final = None, ViaPoints.none(), reh
     if cfg.line_following.sims_per_target > 0:
-        line, vias = _follow(reh, goal, genes, cfg, s_tg, progress=say)
+        kept = None
+        if recalled_line is not None and not windows:  # the stroke recalled whole, as it was followed
+            kept = _recalled_line(reh, goal, recalled_line, cfg, s_tg, say)
+        line, vias = kept if kept is not None else _follow(reh, goal, genes, cfg, s_tg, progress=say)
         genes = line.genes
         if len(vias):
             final = reh.with_vias(vias)
@@ -386,9 +443,7 @@ def _follow(reh: Rehearsal, goal: StrokeGoal, genes: np.ndarray, cfg: LearnConfi
             genes = line.genes
         progress(f"stroke {goal.stroke}: judged {judged:.3f} keeping Eq. 7: following the line keeping the judgement")
     # more via points: along rounded corners, and at bows half as deep
-    v = fcfg.vias
-    deeper = replace(cfg, line_following=replace(fcfg, vias=replace(
-        v, split_bows=True, deep_frac=v.deep_frac / 2, cross_frac=v.cross_frac / 2)))
+    deeper = _deeper_vias(cfg)
     line, vias = _follow_keeping(reh.judging(reh.judgement, only=True), goal, genes, deeper, s_tg, progress,
                                  spent=spent)
     spent = line.n_sims + 1
@@ -426,6 +481,14 @@ def _follow_keeping(reh: Rehearsal, goal: StrokeGoal, genes: np.ndarray, cfg: Le
     progress(f"stroke {goal.stroke}: following the teacher's line: path error {line.error0_mm:.2f} -> "
              f"{line.error_mm:.2f} mm ({spent + line.n_sims} mental simulations)")
     return replace(line, n_sims=spent + line.n_sims), ViaPoints.none()
+
+
+def _line_memory(sl: StrokeLearning) -> LineMemory | None:
+    """How a learned stroke's line was followed, for long-term memory (None if it was not)."""
+    if sl.line_following_sims <= 0 or not np.isfinite(sl.line_error_mm):
+        return None
+    return LineMemory(tuple(int(c) for c in sl.vias.before_cp), np.asarray(sl.vias.time_frac, dtype=float),
+                      np.asarray(sl.genes, dtype=float), float(sl.line_error_mm), float(sl.score), float(sl.judgement))
 
 
 def _start(seeds, box: ParamBox, seed_width: float):
@@ -563,7 +626,7 @@ def learn_drawing(body: BodyModel, q_now, cmg, *, memory: LongTermMemory | None 
                if not sl.transferred  # what another body learned stays its lesson
                for a in memory.associations(goal_k.template, sl.memory_genes,
                                             sl.score if np.isnan(sl.judgement) else max(sl.score, sl.judgement),
-                                            shape_name, body.name)]
+                                            shape_name, body.name, _line_memory(sl))]
         if new:
             added = memory.merge(new)
     judged = float("nan")

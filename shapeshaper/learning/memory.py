@@ -8,7 +8,10 @@ starting point of any new shape that contains learned sub-shapes. Two kinds of a
   relative to the CP scaled to unit size (the *normalised geometry*), and the gene that pulled
   the virtual trajectory onto it (Kxx, Kzz, lead, dur; :mod:`~shapeshaper.learning.encoding`);
 * ``"stroke"`` - a whole stroke: its AVP (types, orientations, normalised geometry) and the genes
-  of all its targets.
+  of all its targets; and, when line following took it through via points, the followed line
+  (:class:`LineMemory`: where the via points were, as time fractions between CPs, the genes of
+  every motor target, and how near the perceived line it came), so that the same stroke seen again
+  is drawn as it was followed instead of followed again.
 
 Matching is up to the symmetries that keep a diagonal stiffness diagonal: the eight reflections
 and axis swaps of the paper plane (x -> -x, z -> -z, x <-> z). A swap exchanges Kxx and Kzz and
@@ -40,8 +43,8 @@ from shapeshaper.errors import InvalidArgumentError, UserError
 from shapeshaper.home import resolve_home
 from shapeshaper.learning.encoding import gene_from_dict, gene_to_dict
 
-__all__ = ["MEMORY_FILE", "MEMORY_FORMAT", "MEMORY_VERSION", "Symmetry", "SYMMETRIES", "MemoryEntry", "Recall",
-           "LongTermMemory", "cp_context", "stroke_key"]
+__all__ = ["MEMORY_FILE", "MEMORY_FORMAT", "MEMORY_VERSION", "Symmetry", "SYMMETRIES", "LineMemory", "MemoryEntry",
+           "Recall", "LongTermMemory", "cp_context", "stroke_key"]
 
 MEMORY_FILE = "memory.json"
 MEMORY_FORMAT = "shapeshaper-motor-memory"
@@ -115,12 +118,59 @@ def stroke_key(template) -> tuple[tuple, tuple, np.ndarray]:
 
 
 @dataclass(frozen=True, eq=False)
+class LineMemory:
+    """How a stroke's line was followed (:mod:`~shapeshaper.learning.line_following`).
+
+    Attributes:
+        before_cp: for each via point, the CP (index in the stroke's template, >= 1) whose
+            segment it lay on (:class:`~shapeshaper.learning.vias.ViaPoints`).
+        time_frac: (n,) when the teacher passed each via point, as a fraction of the time between
+            the CPs around it.
+        genes: (n_targets + n, 4) genes of every motor target (CP targets and via points in
+            drawing order).
+        error_mm: the followed path's error from the perceived line (mean + weighted largest), mm.
+        score: its Eq. 7 score; judgement: the robot's judgement of it (NaN if not judged).
+    """
+
+    before_cp: tuple[int, ...]
+    time_frac: np.ndarray
+    genes: np.ndarray
+    error_mm: float
+    score: float
+    judgement: float = float("nan")
+
+    def mapped(self, g: Symmetry) -> LineMemory:
+        """The same line as it acts in a frame transformed by ``g`` (times and CPs do not change)."""
+        return LineMemory(self.before_cp, self.time_frac, g.gene(self.genes), self.error_mm, self.score,
+                          self.judgement)
+
+    def to_json(self) -> dict:
+        return {"before_cp": list(self.before_cp), "time_frac": np.round(self.time_frac, 6).tolist(),
+                "genes": [gene_to_dict(g) for g in self.genes], "error_mm": round(float(self.error_mm), 6),
+                "score": float(self.score), "judgement": None if np.isnan(self.judgement) else float(self.judgement)}
+
+    @classmethod
+    def from_json(cls, d: dict, n_targets: int) -> LineMemory:
+        before = tuple(int(c) for c in d["before_cp"])
+        frac = np.array(d["time_frac"], dtype=float).reshape(-1)
+        genes = np.array([gene_from_dict(g) for g in d["genes"]], dtype=float).reshape(-1, 4)
+        judged = d.get("judgement")
+        out = cls(before, frac, genes, float(d["error_mm"]), float(d["score"]),
+                  float("nan") if judged is None else float(judged))
+        if (len(frac) != len(before) or len(genes) != n_targets + len(before) or not np.all(np.isfinite(genes))
+                or not np.all(np.isfinite(frac)) or not all(1 <= c <= n_targets for c in before)):
+            raise InvalidArgumentError("inconsistent line of a stroke entry")
+        return out
+
+
+@dataclass(frozen=True, eq=False)
 class MemoryEntry:
     """One association: kind (``cp`` or ``stroke``), types, orientations, normalised geometry,
     genes (1 for a ``cp``, one per target for a ``stroke``), the score the stroke reached, the
     shape it was learned on, a write counter (recency) and the body that learned it (``left``,
     ``right``, ``planar3``, ``file:<stem>``: provenance only; the genes shape the virtual
-    trajectory in the paper plane, which any body can follow).
+    trajectory in the paper plane, which any body can follow); a ``stroke`` may keep its followed
+    ``line`` (:class:`LineMemory`).
 
     ``score`` is the learned stroke's Eq. 7 score, or its judgement
     (:mod:`~shapeshaper.learning.judgement`) where that is higher; the search's path tie-break is
@@ -135,11 +185,20 @@ class MemoryEntry:
     shape: str = ""
     stamp: int = 0
     body: str = "left"
+    line: LineMemory | None = None
 
     def to_json(self) -> dict:
-        return {"kind": self.kind, "types": list(self.types), "orientations": list(self.orientations),
-                "geometry": np.round(self.geometry, 6).tolist(), "genes": [gene_to_dict(g) for g in self.genes],
-                "score": float(self.score), "shape": self.shape, "stamp": int(self.stamp), "body": self.body}
+        out = {"kind": self.kind, "types": list(self.types), "orientations": list(self.orientations),
+               "geometry": np.round(self.geometry, 6).tolist(), "genes": [gene_to_dict(g) for g in self.genes],
+               "score": float(self.score), "shape": self.shape, "stamp": int(self.stamp), "body": self.body}
+        if self.line is not None:
+            out["line"] = self.line.to_json()
+        return out
+
+    def stamped(self, stamp: int) -> MemoryEntry:
+        """The same association with write counter ``stamp``."""
+        return MemoryEntry(self.kind, self.types, self.orientations, self.geometry, self.genes, self.score,
+                           self.shape, stamp, self.body, self.line)
 
     @classmethod
     def from_json(cls, d: dict) -> MemoryEntry:
@@ -151,17 +210,24 @@ class MemoryEntry:
         genes = np.array([gene_from_dict(g) for g in d["genes"]], dtype=float).reshape(-1, 4)
         if len(types) != len(orients) or not np.all(np.isfinite(geom)) or not np.all(np.isfinite(genes)):
             raise InvalidArgumentError("inconsistent entry")
+        line = None
+        if d.get("line") is not None:
+            if kind != "stroke":
+                raise InvalidArgumentError("only a stroke entry keeps a line")
+            line = LineMemory.from_json(d["line"], len(genes))
         return cls(kind, types, orients, geom, genes, float(d["score"]), str(d.get("shape", "")),
-                   int(d.get("stamp", 0)), str(d.get("body", "left")))
+                   int(d.get("stamp", 0)), str(d.get("body", "left")), line)
 
 
 @dataclass(frozen=True, eq=False)
 class Recall:
-    """A recalled association, mapped into the query's frame: genes, cost of the match, the entry."""
+    """A recalled association, mapped into the query's frame: genes, cost of the match, the entry,
+    and the stroke's followed line (mapped too), if it kept one."""
 
     genes: np.ndarray
     cost: float
     entry: MemoryEntry
+    line: LineMemory | None = None
 
 
 def _geom_cost(a: np.ndarray, b: np.ndarray) -> float:
@@ -262,7 +328,7 @@ class LongTermMemory:
                     continue
                 cost = _geom_cost(g.points(geom), e.geometry)
                 if cost <= 0.15 and (best is None or (cost, -e.score) < (best.cost, -best.entry.score)):
-                    best = Recall(g.gene(e.genes), cost, e)
+                    best = Recall(g.gene(e.genes), cost, e, None if e.line is None else e.line.mapped(g))
         return best
 
     def recall_cp(self, template, j: int) -> Recall | None:
@@ -291,19 +357,21 @@ class LongTermMemory:
         return best
 
     # -- learn --------------------------------------------------------------------------------
-    def learn(self, template, genes: np.ndarray, score: float, shape: str = "", body: str = "left") -> int:
-        """Store what a learned stroke taught (``body``: the body that learned it): one ``stroke``
-        association and one ``cp`` association per target. Saved at once (if the memory has a
-        file). Returns the number of associations added or improved."""
-        return self.merge(self.associations(template, genes, score, shape, body))
+    def learn(self, template, genes: np.ndarray, score: float, shape: str = "", body: str = "left",
+              line: LineMemory | None = None) -> int:
+        """Store what a learned stroke taught (``body``: the body that learned it; ``line``: how its
+        line was followed through via points): one ``stroke`` association and one ``cp``
+        association per target. Saved at once (if the memory has a file). Returns the number of
+        associations added or improved."""
+        return self.merge(self.associations(template, genes, score, shape, body, line))
 
     @staticmethod
     def associations(template, genes: np.ndarray, score: float, shape: str = "",
-                     body: str = "left") -> list[MemoryEntry]:
+                     body: str = "left", line: LineMemory | None = None) -> list[MemoryEntry]:
         """The ``stroke`` and ``cp`` associations a learned stroke yields (not stored)."""
         genes = np.asarray(genes, dtype=float).reshape(-1, 4)
         types, orients, geom = stroke_key(template)
-        new = [MemoryEntry("stroke", types, orients, geom, genes, score, shape, body=body)]
+        new = [MemoryEntry("stroke", types, orients, geom, genes, score, shape, body=body, line=line)]
         for j in range(1, len(template.points)):
             t, o, gm = cp_context(template, j)
             new.append(MemoryEntry("cp", t, o, gm, genes[j - 1: j], score, shape, body=body))
@@ -328,7 +396,7 @@ def _merge(entries: list[MemoryEntry], new: list[MemoryEntry], stamp: int) -> tu
     out = list(entries)
     changed = 0
     for e in new:
-        e = MemoryEntry(e.kind, e.types, e.orientations, e.geometry, e.genes, e.score, e.shape, stamp, e.body)
+        e = e.stamped(stamp)
         same = [i for i, o in enumerate(out) if o.kind == e.kind and o.types == e.types
                 and o.orientations == e.orientations and _geom_cost(o.geometry, e.geometry) < SAME_GEOMETRY
                 and len(o.genes) == len(e.genes)]

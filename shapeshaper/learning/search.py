@@ -31,7 +31,6 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.stats import qmc
 
 from shapeshaper import config
 from shapeshaper.errors import InvalidArgumentError
@@ -120,6 +119,8 @@ class SearchResult:
 
 def _sobol(d: int, n: int, rng: np.random.Generator) -> np.ndarray:
     """``n`` points of a scrambled Sobol set in [0, 1]^d (seeded by ``rng``)."""
+    from scipy.stats import qmc  # ~0.8 s to import: only when a map is drawn, not on a recall
+
     s = qmc.Sobol(d, scramble=True, seed=rng)
     m = int(np.ceil(np.log2(max(n, 1))))
     return s.random_base2(m)[:n]

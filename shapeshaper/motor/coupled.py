@@ -37,7 +37,7 @@ from shapeshaper import config
 from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.motor.chain import KinematicChain, chain_from_model
 from shapeshaper.motor.kernels import ERR_FLOOR_M, GAIN_DOWN, GAIN_UP, carried_log_gain, fk_jac
-from shapeshaper.motor.pmp import PmpConfig, ShapingParams, time_grid
+from shapeshaper.motor.pmp import PmpConfig, ShapingParams, relaxed_samples, time_grid
 from shapeshaper.motor.tbg import log_survival
 from shapeshaper.motor.vtgs import vtgs_step
 
@@ -133,7 +133,8 @@ class CoupledSimulation:
 
 @njit(cache=True)
 def _simulate_pair(ra, pa, ta, ia, qa, sa, rb, pb, tb_, ib, qb, sb, q0, x0, p_cp, stiffness, t_start, t_len, t,
-                   adm, q_lo, q_hi, ke, rel_gain_max, rel_gain_min, gate_max, dq_max, out_tip, out_virtual, out_q):
+                   out_index, adm, q_lo, q_hi, ke, rel_gain_max, rel_gain_min, gate_max, dq_max, out_tip,
+                   out_virtual, out_q):
     nq = q0.shape[0]
     n_cp = p_cp.shape[1]
     q = q0.copy()
@@ -156,21 +157,23 @@ def _simulate_pair(ra, pa, ta, ia, qa, sa, rb, pb, tb_, ib, qb, sb, q0, x0, p_cp
     out_tip[:, 0] = p
     out_virtual[:, 0] = x
     out_q[0] = q
-    for k in range(t.shape[0] - 1):
+    for k in range(out_index.shape[0] - 1):
         hsum = 0.0
         dead = False
-        for i in range(n_cp):
-            s_a = (t[k] - t_start[i]) / t_len[i]
-            s_b = (t[k + 1] - t_start[i]) / t_len[i]
-            gi, ls_b = carried_log_gain(s_a, s_b, ls_a[i])
-            ls_a[i] = ls_b
-            g[i] = gi
-            if gi == math.inf:
-                dead = True
-            else:
-                hsum += gi
-        vtgs_step(x[0], p_cp[0], stiffness, g)
-        vtgs_step(x[1], p_cp[1], stiffness, g)
+        for f in range(out_index[k], out_index[k + 1]):
+            for i in range(n_cp):
+                s_a = (t[f] - t_start[i]) / t_len[i]
+                s_b = (t[f + 1] - t_start[i]) / t_len[i]
+                gi, ls_b = carried_log_gain(s_a, s_b, ls_a[i])
+                ls_a[i] = ls_b
+                g[i] = gi
+                if gi == math.inf:
+                    dead = True
+                else:
+                    hsum += gi
+            vtgs_step(x[0], p_cp[0], stiffness, g)
+            vtgs_step(x[1], p_cp[1], stiffness, g)
+        steps = out_index[k + 1] - out_index[k]
         h = gate_max if dead else min(hsum, gate_max)
         if h > 0.0:
             e = np.empty(6)
@@ -204,7 +207,7 @@ def _simulate_pair(ra, pa, ta, ia, qa, sa, rb, pb, tb_, ib, qb, sb, q0, x0, p_cp
                     s += jac[r, j] * ke6[r] * y[r]
                 dq[j] = hh * adm[j] * s
                 big = max(big, abs(dq[j]))
-            scale = dq_max / big if big > dq_max else 1.0
+            scale = dq_max * steps / big if big > dq_max * steps else 1.0
             for j in range(nq):
                 q[j] = min(max(q[j] + dq[j] * scale, q_lo[j]), q_hi[j])
             fk_jac(q, ra, pa, ta, ia, qa, sa, p[0], jac[0:3], wpa, waa)
@@ -232,7 +235,8 @@ def imagine_coupled(body: CoupledBody, q0, p_cp_world, params: ShapingParams, *,
         q0: start joints (nq,), rad (clamped to the limits).
         p_cp_world: (2, n_cp, 3) each hand's critical points, m.
         params: one candidate's stiffness and TBG timing, shared by both hands (one TBG).
-        n_samples, duration: the time grid (default duration: the latest TBG deadline).
+        n_samples, duration: the VTGS's time grid (default duration: the latest TBG deadline); the
+            PMP relaxes, and the outputs are, at every ``pmp.relax_every``-th sample and the last.
         p_start_world: (2, 3) each virtual trajectory's start (default: the tips at ``q0``).
         pmp: relaxation numbers (its limit-margin terms are not used here: ``q`` is clamped).
     """
@@ -245,7 +249,9 @@ def imagine_coupled(body: CoupledBody, q0, p_cp_world, params: ShapingParams, *,
         raise InvalidArgumentError(f"critical points must be finite (2, {params.n_cp}, 3), got {p_cp.shape}")
     if duration is None:
         duration = float(np.max(params.t_start + params.t_len))
-    t = time_grid(n_samples, duration)
+    t_all = time_grid(n_samples, duration)
+    out_index = relaxed_samples(t_all.size, pmp.relax_every)
+    t = t_all[out_index]
     x0 = body.fk(q0) if p_start_world is None else np.array(p_start_world, dtype=float).reshape(2, 3)
     tip = np.empty((2, t.size, 3))
     virt = np.empty((2, t.size, 3))
@@ -253,8 +259,8 @@ def imagine_coupled(body: CoupledBody, q0, p_cp_world, params: ShapingParams, *,
     a, b = body.chains
     _simulate_pair(a.rot, a.pos, a.jtype, a.qindex, a.qref, a.site_pos, b.rot, b.pos, b.jtype, b.qindex, b.qref,
                    b.site_pos, q0, np.ascontiguousarray(x0), p_cp, np.ascontiguousarray(params.stiffness[0]),
-                   np.ascontiguousarray(params.t_start[0]), np.ascontiguousarray(params.t_len[0]), t,
-                   np.ascontiguousarray(body.admittance, dtype=float), body.q_lower, body.q_upper,
+                   np.ascontiguousarray(params.t_start[0]), np.ascontiguousarray(params.t_len[0]), t_all,
+                   out_index, np.ascontiguousarray(body.admittance, dtype=float), body.q_lower, body.q_upper,
                    np.asarray(pmp.ke_n_per_m, dtype=float), float(pmp.rel_gain_max), float(pmp.rel_gain_min),
                    float(pmp.gate_max), float(pmp.max_joint_step_rad), tip, virt, q_out)
     return CoupledSimulation(t, virt, tip, q_out)

@@ -277,6 +277,7 @@ def simulate_batch(
     t_start,
     t_len,
     t,
+    out_index,
     adm,
     q_lo,
     q_hi,
@@ -298,15 +299,19 @@ def simulate_batch(
 ):
     """VTGS (master) and PMP (slave) together, for every candidate (prange), over ``t`` (n,).
 
+    The VTGS advances on every step of ``t``; the PMP relaxes toward it at the samples
+    ``out_index`` (increasing indices into ``t``, first 0, last ``n - 1``), once per interval,
+    with the interval's integrated gain. Outputs are at those samples (m = ``out_index.size``).
     Shapes: ``q0`` (B, nq), ``x_start`` (B, 3), ``p_cp`` (B, n_cp, 3), ``stiffness`` (B, n_cp, 3),
-    ``t_start``/``t_len`` (B, n_cp); outputs ``out_tip``/``out_virtual`` (B, n, 3), ``out_q``
-    (B, n, nq) if ``store_q``, ``out_gain`` (B, n, n_cp) if ``store_gain`` (the bounded discrete
-    TBG gain of the step ending at each sample), ``out_q_final`` (B, nq).
+    ``t_start``/``t_len`` (B, n_cp); outputs ``out_tip``/``out_virtual`` (B, m, 3), ``out_q``
+    (B, m, nq) if ``store_q``, ``out_gain`` (B, m, n_cp) if ``store_gain`` (the bounded discrete
+    TBG gain of the interval ending at each output sample), ``out_q_final`` (B, nq). ``dq_max`` is
+    per step of ``t`` (an interval of ``r`` steps may move a joint ``r dq_max``).
     """
     n_batch = q0.shape[0]
     nq = q0.shape[1]
     n_cp = p_cp.shape[1]
-    n_t = t.shape[0]
+    n_out = out_index.shape[0]
     n_chain = rot.shape[0]
     for b in prange(n_batch):
         q = q0[b].copy()
@@ -316,6 +321,7 @@ def simulate_batch(
         wp = np.empty((n_chain, 3))
         wa = np.empty((n_chain, 3))
         g = np.empty(n_cp)
+        g_sum = np.empty(n_cp)
         # ln(1 - xi) of every TBG at the step's start: each step's end is the next one's start,
         # so each value is computed once (what step_log_gain computes, without the repeat)
         ls_a = np.empty(n_cp)
@@ -336,30 +342,39 @@ def simulate_batch(
         if store_gain:
             for i in range(n_cp):
                 out_gain[b, 0, i] = 0.0
-        for k in range(n_t - 1):
-            ta = t[k]
-            tb = t[k + 1]
+        for k in range(n_out - 1):
+            f0 = out_index[k]
+            f1 = out_index[k + 1]
             hsum = 0.0
             dead = False
             for i in range(n_cp):
-                t0 = t_start[b, i]
-                tl = t_len[b, i]
-                s_a = (ta - t0) / tl
-                s_b = (tb - t0) / tl
-                gi, ls_b = carried_log_gain(s_a, s_b, ls_a[i])
-                ls_a[i] = ls_b
-                g[i] = gi
-                if gi == math.inf:
-                    dead = True
-                else:
-                    hsum += gi
-                if store_gain:
-                    out_gain[b, k + 1, i] = -math.expm1(-gi) / (tb - ta)
-            vtgs_step(x, pcp, kk, g)
+                g_sum[i] = 0.0
+            for f in range(f0, f1):
+                ta = t[f]
+                tb = t[f + 1]
+                for i in range(n_cp):
+                    t0 = t_start[b, i]
+                    tl = t_len[b, i]
+                    s_a = (ta - t0) / tl
+                    s_b = (tb - t0) / tl
+                    gi, ls_b = carried_log_gain(s_a, s_b, ls_a[i])
+                    ls_a[i] = ls_b
+                    g[i] = gi
+                    g_sum[i] += gi
+                    if gi == math.inf:
+                        dead = True
+                    else:
+                        hsum += gi
+                vtgs_step(x, pcp, kk, g)
+            if store_gain:
+                dt = t[f1] - t[f0]
+                for i in range(n_cp):
+                    out_gain[b, k + 1, i] = -math.expm1(-g_sum[i]) / dt
             h = gate_max if dead else min(hsum, gate_max)
             if h > 0.0:
                 e_old = _ke_err2(x, p, ke)
-                pmp_step(q, p, jac, x, h, adm, q_lo, q_hi, ke, rel_cur, margin, w_min, k_rep, dq_max, dq, aeff, bvec)
+                pmp_step(q, p, jac, x, h, adm, q_lo, q_hi, ke, rel_cur, margin, w_min, k_rep, dq_max * (f1 - f0),
+                         dq, aeff, bvec)
                 fk_jac(q, rot, pos, jtype, qindex, qref, site_pos, p, jac, wp, wa)
                 # Levenberg-Marquardt-like trust: the step did not bring the tip closer to the
                 # target it aimed at (large residual, curved chain) -> halve the gain bound.

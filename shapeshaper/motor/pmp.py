@@ -48,7 +48,7 @@ from shapeshaper import config
 from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.motor.chain import KinematicChain, chain_from_model
 
-__all__ = ["PmpConfig", "BodyModel", "ShapingParams", "MentalSimulation", "imagine", "time_grid"]
+__all__ = ["PmpConfig", "BodyModel", "ShapingParams", "MentalSimulation", "imagine", "relaxed_samples", "time_grid"]
 
 
 @dataclass(frozen=True)
@@ -65,6 +65,8 @@ class PmpConfig:
         limit_repulsion: rate (per unit integrated gain, step fraction <= 1 - exp(-rate)) of the
             push out of the margin.
         max_joint_step_rad: largest joint change of one sample, rad.
+        relax_every: the PMP relaxes once every this many samples of the VTGS (>= 1); the
+            simulation reports the tip, the virtual point and the joints at those samples.
         plane_constraint: put the critical points on the pressed upright drawing plane
             ``y = board_y_m + press_depth_m`` (default False: the critical points' own y is kept).
         board_y_m: the paper's front surface, y = board_y_m, m; required with
@@ -80,11 +82,14 @@ class PmpConfig:
     limit_weight_min: float = 0.02
     limit_repulsion: float = 0.05
     max_joint_step_rad: float = 0.05
+    relax_every: int = config.PMP_RELAX_EVERY
     plane_constraint: bool = False
     board_y_m: float | None = None
     press_depth_m: float = config.PRESS_DEPTH_M
 
     def __post_init__(self) -> None:
+        if int(self.relax_every) != self.relax_every or self.relax_every < 1:
+            raise InvalidArgumentError(f"relax_every must be an integer >= 1, got {self.relax_every}")
         if self.plane_constraint and (self.board_y_m is None or not np.isfinite(self.board_y_m)):
             raise InvalidArgumentError("plane_constraint needs board_y_m: the y of the paper's front surface, m")
 
@@ -216,6 +221,15 @@ def time_grid(n_samples: int, duration: float) -> np.ndarray:
     return np.linspace(0.0, float(duration), int(n_samples))
 
 
+def relaxed_samples(n_samples: int, every: int) -> np.ndarray:
+    """Indices of the samples (of ``n_samples``) at which the PMP relaxes: every ``every``-th,
+    and the last."""
+    idx = np.arange(0, n_samples, int(every), dtype=np.int64)
+    if idx[-1] != n_samples - 1:
+        idx = np.append(idx, n_samples - 1)
+    return idx
+
+
 def imagine(
     body: BodyModel,
     q0,
@@ -236,7 +250,8 @@ def imagine(
         q0: start joint configuration (nq,) or one per candidate (B, nq), rad (clamped to limits).
         p_cp_world: critical points in the world, m: (n_cp, 3) shared, or (B, n_cp, 3).
         params: per candidate and CP stiffness and TBG timing.
-        n_samples: samples of the simulation (the paper's 'S': 7500).
+        n_samples: samples of the VTGS (the paper's 'S': 7500); the outputs are at the samples where
+            the PMP relaxes (every ``pmp.relax_every``-th, and the last).
         duration: mental time spanned (default: the latest TBG deadline of the batch).
         p_start_world: start of the virtual trajectory (default: the predicted tip at ``q0``).
         pmp: relaxation and plane-constraint numbers.
@@ -276,7 +291,8 @@ def imagine(
             raise InvalidArgumentError(f"p_start_world must be (3,) or ({nb}, 3), got {x0.shape}")
     x0 = np.ascontiguousarray(x0, dtype=float)
 
-    n = t.size
+    out_index = relaxed_samples(t.size, pmp.relax_every)
+    n = out_index.size
     tip = np.empty((nb, n, 3))
     virt = np.empty((nb, n, 3))
     q_out = np.empty((nb, n if store_joints else 1, nq))
@@ -285,7 +301,7 @@ def imagine(
     simulate_batch(
         chain.rot, chain.pos, chain.jtype, chain.qindex, chain.qref, chain.site_pos,
         q0, x0, np.ascontiguousarray(p_cp), np.ascontiguousarray(params.stiffness),
-        np.ascontiguousarray(params.t_start), np.ascontiguousarray(params.t_len), t,
+        np.ascontiguousarray(params.t_start), np.ascontiguousarray(params.t_len), t, out_index,
         np.ascontiguousarray(body.admittance, dtype=float), chain.q_lower, chain.q_upper,
         np.asarray(pmp.ke_n_per_m, dtype=float), float(pmp.rel_gain_max), float(pmp.rel_gain_min),
         float(pmp.gate_max), float(pmp.limit_margin), float(pmp.limit_weight_min), float(pmp.limit_repulsion),
@@ -293,7 +309,7 @@ def imagine(
         bool(store_joints), bool(store_gains), tip, virt, q_out, g_out, q_fin,
     )  # fmt: skip
     return MentalSimulation(
-        t=t,
+        t=t[out_index],
         p_virtual_world=virt,
         p_tip_world=tip,
         q=q_out if store_joints else None,

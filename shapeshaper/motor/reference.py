@@ -23,14 +23,14 @@ import numpy as np
 from shapeshaper import config
 from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.motor.kernels import ERR_FLOOR_M, GAIN_DOWN, GAIN_UP
-from shapeshaper.motor.pmp import BodyModel, PmpConfig, ShapingParams, time_grid
+from shapeshaper.motor.pmp import BodyModel, PmpConfig, ShapingParams, relaxed_samples, time_grid
 from shapeshaper.motor.tbg import step_log_gain
 from shapeshaper.motor.vtgs import vtgs_step
 
 __all__ = ["imagine_continuous", "imagine_continuous_pair", "imagine_reference"]
 
 
-def _pmp_step_numpy(q, p, jac, x_target, h, rel_cur, body: BodyModel, pmp: PmpConfig, dq_prev):
+def _pmp_step_numpy(q, p, jac, x_target, h, rel_cur, body: BodyModel, pmp: PmpConfig, dq_prev, steps: int = 1):
     lo, hi = body.chain.q_lower, body.chain.q_upper
     adm = body.admittance.copy()
     b = np.zeros_like(q)
@@ -55,8 +55,9 @@ def _pmp_step_numpy(q, p, jac, x_target, h, rel_cur, body: BodyModel, pmp: PmpCo
     y = np.linalg.solve(s, (x_target - p) - jac @ b)
     dq = b + h * a @ jac.T @ ke @ y
     big = np.max(np.abs(dq))
-    if big > pmp.max_joint_step_rad:
-        dq = dq * (pmp.max_joint_step_rad / big)
+    dq_max = pmp.max_joint_step_rad * steps
+    if big > dq_max:
+        dq = dq * (dq_max / big)
     q_new = np.clip(q + dq, lo, hi)
     return q_new, q_new - q
 
@@ -72,10 +73,11 @@ def imagine_reference(
     duration: float | None = None,
     pmp: PmpConfig = PmpConfig(),
 ):
-    """One candidate (``params`` of batch size 1) with MuJoCo's Jacobian at every step.
+    """One candidate (``params`` of batch size 1) with MuJoCo's Jacobian at every PMP step (the
+    VTGS on ``n_samples``, the PMP relaxing at every ``pmp.relax_every``-th sample and the last).
 
     Returns:
-        (t (n,), p_virtual_world (n, 3), p_tip_world (n, 3), q (n, nq)).
+        (t (m,), p_virtual_world (m, 3), p_tip_world (m, 3), q (m, nq)) at the relaxed samples.
     """
     if params.n_candidates != 1:
         raise InvalidArgumentError("the reference runs one candidate")
@@ -104,29 +106,34 @@ def imagine_reference(
     p, jac = kinematics(q)
     x = p.copy()
     n_cp = p_cp.shape[0]
-    out_v = np.empty((t.size, 3))
-    out_p = np.empty((t.size, 3))
-    out_q = np.empty((t.size, q.size))
+    idx = relaxed_samples(t.size, pmp.relax_every)
+    out_v = np.empty((idx.size, 3))
+    out_p = np.empty((idx.size, 3))
+    out_q = np.empty((idx.size, q.size))
     out_v[0], out_p[0], out_q[0] = x, p, q
     g = np.empty(n_cp)
     dq = np.zeros_like(q)
     ke = np.asarray(pmp.ke_n_per_m, dtype=float)
     rel_cur = pmp.rel_gain_max
-    for kk in range(t.size - 1):
-        for i in range(n_cp):
-            g[i] = step_log_gain(t[kk], t[kk + 1], t0[i], tl[i])
-        vtgs_step(x, p_cp, k, g)
-        dead = bool(np.any(np.isinf(g)))
-        h = pmp.gate_max if dead else min(float(np.sum(g)), pmp.gate_max)
+    for kk in range(idx.size - 1):
+        hsum, dead = 0.0, False
+        for f in range(idx[kk], idx[kk + 1]):
+            for i in range(n_cp):
+                g[i] = step_log_gain(t[f], t[f + 1], t0[i], tl[i])
+            vtgs_step(x, p_cp, k, g)
+            dead = dead or bool(np.any(np.isinf(g)))
+            hsum += float(np.sum(g[np.isfinite(g)]))
+        h = pmp.gate_max if dead else min(hsum, pmp.gate_max)
         if h > 0.0:
             e_old = float(np.sum(ke * (x - p) ** 2))
-            q, dq = _pmp_step_numpy(q, p, jac, x, h, rel_cur, body, pmp, dq)
+            q, dq = _pmp_step_numpy(q, p, jac, x, h, rel_cur, body, pmp, dq, steps=int(idx[kk + 1] - idx[kk]))
             p, jac = kinematics(q)
             if float(np.sum(ke * (x - p) ** 2)) > e_old * (1.0 + 1e-9) + ERR_FLOOR_M**2 * float(np.sum(ke)):
                 rel_cur = max(rel_cur * GAIN_DOWN, pmp.rel_gain_min)
             else:
                 rel_cur = min(rel_cur * GAIN_UP, pmp.rel_gain_max)
         out_v[kk + 1], out_p[kk + 1], out_q[kk + 1] = x, p, q
+    t = t[idx]
     return t, out_v, out_p, out_q
 
 
