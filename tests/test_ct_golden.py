@@ -13,10 +13,13 @@ before its passes were compiled (commit "tests: golden shape-analysis results"):
   imagined path in paper mm, with the other strokes of the drawing where there are any; some are
   the perceived strokes the goal is built from) and their graphs.
 
-Each graph is compared whole: types, strokes, sample indices, orientations, further visits,
-edges and stroke count exactly; positions and size to 1e-9 of their value (bit for bit on the
-EPYC VM the files were written on, where the JSON floats round-trip; a CPU whose numpy rounds
-``exp`` or ``arctan2`` in another last bit may differ there and nowhere else).
+Each graph is compared whole: types, strokes, orientations, edges and stroke count exactly;
+positions and size to 1e-9 of their value; sample indices (of each CP and of its further visits)
+exactly or to one sample. Bit for bit on the EPYC VM the files were written on, where the JSON
+floats round-trip. A CPU whose numpy or LLVM rounds ``exp``, ``hypot`` or ``arctan2`` in another
+last bit moves positions by ~1e-15 of their value, and a visit whose interpolated sample index is
+a half (a crossing midway between two samples: ``hershey-x-dense`` on a Zen 3 EPYC without
+AVX-512) then rounds to its neighbour: one sample, at the same position to 1e-9.
 """
 
 from __future__ import annotations
@@ -51,6 +54,21 @@ def _same(a, b) -> bool:
     return a == b
 
 
+def _same_graph(a: dict, b: dict) -> bool:
+    """Two graphs in the golden files' form alike (module docstring): sample indices to one sample,
+    the rest as :func:`_same`."""
+    if a.keys() != b.keys() or len(a["cps"]) != len(b["cps"]):
+        return False
+    if not all(_same(a[k], b[k]) for k in a if k != "cps"):
+        return False
+    for (t, x, y, k, i, o, vis), (t2, x2, y2, k2, i2, o2, vis2) in zip(a["cps"], b["cps"]):
+        if (t, k, o) != (t2, k2, o2) or not _same([x, y], [x2, y2]) or abs(i - i2) > 1 or len(vis) != len(vis2):
+            return False
+        if any(s1 != s2 or abs(j1 - j2) > 1 for (s1, j1), (s2, j2) in zip(vis, vis2)):
+            return False
+    return True
+
+
 def _load(name: str):
     return json.loads(gzip.decompress((DATA / name).read_bytes()))
 
@@ -79,7 +97,7 @@ def test_golden_corpus_is_the_corpus_analysed(corpus_items):
 def test_corpus_graphs_are_identical_to_the_golden_ones(corpus_items):
     items, golden = corpus_items
     differ = [it.name for it, want in zip(items, golden)
-              if not _same(_graph(analyze(it.strokes, y_up=it.y_up, units=it.units)), want)]
+              if not _same_graph(_graph(analyze(it.strokes, y_up=it.y_up, units=it.units)), want)]
     assert not differ, f"{len(differ)} drawings differ, e.g. {differ[:5]}"
 
 
@@ -90,7 +108,7 @@ def test_imagined_paths_graphs_are_identical_to_the_golden_ones():
     assert {lesson for lesson, _, _ in cases} == set(doc["lessons"])
     assert any(len(s) > 900 for _, strokes, _ in cases for s in strokes)  # the imagined paths
     differ = [(n, lesson) for n, (lesson, strokes, want) in enumerate(cases)
-              if not _same(_graph(analyze(strokes, y_up=True, units="mm")), want)]
+              if not _same_graph(_graph(analyze(strokes, y_up=True, units="mm")), want)]
     assert not differ, differ
 
 
@@ -99,4 +117,15 @@ def test_a_changed_result_is_caught(corpus_items):
     items, golden = corpus_items
     it = next(i for i in items if i.condition == "dense")
     moved = [s + 1e-6 * np.hypot(*np.ptp(s, axis=0)) for s in it.strokes]
-    assert not _same(_graph(analyze(moved, y_up=it.y_up, units=it.units)), golden[items.index(it)])
+    assert not _same_graph(_graph(analyze(moved, y_up=it.y_up, units=it.units)), golden[items.index(it)])
+
+
+def test_a_sample_index_two_samples_off_is_caught(corpus_items):
+    """Indices are compared to one sample (a half-sample tie), not more."""
+    items, golden = corpus_items
+    want = next(g for g in golden if g["cps"])
+    moved = json.loads(json.dumps(want))
+    moved["cps"][0][4] += 2
+    assert _same_graph(want, json.loads(json.dumps(want))) and not _same_graph(moved, want)
+    moved["cps"][0][4] -= 1
+    assert _same_graph(moved, want)
