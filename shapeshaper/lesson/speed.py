@@ -2,7 +2,8 @@
 core, and where the time of a whole lesson goes.
 
 * :func:`analysis_speed_benchmark`: the paper's 'S' (:func:`~shapeshaper.motor.bench.s_scenario`)
-  imagined with 7500 samples, each predicted path handed to the CT analysis as the rehearsal hands
+  imagined with 7500 samples (the PMP relaxing at every one, as the issue's figure is defined; the
+  learner relaxes at every 3rd, :data:`~shapeshaper.config.PMP_RELAX_EVERY`), each predicted path handed to the CT analysis as the rehearsal hands
   it over (:func:`~shapeshaper.learning.rehearsal.path_mm`: paper mm, at most 1000 points), and the
   7500-sample strokes of the labelled corpus ('dense'); ms of CPU per stroke, best of ``repeats``.
 * :func:`lesson_stages_benchmark`: ``teach`` of one shape twice in a fresh home; the second lesson
@@ -36,11 +37,11 @@ def analysis_speed_benchmark(n_paths: int = 16, repeats: int = 7) -> dict:
     from shapeshaper.goal import PaperPlane
     from shapeshaper.learning.rehearsal import path_mm
     from shapeshaper.motor.bench import s_scenario
-    from shapeshaper.motor.pmp import imagine
+    from shapeshaper.motor.pmp import PmpConfig, imagine
 
     sc = s_scenario(load_model(), n_candidates=n_paths)
     sim = imagine(sc.body, sc.q_start, sc.p_cp_world, sc.params, n_samples=config.N_SAMPLES_S,
-                  duration=sc.duration, store_joints=False, store_gains=False)
+                  duration=sc.duration, store_joints=False, store_gains=False, pmp=PmpConfig(relax_every=1))
     plane = PaperPlane(point=np.array(sc.p_cp_world[0]), normal=np.array([0.0, 1.0, 0.0]))
     paths = [path_mm(plane, sim.p_tip_world[b]) for b in range(n_paths)]
     dense = [it for it in generate_corpus(n_per=1, seed=0, conditions=("dense",), hershey=False)
