@@ -50,7 +50,8 @@ def test_a_followed_line_is_kept_recalled_and_mapped_by_symmetry(tmp_path):
     left = _graph([("E", (10, -30), None), ("B", (-20, 0), "Umin"), ("E", (10, 30), None)])
     r = LongTermMemory.open(tmp_path).recall_stroke(left)
     assert r is not None and r.line is not None
-    assert np.allclose(r.line.genes[:, [1, 0]], LINE.genes[:, :2]) and np.allclose(r.line.genes[:, 2:], LINE.genes[:, 2:])
+    assert np.allclose(r.line.genes[:, [1, 0]], LINE.genes[:, :2])
+    assert np.allclose(r.line.genes[:, 2:], LINE.genes[:, 2:])
 
 
 def test_a_line_that_does_not_fit_its_stroke_is_refused(tmp_path):

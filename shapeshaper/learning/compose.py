@@ -401,10 +401,11 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
     verdict = "" if np.isnan(judged) else f", judgement {judged:.3f}"
     say(f"stroke {goal.stroke}: learned {''.join(goal.template.types)}: S = {score:.3f}{verdict} in {sims} "
         "mental simulations")
-    extra = {} if line is None else {"line_following_sims": line.n_sims, "line_error0_mm": line.error0_mm,
-                                     "line_error_mm": line.error_mm}
     return StrokeLearning(goal.stroke, goal.template.types, genes, score, sims, float(first), sources,
-                          tuple(windows), sim.t, sim.q[0], sim.p_tip_world[0], time.perf_counter() - t0, **extra,
+                          tuple(windows), sim.t, sim.q[0], sim.p_tip_world[0], time.perf_counter() - t0,
+                          line_following_sims=0 if line is None else line.n_sims,
+                          line_error0_mm=float("nan") if line is None else line.error0_mm,
+                          line_error_mm=float("nan") if line is None else line.error_mm,
                           vias=vias, memory_genes=search_genes if len(vias) else genes, judgement=judged,
                           path_penalty=float(penalty), learned_by=learned_by if transferred else body.name,
                           transferred=transferred)

@@ -325,6 +325,7 @@ def draw(room, program, cmg: MotorGoal, placement, shape_trace, calib, *, mental
     seen_world: tuple[np.ndarray, ...]
     seen_types: tuple[str, ...]
     seen_score: Any  # a float when looking, the only case it is compared
+    seen_judged: Any  # likewise
     for attempt in range(1 + (MAX_CORRECTIONS if correct else 0)):
         ex, ink = draw_once(room, program, speed_factor=speed, press_extra_m=press, on_step=on_step,
                             paper=cmg.plane)

@@ -338,7 +338,7 @@ def _strokes(dark: np.ndarray, seen: np.ndarray, cfg: InkViewConfig, pl: PaperPl
     min_cells = cfg.min_blob_mm2 / cfg.resolution_mm**2
     keep = np.zeros(n, bool)
     keep[1:] = stats[1:, cv2.CC_STAT_AREA] >= min_cells
-    mask = keep[lab]
+    mask = keep[np.asarray(lab)]
     sk = thin(mask)
     w, h, x0, y1, _ = _grid(cfg, pl)
     # the line's width, from the ink itself: its area over its centreline's length

@@ -188,7 +188,8 @@ class Ink:
             xy = self.world_to_paper_mm(data, p_world)
             if self._cur is None:
                 self._cur = []
-            self._cur.append((xy[0], xy[1], force, float(data.time), *p_world))
+            self._cur.append((float(xy[0]), float(xy[1]), float(force), float(data.time), float(p_world[0]),
+                              float(p_world[1]), float(p_world[2])))
             self._since_contact = 0
         elif self._cur is not None:
             self._since_contact += 1
