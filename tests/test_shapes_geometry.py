@@ -44,3 +44,20 @@ def test_spline_dot_rotate():
         assert np.min(np.linalg.norm(s - v, axis=1)) < 1e-9
     assert is_dot(dot_stroke(1, 2)) and not is_dot(pts)
     assert np.allclose(rotate([[1, 0]], 90), [[0, 1]])
+
+
+def test_natural_cubic_spline_equals_scipys():
+    """Against scipy's CubicSpline (bc_type='natural'), the independent implementation."""
+    from scipy.interpolate import CubicSpline
+
+    from shapeshaper.shapes.geometry import arc_length, natural_cubic_spline
+
+    rng = np.random.default_rng(3)
+    for n in (2, 3, 4, 9, 25):
+        p = rng.normal(size=(n, 2)) * 40.0
+        s = arc_length(p)
+        t = np.concatenate([np.linspace(0.0, s[-1], 501), s])
+        want = CubicSpline(s, p, bc_type="natural", axis=0)(t)
+        got = natural_cubic_spline(s, p, t)
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-11)
+        np.testing.assert_allclose(natural_cubic_spline(s, p, s), p, rtol=0, atol=1e-11)  # through every point

@@ -275,7 +275,7 @@ def _recalled_line(reh: Rehearsal, goal: StrokeGoal, line: LineMemory, cfg: Lear
         return None
     r = reh.with_vias(vias) if len(vias) else reh
     genes = cfg.box.clip(np.asarray(line.genes, dtype=float))[None]
-    sim = r.simulate(genes)
+    sim = r.program(genes)  # as the learned stroke was scored (and will be drawn)
     eq7 = float(r.score_simulation(sim, genes, tiebreak=False)[0])
     err = r.path_error_mm(sim.p_tip_world[0], 0, len(goal.template.points) - 1, max_weight=fcfg.max_weight)
     ok = err <= line.error_mm + LINE_RECALL_SLACK_MM
@@ -393,7 +393,7 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
         genes = line.genes
         if len(vias):
             final = reh.with_vias(vias)
-    sim = final.simulate(genes[None], store=True)
+    sim = final.program(genes[None])
     assert sim.q is not None
     score = float(final.score_simulation(sim, genes[None], tiebreak=False)[0])  # Eq. 7 alone
     penalty = cfg.path_tiebreak_per_mm * final.path_deviation_mm(sim.p_tip_world[0], 0, len(goal.template.points) - 1)

@@ -33,7 +33,7 @@ from shapeshaper.learning.encoding import to_shaping_params, total_duration
 from shapeshaper.learning.judgement import JudgementConfig
 from shapeshaper.motor.pmp import BodyModel, MentalSimulation, PmpConfig, imagine
 
-__all__ = ["LOCAL_TYPES", "AMP_MAX_POINTS", "StrokeGoal", "Rehearsal", "amp_of_path", "path_mm", "drawing_template",
+__all__ = ["LOCAL_TYPES", "AMP_MAX_POINTS", "PROGRAM_RELAX_EVERY", "StrokeGoal", "Rehearsal", "amp_of_path", "path_mm", "drawing_template",
            "strokes_part",            "score_graphs", "stroke_goals"]
 
 LOCAL_TYPES = frozenset({"E", "B", "W", "C"})
@@ -42,6 +42,12 @@ rest of the drawing and are not scored inside a FIFO window."""
 
 AMP_MAX_POINTS = 1000
 """The predicted path is subsampled uniformly in time to at most this many points for the AMP."""
+
+PROGRAM_RELAX_EVERY = 1
+"""The learned stroke's motor command set (:meth:`Rehearsal.program`) is imagined with the PMP
+relaxing at every sample: the paper's S x 10 joints, the brush's path as finely as it was
+before the search imagined coarser (its candidates relax at every
+:data:`~shapeshaper.config.PMP_RELAX_EVERY`-th sample)."""
 
 
 def score_graphs(template: ShapeGraph, candidate: ShapeGraph) -> float:
@@ -323,6 +329,21 @@ class Rehearsal:
                       pmp=self.pmp, store_joints=store, store_gains=store)
         self.n_sims += genes.shape[0]
         return sim
+
+    def program(self, genes: np.ndarray) -> MentalSimulation:
+        """The motor command set of whole-stroke genes (1, n_targets, 4): one simulation, joints
+        and gains kept, the PMP relaxing at every :data:`PROGRAM_RELAX_EVERY` samples (not
+        counted: the stroke is learned, this is what execution plays)."""
+        from dataclasses import replace
+
+        genes = np.asarray(genes, dtype=float)
+        if genes.ndim == 2:
+            genes = genes[None]
+        m = genes.shape[1]
+        self._amps = {}
+        return imagine(self.body, self.q_start, self.p_targets[:m], to_shaping_params(genes, total=float(m)),
+                       n_samples=self.samples_per_target * m + 1, duration=float(m), p_start_world=self.p_start,
+                       pmp=replace(self.pmp, relax_every=PROGRAM_RELAX_EVERY))
 
     def evaluate(self, genes: np.ndarray, window: tuple[int, int] | None = None) -> np.ndarray:
         """(B,) scores of genes (B, m, 4) for the first ``m`` targets.

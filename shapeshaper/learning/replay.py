@@ -190,7 +190,7 @@ def learned_simulations(drawing, cmg, body, *,
             out.append(MentalSnapshot(f"stroke {sl.stroke}", cps, sl.p_tip_world, sl.p_tip_world, float(sl.score),
                                       sl.t, sl.q, None))
             continue
-        sim = reh.simulate(np.asarray(sl.genes)[None], store=True)
+        sim = reh.program(np.asarray(sl.genes)[None])
         assert sim.q is not None and sim.tbg_gain is not None
         out.append(MentalSnapshot(f"stroke {sl.stroke}", cps, sim.p_virtual_world[0], sim.p_tip_world[0],
                                   float(sl.score), sim.t, sim.q[0], sim.tbg_gain[0]))

@@ -18,6 +18,7 @@ __all__ = [
     "dot_stroke",
     "smooth_corners",
     "turning_angles",
+    "natural_cubic_spline",
     "spline_through",
     "rotate",
 ]
@@ -143,17 +144,42 @@ def smooth_corners(stroke: np.ndarray, iterations: int = 3, keep_deg: float = 75
     return p
 
 
-def spline_through(points: np.ndarray, step: float = 0.5) -> np.ndarray:
-    """A smooth curve through ``points`` (natural cubic spline in chord length), sampled every
-    ``step`` of chord parameter or finer; passes through every given point exactly."""
-    from scipy.interpolate import CubicSpline
+def natural_cubic_spline(s: np.ndarray, y: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """The natural cubic spline through ``(s_i, y_i)`` (``s`` increasing (n,), ``y`` (n, d)),
+    evaluated at ``t`` (m,): (m, d). Second derivatives zero at both ends; the interior ones solve
+    the tridiagonal system ``h_(i-1) M_(i-1) + 2 (h_(i-1) + h_i) M_i + h_i M_(i+1) = 6 (d_i - d_(i-1))``
+    (``h`` the knot gaps, ``d`` the chords' slopes). Two knots give the straight line."""
+    s = np.asarray(s, dtype=float)
+    y = np.asarray(y, dtype=float).reshape(len(s), -1)
+    t = np.asarray(t, dtype=float)
+    h = np.diff(s)
+    slope = np.diff(y, axis=0) / h[:, None]
+    n = len(s)
+    m = np.zeros_like(y)
+    if n > 2:
+        a = np.zeros((n - 2, n - 2))
+        i = np.arange(n - 2)
+        a[i, i] = 2.0 * (h[:-1] + h[1:])
+        a[i[1:], i[:-1]] = h[1:-1]
+        a[i[:-1], i[1:]] = h[1:-1]
+        m[1:-1] = np.linalg.solve(a, 6.0 * np.diff(slope, axis=0))
+    k = np.clip(np.searchsorted(s, t, side="right") - 1, 0, n - 2)
+    hk = h[k][:, None]
+    u = (t - s[k])[:, None]
+    w = (s[k + 1] - t)[:, None]
+    return ((m[k] * w**3 + m[k + 1] * u**3) / (6.0 * hk)
+            + (y[k] / hk - m[k] * hk / 6.0) * w + (y[k + 1] / hk - m[k + 1] * hk / 6.0) * u)
 
+
+def spline_through(points: np.ndarray, step: float = 0.5) -> np.ndarray:
+    """A smooth curve through ``points`` (natural cubic spline in chord length,
+    :func:`natural_cubic_spline`), sampled every ``step`` of chord parameter or finer; passes
+    through every given point exactly."""
     p = np.asarray(points, dtype=float).reshape(-1, 2)
     s = arc_length(p)
-    cs = CubicSpline(s, p, bc_type="natural", axis=0)
     n = max(2, int(np.ceil(s[-1] / step)) + 1)
     t = np.union1d(np.linspace(0.0, s[-1], n), s)
-    return densify(cs(t), step)
+    return densify(natural_cubic_spline(s, p, t), step)
 
 
 def rotate(points: np.ndarray, deg: float, about: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
