@@ -33,8 +33,8 @@ from shapeshaper.learning.encoding import to_shaping_params, total_duration
 from shapeshaper.learning.judgement import JudgementConfig
 from shapeshaper.motor.pmp import BodyModel, MentalSimulation, PmpConfig, imagine
 
-__all__ = ["LOCAL_TYPES", "AMP_MAX_POINTS", "PROGRAM_RELAX_EVERY", "StrokeGoal", "Rehearsal", "amp_of_path", "path_mm", "drawing_template",
-           "strokes_part",            "score_graphs", "stroke_goals"]
+__all__ = ["LOCAL_TYPES", "AMP_MAX_POINTS", "PROGRAM_RELAX_EVERY", "StrokeGoal", "Rehearsal", "amp_of_path",
+           "path_mm", "drawing_template", "strokes_part", "score_graphs", "stroke_goals"]
 
 LOCAL_TYPES = frozenset({"E", "B", "W", "C"})
 """CP types a piece of one stroke shows by itself; meeting types (X, T, A, Co, P, S) need the

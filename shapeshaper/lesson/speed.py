@@ -4,7 +4,8 @@ core, and where the time of a whole lesson goes.
 * :func:`analysis_speed_benchmark`: the paper's 'S' (:func:`~shapeshaper.motor.bench.s_scenario`)
   imagined with 7500 samples (the PMP relaxing at every one, as the issue's figure is defined; the
   learner relaxes at every 3rd, :data:`~shapeshaper.config.PMP_RELAX_EVERY`), each predicted path
-  handed to the CT analysis as the rehearsal hands it over (:func:`~shapeshaper.learning.rehearsal.path_mm`: paper mm, at most 1000 points), and the
+  handed to the CT analysis as the rehearsal hands it over
+  (:func:`~shapeshaper.learning.rehearsal.path_mm`: paper mm, at most 1000 points), and the
   7500-sample strokes of the labelled corpus ('dense'); ms of CPU per stroke, best of ``repeats``.
 * :func:`lesson_stages_benchmark`: ``teach`` of one shape twice in a fresh home; the second lesson
   (calibration and long-term memory cached, as ``teach --shape S`` run again) timed per stage, with
