@@ -15,7 +15,7 @@ from collections.abc import Callable
 import numpy as np
 
 from shapeshaper.ct.extrema import Bump
-from shapeshaper.ct.kernels import chord_cos_kernel, chord_end_kernel
+from shapeshaper.ct.kernels import cusp_chords_kernel, cusp_turns_kernel, true_runs_kernel
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.stroke import PenSpeed
 
@@ -50,56 +50,30 @@ def turn_cusps(
     k = max(2, int(round(wlen / h)))
     if mx <= 2 * k + 1:
         return cusps, cusp_dir
-    # cheap pre-filter on chords of a fixed arc length...
+    # cheap pre-filter on chords of a fixed arc length, then the turn between chords of a fixed
+    # *length* (tremor while the pen is slow adds arc length without moving it); a weak cusp
+    # (branches opening fast) shows its reversal on shorter chords, only trusted where the pen stops
     q_light = np.ascontiguousarray(q_light, dtype=float)
-    cosang = chord_cos_kernel(q_light, k)
-    cand = np.flatnonzero(cosang < math.cos(math.radians(p.cusp_prefilter_deg)))
-    # ...then the turn between chords of a fixed *length* (tremor while the pen is slow adds arc
-    # length without moving it), and the pen's slowest speed between their far ends
-    turn = np.zeros(mx)
-    ok = np.zeros(mx, dtype=bool)
-    if len(cand):
-        kk = 8 * k
-        qx, qy = q_light[:, 0], q_light[:, 1]
-
-        def chord_end(sign: int, length: float) -> np.ndarray:
-            return chord_end_kernel(q_light, cand, sign, float(length), kk)
-
-        def turn_at(length: float):
-            ib, jf = chord_end(-1, length), chord_end(1, length)
-            ux, uy = qx[cand] - qx[ib], qy[cand] - qy[ib]
-            vx, vy = qx[jf] - qx[cand], qy[jf] - qy[cand]
-            nu, nv = np.hypot(ux, uy), np.hypot(vx, vy)
-            good = (nu >= 0.5 * length) & (nv >= 0.5 * length)
-            cosv = np.where(good, (ux * vx + uy * vy) / np.where(good, nu * nv, 1.0), 1.0)
-            return np.degrees(np.arccos(np.clip(cosv, -1.0, 1.0))), good, ib, jf, (ux, uy, nu), (vx, vy, nv)
-
-        ang, good, ib, jf, (ux, uy, nu), (vx, vy, nv) = turn_at(wlen)
-        # a weak cusp (branches opening fast) shows its reversal on shorter chords; only
-        # trusted where the pen stops
-        ang2, good2, *_ = turn_at(max(0.7 * wlen, 0.5 * spacing))
-        slow_ang = np.where(good2, np.maximum(ang, ang2), ang)
-        turn[cand] = ang
-        ok[cand] = good & (ang >= p.cusp_turn_deg)
-        # direction in which the path points at the tip: in along u, back out along -v
-        tipdir = np.zeros((mx, 2))
-        tipdir[cand, 0] = ux / np.where(good, nu, 1.0) - vx / np.where(good, nv, 1.0)
-        tipdir[cand, 1] = uy / np.where(good, nu, 1.0) - vy / np.where(good, nv, 1.0)
+    cand, ib, jf, cosv, good, tip = cusp_chords_kernel(
+        q_light, k, math.cos(math.radians(p.cusp_prefilter_deg)), float(wlen),
+        float(max(0.7 * wlen, 0.5 * spacing)), 8 * k)
+    if not len(cand):
+        return cusps, cusp_dir
+    ang = np.degrees(np.arccos(cosv))
+    turn, ok, tipdir, slow_ang, ask, a0s, a1s = cusp_turns_kernel(
+        mx, cand, ang, good, tip, ib, jf, np.ascontiguousarray(idx, dtype=float), float(p.cusp_turn_deg),
+        float(p.cusp_turn_slow_deg))
+    # ...and where the turn is smaller, the pen's slowest speed between the chords' far ends
+    if len(ask):
         tiers = ((p.cusp_turn_mid_deg, p.cusp_speed_mid_ratio), (p.cusp_turn_slow_deg, p.cusp_speed_ratio))
-        ask = np.flatnonzero(good & (slow_ang >= p.cusp_turn_slow_deg) & (ang < p.cusp_turn_deg))
-        a0s = np.floor(idx[ib[ask]]).astype(int).tolist()
-        a1s = (np.ceil(idx[jf[ask]]).astype(int) + 1).tolist()
-        for ci, vmin in zip(ask, speed.window_mins(a0s, a1s)):
+        for ci, vmin in zip(ask.tolist(), speed.window_mins(a0s.tolist(), a1s.tolist())):
             ok[cand[ci]] = any(slow_ang[ci] >= t and vmin <= r for t, r in tiers)
-    if ok.any():
-        edges = np.diff(np.concatenate(([0], ok.view(np.int8), [0])))
-        for r0, r1 in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)):
-            c = int(r0 + np.argmax(turn[r0:r1]))
-            # the tip: the point of the run farthest along the cusp's direction
-            i = int(r0 + np.argmax(q_light[r0:r1] @ tipdir[c]))
-            if inside(i):
-                cusps.append(i)
-                cusp_dir[i - off] = tipdir[c].copy()
+    for r0, r1, c in zip(*(a.tolist() for a in true_runs_kernel(ok, turn))):
+        # the tip: the point of the run farthest along the cusp's direction
+        i = int(r0 + np.argmax(q_light[r0:r1] @ tipdir[c]))
+        if inside(i):
+            cusps.append(i)
+            cusp_dir[i - off] = tipdir[c].copy()
     return cusps, cusp_dir
 
 

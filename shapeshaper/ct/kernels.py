@@ -399,3 +399,135 @@ def bbox_kernel(a):
             if v > hi[c]:
                 hi[c] = v
     return lo, hi
+
+
+@njit(cache=True)
+def cusp_chords_kernel(q, k, cos_pre, l1, l2, kk):
+    """The chords of :func:`~shapeshaper.ct.cusps.turn_cusps` at its candidate points.
+
+    Candidates are the points where the turn between the chords of ``k`` samples has a cosine
+    below ``cos_pre`` (:func:`chord_cos_kernel`). At each, for the chord lengths ``l1`` and ``l2``
+    (input units): the chord ends ``ib`` (back) and ``jf`` (forward) found by
+    :func:`chord_end_kernel` within ``kk`` samples, whether both chords are at least half that
+    long (``good``), and the cosine of the turn between them clipped to [-1, 1] (1 where not
+    good). Returns ``(cand, ib, jf, cosv, good, tip)``: ``ib``, ``jf`` of ``l1``; ``cosv`` and
+    ``good`` ``(2, n)``, row 0 for ``l1``, row 1 for ``l2``; ``tip`` ``(n, 2)`` the direction the
+    path points to at each candidate on the ``l1`` chords (in along the back chord, back out along
+    the forward one, each over its length where good).
+    """
+    cosang = chord_cos_kernel(q, k)
+    mx = q.shape[0]
+    nc = 0
+    for i in range(mx):
+        if cosang[i] < cos_pre:
+            nc += 1
+    cand = np.empty(nc, dtype=np.int64)
+    j = 0
+    for i in range(mx):
+        if cosang[i] < cos_pre:
+            cand[j] = i
+            j += 1
+    cosv = np.empty((2, nc))
+    good = np.empty((2, nc), dtype=np.bool_)
+    tip = np.empty((nc, 2))
+    ib1 = np.empty(0, dtype=np.int64)
+    jf1 = np.empty(0, dtype=np.int64)
+    for r in range(2):
+        length = l1 if r == 0 else l2
+        ib = chord_end_kernel(q, cand, -1, length, kk)
+        jf = chord_end_kernel(q, cand, 1, length, kk)
+        half = 0.5 * length
+        for c in range(nc):
+            i = cand[c]
+            ux = q[i, 0] - q[ib[c], 0]
+            uy = q[i, 1] - q[ib[c], 1]
+            vx = q[jf[c], 0] - q[i, 0]
+            vy = q[jf[c], 1] - q[i, 1]
+            nu = math.hypot(ux, uy)
+            nv = math.hypot(vx, vy)
+            g = nu >= half and nv >= half
+            good[r, c] = g
+            cv = (ux * vx + uy * vy) / (nu * nv) if g else 1.0
+            cosv[r, c] = min(max(cv, -1.0), 1.0)
+            if r == 0:
+                du = nu if g else 1.0
+                dv = nv if g else 1.0
+                tip[c, 0] = ux / du - vx / dv
+                tip[c, 1] = uy / du - vy / dv
+        if r == 0:
+            ib1 = ib
+            jf1 = jf
+    return cand, ib1, jf1, cosv, good, tip
+
+
+@njit(cache=True)
+def cusp_turns_kernel(mx, cand, ang, good, tip, ib, jf, idx, turn_deg, slow_deg):
+    """The turns of :func:`~shapeshaper.ct.cusps.turn_cusps` over all ``mx`` points, from the
+    candidates of :func:`cusp_chords_kernel` and their turn angles ``ang`` ``(2, n)`` (degrees).
+
+    Returns ``(turn, ok, tipdir, slow_ang, ask, a0s, a1s)``: the turn on the long chords at every
+    point (0 off the candidates); whether it is a cusp by its turn alone (good and at least
+    ``turn_deg``); the tip direction at every point (0 off the candidates); per candidate the
+    larger turn of the two chord lengths (the short one where it is good); the candidates that
+    turn at least ``slow_deg`` but less than ``turn_deg`` (their pen speed decides), and for each
+    the input samples ``a0 .. a1 - 1`` between its chord ends (``idx``: input sample of each
+    point)."""
+    nc = cand.shape[0]
+    turn = np.zeros(mx)
+    ok = np.zeros(mx, dtype=np.bool_)
+    tipdir = np.zeros((mx, 2))
+    slow_ang = np.empty(nc)
+    n_ask = 0
+    for c in range(nc):
+        a = ang[0, c]
+        s = max(a, ang[1, c]) if good[1, c] else a
+        slow_ang[c] = s
+        i = cand[c]
+        turn[i] = a
+        ok[i] = good[0, c] and a >= turn_deg
+        tipdir[i, 0] = tip[c, 0]
+        tipdir[i, 1] = tip[c, 1]
+        if good[0, c] and s >= slow_deg and a < turn_deg:
+            n_ask += 1
+    ask = np.empty(n_ask, dtype=np.int64)
+    a0s = np.empty(n_ask, dtype=np.int64)
+    a1s = np.empty(n_ask, dtype=np.int64)
+    j = 0
+    for c in range(nc):
+        if good[0, c] and slow_ang[c] >= slow_deg and ang[0, c] < turn_deg:
+            ask[j] = c
+            a0s[j] = int(math.floor(idx[ib[c]]))
+            a1s[j] = int(math.ceil(idx[jf[c]])) + 1
+            j += 1
+    return turn, ok, tipdir, slow_ang, ask, a0s, a1s
+
+
+@njit(cache=True)
+def true_runs_kernel(ok, f):
+    """The runs ``r0 .. r1 - 1`` of true values of ``ok``, and in each the (first) index of the
+    largest ``f``: arrays ``(r0, r1, at)``."""
+    n = ok.shape[0]
+    cnt = 0
+    for i in range(n):
+        if ok[i] and (i == 0 or not ok[i - 1]):
+            cnt += 1
+    r0 = np.empty(cnt, dtype=np.int64)
+    r1 = np.empty(cnt, dtype=np.int64)
+    at = np.empty(cnt, dtype=np.int64)
+    j = 0
+    i = 0
+    while i < n:
+        if not ok[i]:
+            i += 1
+            continue
+        s = i
+        best = i
+        while i < n and ok[i]:
+            if f[i] > f[best]:
+                best = i
+            i += 1
+        r0[j] = s
+        r1[j] = i
+        at[j] = best
+        j += 1
+    return r0, r1, at
