@@ -66,7 +66,7 @@ def turn_cusps(
     # ...and where the turn is smaller, the pen's slowest speed between the chords' far ends
     if len(ask):
         tiers = ((p.cusp_turn_mid_deg, p.cusp_speed_mid_ratio), (p.cusp_turn_slow_deg, p.cusp_speed_ratio))
-        for ci, vmin in zip(ask.tolist(), speed.window_mins(a0s.tolist(), a1s.tolist())):
+        for ci, vmin in zip(ask.tolist(), speed.window_mins(a0s, a1s)):
             ok[cand[ci]] = any(slow_ang[ci] >= t and vmin <= r for t, r in tiers)
     for r0, r1, c in zip(*(a.tolist() for a in true_runs_kernel(ok, turn))):
         # the tip: the point of the run farthest along the cusp's direction

@@ -531,3 +531,40 @@ def true_runs_kernel(ok, f):
         at[j] = best
         j += 1
     return r0, r1, at
+
+
+@njit(cache=True)
+def window_speed_mins_kernel(raw, w, med, a0s, a1s):
+    """:meth:`~shapeshaper.ct.stroke.PenSpeed.window_mins` for windows ``a0 < a1`` of the input
+    samples ``raw`` (n >= 3, 2) with ``med > 0``: the relative speed
+    (:func:`~shapeshaper.ct.stroke.relative_speed` with the smoothing weights ``w``) computed once
+    over all the windows plus 4 samples either side, and its minimum over each window (inf where
+    empty). The caller ensures ``len(w) // 2`` is below the number of samples spanned."""
+    n = raw.shape[0]
+    b0 = a0s.min() - 4
+    b0 = b0 if b0 > 0 else 0
+    b1 = a1s.max() + 4
+    b1 = b1 if b1 < n else n
+    x = smooth_odd_reflect_kernel(np.ascontiguousarray(raw[b0:b1, 0]), w)
+    y = smooth_odd_reflect_kernel(np.ascontiguousarray(raw[b0:b1, 1]), w)
+    nb = b1 - b0
+    step = np.empty(nb - 1)
+    for i in range(nb - 1):
+        step[i] = math.hypot(x[i + 1] - x[i], y[i + 1] - y[i])
+    v = np.empty(nb)
+    for i in range(1, nb - 1):
+        v[i] = 0.5 * (step[i] + step[i - 1])
+    v[0] = step[0]
+    v[nb - 1] = step[nb - 2]
+    for i in range(nb):
+        v[i] = v[i] / med
+    out = np.empty(a0s.shape[0])
+    for c in range(a0s.shape[0]):
+        lo = a0s[c] - b0
+        hi = min(a1s[c] - b0, nb)
+        m = math.inf
+        for i in range(lo, hi):
+            if v[i] < m:
+                m = v[i]
+        out[c] = m
+    return out

@@ -14,7 +14,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from shapeshaper.ct.kernels import median_kernel, resample_kernel, smooth_columns_kernel, smooth_odd_reflect_kernel
+from shapeshaper.ct.kernels import (
+    median_kernel,
+    resample_kernel,
+    smooth_columns_kernel,
+    smooth_odd_reflect_kernel,
+    window_speed_mins_kernel,
+)
 from shapeshaper.ct.params import CTParams
 
 __all__ = [
@@ -35,6 +41,11 @@ def gauss_kernel(sigma_pts: float) -> np.ndarray:
     x = np.arange(-r, r + 1, dtype=float)
     w = np.exp(-0.5 * (x / sigma_pts) ** 2)
     return w / w.sum()
+
+
+_SPEED_W = gauss_kernel(0.7)
+_SPEED_W.setflags(write=False)
+"""The weights that smooth the pen's path in time before its speed is read (0.7 samples)."""
 
 
 def smooth_odd_reflect(f: np.ndarray, w: np.ndarray) -> np.ndarray:
@@ -67,8 +78,7 @@ def relative_speed(raw: np.ndarray, median_step: float | None = None) -> np.ndar
     n = len(raw)
     if n < 3:
         return np.ones(n)
-    w = gauss_kernel(0.7)
-    x, y = smooth_odd_reflect(raw[:, 0], w), smooth_odd_reflect(raw[:, 1], w)
+    x, y = smooth_odd_reflect(raw[:, 0], _SPEED_W), smooth_odd_reflect(raw[:, 1], _SPEED_W)
     step = np.hypot(np.diff(x), np.diff(y))
     v = np.empty(n)
     v[1:-1] = 0.5 * (step[1:] + step[:-1])
@@ -90,12 +100,15 @@ class PenSpeed:
         n = len(self.raw)
         if not len(a0s):
             return []
-        if self.med <= 0 or n < 3 or any(a0 >= a1 for a0, a1 in zip(a0s, a1s)):
-            return [self.window_min(a0, a1) for a0, a1 in zip(a0s, a1s)]
-        b0, b1 = max(min(a0s) - 4, 0), min(max(a1s) + 4, n)
+        a0v, a1v = np.asarray(a0s, dtype=np.int64), np.asarray(a1s, dtype=np.int64)
+        if self.med <= 0 or n < 3 or bool((a0v >= a1v).any()):
+            return [self.window_min(int(a0), int(a1)) for a0, a1 in zip(a0v, a1v)]
+        b0, b1 = max(int(a0v.min()) - 4, 0), min(int(a1v.max()) + 4, n)
+        if b1 - b0 > len(_SPEED_W) // 2:
+            return window_speed_mins_kernel(self.raw, _SPEED_W, float(self.med), a0v, a1v).tolist()
         v = relative_speed(self.raw[b0:b1], self.med)
         out = []
-        for a0, a1 in zip(a0s, a1s):
+        for a0, a1 in zip(a0v.tolist(), a1v.tolist()):
             win = v[a0 - b0 : a1 - b0]
             out.append(float(win.min()) if win.size else math.inf)
         return out
