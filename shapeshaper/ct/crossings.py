@@ -55,7 +55,8 @@ def touches(scene: MeetingScene) -> list[Meeting]:
             okm &= ~(near_any[co.seg_v] & near_any[co.seg_v + 1])[None, :]
             pv = co.v[vi]
             jbest, dbest, tbest = nearest_segments(np.ascontiguousarray(pv[:, 0]), np.ascontiguousarray(pv[:, 1]),
-                                                   *scene.segment_ends(), np.ascontiguousarray(okm))
+                                                   *scene.segment_ends(), np.ascontiguousarray(okm),
+                                                   float(scene.meet))
             for row in np.flatnonzero(dbest < scene.meet):
                 v, j = int(vi[row]), int(jbest[row])
                 s_b = co.point_on_segment(j, tbest[row])

@@ -13,7 +13,7 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["coarse_matrices", "reach_far", "cusp_branches", "nearest_segment", "nearest_segments", "segment_hits"]
+__all__ = ["coarse_matrices", "reach_far", "any_close", "nearest_segment", "nearest_segments", "segment_hits"]
 
 
 @njit(cache=True)
@@ -47,22 +47,80 @@ def coarse_matrices(vx, vy, first, last):
 
 
 @njit(cache=True)
-def reach_far(k, exc, away):
-    """``far[v, w]`` before the cusp exception: across strokes, or the path went beyond ``away``."""
+def reach_far(k, s, vx, vy, exc, away, meet, tip_k, tip_s, tip_x, tip_y):
+    """``far[v, w]`` of :func:`~shapeshaper.ct.meeting_scene.reach_matrix`: vertices ``(vx, vy)``
+    of strokes ``k`` (each stroke's vertices consecutive, arc positions ``s`` increasing) can meet
+    across strokes, or within one where the path went beyond ``away`` (``exc``: the excursions),
+    except for the two branches of one cusp: exactly one cusp tip of their stroke lies between
+    them (tips ``tip_k``, at arc position ``tip_s``, at ``(tip_x, tip_y)``; a tip at either
+    vertex's arc position counts), and the path between them goes no farther from ``v`` than 1.25
+    times its distance to that tip plus 2 ``meet``.
+
+    The tips between two vertices are counted modulo 256 (an 8-bit counter); with fewer than 256
+    tips that count is exact, and along the path from ``v`` the one tip is the first one passed,
+    so only the vertices up to the second tip are looked at."""
     n = k.shape[0]
+    nt = tip_k.shape[0]
     far = np.empty((n, n), dtype=np.bool_)
     for i in range(n):
         for j in range(n):
             far[i, j] = k[i] != k[j] or exc[i, j] > away
+    if nt == 0:
+        return far
+    if nt >= 256:
+        _cusp_branches_mod256(far, k, s, vx, vy, exc, meet, tip_k, tip_s, tip_x, tip_y)
+        return far
+    # per vertex: the tips of its stroke before its arc position, and up to it
+    before = np.zeros(n, dtype=np.int64)
+    upto = np.zeros(n, dtype=np.int64)
+    for i in range(n):
+        for c in range(nt):
+            if tip_k[c] == k[i]:
+                if tip_s[c] < s[i]:
+                    before[i] += 1
+                if tip_s[c] <= s[i]:
+                    upto[i] += 1
+    j0 = 0
+    j1 = -1
+    for i in range(n):
+        if i > j1:  # the vertices j0 .. j1 of this stroke
+            j0 = i
+            j1 = i
+            while j1 + 1 < n and k[j1 + 1] == k[i]:
+                j1 += 1
+        # the first tip passed going on (the nearest at or after s[i]) and going back
+        cf = -1
+        cb = -1
+        for c in range(nt):
+            if tip_k[c] != k[i]:
+                continue
+            if tip_s[c] >= s[i] and (cf < 0 or tip_s[c] < tip_s[cf]):
+                cf = c
+            if tip_s[c] <= s[i] and (cb < 0 or tip_s[c] > tip_s[cb]):
+                cb = c
+        if cf >= 0:
+            lim = 1.25 * math.hypot(vx[i] - tip_x[cf], vy[i] - tip_y[cf]) + 2 * meet
+            for j in range(i + 1, j1 + 1):
+                between = upto[j] - before[i]
+                if between > 1 or exc[i, j] > lim:  # both only grow along the path
+                    break
+                if between == 1:
+                    far[i, j] = False
+        if cb >= 0:
+            lim = 1.25 * math.hypot(vx[i] - tip_x[cb], vy[i] - tip_y[cb]) + 2 * meet
+            for j in range(i - 1, j0 - 1, -1):
+                between = upto[i] - before[j]
+                if between > 1 or exc[i, j] > lim:
+                    break
+                if between == 1:
+                    far[i, j] = False
     return far
 
 
 @njit(cache=True)
-def cusp_branches(far, k, s, vx, vy, exc, meet, tip_k, tip_s, tip_x, tip_y):
-    """Clears ``far[v, w]`` (in place) where ``v`` and ``w`` are the two branches of one cusp:
-    they lie on either side of exactly one cusp tip of their stroke (tips ``tip_k``, at arc
-    position ``tip_s``, at ``(tip_x, tip_y)``) and the path between them goes no farther from
-    ``v`` than 1.25 times its distance to some such tip plus 2 ``meet``."""
+def _cusp_branches_mod256(far, k, s, vx, vy, exc, meet, tip_k, tip_s, tip_x, tip_y):
+    """The cusp exception of :func:`reach_far` by every tip for every pair of vertices (the
+    count of tips between kept in 8 bits), clearing ``far`` in place."""
     n = k.shape[0]
     n_between = np.zeros((n, n), dtype=np.int8)
     branch = np.zeros((n, n), dtype=np.bool_)
@@ -88,6 +146,17 @@ def cusp_branches(far, k, s, vx, vy, exc, meet, tip_k, tip_s, tip_x, tip_y):
         for j in range(n):
             if branch[i, j] and n_between[i, j] == 1:
                 far[i, j] = False
+
+
+@njit(cache=True)
+def any_close(far, d, reach):
+    """Whether any ``far[v, w]`` has ``d[v, w] <= reach``."""
+    n, m = far.shape
+    for i in range(n):
+        for j in range(m):
+            if far[i, j] and d[i, j] <= reach:
+                return True
+    return False
 
 
 @njit(cache=True)
@@ -120,15 +189,60 @@ def nearest_segment(px, py, ax, ay, bx, by, ok):
 
 
 @njit(cache=True)
-def nearest_segments(px, py, ax, ay, bx, by, ok):
+def nearest_segments(px, py, ax, ay, bx, by, ok, cut):
     """:func:`nearest_segment` for every point ``(px[r], py[r])`` over the segments where
-    ``ok[r]``: arrays of the index (-1 if none), distance and segment parameter."""
+    ``ok[r]``, for the points within ``cut`` of one: arrays of the index, distance and segment
+    parameter, exactly as :func:`nearest_segment` gives them wherever the distance is below
+    ``cut``; elsewhere a distance of at least ``cut`` (inf and index -1 if no segment is looked
+    at). A segment whose bounding box is farther than ``cut`` (with a margin for rounding) from a
+    point is skipped for it."""
     n = px.shape[0]
+    m = ax.shape[0]
+    abx = np.empty(m)
+    aby = np.empty(m)
+    inv = np.empty(m)
+    x_lo = np.empty(m)
+    x_hi = np.empty(m)
+    y_lo = np.empty(m)
+    y_hi = np.empty(m)
+    for j in range(m):
+        abx[j] = bx[j] - ax[j]
+        aby[j] = by[j] - ay[j]
+        ll = abx[j] * abx[j] + aby[j] * aby[j]
+        inv[j] = 1.0 / (ll if ll > 0 else 1.0)
+        x_lo[j] = min(ax[j], bx[j])
+        x_hi[j] = max(ax[j], bx[j])
+        y_lo[j] = min(ay[j], by[j])
+        y_hi[j] = max(ay[j], by[j])
     jb = np.empty(n, dtype=np.int64)
     db = np.empty(n)
     tb = np.empty(n)
     for r in range(n):
-        jb[r], db[r], tb[r] = nearest_segment(px[r], py[r], ax, ay, bx, by, ok[r])
+        x = px[r]
+        y = py[r]
+        reach = cut * (1.0 + 1e-6) + 1e-12 * (abs(x) + abs(y))
+        best = math.inf
+        jr = -1
+        tr = 0.0
+        for j in range(m):
+            if not ok[r, j]:
+                continue
+            if x < x_lo[j] - reach or x > x_hi[j] + reach or y < y_lo[j] - reach or y > y_hi[j] + reach:
+                continue
+            apx = x - ax[j]
+            apy = y - ay[j]
+            t = (apx * abx[j] + apy * aby[j]) * inv[j]
+            t = min(max(t, 0.0), 1.0)
+            dx = apx - t * abx[j]
+            dy = apy - t * aby[j]
+            d = math.sqrt(dx * dx + dy * dy)
+            if d < best:
+                best = d
+                jr = j
+                tr = t
+        jb[r] = jr
+        db[r] = best
+        tb[r] = tr
     return jb, db, tb
 
 

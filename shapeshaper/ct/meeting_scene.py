@@ -14,7 +14,7 @@ from typing import NamedTuple
 import numpy as np
 
 from shapeshaper.ct.coarse import CoarsePolyline
-from shapeshaper.ct.meeting_kernels import cusp_branches, reach_far
+from shapeshaper.ct.meeting_kernels import any_close, reach_far
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.sizes import pair_sizes
 from shapeshaper.ct.stroke import ResampledStroke
@@ -45,14 +45,12 @@ def reach_matrix(co: CoarsePolyline, cusp_tips: dict[int, list[tuple[float, np.n
     units) from ``v``, unless they are the two branches of one cusp: the cusp (``cusp_tips``:
     stroke -> [(arc position, tip position)]) lies between them and the path goes no farther than
     to its tip and back (1.25 times the distance to the tip plus 2 ``meet``)."""
-    far = reach_far(np.ascontiguousarray(co.k, dtype=np.int64), co.exc, float(away))
     tips = [(k, s_c, tip) for k, ts in cusp_tips.items() for s_c, tip in ts]
-    if tips:
-        cusp_branches(far, np.ascontiguousarray(co.k, dtype=np.int64), np.ascontiguousarray(co.s, dtype=float),
-                      np.ascontiguousarray(co.v[:, 0]), np.ascontiguousarray(co.v[:, 1]), co.exc, float(meet),
-                      np.array([t[0] for t in tips], dtype=np.int64), np.array([t[1] for t in tips], dtype=float),
-                      np.array([t[2][0] for t in tips], dtype=float), np.array([t[2][1] for t in tips], dtype=float))
-    return far
+    return reach_far(np.ascontiguousarray(co.k, dtype=np.int64), np.ascontiguousarray(co.s, dtype=float),
+                     np.ascontiguousarray(co.v[:, 0]), np.ascontiguousarray(co.v[:, 1]), co.exc, float(away),
+                     float(meet), np.array([t[0] for t in tips], dtype=np.int64),
+                     np.array([t[1] for t in tips], dtype=float), np.array([t[2][0] for t in tips], dtype=float),
+                     np.array([t[2][1] for t in tips], dtype=float))
 
 
 class MeetingScene:
@@ -86,7 +84,7 @@ class MeetingScene:
         self.ez_frac = max(p.end_zone_frac, 2.0 * p.meet_frac)
         reach_d = max(self.meet, co.seg_len) * 1.01
         self.seg_far = self.far[:, co.seg_v] if len(co.seg_v) else np.zeros((len(co.v), 0), dtype=bool)
-        self.close_any = bool(np.any(self.far & (co.d <= reach_d)))
+        self.close_any = bool(any_close(self.far, co.d, float(reach_d)))
         self._seg_ends: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
 
     def segment_ends(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
