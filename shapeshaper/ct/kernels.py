@@ -568,3 +568,36 @@ def window_speed_mins_kernel(raw, w, med, a0s, a1s):
                 m = v[i]
         out[c] = m
     return out
+
+
+@njit(cache=True)
+def middle_of_least_kernel(d):
+    """Index of the middle one of the values of ``d`` (non-empty) within ``1e-9 (1 + |min|)`` of
+    its minimum."""
+    lo = d[0]
+    for v in d:
+        if v < lo:
+            lo = v
+    thr = lo + 1e-9 * (1.0 + abs(lo))
+    cnt = 0
+    for v in d:
+        if v <= thr:
+            cnt += 1
+    want = cnt // 2
+    for j in range(d.shape[0]):
+        if d[j] <= thr:
+            if want == 0:
+                return j
+            want -= 1
+    return -1
+
+
+@njit(cache=True)
+def nearest_point_kernel(pts, px, py):
+    """:func:`middle_of_least_kernel` of the distances from the points ``pts`` (n >= 1, 2) to
+    ``(px, py)``: the middle one of the nearest (a pen resting there)."""
+    n = pts.shape[0]
+    d = np.empty(n)
+    for j in range(n):
+        d[j] = math.hypot(pts[j, 0] - px, pts[j, 1] - py)
+    return middle_of_least_kernel(d)

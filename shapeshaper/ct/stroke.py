@@ -16,6 +16,8 @@ import numpy as np
 
 from shapeshaper.ct.kernels import (
     median_kernel,
+    middle_of_least_kernel,
+    nearest_point_kernel,
     resample_kernel,
     smooth_columns_kernel,
     smooth_odd_reflect_kernel,
@@ -191,8 +193,5 @@ def nearest_sample(st: ResampledStroke, i: int, pos: np.ndarray, tipdir: np.ndar
     if len(seg) == 0:
         return int(round(st.idx[i]))
     if tipdir is not None and np.any(tipdir):
-        d = -(seg @ tipdir)
-    else:
-        d = np.hypot(seg[:, 0] - pos[0], seg[:, 1] - pos[1])
-    best = np.flatnonzero(d <= d.min() + 1e-9 * (1.0 + abs(float(d.min()))))
-    return int(a0 + best[len(best) // 2])
+        return a0 + int(middle_of_least_kernel(-(seg @ tipdir)))
+    return a0 + int(nearest_point_kernel(seg, float(pos[0]), float(pos[1])))
