@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shapeshaper.ct.kernels import persistent_extrema_kernel
+from shapeshaper.ct.kernels import persistent_extrema_kernel, plateaus_kernel
 from shapeshaper.ct.params import CTParams
 
 __all__ = ["Bump", "persistent_extrema", "plateau", "find_bumps"]
@@ -59,9 +59,8 @@ def find_bumps(q: np.ndarray, size: float, p: CTParams, inside: Callable[[float]
     tol = p.plateau_frac * size
     bumps: list[Bump] = []
     for ax in (0, 1):
-        f = q[:, ax]
-        for i, kind in persistent_extrema(f, eps):
-            lo, hi = plateau(f, i, kind, tol)
+        _, kinds, los, his = plateaus_kernel(np.ascontiguousarray(q[:, ax], dtype=float), float(eps), float(tol))
+        for kind, lo, hi in zip(kinds.tolist(), los.tolist(), his.tolist()):
             if not (inside(lo) and inside(hi)):
                 continue
             bumps.append(Bump((lo + hi) // 2, ax, _NAMES[ax][kind > 0]))

@@ -601,3 +601,27 @@ def nearest_point_kernel(pts, px, py):
     for j in range(n):
         d[j] = math.hypot(pts[j, 0] - px, pts[j, 1] - py)
     return middle_of_least_kernel(d)
+
+
+@njit(cache=True)
+def plateaus_kernel(f, eps, tol):
+    """The persistent extrema of ``f`` (:func:`persistent_extrema_kernel`, above ``eps``) and
+    their plateaus (:func:`~shapeshaper.ct.extrema.plateau`, within ``tol``): arrays
+    ``(index, kind, lo, hi)``."""
+    ii, kk = persistent_extrema_kernel(f, eps)
+    n = f.shape[0]
+    lo = np.empty(ii.shape[0], dtype=np.int64)
+    hi = np.empty(ii.shape[0], dtype=np.int64)
+    for e in range(ii.shape[0]):
+        i = ii[e]
+        kind = kk[e]
+        fi = f[i]
+        j = i - 1
+        while j >= 0 and kind * (f[j] - fi) >= -tol:
+            j -= 1
+        lo[e] = j + 1
+        j = i + 1
+        while j < n and kind * (f[j] - fi) >= -tol:
+            j += 1
+        hi[e] = j - 1
+    return ii, kk, lo, hi
