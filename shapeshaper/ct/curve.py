@@ -10,6 +10,7 @@ import numpy as np
 
 from shapeshaper.ct.cusps import coincident_extrema_cusps, merge_cusps, turn_cusps
 from shapeshaper.ct.extrema import find_bumps
+from shapeshaper.ct.kernels import end_distance_kernel, near_cusps_kernel
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.stroke import PenSpeed, ResampledStroke, gauss_smooth
 from shapeshaper.ct.wiggles import find_wiggles
@@ -40,9 +41,9 @@ def stroke_cps(st: ResampledStroke, size: float, p: CTParams) -> list[tuple[str,
     q_light = gauss_smooth(q0, light / h)
     # also away from the end points in space: a pen resting at an end with tremor makes arc length
     ez = p.end_zone_frac * size
-    d_end = np.minimum(np.hypot(*(q0 - st.q0[0]).T), np.hypot(*(q0 - st.q0[-1]).T))
-    far = d_end > ez
-    far_w = d_end > p.wiggle_end_frac * size  # a wiggle is a feature of the middle of a stroke
+    # (a wiggle is a feature of the middle of a stroke: far_w)
+    far, far_w = end_distance_kernel(np.ascontiguousarray(q0, dtype=float), st.q0[0], st.q0[-1], float(ez),
+                                     float(p.wiggle_end_frac * size))
     found, dirs = curve_cps(q, q_light, st.speed, idx, far, h, size, p, w, m, st.sigma, st.spacing, far_w)
     st.cusps = [c for t, c, _ in found if t == "C"]
     st.cusp_dirs = {c: dirs.get(c) for c in st.cusps}
@@ -91,12 +92,15 @@ def curve_cps(
     both, used = coincident_extrema_cusps(bumps, merge)
     cusps = merge_cusps(cusps + both, q_light, merge, p.cusp_merge_frac * size)
     out: list[tuple[str, int, str | None]] = [("C", c, None) for c in cusps]
-    for b in bumps:
-        if id(b) in used or any(
-            abs(b.index - c) <= merge or np.hypot(*(q[b.index] - q_light[c])) <= p.cusp_merge_frac * size for c in cusps
-        ):
-            continue
-        out.append(("B", b.index, b.orientation))
+    if bumps:
+        at_cusp = near_cusps_kernel(np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(q_light, dtype=float),
+                                    np.array([b.index for b in bumps], dtype=np.int64),
+                                    np.array(cusps, dtype=np.int64), float(merge),
+                                    float(p.cusp_merge_frac * size)).tolist()
+        for b, near in zip(bumps, at_cusp):
+            if id(b) in used or near:
+                continue
+            out.append(("B", b.index, b.orientation))
     for i in find_wiggles(q, sigma, h, size, p, bumps, cusps, merge, inside, far_w):
         out.append(("W", i, None))
     return [(t, i - off, o) for t, i, o in out], cusp_dir

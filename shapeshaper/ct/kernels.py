@@ -625,3 +625,31 @@ def plateaus_kernel(f, eps, tol):
             j += 1
         hi[e] = j - 1
     return ii, kk, lo, hi
+
+
+@njit(cache=True)
+def near_cusps_kernel(q, q_light, at, cusps, merge_pts, merge_dist):
+    """For each index of ``at``: whether a cusp (indices ``cusps``) is within ``merge_pts``
+    points of it, or within ``merge_dist`` (input units) of ``q[at]`` at the cusp's ``q_light``."""
+    out = np.zeros(at.shape[0], dtype=np.bool_)
+    for b in range(at.shape[0]):
+        i = at[b]
+        for c in cusps:
+            if abs(i - c) <= merge_pts or math.hypot(q[i, 0] - q_light[c, 0], q[i, 1] - q_light[c, 1]) <= merge_dist:
+                out[b] = True
+                break
+    return out
+
+
+@njit(cache=True)
+def end_distance_kernel(q0, p0, p1, ez, ew):
+    """Whether each point of ``q0`` is farther than ``ez``, and than ``ew``, from both ``p0`` and
+    ``p1`` (the stroke's end points): two boolean arrays."""
+    n = q0.shape[0]
+    far = np.empty(n, dtype=np.bool_)
+    far_w = np.empty(n, dtype=np.bool_)
+    for i in range(n):
+        d = min(math.hypot(q0[i, 0] - p0[0], q0[i, 1] - p0[1]), math.hypot(q0[i, 0] - p1[0], q0[i, 1] - p1[1]))
+        far[i] = d > ez
+        far_w[i] = d > ew
+    return far, far_w
