@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from shapeshaper.ct.meeting_kernels import coarse_matrices
+from shapeshaper.ct.meeting_kernels import coarse_matrices, coarse_segments, coarse_vertices
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.stroke import ResampledStroke
 
@@ -51,11 +51,9 @@ class CoarsePolyline:
         for st in strokes:
             m = len(st.q)
             stride = max(1, int(round((size / p.coarse_resolution) / (st.s[1] - st.s[0])))) if m > 1 else 1
-            sel = np.arange(0, m, stride)
-            if sel[-1] != m - 1:
-                sel = np.append(sel, m - 1)
-            pts.append(st.q[sel])
-            ss.append(st.s[sel])
+            sel, v, vs = coarse_vertices(st.q, st.s, stride)
+            pts.append(v)
+            ss.append(vs)
             ks.append(np.full(len(sel), st.k))
             ri.append(sel)
             self.first[st.k], self.last[st.k] = n, n + len(sel) - 1
@@ -64,19 +62,22 @@ class CoarsePolyline:
         self.s = np.concatenate(ss) if len(ss) > 1 else ss[0]
         self.k = np.concatenate(ks) if len(ks) > 1 else ks[0]
         self.ri = np.concatenate(ri) if len(ri) > 1 else ri[0]
-        seg = np.flatnonzero(self.k[1:] == self.k[:-1])
-        self.seg_v = seg
-        self.a = self.v[seg]
-        self.b = self.v[seg + 1]
-        self.sk = self.k[seg]
-        self.s0 = self.s[seg]
-        self.s1 = self.s[seg + 1]
+        self.seg_v, self.a, self.b, self.sk, self.s0, self.s1, seg_len = coarse_segments(self.v, self.s, self.k)
+        self.seg_len = float(seg_len)
         runs = sorted(self.first)
         self.d, self.exc = coarse_matrices(np.ascontiguousarray(self.v[:, 0]), np.ascontiguousarray(self.v[:, 1]),
                                            np.array([self.first[k] for k in runs], dtype=np.int64),
                                            np.array([self.last[k] for k in runs], dtype=np.int64))
-        self.seg_len = (float(np.hypot(self.b[:, 0] - self.a[:, 0], self.b[:, 1] - self.a[:, 1]).max())
-                        if len(seg) else 0.0)
+        self._stroke_ends: tuple[np.ndarray, np.ndarray] | None = None
+
+    def stroke_ends(self) -> tuple[np.ndarray, np.ndarray]:
+        """For every vertex, the first and the last vertex of its stroke (cached)."""
+        if self._stroke_ends is None:
+            runs = list(self.first)  # in the order of the vertices
+            counts = [self.last[k] - self.first[k] + 1 for k in runs]
+            self._stroke_ends = (np.repeat(np.array([self.first[k] for k in runs]), counts),
+                                 np.repeat(np.array([self.last[k] for k in runs]), counts))
+        return self._stroke_ends
 
     def vertex_at(self, k: int, s_val: float) -> int:
         """The vertex of stroke ``k`` nearest to arc position ``s_val``."""

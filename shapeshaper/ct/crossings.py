@@ -44,8 +44,7 @@ def touches(scene: MeetingScene) -> list[Meeting]:
     contacts = []
     if len(co.a) and scene.close_any:
         # vertices whose path from an end of their stroke stayed within ez are near that end
-        v_first = np.array([co.first[int(k)] for k in co.k])
-        v_last = np.array([co.last[int(k)] for k in co.k])
+        v_first, v_last = co.stroke_ends()
         ar = np.arange(len(co.v))
         near_any = (co.exc[v_first, ar] <= scene.ez) | (co.exc[v_last, ar] <= scene.ez)
         vi = np.flatnonzero(~near_any)

@@ -14,9 +14,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from shapeshaper.ct.coarse import point_segment_distance
 from shapeshaper.ct.graph import CriticalPoint
-from shapeshaper.ct.meeting_kernels import nearest_segment
+from shapeshaper.ct.meeting_kernels import nearest_segment, nearest_segment_below
 from shapeshaper.ct.meeting_scene import ArcPoint, Meeting, MeetingScene
 
 __all__ = ["EndHit", "Anchors", "ends_near_parts", "crossings_away_from_ends", "end_meetings", "mark_pecks"]
@@ -42,23 +41,19 @@ def ends_near_parts(scene: MeetingScene) -> dict[tuple[int, int], EndHit]:
     """Every stroke end (stroke, 0 start / 1 end) within ``end_meet_frac`` of the pair size of a
     non-local segment: the nearest such segment's point."""
     co, p = scene.co, scene.p
-    ends = []  # (k, which, point, s)
-    for st in scene.live:
-        ends.append((st.k, 0, st.q[0], 0.0))
-        ends.append((st.k, 1, st.q[-1], st.length))
     end_hit: dict[tuple[int, int], EndHit] = {}
     if len(co.a):
-        epts = np.array([e[2] for e in ends])
-        dist, tpar = point_segment_distance(epts, co.a, co.b)
-        for ei, (k, which, pt, s_e) in enumerate(ends):
-            ok = scene.nonlocal_mask(k, s_e, co.first[k] if which == 0 else co.last[k])
-            ok &= dist[ei] < p.end_meet_frac * scene.pair[k][co.sk]
-            if not ok.any():
-                continue
-            dd = np.where(ok, dist[ei], np.inf)
-            j = int(np.argmin(dd))
-            s_b = co.point_on_segment(j, tpar[ei, j])
-            end_hit[(k, which)] = (float(dd[j]), (int(co.sk[j]), float(s_b)), pt)
+        ends = scene.segment_ends()
+        for st in scene.live:
+            k = st.k
+            lim = p.end_meet_frac * scene.pair[k][co.sk]
+            for which, pt, s_e, v in ((0, st.q[0], 0.0, co.first[k]), (1, st.q[-1], st.length, co.last[k])):
+                ok = scene.nonlocal_mask(k, s_e, v)
+                j, dj, tj = nearest_segment_below(float(pt[0]), float(pt[1]), *ends, ok, lim)
+                if j < 0:
+                    continue
+                s_b = co.point_on_segment(j, tj)
+                end_hit[(k, which)] = (float(dj), (int(co.sk[j]), float(s_b)), pt)
     return end_hit
 
 

@@ -13,7 +13,64 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["coarse_matrices", "reach_far", "any_close", "nearest_segment", "nearest_segments", "segment_hits"]
+__all__ = ["coarse_vertices", "coarse_segments", "coarse_matrices", "reach_far", "any_close", "nearest_segment", "nearest_segment_below", "nearest_segments", "segment_hits"]
+
+
+@njit(cache=True)
+def coarse_vertices(q, s, stride):
+    """Every ``stride``-th point of a stroke's points ``q`` (n >= 1, 2) at arc positions ``s``,
+    and its last point: ``(sel, v, vs)``, the indices, points and arc positions."""
+    m = q.shape[0]
+    cnt = (m - 1) // stride + 1
+    extra = 1 if (cnt - 1) * stride != m - 1 else 0
+    sel = np.empty(cnt + extra, dtype=np.int64)
+    for r in range(cnt):
+        sel[r] = r * stride
+    if extra:
+        sel[cnt] = m - 1
+    nv = cnt + extra
+    v = np.empty((nv, 2))
+    vs = np.empty(nv)
+    for r in range(nv):
+        v[r, 0] = q[sel[r], 0]
+        v[r, 1] = q[sel[r], 1]
+        vs[r] = s[sel[r]]
+    return sel, v, vs
+
+
+@njit(cache=True)
+def coarse_segments(v, s, k):
+    """The segments between consecutive vertices ``v`` of one stroke (``k``: stroke of each, at
+    arc positions ``s``): ``(seg_v, a, b, sk, s0, s1, seg_len)``, the first vertex of each, its
+    ends, stroke and ends' arc positions, and the longest segment's length (0 if none)."""
+    n = v.shape[0]
+    cnt = 0
+    for i in range(n - 1):
+        if k[i + 1] == k[i]:
+            cnt += 1
+    seg = np.empty(cnt, dtype=np.int64)
+    a = np.empty((cnt, 2))
+    b = np.empty((cnt, 2))
+    sk = np.empty(cnt, dtype=k.dtype)
+    s0 = np.empty(cnt)
+    s1 = np.empty(cnt)
+    longest = 0.0
+    j = 0
+    for i in range(n - 1):
+        if k[i + 1] == k[i]:
+            seg[j] = i
+            a[j, 0] = v[i, 0]
+            a[j, 1] = v[i, 1]
+            b[j, 0] = v[i + 1, 0]
+            b[j, 1] = v[i + 1, 1]
+            sk[j] = k[i]
+            s0[j] = s[i]
+            s1[j] = s[i + 1]
+            d = math.hypot(v[i + 1, 0] - v[i, 0], v[i + 1, 1] - v[i, 1])
+            if j == 0 or d > longest:
+                longest = d
+            j += 1
+    return seg, a, b, sk, s0, s1, longest
 
 
 @njit(cache=True)
@@ -182,6 +239,34 @@ def nearest_segment(px, py, ax, ay, bx, by, ok):
         dy = apy - t * aby
         d = math.sqrt(dx * dx + dy * dy)
         if d < best:
+            best = d
+            jb = j
+            tb = t
+    return jb, best, tb
+
+
+@njit(cache=True)
+def nearest_segment_below(px, py, ax, ay, bx, by, ok, lim):
+    """:func:`nearest_segment` over the segments where ``ok`` whose distance is below their
+    ``lim``: index (-1 if none), distance and segment parameter."""
+    best = math.inf
+    jb = -1
+    tb = 0.0
+    for j in range(ax.shape[0]):
+        if not ok[j]:
+            continue
+        abx = bx[j] - ax[j]
+        aby = by[j] - ay[j]
+        ll = abx * abx + aby * aby
+        inv = 1.0 / (ll if ll > 0 else 1.0)
+        apx = px - ax[j]
+        apy = py - ay[j]
+        t = (apx * abx + apy * aby) * inv
+        t = min(max(t, 0.0), 1.0)
+        dx = apx - t * abx
+        dy = apy - t * aby
+        d = math.sqrt(dx * dx + dy * dy)
+        if d < lim[j] and d < best:
             best = d
             jb = j
             tb = t
