@@ -653,3 +653,69 @@ def end_distance_kernel(q0, p0, p1, ez, ew):
         far[i] = d > ez
         far_w[i] = d > ew
     return far, far_w
+
+
+@njit(cache=True)
+def interp_kernel(x, xp, fp):
+    """``np.interp(x, xp, fp)`` for increasing ``xp`` (at least 2 points) and finite ``x``: the same
+    interval (the last ``j`` with ``xp[j] <= x``), the same slope and the same end values."""
+    n = xp.shape[0]
+    out = np.empty(x.shape[0])
+    j = 0
+    for i in range(x.shape[0]):
+        xv = x[i]
+        if xv < xp[0]:
+            out[i] = fp[0]
+            continue
+        if xv >= xp[n - 1]:
+            out[i] = fp[n - 1]
+            continue
+        if not (xp[j] <= xv):
+            j = 0
+        while xp[j + 1] <= xv:
+            j += 1
+        if xp[j] == xv:
+            out[i] = fp[j]
+            continue
+        slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
+        r = slope * (xv - xp[j]) + fp[j]
+        if np.isnan(r):
+            r = slope * (xv - xp[j + 1]) + fp[j + 1]
+            if np.isnan(r) and fp[j] == fp[j + 1]:
+                r = fp[j]
+        out[i] = r
+    return out
+
+
+@njit(cache=True)
+def linspace_kernel(stop, num):
+    """``np.linspace(0.0, stop, num)`` (num >= 2)."""
+    div = num - 1
+    step = stop / div
+    out = np.empty(num)
+    for i in range(num):
+        out[i] = (i * step if step != 0 else (i / div) * stop) + 0.0
+    out[num - 1] = stop
+    return out
+
+
+@njit(cache=True)
+def arc_kernel(x, y, size_eps, h):
+    """The arc-length resampling of :func:`~shapeshaper.ct.stroke.resample_stroke`: the input
+    samples ``(x, y)`` (:func:`resample_kernel`, runs within ``size_eps`` of one position
+    collapsed) at ``m = max(ceil(total / h) + 1, 9)`` uniformly spaced arc positions.
+
+    Returns ``(s, q0, idx, total, spacing)``: the arc positions, the points ``(m, 2)``, their input
+    sample index (the middle of a resting run), the arc length and the median step (of every
+    ``len // 256``-th step longer than ``size_eps``; 0 if none)."""
+    d, nz, xs, ys, mid, s_u = resample_kernel(x, y, size_eps)
+    total = s_u[s_u.shape[0] - 1]
+    dm = d[nz]
+    sub = dm[:: max(1, dm.shape[0] // 256)]
+    spacing = median_kernel(sub) if sub.shape[0] else 0.0
+    m = max(int(math.ceil(total / h)) + 1, 9)
+    s = linspace_kernel(total, m)
+    q0 = np.empty((m, 2))
+    q0[:, 0] = interp_kernel(s, s_u, xs)
+    q0[:, 1] = interp_kernel(s, s_u, ys)
+    return s, q0, interp_kernel(s, s_u, mid), total, spacing

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from shapeshaper.ct.kernels import (
+    arc_kernel,
     median_kernel,
     middle_of_least_kernel,
     nearest_point_kernel,
@@ -165,18 +166,11 @@ class ResampledStroke:
 def resample_stroke(k: int, raw: np.ndarray, size: float, p: CTParams) -> ResampledStroke:
     """Uniform arc-length resampling (``size / p.resolution`` apart, at least 9 points) and
     smoothing of stroke ``k``; ``size`` is the shape size in the input's units."""
-    # runs of samples at one position: map the collapsed arc point to the run's middle sample
-    d, nz, x_run, y_run, mid, s_u = resample_kernel(
-        np.ascontiguousarray(raw[:, 0]), np.ascontiguousarray(raw[:, 1]), 1e-9 * size)
-    dm = d[nz]
-    total = float(s_u[-1])
-    h = size / p.resolution
-    m = max(int(math.ceil(total / h)) + 1, 9)
-    s = np.linspace(0.0, total, m)
-    q0 = np.column_stack((np.interp(s, s_u, x_run), np.interp(s, s_u, y_run)))
-    idx = np.interp(s, s_u, mid)
-    sub = dm[:: max(1, len(dm) // 256)]  # the median of a subsample is plenty
-    spacing = float(median_kernel(sub)) if len(sub) else 0.0
+    # runs of samples at one position: map the collapsed arc point to the run's middle sample; the
+    # median step of a subsample is plenty
+    s, q0, idx, total, spacing = arc_kernel(np.ascontiguousarray(raw[:, 0]), np.ascontiguousarray(raw[:, 1]),
+                                            1e-9 * size, size / p.resolution)
+    total, spacing = float(total), float(spacing)
     sigma = max(p.smooth_frac * size, p.smooth_spacing * spacing)
     hh = s[1] - s[0] if total > 0 else 1.0
     q = gauss_smooth(q0, sigma / hh if total > 0 else 0.0)
