@@ -719,3 +719,65 @@ def arc_kernel(x, y, size_eps, h):
     q0[:, 0] = interp_kernel(s, s_u, xs)
     q0[:, 1] = interp_kernel(s, s_u, ys)
     return s, q0, interp_kernel(s, s_u, mid), total, spacing
+
+
+@njit(cache=True)
+def wiggles_kernel(q, thw, turn, kr, reach, axis_tol, move, wmerge, cusp_pts, far_w, b_axis, b_index, cusps):
+    """The wiggles of :func:`~shapeshaper.ct.wiggles.find_wiggles` but for its test against the
+    stroke's ends: the persistent extrema (above ``turn``) of the tangent angle ``thw`` of the
+    curve ``q`` (n, 2) whose tangent, or the chord of ``kr`` points either side, is within
+    ``axis_tol`` of an axis, where ``far_w``, the stationary coordinate goes on the same way by
+    ``move`` within ``reach`` points either side, the angle turns back by ``turn`` on both sides,
+    no bump (``b_axis``, ``b_index``) of that coordinate is within ``wmerge`` points and no cusp
+    within ``cusp_pts`` points. Angles in radians; returns their indices."""
+    ii, kk = persistent_extrema_kernel(thw, turn)
+    mx = q.shape[0]
+    found = np.empty(ii.shape[0], dtype=np.int64)
+    nf = 0
+    two_pi = 2 * math.pi
+    for e in range(ii.shape[0]):
+        iw = ii[e]
+        kind = kk[e]
+        c0 = max(iw - kr, 0)
+        c1 = min(iw + kr, mx - 1)
+        th0 = math.atan2(q[c1, 1] - q[c0, 1], q[c1, 0] - q[c0, 0])
+        th0 += two_pi * int(np.rint((thw[iw] - th0) / two_pi))
+        r = int(np.rint(thw[iw] / (math.pi / 2)))
+        axis_ang = r * math.pi / 2
+        if min(abs(thw[iw] - axis_ang), abs(th0 - axis_ang)) > axis_tol:
+            continue
+        i = iw
+        if not far_w[i]:
+            continue
+        ax = 1 if r % 2 == 0 else 0
+        near_bump = False
+        for b in range(b_axis.shape[0]):
+            if b_axis[b] == ax and abs(b_index[b] - i) <= wmerge:
+                near_bump = True
+                break
+        if near_bump:
+            continue
+        d1 = q[max(i - reach, 0), ax] - q[i, ax]
+        d2 = q[min(i + reach, mx - 1), ax] - q[i, ax]
+        if not (d1 * d2 < 0 and min(abs(d1), abs(d2)) >= move):
+            continue
+        j0 = max(iw - reach, 0)
+        j1 = min(iw + reach, mx - 1)
+        back = -math.inf
+        for j in range(j0, iw + 1):
+            back = max(back, kind * (thw[iw] - thw[j]))
+        on = -math.inf
+        for j in range(iw, j1 + 1):
+            on = max(on, kind * (thw[iw] - thw[j]))
+        if min(back, on) < turn:
+            continue
+        near_cusp = False
+        for c in cusps:
+            if abs(c - i) <= cusp_pts:
+                near_cusp = True
+                break
+        if near_cusp:
+            continue
+        found[nf] = i
+        nf += 1
+    return found[:nf].copy()

@@ -15,8 +15,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from shapeshaper.ct.extrema import Bump, persistent_extrema
-from shapeshaper.ct.kernels import gradient_kernel, unwrap_kernel
+from shapeshaper.ct.extrema import Bump
+from shapeshaper.ct.kernels import gradient_kernel, unwrap_kernel, wiggles_kernel
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.stroke import gauss_smooth
 
@@ -47,42 +47,18 @@ def find_wiggles(
     qw = gauss_smooth(q, extra / h)
     g = gradient_kernel(np.ascontiguousarray(qw, dtype=float))
     thw = unwrap_kernel(np.arctan2(g[:, 1], g[:, 0]))  # numpy's arctan2: its rounding is the reference
-    axis_tol = math.radians(p.wiggle_axis_deg)
-    wmerge = 2.0 * merge_pts
     kr = max(1, int(round(p.wiggle_read_frac * size / h)))
     reach = max(1, int(round(p.wiggle_reach_frac * size / h)))
-    found: list[int] = []
-    for iw, kind in persistent_extrema(thw, math.radians(p.wiggle_turn_deg)):
-        # the inflection exists at the shape's scale (thw); its tangent is read at the detail scale
-        # a sharp wiggle's peak is lowered by that smoothing: read the tangent also as the chord
-        # across it (odd symmetry of a wiggle keeps the chord along its tangent; averages tremor)
-        c0, c1 = max(iw - kr, 0), min(iw + kr, mx - 1)
-        chv = q[c1] - q[c0]
-        th0 = math.atan2(chv[1], chv[0])
-        th0 += 2 * math.pi * round((thw[iw] - th0) / (2 * math.pi))
-        r = round(thw[iw] / (math.pi / 2))
-        axis_ang = r * math.pi / 2
-        if min(abs(thw[iw] - axis_ang), abs(th0 - axis_ang)) > axis_tol:
-            continue
-        i = iw
-        if not inside(i) or not (far_w[i] if far_w is not None else True):
-            continue
-        ax = 1 if r % 2 == 0 else 0  # tangent along x: V stationary
-        if any(b.axis == ax and abs(b.index - i) <= wmerge for b in bumps):
-            continue
-        # ...and that coordinate keeps going the same way through it, by wiggle_move_frac on
-        # both sides (noise on a straight axis-parallel stretch has no such reach)
-        f = q[:, ax]
-        d1 = f[max(i - reach, 0)] - f[i]
-        d2 = f[min(i + reach, mx - 1)] - f[i]
-        if not (d1 * d2 < 0 and min(abs(d1), abs(d2)) >= p.wiggle_move_frac * size):
-            continue
-        # ...and the path really bends back on both sides (a straight stretch with noise does not)
-        turn = math.radians(p.wiggle_turn_deg)
-        j0, j1 = max(iw - reach, 0), min(iw + reach, mx - 1)
-        if min((kind * (thw[iw] - thw[j0 : iw + 1])).max(), (kind * (thw[iw] - thw[iw : j1 + 1])).max()) < turn:
-            continue
-        if any(abs(c - i) <= 0.15 * size / h for c in cusps):
-            continue
-        found.append(i)
-    return found
+    # the inflection exists at the shape's scale (thw); its tangent is read at the detail scale; a
+    # sharp wiggle's peak is lowered by that smoothing: the tangent is read also as the chord
+    # across it (odd symmetry of a wiggle keeps the chord along its tangent; averages tremor). The
+    # stationary coordinate keeps going the same way through it, by wiggle_move_frac on both
+    # sides (noise on a straight axis-parallel stretch has no such reach), and the path really
+    # bends back on both sides (a straight stretch with noise does not).
+    found = wiggles_kernel(
+        np.ascontiguousarray(q, dtype=float), thw, math.radians(p.wiggle_turn_deg), kr, reach,
+        math.radians(p.wiggle_axis_deg), float(p.wiggle_move_frac * size), float(2.0 * merge_pts),
+        float(0.15 * size / h), np.ones(mx, dtype=bool) if far_w is None else np.ascontiguousarray(far_w, dtype=bool),
+        np.array([b.axis for b in bumps], dtype=np.int64), np.array([b.index for b in bumps], dtype=np.int64),
+        np.array(cusps, dtype=np.int64))
+    return [i for i in found.tolist() if inside(i)]
