@@ -34,6 +34,20 @@ __all__ = [
     "chord_cos_kernel",
     "chord_end_kernel",
     "bbox_kernel",
+    "pair_sizes_kernel",
+    "cusp_chords_kernel",
+    "cusp_turns_kernel",
+    "true_runs_kernel",
+    "window_speed_mins_kernel",
+    "middle_of_least_kernel",
+    "nearest_point_kernel",
+    "plateaus_kernel",
+    "near_cusps_kernel",
+    "end_distance_kernel",
+    "interp_kernel",
+    "linspace_kernel",
+    "arc_kernel",
+    "wiggles_kernel",
 ]
 
 SMALL_CORRELATE = 11
@@ -389,16 +403,35 @@ def chord_end_kernel(q, cand, sign, length, kk):
 @njit(cache=True)
 def bbox_kernel(a):
     """``(a.min(axis=0), a.max(axis=0))`` of (n >= 1, 2) points."""
-    lo = a[0].copy()
-    hi = a[0].copy()
+    x0 = x1 = a[0, 0]
+    y0 = y1 = a[0, 1]
     for i in range(1, a.shape[0]):
-        for c in range(2):
-            v = a[i, c]
-            if v < lo[c]:
-                lo[c] = v
-            if v > hi[c]:
-                hi[c] = v
-    return lo, hi
+        x = a[i, 0]
+        y = a[i, 1]
+        if x < x0:
+            x0 = x
+        if x > x1:
+            x1 = x
+        if y < y0:
+            y0 = y
+        if y > y1:
+            y1 = y
+    return np.array([x0, y0]), np.array([x1, y1])
+
+
+@njit(cache=True)
+def pair_sizes_kernel(lo, hi, ks, n):
+    """:func:`~shapeshaper.ct.sizes.pair_sizes` of strokes numbered ``ks`` with bounding boxes
+    ``lo``, ``hi`` (rows): ``size[a, ks[b]]``, the diagonal of the box of strokes ``a`` and ``b``
+    together, ``(len(ks), n)`` (0 in the columns of no stroke)."""
+    m = ks.shape[0]
+    out = np.zeros((m, n))
+    for a in range(m):
+        for b in range(m):
+            ex = max(hi[a, 0], hi[b, 0]) - min(lo[a, 0], lo[b, 0])
+            ey = max(hi[a, 1], hi[b, 1]) - min(lo[a, 1], lo[b, 1])
+            out[a, ks[b]] = math.hypot(ex, ey)
+    return out
 
 
 @njit(cache=True)

@@ -12,7 +12,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from shapeshaper.ct.kernels import bbox_kernel
+from shapeshaper.ct.kernels import bbox_kernel, pair_sizes_kernel
 from shapeshaper.ct.stroke import ResampledStroke
 
 __all__ = ["shape_size", "pair_sizes"]
@@ -38,15 +38,8 @@ def pair_sizes(live: list[ResampledStroke]) -> dict[int, np.ndarray]:
     property of the two parts that meet, so its margins scale with them, not with the whole
     drawing: drawing a letter elsewhere on the page must not turn a stroke end from E into T or A.
     """
-    boxes = {st.k: bbox_kernel(np.ascontiguousarray(st.raw)) for st in live}
-    lo = {k: b[0] for k, b in boxes.items()}
-    hi = {k: b[1] for k, b in boxes.items()}
-    n = max(lo) + 1
-    size = {}
-    for k in lo:
-        row = np.zeros(n)
-        for j in lo:
-            ext = np.maximum(hi[k], hi[j]) - np.minimum(lo[k], lo[j])
-            row[j] = float(np.hypot(ext[0], ext[1]))
-        size[k] = row
-    return size
+    boxes = [bbox_kernel(np.ascontiguousarray(st.raw)) for st in live]
+    ks = [st.k for st in live]
+    rows = pair_sizes_kernel(np.array([b[0] for b in boxes]), np.array([b[1] for b in boxes]),
+                             np.array(ks, dtype=np.int64), max(ks) + 1)
+    return {k: rows[a] for a, k in enumerate(ks)}
