@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from shapeshaper.ct.graph import CriticalPoint
-from shapeshaper.ct.meeting_kernels import nearest_segment, nearest_segment_below
+from shapeshaper.ct.meeting_kernels import nearest_nonlocal_segments, nearest_segment_below
 from shapeshaper.ct.meeting_scene import ArcPoint, Meeting, MeetingScene
 
 __all__ = ["EndHit", "Anchors", "ends_near_parts", "crossings_away_from_ends", "end_meetings", "mark_pecks"]
@@ -117,17 +117,24 @@ def mark_pecks(scene: MeetingScene, cps: list[CriticalPoint], anchors: Anchors) 
     """Turn every cusp (C) of ``cps`` whose tip lies within ``meet`` of a non-local part into a P
     (edits ``cps`` in place); records the P in ``anchors``."""
     co = scene.co
-    for ci, cp in enumerate(list(cps)):
-        if cp.type != "C" or not len(co.a):
+    if not len(co.a):
+        return
+    pecks = []  # (index in cps, the cusp, its stroke, arc position, tip)
+    for ci, cp in enumerate(cps):
+        if cp.type != "C":
             continue
         st = scene.by_k[cp.stroke]
         c_idx = min(st.cusps, key=lambda c: abs(st.idx[c] - cp.index))
-        s_c = st.s[c_idx]
-        ok = scene.nonlocal_mask(st.k, s_c)
-        if not ok.any():
-            continue
-        tip = st.cusp_tips.get(c_idx, cp.pos)
-        j, dj, tj = nearest_segment(float(tip[0]), float(tip[1]), *scene.segment_ends(), ok)
+        pecks.append((ci, cp, st, st.s[c_idx], st.cusp_tips.get(c_idx, cp.pos)))
+    if not pecks:
+        return
+    js, ds, ts = nearest_nonlocal_segments(
+        co.s, np.array([co.first[st.k] for _, _, st, _, _ in pecks], dtype=np.int64),
+        np.array([co.last[st.k] for _, _, st, _, _ in pecks], dtype=np.int64),
+        np.array([s_c for _, _, _, s_c, _ in pecks], dtype=float),
+        np.array([tip[0] for *_, tip in pecks], dtype=float), np.array([tip[1] for *_, tip in pecks], dtype=float),
+        scene.far, co.seg_v, *scene.segment_ends())
+    for (ci, cp, st, s_c, _), j, dj, tj in zip(pecks, js.tolist(), ds.tolist(), ts.tolist()):
         if dj < scene.meet:
             s_b = co.point_on_segment(j, tj)
             first, second = sorted(((cp.stroke, cp.index), scene.visit(int(co.sk[j]), float(s_b))))

@@ -13,7 +13,8 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["coarse_vertices", "coarse_segments", "coarse_matrices", "reach_far", "any_close", "nearest_segment", "nearest_segment_below", "nearest_segments", "segment_hits"]
+__all__ = ["coarse_vertices", "coarse_segments", "coarse_matrices", "reach_far", "any_close", "nearest_segment", "nearest_segment_below",
+           "nearest_nonlocal_segments", "nearest_segments", "segment_hits"]
 
 
 @njit(cache=True)
@@ -271,6 +272,32 @@ def nearest_segment_below(px, py, ax, ay, bx, by, ok, lim):
             jb = j
             tb = t
     return jb, best, tb
+
+
+@njit(cache=True)
+def nearest_nonlocal_segments(s, v0s, v1s, s_at, px, py, far, seg_v, ax, ay, bx, by):
+    """For each point ``(px[r], py[r])`` of a stroke whose vertices are ``v0s[r] .. v1s[r]``, seen
+    from the vertex of that stroke nearest to arc position ``s_at[r]`` (``s``: the vertices' arc
+    positions; the first of equals), :func:`nearest_segment` over the segments (first vertices
+    ``seg_v``) that ``far`` lets that vertex meet: arrays of the index (-1 if none), distance and
+    segment parameter."""
+    n = s_at.shape[0]
+    jb = np.empty(n, dtype=np.int64)
+    db = np.empty(n)
+    tb = np.empty(n)
+    ok = np.empty(seg_v.shape[0], dtype=np.bool_)
+    for r in range(n):
+        v = v0s[r]
+        best = math.inf
+        for w in range(v0s[r], v1s[r] + 1):
+            dd = abs(s[w] - s_at[r])
+            if dd < best:
+                best = dd
+                v = w
+        for j in range(seg_v.shape[0]):
+            ok[j] = far[v, seg_v[j]]
+        jb[r], db[r], tb[r] = nearest_segment(px[r], py[r], ax, ay, bx, by, ok)
+    return jb, db, tb
 
 
 @njit(cache=True)
