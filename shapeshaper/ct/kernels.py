@@ -814,3 +814,17 @@ def wiggles_kernel(q, thw, turn, kr, reach, axis_tol, move, wmerge, cusp_pts, fa
         found[nf] = i
         nf += 1
     return found[:nf].copy()
+
+
+@njit(cache=True)
+def nearest_sample_kernel(raw, idx, i, px, py):
+    """:func:`~shapeshaper.ct.stroke.nearest_sample` without a tip direction: of the input samples
+    ``raw`` between those of resampled points ``i - 2`` and ``i + 2`` (``idx``: input sample of
+    each), the middle one of those nearest to ``(px, py)`` (:func:`nearest_point_kernel`); the
+    sample ``idx[i]`` rounded if there are none."""
+    m = idx.shape[0]
+    a0 = int(math.floor(idx[max(i - 2, 0)]))
+    a1 = min(int(math.ceil(idx[min(i + 2, m - 1)])) + 1, raw.shape[0])
+    if a1 <= a0:
+        return int(np.rint(idx[i]))
+    return a0 + nearest_point_kernel(raw[a0:a1], px, py)

@@ -18,7 +18,7 @@ from shapeshaper.ct.kernels import (
     arc_kernel,
     median_kernel,
     middle_of_least_kernel,
-    nearest_point_kernel,
+    nearest_sample_kernel,
     resample_kernel,
     smooth_columns_kernel,
     smooth_odd_reflect_kernel,
@@ -180,12 +180,12 @@ def resample_stroke(k: int, raw: np.ndarray, size: float, p: CTParams) -> Resamp
 def nearest_sample(st: ResampledStroke, i: int, pos: np.ndarray, tipdir: np.ndarray | None = None) -> int:
     """Input sample nearest to ``pos`` around resampled point ``i`` (middle one of a resting run);
     for a cusp, the sample farthest along the direction ``tipdir`` its tip points to."""
+    if tipdir is None or not np.any(tipdir):
+        return int(nearest_sample_kernel(st.raw, st.idx, i, float(pos[0]), float(pos[1])))
     m = len(st.idx)
     a0 = int(math.floor(st.idx[max(i - 2, 0)]))
     a1 = int(math.ceil(st.idx[min(i + 2, m - 1)])) + 1
     seg = st.raw[a0:a1]
     if len(seg) == 0:
         return int(round(st.idx[i]))
-    if tipdir is not None and np.any(tipdir):
-        return a0 + int(middle_of_least_kernel(-(seg @ tipdir)))
-    return a0 + int(nearest_point_kernel(seg, float(pos[0]), float(pos[1])))
+    return a0 + int(middle_of_least_kernel(-(seg @ tipdir)))
