@@ -68,16 +68,6 @@ class CoarsePolyline:
         self.d, self.exc = coarse_matrices(np.ascontiguousarray(self.v[:, 0]), np.ascontiguousarray(self.v[:, 1]),
                                            np.array([self.first[k] for k in runs], dtype=np.int64),
                                            np.array([self.last[k] for k in runs], dtype=np.int64))
-        self._stroke_ends: tuple[np.ndarray, np.ndarray] | None = None
-
-    def stroke_ends(self) -> tuple[np.ndarray, np.ndarray]:
-        """For every vertex, the first and the last vertex of its stroke (cached)."""
-        if self._stroke_ends is None:
-            runs = list(self.first)  # in the order of the vertices
-            counts = [self.last[k] - self.first[k] + 1 for k in runs]
-            self._stroke_ends = (np.repeat(np.array([self.first[k] for k in runs]), counts),
-                                 np.repeat(np.array([self.last[k] for k in runs]), counts))
-        return self._stroke_ends
 
     def vertex_at(self, k: int, s_val: float) -> int:
         """The vertex of stroke ``k`` nearest to arc position ``s_val``."""

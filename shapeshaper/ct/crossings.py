@@ -12,7 +12,7 @@ import numpy as np
 
 from shapeshaper.ct.ends import Anchors
 from shapeshaper.ct.graph import CriticalPoint
-from shapeshaper.ct.meeting_kernels import nearest_segments, segment_hits
+from shapeshaper.ct.meeting_kernels import segment_hits, touch_candidates
 from shapeshaper.ct.meeting_scene import ArcPoint, Meeting, MeetingScene
 
 __all__ = ["segment_crossings", "touches", "interior_meetings"]
@@ -43,26 +43,16 @@ def touches(scene: MeetingScene) -> list[Meeting]:
     co = scene.co
     contacts = []
     if len(co.a) and scene.close_any:
-        # vertices whose path from an end of their stroke stayed within ez are near that end
-        v_first, v_last = co.stroke_ends()
-        ar = np.arange(len(co.v))
-        near_any = (co.exc[v_first, ar] <= scene.ez) | (co.exc[v_last, ar] <= scene.ez)
-        vi = np.flatnonzero(~near_any)
-        if len(vi):
-            okm = scene.seg_far[vi]
-            # a segment next to an end of its stroke is the end's business (T, A)
-            okm &= ~(near_any[co.seg_v] & near_any[co.seg_v + 1])[None, :]
-            pv = co.v[vi]
-            jbest, dbest, tbest = nearest_segments(np.ascontiguousarray(pv[:, 0]), np.ascontiguousarray(pv[:, 1]),
-                                                   *scene.segment_ends(), np.ascontiguousarray(okm),
-                                                   float(scene.meet))
-            for row in np.flatnonzero(dbest < scene.meet):
-                v, j = int(vi[row]), int(jbest[row])
-                s_b = co.point_on_segment(j, tbest[row])
-                kb = int(co.sk[j])
-                if scene.near_end(kb, s_b) >= 0:
-                    continue
-                contacts.append((float(dbest[row]), v, (int(co.k[v]), float(co.s[v])), (kb, float(s_b)), j))
+        # vertices whose path from an end of their stroke stayed within ez are near that end; a
+        # segment next to an end of its stroke at both its ends is the end's business (T, A)
+        hv, hj, hd, ht = touch_candidates(co.v, np.ascontiguousarray(co.k, dtype=np.int64), co.exc, float(scene.ez),
+                                          scene.far, co.seg_v, *scene.segment_ends(), float(scene.meet))
+        for v, j, d, t in zip(hv.tolist(), hj.tolist(), hd.tolist(), ht.tolist()):
+            s_b = co.point_on_segment(j, t)
+            kb = int(co.sk[j])
+            if scene.near_end(kb, s_b) >= 0:
+                continue
+            contacts.append((d, v, (int(co.k[v]), float(co.s[v])), (kb, float(s_b)), j))
     # keep the closest vertex of each run of close vertices
     events: list[Meeting] = []
     contacts.sort(key=lambda c: c[1])

@@ -14,7 +14,8 @@ import numpy as np
 from numba import njit
 
 __all__ = ["coarse_vertices", "coarse_segments", "coarse_matrices", "reach_far", "any_close", "nearest_segment", "nearest_segment_below",
-           "nearest_nonlocal_segments", "nearest_segments", "segment_hits"]
+           "nearest_nonlocal_segments", "nearest_segments",
+           "touch_candidates", "segment_hits"]
 
 
 @njit(cache=True)
@@ -356,6 +357,65 @@ def nearest_segments(px, py, ax, ay, bx, by, ok, cut):
         db[r] = best
         tb[r] = tr
     return jb, db, tb
+
+
+@njit(cache=True)
+def touch_candidates(v, k, exc, ez, far, seg_v, ax, ay, bx, by, meet):
+    """The vertices of :func:`~shapeshaper.ct.crossings.touches` within ``meet`` of a segment they
+    can meet: vertices ``v`` (V, 2) of strokes ``k`` (each stroke's consecutive) whose path from
+    either end of their stroke went beyond ``ez`` (``exc``: the excursions), and their nearest
+    segment (:func:`nearest_segments`) of those ``far`` lets them meet (first vertices ``seg_v``,
+    ends ``a -> b``) that are not next to an end of their stroke at both ends. Arrays of the
+    vertex, the segment, the distance and the segment parameter."""
+    n = k.shape[0]
+    near_any = np.empty(n, dtype=np.bool_)
+    i = 0
+    while i < n:
+        j1 = i
+        while j1 + 1 < n and k[j1 + 1] == k[i]:
+            j1 += 1
+        for w in range(i, j1 + 1):
+            near_any[w] = exc[i, w] <= ez or exc[j1, w] <= ez
+        i = j1 + 1
+    cnt = 0
+    for w in range(n):
+        if not near_any[w]:
+            cnt += 1
+    vi = np.empty(cnt, dtype=np.int64)
+    r = 0
+    for w in range(n):
+        if not near_any[w]:
+            vi[r] = w
+            r += 1
+    m = seg_v.shape[0]
+    okm = np.empty((cnt, m), dtype=np.bool_)
+    for j in range(m):
+        inner = not (near_any[seg_v[j]] and near_any[seg_v[j] + 1])
+        for r in range(cnt):
+            okm[r, j] = far[vi[r], seg_v[j]] and inner
+    px = np.empty(cnt)
+    py = np.empty(cnt)
+    for r in range(cnt):
+        px[r] = v[vi[r], 0]
+        py[r] = v[vi[r], 1]
+    jb, db, tb = nearest_segments(px, py, ax, ay, bx, by, okm, meet)
+    nh = 0
+    for r in range(cnt):
+        if db[r] < meet:
+            nh += 1
+    hv = np.empty(nh, dtype=np.int64)
+    hj = np.empty(nh, dtype=np.int64)
+    hd = np.empty(nh)
+    ht = np.empty(nh)
+    h = 0
+    for r in range(cnt):
+        if db[r] < meet:
+            hv[h] = vi[r]
+            hj[h] = jb[r]
+            hd[h] = db[r]
+            ht[h] = tb[r]
+            h += 1
+    return hv, hj, hd, ht
 
 
 @njit(cache=True)
