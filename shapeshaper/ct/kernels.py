@@ -166,20 +166,62 @@ def _ddot(x, x0, y, n):
 
 @njit(cache=True)
 def convolve_valid(pad, w):
-    """``np.convolve(pad, w, mode="valid")`` for ``len(pad) >= len(w)``, bit for bit."""
+    """``np.convolve(pad, w, mode="valid")`` for ``len(pad) >= len(w)``, bit for bit.
+
+    Every output sample is summed in numpy's order (sequentially, or for a long kernel in
+    :func:`_ddot`'s), all of them at once: each accumulator of that order is a row over the output
+    samples (so the passes over them vectorise)."""
     r = w.shape[0]
     n = pad.shape[0] - r + 1
-    out = np.empty(n)
+    out = np.zeros(n)
     wr = w[::-1].copy()
     if r <= SMALL_CORRELATE:
+        for j in range(r):
+            c = wr[j]
+            for k in range(n):
+                out[k] += pad[k + j] * c
+        return out
+    n1 = r & -16
+    if n1:
+        # acc[4 v + l]: _ddot's a<v><l>; wacc[8 v + l]: its w<v><l>
+        acc = np.zeros((16, n))
+        i = 0
+        n32 = n1 & ~31
+        if n32:
+            wacc = np.zeros((32, n))
+            while i < n32:
+                for lane in range(32):
+                    c = wr[i + lane]
+                    row = wacc[lane]
+                    off = i + lane
+                    for k in range(n):
+                        row[k] = _fma(pad[k + off], c, row[k])
+                i += 32
+            for v in range(4):
+                for lane in range(4):
+                    lo = wacc[8 * v + lane]
+                    hi = wacc[8 * v + lane + 4]
+                    row = acc[4 * v + lane]
+                    for k in range(n):
+                        row[k] = lo[k] + hi[k]
+        while i < n1:
+            for lane in range(16):
+                c = wr[i + lane]
+                row = acc[lane]
+                off = i + lane
+                for k in range(n):
+                    row[k] = _fma(pad[k + off], c, row[k])
+            i += 16
         for k in range(n):
-            s = 0.0
-            for j in range(r):
-                s += pad[k + j] * wr[j]
-            out[k] = s
-    else:
+            s0 = ((acc[0, k] + acc[4, k]) + acc[8, k]) + acc[12, k]
+            s1 = ((acc[1, k] + acc[5, k]) + acc[9, k]) + acc[13, k]
+            s2 = ((acc[2, k] + acc[6, k]) + acc[10, k]) + acc[14, k]
+            s3 = ((acc[3, k] + acc[7, k]) + acc[11, k]) + acc[15, k]
+            out[k] = (s0 + s2) + (s1 + s3)
+    for t in range(n1, r):
+        c = wr[t]
         for k in range(n):
-            out[k] = _ddot(pad, k, wr, r)
+            out[k] = _fma(c, pad[k + t], out[k])
     return out
 
 
