@@ -405,6 +405,31 @@ def unwrap_kernel(p):
 
 
 @njit(cache=True)
+def _square_band(length):
+    """Bounds ``(lo2, hi2)`` on the squared length of a vector beyond which its ``math.hypot`` is
+    surely below / above ``length``: ``length**2`` widened by 1e-9 either way, far more than the
+    rounding of the squares and of ``hypot`` (within an ulp); an empty band's ``(-1, inf)``
+    (always ask ``hypot``) for lengths where the squares could underflow or overflow."""
+    if 1e-100 < length < 1e100:
+        l2 = length * length
+        return l2 * (1.0 - 1e-9), l2 * (1.0 + 1e-9)
+    return -1.0, math.inf
+
+
+@njit(cache=True)
+def _hypot_vs(dx, dy, length, lo2, hi2):
+    """``math.hypot(dx, dy)`` compared with ``length`` (-1 below, 0 equal, 1 above), from the
+    squares where they tell (``lo2``, ``hi2``: :func:`_square_band`), else from ``hypot``."""
+    s2 = dx * dx + dy * dy
+    if s2 < lo2:
+        return -1
+    if s2 > hi2:
+        return 1
+    h = math.hypot(dx, dy)
+    return -1 if h < length else (1 if h > length else 0)
+
+
+@njit(cache=True)
 def chord_cos_kernel(q, k):
     """Cosine of the turn between the chords ``q[i] - q[i - k]`` and ``q[i + k] - q[i]`` at every
     point (1 where either chord is empty or within ``k`` of an end)."""
@@ -424,8 +449,10 @@ def chord_cos_kernel(q, k):
 @njit(cache=True)
 def chord_end_kernel(q, cand, sign, length, kk):
     """For each candidate point, the first point within ``kk`` samples along ``sign`` (clipped to
-    the curve) at least ``length`` away from it (the last one looked at if none is)."""
+    the curve) at least ``length`` away from it (the last one looked at if none is; distances by
+    ``math.hypot``, read from the squares where they tell)."""
     mx = q.shape[0]
+    lo2, hi2 = _square_band(length)
     out = np.empty(cand.shape[0], dtype=np.int64)
     for c in range(cand.shape[0]):
         i = cand[c]
@@ -435,7 +462,7 @@ def chord_end_kernel(q, cand, sign, length, kk):
         j = i
         for o in range(1, kk + 1):
             j = min(max(i + sign * o, 0), mx - 1)
-            if math.hypot(q[j, 0] - x0, q[j, 1] - y0) >= length:
+            if _hypot_vs(q[j, 0] - x0, q[j, 1] - y0, length, lo2, hi2) >= 0:
                 found = j
                 break
         out[c] = found if found >= 0 else j
@@ -481,7 +508,8 @@ def cusp_chords_kernel(q, k, cos_pre, l1, l2, kk):
     """The chords of :func:`~shapeshaper.ct.cusps.turn_cusps` at its candidate points.
 
     Candidates are the points where the turn between the chords of ``k`` samples has a cosine
-    below ``cos_pre`` (:func:`chord_cos_kernel`). At each, for the chord lengths ``l1`` and ``l2``
+    below ``cos_pre`` (:func:`chord_cos_kernel`; decided from the squared chord lengths where
+    that cosine is not within 1e-9 of ``cos_pre``). At each, for the chord lengths ``l1`` and ``l2``
     (input units): the chord ends ``ib`` (back) and ``jf`` (forward) found by
     :func:`chord_end_kernel` within ``kk`` samples, whether both chords are at least half that
     long (``good``), and the cosine of the turn between them clipped to [-1, 1] (1 where not
@@ -490,16 +518,34 @@ def cusp_chords_kernel(q, k, cos_pre, l1, l2, kk):
     path points to at each candidate on the ``l1`` chords (in along the back chord, back out along
     the forward one, each over its length where good).
     """
-    cosang = chord_cos_kernel(q, k)
     mx = q.shape[0]
+    below = np.zeros(mx, dtype=np.bool_)
     nc = 0
-    for i in range(mx):
-        if cosang[i] < cos_pre:
+    for i in range(k, mx - k):
+        ax = q[i, 0] - q[i - k, 0]
+        ay = q[i, 1] - q[i - k, 1]
+        bx = q[i + k, 0] - q[i, 0]
+        by = q[i + k, 1] - q[i, 1]
+        sa = ax * ax + ay * ay
+        sb = bx * bx + by * by
+        dot = ax * bx + ay * by
+        if 1e-200 < sa < 1e150 and 1e-200 < sb < 1e150:
+            # chord_cos_kernel's cosine within a few ulp: the side of cos_pre is plain unless close
+            approx = dot / math.sqrt(sa * sb)
+            if approx < cos_pre - 1e-9:
+                below[i] = True
+                nc += 1
+                continue
+            if approx > cos_pre + 1e-9:
+                continue
+        den = math.hypot(ax, ay) * math.hypot(bx, by)
+        if (dot / den if den > 0 else 1.0) < cos_pre:
+            below[i] = True
             nc += 1
     cand = np.empty(nc, dtype=np.int64)
     j = 0
     for i in range(mx):
-        if cosang[i] < cos_pre:
+        if below[i]:
             cand[j] = i
             j += 1
     cosv = np.empty((2, nc))
@@ -719,14 +765,20 @@ def near_cusps_kernel(q, q_light, at, cusps, merge_pts, merge_dist):
 @njit(cache=True)
 def end_distance_kernel(q0, p0, p1, ez, ew):
     """Whether each point of ``q0`` is farther than ``ez``, and than ``ew``, from both ``p0`` and
-    ``p1`` (the stroke's end points): two boolean arrays."""
+    ``p1`` (the stroke's end points; by ``math.hypot``, read from the squares where they tell):
+    two boolean arrays."""
     n = q0.shape[0]
     far = np.empty(n, dtype=np.bool_)
     far_w = np.empty(n, dtype=np.bool_)
+    ez_lo, ez_hi = _square_band(ez)
+    ew_lo, ew_hi = _square_band(ew)
     for i in range(n):
-        d = min(math.hypot(q0[i, 0] - p0[0], q0[i, 1] - p0[1]), math.hypot(q0[i, 0] - p1[0], q0[i, 1] - p1[1]))
-        far[i] = d > ez
-        far_w[i] = d > ew
+        dx0 = q0[i, 0] - p0[0]
+        dy0 = q0[i, 1] - p0[1]
+        dx1 = q0[i, 0] - p1[0]
+        dy1 = q0[i, 1] - p1[1]
+        far[i] = _hypot_vs(dx0, dy0, ez, ez_lo, ez_hi) > 0 and _hypot_vs(dx1, dy1, ez, ez_lo, ez_hi) > 0
+        far_w[i] = _hypot_vs(dx0, dy0, ew, ew_lo, ew_hi) > 0 and _hypot_vs(dx1, dy1, ew, ew_lo, ew_hi) > 0
     return far, far_w
 
 
