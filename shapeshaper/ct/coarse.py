@@ -72,7 +72,7 @@ class CoarsePolyline:
     def vertex_at(self, k: int, s_val: float) -> int:
         """The vertex of stroke ``k`` nearest to arc position ``s_val``."""
         v0, v1 = self.first[k], self.last[k]
-        return v0 + int(np.argmin(np.abs(self.s[v0 : v1 + 1] - s_val)))
+        return v0 + int(np.abs(self.s[v0 : v1 + 1] - s_val).argmin())
 
     def point_on_segment(self, j: int, t: float) -> float:
         """Arc position of the point at parameter ``t`` of segment ``j``."""

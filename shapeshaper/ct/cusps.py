@@ -70,7 +70,7 @@ def turn_cusps(
             ok[cand[ci]] = any(slow_ang[ci] >= t and vmin <= r for t, r in tiers)
     for r0, r1, c in zip(*(a.tolist() for a in true_runs_kernel(ok, turn))):
         # the tip: the point of the run farthest along the cusp's direction
-        i = int(r0 + np.argmax(q_light[r0:r1] @ tipdir[c]))
+        i = int(r0 + (q_light[r0:r1] @ tipdir[c]).argmax())
         if inside(i):
             cusps.append(i)
             cusp_dir[i - off] = tipdir[c].copy()

@@ -180,7 +180,7 @@ def resample_stroke(k: int, raw: np.ndarray, size: float, p: CTParams) -> Resamp
 def nearest_sample(st: ResampledStroke, i: int, pos: np.ndarray, tipdir: np.ndarray | None = None) -> int:
     """Input sample nearest to ``pos`` around resampled point ``i`` (middle one of a resting run);
     for a cusp, the sample farthest along the direction ``tipdir`` its tip points to."""
-    if tipdir is None or not np.any(tipdir):
+    if tipdir is None or not tipdir.any():
         return int(nearest_sample_kernel(st.raw, st.idx, i, float(pos[0]), float(pos[1])))
     m = len(st.idx)
     a0 = int(math.floor(st.idx[max(i - 2, 0)]))
