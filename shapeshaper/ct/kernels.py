@@ -922,3 +922,43 @@ def nearest_sample_kernel(raw, idx, i, px, py):
     if a1 <= a0:
         return int(np.rint(idx[i]))
     return a0 + nearest_point_kernel(raw[a0:a1], px, py)
+
+
+@njit(cache=True)
+def interp_one(xv, xp, fp):
+    """``np.interp(xv, xp, fp)`` of one point ``xv`` for increasing ``xp``, as
+    :func:`interp_kernel`."""
+    n = xp.shape[0]
+    if n == 1 or xv < xp[0]:
+        return fp[0]
+    if xv >= xp[n - 1]:
+        return fp[n - 1]
+    lo = 0
+    hi = n - 1
+    while hi - lo > 1:  # xp[lo] <= xv < xp[hi]
+        mid = (lo + hi) // 2
+        if xp[mid] <= xv:
+            lo = mid
+        else:
+            hi = mid
+    j = lo
+    if xp[j] == xv:
+        return fp[j]
+    slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
+    r = slope * (xv - xp[j]) + fp[j]
+    if np.isnan(r):
+        r = slope * (xv - xp[j + 1]) + fp[j + 1]
+        if np.isnan(r) and fp[j] == fp[j + 1]:
+            r = fp[j]
+    return r
+
+
+@njit(cache=True)
+def chord_kernel(s, q, s0, s1):
+    """The chord of the curve ``q`` (n, 2) at arc positions ``s`` from arc position ``s0`` to
+    ``s1`` (each point interpolated as ``np.interp`` does): a 2-vector."""
+    out = np.empty(2)
+    for c in range(2):
+        col = q[:, c]
+        out[c] = interp_one(s1, s, col) - interp_one(s0, s, col)
+    return out

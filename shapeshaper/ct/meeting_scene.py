@@ -14,6 +14,7 @@ from typing import NamedTuple
 import numpy as np
 
 from shapeshaper.ct.coarse import CoarsePolyline
+from shapeshaper.ct.kernels import chord_kernel, interp_one
 from shapeshaper.ct.meeting_kernels import any_close, reach_far
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.sizes import pair_sizes
@@ -105,9 +106,7 @@ class MeetingScene:
         """Direction of stroke k at arc s, over a chord of +-4 % of the size (noise-proof)."""
         st = self.by_k[k]
         d = 0.04 * self.size
-        a = np.array([np.interp(s_val - d, st.s, st.q[:, 0]), np.interp(s_val - d, st.s, st.q[:, 1])])
-        b = np.array([np.interp(s_val + d, st.s, st.q[:, 0]), np.interp(s_val + d, st.s, st.q[:, 1])])
-        return b - a
+        return chord_kernel(st.s, st.q, float(s_val - d), float(s_val + d))
 
     def meeting_angle(self, va: ArcPoint, vb: ArcPoint) -> float:
         """Acute angle between two strokes where they meet, degrees."""
@@ -118,7 +117,7 @@ class MeetingScene:
     def visit(self, k: int, s_val: float) -> tuple[int, int]:
         """The visit (stroke, input sample index) of the arc point (k, s_val)."""
         st = self.by_k[k]
-        return (k, int(round(float(np.interp(s_val, st.s, st.idx)))))
+        return (k, int(round(float(interp_one(float(s_val), st.s, st.idx)))))
 
     def near_end(self, k: int, s_val: float, zone: float | None = None) -> int:
         """0 (start), 1 (end) or -1 (interior): near an end if the path from it stayed within
@@ -128,9 +127,9 @@ class MeetingScene:
         co = self.co
         v0, v1 = co.first[k], co.last[k]
         ss = co.s[v0 : v1 + 1]
-        if float(np.interp(s_val, ss, co.exc[v0, v0 : v1 + 1])) <= zone:
+        if float(interp_one(float(s_val), ss, co.exc[v0, v0 : v1 + 1])) <= zone:
             return 0
-        if float(np.interp(s_val, ss, co.exc[v1, v0 : v1 + 1])) <= zone:
+        if float(interp_one(float(s_val), ss, co.exc[v1, v0 : v1 + 1])) <= zone:
             return 1
         return -1
 
