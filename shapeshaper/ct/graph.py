@@ -126,29 +126,32 @@ class Edge:
 _ENDS = ("E", "A", "T", "D")
 
 
-def _visit_keys(points) -> dict[tuple[int, int], tuple]:
-    """Sort key of every (point, visit): (stroke, sample, rank); an end point sorts before an
-    interior CP at the same first sample and after one at the same last sample."""
+def _visit_keys(points) -> list[list[tuple[int, int, int]]]:
+    """Sort key of every visit ``j`` of every point ``i``, ``keys[i][j]``: (stroke, sample, rank);
+    an end point sorts before an interior CP at the same first sample and after one at the same
+    last sample."""
+    visits = [cp.visits for cp in points]
     last: dict[int, int] = {}
-    for cp in points:
-        for k, idx in cp.visits:
+    for vs in visits:
+        for k, idx in vs:
             last[k] = max(last.get(k, idx), idx)
-    keys = {}
-    for i, cp in enumerate(points):
-        for j, (k, idx) in enumerate(cp.visits):
-            end = cp.type in _ENDS
-            rank = -1 if (idx == 0 and end) else (1 if (idx == last[k] and end) else 0)
-            keys[(i, j)] = (k, idx, rank)
+    keys = []
+    for cp, vs in zip(points, visits):
+        if cp.type in _ENDS:
+            keys.append([(k, idx, -1 if idx == 0 else (1 if idx == last[k] else 0)) for k, idx in vs])
+        else:
+            keys.append([(k, idx, 0) for k, idx in vs])
     return keys
 
 
-def _edges_from_visits(points: tuple[CriticalPoint, ...]) -> tuple[Edge, ...]:
-    keys = _visit_keys(points)
-    visits = sorted(((keys[(i, j)], i, v) for i, cp in enumerate(points) for j, v in enumerate(cp.visits)))
-    edges: list[Edge] = []
-    for (_, i0, v0), (_, i1, v1) in zip(visits, visits[1:]):
-        edges.append(Edge(i0, i1, "stroke" if v0[0] == v1[0] else "pen"))
-    return tuple(edges)
+def _edges_from_visits(points: tuple[CriticalPoint, ...],
+                       keys: list[list[tuple[int, int, int]]] | None = None) -> tuple[Edge, ...]:
+    """The pen's steps between consecutive visits (``keys``: :func:`_visit_keys` of ``points``)."""
+    if keys is None:
+        keys = _visit_keys(points)
+    visits = sorted((key, i, v) for i, (cp, ks) in enumerate(zip(points, keys)) for key, v in zip(ks, cp.visits))
+    return tuple(Edge(i0, i1, "stroke" if v0[0] == v1[0] else "pen")
+                 for (_, i0, v0), (_, i1, v1) in zip(visits, visits[1:]))
 
 
 @dataclass(frozen=True)
@@ -174,11 +177,11 @@ class ShapeGraph:
 
     def __post_init__(self) -> None:
         keys = _visit_keys(self.points)
-        order = sorted(range(len(self.points)), key=lambda i: (keys[(i, 0)], i))
+        order = sorted(range(len(self.points)), key=lambda i: (keys[i][0], i))
         pts = tuple(self.points[i] for i in order)
         object.__setattr__(self, "points", pts)
         if self.edges is None:
-            object.__setattr__(self, "edges", _edges_from_visits(pts))
+            object.__setattr__(self, "edges", _edges_from_visits(pts, [keys[i] for i in order]))
 
     def __len__(self) -> int:
         return len(self.points)
