@@ -21,6 +21,7 @@ import numpy as np
 from shapeshaper.ct.curve import stroke_cps
 from shapeshaper.ct.dots import dot_cp, is_dot
 from shapeshaper.ct.graph import CriticalPoint, ShapeGraph
+from shapeshaper.ct.kernels import finite_bbox_kernel
 from shapeshaper.ct.meetings import meetings
 from shapeshaper.ct.params import DEFAULT_PARAMS, CTParams
 from shapeshaper.ct.sizes import shape_size
@@ -62,16 +63,18 @@ def analyze(
     raws = [np.asarray(s, dtype=float).reshape(-1, 2) for s in strokes]
     if not raws or any(len(r) == 0 for r in raws):
         raise ShapeAnalysisError("analyze needs at least one stroke and at least one point per stroke")
-    if not all(np.isfinite(r).all() for r in raws):
+    checked = [finite_bbox_kernel(np.ascontiguousarray(r)) for r in raws]
+    if not all(finite for finite, _, _ in checked):
         raise ShapeAnalysisError("analyze: strokes contain non-finite points")
-    size = shape_size(raws)
+    boxes = [(lo, hi) for _, lo, hi in checked]
+    size = shape_size(raws, boxes)
     cps: list[CriticalPoint] = []
     live: list[ResampledStroke] = []
     for k, raw in enumerate(raws):
-        if is_dot(raw, size, p):
+        if is_dot(raw, size, p, boxes[k]):
             cps.append(dot_cp(k, raw))
             continue
-        live.append(resample_stroke(k, raw, size, p))
+        live.append(resample_stroke(k, raw, size, p, boxes[k]))
     for st in live:
         for typ, i, orient in stroke_cps(st, size, p):
             # places on the unsmoothed path (the smoothing only decides where the CPs are)

@@ -11,11 +11,11 @@ from shapeshaper.ct.params import CTParams
 __all__ = ["is_dot", "dot_cp"]
 
 
-def is_dot(raw: np.ndarray, size: float, p: CTParams) -> bool:
+def is_dot(raw: np.ndarray, size: float, p: CTParams, box: tuple[np.ndarray, np.ndarray] | None = None) -> bool:
     """Whether the stroke ``raw`` (``(N, 2)``) is a dot: its extent (the diagonal of its bounding
-    box) is at most ``dot_frac`` of the shape size ``size`` (same units), it has a single point,
-    or the whole drawing has no size."""
-    lo, hi = bbox_kernel(np.ascontiguousarray(raw, dtype=float))
+    box, ``box`` = (lower, upper corner) if known) is at most ``dot_frac`` of the shape size
+    ``size`` (same units), it has a single point, or the whole drawing has no size."""
+    lo, hi = box if box is not None else bbox_kernel(np.ascontiguousarray(raw, dtype=float))
     ext = float(np.hypot(hi[0] - lo[0], hi[1] - lo[1]))
     return size == 0 or ext <= p.dot_frac * size or len(raw) < 2
 

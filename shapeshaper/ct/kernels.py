@@ -34,6 +34,7 @@ __all__ = [
     "chord_cos_kernel",
     "chord_end_kernel",
     "bbox_kernel",
+    "finite_bbox_kernel",
     "pair_sizes_kernel",
     "cusp_chords_kernel",
     "cusp_turns_kernel",
@@ -486,6 +487,17 @@ def bbox_kernel(a):
         if y > y1:
             y1 = y
     return np.array([x0, y0]), np.array([x1, y1])
+
+
+@njit(cache=True)
+def finite_bbox_kernel(a):
+    """Whether every coordinate of the (n >= 1, 2) points ``a`` is finite, and their
+    :func:`bbox_kernel`."""
+    for i in range(a.shape[0]):
+        if not (math.isfinite(a[i, 0]) and math.isfinite(a[i, 1])):
+            return False, a[0].copy(), a[0].copy()
+    lo, hi = bbox_kernel(a)
+    return True, lo, hi
 
 
 @njit(cache=True)

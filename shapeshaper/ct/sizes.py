@@ -18,9 +18,11 @@ from shapeshaper.ct.stroke import ResampledStroke
 __all__ = ["shape_size", "pair_sizes"]
 
 
-def shape_size(strokes: Sequence[np.ndarray]) -> float:
-    """Size of a drawing: the diagonal of the bounding box of all its points (its units)."""
-    boxes = [bbox_kernel(np.ascontiguousarray(s, dtype=float).reshape(-1, 2)) for s in strokes]
+def shape_size(strokes: Sequence[np.ndarray], boxes: Sequence[tuple[np.ndarray, np.ndarray]] | None = None) -> float:
+    """Size of a drawing: the diagonal of the bounding box of all its points (its units);
+    ``boxes``: each stroke's bounding box (lower, upper corner) if known."""
+    if boxes is None:
+        boxes = [bbox_kernel(np.ascontiguousarray(s, dtype=float).reshape(-1, 2)) for s in strokes]
     x0 = min(float(lo[0]) for lo, _ in boxes)
     x1 = max(float(hi[0]) for _, hi in boxes)
     y0 = min(float(lo[1]) for lo, _ in boxes)
@@ -38,7 +40,7 @@ def pair_sizes(live: list[ResampledStroke]) -> dict[int, np.ndarray]:
     property of the two parts that meet, so its margins scale with them, not with the whole
     drawing: drawing a letter elsewhere on the page must not turn a stroke end from E into T or A.
     """
-    boxes = [bbox_kernel(np.ascontiguousarray(st.raw)) for st in live]
+    boxes = [st.box if st.box is not None else bbox_kernel(np.ascontiguousarray(st.raw)) for st in live]
     ks = [st.k for st in live]
     rows = pair_sizes_kernel(np.array([b[0] for b in boxes]), np.array([b[1] for b in boxes]),
                              np.array(ks, dtype=np.int64), max(ks) + 1)

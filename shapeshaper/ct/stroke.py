@@ -146,6 +146,7 @@ class ResampledStroke:
         cusps: resampled indices of the stroke's cusp tips (set by the curve analysis).
         cusp_tips: resampled index -> tip position (on the lightly smoothed path), input units.
         cusp_dirs: resampled index -> direction the tip points to (or ``None``).
+        box: the bounding box of ``raw`` (lower, upper corner), if known.
     """
 
     k: int
@@ -161,11 +162,14 @@ class ResampledStroke:
     cusps: list = field(default_factory=list)
     cusp_tips: dict = field(default_factory=dict)
     cusp_dirs: dict = field(default_factory=dict)
+    box: tuple[np.ndarray, np.ndarray] | None = None
 
 
-def resample_stroke(k: int, raw: np.ndarray, size: float, p: CTParams) -> ResampledStroke:
+def resample_stroke(k: int, raw: np.ndarray, size: float, p: CTParams,
+                    box: tuple[np.ndarray, np.ndarray] | None = None) -> ResampledStroke:
     """Uniform arc-length resampling (``size / p.resolution`` apart, at least 9 points) and
-    smoothing of stroke ``k``; ``size`` is the shape size in the input's units."""
+    smoothing of stroke ``k``; ``size`` is the shape size in the input's units; ``box``: the
+    stroke's bounding box, if known (kept on the stroke)."""
     # runs of samples at one position: map the collapsed arc point to the run's middle sample; the
     # median step of a subsample is plenty
     s, q0, idx, total, spacing = arc_kernel(np.ascontiguousarray(raw[:, 0]), np.ascontiguousarray(raw[:, 1]),
@@ -174,7 +178,7 @@ def resample_stroke(k: int, raw: np.ndarray, size: float, p: CTParams) -> Resamp
     sigma = max(p.smooth_frac * size, p.smooth_spacing * spacing)
     hh = s[1] - s[0] if total > 0 else 1.0
     q = gauss_smooth(q0, sigma / hh if total > 0 else 0.0)
-    return ResampledStroke(k, raw, s, q0, q, idx, total, sigma, spacing, PenSpeed(raw, spacing))
+    return ResampledStroke(k, raw, s, q0, q, idx, total, sigma, spacing, PenSpeed(raw, spacing), box=box)
 
 
 def nearest_sample(st: ResampledStroke, i: int, pos: np.ndarray, tipdir: np.ndarray | None = None) -> int:
