@@ -15,7 +15,7 @@ from collections.abc import Callable
 import numpy as np
 
 from shapeshaper.ct.extrema import Bump
-from shapeshaper.ct.kernels import cusp_chords_kernel, cusp_turns_kernel, true_runs_kernel
+from shapeshaper.ct.kernels import cusp_chords_kernel, cusp_turns_kernel, run_tips_kernel, slow_cusps_kernel
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.stroke import PenSpeed
 
@@ -65,12 +65,13 @@ def turn_cusps(
         float(p.cusp_turn_slow_deg))
     # ...and where the turn is smaller, the pen's slowest speed between the chords' far ends
     if len(ask):
-        tiers = ((p.cusp_turn_mid_deg, p.cusp_speed_mid_ratio), (p.cusp_turn_slow_deg, p.cusp_speed_ratio))
-        for ci, vmin in zip(ask.tolist(), speed.window_mins(a0s, a1s)):
-            ok[cand[ci]] = any(slow_ang[ci] >= t and vmin <= r for t, r in tiers)
-    for r0, r1, c in zip(*(a.tolist() for a in true_runs_kernel(ok, turn))):
-        # the tip: the point of the run farthest along the cusp's direction
-        i = int(r0 + (q_light[r0:r1] @ tipdir[c]).argmax())
+        tiers = np.array([[p.cusp_turn_mid_deg, p.cusp_speed_mid_ratio], [p.cusp_turn_slow_deg, p.cusp_speed_ratio]],
+                         dtype=float)
+        slow_cusps_kernel(ok, cand, ask, slow_ang, np.array(speed.window_mins(a0s, a1s), dtype=float), tiers)
+    # the tip: the point of the run farthest along the cusp's direction
+    for r0, r1, c, i in zip(*(a.tolist() for a in run_tips_kernel(q_light, ok, turn, tipdir))):
+        if i < 0:  # too close to call without numpy's own sums
+            i = int(r0 + (q_light[r0:r1] @ tipdir[c]).argmax())
         if inside(i):
             cusps.append(i)
             cusp_dir[i - off] = tipdir[c].copy()

@@ -39,6 +39,8 @@ __all__ = [
     "cusp_chords_kernel",
     "cusp_turns_kernel",
     "true_runs_kernel",
+    "slow_cusps_kernel",
+    "run_tips_kernel",
     "window_speed_mins_kernel",
     "middle_of_least_kernel",
     "nearest_point_kernel",
@@ -633,6 +635,60 @@ def cusp_turns_kernel(mx, cand, ang, good, tip, ib, jf, idx, turn_deg, slow_deg)
             a1s[j] = int(math.ceil(idx[jf[c]])) + 1
             j += 1
     return turn, ok, tipdir, slow_ang, ask, a0s, a1s
+
+
+@njit(cache=True)
+def slow_cusps_kernel(ok, cand, ask, slow_ang, vmin, tiers):
+    """Marks ``ok[cand[ask[r]]]`` (in place) where candidate ``ask[r]`` turns at least ``t`` (its
+    ``slow_ang``, degrees) while the pen's slowest relative speed there, ``vmin[r]``, is at most
+    ``v``, for some row ``(t, v)`` of ``tiers``; clears it otherwise."""
+    for r in range(ask.shape[0]):
+        c = ask[r]
+        hit = False
+        for t in range(tiers.shape[0]):
+            if slow_ang[c] >= tiers[t, 0] and vmin[r] <= tiers[t, 1]:
+                hit = True
+                break
+        ok[cand[c]] = hit
+
+
+@njit(cache=True)
+def run_tips_kernel(q, ok, turn, tipdir):
+    """The runs of true ``ok`` (:func:`true_runs_kernel`: starts ``r0``, ends ``r1``, and ``at``,
+    the first largest ``turn`` of each), and in each the point of ``q`` farthest along
+    ``tipdir[at]``: the index of the largest ``q[j] @ tipdir[at]``, where that largest exceeds the
+    others by more than any rounding of those 2-term dot products could move them (so numpy's
+    ``argmax`` of them, however it sums, is the same); -1 where it does not (left to numpy)."""
+    r0, r1, at = true_runs_kernel(ok, turn)
+    tips = np.empty(r0.shape[0], dtype=np.int64)
+    # either way of summing two products (with or without a fused multiply-add) is within 2 unit
+    # roundoffs (of their magnitudes) of the exact sum, numpy's and this one alike: two values
+    # are surely in the same order when they differ by more than 4 roundoffs of each; u is twice
+    # that, for the rounding of these bounds and of the difference
+    u = 2.0 ** -50
+    for r in range(r0.shape[0]):
+        c = at[r]
+        t0 = tipdir[c, 0]
+        t1 = tipdir[c, 1]
+        best = r0[r]
+        bv = q[best, 0] * t0 + q[best, 1] * t1
+        for j in range(r0[r] + 1, r1[r]):
+            v = q[j, 0] * t0 + q[j, 1] * t1
+            if v > bv:
+                best = j
+                bv = v
+        be = u * (abs(q[best, 0] * t0) + abs(q[best, 1] * t1)) + 1e-300
+        sure = True
+        for j in range(r0[r], r1[r]):
+            if j == best:
+                continue
+            v = q[j, 0] * t0 + q[j, 1] * t1
+            e = u * (abs(q[j, 0] * t0) + abs(q[j, 1] * t1)) + 1e-300
+            if not (bv - v > be + e):
+                sure = False
+                break
+        tips[r] = best if sure else -1
+    return r0, r1, at, tips
 
 
 @njit(cache=True)
