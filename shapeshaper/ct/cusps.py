@@ -15,7 +15,13 @@ from collections.abc import Callable
 import numpy as np
 
 from shapeshaper.ct.extrema import Bump
-from shapeshaper.ct.kernels import cusp_chords_kernel, cusp_turns_kernel, run_tips_kernel, slow_cusps_kernel
+from shapeshaper.ct.kernels import (
+    cusp_chords_kernel,
+    cusp_turns_kernel,
+    merge_cusps_kernel,
+    run_tips_kernel,
+    slow_cusps_kernel,
+)
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.stroke import PenSpeed
 
@@ -101,9 +107,7 @@ def merge_cusps(cusps: list[int], q_light: np.ndarray, merge_pts: float, merge_d
     """The distinct cusps, sorted: one cusp where two are within ``merge_pts`` resampled points
     along the path, or within ``merge_dist`` (input units) in space (a pen resting at the tip
     with tremor)."""
-    merged: list[int] = []
-    for c in sorted(set(cusps)):
-        if merged and (c - merged[-1] <= merge_pts or np.hypot(*(q_light[c] - q_light[merged[-1]])) <= merge_dist):
-            continue
-        merged.append(c)
-    return merged
+    if not cusps:
+        return []
+    return merge_cusps_kernel(np.array(sorted(set(cusps)), dtype=np.int64), np.ascontiguousarray(q_light, dtype=float),
+                              float(merge_pts), float(merge_dist)).tolist()

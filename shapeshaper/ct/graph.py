@@ -68,12 +68,16 @@ class CriticalPoint:
             raise ShapeAnalysisError(f"unknown critical point type {self.type!r} (valid: {', '.join(CP_TYPES)})")
         if self.orientation is not None and self.orientation not in ORIENTATIONS:
             raise ShapeAnalysisError(f"unknown orientation {self.orientation!r} (valid: {', '.join(ORIENTATIONS)})")
-        pos = np.array(self.pos, dtype=float).reshape(2)
+        pos = np.array(self.pos, dtype=float)
+        if pos.shape != (2,):
+            pos = pos.reshape(2)
         pos.setflags(write=False)
         object.__setattr__(self, "pos", pos)
         object.__setattr__(self, "stroke", int(self.stroke))
         object.__setattr__(self, "index", int(self.index))
-        object.__setattr__(self, "others", tuple((int(a), int(b)) for a, b in self.others))
+        others = self.others
+        if type(others) is not tuple or others:
+            object.__setattr__(self, "others", tuple((int(a), int(b)) for a, b in others))
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, CriticalPoint):

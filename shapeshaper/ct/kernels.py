@@ -45,6 +45,7 @@ __all__ = [
     "middle_of_least_kernel",
     "nearest_point_kernel",
     "plateaus_kernel",
+    "merge_cusps_kernel",
     "near_cusps_kernel",
     "end_distance_kernel",
     "interp_kernel",
@@ -814,6 +815,23 @@ def plateaus_kernel(f, eps, tol):
             j += 1
         hi[e] = j - 1
     return ii, kk, lo, hi
+
+
+@njit(cache=True)
+def merge_cusps_kernel(cusps, q_light, merge_pts, merge_dist):
+    """:func:`~shapeshaper.ct.cusps.merge_cusps` of the sorted distinct cusp indices ``cusps``:
+    each kept unless within ``merge_pts`` points of the last kept one, or within ``merge_dist``
+    of it at ``q_light``."""
+    out = np.empty(cusps.shape[0], dtype=np.int64)
+    m = 0
+    for c in cusps:
+        if m:
+            b = out[m - 1]
+            if c - b <= merge_pts or math.hypot(q_light[c, 0] - q_light[b, 0], q_light[c, 1] - q_light[b, 1]) <= merge_dist:
+                continue
+        out[m] = c
+        m += 1
+    return out[:m].copy()
 
 
 @njit(cache=True)
