@@ -76,6 +76,70 @@ def coarse_segments(v, s, k):
 
 
 @njit(cache=True)
+def _excursions4(d, exc, i, a0, a1):
+    """Rows ``i .. i + 3`` of the excursions of :func:`coarse_matrices` (of the stroke whose
+    vertices are ``a0 .. a1 - 1``): the running maximum of each row of ``d`` from its own vertex
+    on and back, the four rows' running maxima side by side (independent, so they overlap)."""
+    i1, i2, i3 = i + 1, i + 2, i + 3
+    # on: each row starts at its own vertex
+    r0 = r1 = r2 = r3 = 0.0
+    for j in range(i, i3):
+        if j >= i:
+            v = d[i, j]
+            r0 = v if v > r0 else r0
+            exc[i, j] = r0
+        if j >= i1:
+            v = d[i1, j]
+            r1 = v if v > r1 else r1
+            exc[i1, j] = r1
+        if j >= i2:
+            v = d[i2, j]
+            r2 = v if v > r2 else r2
+            exc[i2, j] = r2
+    for j in range(i3, a1):
+        v = d[i, j]
+        r0 = v if v > r0 else r0
+        exc[i, j] = r0
+        v = d[i1, j]
+        r1 = v if v > r1 else r1
+        exc[i1, j] = r1
+        v = d[i2, j]
+        r2 = v if v > r2 else r2
+        exc[i2, j] = r2
+        v = d[i3, j]
+        r3 = v if v > r3 else r3
+        exc[i3, j] = r3
+    # back: row i + 3 starts first
+    r0 = r1 = r2 = r3 = 0.0
+    for j in range(i3, i, -1):
+        if j <= i3:
+            v = d[i3, j]
+            r3 = v if v > r3 else r3
+            exc[i3, j] = r3
+        if j <= i2:
+            v = d[i2, j]
+            r2 = v if v > r2 else r2
+            exc[i2, j] = r2
+        if j <= i1:
+            v = d[i1, j]
+            r1 = v if v > r1 else r1
+            exc[i1, j] = r1
+    for j in range(i, a0 - 1, -1):
+        v = d[i, j]
+        r0 = v if v > r0 else r0
+        exc[i, j] = r0
+        v = d[i1, j]
+        r1 = v if v > r1 else r1
+        exc[i1, j] = r1
+        v = d[i2, j]
+        r2 = v if v > r2 else r2
+        exc[i2, j] = r2
+        v = d[i3, j]
+        r3 = v if v > r3 else r3
+        exc[i3, j] = r3
+
+
+@njit(cache=True)
 def coarse_matrices(vx, vy, first, last):
     """Distances ``d`` (V, V) between the coarse vertices and the excursions ``exc`` (V, V): for
     two vertices of one stroke (runs ``first[r] .. last[r]``), the farthest the path between them
@@ -91,7 +155,11 @@ def coarse_matrices(vx, vy, first, last):
     for r in range(first.shape[0]):
         a0 = first[r]
         a1 = last[r] + 1
-        for i in range(a0, a1):
+        i = a0
+        while i + 4 <= a1:
+            _excursions4(d, exc, i, a0, a1)
+            i += 4
+        for i in range(i, a1):
             run = 0.0
             for j in range(i, a1):
                 if d[i, j] > run:
