@@ -46,6 +46,7 @@ __all__ = [
     "nearest_point_kernel",
     "plateaus_kernel",
     "merge_cusps_kernel",
+    "cusp_sample_kernel",
     "near_cusps_kernel",
     "end_distance_kernel",
     "interp_kernel",
@@ -1048,3 +1049,49 @@ def chord_kernel(s, q, s0, s1):
         col = q[:, c]
         out[c] = interp_one(s1, s, col) - interp_one(s0, s, col)
     return out
+
+
+@njit(cache=True)
+def cusp_sample_kernel(raw, idx, i, tx, ty):
+    """:func:`~shapeshaper.ct.stroke.nearest_sample` of a cusp whose tip points to ``(tx, ty)``:
+    of the input samples ``raw`` between those of resampled points ``i - 2`` and ``i + 2``
+    (``idx``: input sample of each), the middle one of those farthest along the tip
+    (:func:`middle_of_least_kernel` of ``-(seg @ tip)``). -2 if there are no samples; -1 if a
+    sample is within rounding of the cut of the farthest (its 2-term dot product summed otherwise
+    could fall on the other side): left to numpy."""
+    m = idx.shape[0]
+    a0 = int(math.floor(idx[max(i - 2, 0)]))
+    a1 = min(int(math.ceil(idx[min(i + 2, m - 1)])) + 1, raw.shape[0])
+    if a1 <= a0:
+        return -2
+    n = a1 - a0
+    d = np.empty(n)
+    e = np.empty(n)
+    u = 2.0 ** -50  # as in run_tips_kernel: twice what any way of summing two products needs
+    lo = math.inf
+    hi = math.inf
+    for j in range(n):
+        px = raw[a0 + j, 0] * tx
+        py = raw[a0 + j, 1] * ty
+        d[j] = -(px + py)
+        e[j] = u * (abs(px) + abs(py)) + 1e-300
+        lo = min(lo, d[j] - e[j])
+        hi = min(hi, d[j] + e[j])
+    # the cut numpy takes, d.min() + 1e-9 (1 + |d.min()|), grows with its minimum
+    cut_lo = lo + 1e-9 * (1.0 + abs(lo))
+    cut_hi = hi + 1e-9 * (1.0 + abs(hi))
+    cut_lo -= u * abs(cut_lo) + 1e-300
+    cut_hi += u * abs(cut_hi) + 1e-300
+    cnt = 0
+    for j in range(n):
+        if d[j] + e[j] < cut_lo:
+            cnt += 1
+        elif not (d[j] - e[j] > cut_hi):
+            return -1
+    want = cnt // 2
+    for j in range(n):
+        if d[j] + e[j] < cut_lo:
+            if want == 0:
+                return a0 + j
+            want -= 1
+    return -1

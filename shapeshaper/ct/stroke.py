@@ -16,6 +16,7 @@ import numpy as np
 
 from shapeshaper.ct.kernels import (
     arc_kernel,
+    cusp_sample_kernel,
     median_kernel,
     middle_of_least_kernel,
     nearest_sample_kernel,
@@ -186,6 +187,9 @@ def nearest_sample(st: ResampledStroke, i: int, pos: np.ndarray, tipdir: np.ndar
     for a cusp, the sample farthest along the direction ``tipdir`` its tip points to."""
     if tipdir is None or not tipdir.any():
         return int(nearest_sample_kernel(st.raw, st.idx, i, float(pos[0]), float(pos[1])))
+    j = int(cusp_sample_kernel(st.raw, st.idx, i, float(tipdir[0]), float(tipdir[1])))
+    if j >= 0:
+        return j
     m = len(st.idx)
     a0 = int(math.floor(st.idx[max(i - 2, 0)]))
     a1 = int(math.ceil(st.idx[min(i + 2, m - 1)])) + 1
