@@ -185,13 +185,13 @@ def reach_far(k, s, vx, vy, exc, away, meet, tip_k, tip_s, tip_x, tip_y):
 
     The tips between two vertices are counted modulo 256 (an 8-bit counter); with fewer than 256
     tips that count is exact, and along the path from ``v`` the one tip is the first one passed,
-    so only the vertices up to the second tip are looked at."""
+    so only the vertices from the first tip to the second are looked at."""
     n = k.shape[0]
     nt = tip_k.shape[0]
     far = np.empty((n, n), dtype=np.bool_)
     for i in range(n):
         for j in range(n):
-            far[i, j] = k[i] != k[j] or exc[i, j] > away
+            far[i, j] = (k[i] != k[j]) | (exc[i, j] > away)
     if nt == 0:
         return far
     if nt >= 256:
@@ -227,7 +227,15 @@ def reach_far(k, s, vx, vy, exc, away, meet, tip_k, tip_s, tip_x, tip_y):
                 cb = c
         if cf >= 0:
             lim = 1.25 * math.hypot(vx[i] - tip_x[cf], vy[i] - tip_y[cf]) + 2 * meet
-            for j in range(i + 1, j1 + 1):
+            # no tip lies between v and the vertices before the first one at or past the tip
+            lo, hi = i + 1, j1 + 1
+            while lo < hi:
+                mid = (lo + hi) // 2
+                if s[mid] < tip_s[cf]:
+                    lo = mid + 1
+                else:
+                    hi = mid
+            for j in range(lo, j1 + 1):
                 between = upto[j] - before[i]
                 if between > 1 or exc[i, j] > lim:  # both only grow along the path
                     break
@@ -235,7 +243,14 @@ def reach_far(k, s, vx, vy, exc, away, meet, tip_k, tip_s, tip_x, tip_y):
                     far[i, j] = False
         if cb >= 0:
             lim = 1.25 * math.hypot(vx[i] - tip_x[cb], vy[i] - tip_y[cb]) + 2 * meet
-            for j in range(i - 1, j0 - 1, -1):
+            lo, hi = j0, i  # the first vertex before v past the tip (going back) is lo - 1
+            while lo < hi:
+                mid = (lo + hi) // 2
+                if s[mid] <= tip_s[cb]:
+                    lo = mid + 1
+                else:
+                    hi = mid
+            for j in range(lo - 1, j0 - 1, -1):
                 between = upto[i] - before[j]
                 if between > 1 or exc[i, j] > lim:
                     break
@@ -277,12 +292,15 @@ def _cusp_branches_mod256(far, k, s, vx, vy, exc, meet, tip_k, tip_s, tip_x, tip
 
 @njit(cache=True)
 def any_close(far, d, reach):
-    """Whether any ``far[v, w]`` has ``d[v, w] <= reach``."""
+    """Whether any ``far[v, w]`` has ``d[v, w] <= reach`` (row by row, each row whole: the test
+    of a row vectorises)."""
     n, m = far.shape
     for i in range(n):
+        hit = False
         for j in range(m):
-            if far[i, j] and d[i, j] <= reach:
-                return True
+            hit |= far[i, j] & (d[i, j] <= reach)
+        if hit:
+            return True
     return False
 
 

@@ -84,9 +84,17 @@ class MeetingScene:
         self.pair = pair_sizes(live)
         self.ez_frac = max(p.end_zone_frac, 2.0 * p.meet_frac)
         reach_d = max(self.meet, co.seg_len) * 1.01
-        self.seg_far = self.far[:, co.seg_v] if len(co.seg_v) else np.zeros((len(co.v), 0), dtype=bool)
         self.close_any = bool(any_close(self.far, co.d, float(reach_d)))
         self._seg_ends: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._seg_far: np.ndarray | None = None
+
+    @property
+    def seg_far(self) -> np.ndarray:
+        """``far`` for segments: ``far[:, co.seg_v]`` (computed when first asked for)."""
+        if self._seg_far is None:
+            co = self.co
+            self._seg_far = self.far[:, co.seg_v] if len(co.seg_v) else np.zeros((len(co.v), 0), dtype=bool)
+        return self._seg_far
 
     def segment_ends(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """The coarse segments' ends as contiguous coordinate arrays ``(ax, ay, bx, by)`` (cached)."""
