@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from shapeshaper.ct.graph import CriticalPoint
-from shapeshaper.ct.meeting_kernels import nearest_nonlocal_segments, nearest_segment_below
+from shapeshaper.ct.meeting_kernels import nearest_nonlocal_segments, nearest_segments_below
 from shapeshaper.ct.meeting_scene import ArcPoint, Meeting, MeetingScene
 
 __all__ = ["EndHit", "Anchors", "ends_near_parts", "crossings_away_from_ends", "end_meetings", "mark_pecks"]
@@ -47,9 +47,11 @@ def ends_near_parts(scene: MeetingScene) -> dict[tuple[int, int], EndHit]:
         for st in scene.live:
             k = st.k
             lim = p.end_meet_frac * scene.pair[k][co.sk]
-            for which, pt, s_e, v in ((0, st.q[0], 0.0, co.first[k]), (1, st.q[-1], st.length, co.last[k])):
-                ok = scene.nonlocal_mask(k, s_e, v)
-                j, dj, tj = nearest_segment_below(float(pt[0]), float(pt[1]), *ends, ok, lim)
+            pts = (st.q[0], st.q[-1])
+            js, ds, ts = nearest_segments_below(np.array([pts[0][0], pts[1][0]]), np.array([pts[0][1], pts[1][1]]),
+                                                np.array([co.first[k], co.last[k]], dtype=np.int64), scene.far,
+                                                co.seg_v, *ends, lim)
+            for which, pt, j, dj, tj in zip((0, 1), pts, js.tolist(), ds.tolist(), ts.tolist()):
                 if j < 0:
                     continue
                 s_b = co.point_on_segment(j, tj)

@@ -13,7 +13,7 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["coarse_vertices", "coarse_segments", "coarse_matrices", "reach_far", "any_close", "nearest_segment", "nearest_segment_below",
+__all__ = ["coarse_vertices", "coarse_segments", "coarse_matrices", "reach_far", "any_close", "nearest_segment", "nearest_segment_below", "nearest_segments_below",
            "nearest_nonlocal_segments", "nearest_segments",
            "touch_candidates", "segment_hits"]
 
@@ -359,6 +359,23 @@ def nearest_segment_below(px, py, ax, ay, bx, by, ok, lim):
             jb = j
             tb = t
     return jb, best, tb
+
+
+@njit(cache=True)
+def nearest_segments_below(px, py, vs, far, seg_v, ax, ay, bx, by, lim):
+    """:func:`nearest_segment_below` for every point ``(px[r], py[r])`` at coarse vertex ``vs[r]``
+    over the segments (first vertices ``seg_v``) that ``far`` lets that vertex meet: arrays of the
+    index (-1 if none), distance and segment parameter."""
+    n = px.shape[0]
+    jb = np.empty(n, dtype=np.int64)
+    db = np.empty(n)
+    tb = np.empty(n)
+    ok = np.empty(seg_v.shape[0], dtype=np.bool_)
+    for r in range(n):
+        for j in range(seg_v.shape[0]):
+            ok[j] = far[vs[r], seg_v[j]]
+        jb[r], db[r], tb[r] = nearest_segment_below(px[r], py[r], ax, ay, bx, by, ok, lim)
+    return jb, db, tb
 
 
 @njit(cache=True)
