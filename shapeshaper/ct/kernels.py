@@ -828,7 +828,9 @@ def merge_cusps_kernel(cusps, q_light, merge_pts, merge_dist):
     for c in cusps:
         if m:
             b = out[m - 1]
-            if c - b <= merge_pts or math.hypot(q_light[c, 0] - q_light[b, 0], q_light[c, 1] - q_light[b, 1]) <= merge_dist:
+            if c - b <= merge_pts:
+                continue
+            if math.hypot(q_light[c, 0] - q_light[b, 0], q_light[c, 1] - q_light[b, 1]) <= merge_dist:
                 continue
         out[m] = c
         m += 1

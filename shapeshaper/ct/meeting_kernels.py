@@ -13,9 +13,20 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["coarse_vertices", "coarse_segments", "coarse_matrices", "reach_far", "any_close", "nearest_segment", "nearest_segment_below", "nearest_segments_below",
-           "nearest_nonlocal_segments", "nearest_segments",
-           "touch_candidates", "segment_hits"]
+__all__ = [
+    "coarse_vertices",
+    "coarse_segments",
+    "coarse_matrices",
+    "reach_far",
+    "any_close",
+    "nearest_segment",
+    "nearest_segment_below",
+    "nearest_segments_below",
+    "nearest_nonlocal_segments",
+    "nearest_segments",
+    "touch_candidates",
+    "segment_hits",
+]
 
 
 @njit(cache=True)
@@ -155,11 +166,11 @@ def coarse_matrices(vx, vy, first, last):
     for r in range(first.shape[0]):
         a0 = first[r]
         a1 = last[r] + 1
-        i = a0
-        while i + 4 <= a1:
-            _excursions4(d, exc, i, a0, a1)
-            i += 4
-        for i in range(i, a1):
+        rest = a0
+        while rest + 4 <= a1:
+            _excursions4(d, exc, rest, a0, a1)
+            rest += 4
+        for i in range(rest, a1):
             run = 0.0
             for j in range(i, a1):
                 if d[i, j] > run:

@@ -20,7 +20,6 @@ from shapeshaper.ct.kernels import (
     median_kernel,
     middle_of_least_kernel,
     nearest_sample_kernel,
-    resample_kernel,
     smooth_columns_kernel,
     smooth_odd_reflect_kernel,
     window_speed_mins_kernel,
