@@ -39,9 +39,9 @@ def stroke_cps(st: ResampledStroke, size: float, p: CTParams) -> list[tuple[str,
         q0, q, idx = st.q0, st.q, st.idx
     light = max(p.cusp_smooth_frac * size, 0.25 * st.spacing)
     q_light = gauss_smooth(q0, light / h)
-    # also away from the end points in space: a pen resting at an end with tremor makes arc length
+    # also away from the end points in space: a pen resting at an end with tremor makes arc length;
+    # a wiggle is a feature of the middle of a stroke (far_w)
     ez = p.end_zone_frac * size
-    # (a wiggle is a feature of the middle of a stroke: far_w)
     far, far_w = end_distance_kernel(np.ascontiguousarray(q0, dtype=float), st.q0[0], st.q0[-1], float(ez),
                                      float(p.wiggle_end_frac * size))
     found, dirs = curve_cps(q, q_light, st.speed, idx, far, h, size, p, w, m, st.sigma, st.spacing, far_w)

@@ -69,7 +69,7 @@ def turn_cusps(
     turn, ok, tipdir, slow_ang, ask, a0s, a1s = cusp_turns_kernel(
         mx, cand, ang, good, tip, ib, jf, np.ascontiguousarray(idx, dtype=float), float(p.cusp_turn_deg),
         float(p.cusp_turn_slow_deg))
-    # ...and where the turn is smaller, the pen's slowest speed between the chords' far ends
+    # where the turn is smaller, the pen's slowest speed between the chords' far ends decides
     if len(ask):
         tiers = np.array([[p.cusp_turn_mid_deg, p.cusp_speed_mid_ratio], [p.cusp_turn_slow_deg, p.cusp_speed_ratio]],
                          dtype=float)

@@ -10,6 +10,13 @@ frozen results by ``tests/test_ct_golden.py``). Two orders matter:
   does the same in the same order (:func:`_ddot`), without a BLAS call per output sample.
 * ``np.cumsum`` and running maxima are sequential in both.
 
+Transcendental functions other than ``hypot`` (``arccos``, ``arctan2``, ``exp``) stay with numpy,
+whose rounding is the reference, between kernels. Where a kernel only compares a value computed
+another way (a ``math.hypot`` with a threshold, a BLAS dot product with its neighbours), it
+decides from a cheaper or differently rounded value only when that is farther from the threshold
+than any rounding could move it, and otherwise computes the value as numpy does or hands the case
+back to numpy.
+
 Everything is compiled with ``cache=True``. Lengths are in the input's units.
 """
 
@@ -965,7 +972,7 @@ def wiggles_kernel(q, thw, turn, kr, reach, axis_tol, move, wmerge, cusp_pts, fa
         i = iw
         if not far_w[i]:
             continue
-        ax = 1 if r % 2 == 0 else 0
+        ax = 1 if r % 2 == 0 else 0  # tangent along x: V stationary
         near_bump = False
         for b in range(b_axis.shape[0]):
             if b_axis[b] == ax and abs(b_index[b] - i) <= wmerge:
