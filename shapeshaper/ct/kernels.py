@@ -8,7 +8,8 @@ frozen results by ``tests/test_ct_golden.py``). Two orders matter:
   one with the BLAS dot product (OpenBLAS ``ddot``; on this machine class, AVX-512, its SkylakeX
   kernel: fused multiply-adds in blocks of 32 and 16, then a sequential tail); :func:`convolve_valid`
   does the same in the same order (:func:`_ddot`), without a BLAS call per output sample.
-* ``np.cumsum`` and running maxima are sequential in both.
+* ``np.cumsum`` and running maxima are sequential in both; ``ndarray.sum`` of up to 128
+  contiguous values is numpy's pairwise sum (:func:`_pairwise_sum`).
 
 Transcendental functions other than ``hypot`` (``arccos``, ``arctan2``, ``exp``) stay with numpy,
 whose rounding is the reference, between kernels. Where a kernel only compares a value computed
@@ -30,6 +31,8 @@ from numba.extending import intrinsic
 
 __all__ = [
     "SMALL_CORRELATE",
+    "gauss_exponent_kernel",
+    "normalise_kernel",
     "convolve_valid",
     "smooth_odd_reflect_kernel",
     "resample_kernel",
@@ -175,6 +178,62 @@ def _ddot(x, x0, y, n):
     for t in range(n1, n):
         dot = _fma(y[t], x[x0 + t], dot)
     return dot
+
+@njit(cache=True)
+def _pairwise_sum(a, n):
+    """numpy's pairwise sum of ``a[:n]`` for ``n <= 128``: sequential below 8 values, else 8
+    running sums (folded in pairs), then the rest sequentially."""
+    if n < 8:
+        res = 0.0
+        for i in range(n):
+            res += a[i]
+        return res
+    r0 = a[0]
+    r1 = a[1]
+    r2 = a[2]
+    r3 = a[3]
+    r4 = a[4]
+    r5 = a[5]
+    r6 = a[6]
+    r7 = a[7]
+    i = 8
+    while i < n - (n % 8):
+        r0 += a[i]
+        r1 += a[i + 1]
+        r2 += a[i + 2]
+        r3 += a[i + 3]
+        r4 += a[i + 4]
+        r5 += a[i + 5]
+        r6 += a[i + 6]
+        r7 += a[i + 7]
+        i += 8
+    res = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
+    while i < n:
+        res += a[i]
+        i += 1
+    return res
+
+
+@njit(cache=True)
+def gauss_exponent_kernel(r, sigma):
+    """``-0.5 * (x / sigma) ** 2`` at ``x = -r .. r``: the exponents of
+    :func:`~shapeshaper.ct.stroke.gauss_kernel`."""
+    out = np.empty(2 * r + 1)
+    for i in range(2 * r + 1):
+        v = (i - r) / sigma
+        out[i] = -0.5 * (v * v)
+    return out
+
+
+@njit(cache=True)
+def normalise_kernel(w):
+    """``w / w.sum()`` of a contiguous 1-D array of up to 128 values (the sum numpy's)."""
+    total = 0.0 + _pairwise_sum(w, w.shape[0])
+    out = np.empty(w.shape[0])
+    for i in range(w.shape[0]):
+        out[i] = w[i] / total
+    return out
+
 
 @njit(cache=True)
 def convolve_valid(pad, w):

@@ -17,9 +17,11 @@ import numpy as np
 from shapeshaper.ct.kernels import (
     arc_kernel,
     cusp_sample_kernel,
+    gauss_exponent_kernel,
     median_kernel,
     middle_of_least_kernel,
     nearest_sample_kernel,
+    normalise_kernel,
     smooth_columns_kernel,
     smooth_odd_reflect_kernel,
     window_speed_mins_kernel,
@@ -41,9 +43,11 @@ __all__ = [
 def gauss_kernel(sigma_pts: float) -> np.ndarray:
     """Normalised Gaussian weights of standard deviation ``sigma_pts`` samples, over +-3 sigma."""
     r = int(math.ceil(3.0 * sigma_pts))
-    x = np.arange(-r, r + 1, dtype=float)
-    w = np.exp(-0.5 * (x / sigma_pts) ** 2)
-    return w / w.sum()
+    if 2 * r + 1 > 128:
+        x = np.arange(-r, r + 1, dtype=float)
+        w = np.exp(-0.5 * (x / sigma_pts) ** 2)
+        return w / w.sum()
+    return normalise_kernel(np.exp(gauss_exponent_kernel(r, float(sigma_pts))))
 
 
 _SPEED_W = gauss_kernel(0.7)
