@@ -792,16 +792,25 @@ def true_runs_kernel(ok, f):
 
 @njit(cache=True)
 def window_speed_mins_kernel(raw, w, med, a0s, a1s):
-    """:meth:`~shapeshaper.ct.stroke.PenSpeed.window_mins` for windows ``a0 < a1`` of the input
-    samples ``raw`` (n >= 3, 2) with ``med > 0``: the relative speed
+    """:meth:`~shapeshaper.ct.stroke.PenSpeed.window_mins` for windows ``a0 .. a1 - 1`` of the
+    input samples ``raw`` (n >= 3, 2) with ``med > 0``: the relative speed
     (:func:`~shapeshaper.ct.stroke.relative_speed` with the smoothing weights ``w``) computed once
     over all the windows plus 4 samples either side, and its minimum over each window (inf where
-    empty). The caller ensures ``len(w) // 2`` is below the number of samples spanned."""
+    empty). Returns ``(ok, mins)``; not ``ok`` (nothing computed) if a window is empty or wraps
+    (``a0 >= a1``), or the span is no longer than ``len(w) // 2``."""
     n = raw.shape[0]
+    out = np.empty(a0s.shape[0])
+    if a0s.shape[0] == 0:
+        return True, out
+    for c in range(a0s.shape[0]):
+        if a0s[c] >= a1s[c]:
+            return False, out
     b0 = a0s.min() - 4
     b0 = b0 if b0 > 0 else 0
     b1 = a1s.max() + 4
     b1 = b1 if b1 < n else n
+    if b1 - b0 <= w.shape[0] // 2:
+        return False, out
     x = smooth_odd_reflect_kernel(np.ascontiguousarray(raw[b0:b1, 0]), w)
     y = smooth_odd_reflect_kernel(np.ascontiguousarray(raw[b0:b1, 1]), w)
     nb = b1 - b0
@@ -815,7 +824,6 @@ def window_speed_mins_kernel(raw, w, med, a0s, a1s):
     v[nb - 1] = step[nb - 2]
     for i in range(nb):
         v[i] = v[i] / med
-    out = np.empty(a0s.shape[0])
     for c in range(a0s.shape[0]):
         lo = a0s[c] - b0
         hi = min(a1s[c] - b0, nb)
@@ -824,7 +832,7 @@ def window_speed_mins_kernel(raw, w, med, a0s, a1s):
             if v[i] < m:
                 m = v[i]
         out[c] = m
-    return out
+    return True, out
 
 
 @njit(cache=True)

@@ -108,11 +108,13 @@ class PenSpeed:
         if not len(a0s):
             return []
         a0v, a1v = np.asarray(a0s, dtype=np.int64), np.asarray(a1s, dtype=np.int64)
+        if self.med > 0 and n >= 3:
+            ok, mins = window_speed_mins_kernel(self.raw, _SPEED_W, float(self.med), a0v, a1v)
+            if ok:
+                return mins.tolist()
         if self.med <= 0 or n < 3 or bool((a0v >= a1v).any()):
             return [self.window_min(int(a0), int(a1)) for a0, a1 in zip(a0v, a1v)]
         b0, b1 = max(int(a0v.min()) - 4, 0), min(int(a1v.max()) + 4, n)
-        if b1 - b0 > len(_SPEED_W) // 2:
-            return window_speed_mins_kernel(self.raw, _SPEED_W, float(self.med), a0v, a1v).tolist()
         v = relative_speed(self.raw[b0:b1], self.med)
         out = []
         for a0, a1 in zip(a0v.tolist(), a1v.tolist()):
