@@ -562,12 +562,23 @@ def bbox_kernel(a):
 @njit(cache=True)
 def finite_bbox_kernel(a):
     """Whether every coordinate of the (n >= 1, 2) points ``a`` is finite, and their
-    :func:`bbox_kernel`."""
-    for i in range(a.shape[0]):
-        if not (math.isfinite(a[i, 0]) and math.isfinite(a[i, 1])):
-            return False, a[0].copy(), a[0].copy()
-    lo, hi = bbox_kernel(a)
-    return True, lo, hi
+    :func:`bbox_kernel` (in one pass)."""
+    x0 = x1 = a[0, 0]
+    y0 = y1 = a[0, 1]
+    finite = math.isfinite(x0) and math.isfinite(y0)
+    for i in range(1, a.shape[0]):
+        x = a[i, 0]
+        y = a[i, 1]
+        finite = finite and math.isfinite(x) and math.isfinite(y)
+        if x < x0:
+            x0 = x
+        if x > x1:
+            x1 = x
+        if y < y0:
+            y0 = y
+        if y > y1:
+            y1 = y
+    return finite, np.array([x0, y0]), np.array([x1, y1])
 
 
 @njit(cache=True)
