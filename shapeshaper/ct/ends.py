@@ -14,9 +14,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from shapeshaper.ct.coarse import point_segment_distance
 from shapeshaper.ct.graph import CriticalPoint
-from shapeshaper.ct.meeting_kernels import nearest_segment
+from shapeshaper.ct.meeting_kernels import nearest_nonlocal_segments, nearest_segments_below
 from shapeshaper.ct.meeting_scene import ArcPoint, Meeting, MeetingScene
 
 __all__ = ["EndHit", "Anchors", "ends_near_parts", "crossings_away_from_ends", "end_meetings", "mark_pecks"]
@@ -42,23 +41,21 @@ def ends_near_parts(scene: MeetingScene) -> dict[tuple[int, int], EndHit]:
     """Every stroke end (stroke, 0 start / 1 end) within ``end_meet_frac`` of the pair size of a
     non-local segment: the nearest such segment's point."""
     co, p = scene.co, scene.p
-    ends = []  # (k, which, point, s)
-    for st in scene.live:
-        ends.append((st.k, 0, st.q[0], 0.0))
-        ends.append((st.k, 1, st.q[-1], st.length))
     end_hit: dict[tuple[int, int], EndHit] = {}
     if len(co.a):
-        epts = np.array([e[2] for e in ends])
-        dist, tpar = point_segment_distance(epts, co.a, co.b)
-        for ei, (k, which, pt, s_e) in enumerate(ends):
-            ok = scene.nonlocal_mask(k, s_e, co.first[k] if which == 0 else co.last[k])
-            ok &= dist[ei] < p.end_meet_frac * scene.pair[k][co.sk]
-            if not ok.any():
-                continue
-            dd = np.where(ok, dist[ei], np.inf)
-            j = int(np.argmin(dd))
-            s_b = co.point_on_segment(j, tpar[ei, j])
-            end_hit[(k, which)] = (float(dd[j]), (int(co.sk[j]), float(s_b)), pt)
+        ends = scene.segment_ends()
+        for st in scene.live:
+            k = st.k
+            lim = p.end_meet_frac * scene.pair[k][co.sk]
+            pts = (st.q[0], st.q[-1])
+            js, ds, ts = nearest_segments_below(np.array([pts[0][0], pts[1][0]]), np.array([pts[0][1], pts[1][1]]),
+                                                np.array([co.first[k], co.last[k]], dtype=np.int64), scene.far,
+                                                co.seg_v, *ends, lim)
+            for which, pt, j, dj, tj in zip((0, 1), pts, js.tolist(), ds.tolist(), ts.tolist()):
+                if j < 0:
+                    continue
+                s_b = co.point_on_segment(j, tj)
+                end_hit[(k, which)] = (float(dj), (int(co.sk[j]), float(s_b)), pt)
     return end_hit
 
 
@@ -122,17 +119,24 @@ def mark_pecks(scene: MeetingScene, cps: list[CriticalPoint], anchors: Anchors) 
     """Turn every cusp (C) of ``cps`` whose tip lies within ``meet`` of a non-local part into a P
     (edits ``cps`` in place); records the P in ``anchors``."""
     co = scene.co
-    for ci, cp in enumerate(list(cps)):
-        if cp.type != "C" or not len(co.a):
+    if not len(co.a):
+        return
+    pecks = []  # (index in cps, the cusp, its stroke, arc position, tip)
+    for ci, cp in enumerate(cps):
+        if cp.type != "C":
             continue
         st = scene.by_k[cp.stroke]
         c_idx = min(st.cusps, key=lambda c: abs(st.idx[c] - cp.index))
-        s_c = st.s[c_idx]
-        ok = scene.nonlocal_mask(st.k, s_c)
-        if not ok.any():
-            continue
-        tip = st.cusp_tips.get(c_idx, cp.pos)
-        j, dj, tj = nearest_segment(float(tip[0]), float(tip[1]), *scene.segment_ends(), ok)
+        pecks.append((ci, cp, st, st.s[c_idx], st.cusp_tips.get(c_idx, cp.pos)))
+    if not pecks:
+        return
+    js, ds, ts = nearest_nonlocal_segments(
+        co.s, np.array([co.first[st.k] for _, _, st, _, _ in pecks], dtype=np.int64),
+        np.array([co.last[st.k] for _, _, st, _, _ in pecks], dtype=np.int64),
+        np.array([s_c for _, _, _, s_c, _ in pecks], dtype=float),
+        np.array([tip[0] for *_, tip in pecks], dtype=float), np.array([tip[1] for *_, tip in pecks], dtype=float),
+        scene.far, co.seg_v, *scene.segment_ends())
+    for (ci, cp, st, s_c, _), j, dj, tj in zip(pecks, js.tolist(), ds.tolist(), ts.tolist()):
         if dj < scene.meet:
             s_b = co.point_on_segment(j, tj)
             first, second = sorted(((cp.stroke, cp.index), scene.visit(int(co.sk[j]), float(s_b))))

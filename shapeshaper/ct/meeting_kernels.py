@@ -13,7 +13,141 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["coarse_matrices", "reach_far", "cusp_branches", "nearest_segment", "nearest_segments", "segment_hits"]
+__all__ = [
+    "coarse_vertices",
+    "coarse_segments",
+    "coarse_matrices",
+    "reach_far",
+    "any_close",
+    "nearest_segment",
+    "nearest_segment_below",
+    "nearest_segments_below",
+    "nearest_nonlocal_segments",
+    "nearest_segments",
+    "touch_candidates",
+    "segment_hits",
+]
+
+
+@njit(cache=True)
+def coarse_vertices(q, s, stride):
+    """Every ``stride``-th point of a stroke's points ``q`` (n >= 1, 2) at arc positions ``s``,
+    and its last point: ``(sel, v, vs)``, the indices, points and arc positions."""
+    m = q.shape[0]
+    cnt = (m - 1) // stride + 1
+    extra = 1 if (cnt - 1) * stride != m - 1 else 0
+    sel = np.empty(cnt + extra, dtype=np.int64)
+    for r in range(cnt):
+        sel[r] = r * stride
+    if extra:
+        sel[cnt] = m - 1
+    nv = cnt + extra
+    v = np.empty((nv, 2))
+    vs = np.empty(nv)
+    for r in range(nv):
+        v[r, 0] = q[sel[r], 0]
+        v[r, 1] = q[sel[r], 1]
+        vs[r] = s[sel[r]]
+    return sel, v, vs
+
+
+@njit(cache=True)
+def coarse_segments(v, s, k):
+    """The segments between consecutive vertices ``v`` of one stroke (``k``: stroke of each, at
+    arc positions ``s``): ``(seg_v, a, b, sk, s0, s1, seg_len)``, the first vertex of each, its
+    ends, stroke and ends' arc positions, and the longest segment's length (0 if none)."""
+    n = v.shape[0]
+    cnt = 0
+    for i in range(n - 1):
+        if k[i + 1] == k[i]:
+            cnt += 1
+    seg = np.empty(cnt, dtype=np.int64)
+    a = np.empty((cnt, 2))
+    b = np.empty((cnt, 2))
+    sk = np.empty(cnt, dtype=k.dtype)
+    s0 = np.empty(cnt)
+    s1 = np.empty(cnt)
+    longest = 0.0
+    j = 0
+    for i in range(n - 1):
+        if k[i + 1] == k[i]:
+            seg[j] = i
+            a[j, 0] = v[i, 0]
+            a[j, 1] = v[i, 1]
+            b[j, 0] = v[i + 1, 0]
+            b[j, 1] = v[i + 1, 1]
+            sk[j] = k[i]
+            s0[j] = s[i]
+            s1[j] = s[i + 1]
+            d = math.hypot(v[i + 1, 0] - v[i, 0], v[i + 1, 1] - v[i, 1])
+            if j == 0 or d > longest:
+                longest = d
+            j += 1
+    return seg, a, b, sk, s0, s1, longest
+
+
+@njit(cache=True)
+def _excursions4(d, exc, i, a0, a1):
+    """Rows ``i .. i + 3`` of the excursions of :func:`coarse_matrices` (of the stroke whose
+    vertices are ``a0 .. a1 - 1``): the running maximum of each row of ``d`` from its own vertex
+    on and back, the four rows' running maxima side by side (independent, so they overlap)."""
+    i1, i2, i3 = i + 1, i + 2, i + 3
+    # on: each row starts at its own vertex
+    r0 = r1 = r2 = r3 = 0.0
+    for j in range(i, i3):
+        if j >= i:
+            v = d[i, j]
+            r0 = v if v > r0 else r0
+            exc[i, j] = r0
+        if j >= i1:
+            v = d[i1, j]
+            r1 = v if v > r1 else r1
+            exc[i1, j] = r1
+        if j >= i2:
+            v = d[i2, j]
+            r2 = v if v > r2 else r2
+            exc[i2, j] = r2
+    for j in range(i3, a1):
+        v = d[i, j]
+        r0 = v if v > r0 else r0
+        exc[i, j] = r0
+        v = d[i1, j]
+        r1 = v if v > r1 else r1
+        exc[i1, j] = r1
+        v = d[i2, j]
+        r2 = v if v > r2 else r2
+        exc[i2, j] = r2
+        v = d[i3, j]
+        r3 = v if v > r3 else r3
+        exc[i3, j] = r3
+    # back: row i + 3 starts first
+    r0 = r1 = r2 = r3 = 0.0
+    for j in range(i3, i, -1):
+        if j <= i3:
+            v = d[i3, j]
+            r3 = v if v > r3 else r3
+            exc[i3, j] = r3
+        if j <= i2:
+            v = d[i2, j]
+            r2 = v if v > r2 else r2
+            exc[i2, j] = r2
+        if j <= i1:
+            v = d[i1, j]
+            r1 = v if v > r1 else r1
+            exc[i1, j] = r1
+    for j in range(i, a0 - 1, -1):
+        v = d[i, j]
+        r0 = v if v > r0 else r0
+        exc[i, j] = r0
+        v = d[i1, j]
+        r1 = v if v > r1 else r1
+        exc[i1, j] = r1
+        v = d[i2, j]
+        r2 = v if v > r2 else r2
+        exc[i2, j] = r2
+        v = d[i3, j]
+        r3 = v if v > r3 else r3
+        exc[i3, j] = r3
 
 
 @njit(cache=True)
@@ -32,7 +166,11 @@ def coarse_matrices(vx, vy, first, last):
     for r in range(first.shape[0]):
         a0 = first[r]
         a1 = last[r] + 1
-        for i in range(a0, a1):
+        rest = a0
+        while rest + 4 <= a1:
+            _excursions4(d, exc, rest, a0, a1)
+            rest += 4
+        for i in range(rest, a1):
             run = 0.0
             for j in range(i, a1):
                 if d[i, j] > run:
@@ -47,22 +185,95 @@ def coarse_matrices(vx, vy, first, last):
 
 
 @njit(cache=True)
-def reach_far(k, exc, away):
-    """``far[v, w]`` before the cusp exception: across strokes, or the path went beyond ``away``."""
+def reach_far(k, s, vx, vy, exc, away, meet, tip_k, tip_s, tip_x, tip_y):
+    """``far[v, w]`` of :func:`~shapeshaper.ct.meeting_scene.reach_matrix`: vertices ``(vx, vy)``
+    of strokes ``k`` (each stroke's vertices consecutive, arc positions ``s`` increasing) can meet
+    across strokes, or within one where the path went beyond ``away`` (``exc``: the excursions),
+    except for the two branches of one cusp: exactly one cusp tip of their stroke lies between
+    them (tips ``tip_k``, at arc position ``tip_s``, at ``(tip_x, tip_y)``; a tip at either
+    vertex's arc position counts), and the path between them goes no farther from ``v`` than 1.25
+    times its distance to that tip plus 2 ``meet``.
+
+    The tips between two vertices are counted modulo 256 (an 8-bit counter); with fewer than 256
+    tips that count is exact, and along the path from ``v`` the one tip is the first one passed,
+    so only the vertices from the first tip to the second are looked at."""
     n = k.shape[0]
+    nt = tip_k.shape[0]
     far = np.empty((n, n), dtype=np.bool_)
     for i in range(n):
         for j in range(n):
-            far[i, j] = k[i] != k[j] or exc[i, j] > away
+            far[i, j] = (k[i] != k[j]) | (exc[i, j] > away)
+    if nt == 0:
+        return far
+    if nt >= 256:
+        _cusp_branches_mod256(far, k, s, vx, vy, exc, meet, tip_k, tip_s, tip_x, tip_y)
+        return far
+    # per vertex: the tips of its stroke before its arc position, and up to it
+    before = np.zeros(n, dtype=np.int64)
+    upto = np.zeros(n, dtype=np.int64)
+    for i in range(n):
+        for c in range(nt):
+            if tip_k[c] == k[i]:
+                if tip_s[c] < s[i]:
+                    before[i] += 1
+                if tip_s[c] <= s[i]:
+                    upto[i] += 1
+    j0 = 0
+    j1 = -1
+    for i in range(n):
+        if i > j1:  # the vertices j0 .. j1 of this stroke
+            j0 = i
+            j1 = i
+            while j1 + 1 < n and k[j1 + 1] == k[i]:
+                j1 += 1
+        # the first tip passed going on (the nearest at or after s[i]) and going back
+        cf = -1
+        cb = -1
+        for c in range(nt):
+            if tip_k[c] != k[i]:
+                continue
+            if tip_s[c] >= s[i] and (cf < 0 or tip_s[c] < tip_s[cf]):
+                cf = c
+            if tip_s[c] <= s[i] and (cb < 0 or tip_s[c] > tip_s[cb]):
+                cb = c
+        if cf >= 0:
+            lim = 1.25 * math.hypot(vx[i] - tip_x[cf], vy[i] - tip_y[cf]) + 2 * meet
+            # no tip lies between v and the vertices before the first one at or past the tip
+            lo, hi = i + 1, j1 + 1
+            while lo < hi:
+                mid = (lo + hi) // 2
+                if s[mid] < tip_s[cf]:
+                    lo = mid + 1
+                else:
+                    hi = mid
+            for j in range(lo, j1 + 1):
+                between = upto[j] - before[i]
+                if between > 1 or exc[i, j] > lim:  # both only grow along the path
+                    break
+                if between == 1:
+                    far[i, j] = False
+        if cb >= 0:
+            lim = 1.25 * math.hypot(vx[i] - tip_x[cb], vy[i] - tip_y[cb]) + 2 * meet
+            lo, hi = j0, i  # the first vertex before v past the tip (going back) is lo - 1
+            while lo < hi:
+                mid = (lo + hi) // 2
+                if s[mid] <= tip_s[cb]:
+                    lo = mid + 1
+                else:
+                    hi = mid
+            for j in range(lo - 1, j0 - 1, -1):
+                between = upto[i] - before[j]
+                if between > 1 or exc[i, j] > lim:
+                    break
+                if between == 1:
+                    far[i, j] = False
     return far
 
 
 @njit(cache=True)
-def cusp_branches(far, k, s, vx, vy, exc, meet, tip_k, tip_s, tip_x, tip_y):
-    """Clears ``far[v, w]`` (in place) where ``v`` and ``w`` are the two branches of one cusp:
-    they lie on either side of exactly one cusp tip of their stroke (tips ``tip_k``, at arc
-    position ``tip_s``, at ``(tip_x, tip_y)``) and the path between them goes no farther from
-    ``v`` than 1.25 times its distance to some such tip plus 2 ``meet``."""
+def _cusp_branches_mod256(far, k, s, vx, vy, exc, meet, tip_k, tip_s, tip_x, tip_y):
+    """The cusp exception of :func:`reach_far` by every tip for every pair of vertices (the
+    count of tips between kept in 8 bits), clearing ``far`` in place."""
     n = k.shape[0]
     n_between = np.zeros((n, n), dtype=np.int8)
     branch = np.zeros((n, n), dtype=np.bool_)
@@ -88,6 +299,20 @@ def cusp_branches(far, k, s, vx, vy, exc, meet, tip_k, tip_s, tip_x, tip_y):
         for j in range(n):
             if branch[i, j] and n_between[i, j] == 1:
                 far[i, j] = False
+
+
+@njit(cache=True)
+def any_close(far, d, reach):
+    """Whether any ``far[v, w]`` has ``d[v, w] <= reach`` (row by row, each row whole: the test
+    of a row vectorises)."""
+    n, m = far.shape
+    for i in range(n):
+        hit = False
+        for j in range(m):
+            hit |= far[i, j] & (d[i, j] <= reach)
+        if hit:
+            return True
+    return False
 
 
 @njit(cache=True)
@@ -120,16 +345,191 @@ def nearest_segment(px, py, ax, ay, bx, by, ok):
 
 
 @njit(cache=True)
-def nearest_segments(px, py, ax, ay, bx, by, ok):
-    """:func:`nearest_segment` for every point ``(px[r], py[r])`` over the segments where
-    ``ok[r]``: arrays of the index (-1 if none), distance and segment parameter."""
+def nearest_segment_below(px, py, ax, ay, bx, by, ok, lim):
+    """:func:`nearest_segment` over the segments where ``ok`` whose distance is below their
+    ``lim``: index (-1 if none), distance and segment parameter."""
+    best = math.inf
+    jb = -1
+    tb = 0.0
+    for j in range(ax.shape[0]):
+        if not ok[j]:
+            continue
+        abx = bx[j] - ax[j]
+        aby = by[j] - ay[j]
+        ll = abx * abx + aby * aby
+        inv = 1.0 / (ll if ll > 0 else 1.0)
+        apx = px - ax[j]
+        apy = py - ay[j]
+        t = (apx * abx + apy * aby) * inv
+        t = min(max(t, 0.0), 1.0)
+        dx = apx - t * abx
+        dy = apy - t * aby
+        d = math.sqrt(dx * dx + dy * dy)
+        if d < lim[j] and d < best:
+            best = d
+            jb = j
+            tb = t
+    return jb, best, tb
+
+
+@njit(cache=True)
+def nearest_segments_below(px, py, vs, far, seg_v, ax, ay, bx, by, lim):
+    """:func:`nearest_segment_below` for every point ``(px[r], py[r])`` at coarse vertex ``vs[r]``
+    over the segments (first vertices ``seg_v``) that ``far`` lets that vertex meet: arrays of the
+    index (-1 if none), distance and segment parameter."""
     n = px.shape[0]
     jb = np.empty(n, dtype=np.int64)
     db = np.empty(n)
     tb = np.empty(n)
+    ok = np.empty(seg_v.shape[0], dtype=np.bool_)
     for r in range(n):
-        jb[r], db[r], tb[r] = nearest_segment(px[r], py[r], ax, ay, bx, by, ok[r])
+        for j in range(seg_v.shape[0]):
+            ok[j] = far[vs[r], seg_v[j]]
+        jb[r], db[r], tb[r] = nearest_segment_below(px[r], py[r], ax, ay, bx, by, ok, lim)
     return jb, db, tb
+
+
+@njit(cache=True)
+def nearest_nonlocal_segments(s, v0s, v1s, s_at, px, py, far, seg_v, ax, ay, bx, by):
+    """For each point ``(px[r], py[r])`` of a stroke whose vertices are ``v0s[r] .. v1s[r]``, seen
+    from the vertex of that stroke nearest to arc position ``s_at[r]`` (``s``: the vertices' arc
+    positions; the first of equals), :func:`nearest_segment` over the segments (first vertices
+    ``seg_v``) that ``far`` lets that vertex meet: arrays of the index (-1 if none), distance and
+    segment parameter."""
+    n = s_at.shape[0]
+    jb = np.empty(n, dtype=np.int64)
+    db = np.empty(n)
+    tb = np.empty(n)
+    ok = np.empty(seg_v.shape[0], dtype=np.bool_)
+    for r in range(n):
+        v = v0s[r]
+        best = math.inf
+        for w in range(v0s[r], v1s[r] + 1):
+            dd = abs(s[w] - s_at[r])
+            if dd < best:
+                best = dd
+                v = w
+        for j in range(seg_v.shape[0]):
+            ok[j] = far[v, seg_v[j]]
+        jb[r], db[r], tb[r] = nearest_segment(px[r], py[r], ax, ay, bx, by, ok)
+    return jb, db, tb
+
+
+@njit(cache=True)
+def nearest_segments(px, py, ax, ay, bx, by, ok, cut):
+    """:func:`nearest_segment` for every point ``(px[r], py[r])`` over the segments where
+    ``ok[r]``, for the points within ``cut`` of one: arrays of the index, distance and segment
+    parameter, exactly as :func:`nearest_segment` gives them wherever the distance is below
+    ``cut``; elsewhere a distance of at least ``cut`` (inf and index -1 if no segment is looked
+    at). A segment whose bounding box is farther than ``cut`` (with a margin for rounding) from a
+    point is skipped for it."""
+    n = px.shape[0]
+    m = ax.shape[0]
+    abx = np.empty(m)
+    aby = np.empty(m)
+    inv = np.empty(m)
+    x_lo = np.empty(m)
+    x_hi = np.empty(m)
+    y_lo = np.empty(m)
+    y_hi = np.empty(m)
+    for j in range(m):
+        abx[j] = bx[j] - ax[j]
+        aby[j] = by[j] - ay[j]
+        ll = abx[j] * abx[j] + aby[j] * aby[j]
+        inv[j] = 1.0 / (ll if ll > 0 else 1.0)
+        x_lo[j] = min(ax[j], bx[j])
+        x_hi[j] = max(ax[j], bx[j])
+        y_lo[j] = min(ay[j], by[j])
+        y_hi[j] = max(ay[j], by[j])
+    jb = np.empty(n, dtype=np.int64)
+    db = np.empty(n)
+    tb = np.empty(n)
+    for r in range(n):
+        x = px[r]
+        y = py[r]
+        reach = cut * (1.0 + 1e-6) + 1e-12 * (abs(x) + abs(y))
+        best = math.inf
+        jr = -1
+        tr = 0.0
+        for j in range(m):
+            if not ok[r, j]:
+                continue
+            if x < x_lo[j] - reach or x > x_hi[j] + reach or y < y_lo[j] - reach or y > y_hi[j] + reach:
+                continue
+            apx = x - ax[j]
+            apy = y - ay[j]
+            t = (apx * abx[j] + apy * aby[j]) * inv[j]
+            t = min(max(t, 0.0), 1.0)
+            dx = apx - t * abx[j]
+            dy = apy - t * aby[j]
+            d = math.sqrt(dx * dx + dy * dy)
+            if d < best:
+                best = d
+                jr = j
+                tr = t
+        jb[r] = jr
+        db[r] = best
+        tb[r] = tr
+    return jb, db, tb
+
+
+@njit(cache=True)
+def touch_candidates(v, k, exc, ez, far, seg_v, ax, ay, bx, by, meet):
+    """The vertices of :func:`~shapeshaper.ct.crossings.touches` within ``meet`` of a segment they
+    can meet: vertices ``v`` (V, 2) of strokes ``k`` (each stroke's consecutive) whose path from
+    either end of their stroke went beyond ``ez`` (``exc``: the excursions), and their nearest
+    segment (:func:`nearest_segments`) of those ``far`` lets them meet (first vertices ``seg_v``,
+    ends ``a -> b``) that are not next to an end of their stroke at both ends. Arrays of the
+    vertex, the segment, the distance and the segment parameter."""
+    n = k.shape[0]
+    near_any = np.empty(n, dtype=np.bool_)
+    i = 0
+    while i < n:
+        j1 = i
+        while j1 + 1 < n and k[j1 + 1] == k[i]:
+            j1 += 1
+        for w in range(i, j1 + 1):
+            near_any[w] = exc[i, w] <= ez or exc[j1, w] <= ez
+        i = j1 + 1
+    cnt = 0
+    for w in range(n):
+        if not near_any[w]:
+            cnt += 1
+    vi = np.empty(cnt, dtype=np.int64)
+    r = 0
+    for w in range(n):
+        if not near_any[w]:
+            vi[r] = w
+            r += 1
+    m = seg_v.shape[0]
+    okm = np.empty((cnt, m), dtype=np.bool_)
+    for j in range(m):
+        inner = not (near_any[seg_v[j]] and near_any[seg_v[j] + 1])
+        for r in range(cnt):
+            okm[r, j] = far[vi[r], seg_v[j]] and inner
+    px = np.empty(cnt)
+    py = np.empty(cnt)
+    for r in range(cnt):
+        px[r] = v[vi[r], 0]
+        py[r] = v[vi[r], 1]
+    jb, db, tb = nearest_segments(px, py, ax, ay, bx, by, okm, meet)
+    nh = 0
+    for r in range(cnt):
+        if db[r] < meet:
+            nh += 1
+    hv = np.empty(nh, dtype=np.int64)
+    hj = np.empty(nh, dtype=np.int64)
+    hd = np.empty(nh)
+    ht = np.empty(nh)
+    h = 0
+    for r in range(cnt):
+        if db[r] < meet:
+            hv[h] = vi[r]
+            hj[h] = jb[r]
+            hd[h] = db[r]
+            ht[h] = tb[r]
+            h += 1
+    return hv, hj, hd, ht
 
 
 @njit(cache=True)

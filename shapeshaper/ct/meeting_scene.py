@@ -14,7 +14,8 @@ from typing import NamedTuple
 import numpy as np
 
 from shapeshaper.ct.coarse import CoarsePolyline
-from shapeshaper.ct.meeting_kernels import cusp_branches, reach_far
+from shapeshaper.ct.kernels import chord_kernel, interp_one
+from shapeshaper.ct.meeting_kernels import any_close, reach_far
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.sizes import pair_sizes
 from shapeshaper.ct.stroke import ResampledStroke
@@ -45,14 +46,12 @@ def reach_matrix(co: CoarsePolyline, cusp_tips: dict[int, list[tuple[float, np.n
     units) from ``v``, unless they are the two branches of one cusp: the cusp (``cusp_tips``:
     stroke -> [(arc position, tip position)]) lies between them and the path goes no farther than
     to its tip and back (1.25 times the distance to the tip plus 2 ``meet``)."""
-    far = reach_far(np.ascontiguousarray(co.k, dtype=np.int64), co.exc, float(away))
     tips = [(k, s_c, tip) for k, ts in cusp_tips.items() for s_c, tip in ts]
-    if tips:
-        cusp_branches(far, np.ascontiguousarray(co.k, dtype=np.int64), np.ascontiguousarray(co.s, dtype=float),
-                      np.ascontiguousarray(co.v[:, 0]), np.ascontiguousarray(co.v[:, 1]), co.exc, float(meet),
-                      np.array([t[0] for t in tips], dtype=np.int64), np.array([t[1] for t in tips], dtype=float),
-                      np.array([t[2][0] for t in tips], dtype=float), np.array([t[2][1] for t in tips], dtype=float))
-    return far
+    return reach_far(np.ascontiguousarray(co.k, dtype=np.int64), np.ascontiguousarray(co.s, dtype=float),
+                     np.ascontiguousarray(co.v[:, 0]), np.ascontiguousarray(co.v[:, 1]), co.exc, float(away),
+                     float(meet), np.array([t[0] for t in tips], dtype=np.int64),
+                     np.array([t[1] for t in tips], dtype=float), np.array([t[2][0] for t in tips], dtype=float),
+                     np.array([t[2][1] for t in tips], dtype=float))
 
 
 class MeetingScene:
@@ -85,9 +84,17 @@ class MeetingScene:
         self.pair = pair_sizes(live)
         self.ez_frac = max(p.end_zone_frac, 2.0 * p.meet_frac)
         reach_d = max(self.meet, co.seg_len) * 1.01
-        self.seg_far = self.far[:, co.seg_v] if len(co.seg_v) else np.zeros((len(co.v), 0), dtype=bool)
-        self.close_any = bool(np.any(self.far & (co.d <= reach_d)))
+        self.close_any = bool(any_close(self.far, co.d, float(reach_d)))
         self._seg_ends: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._seg_far: np.ndarray | None = None
+
+    @property
+    def seg_far(self) -> np.ndarray:
+        """``far`` for segments: ``far[:, co.seg_v]`` (computed when first asked for)."""
+        if self._seg_far is None:
+            co = self.co
+            self._seg_far = self.far[:, co.seg_v] if len(co.seg_v) else np.zeros((len(co.v), 0), dtype=bool)
+        return self._seg_far
 
     def segment_ends(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """The coarse segments' ends as contiguous coordinate arrays ``(ax, ay, bx, by)`` (cached)."""
@@ -107,9 +114,7 @@ class MeetingScene:
         """Direction of stroke k at arc s, over a chord of +-4 % of the size (noise-proof)."""
         st = self.by_k[k]
         d = 0.04 * self.size
-        a = np.array([np.interp(s_val - d, st.s, st.q[:, 0]), np.interp(s_val - d, st.s, st.q[:, 1])])
-        b = np.array([np.interp(s_val + d, st.s, st.q[:, 0]), np.interp(s_val + d, st.s, st.q[:, 1])])
-        return b - a
+        return chord_kernel(st.s, st.q, float(s_val - d), float(s_val + d))
 
     def meeting_angle(self, va: ArcPoint, vb: ArcPoint) -> float:
         """Acute angle between two strokes where they meet, degrees."""
@@ -120,7 +125,7 @@ class MeetingScene:
     def visit(self, k: int, s_val: float) -> tuple[int, int]:
         """The visit (stroke, input sample index) of the arc point (k, s_val)."""
         st = self.by_k[k]
-        return (k, int(round(float(np.interp(s_val, st.s, st.idx)))))
+        return (k, int(round(float(interp_one(float(s_val), st.s, st.idx)))))
 
     def near_end(self, k: int, s_val: float, zone: float | None = None) -> int:
         """0 (start), 1 (end) or -1 (interior): near an end if the path from it stayed within
@@ -130,9 +135,9 @@ class MeetingScene:
         co = self.co
         v0, v1 = co.first[k], co.last[k]
         ss = co.s[v0 : v1 + 1]
-        if float(np.interp(s_val, ss, co.exc[v0, v0 : v1 + 1])) <= zone:
+        if float(interp_one(float(s_val), ss, co.exc[v0, v0 : v1 + 1])) <= zone:
             return 0
-        if float(np.interp(s_val, ss, co.exc[v1, v0 : v1 + 1])) <= zone:
+        if float(interp_one(float(s_val), ss, co.exc[v1, v0 : v1 + 1])) <= zone:
             return 1
         return -1
 

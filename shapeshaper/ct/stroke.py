@@ -14,7 +14,18 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from shapeshaper.ct.kernels import median_kernel, resample_kernel, smooth_columns_kernel, smooth_odd_reflect_kernel
+from shapeshaper.ct.kernels import (
+    arc_kernel,
+    cusp_sample_kernel,
+    gauss_exponent_kernel,
+    median_kernel,
+    middle_of_least_kernel,
+    nearest_sample_kernel,
+    normalise_kernel,
+    smooth_columns_kernel,
+    smooth_odd_reflect_kernel,
+    window_speed_mins_kernel,
+)
 from shapeshaper.ct.params import CTParams
 
 __all__ = [
@@ -32,9 +43,16 @@ __all__ = [
 def gauss_kernel(sigma_pts: float) -> np.ndarray:
     """Normalised Gaussian weights of standard deviation ``sigma_pts`` samples, over +-3 sigma."""
     r = int(math.ceil(3.0 * sigma_pts))
-    x = np.arange(-r, r + 1, dtype=float)
-    w = np.exp(-0.5 * (x / sigma_pts) ** 2)
-    return w / w.sum()
+    if 2 * r + 1 > 128:
+        x = np.arange(-r, r + 1, dtype=float)
+        w = np.exp(-0.5 * (x / sigma_pts) ** 2)
+        return w / w.sum()
+    return normalise_kernel(np.exp(gauss_exponent_kernel(r, float(sigma_pts))))
+
+
+_SPEED_W = gauss_kernel(0.7)
+_SPEED_W.setflags(write=False)
+"""The weights that smooth the pen's path in time before its speed is read (0.7 samples)."""
 
 
 def smooth_odd_reflect(f: np.ndarray, w: np.ndarray) -> np.ndarray:
@@ -67,8 +85,7 @@ def relative_speed(raw: np.ndarray, median_step: float | None = None) -> np.ndar
     n = len(raw)
     if n < 3:
         return np.ones(n)
-    w = gauss_kernel(0.7)
-    x, y = smooth_odd_reflect(raw[:, 0], w), smooth_odd_reflect(raw[:, 1], w)
+    x, y = smooth_odd_reflect(raw[:, 0], _SPEED_W), smooth_odd_reflect(raw[:, 1], _SPEED_W)
     step = np.hypot(np.diff(x), np.diff(y))
     v = np.empty(n)
     v[1:-1] = 0.5 * (step[1:] + step[:-1])
@@ -90,12 +107,17 @@ class PenSpeed:
         n = len(self.raw)
         if not len(a0s):
             return []
-        if self.med <= 0 or n < 3 or any(a0 >= a1 for a0, a1 in zip(a0s, a1s)):
-            return [self.window_min(a0, a1) for a0, a1 in zip(a0s, a1s)]
-        b0, b1 = max(min(a0s) - 4, 0), min(max(a1s) + 4, n)
+        a0v, a1v = np.asarray(a0s, dtype=np.int64), np.asarray(a1s, dtype=np.int64)
+        if self.med > 0 and n >= 3:
+            ok, mins = window_speed_mins_kernel(self.raw, _SPEED_W, float(self.med), a0v, a1v)
+            if ok:
+                return mins.tolist()
+        if self.med <= 0 or n < 3 or bool((a0v >= a1v).any()):
+            return [self.window_min(int(a0), int(a1)) for a0, a1 in zip(a0v, a1v)]
+        b0, b1 = max(int(a0v.min()) - 4, 0), min(int(a1v.max()) + 4, n)
         v = relative_speed(self.raw[b0:b1], self.med)
         out = []
-        for a0, a1 in zip(a0s, a1s):
+        for a0, a1 in zip(a0v.tolist(), a1v.tolist()):
             win = v[a0 - b0 : a1 - b0]
             out.append(float(win.min()) if win.size else math.inf)
         return out
@@ -130,6 +152,7 @@ class ResampledStroke:
         cusps: resampled indices of the stroke's cusp tips (set by the curve analysis).
         cusp_tips: resampled index -> tip position (on the lightly smoothed path), input units.
         cusp_dirs: resampled index -> direction the tip points to (or ``None``).
+        box: the bounding box of ``raw`` (lower, upper corner), if known.
     """
 
     k: int
@@ -145,41 +168,37 @@ class ResampledStroke:
     cusps: list = field(default_factory=list)
     cusp_tips: dict = field(default_factory=dict)
     cusp_dirs: dict = field(default_factory=dict)
+    box: tuple[np.ndarray, np.ndarray] | None = None
 
 
-def resample_stroke(k: int, raw: np.ndarray, size: float, p: CTParams) -> ResampledStroke:
+def resample_stroke(k: int, raw: np.ndarray, size: float, p: CTParams,
+                    box: tuple[np.ndarray, np.ndarray] | None = None) -> ResampledStroke:
     """Uniform arc-length resampling (``size / p.resolution`` apart, at least 9 points) and
-    smoothing of stroke ``k``; ``size`` is the shape size in the input's units."""
-    # runs of samples at one position: map the collapsed arc point to the run's middle sample
-    d, nz, x_run, y_run, mid, s_u = resample_kernel(
-        np.ascontiguousarray(raw[:, 0]), np.ascontiguousarray(raw[:, 1]), 1e-9 * size)
-    dm = d[nz]
-    total = float(s_u[-1])
-    h = size / p.resolution
-    m = max(int(math.ceil(total / h)) + 1, 9)
-    s = np.linspace(0.0, total, m)
-    q0 = np.column_stack((np.interp(s, s_u, x_run), np.interp(s, s_u, y_run)))
-    idx = np.interp(s, s_u, mid)
-    sub = dm[:: max(1, len(dm) // 256)]  # the median of a subsample is plenty
-    spacing = float(median_kernel(sub)) if len(sub) else 0.0
+    smoothing of stroke ``k``; ``size`` is the shape size in the input's units; ``box``: the
+    stroke's bounding box, if known (kept on the stroke)."""
+    # runs of samples at one position: map the collapsed arc point to the run's middle sample; the
+    # median step of a subsample is plenty
+    s, q0, idx, total, spacing = arc_kernel(np.ascontiguousarray(raw[:, 0]), np.ascontiguousarray(raw[:, 1]),
+                                            1e-9 * size, size / p.resolution)
+    total, spacing = float(total), float(spacing)
     sigma = max(p.smooth_frac * size, p.smooth_spacing * spacing)
     hh = s[1] - s[0] if total > 0 else 1.0
     q = gauss_smooth(q0, sigma / hh if total > 0 else 0.0)
-    return ResampledStroke(k, raw, s, q0, q, idx, total, sigma, spacing, PenSpeed(raw, spacing))
+    return ResampledStroke(k, raw, s, q0, q, idx, total, sigma, spacing, PenSpeed(raw, spacing), box=box)
 
 
 def nearest_sample(st: ResampledStroke, i: int, pos: np.ndarray, tipdir: np.ndarray | None = None) -> int:
     """Input sample nearest to ``pos`` around resampled point ``i`` (middle one of a resting run);
     for a cusp, the sample farthest along the direction ``tipdir`` its tip points to."""
+    if tipdir is None or not tipdir.any():
+        return int(nearest_sample_kernel(st.raw, st.idx, i, float(pos[0]), float(pos[1])))
+    j = int(cusp_sample_kernel(st.raw, st.idx, i, float(tipdir[0]), float(tipdir[1])))
+    if j >= 0:
+        return j
     m = len(st.idx)
     a0 = int(math.floor(st.idx[max(i - 2, 0)]))
     a1 = int(math.ceil(st.idx[min(i + 2, m - 1)])) + 1
     seg = st.raw[a0:a1]
     if len(seg) == 0:
         return int(round(st.idx[i]))
-    if tipdir is not None and np.any(tipdir):
-        d = -(seg @ tipdir)
-    else:
-        d = np.hypot(seg[:, 0] - pos[0], seg[:, 1] - pos[1])
-    best = np.flatnonzero(d <= d.min() + 1e-9 * (1.0 + abs(float(d.min()))))
-    return int(a0 + best[len(best) // 2])
+    return a0 + int(middle_of_least_kernel(-(seg @ tipdir)))
