@@ -80,6 +80,18 @@ def _fma(typingctx, a, b, c):
     return sig, codegen
 
 
+@njit(cache=True, inline="always")
+def _fma_lanes(rows, pad, wr, i, lanes, n):
+    """``rows[lane, k] = pad[k + i + lane] * wr[i + lane] + rows[lane, k]`` (fused) for ``lanes``
+    lanes from tap ``i``: one block of the BLAS dot product's accumulators, every output at once."""
+    for lane in range(lanes):
+        c = wr[i + lane]
+        row = rows[lane]
+        off = i + lane
+        for k in range(n):
+            row[k] = _fma(pad[k + off], c, row[k])
+
+
 @njit(cache=True)
 def _ddot(x, x0, y, n):
     """``x[x0 : x0 + n] @ y[:n]`` summed as OpenBLAS' ``ddot`` sums it (SkylakeX kernel): blocks
@@ -261,12 +273,7 @@ def convolve_valid(pad, w):
         if n32:
             wacc = np.zeros((32, n))
             while i < n32:
-                for lane in range(32):
-                    c = wr[i + lane]
-                    row = wacc[lane]
-                    off = i + lane
-                    for k in range(n):
-                        row[k] = _fma(pad[k + off], c, row[k])
+                _fma_lanes(wacc, pad, wr, i, 32, n)
                 i += 32
             for v in range(4):
                 for lane in range(4):
@@ -276,12 +283,7 @@ def convolve_valid(pad, w):
                     for k in range(n):
                         row[k] = lo[k] + hi[k]
         while i < n1:
-            for lane in range(16):
-                c = wr[i + lane]
-                row = acc[lane]
-                off = i + lane
-                for k in range(n):
-                    row[k] = _fma(pad[k + off], c, row[k])
+            _fma_lanes(acc, pad, wr, i, 16, n)
             i += 16
         for k in range(n):
             s0 = ((acc[0, k] + acc[4, k]) + acc[8, k]) + acc[12, k]

@@ -315,6 +315,24 @@ def any_close(far, d, reach):
     return False
 
 
+@njit(cache=True, inline="always")
+def _point_segment(px, py, ax, ay, bx, by, j):
+    """Distance from ``(px, py)`` to segment ``j`` (``a -> b``) and the parameter of its nearest
+    point, as :func:`~shapeshaper.ct.coarse.point_segment_distance` computes them."""
+    abx = bx[j] - ax[j]
+    aby = by[j] - ay[j]
+    ll = abx * abx + aby * aby
+    inv = 1.0 / (ll if ll > 0 else 1.0)
+    apx = px - ax[j]
+    apy = py - ay[j]
+    t = (apx * abx + apy * aby) * inv
+    t = min(max(t, 0.0), 1.0)
+    dx = apx - t * abx
+    dy = apy - t * aby
+    d = math.sqrt(dx * dx + dy * dy)
+    return d, t
+
+
 @njit(cache=True)
 def nearest_segment(px, py, ax, ay, bx, by, ok):
     """Of the segments ``a -> b`` where ``ok``, the one nearest to the point ``(px, py)``: its index
@@ -326,17 +344,7 @@ def nearest_segment(px, py, ax, ay, bx, by, ok):
     for j in range(ax.shape[0]):
         if not ok[j]:
             continue
-        abx = bx[j] - ax[j]
-        aby = by[j] - ay[j]
-        ll = abx * abx + aby * aby
-        inv = 1.0 / (ll if ll > 0 else 1.0)
-        apx = px - ax[j]
-        apy = py - ay[j]
-        t = (apx * abx + apy * aby) * inv
-        t = min(max(t, 0.0), 1.0)
-        dx = apx - t * abx
-        dy = apy - t * aby
-        d = math.sqrt(dx * dx + dy * dy)
+        d, t = _point_segment(px, py, ax, ay, bx, by, j)
         if d < best:
             best = d
             jb = j
@@ -354,17 +362,7 @@ def nearest_segment_below(px, py, ax, ay, bx, by, ok, lim):
     for j in range(ax.shape[0]):
         if not ok[j]:
             continue
-        abx = bx[j] - ax[j]
-        aby = by[j] - ay[j]
-        ll = abx * abx + aby * aby
-        inv = 1.0 / (ll if ll > 0 else 1.0)
-        apx = px - ax[j]
-        apy = py - ay[j]
-        t = (apx * abx + apy * aby) * inv
-        t = min(max(t, 0.0), 1.0)
-        dx = apx - t * abx
-        dy = apy - t * aby
-        d = math.sqrt(dx * dx + dy * dy)
+        d, t = _point_segment(px, py, ax, ay, bx, by, j)
         if d < lim[j] and d < best:
             best = d
             jb = j
