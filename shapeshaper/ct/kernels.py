@@ -545,20 +545,8 @@ def chord_end_kernel(q, cand, sign, length, kk):
 @njit(cache=True)
 def bbox_kernel(a):
     """``(a.min(axis=0), a.max(axis=0))`` of (n >= 1, 2) points."""
-    x0 = x1 = a[0, 0]
-    y0 = y1 = a[0, 1]
-    for i in range(1, a.shape[0]):
-        x = a[i, 0]
-        y = a[i, 1]
-        if x < x0:
-            x0 = x
-        if x > x1:
-            x1 = x
-        if y < y0:
-            y0 = y
-        if y > y1:
-            y1 = y
-    return np.array([x0, y0]), np.array([x1, y1])
+    _, lo, hi = finite_bbox_kernel(a)
+    return lo, hi
 
 
 @njit(cache=True)
