@@ -946,6 +946,21 @@ def end_distance_kernel(q0, p0, p1, ez, ew):
     return far, far_w
 
 
+@njit(cache=True, inline="always")
+def _interp_in(xv, xp, fp, j):
+    """``np.interp``'s value at ``xv`` in its interval ``xp[j] <= xv < xp[j + 1]``: its slope, its
+    exact knot value, and its fallbacks where the product is NaN."""
+    if xp[j] == xv:
+        return fp[j]
+    slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
+    r = slope * (xv - xp[j]) + fp[j]
+    if np.isnan(r):
+        r = slope * (xv - xp[j + 1]) + fp[j + 1]
+        if np.isnan(r) and fp[j] == fp[j + 1]:
+            r = fp[j]
+    return r
+
+
 @njit(cache=True)
 def interp_kernel(x, xp, fp):
     """``np.interp(x, xp, fp)`` for increasing ``xp`` (at least 2 points) and finite ``x``: the same
@@ -965,16 +980,7 @@ def interp_kernel(x, xp, fp):
             j = 0
         while xp[j + 1] <= xv:
             j += 1
-        if xp[j] == xv:
-            out[i] = fp[j]
-            continue
-        slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
-        r = slope * (xv - xp[j]) + fp[j]
-        if np.isnan(r):
-            r = slope * (xv - xp[j + 1]) + fp[j + 1]
-            if np.isnan(r) and fp[j] == fp[j + 1]:
-                r = fp[j]
-        out[i] = r
+        out[i] = _interp_in(xv, xp, fp, j)
     return out
 
 
@@ -1105,16 +1111,7 @@ def interp_one(xv, xp, fp):
             lo = mid
         else:
             hi = mid
-    j = lo
-    if xp[j] == xv:
-        return fp[j]
-    slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
-    r = slope * (xv - xp[j]) + fp[j]
-    if np.isnan(r):
-        r = slope * (xv - xp[j + 1]) + fp[j + 1]
-        if np.isnan(r) and fp[j] == fp[j + 1]:
-            r = fp[j]
-    return r
+    return _interp_in(xv, xp, fp, lo)
 
 
 @njit(cache=True)

@@ -307,7 +307,7 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
         g = box.neutral(1)
         g[:, 3] = box.dur_min
         sim = imagine(body, q_start, reh.p_start[None], to_shaping_params(g), n_samples=cfg.samples_per_target + 1,
-                      pmp=reh.pmp)
+                      pmp=reh.program_pmp)  # the dab is its own motor command set
         assert sim.q is not None
         s = float(reh.score_simulation(sim, g[None], tiebreak=False)[0])
         return StrokeLearning(goal.stroke, goal.template.types, np.zeros((0, 4)), s, 1, s, (), (), sim.t,

@@ -317,25 +317,7 @@ class Rehearsal:
                          context=self.context, observer=self.observer, path_tiebreak_per_mm=self.path_tiebreak_per_mm,
                          vias=vias, judgement=self.judgement, judgement_only=self.judgement_only)
 
-    def simulate(self, genes: np.ndarray, *, store: bool = False) -> MentalSimulation:
-        """Mentally simulate genes (B, m, 4) for the first ``m`` targets (counts ``B`` sims)."""
-        genes = np.asarray(genes, dtype=float)
-        if genes.ndim == 2:
-            genes = genes[None]
-        m = genes.shape[1]
-        self._amps = {}
-        sim = imagine(self.body, self.q_start, self.p_targets[:m], to_shaping_params(genes, total=float(m)),
-                      n_samples=self.samples_per_target * m + 1, duration=float(m), p_start_world=self.p_start,
-                      pmp=self.pmp, store_joints=store, store_gains=store)
-        self.n_sims += genes.shape[0]
-        return sim
-
-    def program(self, genes: np.ndarray) -> MentalSimulation:
-        """The motor command set of whole-stroke genes (1, n_targets, 4): one simulation, joints
-        and gains kept, the PMP relaxing at every :data:`PROGRAM_RELAX_EVERY` samples (not
-        counted: the stroke is learned, this is what execution plays)."""
-        from dataclasses import replace
-
+    def _imagine(self, genes: np.ndarray, pmp: PmpConfig, store: bool) -> MentalSimulation:
         genes = np.asarray(genes, dtype=float)
         if genes.ndim == 2:
             genes = genes[None]
@@ -343,7 +325,26 @@ class Rehearsal:
         self._amps = {}
         return imagine(self.body, self.q_start, self.p_targets[:m], to_shaping_params(genes, total=float(m)),
                        n_samples=self.samples_per_target * m + 1, duration=float(m), p_start_world=self.p_start,
-                       pmp=replace(self.pmp, relax_every=PROGRAM_RELAX_EVERY))
+                       pmp=pmp, store_joints=store, store_gains=store)
+
+    def simulate(self, genes: np.ndarray, *, store: bool = False) -> MentalSimulation:
+        """Mentally simulate genes (B, m, 4) for the first ``m`` targets (counts ``B`` sims)."""
+        sim = self._imagine(genes, self.pmp, store)
+        self.n_sims += sim.n_candidates
+        return sim
+
+    def program(self, genes: np.ndarray) -> MentalSimulation:
+        """The motor command set of whole-stroke genes (1, n_targets, 4): one simulation, joints
+        and gains kept, the PMP relaxing at every :data:`PROGRAM_RELAX_EVERY` samples (not
+        counted: the stroke is learned, this is what execution plays)."""
+        return self._imagine(genes, self.program_pmp, True)
+
+    @property
+    def program_pmp(self) -> PmpConfig:
+        """The relaxation numbers of a motor command set (:data:`PROGRAM_RELAX_EVERY`)."""
+        from dataclasses import replace
+
+        return replace(self.pmp, relax_every=PROGRAM_RELAX_EVERY)
 
     def evaluate(self, genes: np.ndarray, window: tuple[int, int] | None = None) -> np.ndarray:
         """(B,) scores of genes (B, m, 4) for the first ``m`` targets.
