@@ -94,30 +94,100 @@ def centreline(p: np.ndarray, scale: float, *, step: float | None = None) -> np.
     return resample_polyline(fine, step if step is not None else scale / 2.0)
 
 
+@numba.njit(cache=True, inline="always")
+def _sq(P, i, Q, j):
+    acc = 0.0
+    for k in range(P.shape[1]):
+        t = P[i, k] - Q[j, k]
+        acc += t * t
+    return acc
+
+
+@numba.njit(cache=True)
+def _greedy_coupling_sq(P, Q):
+    """The largest squared distance along one coupling of ``P`` and ``Q`` (each step to the
+    nearest of the three next pairs): an upper bound of the discrete Fréchet distance, squared."""
+    n, m = P.shape[0], Q.shape[0]
+    i, j = 0, 0
+    worst = _sq(P, 0, Q, 0)
+    while i < n - 1 or j < m - 1:
+        if i == n - 1:
+            j += 1
+        elif j == m - 1:
+            i += 1
+        else:
+            a = _sq(P, i + 1, Q, j + 1)
+            b = _sq(P, i + 1, Q, j)
+            c = _sq(P, i, Q, j + 1)
+            if a <= b and a <= c:
+                i, j = i + 1, j + 1
+            elif b <= c:
+                i += 1
+            else:
+                j += 1
+        d = _sq(P, i, Q, j)
+        if d > worst:
+            worst = d
+    return worst
+
+
 @numba.njit(cache=True)
 def _frechet(P, Q):
+    """Eiter and Mannila's recursion on squared distances, restricted to the pairs no farther
+    apart than one known coupling's largest distance ``u``: a coupling through a farther pair
+    cannot be the best, so leaving those pairs out changes nothing (min and max are exact, and
+    the square root is monotone), while each row visits only the columns reachable from the
+    previous row's reachable run."""
     n, m = P.shape[0], Q.shape[0]
-    d = P.shape[1]
-    prev = np.empty(m)
-    cur = np.empty(m)
-    for i in range(n):
-        for j in range(m):
-            acc = 0.0
-            for k in range(d):
-                t = P[i, k] - Q[j, k]
-                acc += t * t
-            dist = np.sqrt(acc)
-            if i == 0 and j == 0:
-                best = 0.0
-            elif i == 0:
-                best = cur[j - 1]
-            elif j == 0:
-                best = prev[0]
-            else:
-                best = min(prev[j], prev[j - 1], cur[j - 1])
-            cur[j] = dist if dist > best else best
+    u = _greedy_coupling_sq(P, Q)
+    inf = np.inf
+    prev = np.full(m, inf)
+    cur = np.full(m, inf)
+    # row 0: reachable along the row from (0, 0)
+    lo, hi = 0, -1
+    for j in range(m):
+        d = _sq(P, 0, Q, j)
+        if d > u:
+            break
+        best = 0.0 if j == 0 else prev[j - 1]
+        prev[j] = d if d > best else best
+        hi = j
+    for i in range(1, n):
+        nlo, nhi = -1, -1
+        j = lo
+        while j < m:
+            reach = inf
+            if j <= hi:
+                reach = prev[j]
+            if lo <= j - 1 <= hi and prev[j - 1] < reach:
+                reach = prev[j - 1]
+            if nhi == j - 1 and nhi >= 0 and cur[j - 1] < reach:
+                reach = cur[j - 1]
+            if reach == inf:
+                if j > hi:
+                    break
+                cur[j] = inf
+                j += 1
+                continue
+            d = _sq(P, i, Q, j)
+            if d > u:
+                cur[j] = inf
+                if j > hi:
+                    break
+                j += 1
+                continue
+            cur[j] = d if d > reach else reach
+            if nlo < 0:
+                nlo = j
+            nhi = j
+            j += 1
+        for jj in range(lo, hi + 1):
+            prev[jj] = inf
         prev, cur = cur, prev
-    return prev[m - 1]
+        lo, hi = nlo, nhi
+        if lo < 0:  # cannot happen: the greedy coupling itself stays within u
+            return np.sqrt(u)
+    return np.sqrt(prev[m - 1])
 
 
 def frechet_distance(P: np.ndarray, Q: np.ndarray, *, resample: float | None = None) -> float:
@@ -135,28 +205,75 @@ def frechet_distance(P: np.ndarray, Q: np.ndarray, *, resample: float | None = N
     return float(_frechet(P, Q))
 
 
+_BLOCK = 8
+"""Segments per bounding box in :func:`_dist_to_segments`."""
+
+
+@numba.njit(cache=True, inline="always")
+def _seg_sq(X, i, A, B, j):
+    d = X.shape[1]
+    ab2 = 0.0
+    axab = 0.0
+    for k in range(d):
+        ab = B[j, k] - A[j, k]
+        ab2 += ab * ab
+        axab += (X[i, k] - A[j, k]) * ab
+    t = 0.0
+    if ab2 > 0.0:
+        t = min(1.0, max(0.0, axab / ab2))
+    acc = 0.0
+    for k in range(d):
+        e = X[i, k] - (A[j, k] + t * (B[j, k] - A[j, k]))
+        acc += e * e
+    return acc
+
+
 @numba.njit(cache=True)
 def _dist_to_segments(X, A, B):
+    """Exact distance from each point to the nearest segment: the segments go in blocks of
+    ``_BLOCK`` with their bounding boxes, each point starts from the block nearest the previous
+    point, and a block whose box lies farther than the best so far (with a relative margin of
+    1e-9 against rounding) is skipped, which cannot change the minimum."""
     n, m, d = X.shape[0], A.shape[0], X.shape[1]
+    nb = (m + _BLOCK - 1) // _BLOCK
+    bmin = np.empty((nb, d))
+    bmax = np.empty((nb, d))
+    for b in range(nb):
+        for k in range(d):
+            lo = np.inf
+            hi = -np.inf
+            for j in range(b * _BLOCK, min(m, (b + 1) * _BLOCK)):
+                lo = min(lo, A[j, k], B[j, k])
+                hi = max(hi, A[j, k], B[j, k])
+            bmin[b, k] = lo
+            bmax[b, k] = hi
     out = np.full(n, np.inf)
+    start = 0
     for i in range(n):
         best = np.inf
-        for j in range(m):
-            ab2 = 0.0
-            axab = 0.0
-            for k in range(d):
-                ab = B[j, k] - A[j, k]
-                ab2 += ab * ab
-                axab += (X[i, k] - A[j, k]) * ab
-            t = 0.0
-            if ab2 > 0.0:
-                t = min(1.0, max(0.0, axab / ab2))
-            acc = 0.0
-            for k in range(d):
-                e = X[i, k] - (A[j, k] + t * (B[j, k] - A[j, k]))
-                acc += e * e
+        for j in range(start * _BLOCK, min(m, (start + 1) * _BLOCK)):
+            acc = _seg_sq(X, i, A, B, j)
             if acc < best:
                 best = acc
+        best_block = start
+        for b in range(nb):
+            if b == start:
+                continue
+            lb = 0.0
+            for k in range(d):
+                x = X[i, k]
+                if x < bmin[b, k]:
+                    lb += (bmin[b, k] - x) ** 2
+                elif x > bmax[b, k]:
+                    lb += (x - bmax[b, k]) ** 2
+            if lb > best * (1.0 + 1e-9):
+                continue
+            for j in range(b * _BLOCK, min(m, (b + 1) * _BLOCK)):
+                acc = _seg_sq(X, i, A, B, j)
+                if acc < best:
+                    best = acc
+                    best_block = b
+        start = best_block
         out[i] = np.sqrt(best)
     return out
 

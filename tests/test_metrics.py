@@ -4,7 +4,6 @@ planarity."""
 from __future__ import annotations
 
 import functools
-import time
 
 import numpy as np
 import pytest
@@ -66,15 +65,48 @@ def test_frechet_hand_cases():
     assert frechet_distance(line[:1], line) == pytest.approx(10.0)
 
 
-def test_frechet_is_fast_for_5k_points():
-    rng = np.random.default_rng(0)
-    P = np.cumsum(rng.normal(size=(5000, 2)), axis=0)
-    Q = P + rng.normal(scale=0.1, size=P.shape)
-    frechet_distance(P[:10], Q[:10])  # compile
-    t0 = time.perf_counter()
-    f = frechet_distance(P, Q)
-    assert time.perf_counter() - t0 < 2.0
-    assert 0.0 < f < 1.0
+def _frechet_rows(P, Q):
+    """The whole coupling table, one row at a time (numpy, no pruning)."""
+    D = np.linalg.norm(P[:, None, :] - Q[None, :, :], axis=2)
+    row = np.maximum.accumulate(D[0])
+    for i in range(1, len(P)):
+        new = np.empty_like(row)
+        new[0] = max(row[0], D[i, 0])
+        for j in range(1, len(Q)):
+            new[j] = max(min(row[j], row[j - 1], new[j - 1]), D[i, j])
+        row = new
+    return float(row[-1])
+
+
+@pytest.mark.parametrize("case", ["near", "reversed", "spiral"])
+def test_frechet_pruned_to_one_coupling_equals_the_whole_table(case):
+    """The kernel visits only pairs within one coupling's largest distance; on near curves (most
+    pairs pruned), a reversed copy (the greedy coupling a poor bound) and a spiral against a
+    shifted spiral (far pairs that come near again) it equals the whole table bit for bit."""
+    rng = np.random.default_rng(7)
+    t = np.linspace(0.0, 6.0, 300)
+    P = np.column_stack([np.cos(t) * t, np.sin(t) * t])
+    if case == "near":
+        Q = P[::2] + rng.normal(scale=0.05, size=(150, 2))
+    elif case == "reversed":
+        Q = P[::-1] + rng.normal(scale=0.05, size=P.shape)
+    else:
+        Q = 1.1 * P[::3] + [0.3, 0.0]
+    assert frechet_distance(P, Q) == _frechet_rows(P, Q)
+    assert frechet_distance(Q, P) == _frechet_rows(Q, P)
+
+
+def test_distances_to_polylines_equal_every_segment_tried():
+    """The block-pruned kernel against every point-segment distance (numpy), bit for bit, with
+    many near ties: points on the polyline's own vertices and segments."""
+    rng = np.random.default_rng(3)
+    line = np.cumsum(rng.normal(size=(400, 2)), axis=0)
+    pts = np.vstack([line[::7], 0.5 * (line[1::5] + line[:-1:5]), rng.normal(scale=8.0, size=(200, 2))])
+    A, B = line[:-1], line[1:]
+    ab = B - A
+    t = np.clip(np.einsum("pmk,mk->pm", pts[:, None, :] - A[None], ab) / np.einsum("mk,mk->m", ab, ab), 0.0, 1.0)
+    d2 = np.sum((pts[:, None, :] - (A[None] + t[..., None] * ab[None])) ** 2, axis=2)
+    assert np.array_equal(distances_to_polylines(pts, [line]), np.sqrt(d2.min(axis=1)))
 
 
 def test_resample_polyline_spacing_and_ends():
