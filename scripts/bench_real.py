@@ -6,12 +6,13 @@ Per lesson: the demonstration's and the ink's stroke counts, whether the strokes
 demonstrated order and direction, the two-way mean and worst distance between the ink and the
 demonstration (paper mm, simulator truth: evaluation only), Eq. 7 and the robot's judgement of its
 imagined drawing and of its ink, mental simulations (exploration and line following), strokes whose
-learning ended below S_TG (budget spent), wall time. With `movement-primitives` installed
+learning ended below S_TG (budget spent), wall time (the home's calibration is learned first and
+timed apart, so each lesson runs with it cached, as every `teach` after the first). With `movement-primitives` installed
 (`pip install -e ".[baseline]"`), the DMP imitation baseline on the same LASA demonstrations
 (`scripts/dmp_baseline.py`) beside it.
 
 Usage: python scripts/bench_real.py [--lasa all|N|A,B] [--kanji all|N|字字] [--lasa-size 90]
-       [--kanji-size 70] [--no-dmp] [--json FILE]
+       [--kanji-size 70] [--no-dmp] [--seed 0] [--json FILE]
 Needs the data sets: pip install -e ".[datasets]".
 """
 
@@ -148,9 +149,11 @@ def main() -> None:
     ap.add_argument("--kanji-size", type=float, default=70.0)
     ap.add_argument("--home", default=None, help="the shared home (default: a new temporary folder)")
     ap.add_argument("--no-dmp", action="store_true", help="skip the DMP baseline")
+    ap.add_argument("--seed", type=int, default=0, help="every lesson's seed (same seed, same tables)")
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
 
+    from shapeshaper.lesson.calibrate import get_calibration
     from shapeshaper.lesson.teach import teach
     from shapeshaper.shapes import get_shape
     from shapeshaper.shapes.datasets import KYOIKU_GRADE1, lasa_names
@@ -166,15 +169,21 @@ def main() -> None:
     home = Path(args.home or tempfile.mkdtemp(prefix="ss_real_"))
     plan = ([("lasa", f"lasa:{n}", args.lasa_size) for n in _names(args.lasa, lasa_names(), "lasa")]
             + [("kanji", f"kanji:{c}", args.kanji_size) for c in _names(args.kanji, KYOIKU_GRADE1, "kanji")])
-    print(f"home {home}; {time.strftime('%Y-%m-%d')}; {len(plan)} lessons", flush=True)
+    print(f"home {home}; {time.strftime('%Y-%m-%d')}; {len(plan)} lessons; seed {args.seed}", flush=True)
     print("| shape | strokes demo/ink | order | direction | mean mm | worst mm | mental Eq.7 | mental J | ink Eq.7 | "
           "ink J | seen Eq.7 | seen J | mental sims (+ line) | budget hits | wall s | DMP mean mm | DMP worst mm |")
     print("|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     rows: dict[str, list[dict]] = {"lasa": [], "kanji": []}
     with DrawingRoom() as room:
+        # the home's calibration is learned once, before the first lesson, and timed apart: every
+        # lesson's wall time is then a lesson with the calibration cached, as `teach` runs after the first
+        t = time.perf_counter()
+        _, cached = get_calibration(home, room=room)
+        print(f"calibration: {'cached' if cached else 'learned'} in {time.perf_counter() - t:.1f} s, once for the home",
+              flush=True)
         for kind, name, size in plan:
             shape = get_shape(name)
-            summary = teach(shape, home=home, size_mm=size, room=room)
+            summary = teach(shape, home=home, size_mm=size, room=room, seed=args.seed)
             r = lesson_row(name, shape, summary)
             if kind == "lasa" and dmp_drawing is not None:
                 d = dmp_drawing(room, shape, size_mm=size)
