@@ -146,6 +146,45 @@ def test_a_sharp_corner_keeps_its_tip():
     assert len(moved) == 1 and moved[0][:, 1].min() == pytest.approx(top - 5.0)
 
 
+@pytest.mark.parametrize("width,scale", [(6, 0.6), (7, 1.0), (8, 1.4)])
+def test_a_cusp_whose_arms_leave_its_tip_together_is_one_line_through_its_tip(width, scale):
+    """A semicubical cusp, (30 t^3, 25 - 40 t^2) mm at 0.5 mm per cell, drawn with a line of 6-8
+    cells: its arms run within a line's width of each other below the tip, so thinning leaves a
+    trunk of 5-10 cells (longer than a blot's spur) from the tip to where the arms part, 60-105 deg
+    apart there. Read as one line from one arm, up to the tip and back, down the other (it was
+    two lines, or a line and a blot, when the trunk was as long as a spur or the arms parted wide)."""
+    t = np.linspace(-1.0, 1.0, 400)
+    pts = np.column_stack([100 + 60 * scale * t**3, 100 - 2 * scale * (25 - 40 * t**2)])
+    mask = _thick_polyline_mask((220, 220), pts, width)
+    sk = thin(mask)
+    lines = skeleton_polylines(sk, spur_cells=6, min_cells=4, merge_cells=2.0 * mask.sum() / sk.sum())
+    assert len(lines) == 1
+    ln = lines[0]
+    i = int(np.argmin(ln[:, 1]))
+    assert ln[i, 1] == np.nonzero(sk)[0].min()  # up to the skeleton's top
+    assert np.ptp(ln[:i, 1]) > 40 and np.ptp(ln[i + 1:, 1]) > 40  # an arm on each side of it
+    assert np.sign(ln[0, 0] - 100) != np.sign(ln[-1, 0] - 100)
+
+
+def test_smoothing_keeps_a_corners_apex():
+    """A traced line running out to a corner's tip and back along the same cells keeps the tip
+    where it was; either side is averaged apart (a moving average across the turn pulls the tip
+    back by about half its window, and the turn becomes a rounded bend)."""
+    from shapeshaper.vision.ink_view import _smooth
+
+    arm = np.column_stack([np.arange(0.0, 20.0), np.arange(0.0, 20.0)])  # up a diagonal to (19, 19)
+    tip = np.column_stack([np.full(4, 19.0), 19.0 + np.arange(1.0, 5.0)])  # then straight up to (19, 23)
+    down = np.column_stack([19.0 + np.arange(1.0, 20.0), 19.0 - np.arange(1.0, 20.0)])
+    p = np.vstack([arm, tip, tip[-2::-1], arm[-1:], down])
+    out = _smooth(p, 3)
+    k = len(arm) + len(tip) - 1
+    assert np.array_equal(out[k], [19.0, 23.0])
+    assert np.array_equal(out[0], p[0]) and np.array_equal(out[-1], p[-1])
+    assert np.allclose(out[5:15], p[5:15])  # a straight stretch stays put
+    whole = np.column_stack([np.convolve(np.pad(p[:, j], 3, mode="edge"), np.ones(7) / 7, "valid") for j in (0, 1)])
+    assert whole[k, 1] < 22.0  # what averaging across the turn would have done
+
+
 def test_seen_stroke_ends_are_where_the_brush_centre_was(room):
     """A straight 80 mm line of ink on the paper, seen through the true cameras: the seen stroke
     runs 80 mm within 0.6 mm, end to end (the skeleton alone stops ~1.5 mm short of each end: it

@@ -240,7 +240,22 @@ def _origin(origin_world) -> np.ndarray:
 
 # -- skeleton ------------------------------------------------------------------------------------
 def _smooth(p: np.ndarray, half: int) -> np.ndarray:
+    """A moving average of ``2 half + 1`` points along a traced line, its ends kept; and its
+    corners' apexes kept like ends: where the line runs out to a corner's tip and back along the
+    same cells (:func:`~shapeshaper.vision.skeleton.skeleton_polylines`), the two sides are
+    averaged apart, so the turn is not averaged away into a rounded bend."""
     if half < 1 or len(p) < 3:
+        return p
+    apex = [i for i in range(1, len(p) - 1) if np.array_equal(p[i - 1], p[i + 1])]
+    if apex:
+        cuts = [0, *apex, len(p) - 1]
+        parts = [_smooth_piece(p[a: z + 1], half) for a, z in zip(cuts[:-1], cuts[1:])]
+        return np.concatenate([parts[0]] + [q[1:] for q in parts[1:]])
+    return _smooth_piece(p, half)
+
+
+def _smooth_piece(p: np.ndarray, half: int) -> np.ndarray:
+    if len(p) < 3:
         return p
     closed = len(p) > 3 and np.allclose(p[0], p[-1])
     if closed:

@@ -150,9 +150,10 @@ def _leaving(cb, n: int = 6) -> np.ndarray:
 
 def _corner_tip(spur, cell_branches, arm_cells: int = 6) -> bool:
     """Whether a short spur (free end first) is the tip of a corner rather than a blot: at its
-    junction exactly two other branches leave, less than 90 deg apart over ``arm_cells`` (a turn
-    sharper than a right angle; near the junction thinning rounds the corner), and the spur
-    points away from both (a cusp's tip, or two strokes' meeting, which a thick line fills in and
+    junction exactly two other branches leave, less than 90 deg apart over ``arm_cells`` or twice
+    that (a turn sharper than a right angle; near the junction thinning rounds the corner, and
+    where a cusp's arms part they bend apart before they run on as drawn), and the spur points
+    away from both (a cusp's tip, or two strokes' meeting, which a thick line fills in and
     thinning leaves as a spur)."""
     j = spur[-1]
     arms = []
@@ -164,11 +165,12 @@ def _corner_tip(spur, cell_branches, arm_cells: int = 6) -> bool:
                 arms.append(body)
     if len(arms) != 2:
         return False
-    a, b = _leaving(arms[0], arm_cells), _leaving(arms[1], arm_cells)
-    if float(a @ b) <= 0.0:
-        return False
-    mean = (a + b) / max(float(np.hypot(*(a + b))), 1e-9)
-    return float(_leaving(spur[::-1]) @ mean) < -0.5
+    for n in (arm_cells, 2 * arm_cells):
+        a, b = _leaving(arms[0], n), _leaving(arms[1], n)
+        if float(a @ b) > 0.0:
+            mean = (a + b) / max(float(np.hypot(*(a + b))), 1e-9)
+            return float(_leaving(spur[::-1]) @ mean) < -0.5
+    return False
 
 
 def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: float = 4.0,
@@ -182,13 +184,17 @@ def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: fl
     so the crossing lines continue straight through it. Junctions of more lines (strokes leaving
     from a crossing) are left as they are.
 
-    A short spur at the tip of a corner sharper than a right angle (:func:`_corner_tip`: a cusp's
-    tip, or where two strokes meet, filled in by the line's width) is not pruned: the line is
-    drawn up to it and back, the corner's two arms joined through it. ``tip_out((col, row),
+    A short free branch at the tip of a corner sharper than a right angle (:func:`_corner_tip`: a
+    cusp's tip, or where two strokes meet, filled in by the line's width; shorter than
+    ``max(spur_cells, merge_cells)``) is not pruned: the line is drawn up to it and back, the
+    corner's two arms joined through it. ``tip_out((col, row),
     (dcol, drow))``, if given, moves the tip cell outward along the spur's direction to the
     corner's apex (the ink view: where the brush's centre was).
     """
     sk = np.asarray(sk, bool).copy()
+    # a corner's tip, filled in by the line's width, runs up to about two widths (``merge_cells``)
+    # beyond the junction where its arms part: the arms of a cusp leave its tip together
+    tip_cells = max(spur_cells, merge_cells)
     # prune free spurs (end point to junction, short), repeatedly; the tip of a corner is kept
     tips: set = set()
     for _ in range(3):
@@ -198,10 +204,12 @@ def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: fl
         for cb in cell_branches:
             a, z = cb[0], cb[-1]
             one_free = (deg.get(a, 2) == 1) != (deg.get(z, 2) == 1)  # one end free, the other a junction
-            if one_free and _length(cb) < spur_cells:
+            if one_free and _length(cb) < tip_cells:
                 spur = cb if deg.get(a) == 1 else cb[::-1]  # free end first
                 if _corner_tip(spur, cell_branches, int(max(6.0, merge_cells))):
                     tips.add(spur[0])
+                    continue
+                if _length(cb) >= spur_cells:  # too long for a blot: a branch of its own
                     continue
                 for p in spur[:-1]:  # keep the junction cell
                     sk[p] = False
@@ -212,17 +220,19 @@ def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: fl
     # a corner's tip is drawn there and back: the spur becomes a loop at its junction, which the
     # pairing below joins to the corner's two arms
     branches = []
+    tip_loops = set()  # indices of the corners' tips, drawn there and back
     for cb in cell_branches:
         if len(cb) < 2:
             continue
         at_junction = len(_neighbours(sk, cb[0])) >= 3 or len(_neighbours(sk, cb[-1])) >= 3
-        if tips & {cb[0], cb[-1]} and at_junction and _length(cb) < spur_cells:  # still a corner's spur
+        if tips & {cb[0], cb[-1]} and at_junction and _length(cb) < tip_cells:  # still a corner's tip
             tip_arm = np.asarray(cb if cb[-1] in tips else cb[::-1], float)  # junction to tip
             if tip_out is not None:
                 d = tip_arm[-1] - tip_arm[max(0, len(tip_arm) - 7)]
                 d = d / max(float(np.hypot(*d)), 1e-9)
                 apex = np.asarray(tip_out(tip_arm[-1][::-1], d[::-1]), float)[::-1]  # (col, row) -> (row, col)
                 tip_arm = np.vstack([tip_arm, apex[None]])
+            tip_loops.add(len(branches))
             branches.append(np.vstack([tip_arm, tip_arm[-2::-1]]))
         else:
             branches.append(np.asarray(cb, float))
@@ -271,6 +281,13 @@ def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: fl
     link: dict = {}
     for _, members in ends.items():
         free = list(members)
+        loops = [k for k in tip_loops if (k, 0) in free and (k, 1) in free]
+        if len(loops) == 1 and len(free) == 4:  # a corner: one arm, up to its tip and back, the other arm
+            k = loops[0]
+            a, b = [m for m in free if m[0] != k]
+            link[a], link[(k, 0)] = (k, 0), a
+            link[(k, 1)], link[b] = b, (k, 1)
+            continue
         while len(free) >= 2:
             best, pair = 2.0, None
             for i in range(len(free)):
