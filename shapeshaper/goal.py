@@ -10,6 +10,7 @@ the critical-point types of :mod:`shapeshaper.ct.graph`.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -34,8 +35,8 @@ class PaperPlane:
         """Signed distance of points from the plane, m (negative: in front, toward the robot)."""
         return (np.atleast_2d(p) - self.point) @ self.normal
 
-    def basis(self) -> np.ndarray:
-        """(2, 3) in-plane axes: e1 along the world x made perpendicular to the normal, e2 up."""
+    @cached_property
+    def _basis(self) -> np.ndarray:
         e1 = np.array([1.0, 0.0, 0.0]) - self.normal[0] * self.normal
         e1 /= np.linalg.norm(e1)
         e2 = np.cross(self.normal, e1)
@@ -43,9 +44,13 @@ class PaperPlane:
             e2 = -e2
         return np.vstack([e1, e2])
 
+    def basis(self) -> np.ndarray:
+        """(2, 3) in-plane axes: e1 along the world x made perpendicular to the normal, e2 up."""
+        return self._basis.copy()
+
     def to_mm(self, p_world: np.ndarray) -> np.ndarray:
         """In-plane coordinates (N, 2), mm (x right, y up), of world points."""
-        return 1000.0 * (np.atleast_2d(p_world) - self.point) @ self.basis().T
+        return 1000.0 * (np.atleast_2d(p_world) - self.point) @ self._basis.T
 
     def to_json(self) -> dict:
         return {"point": [float(v) for v in self.point], "normal": [float(v) for v in self.normal]}
