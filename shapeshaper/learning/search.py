@@ -70,7 +70,7 @@ class SearchConfig:
     shrink: float = 0.5
     patience: int = 3
     max_sims: int = 2000
-    stall_sims: int = 600
+    stall_sims: int = 300
     stall_gain: float = 0.005
     seed: int = 0
 
