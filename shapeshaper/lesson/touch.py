@@ -225,7 +225,12 @@ def _guarded_touch(arm: _Arm, q_hover: np.ndarray, p_hover: np.ndarray, cfg: Tou
     step_m = cfg.approach_speed_m_s * dt
     n_max = int(round(cfg.max_travel_m / step_m))
     q = q_hover.copy()
-    travel, taus, Js, qs = [], [], [], []
+    n_arm = len(arm.arm)
+    # what the arm felt at each step, kept in arrays the trend is fitted on as they fill
+    travel = np.empty(n_max)
+    taus = np.empty((n_max, n_arm))
+    Js = np.empty((n_max, 3, n_arm))
+    qs = np.empty((n_max, len(q)))
     stop = None
     for k in range(n_max):
         p_cmd = p_hover + (k + 1) * step_m * d
@@ -236,23 +241,22 @@ def _guarded_touch(arm: _Arm, q_hover: np.ndarray, p_hover: np.ndarray, cfg: Tou
         arm.step(q)
         q_read = arm.room.joint_readings()
         p_read, J_read = arm.tip.fk_jacobian(q_read)
-        travel.append(float((p_read - p_hover) @ d))
-        taus.append(arm.torques()[arm.arm])
-        Js.append(J_read[:, arm.arm].copy())
-        qs.append(q_read)
-        if k % 5 == 0 and travel[-1] > FREE_WINDOW_M[0] + 0.002:
-            i = len(travel) - 1
-            coef = _trend_before(np.array(travel), np.array(taus), i)
-            if coef is not None and _force(Js[i][None], (taus[i] - coef[0] - coef[1] * travel[i])[None],
+        travel[k] = float((p_read - p_hover) @ d)
+        taus[k] = arm.torques()[arm.arm]
+        Js[k] = J_read[:, arm.arm]
+        qs[k] = q_read
+        if k % 5 == 0 and travel[k] > FREE_WINDOW_M[0] + 0.002:
+            coef = _trend_before(travel[: k + 1], taus[: k + 1], k)
+            if coef is not None and _force(Js[k][None], (taus[k] - coef[0] - coef[1] * travel[k])[None],
                                            d)[0] >= cfg.stop_force_n:
-                stop = i
+                stop = k
                 break
     for _ in range(int(round(cfg.hold_s / dt)) if stop is not None else 0):
         arm.step(q)
     arm.move(q_hover, cfg.move_s)
     if stop is None:
         return None
-    s, T, JJ = np.array(travel), np.array(taus), np.array(Js)
+    s, T, JJ = travel[: stop + 1], taus[: stop + 1], Js[: stop + 1]
     coef = _trend_before(s, T, stop)
     assert coef is not None
     f = _force(JJ[: stop + 1], T[: stop + 1] - coef[0] - np.outer(s[: stop + 1], coef[1]), d)
