@@ -114,27 +114,3 @@ def test_bodies_the_eyes_do_not_draw_are_never_in_their_view(model):
                     inside = ((uv[:, 0] > -0.5) & (uv[:, 0] < cam.width - 0.5)
                               & (uv[:, 1] > -0.5) & (uv[:, 1] < cam.height - 0.5))
                     assert not inside.any(), model.body(model.geom_bodyid[g]).name
-
-
-def test_skipped_shadow_and_reflection_passes_change_no_pixel(room):
-    """The room has no shadow-casting light and no reflective material, so the renderer skips those
-    passes; with them switched back on, every pixel of both eyes is the same (pen in view, arm
-    moved)."""
-    r = room.renderer
-    flags = r._renderer.scene.flags
-    assert flags[mujoco.mjtRndFlag.mjRND_SHADOW] == 0 and flags[mujoco.mjtRndFlag.mjRND_REFLECTION] == 0
-    room.set_pen(layout.DRAWING_AREA_CENTER_WORLD + np.array([0.02, 0.0, 0.01]))
-    q = room.q_home.copy()
-    q[: min(4, len(q))] += 0.2
-    room.data.qpos[room.qpos_adr] = q
-    mujoco.mj_forward(room.model, room.data)
-    skipped = room.render_pair()
-    flags[mujoco.mjtRndFlag.mjRND_SHADOW] = 1
-    flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 1
-    try:
-        drawn = room.render_pair()
-    finally:
-        flags[mujoco.mjtRndFlag.mjRND_SHADOW] = 0
-        flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 0
-    for a, b in zip(skipped, drawn):
-        assert np.array_equal(a, b)

@@ -83,13 +83,6 @@ class StereoRenderer:
             w, h = config.EYE_WIDTH_PX, config.EYE_HEIGHT_PX
         self.width, self.height = w, h
         self._renderer = mujoco.Renderer(model, height=h, width=w)
-        # a shadow pass draws nothing without a light that casts shadows, a reflection pass nothing
-        # without a reflective material: skipped then (the same pixels, a quarter less time)
-        flags = self._renderer.scene.flags
-        if not np.any(model.light_castshadow):
-            flags[mujoco.mjtRndFlag.mjRND_SHADOW] = 0
-        if not np.any(model.mat_reflectance > 0):
-            flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 0
         self._option = mujoco.MjvOption()
         self._option.geomgroup[:] = 0
         self._option.geomgroup[0] = 1  # the room
