@@ -219,8 +219,8 @@ def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: fl
     cell_branches, nodes = _branches(sk)
     # a corner's tip is drawn there and back: the spur becomes a loop at its junction, which the
     # pairing below joins to the corner's two arms
-    branches = []
-    tip_loops = set()  # indices of the corners' tips, drawn there and back
+    branches: list[np.ndarray] = []
+    tip_loops: set[int] = set()  # indices of the corners' tips, drawn there and back
     for cb in cell_branches:
         if len(cb) < 2:
             continue
