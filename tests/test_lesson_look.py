@@ -135,8 +135,13 @@ def test_the_learned_dlt_at_the_gaze_is_sub_pixel_on_the_drawing(room):
     square-pixel pinholes and carried through the head chain to the closer gaze the robot chose,
     at the posture its encoders read there: against MuJoCo's cameras at that posture, sub-pixel
     RMS over the part of the drawing area in view."""
-    from shapeshaper.lesson.calibrate import calibrate, felt_paper_plane, paper_dlt
-    from shapeshaper.lesson.look import _calibrated_volume
+    from shapeshaper.lesson.calibrate import (
+        calibrate,
+        felt_paper_plane,
+        paper_dlt,
+        paper_volume,
+        square_pixel_paper_dlt,
+    )
     from shapeshaper.vision.gaze import dlt_at_gaze, square_pixel_dlt
     from shapeshaper.world.execute import execute
     from shapeshaper.world.gaze import head_pose_world, with_trunk
@@ -152,8 +157,11 @@ def test_the_learned_dlt_at_the_gaze_is_sub_pixel_on_the_drawing(room):
     e1, e2 = paper.basis()
     grid = np.array([paper.point + (a * e1 + b * e2) / 1000.0
                      for a in np.linspace(-100, 100, 9) for b in np.linspace(-75, 75, 7)])
-    for L_home, eye in zip(paper_dlt(calib), ("left_eye", "right_eye")):
-        L = dlt_at_gaze(square_pixel_dlt(L_home, _calibrated_volume(paper)), T_home, T_gaze)
+    stored = square_pixel_paper_dlt(calib, paper)  # as the calibration keeps them
+    assert "square_pixel_dlt" in calib.meta["touch"]
+    for L_home, L_square, eye in zip(paper_dlt(calib), stored, ("left_eye", "right_eye")):
+        assert np.array_equal(L_square, square_pixel_dlt(L_home, paper_volume(paper)))
+        L = dlt_at_gaze(L_square, T_home, T_gaze)
         vis = in_view(L, grid, 320, 240)
         assert vis.sum() >= 20
         err = np.linalg.norm(project(L, grid[vis]) - room.true_camera(eye).project(grid[vis]), axis=1)

@@ -125,3 +125,33 @@ def test_the_felt_plane_is_not_used_when_the_board_moved():
     moved = PaperPlane(np.array([-0.2, 0.31, -0.06]), np.array([0.0, 1.0, 0.0]))  # 10 mm nearer
     assert felt_paper_plane(calib, moved) is None
     assert felt_paper_plane(StereoCalibration(L, L, "x", 20, (0.3, 0.3))) is None
+
+
+def test_the_square_pixel_cameras_are_read_from_the_calibration_only_for_its_felt_plane():
+    """The closer look's square-pixel refits are kept in the calibration for the plane the brush
+    felt; for any other plane they are fitted again from the eyes' paper DLTs."""
+    from shapeshaper.goal import PaperPlane
+    from shapeshaper.lesson.calibrate import felt_paper_plane, paper_volume, square_pixel_paper_dlt
+    from shapeshaper.vision.calib_io import StereoCalibration
+    from shapeshaper.vision.dlt import solve_dlt
+    from shapeshaper.vision.gaze import square_pixel_dlt
+    from shapeshaper.world.render import EyeCamera
+
+    rng = np.random.default_rng(0)
+    centre = np.array([-0.03, 0.0, 0.1])
+    z = np.array([-0.2, 0.32, -0.06]) - centre
+    z /= np.linalg.norm(z)
+    x = np.cross(z, [0.0, 0.0, 1.0])
+    x /= np.linalg.norm(x)
+    K = np.array([[280.0, 0.0, 159.5], [0.0, 280.0, 119.5], [0.0, 0.0, 1.0]])
+    cam = EyeCamera(K, np.column_stack([x, np.cross(z, x), z]), centre, 320, 240)
+    X = np.array([-0.2, 0.25, -0.06]) + rng.uniform(-0.1, 0.1, (60, 3))
+    L = solve_dlt(X, cam.project(X)).L
+    stored = {"left": [1.0] * 11, "right": [2.0] * 11}
+    touch = {"paper_point": [-0.2, 0.32, -0.06], "paper_normal": [0.0, 1.0, 0.0], "square_pixel_dlt": stored}
+    calib = StereoCalibration(L, L, "x", 60, (0.3, 0.3), meta={"touch": touch})
+    left, right = square_pixel_paper_dlt(calib, felt_paper_plane(calib))
+    assert np.array_equal(left, stored["left"]) and np.array_equal(right, stored["right"])
+    other = PaperPlane(np.array([-0.2, 0.31, -0.06]), np.array([0.0, 1.0, 0.0]))
+    left, right = square_pixel_paper_dlt(calib, other)
+    assert np.array_equal(left, square_pixel_dlt(L, paper_volume(other))) and np.array_equal(left, right)

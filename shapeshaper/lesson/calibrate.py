@@ -29,11 +29,12 @@ from shapeshaper.home import CALIBRATION_FILE, resolve_home
 from shapeshaper.lesson.touch import TouchConfig, TouchResult, touch_sheet
 from shapeshaper.vision.calib_io import StereoCalibration, load_cached_calibration, save_calibration, values_fingerprint
 from shapeshaper.vision.dlt import back_project_to_plane, project, reconstruct, reprojection_errors, solve_dlt
+from shapeshaper.vision.gaze import square_pixel_dlt
 from shapeshaper.vision.tracking import BRUSH_MARKER, locate
 from shapeshaper.world.model import SCENE
 
 __all__ = ["BabbleConfig", "BabbleResult", "babble", "calibrate", "calibration_file", "get_calibration", "paper_dlt",
-           "felt_paper_plane", "FELT_PLANE_MAX_DEG", "FELT_PLANE_MAX_MM"]
+           "felt_paper_plane", "FELT_PLANE_MAX_DEG", "FELT_PLANE_MAX_MM", "paper_volume", "square_pixel_paper_dlt"]
 
 
 MAX_POSES = 2000
@@ -210,8 +211,15 @@ def babble(room, cfg: BabbleConfig = BabbleConfig()) -> BabbleResult:
                                   calib.reprojection_rms_px)
         ev["paper_dlt"] = {k: v for k, v in evaluate(room, paper, xyz[keep], truth[keep], uvl[keep],
                                                      uvr[keep]).items() if k != "model_vs_true_mm"}
+    meta = {**calib.meta, "eval": ev}
+    felt = felt_paper_plane(calib)
+    if felt is not None and "paper_dlt" in touch_meta:
+        # the closer look's cameras, fitted once here rather than in every lesson
+        sl, sr = (square_pixel_dlt(L, paper_volume(felt)) for L in paper_dlt(calib))
+        meta["touch"] = {**touch_meta, "square_pixel_dlt": {"left": [float(v) for v in sl],
+                                                            "right": [float(v) for v in sr]}}
     calib = StereoCalibration(calib.left, calib.right, calib.scene_fingerprint, calib.n_points,
-                              calib.reprojection_rms_px, meta={**calib.meta, "eval": ev})
+                              calib.reprojection_rms_px, meta=meta)
     return BabbleResult(calib, xyz[keep], uvl[keep], uvr[keep], len(poses), seconds, ev)
 
 
@@ -266,6 +274,32 @@ def felt_paper_plane(calib: StereoCalibration, perceived: PaperPlane | None = No
         if angle > FELT_PLANE_MAX_DEG or offset_mm > FELT_PLANE_MAX_MM:
             return None
     return felt
+
+
+def paper_volume(paper: PaperPlane) -> np.ndarray:
+    """Points (252, 3) where the eyes' DLTs for the paper were learned: a 9 x 7 grid over the
+    drawing area on the paper and 2, 4 and 8 cm in front of it (toward the robot), world m."""
+    e1, e2 = paper.basis()
+    grid = np.array([paper.point + (a * e1 + b * e2) / 1000.0
+                     for a in np.linspace(-100.0, 100.0, 9) for b in np.linspace(-75.0, 75.0, 7)])
+    return np.vstack([grid - d * paper.normal for d in (0.0, 0.02, 0.04, 0.08)])
+
+
+def square_pixel_paper_dlt(calib: StereoCalibration, paper: PaperPlane) -> tuple[np.ndarray, np.ndarray]:
+    """The eyes' DLTs for the paper (:func:`paper_dlt`) as square-pixel, skew-free pinholes
+    agreeing with them over :func:`paper_volume` of ``paper``
+    (:func:`~shapeshaper.vision.gaze.square_pixel_dlt`): as stored by the calibration when
+    ``paper`` is the plane the brush felt, else fitted now (~10 ms, and ~0.25 s to load the
+    least-squares solver)."""
+    felt = felt_paper_plane(calib)
+    d = (calib.meta.get("touch") or {}).get("square_pixel_dlt")
+    if (d and felt is not None and np.array_equal(felt.point, paper.point)
+            and np.array_equal(felt.normal, paper.normal)):
+        left, right = np.asarray(d["left"], float), np.asarray(d["right"], float)
+        if left.shape == right.shape == (11,) and np.all(np.isfinite(left)) and np.all(np.isfinite(right)):
+            return left, right
+    sl, sr = (square_pixel_dlt(L, paper_volume(paper)) for L in paper_dlt(calib))
+    return sl, sr
 
 
 def _touch_meta(t: TouchResult) -> dict:

@@ -244,15 +244,6 @@ def _is_dlt(L) -> bool:
     return a.shape == (11,) and bool(np.all(np.isfinite(a)))
 
 
-def _calibrated_volume(paper: PaperPlane) -> np.ndarray:
-    """Points (252, 3) where the eyes' DLTs for the paper were learned: a 9 x 7 grid over the
-    drawing area on the paper and 2, 4 and 8 cm in front of it (toward the robot), world m."""
-    e1, e2 = paper.basis()
-    grid = np.array([paper.point + (a * e1 + b * e2) / 1000.0
-                     for a in np.linspace(-100.0, 100.0, 9) for b in np.linspace(-75.0, 75.0, 7)])
-    return np.vstack([grid - d * paper.normal for d in (0.0, 0.02, 0.04, 0.08)])
-
-
 def start_hint_mm(paper: PaperPlane, origin_world, cmg, program=None) -> tuple[float, float] | None:
     """Where the robot began its drawing, in the mm frame of an ink view centred at
     ``origin_world`` on ``paper``: its motor program's first pen-down point (what its internal
@@ -273,8 +264,8 @@ def start_hint_mm(paper: PaperPlane, origin_world, cmg, program=None) -> tuple[f
 def look_at_drawing(room, ink, calib, cmg, program=None, cfg: LookConfig | None = None) -> LookResult:
     """Lift, move the arm out of sight, look at the paper (from home or closer: module
     docstring), see the ink; the trunk ends at home, the arm in its look posture."""
-    from shapeshaper.lesson.calibrate import felt_paper_plane, paper_dlt
-    from shapeshaper.vision.gaze import dlt_at_gaze, resolution_on_plane, square_pixel_dlt
+    from shapeshaper.lesson.calibrate import felt_paper_plane, paper_dlt, square_pixel_paper_dlt
+    from shapeshaper.vision.gaze import dlt_at_gaze, resolution_on_plane
     from shapeshaper.vision.ink_view import InkViewConfig, see_ink, see_ink_views
     from shapeshaper.world.execute import execute
     from shapeshaper.world.gaze import head_pose_world, trunk_index, with_trunk
@@ -298,7 +289,7 @@ def look_at_drawing(room, ink, calib, cmg, program=None, cfg: LookConfig | None 
     gaze = None
     if cfg.closer and room.body.name == "left":
         # the eyes as square-pixel pinholes agreeing with their DLTs where these were learned
-        L_left, L_right = (square_pixel_dlt(L, _calibrated_volume(paper)) for L in (L_left, L_right))
+        L_left, L_right = square_pixel_paper_dlt(calib, paper)
         size = (room.renderer.width, room.renderer.height)
         gaze = choose_gaze(room.model, L_left, L_right, paper, region, look, size, cfg)
     if gaze is None or gaze.home:
