@@ -127,3 +127,33 @@ def test_halves_that_still_bow_deeply_get_their_apexes_too():
     line = np.column_stack([X, 7.5 * np.sin(2 * np.pi * X / 60.0)])  # each half: 25 % of its 30 mm chord
     v = find_via_points(_goal(line))
     assert np.allclose(PLANE.to_mm(v.p_world), [[15.0, 7.5], [30.0, 0.0], [45.0, -7.5]], atol=0.8)
+
+
+def test_via_points_add_no_samples_and_the_relaxation_stays_as_accurate(s_both, body_q):  # noqa: F811
+    """A stroke with via points is imagined with as many samples as its CP targets alone call for,
+    within 0.05 mm RMS of the same equations integrated 4 x finer at every sample (the reference)
+    and of its own virtual trajectory."""
+    from dataclasses import replace
+
+    from shapeshaper.learning.encoding import to_shaping_params
+    from shapeshaper.learning.rehearsal import Rehearsal
+    from shapeshaper.motor.pmp import imagine
+
+    body, _ = body_q
+    cmg, _, via = s_both
+    sl, goal = via.strokes[0], stroke_goals(cmg)[0]
+    reh = Rehearsal(body, sl.q[0], goal, samples_per_target=1500).with_vias(sl.vias)
+    m = len(sl.genes)
+    assert m > goal.n_targets and reh.n_samples(m) == 1500 * goal.n_targets + 1
+    assert Rehearsal(body, sl.q[0], goal, samples_per_target=1500).n_samples(goal.n_targets) == reh.n_samples(m)
+    sim = reh.simulate(sl.genes)
+    assert sim.p_tip_world.shape[1] == len(sim.t) and sim.t[-1] == pytest.approx(float(m))
+    fine = imagine(body, sl.q[0], reh.p_targets, to_shaping_params(sl.genes[None], total=float(m)),
+                   n_samples=4 * 1500 * m + 1, duration=float(m), p_start_world=reh.p_start,
+                   pmp=replace(reh.pmp, relax_every=1), store_joints=False, store_gains=False)
+    tq = np.linspace(0.0, float(m), 2001)
+    at = lambda s: np.column_stack([np.interp(tq, s.t, s.p_tip_world[0][:, k]) for k in range(3)])  # noqa: E731
+    d_mm = 1e3 * np.linalg.norm(at(sim) - at(fine), axis=1)
+    track_mm = 1e3 * np.linalg.norm(sim.p_tip_world[0] - sim.p_virtual_world[0], axis=1)
+    assert np.sqrt(np.mean(d_mm ** 2)) <= 0.05
+    assert np.sqrt(np.mean(track_mm ** 2)) <= 0.05

@@ -254,7 +254,8 @@ class Rehearsal:
             (:func:`strokes_part`); a stroke that strays onto another stroke, or misses a meeting,
             loses score. FIFO windows stay local.
         samples_per_target: mental-simulation samples per target CP (the paper's 'S': 5 targets,
-            7500 samples).
+            7500 samples). Via points add none (:meth:`n_samples`): they cut the same line into
+            more pieces, not a longer one.
         path_tiebreak_per_mm: score lost per mm of mean deviation of the imagined path from the
             demonstrated stroke (see :class:`~shapeshaper.learning.LearnConfig`).
         observer: called as ``observer(sim, scores, p_cp_world=..., label=...)`` after every batch
@@ -324,8 +325,17 @@ class Rehearsal:
         m = genes.shape[1]
         self._amps = {}
         return imagine(self.body, self.q_start, self.p_targets[:m], to_shaping_params(genes, total=float(m)),
-                       n_samples=self.samples_per_target * m + 1, duration=float(m), p_start_world=self.p_start,
+                       n_samples=self.n_samples(m), duration=float(m), p_start_world=self.p_start,
                        pmp=pmp, store_joints=store, store_gains=store)
+
+    def n_samples(self, m: int) -> int:
+        """Samples of a mental simulation of the first ``m`` motor targets: ``samples_per_target``
+        per CP target among them, via points adding none. The path a stroke's samples cover is
+        the same with or without via points; more samples per unit of its length would only
+        refine the PMP's relaxation, already within 0.03 mm RMS of its virtual trajectory at the
+        CP targets' rate (docs/learning.md)."""
+        n_cp = m if self.vias is None else m - int(np.count_nonzero(self.vias.via_rows() < m))
+        return self.samples_per_target * max(n_cp, 1) + 1
 
     def simulate(self, genes: np.ndarray, *, store: bool = False) -> MentalSimulation:
         """Mentally simulate genes (B, m, 4) for the first ``m`` targets (counts ``B`` sims)."""

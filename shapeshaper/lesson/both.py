@@ -319,7 +319,7 @@ def draw_with_both_hands(room, cmg: MotorGoal, calib, *, memory=None, cfg=None, 
             targets = reh.p_targets[:m]
             sim = imagine_coupled(body2, q, np.stack([targets, mirror(targets)]),
                                   to_shaping_params(sl.genes, total=float(m)),
-                                  n_samples=cfg.samples_per_target * m + 1, duration=float(m),
+                                  n_samples=reh.n_samples(m), duration=float(m),
                                   p_start_world=np.stack([reh.p_start, mirror(reh.p_start)]), pmp=base)
         else:  # a dab with both hands
             sim = _coupled_reach(body2, q, start, start[None], cfg.samples_per_target, base)

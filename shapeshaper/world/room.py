@@ -30,6 +30,7 @@ _FATAL_WARNINGS = (
     mujoco.mjtWarning.mjWARN_BADQVEL,
     mujoco.mjtWarning.mjWARN_BADCTRL,
 )
+_FATAL_INDEX = [int(w) for w in _FATAL_WARNINGS]
 
 
 def check_warnings(data: mujoco.MjData, *, strict: bool = False) -> None:
@@ -38,7 +39,10 @@ def check_warnings(data: mujoco.MjData, *, strict: bool = False) -> None:
     MuJoCo resets a diverging simulation to qpos0 and only counts a warning; this turns it into
     an error so that it is reported, never silently absorbed.
     """
-    kinds = range(len(data.warning)) if strict else [int(w) for w in _FATAL_WARNINGS]
+    numbers = data.warning.number
+    kinds = range(len(numbers)) if strict else _FATAL_INDEX
+    if not numbers[kinds].any():
+        return
     for k in kinds:
         n = data.warning[k].number
         if n:
