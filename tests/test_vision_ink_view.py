@@ -117,6 +117,53 @@ def test_thick_lines_crossing_at_a_shallow_angle_continue_straight_through():
         assert abs(ends[0][1] - ends[1][1]) > 70  # along a diagonal, not turning back at the crossing
 
 
+def test_two_lines_touching_along_a_stretch_are_two_lines_each_on_its_own_side():
+    """Two arcs touching at x = 80 (a contact) drawn 8 cells wide fuse into one band ~40 cells
+    long between two junctions. Read as a band, both lines run along it and part on the side they
+    came from: two strokes end to end, one above the other, apart along the band (with the ink's
+    depth); without bands, the junctions break them into three."""
+    import cv2
+
+    x = np.linspace(10.0, 150.0, 141)
+    upper = np.column_stack([x, 60.0 - 0.01 * (x - 80.0) ** 2])
+    lower = np.column_stack([x, 60.0 + 0.01 * (x - 80.0) ** 2])
+    mask = _thick_polyline_mask((121, 161), upper, 8) | _thick_polyline_mask((121, 161), lower, 8)
+    sk = thin(mask)
+    width = mask.sum() / sk.sum()
+    kw = dict(spur_cells=6, min_cells=4, merge_cells=2.0 * width)
+    assert len(skeleton_polylines(sk, **kw)) == 3
+    depth = cv2.distanceTransform(mask.astype(np.uint8), cv2.DIST_L2, 5)
+    lines = skeleton_polylines(sk, **kw, band_cells=3.0 * width, depth=depth)
+    assert len(lines) == 2
+    mid = []
+    for ln in lines:
+        ends = sorted([tuple(ln[0]), tuple(ln[-1])])
+        assert ends[0][0] < 20 and ends[1][0] > 140  # from one side to the other
+        truth = upper if ln[:, 1].mean() < 60.0 else lower
+        d = distances_to_polylines(ln, [truth])
+        assert np.mean(d) < 1.0 and np.max(d) < 0.4 * width  # each on its own arc
+        mid.append(ln[np.argmin(np.abs(ln[:, 0] - 80.0))])
+    assert {bool(m[1] < 60.0) for m in mid} == {True, False}  # one above the other where they touch
+    assert 0.5 <= abs(mid[0][1] - mid[1][1]) <= 4.0
+
+
+def test_an_h_is_no_band():
+    """An H's bar joins two junctions, but its arms leave it square, on both sides: not two lines
+    running together; the band reading leaves it as it was."""
+    import cv2
+
+    mask = (_thick_polyline_mask((121, 161), [(30.0, 10.0), (30.0, 110.0)], 8)
+            | _thick_polyline_mask((121, 161), [(130.0, 10.0), (130.0, 110.0)], 8)
+            | _thick_polyline_mask((121, 161), [(30.0, 60.0), (130.0, 60.0)], 8))
+    sk = thin(mask)
+    width = mask.sum() / sk.sum()
+    kw = dict(spur_cells=6, min_cells=4, merge_cells=2.0 * width)
+    depth = cv2.distanceTransform(mask.astype(np.uint8), cv2.DIST_L2, 5)
+    plain = skeleton_polylines(sk, **kw)
+    banded = skeleton_polylines(sk, **kw, band_cells=3.0 * width, depth=depth)
+    assert len(plain) == len(banded) and all(np.array_equal(a, b) for a, b in zip(plain, banded))
+
+
 def test_an_eight_in_one_stroke_is_read_as_one_stroke():
     """A figure eight drawn in one stroke, its end stopping just short of its start: one polyline
     through its crossing (the ink of the ``eight`` lesson split in two at its crossing before)."""

@@ -29,7 +29,9 @@ densely and with sub-pixel interpolation. On the plane grid:
    branches; spurs shorter than ``spur_mm`` are pruned; junctions joined by a branch shorter than
    two line widths (the ink's area over its skeleton's length) are one junction, as two lines
    crossing thin into two three-way junctions; a short spur at the tip of a corner sharper than a
-   right angle is kept, moved out to the apex, and drawn there and back; at each junction the
+   right angle is kept, moved out to the apex, and drawn there and back; a band where two lines
+   run together (at least :data:`BAND_WIDTHS` line widths between two junctions, the lines parting
+   at a shallow angle on opposite sides at both) is drawn by both; at each junction the
    branches are joined pairwise by the straightest continuation (so an X gives two crossing
    strokes). Each free end is moved
    out to where the brush's centre was: the skeleton stops a line's width inside the ink's tip,
@@ -70,7 +72,13 @@ __all__ = [
     "plane_homography",
     "backproject_to_plane",
     "darkness_on_plane",
+    "BAND_WIDTHS",
 ]
+
+BAND_WIDTHS = 3.0
+"""A branch between two junctions at least this many line widths long, where two lines come
+together and part at a shallow angle, is a band both run along
+(:func:`~shapeshaper.vision.skeleton.skeleton_polylines`): shorter, two lines crossing."""
 
 
 @dataclass(frozen=True)
@@ -367,7 +375,9 @@ def _strokes(dark: np.ndarray, seen: np.ndarray, cfg: InkViewConfig, pl: PaperPl
         return tip + t * ext if ext > 0.25 else tip
 
     cells = skeleton_polylines(sk, spur_cells=cfg.spur_mm / cfg.resolution_mm,
-                               min_cells=2.0 / cfg.resolution_mm, merge_cells=2.0 * width_cells, tip_out=tip_out)
+                               min_cells=2.0 / cfg.resolution_mm, merge_cells=2.0 * width_cells,
+                               band_cells=BAND_WIDTHS * width_cells,
+                               depth=cv2.distanceTransform(mask.astype(np.uint8), cv2.DIST_L2, 5), tip_out=tip_out)
     free = _free_ends(sk)
     cells = [_extend_ends(c, dark, width_cells, radius_cells, free) for c in cells]
     half = int(round(cfg.smooth_mm / cfg.resolution_mm))

@@ -173,8 +173,46 @@ def _corner_tip(spur, cell_branches, arm_cells: int = 6) -> bool:
     return False
 
 
+BAND_PART_DEG = 60.0
+"""Two lines run along a band when both leave each of its junctions within this of the band's own
+direction carried on, deg."""
+
+
+def _band_sides(branches, k: int, junction: set, ends: dict, find, band_cells: float, arm_cells: int):
+    """For a branch ``k`` joining two three-way junctions: the two lines that run along it and
+    part at both ends (:func:`skeleton_polylines`), as ``((left at the first end, left at the
+    last end), (right, right))`` branch ends, or None."""
+    b = branches[k]
+    if band_cells <= 0 or _length(b) < band_cells:
+        return None
+    c0, c1 = (tuple(int(v) for v in b[i]) for i in (0, -1))
+    if c0 not in junction or c1 not in junction:
+        return None
+    j0, j1 = find(c0), find(c1)
+    if j0 == j1 or len(ends.get(j0, ())) != 3 or len(ends.get(j1, ())) != 3:
+        return None
+    u = b[-1] - b[0]
+    u = u / max(float(np.hypot(*u)), 1e-9)  # along the band, first end to last
+    cos_part = float(np.cos(np.radians(BAND_PART_DEG)))
+    sides = []
+    for j, back in ((j0, -u), (j1, u)):  # the band carried on past each end
+        arms = [m for m in ends[j] if m[0] != k]
+        if len(arms) != 2:
+            return None
+        # over ``arm_cells`` (two line widths): near the junction thinning bends the arms apart
+        d = [_leaving(branches[kk] if ss == 0 else branches[kk][::-1], arm_cells) for kk, ss in arms]
+        if min(float(x @ back) for x in d) < cos_part:
+            return None
+        cross = [float(u[0] * x[1] - u[1] * x[0]) for x in d]
+        if cross[0] * cross[1] >= 0.0:
+            return None
+        sides.append((arms[0], arms[1]) if cross[0] > 0 else (arms[1], arms[0]))
+    return (sides[0][0], sides[1][0]), (sides[0][1], sides[1][1])
+
+
 def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: float = 4.0,
-                       merge_cells: float = 0.0, tip_out=None) -> list[np.ndarray]:
+                       merge_cells: float = 0.0, band_cells: float = 0.0, depth=None,
+                       tip_out=None) -> list[np.ndarray]:
     """Polylines (N_i, 2) of (col, row) cells along a skeleton: branches cut at nodes, spurs
     pruned, branches joined through junctions by the straightest continuation.
 
@@ -190,6 +228,17 @@ def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: fl
     corner's two arms joined through it. ``tip_out((col, row),
     (dcol, drow))``, if given, moves the tip cell outward along the spur's direction to the
     corner's apex (the ink view: where the brush's centre was).
+
+    Two lines that touch and run together for a while (a contact drawn with the brush's width)
+    fuse into one *band*: a branch at least ``band_cells`` long (0: never) between two three-way
+    junctions, where at each end both other branches carry the band on within
+    :data:`BAND_PART_DEG` and leave it on opposite sides. Both lines run along it: the band is
+    drawn twice, once by the line on each side, which comes in on that side at one end and leaves
+    on the same side at the other (lines that touch part the way they came; lines crossing at so
+    shallow an angle read the same way). With ``depth`` (each cell's distance to the ink's edge,
+    cells: the mask's distance transform), each line's copy lies off the band's centre toward its
+    own side by how much wider than a line the band is there (at least half a cell: two lines,
+    not one drawn twice).
     """
     sk = np.asarray(sk, bool).copy()
     # a corner's tip, filled in by the line's width, runs up to about two widths (``merge_cells``)
@@ -278,7 +327,32 @@ def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: fl
     # direction leaving the junction along each branch (over ~6 cells)
     def out_dir(k, side):
         return _leaving(branches[k] if side == 0 else branches[k][::-1])
+    line_half = float(np.median(np.asarray(depth, float)[sk])) if depth is not None and sk.any() else 0.0
     link: dict = {}
+    for k in range(len(branches)):  # bands: drawn twice, once by each line running along them
+        if k in bridges:
+            continue
+        sides = _band_sides(branches, k, junction, ends, find, band_cells, int(max(6.0, merge_cells)))
+        if sides is None or any(m in link for pair in sides for m in pair):
+            continue
+        (l0, l1), (r0, r1) = sides
+        twin = len(branches)
+        band = branches[k]
+        if depth is None:
+            branches.append(band.copy())
+        else:
+            t = np.gradient(band, axis=0)
+            t /= np.maximum(np.hypot(t[:, 0], t[:, 1]), 1e-9)[:, None]
+            left = np.column_stack([-t[:, 1], t[:, 0]])  # (row, col): cross(along, left) > 0
+            cells = band.astype(int)
+            off = np.maximum(np.asarray(depth, float)[cells[:, 0], cells[:, 1]] - line_half, 0.5)[:, None]
+            branches[k] = band + off * left
+            branches.append(band - off * left)
+        along = [(k, 0), (k, 1), (twin, 0), (twin, 1)]
+        for a, b in ((l0, (k, 0)), ((k, 1), l1), (r0, (twin, 0)), ((twin, 1), r1)):
+            link[a], link[b] = b, a
+        for j in (find(tuple(int(v) for v in band[0])), find(tuple(int(v) for v in band[-1]))):
+            ends[j] = [m for m in ends[j] if m not in link and m not in along]
     for _, members in ends.items():
         free = list(members)
         loops = [k for k in tip_loops if (k, 0) in free and (k, 1) in free]
