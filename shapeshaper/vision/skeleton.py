@@ -349,8 +349,8 @@ def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: fl
             branches[k] = band + off * left
             branches.append(band - off * left)
         along = [(k, 0), (k, 1), (twin, 0), (twin, 1)]
-        for a, b in ((l0, (k, 0)), ((k, 1), l1), (r0, (twin, 0)), ((twin, 1), r1)):
-            link[a], link[b] = b, a
+        for e0, e1 in ((l0, (k, 0)), ((k, 1), l1), (r0, (twin, 0)), ((twin, 1), r1)):
+            link[e0], link[e1] = e1, e0
         for j in (find(tuple(int(v) for v in band[0])), find(tuple(int(v) for v in band[-1]))):
             ends[j] = [m for m in ends[j] if m not in link and m not in along]
     for _, members in ends.items():
