@@ -155,3 +155,18 @@ def test_ink_over_demo_shows_ink_on_the_demonstration(seen, tmp_path):
     assert dark(blank) < 300  # a blank sheet: no ink (the scale bar's text only)
     assert green(blank) > 1000  # the demonstration, all visible
     assert green(body) < 0.2 * green(blank)  # the ink drawn along it lies on top of it
+
+
+def test_the_pictures_load_without_rerun_and_every_inspect_name_resolves():
+    """A lesson's pictures need no rerun (only recordings do): importing them leaves rerun
+    unloaded; every name of ``shapeshaper.inspect.__all__`` still resolves, from its submodule."""
+    import subprocess
+    import sys
+
+    code = ("import sys, shapeshaper.inspect.pictures, shapeshaper.inspect as i; "
+            "assert 'rerun' not in sys.modules, 'rerun loaded'; "
+            "assert i.lesson_pictures is shapeshaper.inspect.pictures.lesson_pictures; "
+            "[getattr(i, n) for n in i.__all__]; assert 'rerun' in sys.modules; "
+            "assert sorted(set(i.__all__)) == sorted(i._EXPORTS); print('ok')")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr
