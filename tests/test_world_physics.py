@@ -46,6 +46,22 @@ def test_divergence_is_reported_not_silently_reset(room):
         room.step(5)
 
 
+def test_only_a_divergence_is_fatal_unless_strict():
+    """A divergence warning (BADQACC) raises; another warning (INERTIA) raises only when strict;
+    none raises nothing."""
+    xml = "<mujoco><worldbody><body><freejoint/><geom size='0.1'/></body></worldbody></mujoco>"
+    m = mujoco.MjModel.from_xml_string(xml)
+    d = mujoco.MjData(m)
+    check_warnings(d, strict=True)
+    d.warning[int(mujoco.mjtWarning.mjWARN_INERTIA)].number = 1
+    check_warnings(d)
+    with pytest.raises(SimulationError, match="mjWARN_INERTIA"):
+        check_warnings(d, strict=True)
+    d.warning[int(mujoco.mjtWarning.mjWARN_BADQACC)].number = 2
+    with pytest.raises(SimulationError, match="mjWARN_BADQACC \\(2x\\)"):
+        check_warnings(d)
+
+
 def test_non_finite_command_is_refused(room):
     q = room.q_home
     q[3] = np.nan

@@ -36,7 +36,8 @@ _EXPORTS: dict[str, str] = {
     "mental_montage_png": "pictures",
 }
 """Exported name -> the submodule defining it. Submodules load on first use (PEP 562), so that the
-pictures of a lesson do not load rerun (~0.5 s), which only the recordings need."""
+pictures of a lesson do not load rerun (~0.5 s), which only the recordings need. ``__all__`` names
+them again, literally, for static tools (``tests/test_inspect_pictures.py`` checks they agree)."""
 
 if TYPE_CHECKING:
     from shapeshaper.inspect.files import FileRecording, cli_recording, has_display, open_recording

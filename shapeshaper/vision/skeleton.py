@@ -235,10 +235,10 @@ def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: fl
     :data:`BAND_PART_DEG` and leave it on opposite sides. Both lines run along it: the band is
     drawn twice, once by the line on each side, which comes in on that side at one end and leaves
     on the same side at the other (lines that touch part the way they came; lines crossing at so
-    shallow an angle read the same way). With ``depth`` (each cell's distance to the ink's edge,
-    cells: the mask's distance transform), each line's copy lies off the band's centre toward its
-    own side by how much wider than a line the band is there (at least half a cell: two lines,
-    not one drawn twice).
+    shallow an angle read the same way). Each line's copy lies off the band's centre toward its
+    own side, half a cell (two lines, not one drawn twice) or, with ``depth`` (each cell's
+    distance to the ink's edge, cells: the mask's distance transform), by how much wider than a
+    line the band is there, if more.
     """
     sk = np.asarray(sk, bool).copy()
     # a corner's tip, filled in by the line's width, runs up to about two widths (``merge_cells``)
@@ -338,16 +338,15 @@ def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: fl
         (l0, l1), (r0, r1) = sides
         twin = len(branches)
         band = branches[k]
-        if depth is None:
-            branches.append(band.copy())
-        else:
-            t = np.gradient(band, axis=0)
-            t /= np.maximum(np.hypot(t[:, 0], t[:, 1]), 1e-9)[:, None]
-            left = np.column_stack([-t[:, 1], t[:, 0]])  # (row, col): cross(along, left) > 0
+        t = np.gradient(band, axis=0)
+        t /= np.maximum(np.hypot(t[:, 0], t[:, 1]), 1e-9)[:, None]
+        left = np.column_stack([-t[:, 1], t[:, 0]])  # (row, col): cross(along, left) > 0
+        off = np.full((len(band), 1), 0.5)
+        if depth is not None:
             cells = band.astype(int)
             off = np.maximum(np.asarray(depth, float)[cells[:, 0], cells[:, 1]] - line_half, 0.5)[:, None]
-            branches[k] = band + off * left
-            branches.append(band - off * left)
+        branches[k] = band + off * left
+        branches.append(band - off * left)
         along = [(k, 0), (k, 1), (twin, 0), (twin, 1)]
         for e0, e1 in ((l0, (k, 0)), ((k, 1), l1), (r0, (twin, 0)), ((twin, 1), r1)):
             link[e0], link[e1] = e1, e0
