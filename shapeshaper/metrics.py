@@ -12,6 +12,7 @@ All lengths are in the units of the input (mm for paper coordinates). Curves are
 * :func:`ink_gaps` - stretches of each reference stroke farther than a tolerance from the ink:
   interior gaps (the brush lifted or skipped mid-stroke) and the missed start and end.
 * :func:`planarity` - the brush tip's signed distance from the paper plane while drawing.
+* :func:`backtracks` - where a path runs back along a reference line (hooks), run by run.
 """
 
 from __future__ import annotations
@@ -38,6 +39,7 @@ __all__ = [
     "PlanarityReport",
     "planarity",
     "two_way_mm",
+    "backtracks",
 ]
 
 
@@ -276,6 +278,81 @@ def _dist_to_segments(X, A, B):
         start = best_block
         out[i] = np.sqrt(best)
     return out
+
+
+@numba.njit(cache=True)
+def _backtracks(P, Q, window):
+    """Backward travel of the path ``P`` along the line ``Q``, run by run (see :func:`backtracks`)."""
+    n, m = P.shape[0], Q.shape[0]
+    sp = np.zeros(n)
+    for i in range(1, n):
+        sp[i] = sp[i - 1] + math.hypot(P[i, 0] - P[i - 1, 0], P[i, 1] - P[i - 1, 1])
+    sq = np.zeros(m)
+    for j in range(1, m):
+        sq[j] = sq[j - 1] + math.hypot(Q[j, 0] - Q[j - 1, 0], Q[j, 1] - Q[j - 1, 1])
+    runs = np.zeros(n)
+    n_runs = 0
+    if sp[n - 1] <= 0.0 or sq[m - 1] <= 0.0:
+        return runs[:0]
+    run = 0.0
+    lo = 0
+    for i in range(n - 1):
+        dx = P[i + 1, 0] - P[i, 0]
+        dy = P[i + 1, 1] - P[i, 1]
+        f = 0.5 * (sp[i] + sp[i + 1]) / sp[n - 1]
+        mx = 0.5 * (P[i, 0] + P[i + 1, 0])
+        my = 0.5 * (P[i, 1] + P[i + 1, 1])
+        while lo < m - 2 and sq[lo + 1] / sq[m - 1] < f - window:
+            lo += 1
+        best = np.inf
+        along = 0.0
+        j = lo
+        while j < m - 1 and sq[j] / sq[m - 1] <= f + window:
+            ux = Q[j + 1, 0] - Q[j, 0]
+            uy = Q[j + 1, 1] - Q[j, 1]
+            u2 = ux * ux + uy * uy
+            if u2 > 0.0:
+                t = min(1.0, max(0.0, ((mx - Q[j, 0]) * ux + (my - Q[j, 1]) * uy) / u2))
+                ex = mx - (Q[j, 0] + t * ux)
+                ey = my - (Q[j, 1] + t * uy)
+                d2 = ex * ex + ey * ey
+                if d2 < best:
+                    best = d2
+                    along = (dx * ux + dy * uy) / math.sqrt(u2)
+            j += 1
+        if along < 0.0:
+            run -= along
+        elif run > 0.0:
+            runs[n_runs] = run
+            n_runs += 1
+            run = 0.0
+    if run > 0.0:
+        runs[n_runs] = run
+        n_runs += 1
+    return runs[:n_runs]
+
+
+def backtracks(path: np.ndarray, line: np.ndarray, *, window: float = 0.25) -> np.ndarray:
+    """How far a path runs back along a line, run by run: (k,) lengths, in drawing order.
+
+    Each step of ``path`` (N, 2) is projected on the direction of the segment of ``line`` (M, 2)
+    nearest its midpoint, among the segments within ``window`` of the step's own fraction of arc
+    length (the fraction of ``line``'s arc length at the segment, against the step's fraction of
+    ``path``'s: where the line passes the same place twice, the part the path has reached is the
+    one that counts). A run is a maximal sequence of steps going backward; its length is their
+    backward travel, in the units of the input. A path that follows the line forward has none; a
+    *hook*, the path overshooting a point and coming back to it, is one run about as long as its
+    overshoot.
+
+    Near a cusp's tip both branches lie within the window: a path step nearer the other branch
+    than its own (where the branches are closer together than the path is to its line) counts
+    against the other branch's direction, as a run back of about that stretch.
+    """
+    P = np.ascontiguousarray(_as_curve(path, "path")[:, :2])
+    Q = np.ascontiguousarray(_as_curve(line, "line")[:, :2])
+    if len(P) < 2 or len(Q) < 2:
+        return np.zeros(0)
+    return _backtracks(P, Q, float(window))
 
 
 def _segments(strokes: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:

@@ -120,9 +120,48 @@ def test_the_error_it_minimises_is_mean_plus_a_share_of_the_largest(body_q, bump
     assert both == pytest.approx(mean + 0.5 * 2.0, abs=0.05)
 
 
+def test_a_hook_is_charged_in_the_path_error_beyond_what_is_free(body_q, bump_both):  # noqa: F811
+    body, _ = body_q
+    cmg, off, _ = bump_both
+    goal = stroke_goals(cmg)[0]
+    reh = Rehearsal(body, off.strokes[0].q[0], goal, samples_per_target=FAST.samples_per_target)
+    demo = goal.p_demo_world
+    k = len(demo) // 2
+    ahead = demo[k + 1] - demo[k]
+    ahead /= np.linalg.norm(ahead)
+    over = demo[k] + np.outer(np.linspace(0.0, 0.0015, 7)[1:], ahead)  # 1.5 mm past sample k ...
+    hooked = np.concatenate([demo[: k + 1], over, over[::-1][1:], demo[k:]])  # ... and back to it
+    i2 = len(goal.template.points) - 1
+    assert len(reh.hooks_mm(demo, 0, i2)) == 0
+    runs = reh.hooks_mm(hooked, 0, i2)
+    assert len(runs) == 1 and runs[0] == pytest.approx(1.5, abs=0.05)
+    plain = reh.path_error_mm(hooked, 0, i2, max_weight=0.25)
+    charged = reh.path_error_mm(hooked, 0, i2, max_weight=0.25, hook_weight=2.0, hook_free_mm=0.5)
+    assert charged - plain == pytest.approx(2.0 * (runs[0] - 0.5), abs=1e-9)
+
+
+def test_following_the_line_takes_the_hooks_out_of_the_wiggle(body_q):  # noqa: F811
+    """The wiggle's imagined path overshoots its two via points by more than a millimetre each
+    when hooks are not charged; charged beyond half a millimetre, the path keeps none that long."""
+    body, q = body_q
+    cmg = goal_of("wiggle")
+    goal = stroke_goals(cmg)[0]
+    i2 = len(goal.template.points) - 1
+
+    def hooks(hook_weight):
+        cfg = LearnConfig(**{**FAST.__dict__, "line_following": LineFollowingConfig(hook_weight=hook_weight)})
+        sl = learn_drawing(body, q, cmg, cfg=cfg).strokes[0]
+        reh = Rehearsal(body, sl.q[0], goal, samples_per_target=FAST.samples_per_target)
+        return reh.hooks_mm(sl.p_tip_world, 0, i2)
+
+    free = LineFollowingConfig().hook_free_mm
+    assert np.sum(hooks(0.0) > 1.0) >= 2
+    assert np.max(hooks(LineFollowingConfig().hook_weight), initial=0.0) <= free
+
+
 @pytest.mark.parametrize("bad", [dict(sims_per_target=-1), dict(elite=0), dict(elite=32, population=32),
                                  dict(sigma=0.0), dict(max_loss=-0.1), dict(patience=0),
-                                 dict(good_enough_mm=-0.1)])
+                                 dict(good_enough_mm=-0.1), dict(hook_weight=-1.0), dict(hook_free_mm=-0.1)])
 def test_bad_line_following_numbers_are_refused(bad):
     with pytest.raises(InvalidArgumentError):
         LineFollowingConfig(**bad)

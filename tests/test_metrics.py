@@ -10,6 +10,7 @@ import pytest
 
 from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.metrics import (
+    backtracks,
     coverage,
     distances_to_polylines,
     frechet_distance,
@@ -232,3 +233,31 @@ def test_ink_breaks_follow_their_own_branch_through_a_crossing():
     r = ink_breaks(eight, pieces, max_offset=3.0)
     arc = 20 * 0.1 * np.hypot(np.cos(2.05), np.cos(4.1))  # |d(eight)/dt| times the missing 0.1 of t
     assert r.n_gaps == 1 and arc <= r.longest <= arc + 2 * 3.0 / 8  # up to a resampling step each side
+
+
+def test_a_path_that_follows_its_line_forward_never_runs_back():
+    x = np.linspace(0.0, 100.0, 101)
+    line = np.column_stack([x, np.zeros_like(x)])
+    assert len(backtracks(line[::3] + [0.0, 0.4], line)) == 0
+    # where the line passes the same place twice, the part the path has reached is the one it is
+    # measured against: the way out and the way back here run 0.5 mm apart, the path 0.3 mm off
+    # the way out is nearer the way back, which runs the other way
+    corners = np.array([[0.0, 0.0], [50.0, 0.0], [50.0, 60.0], [60.0, 60.0], [60.0, 0.5], [0.0, 0.5]])
+    there_and_back = resample_polyline(corners, 0.5)
+    assert len(backtracks(there_and_back + [0.0, 0.3], there_and_back)) == 0
+    assert np.sum(backtracks(there_and_back + [0.0, 0.3], there_and_back, window=1.0)) > 40.0
+    s = np.linspace(0.0, 2 * np.pi, 400)
+    eight = np.column_stack([20 * np.sin(s), 20 * np.sin(s) * np.cos(s)])
+    assert len(backtracks(eight[::3] + [0.2, 0.0], eight)) == 0
+
+
+def test_a_hook_is_one_run_as_long_as_its_overshoot():
+    x = np.linspace(0.0, 100.0, 101)
+    line = np.column_stack([x, 2.0 * np.sin(x / 15.0)])
+    over = np.column_stack([np.linspace(50.0, 51.5, 7)[1:], 2.0 * np.sin(np.linspace(50.0, 51.5, 7)[1:] / 15.0)])
+    path = np.concatenate([line[:51], over, over[::-1][1:], line[50:]])  # past x = 50 by 1.5 and back
+    runs = backtracks(path, line)
+    back = float(np.sum(np.hypot(*np.diff(np.vstack([line[50], over]), axis=0).T)))  # the overshoot's arc
+    assert len(runs) == 1 and runs[0] == pytest.approx(back, rel=1e-3)
+    with pytest.raises(InvalidArgumentError):
+        backtracks(np.array([[0.0, np.nan], [1.0, 0.0]]), line)

@@ -277,7 +277,7 @@ def _recalled_line(reh: Rehearsal, goal: StrokeGoal, line: LineMemory, cfg: Lear
     genes = cfg.box.clip(np.asarray(line.genes, dtype=float))[None]
     sim = r.program(genes)  # as the learned stroke was scored (and will be drawn)
     eq7 = float(r.score_simulation(sim, genes, tiebreak=False)[0])
-    err = r.path_error_mm(sim.p_tip_world[0], 0, len(goal.template.points) - 1, max_weight=fcfg.max_weight)
+    err = r.path_error_mm(sim.p_tip_world[0], 0, len(goal.template.points) - 1, **fcfg.error_terms())
     ok = err <= line.error_mm + LINE_RECALL_SLACK_MM
     ok = ok and eq7 >= min(line.score, s_tg) - LINE_RECALL_SCORE_SLACK
     if reh.judgement is not None and np.isfinite(line.judgement):
@@ -429,7 +429,7 @@ def _follow(reh: Rehearsal, goal: StrokeGoal, genes: np.ndarray, cfg: LearnConfi
     fcfg = cfg.line_following
     if reh.judgement is None:
         return _follow_keeping(reh, goal, genes, cfg, s_tg, progress, spent=0)
-    eq7, err = (float(v[0]) for v in reh.judging(None).score_and_path_error(genes[None], max_weight=fcfg.max_weight))
+    eq7, err = (float(v[0]) for v in reh.judging(None).score_and_path_error(genes[None], **fcfg.error_terms()))
     spent = 1
     tried = []
     if eq7 >= s_tg:
@@ -465,7 +465,7 @@ def _follow_keeping(reh: Rehearsal, goal: StrokeGoal, genes: np.ndarray, cfg: Le
     fcfg = cfg.line_following
     seed = cfg.search.seed * 1000 + 17 * goal.stroke + 7
     if known is None:
-        s_b, e_b = reh.score_and_path_error(genes[None], max_weight=fcfg.max_weight)
+        s_b, e_b = reh.score_and_path_error(genes[None], **fcfg.error_terms())
         known = (float(s_b[0]), float(e_b[0]))
         spent += 1
     s_ref, e_ref = known

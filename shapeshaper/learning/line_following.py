@@ -25,7 +25,10 @@ reached to keep.
 
 The path error (:meth:`~shapeshaper.learning.rehearsal.Rehearsal.path_error_mm`) is the symmetric
 mean distance between the imagined path and the perceived stroke plus ``max_weight`` times the
-largest (the discrete Fréchet distance is bounded below by the largest one-sided distance).
+largest (the discrete Fréchet distance is bounded below by the largest one-sided distance), plus
+the imagined path's *hooks*: where the overlapping TBG windows make it overshoot a target and
+come back, it runs back along the teacher's line by up to a millimetre, which neither distance
+sees and the ink shows (a wiggle on a flat stretch); each hook beyond ``hook_free_mm`` is charged.
 """
 
 from __future__ import annotations
@@ -67,6 +70,9 @@ class LineFollowingConfig:
             ``S_TG``, in mm) at or below this ends the fine-tuning, or skips it
             (:data:`GOOD_ENOUGH_MM`: execution reproduces the imagined path no better; 0: never).
         min_gain_mm: a path error improvement smaller than this is no progress, mm.
+        hook_weight, hook_free_mm: each hook of the imagined path (a run back along the perceived
+            line, :meth:`~shapeshaper.learning.rehearsal.Rehearsal.hooks_mm`) is charged in the path
+            error ``hook_weight`` times its length beyond ``hook_free_mm``.
         vias: where interior via points are added (:class:`~shapeshaper.learning.vias.ViaConfig`).
     """
 
@@ -79,6 +85,8 @@ class LineFollowingConfig:
     patience: int = 5
     min_gain_mm: float = 0.02
     max_loss: float = 0.02
+    hook_weight: float = 1.0
+    hook_free_mm: float = 0.5
     good_enough_mm: float = GOOD_ENOUGH_MM
     vias: ViaConfig = ViaConfig()
 
@@ -91,9 +99,14 @@ class LineFollowingConfig:
         if not (0.0 < self.sigma <= 0.5):
             raise InvalidArgumentError(f"line-following sigma must be in (0, 0.5] (got {self.sigma})")
         if (self.max_weight < 0 or self.score_weight < 0 or self.min_gain_mm < 0 or self.max_loss < 0
-                or self.good_enough_mm < 0 or self.patience < 1):
-            raise InvalidArgumentError("line-following weights, min_gain_mm, max_loss and good_enough_mm must "
-                                       "be >= 0 and patience >= 1")
+                or self.good_enough_mm < 0 or self.patience < 1 or self.hook_weight < 0 or self.hook_free_mm < 0):
+            raise InvalidArgumentError("line-following weights, min_gain_mm, max_loss, good_enough_mm and "
+                                       "hook_free_mm must be >= 0 and patience >= 1")
+
+    def error_terms(self) -> dict:
+        """The path error's terms as keywords of
+        :meth:`~shapeshaper.learning.rehearsal.Rehearsal.path_error_mm` and ``score_and_path_error``."""
+        return {"max_weight": self.max_weight, "hook_weight": self.hook_weight, "hook_free_mm": self.hook_free_mm}
 
 
 @dataclass(frozen=True, eq=False)
@@ -154,7 +167,7 @@ def follow_line(reh, genes, box, *, s_tg: float, cfg: LineFollowingConfig = Line
     g0 = box.clip_stroke(np.asarray(genes, dtype=float))
     n = g0.shape[0]
     if start is None:
-        s0, e0 = reh.score_and_path_error(g0[None], max_weight=cfg.max_weight)
+        s0, e0 = reh.score_and_path_error(g0[None], **cfg.error_terms())
         s0, e0, sims = float(s0[0]), float(e0[0]), 1
     else:
         (s0, e0), sims = (float(v) for v in start), 0
@@ -182,7 +195,7 @@ def follow_line(reh, genes, box, *, s_tg: float, cfg: LineFollowingConfig = Line
     spent, stall = 1, 0
     while spent + cfg.population <= budget and stall < cfg.patience and best_c > cfg.good_enough_mm:
         pop = np.clip(mu + sig * rng.standard_normal((cfg.population, n, 4)), lo, hi)
-        s, e = reh.score_and_path_error(pop, max_weight=cfg.max_weight)
+        s, e = reh.score_and_path_error(pop, **cfg.error_terms())
         spent += len(pop)
         sims += len(pop)
         s = np.where(np.isfinite(s), s, -np.inf)

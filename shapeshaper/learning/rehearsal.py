@@ -33,8 +33,8 @@ from shapeshaper.learning.encoding import to_shaping_params, total_duration
 from shapeshaper.learning.judgement import JudgementConfig
 from shapeshaper.motor.pmp import BodyModel, MentalSimulation, PmpConfig, imagine
 
-__all__ = ["LOCAL_TYPES", "AMP_MAX_POINTS", "PROGRAM_RELAX_EVERY", "StrokeGoal", "Rehearsal", "amp_of_path",
-           "path_mm", "drawing_template", "strokes_part", "score_graphs", "stroke_goals"]
+__all__ = ["LOCAL_TYPES", "AMP_MAX_POINTS", "HOOK_POINTS", "PROGRAM_RELAX_EVERY", "StrokeGoal", "Rehearsal",
+           "amp_of_path", "path_mm", "drawing_template", "strokes_part", "score_graphs", "stroke_goals"]
 
 LOCAL_TYPES = frozenset({"E", "B", "W", "C"})
 """CP types a piece of one stroke shows by itself; meeting types (X, T, A, Co, P, S) need the
@@ -42,6 +42,11 @@ rest of the drawing and are not scored inside a FIFO window."""
 
 AMP_MAX_POINTS = 1000
 """The predicted path is subsampled uniformly in time to at most this many points for the AMP."""
+
+HOOK_POINTS = 600
+"""The imagined path is subsampled uniformly in time to at least this many points to find its hooks
+(:meth:`Rehearsal.hooks_mm`): a step of a 100 mm stroke is then ~0.2 mm, finer than the hooks
+that matter (0.3-0.7 mm)."""
 
 PROGRAM_RELAX_EVERY = 1
 """The learned stroke's motor command set (:meth:`Rehearsal.program`) is imagined with the PMP
@@ -449,7 +454,8 @@ class Rehearsal:
         if self.observer is not None:
             self.observer(sim, scores, p_cp_world=np.vstack([self.p_start[None], self.p_targets[:m]]), label=label)
 
-    def score_and_path_error(self, genes: np.ndarray, *, max_weight: float) -> tuple[np.ndarray, np.ndarray]:
+    def score_and_path_error(self, genes: np.ndarray, *, max_weight: float, hook_weight: float = 0.0,
+                             hook_free_mm: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
         """Whole-stroke genes (B, n_targets, 4) -> (scores (B,), path errors (B,) mm) of their mental
         simulations (:meth:`path_error_mm`). The score is Eq. 7 (no tie-break); with the judgement
         as in :meth:`evaluate` when this rehearsal judges; the judgement alone when it judges only
@@ -464,7 +470,8 @@ class Rehearsal:
             scores = judged if self.judgement_only else self._with_judgement(scores, judged)
         self._tell(sim, scores, genes.shape[1], f"stroke {self.goal.stroke} (following the line)")
         i2 = len(self.goal.template.points) - 1
-        err = np.array([self.path_error_mm(sim.p_tip_world[b], 0, i2, max_weight=max_weight)
+        err = np.array([self.path_error_mm(sim.p_tip_world[b], 0, i2, max_weight=max_weight,
+                                           hook_weight=hook_weight, hook_free_mm=hook_free_mm)
                         for b in range(len(genes))])
         return scores, err
 
@@ -512,17 +519,17 @@ class Rehearsal:
         drawing follows the teacher's line between the critical points, which Eq. 7 ignores."""
         return self.path_error_mm(p_world, i0, i2, max_weight=0.0)
 
-    def path_error_mm(self, p_world: np.ndarray, i0: int, i2: int, *, max_weight: float = 0.0) -> float:
+    def path_error_mm(self, p_world: np.ndarray, i0: int, i2: int, *, max_weight: float = 0.0,
+                      hook_weight: float = 0.0, hook_free_mm: float = 0.0) -> float:
         """:meth:`path_deviation_mm` plus ``max_weight`` times the largest distance of either line
-        from the other, mm."""
+        from the other, plus ``hook_weight`` times the imagined path's hooks
+        (:meth:`hooks_mm`) beyond ``hook_free_mm`` each, mm."""
         from shapeshaper.metrics import distances_to_polylines
 
-        plane = self.goal.plane
-        pts = self.goal.template.points
-        if i2 >= len(pts) or i0 >= len(pts):  # a dot: no path between CPs to compare
+        demo = self._demo_mm(i0, i2)
+        if demo is None:  # a dot: no path between CPs to compare
             return 0.0
-        a, z = sorted((int(pts[i0].index), int(pts[i2].index)))
-        demo = plane.to_mm(self.goal.p_demo_world[a: z + 1])
+        plane = self.goal.plane
         pred = plane.to_mm(p_world[:: max(1, len(p_world) // 150)])
         if len(demo) < 2 or len(pred) < 2:
             return 0.0
@@ -531,4 +538,32 @@ class Rehearsal:
         err = 0.5 * (float(np.mean(d1)) + float(np.mean(d2)))
         if max_weight:
             err += float(max_weight) * max(float(np.max(d1)), float(np.max(d2)))
+        if hook_weight:
+            runs = self.hooks_mm(p_world, i0, i2)
+            err += float(hook_weight) * float(np.sum(np.maximum(runs - hook_free_mm, 0.0)))
         return err
+
+    def hooks_mm(self, p_world: np.ndarray, i0: int, i2: int) -> np.ndarray:
+        """Where an imagined path runs back along the demonstrated stroke between CPs ``i0`` and
+        ``i2`` (as the eyes reconstructed it): the backward travel of each run, mm
+        (:func:`~shapeshaper.metrics.backtracks`, the path at :data:`HOOK_POINTS` points or more).
+
+        Overlapping TBG windows make hooks: the next target's field has pulled the virtual point
+        past a target before its own TBG's deadline, and the terminal attractor pulls it back
+        (Appendix B). Neither Eq. 7 nor the path's distance from the line sees a hook of a
+        millimetre; the ink does (a wiggle where it falls on a flat stretch)."""
+        from shapeshaper.metrics import backtracks
+
+        demo = self._demo_mm(i0, i2)
+        if demo is None or len(demo) < 2:
+            return np.zeros(0)
+        pred = self.goal.plane.to_mm(p_world[:: max(1, len(p_world) // HOOK_POINTS)])
+        return backtracks(pred, demo)
+
+    def _demo_mm(self, i0: int, i2: int) -> np.ndarray | None:
+        """The demonstrated stroke between CPs ``i0`` and ``i2``, paper mm (None for a dot)."""
+        pts = self.goal.template.points
+        if i2 >= len(pts) or i0 >= len(pts):
+            return None
+        a, z = sorted((int(pts[i0].index), int(pts[i2].index)))
+        return self.goal.plane.to_mm(self.goal.p_demo_world[a: z + 1])
