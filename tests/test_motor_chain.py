@@ -110,6 +110,34 @@ def test_drawing_room_chain_matches_mj_jacsite_and_finite_differences(room):
     _matches_mujoco_and_finite_differences(model, data, chain, "brush_tip", seed=2)
 
 
+def test_tracking_steps_are_damped_least_squares_steps(room):
+    """``track``: one damped least-squares step per point (against shapeshaper.linalg's numpy
+    formula), only the free joints moving, each step clipped; with a tolerance it is an IK that
+    stops within it."""
+    from shapeshaper.linalg import damped_least_squares
+
+    model, data, chain = room
+    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+    q0 = chain.q_from_qpos(data.qpos)
+    free = np.ones(chain.n_joints, bool)
+    free[:3] = False
+    lo, hi = chain.q_lower.copy(), chain.q_upper.copy()
+    lo[6] = q0[6] - 0.05  # a limit the path runs into
+    pts = chain.fk(q0) + np.outer(np.arange(1, 121), [4e-4, 2e-4, -3e-4])
+    q, ref = q0.copy(), []
+    for p_cmd in pts:
+        p, jac = chain.fk_jacobian(q)
+        jac[:, ~free] = 0.0
+        q = np.clip(q + damped_least_squares(jac, p_cmd - p, 1e-6), lo, hi)
+        ref.append(q)
+    got = chain.track(q0, pts, free=free, q_min=lo, q_max=hi)
+    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12)
+    assert np.all(got[:, :3] == q0[:3]) and np.any(got[:, 6] == lo[6])
+    target = chain.fk(q0) + np.array([0.02, 0.01, -0.015])
+    ik = chain.track(q0, np.tile(target, (200, 1)), free=free, tol_m=1e-7)
+    assert 1 <= len(ik) < 200 and np.linalg.norm(chain.fk(ik[-1]) - target) < 1e-7
+
+
 def test_limits_come_from_the_model(room):
     model, _, chain = room
     for i, name in enumerate(chain.joint_names):

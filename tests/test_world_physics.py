@@ -62,6 +62,39 @@ def test_only_a_divergence_is_fatal_unless_strict():
         check_warnings(d)
 
 
+def test_a_driven_sequence_is_the_same_as_commanding_each_step(room):
+    """``drive`` plays targets exactly as ``command`` + ``step`` one at a time, calls its hook
+    after every step, and reads the encoders and torques as ``joint_readings``/``joint_torques``."""
+    rng = np.random.default_rng(3)
+    q_cmds = room.q_home + rng.normal(0.0, 0.03, (40, len(room.q_home)))
+    seen = []
+    q_read, tau = room.drive(q_cmds, after_step=lambda d: seen.append(d.time), readings=True)
+    state = room.data.qpos.copy(), room.data.qvel.copy(), room.data.time
+    room.reset()
+    ref_q, ref_tau = [], []
+    for q in q_cmds:
+        room.command(q)
+        room.step(1)
+        ref_q.append(room.joint_readings())
+        ref_tau.append(room.joint_torques())
+    assert len(seen) == 40 and seen[-1] == room.data.time
+    np.testing.assert_array_equal(state[0], room.data.qpos)
+    np.testing.assert_array_equal(state[1], room.data.qvel)
+    np.testing.assert_array_equal(q_read, ref_q)
+    np.testing.assert_array_equal(tau, ref_tau)
+    assert room.drive(q_cmds[:2]) is None
+
+
+def test_a_driven_sequence_that_diverges_or_is_not_finite_raises(room):
+    bad = np.tile(room.q_home, (3, 1))
+    bad[1, 3] = np.inf
+    with pytest.raises(SimulationError, match="non-finite"):
+        room.drive(bad)
+    room.data.qvel[room.dof_adr[6]] = 1e12
+    with pytest.raises(SimulationError, match="diverged"):
+        room.drive(np.tile(room.q_home, (5, 1)))
+
+
 def test_non_finite_command_is_refused(room):
     q = room.q_home
     q[3] = np.nan

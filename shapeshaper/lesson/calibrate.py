@@ -146,16 +146,11 @@ def babble(room, cfg: BabbleConfig = BabbleConfig()) -> BabbleResult:
     xyz_seen, uvl_seen, uvr_seen, truth_seen = [], [], [], []
     q_prev = room.q_home
     contact = _PaperTouch(room)  # evaluation only: did the babbling touch the paper?
+    # a minimum-jerk move (the teacher's profile; pure numpy, no compiled code), then a settle
+    w = minimum_jerk(np.linspace(0.0, 1.0, n_move + 1)[1:])
     for q in poses:
-        s = np.linspace(0.0, 1.0, n_move + 1)[1:]
-        w = minimum_jerk(s)  # a minimum-jerk move (the teacher's profile; pure numpy, no compiled code)
-        for wk in w:
-            room.command(q_prev + wk * (q - q_prev))
-            room.step(1)
-            contact.check()
-        for _ in range(n_settle):
-            room.step(1)
-            contact.check()
+        move = q_prev + w[:, None] * (q - q_prev)
+        room.drive(np.vstack([move, np.tile(move[-1], (n_settle, 1))]), after_step=contact.check)
         q_prev = q
         q_read = room.joint_readings()  # the encoders, not the command
         left, right = room.render_pair()
@@ -320,8 +315,7 @@ class _PaperTouch:
         self.paper = room.model.geom("paper").id
         self.steps = 0
 
-    def check(self) -> None:
-        d = self.room.data
+    def check(self, d) -> None:
         if any(self.paper in (int(d.contact[i].geom[0]), int(d.contact[i].geom[1])) for i in range(d.ncon)):
             self.steps += 1
 

@@ -39,7 +39,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from shapeshaper.errors import InvalidArgumentError
-from shapeshaper.linalg import damped_least_squares
 
 __all__ = ["TouchConfig", "TouchResult", "felt_plane", "touch_sheet"]
 
@@ -152,33 +151,33 @@ class _Arm:
         self.marker = marker_chain
         self.q_cmd = room.joint_readings()
         # the trunk holds the head (and the eyes) still
-        self.arm = np.flatnonzero([n not in room.body.trunk_joints for n in room.joint_names])
+        self.free = np.array([n not in room.body.trunk_joints for n in room.joint_names])
+        self.arm = np.flatnonzero(self.free)
 
     def ik(self, p_world: np.ndarray, q0: np.ndarray, iterations: int = 200) -> np.ndarray:
-        q = q0.copy()
-        for _ in range(iterations):
-            p, J = self.tip.fk_jacobian(q)
-            e = p_world - p
-            if np.linalg.norm(e) < 1e-7:
-                break
-            Ja = np.zeros_like(J)
-            Ja[:, self.arm] = J[:, self.arm]
-            q = np.clip(q + damped_least_squares(Ja, e, 1e-6), self.room.q_min, self.room.q_max)
-        return q
+        q = self.tip.track(q0, np.tile(np.asarray(p_world, float), (iterations, 1)), free=self.free, tol_m=1e-7,
+                           q_min=self.room.q_min, q_max=self.room.q_max)
+        return q[-1] if len(q) else np.array(q0, float)
+
+    def toward(self, q0: np.ndarray, p_cmd_world: np.ndarray) -> np.ndarray:
+        """Commands (k, n) moving the tip along ``p_cmd_world`` (k, 3): one IK step per point."""
+        return self.tip.track(q0, p_cmd_world, free=self.free, q_min=self.room.q_min, q_max=self.room.q_max)
 
     def move(self, q_to: np.ndarray, seconds: float) -> None:
         from shapeshaper.profiles import minimum_jerk
 
         n = max(1, int(round(seconds / self.room.timestep)))
         q_from = self.q_cmd.copy()
-        for w in minimum_jerk(np.linspace(0.0, 1.0, n + 1)[1:]):
-            self.step(q_from + w * (q_to - q_from))
+        w = minimum_jerk(np.linspace(0.0, 1.0, n + 1)[1:])
+        self.drive(q_from + w[:, None] * (q_to - q_from))
 
-    def step(self, q: np.ndarray) -> None:
-        self.q_cmd = q
-        self.room.command(q)
-        self.room.step(1)
-        self.sheet.on_step(self.room.data)
+    def drive(self, q_cmds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Play the commands (k, n), one physics step each, the sheet recording; the joint readings
+        and torques (k, n) after each step."""
+        q_cmds = np.asarray(q_cmds, float)
+        out = self.room.drive(q_cmds, after_step=self.sheet.on_step, readings=True)
+        self.q_cmd = q_cmds[-1].copy()
+        return out
 
     def torques(self) -> np.ndarray:
         return self.room.joint_torques()
@@ -195,7 +194,7 @@ def _contact_point(arm: _Arm, q: np.ndarray, direction: np.ndarray, radius_m: fl
 def _force(J_arm: np.ndarray, tau_dev: np.ndarray, d: np.ndarray) -> np.ndarray:
     """Tip force along ``d`` pushing back (N) from joint torque deviations ``tau_dev`` (N, n) and
     the arm's position Jacobians ``J_arm`` (N, 3, n): least squares ``J^T F = -tau_dev``."""
-    F = np.array([np.linalg.lstsq(J.T, -t, rcond=None)[0] for J, t in zip(J_arm, tau_dev)])
+    F = np.linalg.pinv(np.swapaxes(J_arm, 1, 2)) @ (-np.asarray(tau_dev))[..., None]
     return -(F.reshape(-1, 3) @ d)
 
 
@@ -232,27 +231,29 @@ def _guarded_touch(arm: _Arm, q_hover: np.ndarray, p_hover: np.ndarray, cfg: Tou
     Js = np.empty((n_max, 3, n_arm))
     qs = np.empty((n_max, len(q)))
     stop = None
-    for k in range(n_max):
-        p_cmd = p_hover + (k + 1) * step_m * d
-        p, J = arm.tip.fk_jacobian(q)
-        Ja = np.zeros_like(J)
-        Ja[:, arm.arm] = J[:, arm.arm]
-        q = np.clip(q + damped_least_squares(Ja, p_cmd - p, 1e-6), arm.room.q_min, arm.room.q_max)
-        arm.step(q)
-        q_read = arm.room.joint_readings()
+    k = 0
+    while k < n_max:
+        # the force is checked at every 5th step (0, 5, 10, ...): each batch of steps ends on one
+        m = min(n_max - k, 1 if k == 0 else 5)
+        q_cmds = arm.toward(q, p_hover + np.outer(np.arange(k + 1, k + m + 1) * step_m, d))
+        q = q_cmds[-1]
+        q_read, tau = arm.drive(q_cmds)
         p_read, J_read = arm.tip.fk_jacobian(q_read)
-        travel[k] = float((p_read - p_hover) @ d)
-        taus[k] = arm.torques()[arm.arm]
-        Js[k] = J_read[:, arm.arm]
-        qs[k] = q_read
-        if k % 5 == 0 and travel[k] > FREE_WINDOW_M[0] + 0.002:
-            coef = _trend_before(travel[: k + 1], taus[: k + 1], k)
-            if coef is not None and _force(Js[k][None], (taus[k] - coef[0] - coef[1] * travel[k])[None],
+        travel[k: k + m] = (p_read - p_hover) @ d
+        taus[k: k + m] = tau[:, arm.arm]
+        Js[k: k + m] = J_read[:, :, arm.arm]
+        qs[k: k + m] = q_read
+        k += m
+        last = k - 1
+        if last % 5 == 0 and travel[last] > FREE_WINDOW_M[0] + 0.002:
+            coef = _trend_before(travel[: last + 1], taus[: last + 1], last)
+            if coef is not None and _force(Js[last][None], (taus[last] - coef[0] - coef[1] * travel[last])[None],
                                            d)[0] >= cfg.stop_force_n:
-                stop = k
+                stop = last
                 break
-    for _ in range(int(round(cfg.hold_s / dt)) if stop is not None else 0):
-        arm.step(q)
+    n_hold = int(round(cfg.hold_s / dt)) if stop is not None else 0
+    if n_hold:
+        arm.drive(np.tile(q, (n_hold, 1)))
     arm.move(q_hover, cfg.move_s)
     if stop is None:
         return None

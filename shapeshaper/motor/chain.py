@@ -119,6 +119,31 @@ class KinematicChain:
         fk_jac_batch(flat, self.rot, self.pos, self.jtype, self.qindex, self.qref, self.site_pos, p, j)
         return p.reshape(q.shape[:-1] + (3,)), j.reshape(q.shape[:-1] + (3, self.n_joints))
 
+    def track(self, q0, p_world, *, free=None, damping: float = 1e-6, tol_m: float = 0.0, q_min=None,
+              q_max=None) -> np.ndarray:
+        """Joint commands that move the site along the points ``p_world`` (k, 3), m: one damped
+        least-squares step (:func:`shapeshaper.linalg.damped_least_squares`) per point from the
+        previous command (the first from ``q0`` (nq,)), only the joints ``free`` marks (nq,
+        bool; default all), each command clipped to ``[q_min, q_max]`` (default the chain's
+        limits). With ``tol_m`` > 0 it stops before a step whose error is below it: given the same
+        point ``k`` times, that is an IK of at most ``k`` iterations.
+
+        Returns:
+            (k', nq) the commands, rad; ``k' <= k`` rows (fewer when it stopped early).
+        """
+        from shapeshaper.motor.kernels import dls_track
+
+        q0 = np.ascontiguousarray(q0, dtype=float).reshape(self.n_joints)
+        pts = np.ascontiguousarray(p_world, dtype=float).reshape(-1, 3)
+        mask = np.ones(self.n_joints, bool) if free is None else np.asarray(free, bool).reshape(self.n_joints)
+        lo = self.q_lower if q_min is None else np.asarray(q_min, float)
+        hi = self.q_upper if q_max is None else np.asarray(q_max, float)
+        out = np.empty((len(pts), self.n_joints))
+        k = dls_track(q0, pts, mask, float(damping), float(tol_m), np.ascontiguousarray(lo, dtype=float),
+                      np.ascontiguousarray(hi, dtype=float), self.rot, self.pos, self.jtype, self.qindex,
+                      self.qref, self.site_pos, out)
+        return out[:k]
+
     def q_from_qpos(self, qpos) -> np.ndarray:
         """The driven joints' values (nq,) taken from a full MuJoCo ``qpos``."""
         return np.asarray(qpos, dtype=float)[self.qpos_adr].copy()

@@ -17,8 +17,8 @@ from numba import njit, prange
 from shapeshaper.motor.tbg import log_survival
 from shapeshaper.motor.vtgs import vtgs_step
 
-__all__ = ["carried_log_gain", "fk_jac", "fk_jac_batch", "pmp_step", "simulate_batch", "GAIN_DOWN", "GAIN_UP",
-           "ERR_FLOOR_M"]
+__all__ = ["carried_log_gain", "fk_jac", "fk_jac_batch", "dls_track", "pmp_step", "simulate_batch", "GAIN_DOWN",
+           "GAIN_UP", "ERR_FLOOR_M"]
 
 GAIN_DOWN = 0.5
 """Factor on the PMP gain bound after a step that did not reduce the (Ke-weighted) tip error."""
@@ -151,6 +151,72 @@ def fk_jac_batch(q, rot, pos, jtype, qindex, qref, site_pos, p_out, jac_out):
     wa = np.empty((n, 3))
     for i in range(q.shape[0]):
         fk_jac(q[i], rot, pos, jtype, qindex, qref, site_pos, p_out[i], jac_out[i], wp, wa)
+
+
+@njit(cache=True)
+def dls_track(q0, p_cmd, free, damping, tol, q_lo, q_hi, rot, pos, jtype, qindex, qref, site_pos, q_out):
+    """Damped-least-squares steps of the site toward the points ``p_cmd`` (k, 3), one per row.
+
+    Each step starts from the previous one's joints (the first from ``q0``), moves only the
+    joints ``free`` (nq,) marks, by ``dq = J^T (J J^T + damping I)^-1 (p_cmd[i] - p(q))`` (``J``
+    the site's position Jacobian with the other joints' columns zeroed), and clips to
+    ``[q_lo, q_hi]``; rows go to ``q_out`` (k, nq). Stops before a step whose error is below
+    ``tol`` (m; 0: never). Returns the number of steps taken.
+    """
+    nq = q0.shape[0]
+    n = rot.shape[0]
+    wp = np.empty((n, 3))
+    wa = np.empty((n, 3))
+    p = np.empty(3)
+    jac = np.zeros((3, nq))
+    q = q0.copy()
+    for i in range(p_cmd.shape[0]):
+        jac[:] = 0.0
+        fk_jac(q, rot, pos, jtype, qindex, qref, site_pos, p, jac, wp, wa)
+        e0 = p_cmd[i, 0] - p[0]
+        e1 = p_cmd[i, 1] - p[1]
+        e2 = p_cmd[i, 2] - p[2]
+        if math.sqrt(e0 * e0 + e1 * e1 + e2 * e2) < tol:
+            return i
+        for j in range(nq):
+            if not free[j]:
+                jac[0, j] = 0.0
+                jac[1, j] = 0.0
+                jac[2, j] = 0.0
+        # A = J J^T + damping I (symmetric positive definite): Cholesky A = L L^T
+        a00 = damping
+        a10 = 0.0
+        a11 = damping
+        a20 = 0.0
+        a21 = 0.0
+        a22 = damping
+        for j in range(nq):
+            x = jac[0, j]
+            y = jac[1, j]
+            z = jac[2, j]
+            a00 += x * x
+            a10 += y * x
+            a11 += y * y
+            a20 += z * x
+            a21 += z * y
+            a22 += z * z
+        l00 = math.sqrt(a00)
+        l10 = a10 / l00
+        l20 = a20 / l00
+        l11 = math.sqrt(a11 - l10 * l10)
+        l21 = (a21 - l20 * l10) / l11
+        l22 = math.sqrt(a22 - l20 * l20 - l21 * l21)
+        y0 = e0 / l00
+        y1 = (e1 - l10 * y0) / l11
+        y2 = (e2 - l20 * y0 - l21 * y1) / l22
+        x2 = y2 / l22
+        x1 = (y1 - l21 * x2) / l11
+        x0 = (y0 - l10 * x1 - l20 * x2) / l00
+        for j in range(nq):
+            v = q[j] + jac[0, j] * x0 + jac[1, j] * x1 + jac[2, j] * x2
+            q[j] = min(max(v, q_lo[j]), q_hi[j])
+            q_out[i, j] = q[j]
+    return p_cmd.shape[0]
 
 
 @njit(cache=True)

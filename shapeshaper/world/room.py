@@ -131,6 +131,42 @@ class DrawingRoom:
         mujoco.mj_step(self.model, self.data, nstep=int(n))
         check_warnings(self.data)
 
+    def drive(self, q_targets: np.ndarray, *, after_step=None, readings: bool = False):
+        """Play a sequence of position targets, one physics step each.
+
+        Args:
+            q_targets: (k, n) targets for the n driven joints, rad (clipped to the actuators'
+                ctrl range, as :meth:`command`).
+            after_step: called with ``data`` after every step (e.g. a sheet's ink recording).
+            readings: also return what the joints read after each step.
+
+        Returns:
+            None, or with ``readings`` the (k, n) joint angles (rad) and (k, n) joint torques
+            (N m) after each step (:meth:`joint_readings`, :meth:`joint_torques`).
+
+        Raises:
+            SimulationError: a non-finite target, or the physics diverged during the sequence
+                (checked once, after its last step: MuJoCo's warning counters keep counting).
+        """
+        q = np.asarray(q_targets, float).reshape(-1, len(self.joint_names))
+        if not np.all(np.isfinite(q)):
+            raise SimulationError("non-finite joint command")
+        q = np.clip(q, self.ctrl_min, self.ctrl_max)
+        k = len(q)
+        q_read = np.empty((k if readings else 0, len(self.joint_names)))
+        tau = np.empty_like(q_read)
+        model, data, ids, adr = self.model, self.data, self.actuator_ids, self.qpos_adr
+        for i in range(k):
+            data.ctrl[ids] = q[i]
+            mujoco.mj_step(model, data)
+            if after_step is not None:
+                after_step(data)
+            if readings:
+                q_read[i] = data.qpos[adr]
+                tau[i] = data.actuator_force[ids]
+        check_warnings(self.data)
+        return (q_read, tau) if readings else None
+
     @property
     def timestep(self) -> float:
         """Physics timestep, s."""
