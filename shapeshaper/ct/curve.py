@@ -8,12 +8,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from shapeshaper.ct.cusps import coincident_extrema_cusps, merge_cusps, turn_cusps
-from shapeshaper.ct.extrema import find_bumps
+from shapeshaper.ct.curve_kernels import curve_cps_kernel, plateaus_both_kernel
+from shapeshaper.ct.cusps import coincident_extrema_cusps, cusp_chords, merge_cusps, speed_tiers, turn_cusps
+from shapeshaper.ct.extrema import BUMP_NAMES, find_bumps
 from shapeshaper.ct.kernels import end_distance_kernel, near_cusps_kernel
 from shapeshaper.ct.params import CTParams
-from shapeshaper.ct.stroke import PenSpeed, ResampledStroke, gauss_smooth
-from shapeshaper.ct.wiggles import find_wiggles
+from shapeshaper.ct.stroke import SPEED_WEIGHTS, PenSpeed, ResampledStroke, gauss_smooth
+from shapeshaper.ct.wiggles import find_wiggles, wiggle_args, wiggle_tangent_angle
 
 __all__ = ["stroke_cps", "curve_cps"]
 
@@ -81,6 +82,71 @@ def curve_cps(
         (type, index minus ``off``, orientation) of every C, then every B, then every W; and the
         direction each cusp's tip points to, by the same index.
     """
+    if far_w is not None:
+        fused = _curve_cps_fused(q, q_light, speed, idx, far, h, size, p, off, m, sigma, spacing, far_w)
+        if fused is not None:
+            return fused
+    return _curve_cps_steps(q, q_light, speed, idx, far, h, size, p, off, m, sigma, spacing, far_w)
+
+
+def _curve_cps_fused(
+    q: np.ndarray,
+    q_light: np.ndarray,
+    speed: PenSpeed,
+    idx: np.ndarray,
+    far: np.ndarray,
+    h: float,
+    size: float,
+    p: CTParams,
+    off: int,
+    m: int,
+    sigma: float,
+    spacing: float,
+    far_w: np.ndarray | None,
+) -> tuple[list[tuple[str, int, str | None]], dict[int, np.ndarray]] | None:
+    """:func:`curve_cps` by :func:`~shapeshaper.ct.curve_kernels.curve_cps_kernel` (its steps in
+    one call); ``None`` where it hands a case back to the steps."""
+    q = np.ascontiguousarray(q, dtype=float)
+    q_light = np.ascontiguousarray(q_light, dtype=float)
+    merge = p.cusp_merge_frac * size / h
+    chords = cusp_chords(q_light, h, size, p, spacing)
+    if chords is None:
+        no_i = np.empty(0, dtype=np.int64)
+        chords = (no_i, no_i, no_i, np.empty((2, 0)), np.empty((2, 0), dtype=bool), np.empty((0, 2)))
+    cand, ib, jf, ang, good, tip = chords
+    ok, cusps, dirs, has_dir, b_index, b_axis, b_kind, wiggles = curve_cps_kernel(
+        q, q_light, np.ascontiguousarray(idx, dtype=float), far, np.ascontiguousarray(far_w, dtype=bool), off, m,
+        p.end_zone_frac * size / h,
+        plateaus_both_kernel(q, float(p.prominence_frac * size), float(p.plateau_frac * size)),
+        cand, ib, jf, ang, good, tip, float(p.cusp_turn_deg), float(p.cusp_turn_slow_deg), speed_tiers(p),
+        speed.raw, SPEED_WEIGHTS, float(speed.med), float(merge), float(p.cusp_merge_frac * size),
+        wiggle_tangent_angle(q, sigma, h, size, p), *wiggle_args(h, size, p, merge))
+    if not ok:
+        return None
+    out: list[tuple[str, int, str | None]] = [("C", c - off, None) for c in cusps.tolist()]
+    out += [("B", i - off, BUMP_NAMES[ax][kind > 0]) for i, ax, kind in zip(b_index.tolist(), b_axis.tolist(),
+                                                                            b_kind.tolist())]
+    out += [("W", i - off, None) for i in wiggles.tolist()]
+    cusp_dir = {c - off: dirs[r] for r, c in enumerate(cusps.tolist()) if has_dir[r]}
+    return out, cusp_dir
+
+
+def _curve_cps_steps(
+    q: np.ndarray,
+    q_light: np.ndarray,
+    speed: PenSpeed,
+    idx: np.ndarray,
+    far: np.ndarray,
+    h: float,
+    size: float,
+    p: CTParams,
+    off: int,
+    m: int,
+    sigma: float,
+    spacing: float,
+    far_w: np.ndarray | None,
+) -> tuple[list[tuple[str, int, str | None]], dict[int, np.ndarray]]:
+    """:func:`curve_cps` step by step."""
     ez = p.end_zone_frac * size / h
 
     def inside(i: float) -> bool:

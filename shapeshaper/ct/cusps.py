@@ -25,7 +25,35 @@ from shapeshaper.ct.kernels import (
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.stroke import PenSpeed
 
-__all__ = ["turn_cusps", "coincident_extrema_cusps", "merge_cusps"]
+__all__ = ["cusp_chords", "speed_tiers", "turn_cusps", "coincident_extrema_cusps", "merge_cusps"]
+
+
+def cusp_chords(q_light: np.ndarray, h: float, size: float, p: CTParams,
+                spacing: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
+    """The chords of :func:`turn_cusps` at its candidate points
+    (:func:`~shapeshaper.ct.kernels.cusp_chords_kernel`), their turns in degrees in place of their
+    cosines: ``(cand, ib, jf, ang, good, tip)``, or ``None`` where there are no candidates (or the
+    curve is too short for the chords)."""
+    mx = len(q_light)
+    wlen = max(p.cusp_window_frac * size, 1.5 * spacing)
+    k = max(2, int(round(wlen / h)))
+    if mx <= 2 * k + 1:
+        return None
+    # cheap pre-filter on chords of a fixed arc length, then the turn between chords of a fixed
+    # *length* (tremor while the pen is slow adds arc length without moving it); a weak cusp
+    # (branches opening fast) shows its reversal on shorter chords, only trusted where the pen stops
+    cand, ib, jf, cosv, good, tip = cusp_chords_kernel(
+        np.ascontiguousarray(q_light, dtype=float), k, math.cos(math.radians(p.cusp_prefilter_deg)), float(wlen),
+        float(max(0.7 * wlen, 0.5 * spacing)), 8 * k)
+    if not len(cand):
+        return None
+    return cand, ib, jf, np.degrees(np.arccos(cosv)), good, tip
+
+
+def speed_tiers(p: CTParams) -> np.ndarray:
+    """The (turn in degrees, relative pen speed) tiers of a cusp where the pen slows."""
+    return np.array([[p.cusp_turn_mid_deg, p.cusp_speed_mid_ratio], [p.cusp_turn_slow_deg, p.cusp_speed_ratio]],
+                    dtype=float)
 
 
 def turn_cusps(
@@ -52,28 +80,17 @@ def turn_cusps(
     mx = len(q_light)
     cusps: list[int] = []
     cusp_dir: dict[int, np.ndarray] = {}
-    wlen = max(p.cusp_window_frac * size, 1.5 * spacing)
-    k = max(2, int(round(wlen / h)))
-    if mx <= 2 * k + 1:
+    chords = cusp_chords(q_light, h, size, p, spacing)
+    if chords is None:
         return cusps, cusp_dir
-    # cheap pre-filter on chords of a fixed arc length, then the turn between chords of a fixed
-    # *length* (tremor while the pen is slow adds arc length without moving it); a weak cusp
-    # (branches opening fast) shows its reversal on shorter chords, only trusted where the pen stops
+    cand, ib, jf, ang, good, tip = chords
     q_light = np.ascontiguousarray(q_light, dtype=float)
-    cand, ib, jf, cosv, good, tip = cusp_chords_kernel(
-        q_light, k, math.cos(math.radians(p.cusp_prefilter_deg)), float(wlen),
-        float(max(0.7 * wlen, 0.5 * spacing)), 8 * k)
-    if not len(cand):
-        return cusps, cusp_dir
-    ang = np.degrees(np.arccos(cosv))
     turn, ok, tipdir, slow_ang, ask, a0s, a1s = cusp_turns_kernel(
         mx, cand, ang, good, tip, ib, jf, np.ascontiguousarray(idx, dtype=float), float(p.cusp_turn_deg),
         float(p.cusp_turn_slow_deg))
     # where the turn is smaller, the pen's slowest speed between the chords' far ends decides
     if len(ask):
-        tiers = np.array([[p.cusp_turn_mid_deg, p.cusp_speed_mid_ratio], [p.cusp_turn_slow_deg, p.cusp_speed_ratio]],
-                         dtype=float)
-        slow_cusps_kernel(ok, cand, ask, slow_ang, np.array(speed.window_mins(a0s, a1s), dtype=float), tiers)
+        slow_cusps_kernel(ok, cand, ask, slow_ang, np.array(speed.window_mins(a0s, a1s), dtype=float), speed_tiers(p))
     # the tip: the point of the run farthest along the cusp's direction
     for r0, r1, c, i in zip(*(a.tolist() for a in run_tips_kernel(q_light, ok, turn, tipdir))):
         if i < 0:  # too close to call without numpy's own sums

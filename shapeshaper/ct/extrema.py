@@ -17,7 +17,7 @@ import numpy as np
 from shapeshaper.ct.kernels import persistent_extrema_kernel, plateaus_kernel
 from shapeshaper.ct.params import CTParams
 
-__all__ = ["Bump", "persistent_extrema", "plateau", "find_bumps"]
+__all__ = ["Bump", "BUMP_NAMES", "persistent_extrema", "plateau", "find_bumps"]
 
 
 @dataclass(eq=False)
@@ -48,7 +48,8 @@ def plateau(f: np.ndarray, i: int, kind: int, tol: float) -> tuple[int, int]:
     return lo, hi
 
 
-_NAMES = (("Umin", "Umax"), ("Vmin", "Vmax"))
+BUMP_NAMES = (("Umin", "Umax"), ("Vmin", "Vmax"))
+"""The orientation of a bump by its axis (0 = U, 1 = V) and whether it is a maximum."""
 
 
 def find_bumps(q: np.ndarray, size: float, p: CTParams, inside: Callable[[float], bool]) -> list[Bump]:
@@ -63,5 +64,5 @@ def find_bumps(q: np.ndarray, size: float, p: CTParams, inside: Callable[[float]
         for kind, lo, hi in zip(kinds.tolist(), los.tolist(), his.tolist()):
             if not (inside(lo) and inside(hi)):
                 continue
-            bumps.append(Bump((lo + hi) // 2, ax, _NAMES[ax][kind > 0]))
+            bumps.append(Bump((lo + hi) // 2, ax, BUMP_NAMES[ax][kind > 0]))
     return bumps

@@ -31,6 +31,7 @@ from shapeshaper.ct.params import CTParams
 __all__ = [
     "ResampledStroke",
     "PenSpeed",
+    "SPEED_WEIGHTS",
     "gauss_kernel",
     "smooth_odd_reflect",
     "gauss_smooth",
@@ -50,8 +51,8 @@ def gauss_kernel(sigma_pts: float) -> np.ndarray:
     return normalise_kernel(np.exp(gauss_exponent_kernel(r, float(sigma_pts))))
 
 
-_SPEED_W = gauss_kernel(0.7)
-_SPEED_W.setflags(write=False)
+SPEED_WEIGHTS = gauss_kernel(0.7)
+SPEED_WEIGHTS.setflags(write=False)
 """The weights that smooth the pen's path in time before its speed is read (0.7 samples)."""
 
 
@@ -85,7 +86,7 @@ def relative_speed(raw: np.ndarray, median_step: float | None = None) -> np.ndar
     n = len(raw)
     if n < 3:
         return np.ones(n)
-    x, y = smooth_odd_reflect(raw[:, 0], _SPEED_W), smooth_odd_reflect(raw[:, 1], _SPEED_W)
+    x, y = smooth_odd_reflect(raw[:, 0], SPEED_WEIGHTS), smooth_odd_reflect(raw[:, 1], SPEED_WEIGHTS)
     step = np.hypot(np.diff(x), np.diff(y))
     v = np.empty(n)
     v[1:-1] = 0.5 * (step[1:] + step[:-1])
@@ -109,7 +110,7 @@ class PenSpeed:
             return []
         a0v, a1v = np.asarray(a0s, dtype=np.int64), np.asarray(a1s, dtype=np.int64)
         if self.med > 0 and n >= 3:
-            ok, mins = window_speed_mins_kernel(self.raw, _SPEED_W, float(self.med), a0v, a1v)
+            ok, mins = window_speed_mins_kernel(self.raw, SPEED_WEIGHTS, float(self.med), a0v, a1v)
             if ok:
                 return mins.tolist()
         if self.med <= 0 or n < 3 or bool((a0v >= a1v).any()):

@@ -20,7 +20,7 @@ from shapeshaper.ct.kernels import gradient_kernel, unwrap_kernel, wiggles_kerne
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.stroke import gauss_smooth
 
-__all__ = ["find_wiggles"]
+__all__ = ["find_wiggles", "wiggle_tangent_angle", "wiggle_args"]
 
 
 def find_wiggles(
@@ -43,12 +43,7 @@ def find_wiggles(
     ``inside`` or where ``far_w`` (points far enough from the stroke's ends) is false.
     """
     mx = len(q)
-    extra = math.sqrt(max((p.wiggle_smooth_frac * size) ** 2 - sigma**2, 0.0))
-    qw = gauss_smooth(q, extra / h)
-    g = gradient_kernel(np.ascontiguousarray(qw, dtype=float))
-    thw = unwrap_kernel(np.arctan2(g[:, 1], g[:, 0]))  # numpy's arctan2: its rounding is the reference
-    kr = max(1, int(round(p.wiggle_read_frac * size / h)))
-    reach = max(1, int(round(p.wiggle_reach_frac * size / h)))
+    thw = unwrap_kernel(wiggle_tangent_angle(q, sigma, h, size, p))
     # the inflection exists at the shape's scale (thw); its tangent is read at the detail scale; a
     # sharp wiggle's peak is lowered by that smoothing: the tangent is read also as the chord
     # across it (odd symmetry of a wiggle keeps the chord along its tangent; averages tremor). The
@@ -56,9 +51,28 @@ def find_wiggles(
     # sides (noise on a straight axis-parallel stretch has no such reach), and the path really
     # bends back on both sides (a straight stretch with noise does not).
     found = wiggles_kernel(
-        np.ascontiguousarray(q, dtype=float), thw, math.radians(p.wiggle_turn_deg), kr, reach,
-        math.radians(p.wiggle_axis_deg), float(p.wiggle_move_frac * size), float(2.0 * merge_pts),
-        float(0.15 * size / h), np.ones(mx, dtype=bool) if far_w is None else np.ascontiguousarray(far_w, dtype=bool),
+        np.ascontiguousarray(q, dtype=float), thw, *wiggle_args(h, size, p, merge_pts),
+        np.ones(mx, dtype=bool) if far_w is None else np.ascontiguousarray(far_w, dtype=bool),
         np.array([b.axis for b in bumps], dtype=np.int64), np.array([b.index for b in bumps], dtype=np.int64),
         np.array(cusps, dtype=np.int64))
     return [i for i in found.tolist() if inside(i)]
+
+
+def wiggle_tangent_angle(q: np.ndarray, sigma: float, h: float, size: float, p: CTParams) -> np.ndarray:
+    """The tangent angle (rad, not unwrapped) of the curve ``q`` (smoothed by ``sigma``, resampled
+    ``h`` apart) smoothed to the wiggles' scale, ``wiggle_smooth_frac`` of ``size``."""
+    extra = math.sqrt(max((p.wiggle_smooth_frac * size) ** 2 - sigma**2, 0.0))
+    qw = gauss_smooth(q, extra / h)
+    g = gradient_kernel(np.ascontiguousarray(qw, dtype=float))
+    return np.arctan2(g[:, 1], g[:, 0])  # numpy's arctan2: its rounding is the reference
+
+
+def wiggle_args(h: float, size: float, p: CTParams, merge_pts: float) -> tuple[float, int, int, float, float, float,
+                                                                              float]:
+    """The tolerances of :func:`~shapeshaper.ct.kernels.wiggles_kernel` for a curve resampled ``h``
+    apart: the turn (rad), the chord's and the reach's half lengths (points), the axis tolerance
+    (rad), the move (input units), and the distances to a bump and to a cusp (points)."""
+    kr = max(1, int(round(p.wiggle_read_frac * size / h)))
+    reach = max(1, int(round(p.wiggle_reach_frac * size / h)))
+    return (math.radians(p.wiggle_turn_deg), kr, reach, math.radians(p.wiggle_axis_deg),
+            float(p.wiggle_move_frac * size), float(2.0 * merge_pts), float(0.15 * size / h))

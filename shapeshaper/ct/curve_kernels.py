@@ -1,0 +1,190 @@
+"""Numba kernels of one stroke's own critical points (:mod:`shapeshaper.ct.curve`): the steps of
+:mod:`~shapeshaper.ct.extrema`, :mod:`~shapeshaper.ct.cusps` and :mod:`~shapeshaper.ct.wiggles`
+that follow numpy's transcendental functions, in one call.
+
+:func:`curve_cps_kernel` strings together the same kernels of :mod:`shapeshaper.ct.kernels` those
+steps call, in the same order, and the bookkeeping between them (which extrema and tips lie inside
+the stroke, which cusps merge, which bumps are part of a cusp), so the critical points are the same
+bit for bit. Where a step would hand a case to numpy (a pen speed over a window that wraps, a tip
+too close to call), the kernel says so and the caller runs the steps one by one. Compiled with
+``cache=True``; indices are of the resampled curve, lengths in the input's units.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from shapeshaper.ct.kernels import (
+    cusp_turns_kernel,
+    merge_cusps_kernel,
+    near_cusps_kernel,
+    plateaus_kernel,
+    run_tips_kernel,
+    slow_cusps_kernel,
+    unwrap_kernel,
+    wiggles_kernel,
+    window_speed_mins_kernel,
+)
+
+__all__ = ["plateaus_both_kernel", "curve_cps_kernel"]
+
+
+@njit(cache=True)
+def plateaus_both_kernel(q, eps, tol):
+    """:func:`~shapeshaper.ct.kernels.plateaus_kernel` of both coordinates of the curve ``q``
+    (n, 2): rows ``(axis, kind, lo, hi)`` of an ``(4, n_extrema)`` array, U's extrema first."""
+    _, k0, lo0, hi0 = plateaus_kernel(np.ascontiguousarray(q[:, 0]), eps, tol)
+    _, k1, lo1, hi1 = plateaus_kernel(np.ascontiguousarray(q[:, 1]), eps, tol)
+    n0 = k0.shape[0]
+    out = np.empty((4, n0 + k1.shape[0]), dtype=np.int64)
+    for e in range(n0):
+        out[0, e] = 0
+        out[1, e] = k0[e]
+        out[2, e] = lo0[e]
+        out[3, e] = hi0[e]
+    for e in range(k1.shape[0]):
+        out[0, n0 + e] = 1
+        out[1, n0 + e] = k1[e]
+        out[2, n0 + e] = lo1[e]
+        out[3, n0 + e] = hi1[e]
+    return out
+
+
+@njit(cache=True, inline="always")
+def _inside(i, off, m, ez, far):
+    """Whether point ``i`` lies inside the stroke: more than ``ez`` points from both ends of its
+    own points ``off .. off + m - 1`` and away from its end points in space (``far``)."""
+    return ez < i - off < m - 1 - ez and far[i]
+
+
+@njit(cache=True)
+def curve_cps_kernel(q, q_light, idx, far, far_w, off, m, ez, plateaus, cand, ib, jf, ang, good, tip, turn_deg,
+                     slow_deg, tiers, raw, speed_w, med, merge, merge_dist, thw_raw, wturn, kr, reach, axis_tol,
+                     move, wmerge, cusp_pts):
+    """The B, C and W of :func:`~shapeshaper.ct.curve.curve_cps`, from the steps' inputs.
+
+    Args:
+        q, q_light, idx, far, far_w, off, m: as in :func:`~shapeshaper.ct.curve.curve_cps`;
+            ``ez``: the end zone in points.
+        plateaus: :func:`plateaus_both_kernel` of ``q`` (the bumps' extrema and plateaus).
+        cand, ib, jf, good, tip: :func:`~shapeshaper.ct.kernels.cusp_chords_kernel` of
+            ``q_light`` (empty when the curve is too short for its chords); ``ang``: the turns
+            of ``cosv`` in degrees, as numpy gives them.
+        turn_deg, slow_deg, tiers: the cusp turn thresholds (degrees) and the (turn, speed) tiers
+            of :func:`~shapeshaper.ct.cusps.turn_cusps`.
+        raw, speed_w, med: the input samples, the weights smoothing them in time and the median
+            step, for the pen speed (:class:`~shapeshaper.ct.stroke.PenSpeed`).
+        merge, merge_dist: the cusp merge distances, points and input units.
+        thw_raw: the tangent angle at the wiggles' scale, before unwrapping (numpy's arctan2).
+        wturn, kr, reach, axis_tol, move, wmerge, cusp_pts: the tolerances of
+            :func:`~shapeshaper.ct.kernels.wiggles_kernel` (:func:`~shapeshaper.ct.wiggles.wiggle_args`).
+
+    Returns:
+        ``(ok, cusps, dirs, has_dir, b_index, b_axis, b_kind, wiggles)``: not ``ok`` where a step
+        hands a case to numpy (nothing else is set then); the cusps' indices in ``q_light``
+        (merged, sorted) and the direction each tip points to (``has_dir``: whether it has one,
+        it is a tip of a turn); the bumps kept (index, axis, kind +1 maximum / -1 minimum) in
+        their order; the wiggles' indices. Indices are of ``q`` (add nothing, subtract ``off``
+        for the stroke's own).
+    """
+    empty_i = np.empty(0, dtype=np.int64)
+    empty_f = np.empty((0, 2))
+    empty_b = np.empty(0, dtype=np.bool_)
+    fail = (False, empty_i, empty_f, empty_b, empty_i, empty_i, empty_i, empty_i)
+    # B: extrema whose whole plateau lies inside, at the plateau's middle
+    nb_all = plateaus.shape[1]
+    bi = np.empty(nb_all, dtype=np.int64)
+    ba = np.empty(nb_all, dtype=np.int64)
+    bk = np.empty(nb_all, dtype=np.int64)
+    nb = 0
+    for e in range(nb_all):
+        lo = plateaus[2, e]
+        hi = plateaus[3, e]
+        if _inside(lo, off, m, ez, far) and _inside(hi, off, m, ez, far):
+            bi[nb] = (lo + hi) // 2
+            ba[nb] = plateaus[0, e]
+            bk[nb] = plateaus[1, e]
+            nb += 1
+    # C by turns: every run of turning points, its tip the point farthest along the cusp
+    mx = q_light.shape[0]
+    nc = cand.shape[0]
+    tc = np.empty(0, dtype=np.int64)
+    td = np.empty((0, 2))
+    if nc:
+        turn, ok, tipdir, slow_ang, ask, a0s, a1s = cusp_turns_kernel(mx, cand, ang, good, tip, ib, jf, idx, turn_deg,
+                                                                      slow_deg)
+        if ask.shape[0]:
+            if not (med > 0 and raw.shape[0] >= 3):
+                return fail
+            done, vmin = window_speed_mins_kernel(raw, speed_w, med, a0s, a1s)
+            if not done:
+                return fail
+            slow_cusps_kernel(ok, cand, ask, slow_ang, vmin, tiers)
+        r0, _, at, tips = run_tips_kernel(q_light, ok, turn, tipdir)
+        tc = np.empty(r0.shape[0], dtype=np.int64)
+        td = np.empty((r0.shape[0], 2))
+        n_tc = 0
+        for r in range(r0.shape[0]):
+            i = tips[r]
+            if i < 0:
+                return fail
+            if _inside(i, off, m, ez, far):
+                tc[n_tc] = i
+                td[n_tc, 0] = tipdir[at[r], 0]
+                td[n_tc, 1] = tipdir[at[r], 1]
+                n_tc += 1
+        tc = tc[:n_tc]
+        td = td[:n_tc]
+    # C by a U and a V extremum together (each V extremum used once), then merged
+    used = np.zeros(nb, dtype=np.bool_)
+    both = np.empty(nb, dtype=np.int64)
+    n_both = 0
+    for u in range(nb):
+        if ba[u] != 0:
+            continue
+        for v in range(nb):
+            if ba[v] != 1 or used[v]:
+                continue
+            if abs(bi[u] - bi[v]) <= merge:
+                both[n_both] = (bi[u] + bi[v]) // 2
+                n_both += 1
+                used[u] = True
+                used[v] = True
+                break
+    all_c = np.empty(tc.shape[0] + n_both, dtype=np.int64)
+    all_c[: tc.shape[0]] = tc
+    all_c[tc.shape[0] :] = both[:n_both]
+    cusps = empty_i
+    if all_c.shape[0]:
+        cusps = merge_cusps_kernel(np.unique(all_c), q_light, merge, merge_dist)
+    dirs = np.zeros((cusps.shape[0], 2))
+    has_dir = np.zeros(cusps.shape[0], dtype=np.bool_)
+    for c in range(cusps.shape[0]):
+        for t in range(tc.shape[0]):
+            if tc[t] == cusps[c]:
+                dirs[c, 0] = td[t, 0]
+                dirs[c, 1] = td[t, 1]
+                has_dir[c] = True
+                break
+    # B that are not part of a cusp
+    keep = np.empty(nb, dtype=np.int64)
+    n_keep = 0
+    if nb:
+        near = near_cusps_kernel(q, q_light, bi[:nb].copy(), cusps, merge, merge_dist)
+        for b in range(nb):
+            if not (used[b] or near[b]):
+                keep[n_keep] = b
+                n_keep += 1
+    keep = keep[:n_keep]
+    # W, beside neither a bump of their coordinate nor a cusp
+    thw = unwrap_kernel(thw_raw)
+    found = wiggles_kernel(q, thw, wturn, kr, reach, axis_tol, move, wmerge, cusp_pts, far_w, ba[:nb].copy(),
+                           bi[:nb].copy(), cusps)
+    wig = np.empty(found.shape[0], dtype=np.int64)
+    n_w = 0
+    for i in found:
+        if _inside(i, off, m, ez, far):
+            wig[n_w] = i
+            n_w += 1
+    return True, cusps, dirs, has_dir, bi[keep], ba[keep], bk[keep], wig[:n_w]
