@@ -194,14 +194,18 @@ def _contact_point(arm: _Arm, q: np.ndarray, direction: np.ndarray, radius_m: fl
 def _force(J_arm: np.ndarray, tau_dev: np.ndarray, d: np.ndarray) -> np.ndarray:
     """Tip force along ``d`` pushing back (N) from joint torque deviations ``tau_dev`` (N, n) and
     the arm's position Jacobians ``J_arm`` (N, 3, n): least squares ``J^T F = -tau_dev``."""
-    F = np.linalg.pinv(np.swapaxes(J_arm, 1, 2)) @ (-np.asarray(tau_dev))[..., None]
+    J = np.asarray(J_arm, float).reshape(-1, 3, np.shape(J_arm)[-1])
+    rhs = -(J @ np.asarray(tau_dev, float).reshape(len(J), -1, 1))  # the normal equations J J^T F = -J tau
+    F = np.linalg.solve(J @ np.swapaxes(J, 1, 2), rhs)
     return -(F.reshape(-1, 3) @ d)
 
 
 def _trend(s: np.ndarray, taus: np.ndarray, sel: np.ndarray) -> np.ndarray:
     """Coefficients (2, n) of the torque's straight line in the travel over the samples ``sel``."""
-    A = np.column_stack([np.ones(int(sel.sum())), s[sel]])
-    return np.linalg.lstsq(A, taus[sel], rcond=None)[0]
+    x, y = s[sel], taus[sel]
+    dx = x - x.mean()
+    slope = (dx @ (y - y.mean(axis=0))) / (dx @ dx)
+    return np.vstack([y.mean(axis=0) - slope * x.mean(), slope])
 
 
 FREE_WINDOW_M = (0.014, 0.004)
