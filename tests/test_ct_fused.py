@@ -22,7 +22,7 @@ def drawings():
 
 def test_curve_steps_match_the_fused_kernel(drawings, monkeypatch):
     fused = [_summary(analyze(it.strokes, y_up=it.y_up, units=it.units)) for it in drawings]
-    monkeypatch.setattr(curve, "_curve_cps_fused", lambda *args: None)
+    monkeypatch.setattr(curve, "_fused_cps", lambda *args: None)
     steps = [_summary(analyze(it.strokes, y_up=it.y_up, units=it.units)) for it in drawings]
     assert len(fused) > 200
     assert fused == steps

@@ -8,13 +8,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from shapeshaper.ct.curve_kernels import curve_cps_kernel, plateaus_both_kernel
-from shapeshaper.ct.cusps import coincident_extrema_cusps, cusp_chords, merge_cusps, speed_tiers, turn_cusps
+from shapeshaper.ct.curve_kernels import curve_cps_kernel, curve_scan_kernel
+from shapeshaper.ct.cusps import chord_args, coincident_extrema_cusps, merge_cusps, speed_tiers, turn_cusps
 from shapeshaper.ct.extrema import BUMP_NAMES, find_bumps
 from shapeshaper.ct.kernels import end_distance_kernel, near_cusps_kernel
 from shapeshaper.ct.params import CTParams
-from shapeshaper.ct.stroke import SPEED_WEIGHTS, PenSpeed, ResampledStroke, gauss_smooth
-from shapeshaper.ct.wiggles import find_wiggles, wiggle_args, wiggle_tangent_angle
+from shapeshaper.ct.stroke import SPEED_WEIGHTS, PenSpeed, ResampledStroke, gauss_smooth, gauss_taps
+from shapeshaper.ct.wiggles import find_wiggles, wiggle_args, wiggle_extra
 
 __all__ = ["stroke_cps", "curve_cps"]
 
@@ -39,13 +39,16 @@ def stroke_cps(st: ResampledStroke, size: float, p: CTParams) -> list[tuple[str,
     else:
         q0, q, idx = st.q0, st.q, st.idx
     light = max(p.cusp_smooth_frac * size, 0.25 * st.spacing)
-    q_light = gauss_smooth(q0, light / h)
-    # also away from the end points in space: a pen resting at an end with tremor makes arc length;
-    # a wiggle is a feature of the middle of a stroke (far_w)
-    ez = p.end_zone_frac * size
-    far, far_w = end_distance_kernel(np.ascontiguousarray(q0, dtype=float), st.q0[0], st.q0[-1], float(ez),
-                                     float(p.wiggle_end_frac * size))
-    found, dirs = curve_cps(q, q_light, st.speed, idx, far, h, size, p, w, m, st.sigma, st.spacing, far_w)
+    fused = _fused_cps(st, q, q0, idx, h, size, p, w, m, light)
+    if fused is not None:
+        found, dirs, q_light = fused
+    else:
+        q_light = gauss_smooth(q0, light / h)
+        # also away from the end points in space: a pen resting at an end with tremor makes arc
+        # length; a wiggle is a feature of the middle of a stroke (far_w)
+        far, far_w = end_distance_kernel(np.ascontiguousarray(q0, dtype=float), st.q0[0], st.q0[-1],
+                                         float(p.end_zone_frac * size), float(p.wiggle_end_frac * size))
+        found, dirs = curve_cps(q, q_light, st.speed, idx, far, h, size, p, w, m, st.sigma, st.spacing, far_w)
     st.cusps = [c for t, c, _ in found if t == "C"]
     st.cusp_dirs = {c: dirs.get(c) for c in st.cusps}
     st.cusp_tips = {c: q_light[c + w].copy() for c in st.cusps}
@@ -82,71 +85,6 @@ def curve_cps(
         (type, index minus ``off``, orientation) of every C, then every B, then every W; and the
         direction each cusp's tip points to, by the same index.
     """
-    if far_w is not None:
-        fused = _curve_cps_fused(q, q_light, speed, idx, far, h, size, p, off, m, sigma, spacing, far_w)
-        if fused is not None:
-            return fused
-    return _curve_cps_steps(q, q_light, speed, idx, far, h, size, p, off, m, sigma, spacing, far_w)
-
-
-def _curve_cps_fused(
-    q: np.ndarray,
-    q_light: np.ndarray,
-    speed: PenSpeed,
-    idx: np.ndarray,
-    far: np.ndarray,
-    h: float,
-    size: float,
-    p: CTParams,
-    off: int,
-    m: int,
-    sigma: float,
-    spacing: float,
-    far_w: np.ndarray | None,
-) -> tuple[list[tuple[str, int, str | None]], dict[int, np.ndarray]] | None:
-    """:func:`curve_cps` by :func:`~shapeshaper.ct.curve_kernels.curve_cps_kernel` (its steps in
-    one call); ``None`` where it hands a case back to the steps."""
-    q = np.ascontiguousarray(q, dtype=float)
-    q_light = np.ascontiguousarray(q_light, dtype=float)
-    merge = p.cusp_merge_frac * size / h
-    chords = cusp_chords(q_light, h, size, p, spacing)
-    if chords is None:
-        no_i = np.empty(0, dtype=np.int64)
-        chords = (no_i, no_i, no_i, np.empty((2, 0)), np.empty((2, 0), dtype=bool), np.empty((0, 2)))
-    cand, ib, jf, ang, good, tip = chords
-    ok, cusps, dirs, has_dir, b_index, b_axis, b_kind, wiggles = curve_cps_kernel(
-        q, q_light, np.ascontiguousarray(idx, dtype=float), far, np.ascontiguousarray(far_w, dtype=bool), off, m,
-        p.end_zone_frac * size / h,
-        plateaus_both_kernel(q, float(p.prominence_frac * size), float(p.plateau_frac * size)),
-        cand, ib, jf, ang, good, tip, float(p.cusp_turn_deg), float(p.cusp_turn_slow_deg), speed_tiers(p),
-        speed.raw, SPEED_WEIGHTS, float(speed.med), float(merge), float(p.cusp_merge_frac * size),
-        wiggle_tangent_angle(q, sigma, h, size, p), *wiggle_args(h, size, p, merge))
-    if not ok:
-        return None
-    out: list[tuple[str, int, str | None]] = [("C", c - off, None) for c in cusps.tolist()]
-    out += [("B", i - off, BUMP_NAMES[ax][kind > 0]) for i, ax, kind in zip(b_index.tolist(), b_axis.tolist(),
-                                                                            b_kind.tolist())]
-    out += [("W", i - off, None) for i in wiggles.tolist()]
-    cusp_dir = {c - off: dirs[r] for r, c in enumerate(cusps.tolist()) if has_dir[r]}
-    return out, cusp_dir
-
-
-def _curve_cps_steps(
-    q: np.ndarray,
-    q_light: np.ndarray,
-    speed: PenSpeed,
-    idx: np.ndarray,
-    far: np.ndarray,
-    h: float,
-    size: float,
-    p: CTParams,
-    off: int,
-    m: int,
-    sigma: float,
-    spacing: float,
-    far_w: np.ndarray | None,
-) -> tuple[list[tuple[str, int, str | None]], dict[int, np.ndarray]]:
-    """:func:`curve_cps` step by step."""
     ez = p.end_zone_frac * size / h
 
     def inside(i: float) -> bool:
@@ -170,3 +108,36 @@ def _curve_cps_steps(
     for i in find_wiggles(q, sigma, h, size, p, bumps, cusps, merge, inside, far_w):
         out.append(("W", i, None))
     return [(t, i - off, o) for t, i, o in out], cusp_dir
+
+
+def _fused_cps(st: ResampledStroke, q: np.ndarray, q0: np.ndarray, idx: np.ndarray, h: float, size: float,
+               p: CTParams, off: int, m: int,
+               light: float) -> tuple[list[tuple[str, int, str | None]], dict[int, np.ndarray], np.ndarray] | None:
+    """:func:`stroke_cps`'s smoothing and :func:`curve_cps` of the (padded) curve ``q``, ``q0``
+    (input samples ``idx``) in two compiled calls (:mod:`~shapeshaper.ct.curve_kernels`), the cusps'
+    points smoothed by ``light`` (input units): the CPs, the tips' directions and ``q_light``.
+    ``None`` where a smoothing takes numpy's way; the steps one by one where the second call hands
+    a case back."""
+    light_taps = gauss_taps(light / h, len(q0))
+    wiggle_taps = gauss_taps(wiggle_extra(st.sigma, size, p) / h, len(q))
+    if light_taps is None or wiggle_taps is None:
+        return None
+    q = np.ascontiguousarray(q, dtype=float)
+    q_light, far, far_w, cand, ib, jf, cosv, good, tip, plateaus, g = curve_scan_kernel(
+        q, np.ascontiguousarray(q0, dtype=float), light_taps, wiggle_taps, st.q0[[0, -1]],
+        float(p.end_zone_frac * size), float(p.wiggle_end_frac * size), *chord_args(h, size, p, st.spacing),
+        float(p.prominence_frac * size), float(p.plateau_frac * size))
+    merge = p.cusp_merge_frac * size / h
+    ok, cusps, dirs, has_dir, b_index, b_axis, b_kind, wiggles = curve_cps_kernel(
+        q, q_light, np.ascontiguousarray(idx, dtype=float), far, far_w, off, m, p.end_zone_frac * size / h,
+        plateaus, cand, ib, jf, np.degrees(np.arccos(cosv)), good, tip, float(p.cusp_turn_deg),
+        float(p.cusp_turn_slow_deg), speed_tiers(p), st.speed.raw, SPEED_WEIGHTS, float(st.speed.med), float(merge),
+        float(p.cusp_merge_frac * size), np.arctan2(g[:, 1], g[:, 0]), *wiggle_args(h, size, p, merge))
+    if not ok:
+        found, cusp_dir = curve_cps(q, q_light, st.speed, idx, far, h, size, p, off, m, st.sigma, st.spacing, far_w)
+        return found, cusp_dir, q_light
+    out: list[tuple[str, int, str | None]] = [("C", c - off, None) for c in cusps.tolist()]
+    out += [("B", i - off, BUMP_NAMES[ax][kind > 0]) for i, ax, kind in zip(b_index.tolist(), b_axis.tolist(),
+                                                                            b_kind.tolist())]
+    out += [("W", i - off, None) for i in wiggles.tolist()]
+    return out, {c - off: dirs[r] for r, c in enumerate(cusps.tolist()) if has_dir[r]}, q_light

@@ -1,12 +1,14 @@
 """Numba kernels of one stroke's own critical points (:mod:`shapeshaper.ct.curve`): the steps of
 :mod:`~shapeshaper.ct.extrema`, :mod:`~shapeshaper.ct.cusps` and :mod:`~shapeshaper.ct.wiggles`
-that follow numpy's transcendental functions, in one call.
+in two calls, one before numpy's transcendental functions (:func:`curve_scan_kernel`: the
+smoothing, the chords whose turns need ``arccos``, the tangent that needs ``arctan2``) and one
+after them (:func:`curve_cps_kernel`).
 
-:func:`curve_cps_kernel` strings together the same kernels of :mod:`shapeshaper.ct.kernels` those
-steps call, in the same order, and the bookkeeping between them (which extrema and tips lie inside
-the stroke, which cusps merge, which bumps are part of a cusp), so the critical points are the same
-bit for bit. Where a step would hand a case to numpy (a pen speed over a window that wraps, a tip
-too close to call), the kernel says so and the caller runs the steps one by one. Compiled with
+Both string together the same kernels of :mod:`shapeshaper.ct.kernels` those steps call, in the
+same order, and the bookkeeping between them (which extrema and tips lie inside the stroke, which
+cusps merge, which bumps are part of a cusp), so the critical points are the same bit for bit.
+Where a step would hand a case to numpy (a pen speed over a window that wraps, a tip too close to
+call), :func:`curve_cps_kernel` says so and the caller runs the steps one by one. Compiled with
 ``cache=True``; indices are of the resampled curve, lengths in the input's units.
 """
 
@@ -16,18 +18,22 @@ import numpy as np
 from numba import njit
 
 from shapeshaper.ct.kernels import (
+    cusp_chords_kernel,
     cusp_turns_kernel,
+    end_distance_kernel,
+    gradient_kernel,
     merge_cusps_kernel,
     near_cusps_kernel,
     plateaus_kernel,
     run_tips_kernel,
     slow_cusps_kernel,
+    smoothed_kernel,
     unwrap_kernel,
     wiggles_kernel,
     window_speed_mins_kernel,
 )
 
-__all__ = ["plateaus_both_kernel", "curve_cps_kernel"]
+__all__ = ["plateaus_both_kernel", "curve_scan_kernel", "curve_cps_kernel"]
 
 
 @njit(cache=True)
@@ -49,6 +55,36 @@ def plateaus_both_kernel(q, eps, tol):
         out[2, n0 + e] = lo1[e]
         out[3, n0 + e] = hi1[e]
     return out
+
+
+@njit(cache=True)
+def curve_scan_kernel(q, q0, light_taps, wiggle_taps, ends, ez, ew, k, cos_pre, l1, l2, kk, eps, tol):
+    """The steps of :func:`~shapeshaper.ct.curve.stroke_cps` before numpy's ``arccos`` and
+    ``arctan2``, for the smoothed curve ``q`` and the unsmoothed ``q0`` (n, 2).
+
+    ``q_light``: ``q0`` smoothed with the weights ``light_taps``
+    (:func:`~shapeshaper.ct.kernels.smoothed_kernel`); ``far``, ``far_w``: the points of ``q0``
+    farther than ``ez`` and ``ew`` from both stroke ends ``ends`` (rows: start, end;
+    :func:`~shapeshaper.ct.kernels.end_distance_kernel`); the cusp chords of ``q_light``
+    (:func:`~shapeshaper.ct.kernels.cusp_chords_kernel` with ``k, cos_pre, l1, l2, kk``; none if
+    it has no more than ``2 k + 1`` points); :func:`plateaus_both_kernel` of ``q`` (``eps``,
+    ``tol``); and the gradient of ``q`` smoothed with ``wiggle_taps`` to the wiggles' scale.
+
+    Returns ``(q_light, far, far_w, cand, ib, jf, cosv, good, tip, plateaus, g)``."""
+    q_light = smoothed_kernel(q0, light_taps)
+    far, far_w = end_distance_kernel(q0, ends[0], ends[1], ez, ew)
+    if q_light.shape[0] > 2 * k + 1:
+        cand, ib, jf, cosv, good, tip = cusp_chords_kernel(q_light, k, cos_pre, l1, l2, kk)
+    else:
+        cand = np.empty(0, dtype=np.int64)
+        ib = np.empty(0, dtype=np.int64)
+        jf = np.empty(0, dtype=np.int64)
+        cosv = np.empty((2, 0))
+        good = np.empty((2, 0), dtype=np.bool_)
+        tip = np.empty((0, 2))
+    plateaus = plateaus_both_kernel(q, eps, tol)
+    g = gradient_kernel(smoothed_kernel(q, wiggle_taps))
+    return q_light, far, far_w, cand, ib, jf, cosv, good, tip, plateaus, g
 
 
 @njit(cache=True, inline="always")

@@ -25,7 +25,7 @@ from shapeshaper.ct.kernels import (
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.stroke import PenSpeed
 
-__all__ = ["cusp_chords", "speed_tiers", "turn_cusps", "coincident_extrema_cusps", "merge_cusps"]
+__all__ = ["cusp_chords", "chord_args", "speed_tiers", "turn_cusps", "coincident_extrema_cusps", "merge_cusps"]
 
 
 def cusp_chords(q_light: np.ndarray, h: float, size: float, p: CTParams,
@@ -34,20 +34,26 @@ def cusp_chords(q_light: np.ndarray, h: float, size: float, p: CTParams,
     (:func:`~shapeshaper.ct.kernels.cusp_chords_kernel`), their turns in degrees in place of their
     cosines: ``(cand, ib, jf, ang, good, tip)``, or ``None`` where there are no candidates (or the
     curve is too short for the chords)."""
-    mx = len(q_light)
-    wlen = max(p.cusp_window_frac * size, 1.5 * spacing)
-    k = max(2, int(round(wlen / h)))
-    if mx <= 2 * k + 1:
+    args = chord_args(h, size, p, spacing)
+    if len(q_light) <= 2 * args[0] + 1:
         return None
-    # cheap pre-filter on chords of a fixed arc length, then the turn between chords of a fixed
-    # *length* (tremor while the pen is slow adds arc length without moving it); a weak cusp
-    # (branches opening fast) shows its reversal on shorter chords, only trusted where the pen stops
-    cand, ib, jf, cosv, good, tip = cusp_chords_kernel(
-        np.ascontiguousarray(q_light, dtype=float), k, math.cos(math.radians(p.cusp_prefilter_deg)), float(wlen),
-        float(max(0.7 * wlen, 0.5 * spacing)), 8 * k)
+    cand, ib, jf, cosv, good, tip = cusp_chords_kernel(np.ascontiguousarray(q_light, dtype=float), *args)
     if not len(cand):
         return None
     return cand, ib, jf, np.degrees(np.arccos(cosv)), good, tip
+
+
+def chord_args(h: float, size: float, p: CTParams, spacing: float) -> tuple[int, float, float, float, int]:
+    """The chords of :func:`~shapeshaper.ct.kernels.cusp_chords_kernel` on a curve resampled ``h``
+    apart: the pre-filter's half length (points; the curve must be longer than twice it) and the
+    cosine below which it looks closer, the two chord lengths (input units) and how far (points)
+    a chord end is looked for."""
+    wlen = max(p.cusp_window_frac * size, 1.5 * spacing)
+    k = max(2, int(round(wlen / h)))
+    # cheap pre-filter on chords of a fixed arc length, then the turn between chords of a fixed
+    # *length* (tremor while the pen is slow adds arc length without moving it); a weak cusp
+    # (branches opening fast) shows its reversal on shorter chords, only trusted where the pen stops
+    return k, math.cos(math.radians(p.cusp_prefilter_deg)), float(wlen), float(max(0.7 * wlen, 0.5 * spacing)), 8 * k
 
 
 def speed_tiers(p: CTParams) -> np.ndarray:

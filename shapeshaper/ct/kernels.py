@@ -35,6 +35,7 @@ __all__ = [
     "normalise_kernel",
     "convolve_valid",
     "smooth_odd_reflect_kernel",
+    "smoothed_kernel",
     "resample_kernel",
     "persistent_extrema_kernel",
     "smooth_columns_kernel",
@@ -313,6 +314,16 @@ def smooth_odd_reflect_kernel(f, w):
 
 
 @njit(cache=True)
+def smoothed_kernel(q, taps):
+    """:func:`~shapeshaper.ct.stroke.gauss_smooth` of the (n, 2) points ``q`` with the weights
+    ``taps`` (:func:`~shapeshaper.ct.stroke.gauss_taps`) normalised (:func:`normalise_kernel`;
+    a copy of ``q`` if there are none)."""
+    if taps.shape[0] == 0:
+        return q.copy()
+    return smooth_columns_kernel(q, normalise_kernel(taps))
+
+
+@njit(cache=True)
 def resample_kernel(x, y, size_eps):
     """The arc-length bookkeeping of :func:`~shapeshaper.ct.stroke.resample_stroke`.
 
@@ -434,11 +445,15 @@ def smooth_columns_kernel(q, w):
 @njit(cache=True)
 def median_kernel(a):
     """``np.median`` of a 1-D array: the middle value, or the mean of the two middle ones."""
-    s = np.sort(a)
-    n = s.shape[0]
+    n = a.shape[0]
     if n % 2:
-        return s[n // 2]
-    return (s[n // 2 - 1] + s[n // 2]) / 2.0
+        return np.partition(a, n // 2)[n // 2]
+    s = np.partition(a, n // 2)
+    lower = s[0]  # the largest value below the middle one
+    for i in range(1, n // 2):
+        if s[i] > lower:
+            lower = s[i]
+    return (lower + s[n // 2]) / 2.0
 
 
 @njit(cache=True)
@@ -1013,9 +1028,26 @@ def arc_kernel(x, y, size_eps, h):
     m = max(int(math.ceil(total / h)) + 1, 9)
     s = linspace_kernel(total, m)
     q0 = np.empty((m, 2))
-    q0[:, 0] = interp_kernel(s, s_u, xs)
-    q0[:, 1] = interp_kernel(s, s_u, ys)
-    return s, q0, interp_kernel(s, s_u, mid), total, spacing
+    idx = np.empty(m)
+    # interp_kernel of xs, ys and mid at once: the same interval of s_u for all three
+    n = s_u.shape[0]
+    j = 0
+    for i in range(m):
+        xv = s[i]
+        if xv < s_u[0]:
+            q0[i, 0], q0[i, 1], idx[i] = xs[0], ys[0], mid[0]
+            continue
+        if xv >= s_u[n - 1]:
+            q0[i, 0], q0[i, 1], idx[i] = xs[n - 1], ys[n - 1], mid[n - 1]
+            continue
+        if not (s_u[j] <= xv):
+            j = 0
+        while s_u[j + 1] <= xv:
+            j += 1
+        q0[i, 0] = _interp_in(xv, s_u, xs, j)
+        q0[i, 1] = _interp_in(xv, s_u, ys, j)
+        idx[i] = _interp_in(xv, s_u, mid, j)
+    return s, q0, idx, total, spacing
 
 
 @njit(cache=True)

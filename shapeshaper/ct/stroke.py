@@ -33,6 +33,7 @@ __all__ = [
     "PenSpeed",
     "SPEED_WEIGHTS",
     "gauss_kernel",
+    "gauss_taps",
     "smooth_odd_reflect",
     "gauss_smooth",
     "relative_speed",
@@ -49,6 +50,20 @@ def gauss_kernel(sigma_pts: float) -> np.ndarray:
         w = np.exp(-0.5 * (x / sigma_pts) ** 2)
         return w / w.sum()
     return normalise_kernel(np.exp(gauss_exponent_kernel(r, float(sigma_pts))))
+
+
+def gauss_taps(sigma_pts: float, n: int) -> np.ndarray | None:
+    """The Gaussian weights :func:`gauss_smooth` smooths ``n`` points with at ``sigma_pts``
+    samples, before they are normalised (``np.exp`` of :func:`~shapeshaper.ct.kernels.gauss_exponent_kernel`;
+    :func:`~shapeshaper.ct.kernels.smoothed_kernel` normalises and applies them): empty where it
+    leaves the points as they are, ``None`` where it takes numpy's way (a kernel of more than 128
+    taps, or reaching past both ends)."""
+    if sigma_pts < 0.3 or n < 3:
+        return np.empty(0)
+    r = int(math.ceil(3.0 * sigma_pts))
+    if 2 * r + 1 > 128 or r >= n:
+        return None
+    return np.exp(gauss_exponent_kernel(r, float(sigma_pts)))
 
 
 SPEED_WEIGHTS = gauss_kernel(0.7)

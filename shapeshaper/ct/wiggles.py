@@ -20,7 +20,7 @@ from shapeshaper.ct.kernels import gradient_kernel, unwrap_kernel, wiggles_kerne
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.stroke import gauss_smooth
 
-__all__ = ["find_wiggles", "wiggle_tangent_angle", "wiggle_args"]
+__all__ = ["find_wiggles", "wiggle_tangent_angle", "wiggle_extra", "wiggle_args"]
 
 
 def find_wiggles(
@@ -61,10 +61,14 @@ def find_wiggles(
 def wiggle_tangent_angle(q: np.ndarray, sigma: float, h: float, size: float, p: CTParams) -> np.ndarray:
     """The tangent angle (rad, not unwrapped) of the curve ``q`` (smoothed by ``sigma``, resampled
     ``h`` apart) smoothed to the wiggles' scale, ``wiggle_smooth_frac`` of ``size``."""
-    extra = math.sqrt(max((p.wiggle_smooth_frac * size) ** 2 - sigma**2, 0.0))
-    qw = gauss_smooth(q, extra / h)
+    qw = gauss_smooth(q, wiggle_extra(sigma, size, p) / h)
     g = gradient_kernel(np.ascontiguousarray(qw, dtype=float))
     return np.arctan2(g[:, 1], g[:, 0])  # numpy's arctan2: its rounding is the reference
+
+
+def wiggle_extra(sigma: float, size: float, p: CTParams) -> float:
+    """The smoothing (input units) that takes a curve smoothed by ``sigma`` to the wiggles' scale."""
+    return math.sqrt(max((p.wiggle_smooth_frac * size) ** 2 - sigma**2, 0.0))
 
 
 def wiggle_args(h: float, size: float, p: CTParams, merge_pts: float) -> tuple[float, int, int, float, float, float,
