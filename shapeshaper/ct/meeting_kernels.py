@@ -246,12 +246,17 @@ def reach_far(k, s, vx, vy, exc, away, meet, tip_k, tip_s, tip_x, tip_y):
                     lo = mid + 1
                 else:
                     hi = mid
-            for j in range(lo, j1 + 1):
-                between = upto[j] - before[i]
-                if between > 1 or exc[i, j] > lim:  # both only grow along the path
-                    break
-                if between == 1:
-                    far[i, j] = False
+            # past the tip every vertex has exactly that one tip between it and v until the first
+            # one past a second tip or beyond the limit (both only grow along the path): the
+            # branch is the run up to there
+            a, b = lo, j1 + 1
+            while a < b:
+                mid = (a + b) // 2
+                if upto[mid] - before[i] > 1 or exc[i, mid] > lim:
+                    b = mid
+                else:
+                    a = mid + 1
+            far[i, lo:a] = False
         if cb >= 0:
             lim = 1.25 * math.hypot(vx[i] - tip_x[cb], vy[i] - tip_y[cb]) + 2 * meet
             lo, hi = j0, i  # the first vertex before v past the tip (going back) is lo - 1
@@ -261,12 +266,15 @@ def reach_far(k, s, vx, vy, exc, away, meet, tip_k, tip_s, tip_x, tip_y):
                     lo = mid + 1
                 else:
                     hi = mid
-            for j in range(lo - 1, j0 - 1, -1):
-                between = upto[i] - before[j]
-                if between > 1 or exc[i, j] > lim:
-                    break
-                if between == 1:
-                    far[i, j] = False
+            # the same going back from lo - 1: a is the last vertex at or beyond the first break
+            a, b = j0 - 1, lo - 1
+            while a < b:
+                mid = (a + b + 1) // 2
+                if upto[i] - before[mid] > 1 or exc[i, mid] > lim:
+                    a = mid
+                else:
+                    b = mid - 1
+            far[i, a + 1 : lo] = False
     return far
 
 
