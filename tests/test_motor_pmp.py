@@ -250,3 +250,29 @@ def test_relax_every_must_be_a_positive_integer():
             PmpConfig(relax_every=bad)
     np.testing.assert_array_equal(relaxed_samples(10, 3), [0, 3, 6, 9])
     np.testing.assert_array_equal(relaxed_samples(11, 3), [0, 3, 6, 9, 10])
+
+
+def test_many_overlapping_windows_give_the_virtual_trajectory_of_every_tbg(scenario):
+    """Fourteen targets whose TBG windows overlap (random genes, leads up to the box's): the
+    kernel (which visits on each step only the TBGs whose window meets it) integrates Eq. 6 exactly
+    as :func:`~shapeshaper.motor.vtgs.virtual_trajectory` does over every TBG at every step."""
+    from shapeshaper.learning.encoding import DEFAULT_BOX, to_shaping_params
+    from shapeshaper.motor.pmp import PmpConfig
+    from shapeshaper.motor.vtgs import virtual_trajectory
+
+    sc = scenario
+    n = 14
+    ang = np.linspace(0.0, 3 * np.pi, n)
+    p0 = np.asarray(sc.p_cp_world, float).reshape(-1, 3)[0]
+    p_cp = p0 + np.column_stack([0.04 * np.cos(ang) - 0.04, np.zeros(n), 0.03 * np.sin(ang)])
+    genes = np.random.default_rng(5).uniform(DEFAULT_BOX.lo, DEFAULT_BOX.hi, (6, n, 4))
+    genes[:, 0, 2] = 0.0
+    prm = to_shaping_params(genes, total=float(n))
+    sim = imagine(sc.body, sc.q_start, p_cp, prm, n_samples=300 * n + 1, duration=float(n),
+                  pmp=PmpConfig(relax_every=1), store_joints=False, store_gains=False)
+    t0, tl = np.asarray(prm.t_start), np.asarray(prm.t_len)
+    n_open = ((sim.t[None, :, None] > t0[:, None]) & (sim.t[None, :, None] < (t0 + tl)[:, None])).sum(axis=2)
+    assert n_open.max() >= 3  # three fields blending at once somewhere
+    for b in range(len(genes)):
+        v = virtual_trajectory(sim.p_virtual_world[b, 0], p_cp, prm.stiffness[b], prm.t_start[b], prm.t_len[b], sim.t)
+        np.testing.assert_allclose(sim.p_virtual_world[b], v, rtol=0, atol=1e-15)

@@ -15,7 +15,7 @@ import numpy as np
 from numba import njit, prange
 
 from shapeshaper.motor.tbg import log_survival
-from shapeshaper.motor.vtgs import vtgs_step
+from shapeshaper.motor.vtgs import vtgs_step_some
 
 __all__ = ["carried_log_gain", "fk_jac", "fk_jac_batch", "dls_track", "pmp_step", "simulate_batch", "GAIN_DOWN",
            "GAIN_UP", "ERR_FLOOR_M"]
@@ -328,6 +328,26 @@ def pmp_step(q, p, jac, x_target, h, adm, q_lo, q_hi, ke, rel_gain_max, margin, 
         q[j] = qn
 
 
+@njit(cache=True)
+def _first_step(t, t_start, t_len, opening):
+    """The first step ``f`` of the grid ``t`` on which a TBG window ``[t_start, t_start + t_len]``
+    has opened (``opening``: its phase at the step's end is > 0) or closed (its phase at the
+    step's start is >= 1), as :func:`carried_log_gain` decides it; ``t.size - 1`` if none."""
+    lo = 0
+    hi = t.shape[0] - 1
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if opening:
+            done = (t[mid + 1] - t_start) / t_len > 0.0
+        else:
+            done = (t[mid] - t_start) / t_len >= 1.0
+        if done:
+            hi = mid
+        else:
+            lo = mid + 1
+    return lo
+
+
 @njit(cache=True, parallel=True)
 def simulate_batch(
     rot,
@@ -393,6 +413,15 @@ def simulate_batch(
         ls_a = np.empty(n_cp)
         for i in range(n_cp):
             ls_a[i] = log_survival((t[0] - t_start[b, i]) / t_len[b, i])
+        # each TBG's window in steps of ``t``: it pulls on the steps [first, end) (before them
+        # its integrated gain is 0, after them too; carried_log_gain's own tests, found by
+        # bisection since both phases grow with the step), so a step visits only those
+        first = np.empty(n_cp, np.int64)
+        end = np.empty(n_cp, np.int64)
+        for i in range(n_cp):
+            first[i] = _first_step(t, t_start[b, i], t_len[b, i], True)
+            end[i] = _first_step(t, t_start[b, i], t_len[b, i], False)
+        act = np.empty(n_cp, np.int64)
         dq = np.zeros(nq)
         aeff = np.empty(nq)
         bvec = np.empty(nq)
@@ -415,10 +444,19 @@ def simulate_batch(
             dead = False
             for i in range(n_cp):
                 g_sum[i] = 0.0
+            n_act = 0  # the TBGs whose window meets this interval's steps, in index order
+            for i in range(n_cp):
+                if first[i] < f1 and end[i] > f0:
+                    act[n_act] = i
+                    n_act += 1
             for f in range(f0, f1):
                 ta = t[f]
                 tb = t[f + 1]
-                for i in range(n_cp):
+                for a in range(n_act):
+                    i = act[a]
+                    if f < first[i] or f >= end[i]:
+                        g[i] = 0.0
+                        continue
                     t0 = t_start[b, i]
                     tl = t_len[b, i]
                     s_a = (ta - t0) / tl
@@ -431,7 +469,7 @@ def simulate_batch(
                         dead = True
                     else:
                         hsum += gi
-                vtgs_step(x, pcp, kk, g)
+                vtgs_step_some(x, pcp, kk, g, act, n_act)
             if store_gain:
                 dt = t[f1] - t[f0]
                 for i in range(n_cp):
