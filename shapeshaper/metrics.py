@@ -291,9 +291,10 @@ def _backtracks(P, Q, window):
     for j in range(1, m):
         sq[j] = sq[j - 1] + math.hypot(Q[j, 0] - Q[j - 1, 0], Q[j, 1] - Q[j - 1, 1])
     runs = np.zeros(n)
+    starts = np.zeros(n, np.int64)
     n_runs = 0
     if sp[n - 1] <= 0.0 or sq[m - 1] <= 0.0:
-        return runs[:0]
+        return runs[:0], starts[:0]
     run = 0.0
     lo = 0
     for i in range(n - 1):
@@ -321,6 +322,8 @@ def _backtracks(P, Q, window):
                     along = (dx * ux + dy * uy) / math.sqrt(u2)
             j += 1
         if along < 0.0:
+            if run == 0.0:
+                starts[n_runs] = i
             run -= along
         elif run > 0.0:
             runs[n_runs] = run
@@ -329,11 +332,12 @@ def _backtracks(P, Q, window):
     if run > 0.0:
         runs[n_runs] = run
         n_runs += 1
-    return runs[:n_runs]
+    return runs[:n_runs], starts[:n_runs]
 
 
-def backtracks(path: np.ndarray, line: np.ndarray, *, window: float = 0.25) -> np.ndarray:
-    """How far a path runs back along a line, run by run: (k,) lengths, in drawing order.
+def backtracks(path: np.ndarray, line: np.ndarray, *, window: float = 0.25, starts: bool = False):
+    """How far a path runs back along a line, run by run: (k,) lengths, in drawing order (with
+    ``starts``, also (k,) the index of the path's point where each run turns back).
 
     Each step of ``path`` (N, 2) is projected on the direction of the segment of ``line`` (M, 2)
     nearest its midpoint, among the segments within ``window`` of the step's own fraction of arc
@@ -351,8 +355,10 @@ def backtracks(path: np.ndarray, line: np.ndarray, *, window: float = 0.25) -> n
     P = np.ascontiguousarray(_as_curve(path, "path")[:, :2])
     Q = np.ascontiguousarray(_as_curve(line, "line")[:, :2])
     if len(P) < 2 or len(Q) < 2:
-        return np.zeros(0)
-    return _backtracks(P, Q, float(window))
+        runs, at = np.zeros(0), np.zeros(0, np.int64)
+    else:
+        runs, at = _backtracks(P, Q, float(window))
+    return (runs, at) if starts else runs
 
 
 def _segments(strokes: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:

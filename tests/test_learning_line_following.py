@@ -140,6 +140,30 @@ def test_a_hook_is_charged_in_the_path_error_beyond_what_is_free(body_q, bump_bo
     assert charged - plain == pytest.approx(2.0 * (runs[0] - 0.5), abs=1e-9)
 
 
+def test_a_cusps_own_turn_is_not_a_hook(body_q):  # noqa: F811
+    """Overshooting the cusp's tip by 1.5 mm and coming back is the cusp (its line turns back
+    there); the same overshoot halfway along an arm is a hook."""
+    from shapeshaper.learning.rehearsal import HOOK_CUSP_CLEAR_MM
+
+    body, q = body_q
+    goal = stroke_goals(goal_of("cusp"))[0]
+    reh = Rehearsal(body, q, goal, samples_per_target=FAST.samples_per_target)
+    demo = goal.p_demo_world
+    i2 = len(goal.template.points) - 1
+    tip = next(int(p.index) for p in goal.template.points if p.type == "C")
+
+    def overshoot(k):
+        ahead = demo[k] - demo[k - 1]
+        ahead /= np.linalg.norm(ahead)
+        over = demo[k] + np.outer(np.linspace(0.0, 0.0015, 7)[1:], ahead)
+        return np.concatenate([demo[: k + 1], over, over[::-1][1:], demo[k:]])
+
+    assert HOOK_CUSP_CLEAR_MM > 1.5
+    assert len(reh.hooks_mm(overshoot(tip), 0, i2)) == 0
+    runs = reh.hooks_mm(overshoot(tip // 2), 0, i2)
+    assert len(runs) == 1 and runs[0] == pytest.approx(1.5, abs=0.05)
+
+
 def test_following_the_line_takes_the_hooks_out_of_the_wiggle(body_q):  # noqa: F811
     """The wiggle's imagined path overshoots its two via points by more than a millimetre each
     when hooks are not charged; charged beyond half a millimetre, the path keeps none that long."""

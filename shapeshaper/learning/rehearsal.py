@@ -33,8 +33,8 @@ from shapeshaper.learning.encoding import to_shaping_params, total_duration
 from shapeshaper.learning.judgement import JudgementConfig
 from shapeshaper.motor.pmp import BodyModel, MentalSimulation, PmpConfig, imagine
 
-__all__ = ["LOCAL_TYPES", "AMP_MAX_POINTS", "HOOK_POINTS", "PROGRAM_RELAX_EVERY", "StrokeGoal", "Rehearsal",
-           "amp_of_path", "path_mm", "drawing_template", "strokes_part", "score_graphs", "stroke_goals"]
+__all__ = ["LOCAL_TYPES", "AMP_MAX_POINTS", "HOOK_POINTS", "HOOK_CUSP_CLEAR_MM", "PROGRAM_RELAX_EVERY", "StrokeGoal",
+           "Rehearsal", "amp_of_path", "path_mm", "drawing_template", "strokes_part", "score_graphs", "stroke_goals"]
 
 LOCAL_TYPES = frozenset({"E", "B", "W", "C"})
 """CP types a piece of one stroke shows by itself; meeting types (X, T, A, Co, P, S) need the
@@ -47,6 +47,10 @@ HOOK_POINTS = 600
 """The imagined path is subsampled uniformly in time to at least this many points to find its hooks
 (:meth:`Rehearsal.hooks_mm`): a step of a 100 mm stroke is then ~0.2 mm, finer than the hooks
 that matter (0.3-0.7 mm)."""
+
+HOOK_CUSP_CLEAR_MM = 3.0
+"""Runs back along the line that turn within this distance of a cusp of the perceived stroke (mm,
+about the brush's width) are the cusp's own turn, not hooks (:meth:`Rehearsal.hooks_mm`)."""
 
 PROGRAM_RELAX_EVERY = 1
 """The learned stroke's motor command set (:meth:`Rehearsal.program`) is imagined with the PMP
@@ -547,6 +551,8 @@ class Rehearsal:
         """Where an imagined path runs back along the demonstrated stroke between CPs ``i0`` and
         ``i2`` (as the eyes reconstructed it): the backward travel of each run, mm
         (:func:`~shapeshaper.metrics.backtracks`, the path at :data:`HOOK_POINTS` points or more).
+        A cusp (C) is where the line itself turns back: runs that turn within
+        :data:`HOOK_CUSP_CLEAR_MM` of one of the stroke's cusps are its tip, not hooks.
 
         Overlapping TBG windows make hooks: the next target's field has pulled the virtual point
         past a target before its own TBG's deadline, and the terminal attractor pulls it back
@@ -558,7 +564,12 @@ class Rehearsal:
         if demo is None or len(demo) < 2:
             return np.zeros(0)
         pred = self.goal.plane.to_mm(p_world[:: max(1, len(p_world) // HOOK_POINTS)])
-        return backtracks(pred, demo)
+        runs, at = backtracks(pred, demo, starts=True)
+        cusps = np.array([p.pos for p in self.goal.template.points if p.type == "C"], float).reshape(-1, 2)
+        if len(cusps) and len(runs):
+            near = np.min(np.linalg.norm(pred[at][:, None, :] - cusps[None], axis=2), axis=1)
+            runs = runs[near > HOOK_CUSP_CLEAR_MM]
+        return runs
 
     def _demo_mm(self, i0: int, i2: int) -> np.ndarray | None:
         """The demonstrated stroke between CPs ``i0`` and ``i2``, paper mm (None for a dot)."""
