@@ -145,7 +145,7 @@ def _check_reach(model, half: MotorGoal, pairs: MirrorPairs) -> None:
         q = model.key_qpos[model.key("home").id][idx]
         for cp in half.critical_points:
             p = pairs.mirror_world(half.plane, cp.pos) if mirror else cp.pos
-            sol = solve_tip_ik(model, p, axis_world=None, q_init=q, site=site, joints=joints)
+            sol = solve_tip_ik(model, p, axis_world=None, q_init=q, site=site, joints=joints, tol_m=REACH_TOL_M / 3)
             if sol.position_error_m > REACH_TOL_M:
                 hand = "right" if mirror else "left"
                 raise UserError(f"--arm both: the {hand} hand cannot reach the drawing: its {cp.type} point stays "

@@ -383,8 +383,9 @@ def _check_reach(model, q_start, cmg) -> None:
 
     q = np.asarray(q_start, float)
     for cp in cmg.critical_points:
+        # within a third of the tolerance is reached: the check needs no finer solution
         sol = solve_tip_ik(model, cp.pos, axis_world=cmg.plane.normal, q_init=q,
-                           axis_tolerance_rad=np.radians(30.0), iterations=300)
+                           axis_tolerance_rad=np.radians(30.0), iterations=300, tol_m=REACH_TOL_M / 3)
         if sol.position_error_m > REACH_TOL_M:
             raise UserError(f"the arm cannot reach the shape: its {cp.type} point at ({cp.pos[0]:.3f}, "
                             f"{cp.pos[2]:.3f}) m stays {sol.position_error_m * 1000:.0f} mm out of reach; "
