@@ -13,9 +13,9 @@ sustains; the hold costs a half period of delay (5 ms), which the controller com
 sending the reference due half a period later. Any rate that divides the physics rate is accepted
 (100-500 Hz: 5, 4, 2 or 1 physics steps per tick).
 
-Each physics step is checked for divergence (:meth:`DrawingRoom.step` raises
+Each tick's physics steps are checked for divergence (:meth:`DrawingRoom.drive` raises
 :class:`~shapeshaper.errors.SimulationError`) and, if an :class:`~shapeshaper.world.ink.Ink` is
-given, leaves ink (every physics step, not every tick).
+given, leave ink (every physics step, not every tick).
 
 Recorded per control tick (:class:`Execution`): time, reference, command, joint readings, and
 for evaluation only the simulator's brush tip and the brush-paper contact force.
@@ -162,6 +162,15 @@ def execute(
     tip_site = m.site("brush_tip").id
     probe = ink if ink is not None else _ForceProbe(m)
     wall0 = time.perf_counter()
+    fmax = [0.0]
+
+    def after_step(data) -> None:  # the tick's largest contact force, and the caller's hook
+        f = probe.on_step(data)
+        if f > fmax[0]:
+            fmax[0] = f
+        if on_step is not None:
+            on_step(room)
+
     for k in range(n_ticks):
         q_read = room.joint_readings()
         q_ref, q_cmd = ctrl.command(k, q_read)
@@ -169,16 +178,9 @@ def execute(
         phase[k] = sched.phase(k)
         Q_ref[k], Q_cmd[k], Q_read[k] = q_ref, q_cmd, q_read
         P_tip[k] = d.site_xpos[tip_site]
-        room.command(q_cmd)
-        fmax = 0.0
-        for _ in range(n_sub):
-            room.step(1)
-            f = probe.on_step(d)
-            if f > fmax:
-                fmax = f
-            if on_step is not None:
-                on_step(room)
-        F[k] = fmax
+        fmax[0] = 0.0
+        room.drive(np.broadcast_to(q_cmd, (n_sub, nq)), after_step=after_step)  # the command held over the tick
+        F[k] = fmax[0]
     if ink is not None:
         ink.finish()
     if not np.all(np.isfinite(d.qpos)):  # pragma: no cover - room.step raises first
