@@ -39,15 +39,20 @@ class _Kinematics:
         self.neck_adr = None
         if has_neck(model):
             self.neck_adr = np.array([model.jnt_qposadr[model.joint(n).id] for n in NECK_JOINTS])
+        self._qpos: np.ndarray | None = None
 
     def at(self, q: np.ndarray, neck=None) -> mujoco.MjData:
-        self.data.qpos[:] = self.home
-        self.data.qpos[self.qadr] = np.asarray(q, float).reshape(len(self.qadr))
+        """The kinematics at ``q`` (and ``neck``); the same posture twice in a row is computed once."""
+        qpos = self.home.copy()
+        qpos[self.qadr] = np.asarray(q, float).reshape(len(self.qadr))
         if neck is not None:
             if self.neck_adr is None:
                 raise ModelError("this model's neck does not move (world.neck.neck_model has one that does)")
-            self.data.qpos[self.neck_adr] = np.asarray(neck, float).reshape(3)
-        mujoco.mj_kinematics(self.model, self.data)
+            qpos[self.neck_adr] = np.asarray(neck, float).reshape(3)
+        if self._qpos is None or not np.array_equal(qpos, self._qpos):
+            self.data.qpos[:] = qpos
+            mujoco.mj_kinematics(self.model, self.data)
+            self._qpos = qpos
         return self.data
 
 
