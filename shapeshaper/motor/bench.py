@@ -66,6 +66,43 @@ def s_scenario(model, n_candidates: int = 256, seed: int = 0) -> SScenario:
     return SScenario(body, reach.q_final[0], cps, params, float(np.max(t0 + tl)))
 
 
+def _via_points_figures(sc: SScenario, repeats: int, n_targets: int = 14, n_candidates: int = 32,
+                        seed: int = 1) -> dict:
+    """Samples per second of a line-following batch: ``n_candidates`` strokes of ``n_targets``
+    motor targets (CP targets and via points in turn, 1,500 samples per CP target) along a curve
+    over the drawing area, each TBG starting up to 0.9 of its segment before the previous deadline
+    (two or three fields pulling at once)."""
+    import numba
+
+    rng = np.random.default_rng(seed)
+    ang = np.linspace(0.0, 3.0 * np.pi, n_targets)
+    p0 = np.asarray(sc.p_cp_world, float)[0]
+    p_cp = p0 + np.column_stack([0.04 * np.cos(ang) - 0.04, np.zeros(n_targets), 0.03 * np.sin(ang)])
+    k = np.ones((n_candidates, n_targets, 3))
+    k[:, :, 0] = rng.uniform(1.0, 9.0, (n_candidates, n_targets))
+    k[:, :, 2] = rng.uniform(1.0, 9.0, (n_candidates, n_targets))
+    deadline = np.tile(np.arange(1.0, n_targets + 1.0), (n_candidates, 1))
+    t0 = np.maximum(deadline - 1.0 - rng.uniform(0.0, 0.9, (n_candidates, n_targets)), 0.0)
+    params = ShapingParams.of(k, t0, deadline - t0)
+    n_samples = 1500 * (n_targets // 2) + 1
+
+    def batch():
+        return imagine(sc.body, sc.q_start, p_cp, params, n_samples=n_samples, duration=float(n_targets),
+                       store_joints=False, store_gains=False)
+
+    batch()
+    wall = best_time(batch, repeats)
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        cpu = best_cpu(batch, repeats)
+    finally:
+        numba.set_num_threads(threads)
+    total = n_candidates * n_samples
+    return {"n_targets": n_targets, "n_candidates": n_candidates, "n_samples": n_samples,
+            "samples_per_s": total / wall, "ns_per_sample_one_core": cpu / total * 1e9}
+
+
 def mink_track(model, body: BodyModel, q0, p_virtual_world, dt: float, damping: float = 1e-6):
     """Track a virtual trajectory with mink's differential IK (FrameTask on the tip, daqp).
 
@@ -194,6 +231,7 @@ def mental_simulation_benchmark(
         "normal_motion_mm_max": float(np.max(res_b.normal_motion_m()) * 1e3),
         "joint_trajectory_shape": list(res_1.q.shape[1:]),
     }
+    out["via_points"] = _via_points_figures(sc, repeats)
     if with_mink:
         dt = float(res_1.t[1] - res_1.t[0])
         tip, per_step = mink_track(model, body, sc.q_start, res_1.p_virtual_world[0], dt)
