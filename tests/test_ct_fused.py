@@ -1,5 +1,5 @@
-"""The compiled one-call steps of the shape analysis give what the steps one by one give (the
-steps run on when a compiled step hands a case back)."""
+"""The compiled steps of a stroke's own critical points give what the steps one by one give (they
+run when a compiled step hands a case back)."""
 
 from __future__ import annotations
 
@@ -22,7 +22,7 @@ def drawings():
 
 def test_curve_steps_match_the_fused_kernel(drawings, monkeypatch):
     fused = [_summary(analyze(it.strokes, y_up=it.y_up, units=it.units)) for it in drawings]
-    monkeypatch.setattr(curve, "_fused_cps", lambda *args: None)
+    monkeypatch.setattr(curve, "curve_cps_kernel", lambda *args: (False,) + (None,) * 7)
     steps = [_summary(analyze(it.strokes, y_up=it.y_up, units=it.units)) for it in drawings]
     assert len(fused) > 200
     assert fused == steps

@@ -11,9 +11,9 @@ import numpy as np
 from shapeshaper.ct.curve_kernels import curve_cps_kernel, curve_scan_kernel
 from shapeshaper.ct.cusps import chord_args, coincident_extrema_cusps, merge_cusps, speed_tiers, turn_cusps
 from shapeshaper.ct.extrema import BUMP_NAMES, find_bumps
-from shapeshaper.ct.kernels import end_distance_kernel, near_cusps_kernel
+from shapeshaper.ct.kernels import cusp_turns_kernel, near_cusps_kernel, slow_cusps_kernel
 from shapeshaper.ct.params import CTParams
-from shapeshaper.ct.stroke import SPEED_WEIGHTS, PenSpeed, ResampledStroke, gauss_smooth, gauss_taps
+from shapeshaper.ct.stroke import PenSpeed, ResampledStroke, gauss_smooth
 from shapeshaper.ct.wiggles import find_wiggles, wiggle_args, wiggle_extra
 
 __all__ = ["stroke_cps", "curve_cps"]
@@ -39,16 +39,7 @@ def stroke_cps(st: ResampledStroke, size: float, p: CTParams) -> list[tuple[str,
     else:
         q0, q, idx = st.q0, st.q, st.idx
     light = max(p.cusp_smooth_frac * size, 0.25 * st.spacing)
-    fused = _fused_cps(st, q, q0, idx, h, size, p, w, m, light)
-    if fused is not None:
-        found, dirs, q_light = fused
-    else:
-        q_light = gauss_smooth(q0, light / h)
-        # also away from the end points in space: a pen resting at an end with tremor makes arc
-        # length; a wiggle is a feature of the middle of a stroke (far_w)
-        far, far_w = end_distance_kernel(np.ascontiguousarray(q0, dtype=float), st.q0[0], st.q0[-1],
-                                         float(p.end_zone_frac * size), float(p.wiggle_end_frac * size))
-        found, dirs = curve_cps(q, q_light, st.speed, idx, far, h, size, p, w, m, st.sigma, st.spacing, far_w)
+    found, dirs, q_light = _fused_cps(st, q, q0, idx, h, size, p, w, m, light)
     st.cusps = [c for t, c, _ in found if t == "C"]
     st.cusp_dirs = {c: dirs.get(c) for c in st.cusps}
     st.cusp_tips = {c: q_light[c + w].copy() for c in st.cusps}
@@ -112,28 +103,33 @@ def curve_cps(
 
 def _fused_cps(st: ResampledStroke, q: np.ndarray, q0: np.ndarray, idx: np.ndarray, h: float, size: float,
                p: CTParams, off: int, m: int,
-               light: float) -> tuple[list[tuple[str, int, str | None]], dict[int, np.ndarray], np.ndarray] | None:
-    """:func:`stroke_cps`'s smoothing and :func:`curve_cps` of the (padded) curve ``q``, ``q0``
-    (input samples ``idx``) in two compiled calls (:mod:`~shapeshaper.ct.curve_kernels`), the cusps'
-    points smoothed by ``light`` (input units): the CPs, the tips' directions and ``q_light``.
-    ``None`` where a smoothing takes numpy's way; the steps one by one where the second call hands
-    a case back."""
-    light_taps = gauss_taps(light / h, len(q0))
-    wiggle_taps = gauss_taps(wiggle_extra(st.sigma, size, p) / h, len(q))
-    if light_taps is None or wiggle_taps is None:
-        return None
+               light: float) -> tuple[list[tuple[str, int, str | None]], dict[int, np.ndarray], np.ndarray]:
+    """:func:`stroke_cps`'s end distances and :func:`curve_cps` of the (padded) curve ``q``,
+    ``q0`` (input samples ``idx``) by the kernels of :mod:`~shapeshaper.ct.curve_kernels`, the
+    cusps' points smoothed by ``light`` (input units): the CPs, the tips' directions and
+    ``q_light``; the steps one by one where a tip is too close to call without numpy."""
     q = np.ascontiguousarray(q, dtype=float)
-    q_light, far, far_w, cand, ib, jf, cosv, good, tip, plateaus, g = curve_scan_kernel(
-        q, np.ascontiguousarray(q0, dtype=float), light_taps, wiggle_taps, st.q0[[0, -1]],
-        float(p.end_zone_frac * size), float(p.wiggle_end_frac * size), *chord_args(h, size, p, st.spacing),
-        float(p.prominence_frac * size), float(p.plateau_frac * size))
+    q_light = np.ascontiguousarray(gauss_smooth(q0, light / h), dtype=float)
+    qw = np.ascontiguousarray(gauss_smooth(q, wiggle_extra(st.sigma, size, p) / h), dtype=float)
+    far, far_w, cand, ib, jf, cosv, good, tip, plateaus, g = curve_scan_kernel(
+        q, np.ascontiguousarray(q0, dtype=float), q_light, qw, st.q0[[0, -1]], float(p.end_zone_frac * size),
+        float(p.wiggle_end_frac * size), *chord_args(h, size, p, st.spacing), float(p.prominence_frac * size),
+        float(p.plateau_frac * size))
+    if len(cand):
+        turn, ok, tipdir, slow_ang, ask, a0s, a1s = cusp_turns_kernel(
+            len(q_light), cand, np.degrees(np.arccos(cosv)), good, tip, ib, jf, np.ascontiguousarray(idx, dtype=float),
+            float(p.cusp_turn_deg), float(p.cusp_turn_slow_deg))
+        # where the turn is smaller, the pen's slowest speed between the chords' far ends decides
+        if len(ask):
+            slow_cusps_kernel(ok, cand, ask, slow_ang, np.array(st.speed.window_mins(a0s, a1s), dtype=float),
+                              speed_tiers(p))
+    else:
+        turn, ok, tipdir = np.zeros(0), np.zeros(0, dtype=bool), np.zeros((0, 2))
     merge = p.cusp_merge_frac * size / h
-    ok, cusps, dirs, has_dir, b_index, b_axis, b_kind, wiggles = curve_cps_kernel(
-        q, q_light, np.ascontiguousarray(idx, dtype=float), far, far_w, off, m, p.end_zone_frac * size / h,
-        plateaus, cand, ib, jf, np.degrees(np.arccos(cosv)), good, tip, float(p.cusp_turn_deg),
-        float(p.cusp_turn_slow_deg), speed_tiers(p), st.speed.raw, SPEED_WEIGHTS, float(st.speed.med), float(merge),
+    done, cusps, dirs, has_dir, b_index, b_axis, b_kind, wiggles = curve_cps_kernel(
+        q, q_light, far, far_w, off, m, p.end_zone_frac * size / h, plateaus, ok, turn, tipdir, float(merge),
         float(p.cusp_merge_frac * size), np.arctan2(g[:, 1], g[:, 0]), *wiggle_args(h, size, p, merge))
-    if not ok:
+    if not done:
         found, cusp_dir = curve_cps(q, q_light, st.speed, idx, far, h, size, p, off, m, st.sigma, st.spacing, far_w)
         return found, cusp_dir, q_light
     out: list[tuple[str, int, str | None]] = [("C", c - off, None) for c in cusps.tolist()]

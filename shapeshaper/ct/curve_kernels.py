@@ -1,15 +1,17 @@
 """Numba kernels of one stroke's own critical points (:mod:`shapeshaper.ct.curve`): the steps of
 :mod:`~shapeshaper.ct.extrema`, :mod:`~shapeshaper.ct.cusps` and :mod:`~shapeshaper.ct.wiggles`
-in two calls, one before numpy's transcendental functions (:func:`curve_scan_kernel`: the
-smoothing, the chords whose turns need ``arccos``, the tangent that needs ``arctan2``) and one
-after them (:func:`curve_cps_kernel`).
+in two calls, one before numpy's transcendental functions (:func:`curve_scan_kernel`: the end
+distances, the chords whose turns need ``arccos``, the plateaus, the gradient whose angle needs
+``arctan2``) and one after them and the turns (:func:`curve_cps_kernel`).
 
 Both string together the same kernels of :mod:`shapeshaper.ct.kernels` those steps call, in the
 same order, and the bookkeeping between them (which extrema and tips lie inside the stroke, which
 cusps merge, which bumps are part of a cusp), so the critical points are the same bit for bit.
-Where a step would hand a case to numpy (a pen speed over a window that wraps, a tip too close to
-call), :func:`curve_cps_kernel` says so and the caller runs the steps one by one. Compiled with
-``cache=True``; indices are of the resampled curve, lengths in the input's units.
+The Gaussian smoothing and the pen speed (kernels of their own, with numpy's ways for their edge
+cases) stay between them, called from Python: a kernel compiled into another is compiled again
+with it. Where a tip is too close to call without numpy, :func:`curve_cps_kernel` says so and the
+caller runs the steps one by one. Compiled with ``cache=True``; indices are of the resampled
+curve, lengths in the input's units.
 """
 
 from __future__ import annotations
@@ -19,18 +21,14 @@ from numba import njit
 
 from shapeshaper.ct.kernels import (
     cusp_chords_kernel,
-    cusp_turns_kernel,
     end_distance_kernel,
     gradient_kernel,
     merge_cusps_kernel,
     near_cusps_kernel,
     plateaus_kernel,
     run_tips_kernel,
-    slow_cusps_kernel,
-    smoothed_kernel,
     unwrap_kernel,
     wiggles_kernel,
-    window_speed_mins_kernel,
 )
 
 __all__ = ["plateaus_both_kernel", "curve_scan_kernel", "curve_cps_kernel"]
@@ -58,20 +56,18 @@ def plateaus_both_kernel(q, eps, tol):
 
 
 @njit(cache=True)
-def curve_scan_kernel(q, q0, light_taps, wiggle_taps, ends, ez, ew, k, cos_pre, l1, l2, kk, eps, tol):
+def curve_scan_kernel(q, q0, q_light, qw, ends, ez, ew, k, cos_pre, l1, l2, kk, eps, tol):
     """The steps of :func:`~shapeshaper.ct.curve.stroke_cps` before numpy's ``arccos`` and
-    ``arctan2``, for the smoothed curve ``q`` and the unsmoothed ``q0`` (n, 2).
+    ``arctan2``, for the smoothed curve ``q``, the unsmoothed ``q0``, the lightly smoothed
+    ``q_light`` and ``qw``, ``q`` smoothed to the wiggles' scale (n, 2).
 
-    ``q_light``: ``q0`` smoothed with the weights ``light_taps``
-    (:func:`~shapeshaper.ct.kernels.smoothed_kernel`); ``far``, ``far_w``: the points of ``q0``
-    farther than ``ez`` and ``ew`` from both stroke ends ``ends`` (rows: start, end;
-    :func:`~shapeshaper.ct.kernels.end_distance_kernel`); the cusp chords of ``q_light``
-    (:func:`~shapeshaper.ct.kernels.cusp_chords_kernel` with ``k, cos_pre, l1, l2, kk``; none if
-    it has no more than ``2 k + 1`` points); :func:`plateaus_both_kernel` of ``q`` (``eps``,
-    ``tol``); and the gradient of ``q`` smoothed with ``wiggle_taps`` to the wiggles' scale.
+    ``far``, ``far_w``: the points of ``q0`` farther than ``ez`` and ``ew`` from both stroke ends
+    ``ends`` (rows: start, end; :func:`~shapeshaper.ct.kernels.end_distance_kernel`); the cusp
+    chords of ``q_light`` (:func:`~shapeshaper.ct.kernels.cusp_chords_kernel` with
+    ``k, cos_pre, l1, l2, kk``; none if it has no more than ``2 k + 1`` points);
+    :func:`plateaus_both_kernel` of ``q`` (``eps``, ``tol``); and the gradient of ``qw``.
 
-    Returns ``(q_light, far, far_w, cand, ib, jf, cosv, good, tip, plateaus, g)``."""
-    q_light = smoothed_kernel(q0, light_taps)
+    Returns ``(far, far_w, cand, ib, jf, cosv, good, tip, plateaus, g)``."""
     far, far_w = end_distance_kernel(q0, ends[0], ends[1], ez, ew)
     if q_light.shape[0] > 2 * k + 1:
         cand, ib, jf, cosv, good, tip = cusp_chords_kernel(q_light, k, cos_pre, l1, l2, kk)
@@ -82,9 +78,7 @@ def curve_scan_kernel(q, q0, light_taps, wiggle_taps, ends, ez, ew, k, cos_pre, 
         cosv = np.empty((2, 0))
         good = np.empty((2, 0), dtype=np.bool_)
         tip = np.empty((0, 2))
-    plateaus = plateaus_both_kernel(q, eps, tol)
-    g = gradient_kernel(smoothed_kernel(q, wiggle_taps))
-    return q_light, far, far_w, cand, ib, jf, cosv, good, tip, plateaus, g
+    return far, far_w, cand, ib, jf, cosv, good, tip, plateaus_both_kernel(q, eps, tol), gradient_kernel(qw)
 
 
 @njit(cache=True, inline="always")
@@ -95,34 +89,49 @@ def _inside(i, off, m, ez, far):
 
 
 @njit(cache=True)
-def curve_cps_kernel(q, q_light, idx, far, far_w, off, m, ez, plateaus, cand, ib, jf, ang, good, tip, turn_deg,
-                     slow_deg, tiers, raw, speed_w, med, merge, merge_dist, thw_raw, wturn, kr, reach, axis_tol,
-                     move, wmerge, cusp_pts):
-    """The B, C and W of :func:`~shapeshaper.ct.curve.curve_cps`, from the steps' inputs.
+def _sorted_distinct(a):
+    """The distinct values of the short integer array ``a``, sorted (``np.unique``)."""
+    s = a.copy()
+    for i in range(1, s.shape[0]):  # insertion sort: a stroke has a handful of cusps
+        v = s[i]
+        j = i - 1
+        while j >= 0 and s[j] > v:
+            s[j + 1] = s[j]
+            j -= 1
+        s[j + 1] = v
+    m = 0
+    for i in range(s.shape[0]):
+        if m == 0 or s[i] != s[m - 1]:
+            s[m] = s[i]
+            m += 1
+    return s[:m].copy()
+
+
+@njit(cache=True)
+def curve_cps_kernel(q, q_light, far, far_w, off, m, ez, plateaus, ok, turn, tipdir, merge, merge_dist, thw_raw, wturn,
+                     kr, reach, axis_tol, move, wmerge, cusp_pts):
+    """The B, C and W of :func:`~shapeshaper.ct.curve.curve_cps` from the turns at every point.
 
     Args:
-        q, q_light, idx, far, far_w, off, m: as in :func:`~shapeshaper.ct.curve.curve_cps`;
+        q, q_light, far, far_w, off, m: as in :func:`~shapeshaper.ct.curve.curve_cps`;
             ``ez``: the end zone in points.
         plateaus: :func:`plateaus_both_kernel` of ``q`` (the bumps' extrema and plateaus).
-        cand, ib, jf, good, tip: :func:`~shapeshaper.ct.kernels.cusp_chords_kernel` of
-            ``q_light`` (empty when the curve is too short for its chords); ``ang``: the turns
-            of ``cosv`` in degrees, as numpy gives them.
-        turn_deg, slow_deg, tiers: the cusp turn thresholds (degrees) and the (turn, speed) tiers
-            of :func:`~shapeshaper.ct.cusps.turn_cusps`.
-        raw, speed_w, med: the input samples, the weights smoothing them in time and the median
-            step, for the pen speed (:class:`~shapeshaper.ct.stroke.PenSpeed`).
+        ok, turn, tipdir: the turning points of ``q_light`` (by the turn, or by a smaller turn
+            where the pen slows), the turn and the tip direction at each
+            (:func:`~shapeshaper.ct.kernels.cusp_turns_kernel`,
+            :func:`~shapeshaper.ct.kernels.slow_cusps_kernel`).
         merge, merge_dist: the cusp merge distances, points and input units.
         thw_raw: the tangent angle at the wiggles' scale, before unwrapping (numpy's arctan2).
         wturn, kr, reach, axis_tol, move, wmerge, cusp_pts: the tolerances of
             :func:`~shapeshaper.ct.kernels.wiggles_kernel` (:func:`~shapeshaper.ct.wiggles.wiggle_args`).
 
     Returns:
-        ``(ok, cusps, dirs, has_dir, b_index, b_axis, b_kind, wiggles)``: not ``ok`` where a step
-        hands a case to numpy (nothing else is set then); the cusps' indices in ``q_light``
-        (merged, sorted) and the direction each tip points to (``has_dir``: whether it has one,
-        it is a tip of a turn); the bumps kept (index, axis, kind +1 maximum / -1 minimum) in
-        their order; the wiggles' indices. Indices are of ``q`` (add nothing, subtract ``off``
-        for the stroke's own).
+        ``(done, cusps, dirs, has_dir, b_index, b_axis, b_kind, wiggles)``: not ``done`` where a
+        tip is too close to call without numpy (nothing else is set then); the cusps' indices in
+        ``q_light`` (merged, sorted) and the direction each tip points to (``has_dir``: whether it
+        has one, it is a tip of a turn); the bumps kept (index, axis, kind +1 maximum / -1
+        minimum) in their order; the wiggles' indices. Indices are of ``q`` (subtract ``off`` for
+        the stroke's own).
     """
     empty_i = np.empty(0, dtype=np.int64)
     empty_f = np.empty((0, 2))
@@ -143,35 +152,21 @@ def curve_cps_kernel(q, q_light, idx, far, far_w, off, m, ez, plateaus, cand, ib
             bk[nb] = plateaus[1, e]
             nb += 1
     # C by turns: every run of turning points, its tip the point farthest along the cusp
-    mx = q_light.shape[0]
-    nc = cand.shape[0]
-    tc = np.empty(0, dtype=np.int64)
-    td = np.empty((0, 2))
-    if nc:
-        turn, ok, tipdir, slow_ang, ask, a0s, a1s = cusp_turns_kernel(mx, cand, ang, good, tip, ib, jf, idx, turn_deg,
-                                                                      slow_deg)
-        if ask.shape[0]:
-            if not (med > 0 and raw.shape[0] >= 3):
-                return fail
-            done, vmin = window_speed_mins_kernel(raw, speed_w, med, a0s, a1s)
-            if not done:
-                return fail
-            slow_cusps_kernel(ok, cand, ask, slow_ang, vmin, tiers)
-        r0, _, at, tips = run_tips_kernel(q_light, ok, turn, tipdir)
-        tc = np.empty(r0.shape[0], dtype=np.int64)
-        td = np.empty((r0.shape[0], 2))
-        n_tc = 0
-        for r in range(r0.shape[0]):
-            i = tips[r]
-            if i < 0:
-                return fail
-            if _inside(i, off, m, ez, far):
-                tc[n_tc] = i
-                td[n_tc, 0] = tipdir[at[r], 0]
-                td[n_tc, 1] = tipdir[at[r], 1]
-                n_tc += 1
-        tc = tc[:n_tc]
-        td = td[:n_tc]
+    r0, _, at, tips = run_tips_kernel(q_light, ok, turn, tipdir)
+    tc = np.empty(r0.shape[0], dtype=np.int64)
+    td = np.empty((r0.shape[0], 2))
+    n_tc = 0
+    for r in range(r0.shape[0]):
+        i = tips[r]
+        if i < 0:
+            return fail
+        if _inside(i, off, m, ez, far):
+            tc[n_tc] = i
+            td[n_tc, 0] = tipdir[at[r], 0]
+            td[n_tc, 1] = tipdir[at[r], 1]
+            n_tc += 1
+    tc = tc[:n_tc]
+    td = td[:n_tc]
     # C by a U and a V extremum together (each V extremum used once), then merged
     used = np.zeros(nb, dtype=np.bool_)
     both = np.empty(nb, dtype=np.int64)
@@ -193,7 +188,7 @@ def curve_cps_kernel(q, q_light, idx, far, far_w, off, m, ez, plateaus, cand, ib
     all_c[tc.shape[0] :] = both[:n_both]
     cusps = empty_i
     if all_c.shape[0]:
-        cusps = merge_cusps_kernel(np.unique(all_c), q_light, merge, merge_dist)
+        cusps = merge_cusps_kernel(_sorted_distinct(all_c), q_light, merge, merge_dist)
     dirs = np.zeros((cusps.shape[0], 2))
     has_dir = np.zeros(cusps.shape[0], dtype=np.bool_)
     for c in range(cusps.shape[0]):

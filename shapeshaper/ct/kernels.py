@@ -35,7 +35,6 @@ __all__ = [
     "normalise_kernel",
     "convolve_valid",
     "smooth_odd_reflect_kernel",
-    "smoothed_kernel",
     "resample_kernel",
     "persistent_extrema_kernel",
     "smooth_columns_kernel",
@@ -314,16 +313,6 @@ def smooth_odd_reflect_kernel(f, w):
 
 
 @njit(cache=True)
-def smoothed_kernel(q, taps):
-    """:func:`~shapeshaper.ct.stroke.gauss_smooth` of the (n, 2) points ``q`` with the weights
-    ``taps`` (:func:`~shapeshaper.ct.stroke.gauss_taps`) normalised (:func:`normalise_kernel`;
-    a copy of ``q`` if there are none)."""
-    if taps.shape[0] == 0:
-        return q.copy()
-    return smooth_columns_kernel(q, normalise_kernel(taps))
-
-
-@njit(cache=True)
 def resample_kernel(x, y, size_eps):
     """The arc-length bookkeeping of :func:`~shapeshaper.ct.stroke.resample_stroke`.
 
@@ -446,14 +435,38 @@ def smooth_columns_kernel(q, w):
 def median_kernel(a):
     """``np.median`` of a 1-D array: the middle value, or the mean of the two middle ones."""
     n = a.shape[0]
+    s = a.copy()
+    kth = n // 2
+    # select the kth smallest in place (every value before it no larger, every one after it no
+    # smaller): partition about the middle of the window holding it until the window is one value
+    lo = 0
+    hi = n - 1
+    while lo < hi:
+        pivot = s[(lo + hi) // 2]
+        i = lo
+        j = hi
+        while i <= j:
+            while s[i] < pivot:
+                i += 1
+            while s[j] > pivot:
+                j -= 1
+            if i <= j:
+                s[i], s[j] = s[j], s[i]
+                i += 1
+                j -= 1
+        if kth <= j:
+            hi = j
+        elif kth >= i:
+            lo = i
+        else:
+            break
     if n % 2:
-        return np.partition(a, n // 2)[n // 2]
-    s = np.partition(a, n // 2)
-    lower = s[0]  # the largest value below the middle one
-    for i in range(1, n // 2):
+        return s[kth]
+    lower = s[0]  # the largest value before the middle one
+    for i in range(1, kth):
         if s[i] > lower:
             lower = s[i]
-    return (lower + s[n // 2]) / 2.0
+    return (lower + s[kth]) / 2.0
 
 
 @njit(cache=True)

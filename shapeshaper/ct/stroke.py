@@ -31,9 +31,7 @@ from shapeshaper.ct.params import CTParams
 __all__ = [
     "ResampledStroke",
     "PenSpeed",
-    "SPEED_WEIGHTS",
     "gauss_kernel",
-    "gauss_taps",
     "smooth_odd_reflect",
     "gauss_smooth",
     "relative_speed",
@@ -52,22 +50,8 @@ def gauss_kernel(sigma_pts: float) -> np.ndarray:
     return normalise_kernel(np.exp(gauss_exponent_kernel(r, float(sigma_pts))))
 
 
-def gauss_taps(sigma_pts: float, n: int) -> np.ndarray | None:
-    """The Gaussian weights :func:`gauss_smooth` smooths ``n`` points with at ``sigma_pts``
-    samples, before they are normalised (``np.exp`` of :func:`~shapeshaper.ct.kernels.gauss_exponent_kernel`;
-    :func:`~shapeshaper.ct.kernels.smoothed_kernel` normalises and applies them): empty where it
-    leaves the points as they are, ``None`` where it takes numpy's way (a kernel of more than 128
-    taps, or reaching past both ends)."""
-    if sigma_pts < 0.3 or n < 3:
-        return np.empty(0)
-    r = int(math.ceil(3.0 * sigma_pts))
-    if 2 * r + 1 > 128 or r >= n:
-        return None
-    return np.exp(gauss_exponent_kernel(r, float(sigma_pts)))
-
-
-SPEED_WEIGHTS = gauss_kernel(0.7)
-SPEED_WEIGHTS.setflags(write=False)
+_SPEED_W = gauss_kernel(0.7)
+_SPEED_W.setflags(write=False)
 """The weights that smooth the pen's path in time before its speed is read (0.7 samples)."""
 
 
@@ -101,7 +85,7 @@ def relative_speed(raw: np.ndarray, median_step: float | None = None) -> np.ndar
     n = len(raw)
     if n < 3:
         return np.ones(n)
-    x, y = smooth_odd_reflect(raw[:, 0], SPEED_WEIGHTS), smooth_odd_reflect(raw[:, 1], SPEED_WEIGHTS)
+    x, y = smooth_odd_reflect(raw[:, 0], _SPEED_W), smooth_odd_reflect(raw[:, 1], _SPEED_W)
     step = np.hypot(np.diff(x), np.diff(y))
     v = np.empty(n)
     v[1:-1] = 0.5 * (step[1:] + step[:-1])
@@ -125,7 +109,7 @@ class PenSpeed:
             return []
         a0v, a1v = np.asarray(a0s, dtype=np.int64), np.asarray(a1s, dtype=np.int64)
         if self.med > 0 and n >= 3:
-            ok, mins = window_speed_mins_kernel(self.raw, SPEED_WEIGHTS, float(self.med), a0v, a1v)
+            ok, mins = window_speed_mins_kernel(self.raw, _SPEED_W, float(self.med), a0v, a1v)
             if ok:
                 return mins.tolist()
         if self.med <= 0 or n < 3 or bool((a0v >= a1v).any()):
