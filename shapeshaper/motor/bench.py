@@ -72,7 +72,6 @@ def _via_points_figures(sc: SScenario, repeats: int, n_targets: int = 14, n_cand
     motor targets (CP targets and via points in turn, 1,500 samples per CP target) along a curve
     over the drawing area, each TBG starting up to 0.9 of its segment before the previous deadline
     (two or three fields pulling at once)."""
-    import numba
 
     rng = np.random.default_rng(seed)
     ang = np.linspace(0.0, 3.0 * np.pi, n_targets)
@@ -92,12 +91,7 @@ def _via_points_figures(sc: SScenario, repeats: int, n_targets: int = 14, n_cand
 
     batch()
     wall = best_time(batch, repeats)
-    threads = numba.get_num_threads()
-    numba.set_num_threads(1)
-    try:
-        cpu = best_cpu(batch, repeats)
-    finally:
-        numba.set_num_threads(threads)
+    cpu = best_cpu_one_thread(batch, repeats)
     total = n_candidates * n_samples
     return {"n_targets": n_targets, "n_candidates": n_candidates, "n_samples": n_samples,
             "samples_per_s": total / wall, "ns_per_sample_one_core": cpu / total * 1e9}
@@ -148,6 +142,18 @@ def best_cpu(fn, repeats: int) -> float:
     return best_time(fn, repeats, time.process_time)
 
 
+def best_cpu_one_thread(fn, repeats: int) -> float:
+    """:func:`best_cpu` with numba's kernels on one thread: what one core does."""
+    import numba
+
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        return best_cpu(fn, repeats)
+    finally:
+        numba.set_num_threads(threads)
+
+
 def _rms_mm(a, b) -> float:
     d = np.linalg.norm(np.asarray(a) - np.asarray(b), axis=-1)
     return float(np.sqrt(np.mean(d * d)) * 1e3)
@@ -191,12 +197,7 @@ def mental_simulation_benchmark(
     single()
     single_s = best_time(single, max(repeats, 5))
     batch_s = best_time(batch, repeats)
-    threads = numba.get_num_threads()
-    numba.set_num_threads(1)
-    try:
-        one_core_cpu_s = best_cpu(batch, repeats)
-    finally:
-        numba.set_num_threads(threads)
+    one_core_cpu_s = best_cpu_one_thread(batch, repeats)
     res_b = batch()
     res_1 = single()
 

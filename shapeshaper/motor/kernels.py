@@ -15,7 +15,7 @@ import numpy as np
 from numba import njit, prange
 
 from shapeshaper.motor.tbg import log_survival
-from shapeshaper.motor.vtgs import vtgs_step_some
+from shapeshaper.motor.vtgs import vtgs_step
 
 __all__ = ["carried_log_gain", "fk_jac", "fk_jac_batch", "dls_track", "pmp_step", "simulate_batch", "GAIN_DOWN",
            "GAIN_UP", "ERR_FLOOR_M"]
@@ -469,7 +469,7 @@ def simulate_batch(
                         dead = True
                     else:
                         hsum += gi
-                vtgs_step_some(x, pcp, kk, g, act, n_act)
+                vtgs_step(x, pcp, kk, g, act, n_act)
             if store_gain:
                 dt = t[f1] - t[f0]
                 for i in range(n_cp):

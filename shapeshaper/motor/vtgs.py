@@ -26,11 +26,11 @@ from numba import njit
 
 from shapeshaper.motor.tbg import step_log_gain
 
-__all__ = ["vtgs_step", "vtgs_step_some", "virtual_trajectory"]
+__all__ = ["vtgs_step", "virtual_trajectory"]
 
 
 @njit(cache=True)
-def vtgs_step(x, p_cp, stiffness, log_gain):
+def vtgs_step(x, p_cp, stiffness, log_gain, idx=None, n_idx=0):
     """Advance the virtual point ``x`` (3,) in place by one step of Eq. 6.
 
     Args:
@@ -38,44 +38,17 @@ def vtgs_step(x, p_cp, stiffness, log_gain):
         p_cp: critical points, m (n_cp, 3).
         stiffness: per-CP diagonal stiffness (Kxx, Kyy, Kzz) (n_cp, 3), >= 0.
         log_gain: integrated TBG gains of the step ``G_i`` (n_cp,), ``+inf`` at a deadline.
+        idx, n_idx: the critical points ``idx[:n_idx]`` (increasing) alone, when the others' gains
+            are 0 on this step (the same sums in the same order, so the same result); default all.
     """
-    n_cp = p_cp.shape[0]
+    n = p_cp.shape[0] if idx is None else n_idx
     for ax in range(3):
         a = 0.0
         ab = 0.0
         k_dead = 0.0
         kx_dead = 0.0
-        for i in range(n_cp):
-            g = log_gain[i]
-            if g <= 0.0:
-                continue
-            k = stiffness[i, ax]
-            if k <= 0.0:
-                continue
-            if g == math.inf:
-                k_dead += k
-                kx_dead += k * p_cp[i, ax]
-            else:
-                a += g * k
-                ab += g * k * p_cp[i, ax]
-        if k_dead > 0.0:
-            x[ax] = kx_dead / k_dead
-        elif a > 0.0:
-            xb = ab / a
-            x[ax] = xb + (x[ax] - xb) * math.exp(-a)
-
-
-@njit(cache=True)
-def vtgs_step_some(x, p_cp, stiffness, log_gain, idx, n_idx):
-    """:func:`vtgs_step` over the critical points ``idx[:n_idx]`` (increasing) alone, the others'
-    gains being 0 on this step: the same sums in the same order, so the same result."""
-    for ax in range(3):
-        a = 0.0
-        ab = 0.0
-        k_dead = 0.0
-        kx_dead = 0.0
-        for j in range(n_idx):
-            i = idx[j]
+        for j in range(n):
+            i = j if idx is None else idx[j]
             g = log_gain[i]
             if g <= 0.0:
                 continue
