@@ -121,8 +121,7 @@ def _fused_cps(st: ResampledStroke, q: np.ndarray, q0: np.ndarray, idx: np.ndarr
             float(p.cusp_turn_deg), float(p.cusp_turn_slow_deg))
         # where the turn is smaller, the pen's slowest speed between the chords' far ends decides
         if len(ask):
-            slow_cusps_kernel(ok, cand, ask, slow_ang, np.array(st.speed.window_mins(a0s, a1s), dtype=float),
-                              speed_tiers(p))
+            slow_cusps_kernel(ok, cand, ask, slow_ang, st.speed.window_mins_array(a0s, a1s), speed_tiers(p))
     else:
         turn, ok, tipdir = np.zeros(0), np.zeros(0, dtype=bool), np.zeros((0, 2))
     merge = p.cusp_merge_frac * size / h

@@ -104,23 +104,26 @@ class PenSpeed:
 
     def window_mins(self, a0s, a1s) -> list[float]:
         """:meth:`window_min` for many windows, computing the speed once over all of them."""
+        return self.window_mins_array(np.asarray(a0s, dtype=np.int64), np.asarray(a1s, dtype=np.int64)).tolist()
+
+    def window_mins_array(self, a0v: np.ndarray, a1v: np.ndarray) -> np.ndarray:
+        """:meth:`window_mins` of int64 arrays of window starts and ends, as an array."""
         n = len(self.raw)
-        if not len(a0s):
-            return []
-        a0v, a1v = np.asarray(a0s, dtype=np.int64), np.asarray(a1s, dtype=np.int64)
+        if not len(a0v):
+            return np.empty(0)
         if self.med > 0 and n >= 3:
             ok, mins = window_speed_mins_kernel(self.raw, _SPEED_W, float(self.med), a0v, a1v)
             if ok:
-                return mins.tolist()
+                return mins
         if self.med <= 0 or n < 3 or bool((a0v >= a1v).any()):
-            return [self.window_min(int(a0), int(a1)) for a0, a1 in zip(a0v, a1v)]
+            return np.array([self.window_min(int(a0), int(a1)) for a0, a1 in zip(a0v, a1v)], dtype=float)
         b0, b1 = max(int(a0v.min()) - 4, 0), min(int(a1v.max()) + 4, n)
         v = relative_speed(self.raw[b0:b1], self.med)
         out = []
         for a0, a1 in zip(a0v.tolist(), a1v.tolist()):
             win = v[a0 - b0 : a1 - b0]
             out.append(float(win.min()) if win.size else math.inf)
-        return out
+        return np.array(out, dtype=float)
 
     def window_min(self, a0: int, a1: int) -> float:
         """Slowest relative speed over input samples ``a0 .. a1 - 1`` (wrapping if a0 >= a1)."""
