@@ -111,6 +111,8 @@ def _fused_cps(st: ResampledStroke, q: np.ndarray, q0: np.ndarray, idx: np.ndarr
     q = np.ascontiguousarray(q, dtype=float)
     q_light = np.ascontiguousarray(gauss_smooth(q0, light / h), dtype=float)
     qw = np.ascontiguousarray(gauss_smooth(q, wiggle_extra(st.sigma, size, p) / h), dtype=float)
+    # far: also away from the end points in space (a pen resting at an end with tremor makes arc
+    # length); far_w: a wiggle is a feature of the middle of a stroke
     far, far_w, cand, ib, jf, cosv, good, tip, plateaus, g = curve_scan_kernel(
         q, np.ascontiguousarray(q0, dtype=float), q_light, qw, st.q0[[0, -1]], float(p.end_zone_frac * size),
         float(p.wiggle_end_frac * size), *chord_args(h, size, p, st.spacing), float(p.prominence_frac * size),
