@@ -75,8 +75,9 @@ def test_a_stroke_recalled_whole_is_drawn_along_the_line_memory_followed(body_q,
     np.testing.assert_array_equal(s2.vias.before_cp, s1.vias.before_cp)
     assert s2.score == pytest.approx(s1.score, abs=1e-6)
     np.testing.assert_allclose(s2.p_tip_world, s1.p_tip_world, rtol=0, atol=1e-9)  # the same motor command set
-    # its path error on the drawn (every-sample) path, the remembered one on the search's: within the slack
-    assert abs(s2.line_error_mm - s1.line_error_mm) <= 0.05
+    # memory keeps the path error of the path as drawn (every sample relaxed); the recall measures it again
+    assert s2.line_error_mm == pytest.approx(s1.line_error_drawn_mm, abs=1e-9)
+    assert s2.line_error_drawn_mm == pytest.approx(s1.line_error_drawn_mm, abs=1e-9)
     # with the line forgotten, the same recall follows the line anew
     plain = LongTermMemory.open(tmp_path)
     plain.entries = [e if e.kind == "cp" else type(e)(e.kind, e.types, e.orientations, e.geometry, e.genes, e.score)

@@ -123,6 +123,9 @@ class StrokeLearning:
             ``n_sims``).
         line_error0_mm, line_error_mm: the imagined path's error from the perceived stroke before
             and after it (:meth:`~shapeshaper.learning.rehearsal.Rehearsal.path_error_mm`), mm.
+        line_error_drawn_mm: the same error of the learned stroke's path imagined as it will be
+            drawn (relaxing at every sample; line following imagines coarser): what long-term
+            memory keeps of the followed line, and what recalling it measures again, mm.
         vias: the via points among ``genes`` (:class:`~shapeshaper.learning.vias.ViaPoints`).
         memory_genes: (n_targets, 4) the CP targets' genes as long-term memory keeps them: the
             learned genes when the stroke has no via points, else the search's (a CP's gene acts
@@ -155,6 +158,7 @@ class StrokeLearning:
     line_following_sims: int = 0
     line_error0_mm: float = float("nan")
     line_error_mm: float = float("nan")
+    line_error_drawn_mm: float = float("nan")
     vias: ViaPoints = ViaPoints.none()
     memory_genes: np.ndarray = None  # type: ignore[assignment]  # None: the genes, set in __post_init__
     judgement: float = float("nan")
@@ -398,6 +402,10 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
     score = float(final.score_simulation(sim, genes[None], tiebreak=False)[0])  # Eq. 7 alone
     penalty = cfg.path_tiebreak_per_mm * final.path_deviation_mm(sim.p_tip_world[0], 0, len(goal.template.points) - 1)
     judged = float("nan") if cfg.judgement is None else float(final.judge_simulation(sim, genes[None])[0])
+    # the followed line's error on the path as it will be drawn (the search imagined it coarser):
+    # what memory keeps, and what a recall of it measures again
+    line_error = float("nan") if line is None else final.path_error_mm(
+        sim.p_tip_world[0], 0, len(goal.template.points) - 1, **cfg.line_following.error_terms())
     verdict = "" if np.isnan(judged) else f", judgement {judged:.3f}"
     say(f"stroke {goal.stroke}: learned {''.join(goal.template.types)}: S = {score:.3f}{verdict} in {sims} "
         "mental simulations")
@@ -406,6 +414,7 @@ def learn_stroke(body: BodyModel, q_start, goal: StrokeGoal, *, memory: LongTerm
                           line_following_sims=0 if line is None else line.n_sims,
                           line_error0_mm=float("nan") if line is None else line.error0_mm,
                           line_error_mm=float("nan") if line is None else line.error_mm,
+                          line_error_drawn_mm=line_error,
                           vias=vias, memory_genes=search_genes if len(vias) else genes, judgement=judged,
                           path_penalty=float(penalty), learned_by=learned_by if transferred else body.name,
                           transferred=transferred)
@@ -486,10 +495,11 @@ def _follow_keeping(reh: Rehearsal, goal: StrokeGoal, genes: np.ndarray, cfg: Le
 
 def _line_memory(sl: StrokeLearning) -> LineMemory | None:
     """How a learned stroke's line was followed, for long-term memory (None if it was not)."""
-    if sl.line_following_sims <= 0 or not np.isfinite(sl.line_error_mm):
+    if sl.line_following_sims <= 0 or not np.isfinite(sl.line_error_drawn_mm):
         return None
     return LineMemory(tuple(int(c) for c in sl.vias.before_cp), np.asarray(sl.vias.time_frac, dtype=float),
-                      np.asarray(sl.genes, dtype=float), float(sl.line_error_mm), float(sl.score), float(sl.judgement))
+                      np.asarray(sl.genes, dtype=float), float(sl.line_error_drawn_mm), float(sl.score),
+                      float(sl.judgement))
 
 
 def _start(seeds, box: ParamBox, seed_width: float):
