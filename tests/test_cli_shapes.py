@@ -37,3 +37,14 @@ def test_errors_exit_2_with_one_line(capsys, tmp_path):
     assert main(["shapes", "--shape-file", str(tmp_path / "missing.svg")]) == 2
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
     assert main(["shapes", "--shape", "S", "--text", "x"]) == 2
+
+
+def test_every_commands_help_prints_its_options(capsys):
+    from shapeshaper.cli import COMMAND_MODULES
+
+    for name in COMMAND_MODULES:
+        assert main([name, "--help"]) == 0, name
+        out = capsys.readouterr().out
+        assert "--help" in out, name
+    main(["teach", "--help"])
+    assert "lasa:NAME[/K]" in capsys.readouterr().out
