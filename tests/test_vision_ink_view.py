@@ -193,6 +193,81 @@ def test_a_sharp_corner_keeps_its_tip():
     assert len(moved) == 1 and moved[0][:, 1].min() == pytest.approx(top - 5.0)
 
 
+def _read_corner(polys, width=8, shape=(140, 160)):
+    """The ink view's cell polylines of thick ``polys`` (col, row), before and after the corners'
+    tails are followed."""
+    import cv2
+
+    from shapeshaper.vision.ink_view import _corner_tails, _extend_ends, _free_ends
+
+    mask = np.zeros(shape, bool)
+    for pts in polys:
+        mask |= _thick_polyline_mask(shape, pts, width)
+    dark = cv2.GaussianBlur(mask.astype(np.float32), (0, 0), 1.0)
+    sk = thin(mask)
+    w = mask.sum() / sk.sum()
+    free = _free_ends(sk)
+    cells = [_extend_ends(c, dark, w, width / 2, free)
+             for c in skeleton_polylines(sk, spur_cells=6, min_cells=4, merge_cells=2.0 * w)]
+    return cells, _corner_tails(cells, dark, w, width / 2)
+
+
+@pytest.mark.parametrize("width,tail", [(6, 4), (8, 5), (8, 7), (8, 12), (8, 16), (10, 6), (10, 14)])
+def test_a_line_ending_on_another_near_its_end_is_a_tee(width, tail):
+    """A bowl ending on a stem that goes on past it (a ``u``), by half a line's width to two:
+    two lines, the stem to where its brush's centre ended (row 100 + tail) and the bowl ending on
+    the stem's centre line where its own direction meets it (row 100), not where the skeleton
+    bent. Thinning leaves the shortest such tails no branch at all (one line turning the corner;
+    followed past the corner), and keeps the longer ones as a short branch, which is the stem
+    going on, not a corner's tip to be drawn there and back."""
+    stem = [(100.0, 20.0), (100.0, 100.0 + tail)]
+    bowl = [(40.0, 20.0), (40.0, 80.0), (60.0, 100.0), (100.0, 100.0)]
+    cells, out = _read_corner([stem, bowl], width)
+    if tail < width:
+        assert len(cells) == 1  # what thinning gives: the corner, no tail
+    assert len(out) == 2
+    s_line = next(c for c in out if np.ptp(c[:, 0]) < 3)
+    b_line = next(c for c in out if np.ptp(c[:, 0]) > 50)
+    assert abs(s_line[:, 1].max() - (100.0 + tail)) < 1.5 and s_line[:, 1].min() < 25
+    end = b_line[0] if abs(b_line[0][1] - 100) < abs(b_line[-1][1] - 100) else b_line[-1]
+    assert abs(end[0] - 100.0) < 1.5 and abs(end[1] - 100.0) < 1.5
+
+
+@pytest.mark.parametrize("turn_deg", [60, 90, 110, 150])
+def test_a_plain_corner_stays_one_line(turn_deg):
+    """One line turning 60-150 deg has no tail past its corner: it stays one polyline, and a
+    stem that stops short of the line it meets by less than half a width (a ``u`` drawn as
+    one) too."""
+    a = np.radians(180.0 - turn_deg)
+    corner = [(40.0, 100.0), (100.0, 100.0), (100.0 + 60.0 * np.cos(a), 100.0 - 60.0 * np.sin(a))]
+    assert len(_read_corner([corner])[1]) == 1
+    stem = [(100.0, 20.0), (100.0, 103.0)]
+    bowl = [(40.0, 20.0), (40.0, 80.0), (60.0, 100.0), (100.0, 100.0)]
+    assert len(_read_corner([stem, bowl])[1]) == 1
+
+
+def test_a_u_drawn_as_a_bowl_and_a_stem_is_seen_with_its_tee(room):
+    """The ``u`` of ``iCub`` in ink (a bowl ending on a stem that goes on 5 mm past it), seen
+    through the true cameras: two strokes, the stem to within 1.5 mm of its end, and the CT
+    analysis finds the T where the bowl ends on it."""
+    from shapeshaper.ct import analyze
+
+    ink = Ink(room.model)
+    t = np.linspace(0.0, 1.0, 120)
+    bowl = np.column_stack([-12.0 + 24.0 * t, -8.0 + 16.0 * (2.0 * t - 1.0) ** 2])
+    bowl = bowl[bowl[:, 0] <= 0.0]  # down and up again to the stem at x = 0
+    bowl = np.vstack([np.column_stack([np.full(40, -12.0), np.linspace(8.0, bowl[0, 1], 40)]), bowl])
+    stem = np.column_stack([np.zeros(100), np.linspace(8.0, bowl[-1, 1] - 5.0, 100)])
+    ink.add_stroke(bowl)
+    ink.add_stroke(stem)
+    left, right = _look_at(room, ink)
+    seen = see_ink(left, right, *_true_dlts(room))
+    assert len(seen.strokes_mm) == 2
+    low = min(float(s[:, 1].min()) for s in seen.strokes_mm)
+    assert abs(low - stem[-1, 1]) < TOL_MM
+    assert "T" in analyze(seen.strokes_mm).types
+
+
 @pytest.mark.parametrize("width,scale", [(6, 0.6), (7, 1.0), (8, 1.4)])
 def test_a_cusp_whose_arms_leave_its_tip_together_is_one_line_through_its_tip(width, scale):
     """A semicubical cusp, (30 t^3, 25 - 40 t^2) mm at 0.5 mm per cell, drawn with a line of 6-8

@@ -36,7 +36,10 @@ densely and with sub-pixel interpolation. On the plane grid:
    strokes). Each free end is moved
    out to where the brush's centre was: the skeleton stops a line's width inside the ink's tip,
    the brush's centre lies ``brush_radius_mm`` inside it (the tip found where the darkness along
-   the stroke falls to half the line's). Each stroke is smoothed along its length. Strokes are
+   the stroke falls to half the line's). A corner past which one arm's ink goes on (a line
+   ending on another near that one's end, the bit beyond lost in thinning) is cut into a T
+   (:func:`_corner_tails`; where the bit beyond thins into a short branch carrying one arm
+   straight on, the skeleton reads the T itself). Each stroke is smoothed along its length. Strokes are
    ordered and oriented from ``start_hint_mm`` (default the top-left: how a writer starts; a
    lesson passes where its own plan put the pen down), nearest end first, since the ink itself
    has no time.
@@ -73,12 +76,20 @@ __all__ = [
     "backproject_to_plane",
     "darkness_on_plane",
     "BAND_WIDTHS",
+    "CORNER_TURN_DEG",
+    "TAIL_WIDTHS",
 ]
 
 BAND_WIDTHS = 3.0
 """A branch between two junctions at least this many line widths long, where two lines come
 together and part at a shallow angle, is a band both run along
 (:func:`~shapeshaper.vision.skeleton.skeleton_polylines`): shorter, two lines crossing."""
+CORNER_TURN_DEG = 60.0
+"""A seen line turning by at least this over a line's width turns a corner, deg (where another
+line may end on it: :func:`_corner_tails`)."""
+TAIL_WIDTHS = 0.5
+"""Ink running on past a corner by more than this many line widths beyond where a plain corner's
+brush centre would stop is one arm's line going on: the other ends on it (a T)."""
 
 
 @dataclass(frozen=True)
@@ -380,6 +391,7 @@ def _strokes(dark: np.ndarray, seen: np.ndarray, cfg: InkViewConfig, pl: PaperPl
                                depth=cv2.distanceTransform(mask.astype(np.uint8), cv2.DIST_L2, 5), tip_out=tip_out)
     free = _free_ends(sk)
     cells = [_extend_ends(c, dark, width_cells, radius_cells, free) for c in cells]
+    cells = _corner_tails(cells, dark, width_cells, radius_cells)
     half = int(round(cfg.smooth_mm / cfg.resolution_mm))
     strokes_mm = [_smooth(_cells_to_mm(c, cfg, x0, y1), half) for c in cells]
     strokes_mm += _dots(mask, cells, cfg, x0, y1)
@@ -457,6 +469,114 @@ def _extend_ends(cells: np.ndarray, dark: np.ndarray, width_cells: float, radius
     head, tail = ends
     parts = ([head[None]] if head is not None else []) + [c] + ([tail[None]] if tail is not None else [])
     return np.vstack(parts)
+
+
+def _corners(c: np.ndarray, k: int, min_turn_deg: float) -> list[int]:
+    """Indices of a cell polyline's corners: where the chords ``k`` cells back and ahead turn by
+    at least ``min_turn_deg`` (local maxima, at least ``k`` cells apart, ``k`` from either end)."""
+    n = len(c)
+    if n < 2 * k + 1:
+        return []
+    d_in = c[k : n - k] - c[: n - 2 * k]
+    d_out = c[2 * k :] - c[k : n - k]
+    cos = np.einsum("ij,ij->i", d_in, d_out) / np.maximum(np.hypot(*d_in.T) * np.hypot(*d_out.T), 1e-12)
+    turn = np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
+    chosen: list[int] = []
+    for j in np.argsort(-turn, kind="stable"):
+        if turn[j] < min_turn_deg:
+            break
+        if all(abs(int(j) - i) >= k for i in chosen):
+            chosen.append(int(j))
+    return sorted(i + k for i in chosen)
+
+
+def _end_on_line(arm: np.ndarray, p: np.ndarray, u: np.ndarray, half: float, k: int) -> np.ndarray:
+    """An arm (cells from a corner outward) cut where it enters the line through ``p`` along
+    ``u``, ``half`` cells wide, and run straight on to that line's centre: a line's skeleton bends
+    into the line it ends on (thinning rounds the corner), its ink does not."""
+    n_u = np.array([-u[1], u[0]])
+    off = np.abs((arm - p) @ n_u)
+    outside = np.nonzero(off > half)[0]
+    if len(outside) == 0 or len(arm) - outside[0] < 2:
+        return arm
+    j = int(outside[0])
+    a, b = arm[j], arm[min(len(arm) - 1, j + k)]
+    d = a - b  # the arm's direction toward the line, from beyond the bend
+    den = float(d @ n_u)
+    s = -float((a - p) @ n_u) / den if abs(den) > 1e-9 else -1.0
+    end = a + s * d if 0.0 <= s * float(np.hypot(*d)) <= 2.0 * half + k else p + float((a - p) @ u) * u
+    return np.vstack([end[None], arm[j:]])
+
+
+def _corner_tails(cells: list[np.ndarray], dark: np.ndarray, width_cells: float,
+                  radius_cells: float) -> list[np.ndarray]:
+    """Polylines with each corner where one arm's line goes on past the other's end cut into
+    two lines: that arm run out to the end of its ink, the other ending on it (a T).
+
+    Where a line ends on another near that one's end (the bowl of a ``u`` on its stem, the stem
+    drawn on past it by one or two line widths), thinning joins the two into one line turning a
+    corner and leaves no branch for the bit beyond. At each corner (a turn of
+    :data:`CORNER_TURN_DEG` over a line's width), the ink is followed beyond it along each arm's
+    own direction; where it runs on more than :data:`TAIL_WIDTHS` line widths past where a plain
+    corner's brush centre would be (the darkness falling to half the corner's, less
+    ``radius_cells``, as at a stroke's end) along one arm and not the other (a sharp corner's
+    apex, rounded by thinning, runs on along both), and no other line lies there, that arm goes
+    on to there, and the other arm ends where its own direction meets that arm's centre line (its
+    skeleton bent into the other's ink). Only ink the eyes saw is followed. Cells are (col, row).
+    """
+    if width_cells <= 0 or not cells:
+        return cells
+    k = int(max(3, round(width_cells)))
+    every = [np.asarray(c, float) for c in cells]
+    owner = np.concatenate([np.full(len(c), j) for j, c in enumerate(every)])
+    index = np.concatenate([np.arange(len(c)) for c in every])
+    pts = np.concatenate(every)
+    out: list[np.ndarray] = []
+    for j, c in enumerate(every):
+        cuts: list[tuple[int, bool, np.ndarray]] = []  # (corner index, tail on the incoming arm, tail end)
+        for i in _corners(c, k, CORNER_TURN_DEG):
+            p = c[i]
+            core = _bilinear(dark, p)
+            chords = ((True, c[i] - c[i - k]), (False, c[i] - c[i + k]))
+            if min(float(np.hypot(*d)) for _, d in chords) < 0.6 * k:
+                continue  # the line folds back on itself: a corner's tip drawn there and back
+            runs = []
+            for incoming, chord in chords:
+                t = chord / float(np.hypot(*chord))
+                runs.append((_half_max_reach(dark, p, t, 0.5 * core, 6.0 * width_cells) - radius_cells, incoming, t))
+            (ext, incoming, t), (other, _, _) = sorted(runs, key=lambda r: -r[0])
+            # one arm goes on, the other stops as at a plain corner (a sharp corner's apex, which
+            # thinning rounds, runs on along both)
+            if ext < TAIL_WIDTHS * width_cells or other >= TAIL_WIDTHS * width_cells:
+                continue
+            # no seen line there (a T's stem, a crossing line, this line further on): the ink
+            # beyond the corner is this arm's own
+            rest = pts[~((owner == j) & (np.abs(index - i) <= k))]
+            along = p + np.outer(np.arange(0.75 * width_cells, ext + 1e-9, 1.0), t)
+            if len(rest) and len(along) and np.any(
+                    np.min(np.hypot(along[:, None, 0] - rest[None, :, 0], along[:, None, 1] - rest[None, :, 1]),
+                           axis=1) < 0.75 * width_cells):
+                continue
+            if not cuts or i - cuts[-1][0] >= 2 * k:
+                cuts.append((i, incoming, p + t * ext))
+        if not cuts:
+            out.append(c)
+            continue
+        bounds = [0] + [i for i, _, _ in cuts] + [len(c) - 1]
+        pieces = [c[bounds[m] : bounds[m + 1] + 1] for m in range(len(cuts) + 1)]
+        for m, (i, incoming, end) in enumerate(cuts):
+            p = c[i]
+            u = (end - p) / max(float(np.hypot(*(end - p))), 1e-12)
+            steps = max(2, int(np.ceil(float(np.hypot(*(end - p))))) + 1)
+            tail = p + np.linspace(0.0, 1.0, steps)[1:, None] * (end - p)
+            if incoming:  # the line before the corner goes on; the one after ends on it
+                pieces[m] = np.vstack([pieces[m], tail])
+                pieces[m + 1] = _end_on_line(pieces[m + 1], p, u, 0.5 * width_cells, k)
+            else:  # the line after the corner began further back; the one before ends on it
+                pieces[m + 1] = np.vstack([tail[::-1], pieces[m + 1]])
+                pieces[m] = _end_on_line(pieces[m][::-1], p, u, 0.5 * width_cells, k)[::-1]
+        out.extend(pieces)
+    return out
 
 
 def _dots(mask: np.ndarray, cells: list[np.ndarray], cfg: InkViewConfig, x0: float, y1: float) -> list[np.ndarray]:

@@ -7,6 +7,8 @@ cells. Cell units throughout; :mod:`~shapeshaper.vision.ink_view` maps them onto
 
 from __future__ import annotations
 
+import math
+
 import numba
 import numpy as np
 
@@ -165,13 +167,23 @@ def _corner_tip(spur, cell_branches, arm_cells: int = 6) -> bool:
                 arms.append(body)
     if len(arms) != 2:
         return False
+    out = _leaving(spur[::-1])
     for n in (arm_cells, 2 * arm_cells):
         a, b = _leaving(arms[0], n), _leaving(arms[1], n)
         if float(a @ b) > 0.0:
+            # one arm's line going straight on past where the other ends on it is a T's stem,
+            # not a corner's tip: the tip of a corner lies between its arms
+            off = sorted(math.degrees(math.acos(min(1.0, max(-1.0, -float(out @ d))))) for d in (a, b))
+            if off[0] <= TEE_STRAIGHT_DEG and off[1] >= 3.0 * max(off[0], 15.0):
+                return False
             mean = (a + b) / max(float(np.hypot(*(a + b))), 1e-9)
-            return float(_leaving(spur[::-1]) @ mean) < -0.5
+            return float(out @ mean) < -0.5
     return False
 
+
+TEE_STRAIGHT_DEG = 20.0
+"""A spur within this of one arm's line carried straight on (and three times as far from the
+other's, 45 deg at least) is that line going on past a T, not a corner's tip, deg."""
 
 BAND_PART_DEG = 60.0
 """Two lines run along a band when both leave each of its junctions within this of the band's own
@@ -227,7 +239,9 @@ def skeleton_polylines(sk: np.ndarray, *, spur_cells: float = 8.0, min_cells: fl
     ``max(spur_cells, merge_cells)``) is not pruned: the line is drawn up to it and back, the
     corner's two arms joined through it. ``tip_out((col, row),
     (dcol, drow))``, if given, moves the tip cell outward along the spur's direction to the
-    corner's apex (the ink view: where the brush's centre was).
+    corner's apex (the ink view: where the brush's centre was). A short branch carrying one arm's
+    line straight on (:data:`TEE_STRAIGHT_DEG`) is no corner's tip: that line goes on past where
+    the other ends on it (a T), and the branch is kept when it is longer than a blot's spur.
 
     Two lines that touch and run together for a while (a contact drawn with the brush's width)
     fuse into one *band*: a branch at least ``band_cells`` long (0: never) between two three-way
