@@ -233,9 +233,9 @@ def test_a_line_ending_on_another_near_its_end_is_a_tee(width, tail):
     assert abs(end[0] - 100.0) < 1.5 and abs(end[1] - 100.0) < 1.5
 
 
-@pytest.mark.parametrize("turn_deg", [60, 90, 110, 150])
+@pytest.mark.parametrize("turn_deg", [30, 45, 60, 90, 110, 150])
 def test_a_plain_corner_stays_one_line(turn_deg):
-    """One line turning 60-150 deg has no tail past its corner: it stays one polyline, and a
+    """One line turning 30-150 deg has no tail past its corner: it stays one polyline, and a
     stem that stops short of the line it meets by less than half a width (a ``u`` drawn as
     one) too."""
     a = np.radians(180.0 - turn_deg)

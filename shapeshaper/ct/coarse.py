@@ -44,7 +44,7 @@ class CoarsePolyline:
     """
 
     def __init__(self, strokes: list[ResampledStroke], size: float, p: CTParams):
-        pts, ss, ks, ri = [], [], [], []
+        pts, ss, ks = [], [], []
         self.first: dict[int, int] = {}
         self.last: dict[int, int] = {}
         n = 0
@@ -55,13 +55,11 @@ class CoarsePolyline:
             pts.append(v)
             ss.append(vs)
             ks.append(np.full(len(sel), st.k))
-            ri.append(sel)
             self.first[st.k], self.last[st.k] = n, n + len(sel) - 1
             n += len(sel)
         self.v = np.concatenate(pts) if len(pts) > 1 else pts[0]
         self.s = np.concatenate(ss) if len(ss) > 1 else ss[0]
         self.k = np.concatenate(ks) if len(ks) > 1 else ks[0]
-        self.ri = np.concatenate(ri) if len(ri) > 1 else ri[0]
         self.seg_v, self.a, self.b, self.sk, self.s0, self.s1, seg_len = coarse_segments(self.v, self.s, self.k)
         self.seg_len = float(seg_len)
         runs = sorted(self.first)

@@ -63,7 +63,7 @@ class MeetingScene:
         size: the shape size; ``meet``: ``meet_frac`` of it; ``nonloc``: ``nonlocal_frac`` of it;
             ``ez``: the end zone (``end_zone_frac``, at least 2 ``meet``); ``away``: 2.5 ``meet``,
             how far the path must go for one stroke to meet itself (all input units).
-        co: the coarse polyline; ``far``: :func:`reach_matrix`; ``seg_far``: ``far`` for segments.
+        co: the coarse polyline; ``far``: :func:`reach_matrix`.
         pair: :func:`~shapeshaper.ct.sizes.pair_sizes`; ``ez_frac``: the end zone as a fraction.
         close_any: whether any two non-local parts come within a segment length at all (a segment
             crossing another has a vertex that close): most single strokes never do.
@@ -86,15 +86,6 @@ class MeetingScene:
         reach_d = max(self.meet, co.seg_len) * 1.01
         self.close_any = bool(any_close(self.far, co.d, float(reach_d)))
         self._seg_ends: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
-        self._seg_far: np.ndarray | None = None
-
-    @property
-    def seg_far(self) -> np.ndarray:
-        """``far`` for segments: ``far[:, co.seg_v]`` (computed when first asked for)."""
-        if self._seg_far is None:
-            co = self.co
-            self._seg_far = self.far[:, co.seg_v] if len(co.seg_v) else np.zeros((len(co.v), 0), dtype=bool)
-        return self._seg_far
 
     def segment_ends(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """The coarse segments' ends as contiguous coordinate arrays ``(ax, ay, bx, by)`` (cached)."""
@@ -103,12 +94,6 @@ class MeetingScene:
             c = np.ascontiguousarray
             self._seg_ends = (c(a[:, 0]), c(a[:, 1]), c(b[:, 0]), c(b[:, 1]))
         return self._seg_ends
-
-    def nonlocal_mask(self, k: int, s_val: float, v: int | None = None) -> np.ndarray:
-        """Segments that are non-local to the arc point (k, s_val) (coarse vertex ``v``)."""
-        if v is None:
-            v = self.co.vertex_at(k, s_val)
-        return self.far[v, self.co.seg_v]
 
     def tangent(self, k: int, s_val: float) -> np.ndarray:
         """Direction of stroke k at arc s, over a chord of +-4 % of the size (noise-proof)."""

@@ -490,10 +490,13 @@ def _corners(c: np.ndarray, k: int, min_turn_deg: float) -> list[int]:
     return sorted(i + k for i in chosen)
 
 
-def _end_on_line(arm: np.ndarray, p: np.ndarray, u: np.ndarray, half: float, k: int) -> np.ndarray:
+def _end_on_line(arm: np.ndarray, p: np.ndarray, u: np.ndarray, half: float, k: int, dark: np.ndarray,
+                 level: float) -> np.ndarray:
     """An arm (cells from a corner outward) cut where it enters the line through ``p`` along
     ``u``, ``half`` cells wide, and run straight on to that line's centre: a line's skeleton bends
-    into the line it ends on (thinning rounds the corner), its ink does not."""
+    into the line it ends on (thinning rounds the corner), its ink does not. The straight run
+    keeps to ink (darkness at least ``level`` at every cell along it), else the arm stays as it
+    was."""
     n_u = np.array([-u[1], u[0]])
     off = np.abs((arm - p) @ n_u)
     outside = np.nonzero(off > half)[0]
@@ -505,6 +508,9 @@ def _end_on_line(arm: np.ndarray, p: np.ndarray, u: np.ndarray, half: float, k: 
     den = float(d @ n_u)
     s = -float((a - p) @ n_u) / den if abs(den) > 1e-9 else -1.0
     end = a + s * d if 0.0 <= s * float(np.hypot(*d)) <= 2.0 * half + k else p + float((a - p) @ u) * u
+    run = np.linspace(0.0, 1.0, max(2, int(np.ceil(float(np.hypot(*(end - a))))) + 1))
+    if any(_bilinear(dark, a + f * (end - a)) < level for f in run):
+        return arm
     return np.vstack([end[None], arm[j:]])
 
 
@@ -566,15 +572,16 @@ def _corner_tails(cells: list[np.ndarray], dark: np.ndarray, width_cells: float,
         pieces = [c[bounds[m] : bounds[m + 1] + 1] for m in range(len(cuts) + 1)]
         for m, (i, incoming, end) in enumerate(cuts):
             p = c[i]
+            level = 0.5 * _bilinear(dark, p)  # the ink, as the tail was followed
             u = (end - p) / max(float(np.hypot(*(end - p))), 1e-12)
             steps = max(2, int(np.ceil(float(np.hypot(*(end - p))))) + 1)
             tail = p + np.linspace(0.0, 1.0, steps)[1:, None] * (end - p)
             if incoming:  # the line before the corner goes on; the one after ends on it
                 pieces[m] = np.vstack([pieces[m], tail])
-                pieces[m + 1] = _end_on_line(pieces[m + 1], p, u, 0.5 * width_cells, k)
+                pieces[m + 1] = _end_on_line(pieces[m + 1], p, u, 0.5 * width_cells, k, dark, level)
             else:  # the line after the corner began further back; the one before ends on it
                 pieces[m + 1] = np.vstack([tail[::-1], pieces[m + 1]])
-                pieces[m] = _end_on_line(pieces[m][::-1], p, u, 0.5 * width_cells, k)[::-1]
+                pieces[m] = _end_on_line(pieces[m][::-1], p, u, 0.5 * width_cells, k, dark, level)[::-1]
         out.extend(pieces)
     return out
 

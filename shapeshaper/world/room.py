@@ -121,10 +121,14 @@ class DrawingRoom:
 
     def command(self, q_target: np.ndarray) -> None:
         """Position targets for the n driven joints (clipped to the actuators' ctrl range), rad."""
-        q = np.asarray(q_target, float).reshape(len(self.joint_names))
+        self.data.ctrl[self.actuator_ids] = self._targets(q_target)[0]
+
+    def _targets(self, q_targets: np.ndarray) -> np.ndarray:
+        """(k, n) position targets, finite, clipped to the actuators' ctrl range."""
+        q = np.asarray(q_targets, float).reshape(-1, len(self.joint_names))
         if not np.all(np.isfinite(q)):
             raise SimulationError("non-finite joint command")
-        self.data.ctrl[self.actuator_ids] = np.clip(q, self.ctrl_min, self.ctrl_max)
+        return np.clip(q, self.ctrl_min, self.ctrl_max)
 
     def step(self, n: int = 1) -> None:
         """Advance the physics ``n`` steps; raise :class:`SimulationError` if it diverges."""
@@ -148,10 +152,7 @@ class DrawingRoom:
             SimulationError: a non-finite target, or the physics diverged during the sequence
                 (checked once, after its last step: MuJoCo's warning counters keep counting).
         """
-        q = np.asarray(q_targets, float).reshape(-1, len(self.joint_names))
-        if not np.all(np.isfinite(q)):
-            raise SimulationError("non-finite joint command")
-        q = np.clip(q, self.ctrl_min, self.ctrl_max)
+        q = self._targets(q_targets)
         k = len(q)
         q_read = np.empty((k if readings else 0, len(self.joint_names)))
         tau = np.empty_like(q_read)
