@@ -18,7 +18,7 @@ import typer
 
 from shapeshaper.errors import CalibrationError, Interrupted, InvalidArgumentError, ShapeshaperError, UserError
 
-__all__ = ["app", "main", "entry", "COMMAND_MODULES"]
+__all__ = ["app", "main", "entry", "exit_process", "COMMAND_MODULES"]
 
 COMMAND_MODULES: tuple[str, ...] = ("shapes", "render", "analyze", "compare", "calibrate", "demo", "teach",
                                     "curriculum", "bench")
@@ -81,9 +81,10 @@ _NOTHING_HALF_WRITTEN = "nothing half-written (every file is written atomically)
 
 
 def entry() -> int:
-    """The installed command's (and ``python -m shapeshaper``'s) entry point: :func:`main`, then,
-    after a reported Ctrl-C, SIGINT ignored for the process's exit, so that a signal still pending
-    (or a second Ctrl-C) cannot end it by the signal instead of its exit code 130."""
+    """The installed command's (and ``python -m shapeshaper``'s) entry point: :func:`main`, then
+    the process ends with its exit code (:func:`exit_process`). After a reported Ctrl-C, SIGINT is
+    ignored for the exit, so that a signal still pending (or a second Ctrl-C) cannot end the
+    process by the signal instead of its exit code 130."""
     import signal
 
     try:
@@ -92,7 +93,33 @@ def entry() -> int:
         rv = 130
     if rv == 130:
         signal.signal(signal.SIGINT, signal.SIG_IGN)
-    return rv
+    return exit_process(rv)
+
+
+def exit_process(code: int) -> int:
+    """End the process with ``code``, skipping the interpreter's teardown where nothing needs it.
+
+    By the time a command returns, what it wrote is on disk (files atomically, a recording
+    flushed and closed). What the interpreter's own exit would still do is tear down numba's LLVM
+    and MuJoCo's GL context: ~0.3 s of the ~3.5 s of a cached ``teach --shape S`` (see
+    docs/benchmarks.md). So the ``atexit`` handlers run (coverage, rerun), the standard streams and
+    logging are flushed, and the process ends by ``os._exit``. Under a profiler or a tracer
+    (``python -m cProfile``, a debugger), which report after the program, it returns ``code``
+    for the normal exit instead."""
+    if sys.getprofile() is not None or sys.gettrace() is not None:
+        return code
+    import atexit
+    import logging
+    import os
+
+    atexit._run_exitfuncs()
+    logging.shutdown()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # a closed pipe (`| head`) or stream: nothing left to say
+            pass
+    os._exit(code)
 
 
 def _click_exception_modules() -> list:
