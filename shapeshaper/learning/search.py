@@ -34,6 +34,7 @@ import numpy as np
 
 from shapeshaper import config
 from shapeshaper.errors import InvalidArgumentError
+from shapeshaper.learning.sobol import scrambled_sobol
 
 __all__ = ["SearchConfig", "SearchLevel", "SearchResult", "multires_search"]
 
@@ -119,11 +120,8 @@ class SearchResult:
 
 def _sobol(d: int, n: int, rng: np.random.Generator) -> np.ndarray:
     """``n`` points of a scrambled Sobol set in [0, 1]^d (seeded by ``rng``)."""
-    from scipy.stats import qmc  # ~0.8 s to import: only when a map is drawn, not on a recall
-
-    s = qmc.Sobol(d, scramble=True, seed=rng)
     m = int(np.ceil(np.log2(max(n, 1))))
-    return s.random_base2(m)[:n]
+    return scrambled_sobol(d, m, rng)[:n]
 
 
 def multires_search(
