@@ -166,16 +166,19 @@ def test_a_cusps_own_turn_is_not_a_hook(body_q):  # noqa: F811
 
 def test_following_the_line_takes_the_hooks_out_of_the_wiggle(body_q):  # noqa: F811
     """The wiggle's imagined path overshoots its two via points by more than a millimetre each
-    when hooks are not charged; charged beyond half a millimetre, the path keeps none that long."""
+    when hooks are not charged; charged beyond half a millimetre, the path keeps none that long.
+    At the lesson's own sampling (``LearnConfig()``): at FAST's 300 samples per target the
+    relaxation every 4th sample leaves a 0.67 mm hook."""
     body, q = body_q
     cmg = goal_of("wiggle")
     goal = stroke_goals(cmg)[0]
     i2 = len(goal.template.points) - 1
+    base = LearnConfig()
 
     def hooks(hook_weight):
-        cfg = LearnConfig(**{**FAST.__dict__, "line_following": LineFollowingConfig(hook_weight=hook_weight)})
+        cfg = LearnConfig(**{**base.__dict__, "line_following": LineFollowingConfig(hook_weight=hook_weight)})
         sl = learn_drawing(body, q, cmg, cfg=cfg).strokes[0]
-        reh = Rehearsal(body, sl.q[0], goal, samples_per_target=FAST.samples_per_target)
+        reh = Rehearsal(body, sl.q[0], goal, samples_per_target=base.samples_per_target)
         return reh.hooks_mm(sl.p_tip_world, 0, i2)
 
     free = LineFollowingConfig().hook_free_mm

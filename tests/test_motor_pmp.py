@@ -47,8 +47,8 @@ def _mujoco_tip(model, chain):
 
 def test_outputs_shapes_and_the_paper_s_motor_command_set(scenario, s_batch):
     r = s_batch
-    n = relaxed_samples(config.N_SAMPLES_S, config.PMP_RELAX_EVERY).size  # the VTGS's 7500, relaxed every 3rd
-    assert n == 2501
+    n = relaxed_samples(config.N_SAMPLES_S, config.PMP_RELAX_EVERY).size  # the VTGS's 7500, relaxed every 4th
+    assert n == 1876
     assert r.q.shape == (8, n, 10)
     assert r.p_tip_world.shape == r.p_virtual_world.shape == (8, n, 3)
     assert r.tbg_gain.shape == (8, n, 6)
@@ -75,7 +75,7 @@ def test_predicted_tip_tracks_the_virtual_trajectory_and_stays_on_the_paper(scen
 
 def test_forward_model_agrees_with_the_simulator_kinematics(model, scenario, s_batch):
     tip = _mujoco_tip(model, scenario.body.chain)
-    for k in (0, 1000, 2000, s_batch.t.size - 1):
+    for k in (0, s_batch.t.size // 2, s_batch.t.size - 2, s_batch.t.size - 1):
         np.testing.assert_allclose(s_batch.p_tip_world[3, k], tip(s_batch.q[3, k]), atol=1e-12)
 
 
@@ -227,10 +227,10 @@ def test_bad_inputs_raise_user_errors(scenario):
         imagine(sc.body, sc.q_start, sc.p_cp_world, sc.params, n_samples=1)
 
 
-def test_relaxing_every_third_sample_keeps_the_virtual_trajectory_and_the_tracking(scenario, s_batch):
-    """The VTGS on the paper's 7500 samples, the PMP relaxing at every 3rd: the virtual trajectory is
+def test_relaxing_every_fourth_sample_keeps_the_virtual_trajectory_and_the_tracking(scenario, s_batch):
+    """The VTGS on the paper's 7500 samples, the PMP relaxing at every 4th: the virtual trajectory is
     the every-sample one's, bit for bit, at the relaxed samples; the tip tracks it within 0.05 mm
-    RMS (measured 0.026-0.031 mm) and lies within 0.2 mm of the every-sample tip (measured 0.12)."""
+    RMS (measured 0.027-0.044 mm) and lies within 0.3 mm of the every-sample tip (measured 0.23)."""
     sc = scenario
     assert s_batch.t.size < config.N_SAMPLES_S
     full = imagine(sc.body, sc.q_start, sc.p_cp_world, sc.params, duration=sc.duration,
@@ -241,7 +241,7 @@ def test_relaxing_every_third_sample_keeps_the_virtual_trajectory_and_the_tracki
     assert np.all(s_batch.tracking_rms_m() < 5e-5)
     assert np.all(full.tracking_rms_m() < s_batch.tracking_rms_m())
     d = np.linalg.norm(s_batch.p_tip_world - full.p_tip_world[:, idx], axis=-1)
-    assert d.max() < 2e-4 and d[:, -1].max() < 1e-5
+    assert d.max() < 3e-4 and d[:, -1].max() < 1e-5
 
 
 def test_relax_every_must_be_a_positive_integer():

@@ -3,7 +3,7 @@ core, and where the time of a whole lesson goes.
 
 * :func:`analysis_speed_benchmark`: the paper's 'S' (:func:`~shapeshaper.motor.bench.s_scenario`)
   imagined with 7500 samples (the PMP relaxing at every one, as the issue's figure is defined; the
-  learner relaxes at every 3rd, :data:`~shapeshaper.config.PMP_RELAX_EVERY`), each predicted path
+  learner relaxes at every 4th, :data:`~shapeshaper.config.PMP_RELAX_EVERY`), each predicted path
   handed to the CT analysis as the rehearsal hands it over
   (:func:`~shapeshaper.learning.rehearsal.path_mm`: paper mm, at most 1000 points), and the
   7500-sample strokes of the labelled corpus ('dense'); ms of CPU per stroke, best of ``repeats``.
