@@ -5,9 +5,12 @@ and under a profiler the normal exit (and the profiler's report) is kept."""
 from __future__ import annotations
 
 import json
+import shutil
 import subprocess
 import sys
 import textwrap
+
+import pytest
 
 from shapeshaper.cli import main
 
@@ -55,3 +58,17 @@ def test_under_a_profiler_entry_returns_for_the_normal_exit():
         print("entry returned", rv)
     """)
     assert r.returncode == 0 and "entry returned 0" in r.stdout
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(shutil.which("rerun") is None, reason="the rerun CLI is not installed")
+def test_a_recording_written_by_the_installed_command_is_whole(tmp_path):
+    """rerun streams a recording from its own thread: the process's own exit comes after the
+    recording is flushed and closed, and the file verifies."""
+    rrd = tmp_path / "demo.rrd"
+    r = subprocess.run([sys.executable, "-m", "shapeshaper", "demo", "--shape", "dot", "--out", str(tmp_path / "out"),
+                        "--rrd", str(rrd), "--home", str(tmp_path / "home")], capture_output=True, text=True,
+                       timeout=600)
+    assert r.returncode == 0, r.stderr
+    v = subprocess.run([shutil.which("rerun"), "rrd", "verify", str(rrd)], capture_output=True, text=True, timeout=120)
+    assert v.returncode == 0, v.stdout + v.stderr
