@@ -128,3 +128,35 @@ def test_mostly_hidden_marker_counts_as_lost():
     tr = track(frames)
     assert tr.lost.tolist() == [False] * 5 + [True]  # ... so the track calls it lost
     assert not track(frames, partial_fraction=0.0).lost[-1]
+
+
+def test_the_window_gives_what_the_whole_image_gives():
+    """segment and locate clean up and label only a window around the colour's pixels: the mask
+    and the blob's area are those of the opening and the connected components of the whole
+    image, with blobs at the image's edges and corners, several blobs, bars 1-4 pixels thick."""
+    rng = np.random.default_rng(5)
+    H, W = 240, 320
+    yy, xx = np.ogrid[:H, :W]
+    for _ in range(300):
+        f = np.full((H, W, 3), 210, np.uint8)
+        for _ in range(int(rng.integers(1, 4))):
+            cx, cy, r = int(rng.integers(-4, W + 4)), int(rng.integers(-4, H + 4)), int(rng.integers(0, 7))
+            if rng.random() < 0.6:
+                m = (xx - cx) ** 2 + (yy - cy) ** 2 <= r * r
+            else:  # a bar 1-4 pixels thick, either way: a 2-pixel one is what an opening cut short keeps
+                w, h = (3 * r + 1, int(rng.integers(1, 5)))[:: 1 if rng.random() < 0.5 else -1]
+                m = (xx >= cx) & (xx < cx + w) & (yy >= cy) & (yy < cy + h)
+            f[m] = (30, int(rng.integers(150, 230)), 40)
+        hsv = cv2.cvtColor(f, cv2.COLOR_RGB2HSV)
+        lo, hi = GREEN_PEN.hue_ranges[0]
+        whole = cv2.inRange(hsv, np.array([lo, GREEN_PEN.s_min, GREEN_PEN.v_min], np.uint8),
+                            np.array([hi, 255, 255], np.uint8))
+        opened = cv2.morphologyEx(whole, cv2.MORPH_OPEN, np.ones((GREEN_PEN.open_px,) * 2, np.uint8))
+        expect = opened if opened.any() else whole
+        np.testing.assert_array_equal(segment(f, GREEN_PEN), expect)
+        n, _, stats, _ = cv2.connectedComponentsWithStats(expect, connectivity=8)
+        d = locate(f, GREEN_PEN)
+        if n <= 1:
+            assert d.lost
+        else:
+            assert d.area_px == float(stats[1:, cv2.CC_STAT_AREA].max())

@@ -131,35 +131,61 @@ def _as_rgb(frame: np.ndarray, bgr: bool) -> np.ndarray:
 
 def segment(frame: np.ndarray, spec: ColorSpec, *, bgr: bool = False) -> np.ndarray:
     """The (H, W) uint8 mask (0/255) of pixels of colour ``spec``, after clean-up."""
-    rgb = np.ascontiguousarray(_as_rgb(frame, bgr))
-    hsv = cv2.cvtColor(rgb, cv2.COLOR_RGB2HSV)
+    mask, x0, y0, sub = _segment_window(_as_rgb(frame, bgr), spec)
+    if sub is not None:
+        mask[y0 : y0 + sub.shape[0], x0 : x0 + sub.shape[1]] = sub
+    return mask
+
+
+def _segment_window(rgb: np.ndarray, spec: ColorSpec) -> tuple[np.ndarray, int, int, np.ndarray | None]:
+    """The colour mask of ``rgb`` before clean-up (H, W), and the cleaned-up mask of the window
+    around its pixels: (mask, x0, y0, window mask or None when no pixel has the colour).
+
+    The opening and, in :func:`locate`, the connected components work on the window alone: the
+    pixels' bounding box grown by the opening's reach on each side (clipped to the image). Both
+    give there what they give on the whole image (the opening never reaches past the box; outside
+    the window the mask is empty), at a fraction of the cost (the pen is ~50 of 76,800 pixels)."""
+    hsv = cv2.cvtColor(np.ascontiguousarray(rgb), cv2.COLOR_RGB2HSV)
     mask = np.zeros(hsv.shape[:2], dtype=np.uint8)
     for lo, hi in spec.hue_ranges:
         mask |= cv2.inRange(hsv, np.array([lo, spec.s_min, spec.v_min], np.uint8), np.array([hi, 255, 255], np.uint8))
-    if spec.open_px > 1 and mask.any():
-        opened = cv2.morphologyEx(mask, cv2.MORPH_OPEN, np.ones((spec.open_px, spec.open_px), np.uint8))
+    bx, by, bw, bh = cv2.boundingRect(mask)
+    if bw == 0 or bh == 0:
+        return mask, 0, 0, None
+    H, W = mask.shape
+    pad = 2 * max(spec.open_px, 1)
+    x0, y0, x1, y1 = max(0, bx - pad), max(0, by - pad), min(W, bx + bw + pad), min(H, by + bh + pad)
+    sub = mask[y0:y1, x0:x1].copy()
+    mask[y0:y1, x0:x1] = 0
+    if spec.open_px > 1:
+        opened = cv2.morphologyEx(sub, cv2.MORPH_OPEN, np.ones((spec.open_px, spec.open_px), np.uint8))
         if opened.any():  # a marker only a couple of pixels wide survives as it is
-            mask = opened
-    return mask
+            sub = opened
+    return mask, x0, y0, sub
 
 
 def locate(frame: np.ndarray, spec: ColorSpec = GREEN_PEN, *, bgr: bool = False) -> Detection:
     """The marker's sub-pixel centroid in one frame (or lost)."""
     rgb = _as_rgb(frame, bgr)
-    mask = segment(frame, spec, bgr=bgr)
-    n, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+    _, wx, wy, sub = _segment_window(rgb, spec)
+    if sub is None:
+        return Detection(float("nan"), float("nan"), 0.0, True)
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(sub, connectivity=8)
     if n <= 1:
         return Detection(float("nan"), float("nan"), 0.0, True)
     k = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
     area = float(stats[k, cv2.CC_STAT_AREA])
     if area < spec.min_area_px:
         return Detection(float("nan"), float("nan"), area, True)
-    x0, y0 = stats[k, cv2.CC_STAT_LEFT], stats[k, cv2.CC_STAT_TOP]
+    x0, y0 = stats[k, cv2.CC_STAT_LEFT] + wx, stats[k, cv2.CC_STAT_TOP] + wy
     w, h = stats[k, cv2.CC_STAT_WIDTH], stats[k, cv2.CC_STAT_HEIGHT]
     # a 1-pixel ring around the blob catches its anti-aliased rim
-    H, W = mask.shape
+    H, W = rgb.shape[:2]
     xa, ya, xb, yb = max(0, x0 - 2), max(0, y0 - 2), min(W, x0 + w + 2), min(H, y0 + h + 2)
-    blob = (labels[ya:yb, xa:xb] == k).astype(np.uint8)
+    blob = np.zeros((yb - ya, xb - xa), np.uint8)  # the blob's pixels; the window holds all of them
+    sy0, sx0 = max(ya, wy), max(xa, wx)
+    sy1, sx1 = min(yb, wy + sub.shape[0]), min(xb, wx + sub.shape[1])
+    blob[sy0 - ya : sy1 - ya, sx0 - xa : sx1 - xa] = labels[sy0 - wy : sy1 - wy, sx0 - wx : sx1 - wx] == k
     region = cv2.dilate(blob, np.ones((3, 3), np.uint8)).astype(bool)
     patch = rgb[ya:yb, xa:xb].astype(np.float32)
     chroma = patch.max(axis=2) - patch.min(axis=2)
