@@ -8,7 +8,14 @@ import pytest
 from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.goal import PaperPlane
 from shapeshaper.vision.dlt import dlt_from_pinhole, project
-from shapeshaper.vision.gaze import dlt_at_gaze, in_view, resolution_on_plane, rigid_motion, square_pixel_dlt
+from shapeshaper.vision.gaze import (
+    dlt_at_gaze,
+    dlts_at_gaze,
+    in_view,
+    resolution_on_plane,
+    rigid_motion,
+    square_pixel_dlt,
+)
 from shapeshaper.world.execute import execute
 from shapeshaper.world.gaze import head_clearance, head_pose_world, with_trunk
 from shapeshaper.world.poses import look_pose
@@ -42,8 +49,10 @@ def test_the_head_chain_carries_the_home_camera_to_the_true_one(room, trunk):
     T_gaze = head_pose_world(room.model, room.joint_readings())
     assert np.linalg.norm(T_gaze[:3, 3] - T_home[:3, 3]) > 0.01  # the head moved
     grid = _area_grid()
-    for eye in EYES:
+    both = dlts_at_gaze([homes[eye] for eye in EYES], T_home, T_gaze)
+    for eye, L_both in zip(EYES, both):
         L = dlt_at_gaze(homes[eye], T_home, T_gaze)
+        assert np.array_equal(L_both, L)  # the head's motion inverted once for both eyes: the same bits
         cam = room.true_camera(eye)
         seen = cam.depth(grid) > 0
         assert np.abs(project(L, grid[seen]) - cam.project(grid[seen])).max() < 1e-3  # px
@@ -87,3 +96,31 @@ def test_resolution_on_the_paper_at_home(room):
 
 def test_the_head_keeps_clear_of_the_paper_at_home(room):
     assert head_clearance(room.model, room.q_home, PAPER.point, PAPER.normal) > 0.1
+
+
+def test_the_heads_clearance_is_its_collision_capsules_nearest_point(room):
+    """Against MuJoCo's own geometry: the head's collision geoms at a leaning posture, each
+    capsule's segment ends from geom_xpos and the third column of geom_xmat, less its radius."""
+    import mujoco
+
+    model = room.model
+    q = with_trunk(model, look_pose(model), np.array([0.45, 0.25, -0.1]))
+    data = mujoco.MjData(model)
+    data.qpos[:] = model.key_qpos[model.key("home").id]
+    from shapeshaper.world.bodies import body_info
+    from shapeshaper.world.model import joint_addresses
+
+    data.qpos[joint_addresses(model, body_info(model).joints).qpos_adr] = q
+    mujoco.mj_kinematics(model, data)
+    head = model.body("head").id
+    expect = np.inf
+    for g in range(model.ngeom):
+        if model.geom_bodyid[g] != head or (model.geom_contype[g] == 0 and model.geom_conaffinity[g] == 0):
+            continue
+        R = data.geom_xmat[g].reshape(3, 3)
+        half = model.geom_size[g, 1] if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE else 0.0
+        for sgn in (-1.0, 1.0):
+            end = data.geom_xpos[g] + sgn * half * R[:, 2]
+            expect = min(expect, float((PAPER.point - end) @ PAPER.normal) - model.geom_size[g, 0])
+    assert np.isfinite(expect)
+    assert head_clearance(model, q, PAPER.point, PAPER.normal) == pytest.approx(expect, abs=1e-12)

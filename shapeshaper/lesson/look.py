@@ -150,7 +150,7 @@ def _score_gaze(model, q_look, x, L_home, T_home, plane, region, size, cfg: Look
     """(worse eye's mm/px geometric mean, DLTs, resolutions) of a posture ``x`` (the trunk's 3
     angles, then the neck's 3 when it moves), or None when the region leaves a view or the head
     comes too near the paper."""
-    from shapeshaper.vision.gaze import dlt_at_gaze, in_view, resolution_on_plane
+    from shapeshaper.vision.gaze import dlts_at_gaze, in_view, resolution_on_plane
     from shapeshaper.world.gaze import head_clearance, head_pose_world, with_trunk
 
     q = with_trunk(model, q_look, x[:3])
@@ -158,7 +158,7 @@ def _score_gaze(model, q_look, x, L_home, T_home, plane, region, size, cfg: Look
     if head_clearance(model, q, plane.point, plane.normal, neck) < cfg.clearance_m:
         return None
     T = head_pose_world(model, q, neck)
-    Ls = [dlt_at_gaze(L, T_home, T) for L in L_home]
+    Ls = dlts_at_gaze(L_home, T_home, T)
     if not all(in_view(L, region, size[0], size[1], cfg.margin_px).all() for L in Ls):
         return None
     centre = region[len(region) // 2]

@@ -17,7 +17,14 @@ from shapeshaper.vision.dlt import (
     reprojection_errors,
     solve_dlt,
 )
-from shapeshaper.vision.gaze import dlt_at_gaze, in_view, resolution_on_plane, rigid_motion, square_pixel_dlt
+from shapeshaper.vision.gaze import (
+    dlt_at_gaze,
+    dlts_at_gaze,
+    in_view,
+    resolution_on_plane,
+    rigid_motion,
+    square_pixel_dlt,
+)
 from shapeshaper.vision.ink_view import InkViewConfig, SeenInk, see_ink, see_ink_views
 from shapeshaper.vision.tracking import (
     BRUSH_MARKER,
@@ -36,6 +43,7 @@ from shapeshaper.vision.tracking import (
 __all__ = [
     "see_ink",
     "dlt_at_gaze",
+    "dlts_at_gaze",
     "rigid_motion",
     "resolution_on_plane",
     "in_view",

@@ -24,7 +24,7 @@ from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.goal import PaperPlane
 from shapeshaper.vision.dlt import _from_matrix, dlt_matrix, project
 
-__all__ = ["dlt_at_gaze", "rigid_motion", "resolution_on_plane", "in_view", "square_pixel_dlt"]
+__all__ = ["dlt_at_gaze", "dlts_at_gaze", "rigid_motion", "resolution_on_plane", "in_view", "square_pixel_dlt"]
 
 
 def _pose(T) -> np.ndarray:
@@ -45,6 +45,13 @@ def dlt_at_gaze(L_home, T_world_head_home, T_world_head_gaze) -> np.ndarray:
     docstring): ``P_gaze = P_home M^-1``, renormalised to a 12th element of 1."""
     M = rigid_motion(T_world_head_home, T_world_head_gaze)
     return _from_matrix(dlt_matrix(L_home) @ np.linalg.inv(M))
+
+
+def dlts_at_gaze(Ls_home, T_world_head_home, T_world_head_gaze) -> list[np.ndarray]:
+    """:func:`dlt_at_gaze` of each of several eyes riding on one head (the same values, with the
+    head's motion inverted once for all of them)."""
+    M_inv = np.linalg.inv(rigid_motion(T_world_head_home, T_world_head_gaze))
+    return [_from_matrix(dlt_matrix(L) @ M_inv) for L in Ls_home]
 
 
 def resolution_on_plane(L, plane: PaperPlane, p_world, step_m: float = 1e-3) -> tuple[float, float]:

@@ -40,6 +40,15 @@ class _Kinematics:
         if has_neck(model):
             self.neck_adr = np.array([model.jnt_qposadr[model.joint(n).id] for n in NECK_JOINTS])
         self._qpos: np.ndarray | None = None
+        # the head's collision geoms (not the visual ones): (geom id, radius, half-length of a
+        # capsule's segment, 0 for a sphere), m
+        self.head_geoms = [
+            (int(g), float(model.geom_size[g, 0]),
+             float(model.geom_size[g, 1]) if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE else 0.0)
+            for g in np.nonzero(model.geom_bodyid == self.head)[0]
+            if not (model.geom_contype[g] == 0 and model.geom_conaffinity[g] == 0)
+        ]
+        self.trunk = trunk_index(model)
 
     def at(self, q: np.ndarray, neck=None) -> mujoco.MjData:
         """The kinematics at ``q`` (and ``neck``); the same posture twice in a row is computed once."""
@@ -86,13 +95,9 @@ def head_clearance(model: mujoco.MjModel, q: np.ndarray, point_world, normal_wor
     n = np.asarray(normal_world, float) / np.linalg.norm(normal_world)
     p0 = np.asarray(point_world, float)
     best = np.inf
-    for g in np.nonzero(model.geom_bodyid == k.head)[0]:
-        if model.geom_contype[g] == 0 and model.geom_conaffinity[g] == 0:
-            continue  # a visual geom
+    for g, r, half in k.head_geoms:
         c = d.geom_xpos[g]
-        axis = d.geom_xmat[g].reshape(3, 3)[:, 2]
-        r = float(model.geom_size[g, 0])
-        half = float(model.geom_size[g, 1]) if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE else 0.0
+        axis = d.geom_xmat[g, 2::3]  # the geom's z axis: the third column of its rotation
         for end in (c - half * axis, c + half * axis):
             best = min(best, float((p0 - end) @ n) - r)
     return best
@@ -107,5 +112,5 @@ def trunk_index(model: mujoco.MjModel) -> np.ndarray:
 def with_trunk(model: mujoco.MjModel, q: np.ndarray, trunk: np.ndarray) -> np.ndarray:
     """``q`` (n,) with its trunk joints set to ``trunk``, rad."""
     out = np.array(q, float)
-    out[trunk_index(model)] = trunk
+    out[_kin(model).trunk] = trunk
     return out
