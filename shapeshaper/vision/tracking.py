@@ -131,43 +131,45 @@ def _as_rgb(frame: np.ndarray, bgr: bool) -> np.ndarray:
 
 def segment(frame: np.ndarray, spec: ColorSpec, *, bgr: bool = False) -> np.ndarray:
     """The (H, W) uint8 mask (0/255) of pixels of colour ``spec``, after clean-up."""
-    mask, x0, y0, sub = _segment_window(_as_rgb(frame, bgr), spec)
+    rgb = _as_rgb(frame, bgr)
+    mask = np.zeros(rgb.shape[:2], dtype=np.uint8)
+    x0, y0, sub = _segment_window(rgb, spec)
     if sub is not None:
         mask[y0 : y0 + sub.shape[0], x0 : x0 + sub.shape[1]] = sub
     return mask
 
 
-def _segment_window(rgb: np.ndarray, spec: ColorSpec) -> tuple[np.ndarray, int, int, np.ndarray | None]:
-    """The colour mask of ``rgb`` before clean-up (H, W), and the cleaned-up mask of the window
-    around its pixels: (mask, x0, y0, window mask or None when no pixel has the colour).
+def _segment_window(rgb: np.ndarray, spec: ColorSpec) -> tuple[int, int, np.ndarray | None]:
+    """The cleaned-up mask of colour ``spec`` in a window of ``rgb`` that holds all its pixels:
+    (x0, y0, the window's mask), or (0, 0, None) when no pixel has the colour.
 
-    The opening and, in :func:`locate`, the connected components work on the window alone: the
-    pixels' bounding box grown by the opening's reach on each side (clipped to the image). Both
-    give there what they give on the whole image (the opening never reaches past the box; outside
-    the window the mask is empty), at a fraction of the cost (the pen is ~50 of 76,800 pixels)."""
+    The window is the colour's pixels' bounding box grown by twice the opening's side on each side
+    (clipped to the image). The opening, and in :func:`locate` the connected components, give
+    there what they give on the whole image (whether a pixel survives the opening depends on its
+    neighbours within the opening's side; outside the window the mask is empty), at a fraction of
+    the cost (the pen is ~50 of 76,800 pixels)."""
     hsv = cv2.cvtColor(np.ascontiguousarray(rgb), cv2.COLOR_RGB2HSV)
     mask = np.zeros(hsv.shape[:2], dtype=np.uint8)
     for lo, hi in spec.hue_ranges:
         mask |= cv2.inRange(hsv, np.array([lo, spec.s_min, spec.v_min], np.uint8), np.array([hi, 255, 255], np.uint8))
     bx, by, bw, bh = cv2.boundingRect(mask)
     if bw == 0 or bh == 0:
-        return mask, 0, 0, None
+        return 0, 0, None
     H, W = mask.shape
     pad = 2 * max(spec.open_px, 1)
     x0, y0, x1, y1 = max(0, bx - pad), max(0, by - pad), min(W, bx + bw + pad), min(H, by + bh + pad)
-    sub = mask[y0:y1, x0:x1].copy()
-    mask[y0:y1, x0:x1] = 0
+    sub = mask[y0:y1, x0:x1]
     if spec.open_px > 1:
         opened = cv2.morphologyEx(sub, cv2.MORPH_OPEN, np.ones((spec.open_px, spec.open_px), np.uint8))
         if opened.any():  # a marker only a couple of pixels wide survives as it is
             sub = opened
-    return mask, x0, y0, sub
+    return x0, y0, sub
 
 
 def locate(frame: np.ndarray, spec: ColorSpec = GREEN_PEN, *, bgr: bool = False) -> Detection:
     """The marker's sub-pixel centroid in one frame (or lost)."""
     rgb = _as_rgb(frame, bgr)
-    _, wx, wy, sub = _segment_window(rgb, spec)
+    wx, wy, sub = _segment_window(rgb, spec)
     if sub is None:
         return Detection(float("nan"), float("nan"), 0.0, True)
     n, labels, stats, _ = cv2.connectedComponentsWithStats(sub, connectivity=8)
