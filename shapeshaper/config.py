@@ -53,7 +53,7 @@ N_SAMPLES_S = 7500
 """Samples of the paper's 'S' motor command set (7500 x 10 joints): the VTGS's time grid."""
 PMP_RELAX_EVERY = 4
 """Beyond the paper: the PMP relaxes once every this many VTGS samples (the virtual trajectory
-is the same; the predicted tip tracks it within 0.045 mm RMS instead of 0.019 mm, and the motor
+is the same; the predicted tip tracks it within 0.044 mm RMS instead of 0.019 mm, and the motor
 command set has a quarter of the samples; :mod:`shapeshaper.motor.pmp`)."""
 
 # --- VTGS (Sect. 4.2.1) ---------------------------------------------------------------------

@@ -40,6 +40,18 @@ def test_position_actuator_reaches_a_step(room, j):
     assert abs(room.joint_readings()[j] - q[j]) < STEP_TOL_RAD
 
 
+def test_a_command_is_one_target_per_driven_joint(room):
+    """command takes one finite target per driven joint: a batch of them (drive's input) or a
+    non-finite one is refused, not cut to its first row or sent to the actuators."""
+    n = len(room.joint_names)
+    before = room.data.ctrl.copy()
+    with pytest.raises(ValueError):
+        room.command(np.tile(room.q_home, (2, 1)))
+    with pytest.raises(SimulationError, match="non-finite"):
+        room.command(np.full(n, np.nan))
+    np.testing.assert_array_equal(room.data.ctrl, before)
+
+
 def test_divergence_is_reported_not_silently_reset(room):
     room.data.qvel[room.dof_adr[6]] = 1e12  # an absurd elbow velocity: MuJoCo flags BADQACC/BADQVEL
     with pytest.raises(SimulationError, match="diverged"):

@@ -121,7 +121,7 @@ class DrawingRoom:
 
     def command(self, q_target: np.ndarray) -> None:
         """Position targets for the n driven joints (clipped to the actuators' ctrl range), rad."""
-        self.data.ctrl[self.actuator_ids] = self._targets(q_target)[0]
+        self.data.ctrl[self.actuator_ids] = self._targets(np.asarray(q_target, float).reshape(len(self.joint_names)))[0]
 
     def _targets(self, q_targets: np.ndarray) -> np.ndarray:
         """(k, n) position targets, finite, clipped to the actuators' ctrl range."""
