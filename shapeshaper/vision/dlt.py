@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from shapeshaper.errors import CalibrationError, InvalidArgumentError
+from shapeshaper.linalg import levenberg_marquardt
 
 __all__ = [
     "DltFit",
@@ -177,8 +178,6 @@ def solve_dlt(xyz: np.ndarray, uv: np.ndarray, *, refine: bool = True) -> DltFit
 
 
 def _refine(L0: np.ndarray, X: np.ndarray, U: np.ndarray) -> np.ndarray:
-    from scipy.optimize import least_squares
-
     def residual(L):
         return (project(L, X) - U).ravel()
 
@@ -193,7 +192,7 @@ def _refine(L0: np.ndarray, X: np.ndarray, U: np.ndarray) -> np.ndarray:
         J[1::2, 8:11] = -uv[:, 1:2] * X / den[:, None]
         return J
 
-    res = least_squares(residual, L0, jac=jac, method="lm", x_scale="jac")
+    res = levenberg_marquardt(residual, L0, jac)
     L = res.x
     # keep the linear solution if (improbably) the refinement did not improve it
     return L if np.sum(res.fun**2) <= np.sum(residual(L0) ** 2) else L0

@@ -22,6 +22,7 @@ import numpy as np
 
 from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.goal import PaperPlane
+from shapeshaper.linalg import levenberg_marquardt
 from shapeshaper.vision.dlt import _from_matrix, dlt_matrix, project
 
 __all__ = ["dlt_at_gaze", "dlts_at_gaze", "rigid_motion", "resolution_on_plane", "in_view", "square_pixel_dlt"]
@@ -80,6 +81,22 @@ def in_view(L, p_world, width: int, height: int, margin_px: float = 0.0) -> np.n
     return inside & front
 
 
+def _rq(M: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``M = K R`` (3x3), ``K`` upper triangular and ``R`` orthogonal: the QR decomposition of
+    ``M``'s rows taken in reverse order and transposed, reversed back."""
+    Q, U = np.linalg.qr(M[::-1].T)
+    return U.T[::-1, ::-1], Q.T[::-1]
+
+
+def _rotation(w: np.ndarray) -> np.ndarray:
+    """The rotation matrix of the rotation vector ``w`` (axis times angle, rad; Rodrigues)."""
+    theta = float(np.linalg.norm(w))
+    W = np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
+    if theta < 1e-8:
+        return np.eye(3) + W + 0.5 * W @ W
+    return np.eye(3) + (np.sin(theta) / theta) * W + ((1.0 - np.cos(theta)) / theta**2) * W @ W
+
+
 def square_pixel_dlt(L, p_fit_world) -> np.ndarray:
     """The DLT of the pinhole camera with square pixels and no skew (focal length, principal point,
     rotation, centre: 10 parameters) that best reproduces ``L``'s projections of the world points
@@ -87,33 +104,30 @@ def square_pixel_dlt(L, p_fit_world) -> np.ndarray:
 
     A DLT has 11 free parameters, a camera of this kind 10: fitted to data, the extra ones (skew,
     aspect) absorb the data's errors with errors of the camera's centre and orientation that cancel
-    where the data were, and no longer cancel when the camera has moved (a new gaze).
+    where the data were, and no longer cancel when the camera has moved (a new gaze). The fit
+    starts from ``L``'s own decomposition (``P = K [R | -R C]``, the mean of its two focal lengths)
+    and rotates ``R`` by a rotation vector, so no parameter wraps.
     """
-    from scipy.linalg import rq
-    from scipy.optimize import least_squares
-    from scipy.spatial.transform import Rotation
-
     X = np.asarray(p_fit_world, float).reshape(-1, 3)
+    Xh = np.column_stack([X, np.ones(len(X))])
     uv = project(L, X)
     P = dlt_matrix(L)
-    K, R = rq(P[:, :3])
+    K, R = _rq(P[:, :3])
     S = np.diag(np.sign(np.diag(K)))
     K, R = K @ S, S @ R
     if np.linalg.det(R) < 0:
         R = -R
     K = K / K[2, 2]
     C = -np.linalg.solve(P[:, :3], P[:, 3])
-    x0 = np.concatenate([[0.5 * (K[0, 0] + K[1, 1]), K[0, 2], K[1, 2]], Rotation.from_matrix(R).as_rotvec(), C])
+    x0 = np.concatenate([[0.5 * (K[0, 0] + K[1, 1]), K[0, 2], K[1, 2]], np.zeros(3), C])
 
     def matrix(x):
         Kx = np.array([[x[0], 0.0, x[1]], [0.0, x[0], x[2]], [0.0, 0.0, 1.0]])
-        Rx = Rotation.from_rotvec(x[3:6]).as_matrix()
+        Rx = _rotation(x[3:6]) @ R
         return Kx @ np.column_stack([Rx, -Rx @ x[6:9]])
 
     def residual(x):
-        Q = matrix(x)
-        h = np.column_stack([X, np.ones(len(X))]) @ Q.T
+        h = Xh @ matrix(x).T
         return (h[:, :2] / h[:, 2:3] - uv).ravel()
 
-    sol = least_squares(residual, x0, method="lm", x_scale="jac")
-    return _from_matrix(matrix(sol.x))
+    return _from_matrix(matrix(levenberg_marquardt(residual, x0).x))
