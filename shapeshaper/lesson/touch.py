@@ -350,7 +350,8 @@ def touch_sheet(room, tip_chain, marker_chain, L_left: np.ndarray, L_right: np.n
     arm.move(q_home, 2 * cfg.move_s)
     area = room.body  # where this body draws: the robot's set-up knowledge, not the board's true pose
     targets = _targets(cfg, np.array(area.area_center_world), np.array(area.area_half_m))
-    points, stiff = [], []
+    points: list[np.ndarray] = []
+    stiff: list[float] = []
     q = q_home
     for x, z in targets:
         p_hover = np.array([x, _hover_depth(points, x, z, y_hover, cfg), z])
