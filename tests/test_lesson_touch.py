@@ -86,40 +86,6 @@ def test_touch_config_refuses_nonsense():
         TouchConfig(grid=(0, 4))
     with pytest.raises(InvalidArgumentError, match="fit_force_n"):
         TouchConfig(fit_force_n=(0.5, 0.1))
-    with pytest.raises(InvalidArgumentError, match="approach_margin"):
-        TouchConfig(approach_margin_m=0.01)  # shorter than the free approach's trend needs
-
-
-def test_the_first_guarded_move_starts_where_the_robot_has_no_idea_of_the_paper():
-    from shapeshaper.lesson.touch import _hover_depth
-
-    assert _hover_depth([], -0.2, -0.06, 0.25, TouchConfig()) == 0.25
-
-
-def test_later_guarded_moves_start_a_margin_before_the_plane_the_touches_felt():
-    """Touches on a paper tilted 10 deg about x (its depth y = 0.32 + tan(10 deg) z): from three
-    touches not in a line, the next move starts the margin before the plane's depth there, the
-    other side of the default whichever way the paper lies."""
-    from shapeshaper.lesson.touch import _hover_depth
-
-    cfg = TouchConfig()
-    slope = np.tan(np.radians(10.0))
-    felt = [np.array([x, 0.32 + slope * z, z]) for x, z in ((-0.25, 0.0), (-0.15, 0.0), (-0.2, -0.05))]
-    for x, z in ((-0.2, -0.12), (-0.1, 0.05)):
-        assert _hover_depth(felt, x, z, 0.25, cfg) == pytest.approx(0.32 + slope * z - cfg.approach_margin_m, abs=1e-12)
-    near = [p - np.array([0.0, 0.1, 0.0]) for p in felt]  # a board 10 cm nearer than the default expects
-    assert _hover_depth(near, -0.2, -0.12, 0.25, cfg) < 0.25
-
-
-def test_with_touches_in_a_line_the_move_leaves_room_for_a_tilted_paper():
-    """Two touches 40 mm apart along x: the next point, 30 mm from the nearer, may lie
-    30 tan(tilt_prior) mm nearer the robot."""
-    from shapeshaper.lesson.touch import _hover_depth
-
-    cfg = TouchConfig()
-    felt = [np.array([-0.3, 0.32, 0.0]), np.array([-0.26, 0.321, 0.0])]
-    room_m = 0.03 * np.tan(np.radians(cfg.tilt_prior_deg))
-    assert _hover_depth(felt, -0.23, 0.0, 0.25, cfg) == pytest.approx(0.321 - cfg.approach_margin_m - room_m, abs=1e-12)
 
 
 @pytest.mark.slow

@@ -9,10 +9,7 @@ over its drawing area, and the eyes find the ink dots:
    sizes), reached in the robot's own body frame. The robot does not know where the paper is: it
    hovers ``hover_back_m`` behind its home pose's depth (the brush ~4.5 cm short of the paper)
    and moves forward along its own y axis (a guarded move, ``approach_speed_m_s``), at most
-   ``max_travel_m``. Once it has felt the paper, it hovers nearer: ``approach_margin_m`` before
-   where the touches so far put the paper at the next point (their plane, from three touches
-   not in a line; before that the nearest touch, with room for the paper to be tilted up to
-   ``tilt_prior_deg`` between them).
+   ``max_travel_m``.
 2. **Feeling the touch**: from its joint torques (the iCub's arms estimate them from their
    force/torque sensors; here the position actuators' efforts) and the Jacobian of its internal
    body model it estimates the force on the brush tip, ``F = -(J^T)^+ (tau - tau_free)``, where
@@ -46,11 +43,6 @@ from shapeshaper.errors import InvalidArgumentError
 __all__ = ["TouchConfig", "TouchResult", "felt_plane", "touch_sheet"]
 
 
-FREE_WINDOW_M = (0.014, 0.004)
-"""The free approach's torque trend is fitted over the travel from 14 mm to 4 mm before the
-current sample: the touch, felt at ``stop_force_n`` after ~3 mm of pressing, lies after it."""
-
-
 @dataclass(frozen=True)
 class TouchConfig:
     """How the robot touches its calibration sheet.
@@ -67,11 +59,6 @@ class TouchConfig:
         fit_force_n: (low, high) force band of the samples whose line gives the touch, N.
         hold_s: time held at ``stop_force_n`` (the ink dot forms), s.
         move_s: duration of the moves between hover points, s.
-        approach_margin_m: a guarded move after the first touch starts this far before the
-            paper's expected depth, m: the free approach's trend needs 16 mm of travel
-            (:data:`FREE_WINDOW_M`) after the arm has come up to speed.
-        tilt_prior_deg: how far from facing the robot the paper may be tilted, deg: the room a
-            depth expected from a single nearby touch leaves.
         match_px: a dot is matched to the babbling DLT's expectation within this distance, px.
         weight: each touch pair counts this many times in the DLT fit (babbling pairs once).
         stiffness_tolerance: a touch whose felt stiffness (force over travel) differs from the
@@ -80,15 +67,13 @@ class TouchConfig:
 
     grid: tuple[int, int] = (5, 4)
     area_frac: float = 0.85
-    approach_speed_m_s: float = 0.03
+    approach_speed_m_s: float = 0.02
     max_travel_m: float = 0.08
     hover_back_m: float = 0.015
     stop_force_n: float = 0.6
     fit_force_n: tuple[float, float] = (0.1, 0.5)
     hold_s: float = 0.15
     move_s: float = 0.4
-    approach_margin_m: float = 0.03
-    tilt_prior_deg: float = 20.0
     match_px: float = 6.0
     weight: int = 3
     stiffness_tolerance: float = 0.35
@@ -105,10 +90,6 @@ class TouchConfig:
         lo, hi = self.fit_force_n
         if not (0.0 < lo < hi <= self.stop_force_n):
             raise InvalidArgumentError(f"need 0 < fit_force_n low < high <= stop_force_n, got {self.fit_force_n}")
-        if not (FREE_WINDOW_M[0] + 0.002 < self.approach_margin_m <= 0.1 and 0.0 <= self.tilt_prior_deg < 60.0):
-            raise InvalidArgumentError("the guarded move needs 16 mm < approach_margin <= 0.1 m and "
-                                       f"0 <= tilt_prior < 60 deg, got {self.approach_margin_m} m, "
-                                       f"{self.tilt_prior_deg} deg")
         if self.weight < 1:
             raise InvalidArgumentError(f"weight must be >= 1, got {self.weight}")
 
@@ -158,28 +139,6 @@ def _targets(cfg: TouchConfig, center_world: np.ndarray, half_m: np.ndarray) -> 
     gx[1::2] = gx[1::2, ::-1]  # a boustrophedon: short moves between neighbours
     return np.column_stack([center_world[0] + cfg.area_frac * half_m[0] * gx.ravel(),
                             center_world[2] + cfg.area_frac * half_m[1] * gz.ravel()])
-
-
-def _hover_depth(felt: list[np.ndarray], x: float, z: float, y_default: float, cfg: TouchConfig) -> float:
-    """Where (world y, m) the guarded move toward the paper at (``x``, ``z``) starts: ``y_default``
-    before any touch; after, ``approach_margin_m`` before the depth the touches ``felt`` (their
-    contact points, m) expect there, and as much again as a paper tilted by ``tilt_prior_deg``
-    could differ from the nearest touch when they do not span a plane."""
-    if not felt:
-        return y_default
-    P = np.asarray(felt, float).reshape(-1, 3)
-    xz = P[:, [0, 2]]
-    spread = np.linalg.svd(xz - xz.mean(axis=0), compute_uv=False) if len(P) >= 3 else np.zeros(2)
-    if spread[1] > 0.1 * spread[0] > 0.0:
-        # the plane y = a + b x + c z through the touches
-        A = np.column_stack([np.ones(len(P)), xz])
-        coef = np.linalg.lstsq(A, P[:, 1], rcond=None)[0]
-        expected, room_m = float(coef @ [1.0, x, z]), 0.0
-    else:
-        r = np.hypot(xz[:, 0] - x, xz[:, 1] - z)
-        k = int(np.argmin(r))
-        expected, room_m = float(P[k, 1]), float(r[k]) * float(np.tan(np.radians(cfg.tilt_prior_deg)))
-    return expected - cfg.approach_margin_m - room_m
 
 
 class _Arm:
@@ -247,6 +206,11 @@ def _trend(s: np.ndarray, taus: np.ndarray, sel: np.ndarray) -> np.ndarray:
     dx = x - x.mean()
     slope = (dx @ (y - y.mean(axis=0))) / (dx @ dx)
     return np.vstack([y.mean(axis=0) - slope * x.mean(), slope])
+
+
+FREE_WINDOW_M = (0.014, 0.004)
+"""The free approach's torque trend is fitted over the travel from 14 mm to 4 mm before the
+current sample: the touch, felt at ``stop_force_n`` after ~3 mm of pressing, lies after it."""
 
 
 def _trend_before(s: np.ndarray, taus: np.ndarray, upto: int) -> np.ndarray | None:
@@ -350,11 +314,10 @@ def touch_sheet(room, tip_chain, marker_chain, L_left: np.ndarray, L_right: np.n
     arm.move(q_home, 2 * cfg.move_s)
     area = room.body  # where this body draws: the robot's set-up knowledge, not the board's true pose
     targets = _targets(cfg, np.array(area.area_center_world), np.array(area.area_half_m))
-    points: list[np.ndarray] = []
-    stiff: list[float] = []
+    points, stiff = [], []
     q = q_home
     for x, z in targets:
-        p_hover = np.array([x, _hover_depth(points, x, z, y_hover, cfg), z])
+        p_hover = np.array([x, y_hover, z])
         q = arm.ik(p_hover, q)
         arm.move(q, cfg.move_s)
         got = _guarded_touch(arm, q, p_hover, cfg, radius_m)
