@@ -155,3 +155,24 @@ def test_the_square_pixel_cameras_are_read_from_the_calibration_only_for_its_fel
     other = PaperPlane(np.array([-0.2, 0.31, -0.06]), np.array([0.0, 1.0, 0.0]))
     left, right = square_pixel_paper_dlt(calib, other)
     assert np.array_equal(left, square_pixel_dlt(L, paper_volume(other))) and np.array_equal(left, right)
+
+
+def test_the_compiled_check_estimates_the_force_the_touch_is_fitted_with():
+    """The guarded move's stop check (one compiled call) against the trend and force functions the
+    touch itself is fitted with, on torques that rise linearly in the travel and then press."""
+    from shapeshaper.lesson.touch import FREE_WINDOW_M, _force, _trend_before
+    from shapeshaper.lesson.touch_kernels import check_force
+
+    rng = np.random.default_rng(5)
+    s = np.cumsum(rng.uniform(2e-5, 6e-5, 800))
+    taus = 0.3 + np.outer(s, rng.normal(size=7)) + 1e-4 * rng.normal(size=(800, 7))
+    taus[600:] += np.outer(s[600:] - s[600], rng.normal(size=7)) * 40.0  # the paper pushes back
+    J = rng.normal(size=(800, 3, 7)) * 0.2
+    d = np.array([0.0, 1.0, 0.0])
+    for upto in (300, 640, 799):
+        coef = _trend_before(s[: upto + 1], taus[: upto + 1], upto)
+        ref = _force(J[upto][None], (taus[upto] - coef[0] - coef[1] * s[upto])[None], d)[0]
+        got = check_force(s, taus, J[upto], upto, *FREE_WINDOW_M, d, 10)
+        assert got == pytest.approx(ref, rel=1e-9, abs=1e-12)
+    # too few samples in the window yet: no trend, no force
+    assert np.isnan(check_force(s, taus, J[5], 5, *FREE_WINDOW_M, d, 10))

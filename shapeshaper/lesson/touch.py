@@ -39,6 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from shapeshaper.errors import InvalidArgumentError
+from shapeshaper.lesson.touch_kernels import check_force
 
 __all__ = ["TouchConfig", "TouchResult", "felt_plane", "touch_sheet"]
 
@@ -250,9 +251,8 @@ def _guarded_touch(arm: _Arm, q_hover: np.ndarray, p_hover: np.ndarray, cfg: Tou
         k += m
         last = k - 1
         if last % 5 == 0 and travel[last] > FREE_WINDOW_M[0] + 0.002:
-            coef = _trend_before(travel[: last + 1], taus[: last + 1], last)
-            if coef is not None and _force(Js[last][None], (taus[last] - coef[0] - coef[1] * travel[last])[None],
-                                           d)[0] >= cfg.stop_force_n:
+            # NaN (no trend yet) never stops
+            if check_force(travel, taus, Js[last], last, *FREE_WINDOW_M, d, 10) >= cfg.stop_force_n:
                 stop = last
                 break
     n_hold = int(round(cfg.hold_s / dt)) if stop is not None else 0
