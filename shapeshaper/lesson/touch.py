@@ -237,10 +237,17 @@ def _guarded_touch(arm: _Arm, q_hover: np.ndarray, p_hover: np.ndarray, cfg: Tou
     qs = np.empty((n_max, len(q)))
     stop = None
     k = 0
+    # the commands depend on the planned line only (one IK step per point from the previous
+    # command), so they are planned 100 steps ahead
+    plan, plan_from = np.empty((0, len(q))), 0
     while k < n_max:
         # the force is checked at every 5th step (0, 5, 10, ...): each batch of steps ends on one
         m = min(n_max - k, 1 if k == 0 else 5)
-        q_cmds = arm.toward(q, p_hover + np.outer(np.arange(k + 1, k + m + 1) * step_m, d))
+        if k + m > plan_from + len(plan):
+            plan_to = min(n_max, k + 100)
+            plan = arm.toward(q, p_hover + np.outer(np.arange(k + 1, plan_to + 1) * step_m, d))
+            plan_from = k
+        q_cmds = plan[k - plan_from: k - plan_from + m]
         q = q_cmds[-1]
         q_read, tau = arm.drive(q_cmds)
         p_read, J_read = arm.tip.fk_jacobian(q_read)
