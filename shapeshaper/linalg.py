@@ -68,15 +68,15 @@ def forward_difference_jacobian(fun: Callable[[np.ndarray], np.ndarray]) -> Call
 
 def levenberg_marquardt(fun: Callable[[np.ndarray], np.ndarray], x0: np.ndarray,
                         jac: Callable[[np.ndarray], np.ndarray] | None = None, *, max_iterations: int = 200,
-                        ftol: float = 1e-15, xtol: float = 1e-15) -> LeastSquaresFit:
+                        ftol: float = 1e-12, xtol: float = 1e-12) -> LeastSquaresFit:
     """Minimise ``|fun(x)|^2`` from ``x0`` by Levenberg-Marquardt.
 
-    Each step solves ``(J^T J + mu D^2) dx = -J^T r`` (as the least-squares problem
-    ``[J; sqrt(mu) D] dx = [-r; 0]``), ``D`` the largest column norms of ``J`` met so far, so the
-    fit does not depend on the parameters' units. A step that lowers the cost is taken and ``mu``
-    shrinks by the gain ratio ``rho`` (actual over predicted reduction) as
-    ``max(1/3, 1 - (2 rho - 1)^3)``; a step that does not is refused and ``mu`` doubles, then
-    quadruples, and so on.
+    Each step solves ``(J^T J + mu D^2) dx = -J^T r`` as the least-squares problem
+    ``[R; sqrt(mu) D] dx = [-Q^T r; 0]`` (``J = Q R`` once per Jacobian), ``D`` the largest column
+    norms of ``J`` met so far, so the fit does not depend on the parameters'
+    units. A step that lowers the cost is taken and ``mu`` shrinks by the gain ratio ``rho``
+    (actual over predicted reduction) as ``max(1/3, 1 - (2 rho - 1)^3)``; a step that does not is
+    refused and ``mu`` doubles, then quadruples, and so on.
 
     Args:
         fun: the residual vector (m,) of the parameters (n,), m >= n.
@@ -96,32 +96,37 @@ def levenberg_marquardt(fun: Callable[[np.ndarray], np.ndarray], x0: np.ndarray,
     J = np.asarray(jac(x), float)
     d = np.linalg.norm(J, axis=0)
     d[d == 0.0] = 1.0
-    mu = 1e-3 * float(np.max(d)) ** 2
+    mu = 1e-3  # relative to the scaled normal matrix D^-1 J^T J D^-1, whose diagonal is 1
     nu = 2.0
     zeros = np.zeros(len(x))
+    Q, R = np.linalg.qr(J)
+    qtr = Q.T @ r
     for it in range(1, max_iterations + 1):
-        g = J.T @ r
+        g = R.T @ qtr
         if not np.any(g):
             return LeastSquaresFit(x, r, it, True)
-        A = np.vstack([J, np.sqrt(mu) * np.diag(d)])
-        dx = np.linalg.lstsq(A, np.concatenate([-r, zeros]), rcond=None)[0]
+        dx = np.linalg.lstsq(np.vstack([R, np.sqrt(mu) * np.diag(d)]), np.concatenate([-qtr, zeros]), rcond=None)[0]
         x_new = x + dx
         r_new = np.asarray(fun(x_new), float)
         cost_new = float(r_new @ r_new)
-        predicted = -float(dx @ (2.0 * g + J.T @ (J @ dx)))
+        Rdx = R @ dx
+        predicted = -float(2.0 * (g @ dx) + Rdx @ Rdx)
+        small_x = float(np.linalg.norm(d * dx)) <= xtol * float(np.linalg.norm(d * x))
         if np.isfinite(cost_new) and cost_new < cost and predicted > 0.0:
             rho = (cost - cost_new) / predicted
-            small_f = cost - cost_new <= ftol * cost
-            small_x = float(np.linalg.norm(d * dx)) <= xtol * float(np.linalg.norm(d * x))
+            # a small gain ends the fit only from a step near Gauss-Newton's, not a damped one
+            small_f = cost - cost_new <= ftol * cost and mu <= 1.0
             x, r, cost = x_new, r_new, cost_new
             if small_f or small_x:
                 return LeastSquaresFit(x, r, it, True)
             J = np.asarray(jac(x), float)
             d = np.maximum(d, np.linalg.norm(J, axis=0))
+            Q, R = np.linalg.qr(J)
+            qtr = Q.T @ r
             mu *= max(1.0 / 3.0, 1.0 - (2.0 * rho - 1.0) ** 3)
             nu = 2.0
         else:
-            if float(np.linalg.norm(d * dx)) <= xtol * float(np.linalg.norm(d * x)):
+            if small_x:
                 return LeastSquaresFit(x, r, it, True)
             mu *= nu
             nu *= 2.0

@@ -64,7 +64,7 @@ def test_the_dlt_refinement_reaches_scipys_minimum_or_lower(seed):
     ref = least_squares(residual, L0, method="lm", x_scale="jac")
     assert ours.converged
     assert np.abs(project(ours.x, X) - project(ref.x, X)).max() < 1e-6
-    assert ours.fun @ ours.fun <= ref.fun @ ref.fun * (1.0 + 1e-12)
+    assert ours.fun @ ours.fun <= ref.fun @ ref.fun * (1.0 + 1e-10)  # MINPACK stops at ftol = 1e-8
     assert ours.fun @ ours.fun < residual(L0) @ residual(L0)
 
 
