@@ -281,8 +281,28 @@ def _dist_to_segments(X, A, B):
 
 
 @numba.njit(cache=True)
+def _near_seg(mx, my, Q, j):
+    """(squared distance from (mx, my) to segment ``j`` of ``Q``, its squared length)."""
+    ux = Q[j + 1, 0] - Q[j, 0]
+    uy = Q[j + 1, 1] - Q[j, 1]
+    u2 = ux * ux + uy * uy
+    if u2 <= 0.0:
+        return np.inf, u2
+    t = min(1.0, max(0.0, ((mx - Q[j, 0]) * ux + (my - Q[j, 1]) * uy) / u2))
+    ex = mx - (Q[j, 0] + t * ux)
+    ey = my - (Q[j, 1] + t * uy)
+    return ex * ex + ey * ey, u2
+
+
+@numba.njit(cache=True)
 def _backtracks(P, Q, window):
-    """Backward travel of the path ``P`` along the line ``Q``, run by run (see :func:`backtracks`)."""
+    """Backward travel of the path ``P`` along the line ``Q``, run by run (see :func:`backtracks`).
+
+    The segments of ``Q`` within a step's window are searched in blocks of ``_BLOCK`` with their
+    bounding boxes: a block whose box lies farther than the segment at the step's own arc
+    fraction (with a relative margin of 1e-9 against rounding) cannot hold the nearest segment and
+    is skipped; the others are searched in order, so the nearest (the first of equals) is the
+    one a search of every segment finds."""
     n, m = P.shape[0], Q.shape[0]
     sp = np.zeros(n)
     for i in range(1, n):
@@ -295,8 +315,22 @@ def _backtracks(P, Q, window):
     n_runs = 0
     if sp[n - 1] <= 0.0 or sq[m - 1] <= 0.0:
         return runs[:0], starts[:0]
+    nb = (m - 1 + _BLOCK - 1) // _BLOCK
+    bmin = np.empty((nb, 2))
+    bmax = np.empty((nb, 2))
+    for b in range(nb):
+        for k in range(2):
+            lo_v = np.inf
+            hi_v = -np.inf
+            for j in range(b * _BLOCK, min(m - 1, (b + 1) * _BLOCK)):
+                lo_v = min(lo_v, Q[j, k], Q[j + 1, k])
+                hi_v = max(hi_v, Q[j, k], Q[j + 1, k])
+            bmin[b, k] = lo_v
+            bmax[b, k] = hi_v
     run = 0.0
     lo = 0
+    hi = 0  # the segments in the window are lo .. hi - 1
+    at = 0  # the first segment ending beyond the step's own arc fraction
     for i in range(n - 1):
         dx = P[i + 1, 0] - P[i, 0]
         dy = P[i + 1, 1] - P[i, 1]
@@ -305,22 +339,26 @@ def _backtracks(P, Q, window):
         my = 0.5 * (P[i, 1] + P[i + 1, 1])
         while lo < m - 2 and sq[lo + 1] / sq[m - 1] < f - window:
             lo += 1
+        if hi < lo:
+            hi = lo
+        while hi < m - 1 and sq[hi] / sq[m - 1] <= f + window:
+            hi += 1
+        while at < m - 2 and sq[at + 1] / sq[m - 1] < f:
+            at += 1
         best = np.inf
         along = 0.0
-        j = lo
-        while j < m - 1 and sq[j] / sq[m - 1] <= f + window:
-            ux = Q[j + 1, 0] - Q[j, 0]
-            uy = Q[j + 1, 1] - Q[j, 1]
-            u2 = ux * ux + uy * uy
-            if u2 > 0.0:
-                t = min(1.0, max(0.0, ((mx - Q[j, 0]) * ux + (my - Q[j, 1]) * uy) / u2))
-                ex = mx - (Q[j, 0] + t * ux)
-                ey = my - (Q[j, 1] + t * uy)
-                d2 = ex * ex + ey * ey
-                if d2 < best:
-                    best = d2
-                    along = (dx * ux + dy * uy) / math.sqrt(u2)
-            j += 1
+        if hi > lo:
+            bound, _ = _near_seg(mx, my, Q, min(max(at, lo), hi - 1))
+            for b in range(lo // _BLOCK, (hi - 1) // _BLOCK + 1):
+                ex = max(bmin[b, 0] - mx, 0.0, mx - bmax[b, 0])
+                ey = max(bmin[b, 1] - my, 0.0, my - bmax[b, 1])
+                if ex * ex + ey * ey > bound * (1.0 + 1e-9):
+                    continue
+                for j in range(max(lo, b * _BLOCK), min(hi, (b + 1) * _BLOCK)):
+                    d2, u2 = _near_seg(mx, my, Q, j)
+                    if d2 < best:
+                        best = d2
+                        along = (dx * (Q[j + 1, 0] - Q[j, 0]) + dy * (Q[j + 1, 1] - Q[j, 1])) / math.sqrt(u2)
         if along < 0.0:
             if run == 0.0:
                 starts[n_runs] = i

@@ -261,3 +261,57 @@ def test_a_hook_is_one_run_as_long_as_its_overshoot():
     assert len(runs) == 1 and runs[0] == pytest.approx(back, rel=1e-3)
     with pytest.raises(InvalidArgumentError):
         backtracks(np.array([[0.0, np.nan], [1.0, 0.0]]), line)
+
+
+def _backtracks_by_every_segment(path, line, window):
+    """The definition of :func:`backtracks`, searching every segment of the window in order."""
+    sp = np.r_[0.0, np.cumsum(np.hypot(*np.diff(path, axis=0).T))]
+    sq = np.r_[0.0, np.cumsum(np.hypot(*np.diff(line, axis=0).T))]
+    runs, starts, run = [], [], 0.0
+    for i in range(len(path) - 1):
+        f = 0.5 * (sp[i] + sp[i + 1]) / sp[-1]
+        mid = 0.5 * (path[i] + path[i + 1])
+        best, along = np.inf, 0.0
+        for j in range(len(line) - 1):
+            if sq[j + 1] / sq[-1] < f - window and j < len(line) - 2 or sq[j] / sq[-1] > f + window:
+                continue
+            u = line[j + 1] - line[j]
+            u2 = float(u @ u)
+            if u2 <= 0.0:
+                continue
+            t = min(1.0, max(0.0, float((mid - line[j]) @ u) / u2))
+            e = mid - (line[j] + t * u)
+            if float(e @ e) < best:
+                best, along = float(e @ e), float((path[i + 1] - path[i]) @ u) / np.sqrt(u2)
+        if along < 0.0:
+            if run == 0.0:
+                starts.append(i)
+            run -= along
+        elif run > 0.0:
+            runs.append(run)
+            run = 0.0
+    if run > 0.0:
+        runs.append(run)
+    return np.array(runs), np.array(starts, dtype=int)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_backtracks_find_the_runs_a_search_of_every_segment_finds(seed):
+    """The compiled search skips blocks of segments by their bounding boxes: the same runs and
+    turning points as the definition, on noisy paths with hooks along lines that turn back, cross
+    and repeat points (zero-length segments)."""
+    rng = np.random.default_rng(seed)
+    t = np.linspace(0.0, 1.0, 150)
+    lines = [np.column_stack([30 * np.cos(6 * t), 20 * np.sin(4 * t)]),
+             np.repeat(np.column_stack([60 * np.abs(t - 0.5), 40 * t]), 2, axis=0)]
+    line = lines[seed % 2]
+    s = np.sort(rng.uniform(0.0, 1.0, 400))
+    k = np.linspace(0.0, 1.0, len(line))
+    path = np.column_stack([np.interp(s, k, line[:, 0]), np.interp(s, k, line[:, 1])])
+    path += rng.normal(scale=[0.05, 0.8, 2.0][seed % 3], size=path.shape)
+    for window in (0.1, 0.25):
+        runs, at = backtracks(path, line, window=window, starts=True)
+        ref_runs, ref_at = _backtracks_by_every_segment(path, line, window)
+        assert len(runs) > 0
+        assert np.array_equal(at, ref_at)
+        assert np.allclose(runs, ref_runs, rtol=1e-12, atol=1e-12)
