@@ -80,7 +80,7 @@ def analyze(
             # places on the unsmoothed path (the smoothing only decides where the CPs are)
             pos = st.cusp_tips[i] if typ == "C" else st.q0[i]
             tipdir = st.cusp_dirs.get(i) if typ == "C" else None
-            cps.append(CriticalPoint(typ, pos, st.k, nearest_sample(st, i, pos, tipdir), orient))
+            cps.append(CriticalPoint._trusted(typ, pos, st.k, nearest_sample(st, i, pos, tipdir), orient))
     if live:
         cps.extend(meetings(live, size, p, cps))
     return ShapeGraph(tuple(cps), units=units, y_up=y_up, size=size, n_strokes=len(raws))

@@ -146,5 +146,5 @@ def interior_meetings(
             and max(ev.angle_deg for ev in crosses) < 1.5 * p.contact_angle_deg
         ):
             typ = "Co"
-        out.append(CriticalPoint(typ, pos, visits[0][0], visits[0][1], None, tuple(visits[1:])))
+        out.append(CriticalPoint._trusted(typ, pos, visits[0][0], visits[0][1], None, tuple(visits[1:])))
     return out

@@ -22,4 +22,4 @@ def is_dot(raw: np.ndarray, size: float, p: CTParams, box: tuple[np.ndarray, np.
 
 def dot_cp(k: int, raw: np.ndarray) -> CriticalPoint:
     """The D of stroke ``k``: at the mean of its points, visited at its middle sample."""
-    return CriticalPoint("D", raw.mean(axis=0), k, (len(raw) - 1) // 2)
+    return CriticalPoint._trusted("D", raw.mean(axis=0), k, (len(raw) - 1) // 2)

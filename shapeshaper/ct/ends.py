@@ -99,19 +99,19 @@ def end_meetings(scene: MeetingScene, end_hit: dict[tuple[int, int], EndHit], an
             done_ends.update((key, other_key))
             first, second = sorted((v_end, v_other))
             pos = 0.5 * (st.raw[0 if which == 0 else -1] + stb.raw[0 if eb == 0 else -1])
-            out.append(CriticalPoint("A", pos, first[0], first[1], None, (second,)))
+            out.append(CriticalPoint._trusted("A", pos, first[0], first[1], None, (second,)))
             anchors.add(pos, (k, 0.0 if which == 0 else st.length), (kb, 0.0 if eb == 0 else stb.length))
         else:
             done_ends.add(key)
             first, second = sorted((v_end, scene.visit(kb, sb)))
             pos = st.raw[0 if which == 0 else -1]
-            out.append(CriticalPoint("T", pos, first[0], first[1], None, (second,)))
+            out.append(CriticalPoint._trusted("T", pos, first[0], first[1], None, (second,)))
             anchors.add(pos, (k, 0.0 if which == 0 else st.length), (kb, sb))
     for st in scene.live:
         for which in (0, 1):
             if (st.k, which) not in done_ends:
                 i = 0 if which == 0 else len(st.raw) - 1
-                out.append(CriticalPoint("E", st.raw[i], st.k, i))
+                out.append(CriticalPoint._trusted("E", st.raw[i], st.k, i))
     return out
 
 
@@ -140,5 +140,5 @@ def mark_pecks(scene: MeetingScene, cps: list[CriticalPoint], anchors: Anchors) 
         if dj < scene.meet:
             s_b = co.point_on_segment(j, tj)
             first, second = sorted(((cp.stroke, cp.index), scene.visit(int(co.sk[j]), float(s_b))))
-            cps[ci] = CriticalPoint("P", cp.pos, first[0], first[1], None, (second,))
+            cps[ci] = CriticalPoint._trusted("P", cp.pos, first[0], first[1], None, (second,))
             anchors.add(cp.pos, (st.k, float(s_c)), (int(co.sk[j]), float(s_b)))

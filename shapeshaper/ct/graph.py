@@ -92,6 +92,19 @@ class CriticalPoint:
     def __hash__(self) -> int:
         return hash((self.type, self.stroke, self.index, self.orientation, self.others, self.pos.tobytes()))
 
+    @classmethod
+    def _trusted(cls, type: str, pos: np.ndarray, stroke: int, index: int, orientation: str | None = None,
+                others: tuple[tuple[int, int], ...] = ()) -> CriticalPoint:
+        """The CP the constructor would make, for the analysis' own, already valid values: ``type``
+        in :data:`CP_TYPES`, ``orientation`` in :data:`ORIENTATIONS` or ``None``, ``pos`` a float
+        array of 2 values (copied), ``stroke`` and ``index`` Python ints, ``others`` a tuple of
+        pairs of Python ints. Nothing is checked (about a tenth of the constructor's time)."""
+        cp = object.__new__(cls)
+        pos = pos.copy()
+        pos.setflags(write=False)
+        cp.__dict__.update(type=type, pos=pos, stroke=stroke, index=index, orientation=orientation, others=others)
+        return cp
+
     @property
     def visits(self) -> tuple[tuple[int, int], ...]:
         """All visits ``(stroke, index)`` of the pen to this CP, first one first."""
@@ -127,20 +140,31 @@ class Edge:
     kind: str = "stroke"
 
 
-_ENDS = ("E", "A", "T", "D")
+_ENDS = frozenset(("E", "A", "T", "D"))
+
+
+def _edge(src: int, dst: int, kind: str) -> Edge:
+    """``Edge(src, dst, kind)`` without the frozen dataclass' attribute guard (its values as given)."""
+    e = object.__new__(Edge)
+    e.__dict__.update(src=src, dst=dst, kind=kind)
+    return e
 
 
 def _visit_keys(points) -> list[list[tuple[int, int, int]]]:
     """Sort key of every visit ``j`` of every point ``i``, ``keys[i][j]``: (stroke, sample, rank);
     an end point sorts before an interior CP at the same first sample and after one at the same
     last sample."""
-    visits = [cp.visits for cp in points]
     last: dict[int, int] = {}
-    for vs in visits:
-        for k, idx in vs:
-            last[k] = max(last.get(k, idx), idx)
+    for cp in points:
+        k, idx = cp.stroke, cp.index
+        if k not in last or idx > last[k]:
+            last[k] = idx
+        for k, idx in cp.others:
+            if k not in last or idx > last[k]:
+                last[k] = idx
     keys = []
-    for cp, vs in zip(points, visits):
+    for cp in points:
+        vs = ((cp.stroke, cp.index),) + cp.others if cp.others else ((cp.stroke, cp.index),)
         if cp.type in _ENDS:
             keys.append([(k, idx, -1 if idx == 0 else (1 if idx == last[k] else 0)) for k, idx in vs])
         else:
@@ -153,9 +177,10 @@ def _edges_from_visits(points: tuple[CriticalPoint, ...],
     """The pen's steps between consecutive visits (``keys``: :func:`_visit_keys` of ``points``)."""
     if keys is None:
         keys = _visit_keys(points)
-    visits = sorted((key, i, v) for i, (cp, ks) in enumerate(zip(points, keys)) for key, v in zip(ks, cp.visits))
-    return tuple(Edge(i0, i1, "stroke" if v0[0] == v1[0] else "pen")
-                 for (_, i0, v0), (_, i1, v1) in zip(visits, visits[1:]))
+    # (key, point, stroke of the visit): the visit's stroke is its key's first value
+    visits = sorted((key, i) for i, ks in enumerate(keys) for key in ks)
+    return tuple(_edge(i0, i1, "stroke" if v0[0] == v1[0] else "pen")
+                 for (v0, i0), (v1, i1) in zip(visits, visits[1:]))
 
 
 @dataclass(frozen=True)
@@ -182,7 +207,7 @@ class ShapeGraph:
     def __post_init__(self) -> None:
         keys = _visit_keys(self.points)
         order = sorted(range(len(self.points)), key=lambda i: (keys[i][0], i))
-        pts = tuple(self.points[i] for i in order)
+        pts = tuple([self.points[i] for i in order])
         object.__setattr__(self, "points", pts)
         if self.edges is None:
             object.__setattr__(self, "edges", _edges_from_visits(pts, [keys[i] for i in order]))
