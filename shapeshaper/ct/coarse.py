@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from shapeshaper.ct.meeting_kernels import coarse_matrices, coarse_segments, coarse_vertices
+from shapeshaper.ct.meeting_kernels import coarse_polyline_kernel
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.stroke import ResampledStroke
 
@@ -34,38 +34,36 @@ class CoarsePolyline:
     """Coarse polyline of all non-dot strokes, with the arc position of every vertex.
 
     Attributes:
-        v, s, k: vertices ``(V, 2)``, their arc positions in their stroke, their stroke numbers.
+        v, s, k: vertices ``(V, 2)``, their arc positions in their stroke, their stroke numbers;
+            ``vx``, ``vy``: the vertices' coordinates as contiguous arrays.
         first, last: stroke number -> index of its first and last vertex.
         seg_v: index of the first vertex of each segment; ``a``, ``b``: the segments' ends;
-            ``sk``: their stroke; ``s0``, ``s1``: arc positions of their ends.
+            ``sk``: their stroke; ``s0``, ``s1``: arc positions of their ends; ``segment_ends``:
+            the ends as contiguous coordinate arrays ``(ax, ay, bx, by)``.
         d: ``(V, V)`` distances between vertices; ``seg_len``: the longest segment.
         exc: ``(V, V)`` excursion: the farthest the path between vertices ``v`` and ``w`` of one
             stroke goes from ``v`` (zero between strokes, never used there).
     """
 
     def __init__(self, strokes: list[ResampledStroke], size: float, p: CTParams):
-        pts, ss, ks = [], [], []
-        self.first: dict[int, int] = {}
-        self.last: dict[int, int] = {}
-        n = 0
+        ks = [st.k for st in strokes]
+        strides = [max(1, int(round((size / p.coarse_resolution) / (st.s[1] - st.s[0])))) if len(st.q) > 1 else 1
+                   for st in strokes]
+        starts = [0]
         for st in strokes:
-            m = len(st.q)
-            stride = max(1, int(round((size / p.coarse_resolution) / (st.s[1] - st.s[0])))) if m > 1 else 1
-            sel, v, vs = coarse_vertices(st.q, st.s, stride)
-            pts.append(v)
-            ss.append(vs)
-            ks.append(np.full(len(sel), st.k))
-            self.first[st.k], self.last[st.k] = n, n + len(sel) - 1
-            n += len(sel)
-        self.v = np.concatenate(pts) if len(pts) > 1 else pts[0]
-        self.s = np.concatenate(ss) if len(ss) > 1 else ss[0]
-        self.k = np.concatenate(ks) if len(ks) > 1 else ks[0]
-        self.seg_v, self.a, self.b, self.sk, self.s0, self.s1, seg_len = coarse_segments(self.v, self.s, self.k)
+            starts.append(starts[-1] + len(st.q))
+        if len(strokes) == 1:
+            q, s = strokes[0].q, strokes[0].s
+        else:
+            q, s = np.concatenate([st.q for st in strokes]), np.concatenate([st.s for st in strokes])
+        (self.v, self.vx, self.vy, self.s, self.k, first, last, self.seg_v, self.a, self.b, self.sk, self.s0, self.s1,
+         seg_len, self.d, self.exc, *ends) = coarse_polyline_kernel(
+            np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(s, dtype=float),
+            np.array(starts, dtype=np.int64), np.array(strides, dtype=np.int64), np.array(ks, dtype=np.int64))
         self.seg_len = float(seg_len)
-        runs = sorted(self.first)
-        self.d, self.exc = coarse_matrices(np.ascontiguousarray(self.v[:, 0]), np.ascontiguousarray(self.v[:, 1]),
-                                           np.array([self.first[k] for k in runs], dtype=np.int64),
-                                           np.array([self.last[k] for k in runs], dtype=np.int64))
+        self.segment_ends: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] = tuple(ends)  # type: ignore[assignment]
+        self.first: dict[int, int] = dict(zip(ks, first.tolist()))
+        self.last: dict[int, int] = dict(zip(ks, last.tolist()))
 
     def vertex_at(self, k: int, s_val: float) -> int:
         """The vertex of stroke ``k`` nearest to arc position ``s_val``."""

@@ -17,8 +17,10 @@ __all__ = [
     "coarse_vertices",
     "coarse_segments",
     "coarse_matrices",
+    "coarse_polyline_kernel",
     "reach_far",
     "any_close",
+    "reach_close",
     "nearest_segment",
     "nearest_segment_below",
     "nearest_segments_below",
@@ -185,6 +187,50 @@ def coarse_matrices(vx, vy, first, last):
 
 
 @njit(cache=True)
+def coarse_polyline_kernel(q, s, starts, strides, ks):
+    """The whole :class:`~shapeshaper.ct.coarse.CoarsePolyline` of strokes ``ks`` whose points
+    ``q`` (n, 2) at arc positions ``s`` are rows ``starts[r] .. starts[r + 1] - 1``, every
+    ``strides[r]``-th point kept (:func:`coarse_vertices`, :func:`coarse_segments`,
+    :func:`coarse_matrices` in turn).
+
+    Returns ``(v, vx, vy, vs, vk, first, last, seg_v, a, b, sk, s0, s1, seg_len, d, exc, ax, ay,
+    bx, by)``: the vertices, their coordinates, arc positions and strokes, each run's first and
+    last vertex, :func:`coarse_segments`' values, the distances and excursions, and the segments'
+    ends as coordinate arrays."""
+    n_runs = ks.shape[0]
+    counts = np.empty(n_runs, dtype=np.int64)
+    total = 0
+    for r in range(n_runs):
+        m = starts[r + 1] - starts[r]
+        cnt = (m - 1) // strides[r] + 1
+        counts[r] = cnt + (1 if (cnt - 1) * strides[r] != m - 1 else 0)
+        total += counts[r]
+    v = np.empty((total, 2))
+    vs = np.empty(total)
+    vk = np.empty(total, dtype=np.int64)
+    first = np.empty(n_runs, dtype=np.int64)
+    last = np.empty(n_runs, dtype=np.int64)
+    at = 0
+    for r in range(n_runs):
+        _, vr, sr = coarse_vertices(q[starts[r] : starts[r + 1]], s[starts[r] : starts[r + 1]], strides[r])
+        first[r] = at
+        last[r] = at + counts[r] - 1
+        for i in range(counts[r]):
+            v[at + i, 0] = vr[i, 0]
+            v[at + i, 1] = vr[i, 1]
+            vs[at + i] = sr[i]
+            vk[at + i] = ks[r]
+        at += counts[r]
+    seg_v, a, b, sk, s0, s1, seg_len = coarse_segments(v, vs, vk)
+    vx = np.ascontiguousarray(v[:, 0])
+    vy = np.ascontiguousarray(v[:, 1])
+    d, exc = coarse_matrices(vx, vy, first, last)
+    return (v, vx, vy, vs, vk, first, last, seg_v, a, b, sk, s0, s1, seg_len, d, exc,
+            np.ascontiguousarray(a[:, 0]), np.ascontiguousarray(a[:, 1]), np.ascontiguousarray(b[:, 0]),
+            np.ascontiguousarray(b[:, 1]))
+
+
+@njit(cache=True)
 def reach_far(k, s, vx, vy, exc, away, meet, tip_k, tip_s, tip_x, tip_y):
     """``far[v, w]`` of :func:`~shapeshaper.ct.meeting_scene.reach_matrix`: vertices ``(vx, vy)``
     of strokes ``k`` (each stroke's vertices consecutive, arc positions ``s`` increasing) can meet
@@ -321,6 +367,15 @@ def any_close(far, d, reach):
         if hit:
             return True
     return False
+
+
+@njit(cache=True)
+def reach_close(k, s, vx, vy, exc, d, away, meet, seg_len, tip_k, tip_s, tip_x, tip_y):
+    """:func:`reach_far` and whether any pair it lets meet is within ``1.01 max(meet, seg_len)``
+    (:func:`any_close` of the distances ``d``): ``(far, close_any)``."""
+    far = reach_far(k, s, vx, vy, exc, away, meet, tip_k, tip_s, tip_x, tip_y)
+    reach = (meet if meet >= seg_len else seg_len) * 1.01
+    return far, any_close(far, d, reach)
 
 
 @njit(cache=True, inline="always")

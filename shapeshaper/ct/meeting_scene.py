@@ -15,7 +15,7 @@ import numpy as np
 
 from shapeshaper.ct.coarse import CoarsePolyline
 from shapeshaper.ct.kernels import chord_kernel, interp_one
-from shapeshaper.ct.meeting_kernels import any_close, reach_far
+from shapeshaper.ct.meeting_kernels import reach_close, reach_far
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.sizes import pair_sizes
 from shapeshaper.ct.stroke import ResampledStroke
@@ -38,6 +38,13 @@ class Meeting(NamedTuple):
     angle_deg: float
 
 
+def _tip_arrays(cusp_tips: dict[int, list[tuple[float, np.ndarray]]]) -> tuple[np.ndarray, ...]:
+    """The cusp tips ``stroke -> [(arc position, tip position)]`` as arrays ``(k, s, x, y)``."""
+    tips = [(k, s_c, tip) for k, ts in cusp_tips.items() for s_c, tip in ts]
+    return (np.array([t[0] for t in tips], dtype=np.int64), np.array([t[1] for t in tips], dtype=float),
+            np.array([t[2][0] for t in tips], dtype=float), np.array([t[2][1] for t in tips], dtype=float))
+
+
 def reach_matrix(co: CoarsePolyline, cusp_tips: dict[int, list[tuple[float, np.ndarray]]], meet: float,
                  away: float) -> np.ndarray:
     """``far[v, w]``: can coarse vertex ``v`` meet the segment starting at vertex ``w``?
@@ -46,12 +53,7 @@ def reach_matrix(co: CoarsePolyline, cusp_tips: dict[int, list[tuple[float, np.n
     units) from ``v``, unless they are the two branches of one cusp: the cusp (``cusp_tips``:
     stroke -> [(arc position, tip position)]) lies between them and the path goes no farther than
     to its tip and back (1.25 times the distance to the tip plus 2 ``meet``)."""
-    tips = [(k, s_c, tip) for k, ts in cusp_tips.items() for s_c, tip in ts]
-    return reach_far(np.ascontiguousarray(co.k, dtype=np.int64), np.ascontiguousarray(co.s, dtype=float),
-                     np.ascontiguousarray(co.v[:, 0]), np.ascontiguousarray(co.v[:, 1]), co.exc, float(away),
-                     float(meet), np.array([t[0] for t in tips], dtype=np.int64),
-                     np.array([t[1] for t in tips], dtype=float), np.array([t[2][0] for t in tips], dtype=float),
-                     np.array([t[2][1] for t in tips], dtype=float))
+    return reach_far(co.k, co.s, co.vx, co.vy, co.exc, float(away), float(meet), *_tip_arrays(cusp_tips))
 
 
 class MeetingScene:
@@ -80,20 +82,17 @@ class MeetingScene:
         self.away = 2.5 * self.meet
         self.co = co = CoarsePolyline(live, size, p)
         cusp_tips = {st.k: [(st.s[c], st.cusp_tips[c]) for c in st.cusps] for st in live}
-        self.far = reach_matrix(co, cusp_tips, self.meet, self.away)
+        # reach_matrix, and whether a pair it lets meet is within a segment (or meet) at all
+        far, close_any = reach_close(co.k, co.s, co.vx, co.vy, co.exc, co.d, float(self.away), float(self.meet),
+                                     co.seg_len, *_tip_arrays(cusp_tips))
+        self.far = far
+        self.close_any = bool(close_any)
         self.pair = pair_sizes(live)
         self.ez_frac = max(p.end_zone_frac, 2.0 * p.meet_frac)
-        reach_d = max(self.meet, co.seg_len) * 1.01
-        self.close_any = bool(any_close(self.far, co.d, float(reach_d)))
-        self._seg_ends: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
 
     def segment_ends(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """The coarse segments' ends as contiguous coordinate arrays ``(ax, ay, bx, by)`` (cached)."""
-        if self._seg_ends is None:
-            a, b = self.co.a, self.co.b
-            c = np.ascontiguousarray
-            self._seg_ends = (c(a[:, 0]), c(a[:, 1]), c(b[:, 0]), c(b[:, 1]))
-        return self._seg_ends
+        """The coarse segments' ends as contiguous coordinate arrays ``(ax, ay, bx, by)``."""
+        return self.co.segment_ends
 
     def tangent(self, k: int, s_val: float) -> np.ndarray:
         """Direction of stroke k at arc s, over a chord of +-4 % of the size (noise-proof)."""
