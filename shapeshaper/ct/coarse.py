@@ -61,7 +61,7 @@ class CoarsePolyline:
             np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(s, dtype=float),
             np.array(starts, dtype=np.int64), np.array(strides, dtype=np.int64), np.array(ks, dtype=np.int64))
         self.seg_len = float(seg_len)
-        self.segment_ends: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] = tuple(ends)  # type: ignore[assignment]
+        self.segment_ends: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] = tuple(ends)
         self.first: dict[int, int] = dict(zip(ks, first.tolist()))
         self.last: dict[int, int] = dict(zip(ks, last.tolist()))
 
