@@ -25,7 +25,7 @@ from shapeshaper.ct.kernels import finite_bbox_kernel
 from shapeshaper.ct.meetings import meetings
 from shapeshaper.ct.params import DEFAULT_PARAMS, CTParams
 from shapeshaper.ct.sizes import shape_size
-from shapeshaper.ct.stroke import ResampledStroke, nearest_sample, resample_stroke
+from shapeshaper.ct.stroke import ResampledStroke, nearest_samples, resample_stroke
 from shapeshaper.errors import ShapeAnalysisError
 
 __all__ = ["analyze"]
@@ -76,11 +76,13 @@ def analyze(
             continue
         live.append(resample_stroke(k, raw, size, p, boxes[k]))
     for st in live:
-        for typ, i, orient in stroke_cps(st, size, p):
-            # places on the unsmoothed path (the smoothing only decides where the CPs are)
-            pos = st.cusp_tips[i] if typ == "C" else st.q0[i]
-            tipdir = st.cusp_dirs.get(i) if typ == "C" else None
-            cps.append(CriticalPoint._trusted(typ, pos, st.k, nearest_sample(st, i, pos, tipdir), orient))
+        found = stroke_cps(st, size, p)
+        # places on the unsmoothed path (the smoothing only decides where the CPs are)
+        at = [st.cusp_tips[i] if typ == "C" else st.q0[i] for typ, i, _ in found]
+        tipdirs = [st.cusp_dirs.get(i) if typ == "C" else None for typ, i, _ in found]
+        samples = nearest_samples(st, [i for _, i, _ in found], at, tipdirs)
+        for (typ, _, orient), pos, j in zip(found, at, samples):
+            cps.append(CriticalPoint._trusted(typ, pos, st.k, j, orient))
     if live:
         cps.extend(meetings(live, size, p, cps))
     return ShapeGraph(tuple(cps), units=units, y_up=y_up, size=size, n_strokes=len(raws))

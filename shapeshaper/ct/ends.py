@@ -122,19 +122,23 @@ def mark_pecks(scene: MeetingScene, cps: list[CriticalPoint], anchors: Anchors) 
     if not len(co.a):
         return
     pecks = []  # (index in cps, the cusp, its stroke, arc position, tip)
+    cusp_at: dict[int, list[float]] = {}  # stroke -> input sample index of each of its cusps
     for ci, cp in enumerate(cps):
         if cp.type != "C":
             continue
         st = scene.by_k[cp.stroke]
-        c_idx = min(st.cusps, key=lambda c: abs(st.idx[c] - cp.index))
+        if st.k not in cusp_at:
+            cusp_at[st.k] = st.idx[st.cusps].tolist()
+        at = cusp_at[st.k]
+        c_idx = st.cusps[min(range(len(at)), key=lambda r: abs(at[r] - cp.index))]
         pecks.append((ci, cp, st, st.s[c_idx], st.cusp_tips.get(c_idx, cp.pos)))
     if not pecks:
         return
     js, ds, ts = nearest_nonlocal_segments(
         co.s, np.array([co.first[st.k] for _, _, st, _, _ in pecks], dtype=np.int64),
         np.array([co.last[st.k] for _, _, st, _, _ in pecks], dtype=np.int64),
-        np.array([s_c for _, _, _, s_c, _ in pecks], dtype=float),
-        np.array([tip[0] for *_, tip in pecks], dtype=float), np.array([tip[1] for *_, tip in pecks], dtype=float),
+        np.array([float(s_c) for _, _, _, s_c, _ in pecks]),
+        np.array([float(tip[0]) for *_, tip in pecks]), np.array([float(tip[1]) for *_, tip in pecks]),
         scene.far, co.seg_v, *scene.segment_ends())
     for (ci, cp, st, s_c, _), j, dj, tj in zip(pecks, js.tolist(), ds.tolist(), ts.tolist()):
         if dj < scene.meet:

@@ -57,6 +57,7 @@ __all__ = [
     "plateaus_kernel",
     "merge_cusps_kernel",
     "cusp_sample_kernel",
+    "nearest_samples_kernel",
     "near_cusps_kernel",
     "end_distance_kernel",
     "interp_kernel",
@@ -1214,3 +1215,19 @@ def cusp_sample_kernel(raw, idx, i, tx, ty):
                 return a0 + j
             want -= 1
     return -1
+
+
+@njit(cache=True)
+def nearest_samples_kernel(raw, idx, ii, px, py, tx, ty):
+    """:func:`~shapeshaper.ct.stroke.nearest_sample` of many points of one stroke: of point ``r``
+    at ``(px[r], py[r])`` around resampled point ``ii[r]``, :func:`cusp_sample_kernel` where its
+    tip direction ``(tx[r], ty[r])`` is not zero (its -1 and -2 handed back: left to numpy), else
+    :func:`nearest_sample_kernel`. An array of input sample indices."""
+    n = ii.shape[0]
+    out = np.empty(n, dtype=np.int64)
+    for r in range(n):
+        if tx[r] != 0 or ty[r] != 0:
+            out[r] = cusp_sample_kernel(raw, idx, ii[r], tx[r], ty[r])
+        else:
+            out[r] = nearest_sample_kernel(raw, idx, ii[r], px[r], py[r])
+    return out

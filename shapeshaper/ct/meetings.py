@@ -21,6 +21,12 @@ def meetings(live: list[ResampledStroke], size: float, p: CTParams, cps: list[Cr
     units), in that order; turns the cusps of ``cps`` that lie on another part into P (edits
     ``cps``)."""
     scene = MeetingScene(live, size, p)
+    if not scene.close_any:
+        # no two non-local parts come within a segment: no crossings, touches, X, Co or S
+        anchors = Anchors()
+        out = end_meetings(scene, ends_near_parts(scene), anchors)
+        mark_pecks(scene, cps, anchors)
+        return out
     crossings = segment_crossings(scene)
     end_hit = ends_near_parts(scene)
     crossings = crossings_away_from_ends(scene, crossings, end_hit)

@@ -21,6 +21,7 @@ from shapeshaper.ct.kernels import (
     median_kernel,
     middle_of_least_kernel,
     nearest_sample_kernel,
+    nearest_samples_kernel,
     normalise_kernel,
     smooth_columns_kernel,
     smooth_odd_reflect_kernel,
@@ -37,6 +38,7 @@ __all__ = [
     "relative_speed",
     "resample_stroke",
     "nearest_sample",
+    "nearest_samples",
 ]
 
 
@@ -188,6 +190,20 @@ def resample_stroke(k: int, raw: np.ndarray, size: float, p: CTParams,
     hh = s[1] - s[0] if total > 0 else 1.0
     q = gauss_smooth(q0, sigma / hh if total > 0 else 0.0)
     return ResampledStroke(k, raw, s, q0, q, idx, total, sigma, spacing, PenSpeed(raw, spacing), box=box)
+
+
+def nearest_samples(st: ResampledStroke, ii: list[int], pos: list[np.ndarray],
+                    tipdirs: list[np.ndarray | None]) -> list[int]:
+    """:func:`nearest_sample` of every resampled point ``ii[r]`` at ``pos[r]`` (tip direction
+    ``tipdirs[r]`` or ``None``), in one kernel call."""
+    if not ii:
+        return []
+    tips = [(0.0, 0.0) if t is None else (float(t[0]), float(t[1])) for t in tipdirs]
+    js = nearest_samples_kernel(st.raw, st.idx, np.array(ii, dtype=np.int64),
+                                np.array([float(x[0]) for x in pos]), np.array([float(x[1]) for x in pos]),
+                                np.array([t[0] for t in tips]), np.array([t[1] for t in tips])).tolist()
+    # a tip too close to call (or without samples) is left to nearest_sample's numpy
+    return [j if j >= 0 else nearest_sample(st, i, x, t) for j, i, x, t in zip(js, ii, pos, tipdirs)]
 
 
 def nearest_sample(st: ResampledStroke, i: int, pos: np.ndarray, tipdir: np.ndarray | None = None) -> int:
