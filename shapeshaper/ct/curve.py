@@ -6,14 +6,16 @@ A stroke whose ends meet is analysed periodically. All lengths are fractions of 
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from shapeshaper.ct.curve_kernels import curve_cps_kernel, curve_scan_kernel
+from shapeshaper.ct.curve_kernels import curve_cps_kernel, curve_scan_kernel, smooth_scan_kernel
 from shapeshaper.ct.cusps import chord_args, coincident_extrema_cusps, merge_cusps, speed_tiers, turn_cusps
 from shapeshaper.ct.extrema import BUMP_NAMES, find_bumps
-from shapeshaper.ct.kernels import cusp_turns_kernel, near_cusps_kernel, slow_cusps_kernel
+from shapeshaper.ct.kernels import gauss_exponents_pair_kernel, near_cusps_kernel, slow_cusps_kernel, slow_turns_kernel
 from shapeshaper.ct.params import CTParams
-from shapeshaper.ct.stroke import PenSpeed, ResampledStroke, gauss_smooth
+from shapeshaper.ct.stroke import _SPEED_W, PenSpeed, ResampledStroke, gauss_smooth
 from shapeshaper.ct.wiggles import find_wiggles, wiggle_args, wiggle_extra
 
 __all__ = ["stroke_cps", "curve_cps"]
@@ -101,6 +103,25 @@ def curve_cps(
     return [(t, i - off, o) for t, i, o in out], cusp_dir
 
 
+def _smoothed_scan(st: ResampledStroke, q: np.ndarray, q0: np.ndarray, h: float, size: float, p: CTParams,
+                   light: float) -> tuple:
+    """``q_light`` (``q0`` smoothed by ``light``, input units) and :func:`curve_scan_kernel` of
+    ``q``, ``q0``: in one kernel call (:func:`smooth_scan_kernel`, both Gaussians' weights from one
+    ``exp``) unless a smoothing is one of :func:`~shapeshaper.ct.stroke.gauss_smooth`'s edge cases
+    (too narrow, too wide, longer than the curve)."""
+    sl, sw = light / h, wiggle_extra(st.sigma, size, p) / h
+    rl, rw = math.ceil(3.0 * sl), math.ceil(3.0 * sw)
+    scan_args = (float(p.end_zone_frac * size), float(p.wiggle_end_frac * size), *chord_args(h, size, p, st.spacing),
+                 float(p.prominence_frac * size), float(p.plateau_frac * size))
+    n = len(q)
+    if sl >= 0.3 and sw >= 0.3 and n >= 3 and rl <= 63 and rw <= 63 and rl < n and rw < n:
+        e = np.exp(gauss_exponents_pair_kernel(rl, sl, rw, sw))
+        return smooth_scan_kernel(q, q0, e, rl, st.q0, *scan_args)
+    q_light = np.ascontiguousarray(gauss_smooth(q0, sl), dtype=float)
+    qw = np.ascontiguousarray(gauss_smooth(q, sw), dtype=float)
+    return (q_light, *curve_scan_kernel(q, q0, q_light, qw, st.q0[[0, -1]], *scan_args))
+
+
 def _fused_cps(st: ResampledStroke, q: np.ndarray, q0: np.ndarray, idx: np.ndarray, h: float, size: float,
                p: CTParams, off: int, m: int,
                light: float) -> tuple[list[tuple[str, int, str | None]], dict[int, np.ndarray], np.ndarray]:
@@ -109,21 +130,18 @@ def _fused_cps(st: ResampledStroke, q: np.ndarray, q0: np.ndarray, idx: np.ndarr
     cusps' points smoothed by ``light`` (input units): the CPs, the tips' directions and
     ``q_light``; the steps one by one where a tip is too close to call without numpy."""
     q = np.ascontiguousarray(q, dtype=float)
-    q_light = np.ascontiguousarray(gauss_smooth(q0, light / h), dtype=float)
-    qw = np.ascontiguousarray(gauss_smooth(q, wiggle_extra(st.sigma, size, p) / h), dtype=float)
+    q0 = np.ascontiguousarray(q0, dtype=float)
     # far: also away from the end points in space (a pen resting at an end with tremor makes arc
     # length); far_w: a wiggle is a feature of the middle of a stroke
-    far, far_w, cand, ib, jf, cosv, good, tip, plateaus, g = curve_scan_kernel(
-        q, np.ascontiguousarray(q0, dtype=float), q_light, qw, st.q0[[0, -1]], float(p.end_zone_frac * size),
-        float(p.wiggle_end_frac * size), *chord_args(h, size, p, st.spacing), float(p.prominence_frac * size),
-        float(p.plateau_frac * size))
+    q_light, far, far_w, cand, ib, jf, cosv, good, tip, plateaus, g = _smoothed_scan(st, q, q0, h, size, p, light)
     if len(cand):
-        turn, ok, tipdir, slow_ang, ask, a0s, a1s = cusp_turns_kernel(
-            len(q_light), cand, np.degrees(np.arccos(cosv)), good, tip, ib, jf, np.ascontiguousarray(idx, dtype=float),
-            float(p.cusp_turn_deg), float(p.cusp_turn_slow_deg))
         # where the turn is smaller, the pen's slowest speed between the chords' far ends decides
-        if len(ask):
-            slow_cusps_kernel(ok, cand, ask, slow_ang, st.speed.window_mins_array(a0s, a1s), speed_tiers(p))
+        tiers = speed_tiers(p)
+        speed_done, turn, ok, tipdir, slow_ang, ask, a0s, a1s = slow_turns_kernel(
+            len(q_light), cand, np.degrees(np.arccos(cosv)), good, tip, ib, jf, np.ascontiguousarray(idx, dtype=float),
+            float(p.cusp_turn_deg), float(p.cusp_turn_slow_deg), st.speed.raw, _SPEED_W, float(st.speed.med), tiers)
+        if not speed_done:
+            slow_cusps_kernel(ok, cand, ask, slow_ang, st.speed.window_mins_array(a0s, a1s), tiers)
     else:
         turn, ok, tipdir = np.zeros(0), np.zeros(0, dtype=bool), np.zeros((0, 2))
     merge = p.cusp_merge_frac * size / h
@@ -133,8 +151,9 @@ def _fused_cps(st: ResampledStroke, q: np.ndarray, q0: np.ndarray, idx: np.ndarr
     if not done:
         found, cusp_dir = curve_cps(q, q_light, st.speed, idx, far, h, size, p, off, m, st.sigma, st.spacing, far_w)
         return found, cusp_dir, q_light
-    out: list[tuple[str, int, str | None]] = [("C", c - off, None) for c in cusps.tolist()]
+    cl = cusps.tolist()
+    out: list[tuple[str, int, str | None]] = [("C", c - off, None) for c in cl]
     out += [("B", i - off, BUMP_NAMES[ax][kind > 0]) for i, ax, kind in zip(b_index.tolist(), b_axis.tolist(),
                                                                             b_kind.tolist())]
     out += [("W", i - off, None) for i in wiggles.tolist()]
-    return out, {c - off: dirs[r] for r, c in enumerate(cusps.tolist()) if has_dir[r]}, q_light
+    return out, {c - off: dirs[r] for r, c in enumerate(cl) if has_dir[r]}, q_light

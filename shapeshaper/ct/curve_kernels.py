@@ -25,13 +25,15 @@ from shapeshaper.ct.kernels import (
     gradient_kernel,
     merge_cusps_kernel,
     near_cusps_kernel,
+    normalise_kernel,
     plateaus_kernel,
     run_tips_kernel,
+    smooth_columns_kernel,
     unwrap_kernel,
     wiggles_kernel,
 )
 
-__all__ = ["plateaus_both_kernel", "curve_scan_kernel", "curve_cps_kernel"]
+__all__ = ["plateaus_both_kernel", "curve_scan_kernel", "smooth_scan_kernel", "curve_cps_kernel"]
 
 
 @njit(cache=True)
@@ -79,6 +81,30 @@ def curve_scan_kernel(q, q0, q_light, qw, ends, ez, ew, k, cos_pre, l1, l2, kk, 
         good = np.empty((2, 0), dtype=np.bool_)
         tip = np.empty((0, 2))
     return far, far_w, cand, ib, jf, cosv, good, tip, plateaus_both_kernel(q, eps, tol), gradient_kernel(qw)
+
+
+@njit(cache=True)
+def smooth_scan_kernel(q, q0, e, r_light, stroke_q0, ez, ew, k, cos_pre, l1, l2, kk, eps, tol):
+    """:func:`curve_scan_kernel` with its two smoothings done here: ``q_light`` is ``q0`` and
+    ``qw`` is ``q`` smoothed (:func:`~shapeshaper.ct.kernels.smooth_columns_kernel`, each
+    Gaussian's radius below the curve's length) by the weights ``e[:2 r_light + 1]`` and
+    ``e[2 r_light + 1:]`` normalised (``e``: numpy's ``exp`` of
+    :func:`~shapeshaper.ct.kernels.gauss_exponents_pair_kernel`); the ends are the first and last
+    rows of ``stroke_q0``, the stroke's own unsmoothed points.
+
+    Returns ``(q_light, far, far_w, cand, ib, jf, cosv, good, tip, plateaus, g)``."""
+    n_light = 2 * r_light + 1
+    q_light = smooth_columns_kernel(q0, normalise_kernel(e[:n_light].copy()))
+    qw = smooth_columns_kernel(q, normalise_kernel(e[n_light:].copy()))
+    ends = np.empty((2, 2))
+    last = stroke_q0.shape[0] - 1
+    ends[0, 0] = stroke_q0[0, 0]
+    ends[0, 1] = stroke_q0[0, 1]
+    ends[1, 0] = stroke_q0[last, 0]
+    ends[1, 1] = stroke_q0[last, 1]
+    far, far_w, cand, ib, jf, cosv, good, tip, plateaus, g = curve_scan_kernel(q, q0, q_light, qw, ends, ez, ew, k,
+                                                                               cos_pre, l1, l2, kk, eps, tol)
+    return q_light, far, far_w, cand, ib, jf, cosv, good, tip, plateaus, g
 
 
 @njit(cache=True, inline="always")

@@ -32,6 +32,7 @@ from numba.extending import intrinsic
 __all__ = [
     "SMALL_CORRELATE",
     "gauss_exponent_kernel",
+    "gauss_exponents_pair_kernel",
     "normalise_kernel",
     "convolve_valid",
     "smooth_odd_reflect_kernel",
@@ -50,6 +51,7 @@ __all__ = [
     "cusp_turns_kernel",
     "true_runs_kernel",
     "slow_cusps_kernel",
+    "slow_turns_kernel",
     "run_tips_kernel",
     "window_speed_mins_kernel",
     "middle_of_least_kernel",
@@ -235,6 +237,18 @@ def gauss_exponent_kernel(r, sigma):
     for i in range(2 * r + 1):
         v = (i - r) / sigma
         out[i] = -0.5 * (v * v)
+    return out
+
+
+@njit(cache=True)
+def gauss_exponents_pair_kernel(r1, sigma1, r2, sigma2):
+    """:func:`gauss_exponent_kernel` of ``(r1, sigma1)`` followed by that of ``(r2, sigma2)``, in
+    one array (``exp`` of it, element by element, gives both kernels' unnormalised weights)."""
+    a = gauss_exponent_kernel(r1, sigma1)
+    b = gauss_exponent_kernel(r2, sigma2)
+    out = np.empty(a.shape[0] + b.shape[0])
+    out[: a.shape[0]] = a
+    out[a.shape[0] :] = b
     return out
 
 
@@ -863,6 +877,28 @@ def window_speed_mins_kernel(raw, w, med, a0s, a1s):
                 m = v[i]
         out[c] = m
     return True, out
+
+
+@njit(cache=True)
+def slow_turns_kernel(mx, cand, ang, good, tip, ib, jf, idx, turn_deg, slow_deg, raw, speed_w, med, tiers):
+    """:func:`cusp_turns_kernel`, then for the candidates whose pen speed decides the slowest
+    relative speed between their chord ends (:func:`window_speed_mins_kernel` of the input
+    samples ``raw`` with the weights ``speed_w`` and the median step ``med``) and
+    :func:`slow_cusps_kernel` with ``tiers``.
+
+    Returns ``(speed_done, turn, ok, tipdir, slow_ang, ask, a0s, a1s)``: not ``speed_done`` where
+    the speed is for numpy to read (``med <= 0``, fewer than 3 samples, or a window the kernel
+    leaves): ``ok`` is then :func:`cusp_turns_kernel`'s, for :func:`slow_cusps_kernel` to finish."""
+    turn, ok, tipdir, slow_ang, ask, a0s, a1s = cusp_turns_kernel(mx, cand, ang, good, tip, ib, jf, idx, turn_deg,
+                                                                  slow_deg)
+    if ask.shape[0]:
+        if not (med > 0 and raw.shape[0] >= 3):
+            return False, turn, ok, tipdir, slow_ang, ask, a0s, a1s
+        done, vmin = window_speed_mins_kernel(raw, speed_w, med, a0s, a1s)
+        if not done:
+            return False, turn, ok, tipdir, slow_ang, ask, a0s, a1s
+        slow_cusps_kernel(ok, cand, ask, slow_ang, vmin, tiers)
+    return True, turn, ok, tipdir, slow_ang, ask, a0s, a1s
 
 
 @njit(cache=True)

@@ -477,13 +477,14 @@ def nearest_nonlocal_segments(s, v0s, v1s, s_at, px, py, far, seg_v, ax, ay, bx,
 
 
 @njit(cache=True)
-def nearest_segments(px, py, ax, ay, bx, by, ok, cut):
-    """:func:`nearest_segment` for every point ``(px[r], py[r])`` over the segments where
-    ``ok[r]``, for the points within ``cut`` of one: arrays of the index, distance and segment
-    parameter, exactly as :func:`nearest_segment` gives them wherever the distance is below
-    ``cut``; elsewhere a distance of at least ``cut`` (inf and index -1 if no segment is looked
-    at). A segment whose bounding box is farther than ``cut`` (with a margin for rounding) from a
-    point is skipped for it."""
+def nearest_segments(px, py, vi, far, seg_v, inner, ax, ay, bx, by, cut):
+    """:func:`nearest_segment` for every point ``(px[r], py[r])`` at coarse vertex ``vi[r]`` over
+    the segments ``j`` that ``far`` lets that vertex meet (``far[vi[r], seg_v[j]]``, first
+    vertices ``seg_v``) where ``inner[j]``, for the points within ``cut`` of one: arrays of the
+    index, distance and segment parameter, exactly as :func:`nearest_segment` gives them wherever
+    the distance is below ``cut``; elsewhere a distance of at least ``cut`` (inf and index -1 if no
+    segment is looked at). A segment whose bounding box is farther than ``cut`` (with a margin for
+    rounding) from a point is skipped for it."""
     n = px.shape[0]
     m = ax.shape[0]
     abx = np.empty(m)
@@ -512,10 +513,11 @@ def nearest_segments(px, py, ax, ay, bx, by, ok, cut):
         best = math.inf
         jr = -1
         tr = 0.0
+        row = far[vi[r]]
         for j in range(m):
-            if not ok[r, j]:
-                continue
             if x < x_lo[j] - reach or x > x_hi[j] + reach or y < y_lo[j] - reach or y > y_hi[j] + reach:
+                continue
+            if not (row[seg_v[j]] and inner[j]):
                 continue
             apx = x - ax[j]
             apy = y - ay[j]
@@ -563,17 +565,15 @@ def touch_candidates(v, k, exc, ez, far, seg_v, ax, ay, bx, by, meet):
             vi[r] = w
             r += 1
     m = seg_v.shape[0]
-    okm = np.empty((cnt, m), dtype=np.bool_)
+    inner = np.empty(m, dtype=np.bool_)
     for j in range(m):
-        inner = not (near_any[seg_v[j]] and near_any[seg_v[j] + 1])
-        for r in range(cnt):
-            okm[r, j] = far[vi[r], seg_v[j]] and inner
+        inner[j] = not (near_any[seg_v[j]] and near_any[seg_v[j] + 1])
     px = np.empty(cnt)
     py = np.empty(cnt)
     for r in range(cnt):
         px[r] = v[vi[r], 0]
         py[r] = v[vi[r], 1]
-    jb, db, tb = nearest_segments(px, py, ax, ay, bx, by, okm, meet)
+    jb, db, tb = nearest_segments(px, py, vi, far, seg_v, inner, ax, ay, bx, by, meet)
     nh = 0
     for r in range(cnt):
         if db[r] < meet:
@@ -605,17 +605,26 @@ def segment_hits(ax, ay, bx, by, seg_v, far):
     ht = np.empty(cap)
     hu = np.empty(cap)
     m = 0
+    x_lo = np.empty(n)
+    x_hi = np.empty(n)
+    y_lo = np.empty(n)
+    y_hi = np.empty(n)
     for i in range(n):
-        x_lo_i = min(ax[i], bx[i])
-        x_hi_i = max(ax[i], bx[i])
-        y_lo_i = min(ay[i], by[i])
-        y_hi_i = max(ay[i], by[i])
+        x_lo[i] = min(ax[i], bx[i])
+        x_hi[i] = max(ax[i], bx[i])
+        y_lo[i] = min(ay[i], by[i])
+        y_hi[i] = max(ay[i], by[i])
+    for i in range(n):
+        x_lo_i = x_lo[i]
+        x_hi_i = x_hi[i]
+        y_lo_i = y_lo[i]
+        y_hi_i = y_hi[i]
+        row = far[seg_v[i]]
         for j in range(i + 1, n):
-            if not far[seg_v[i], seg_v[j]]:
+            # the boxes first (most pairs are apart), then whether the two may meet
+            if not (x_lo_i <= x_hi[j] and x_lo[j] <= x_hi_i and y_lo_i <= y_hi[j] and y_lo[j] <= y_hi_i):
                 continue
-            if not (x_lo_i <= max(ax[j], bx[j]) and min(ax[j], bx[j]) <= x_hi_i):
-                continue
-            if not (y_lo_i <= max(ay[j], by[j]) and min(ay[j], by[j]) <= y_hi_i):
+            if not row[seg_v[j]]:
                 continue
             rx = bx[i] - ax[i]
             ry = by[i] - ay[i]
