@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from shapeshaper.ct.meeting_kernels import coarse_polyline_kernel
+from shapeshaper.ct.meeting_kernels import coarse_matrices, coarse_polyline_kernel
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.stroke import ResampledStroke
 
@@ -43,6 +43,9 @@ class CoarsePolyline:
         d: ``(V, V)`` distances between vertices; ``seg_len``: the longest segment.
         exc: ``(V, V)`` excursion: the farthest the path between vertices ``v`` and ``w`` of one
             stroke goes from ``v`` (zero between strokes, never used there).
+        ``d`` and ``exc`` are set by :meth:`fill_matrices` (``None`` and empty before), or by the
+        :class:`~shapeshaper.ct.meeting_scene.MeetingScene` of a drawing whose parts never come
+        close (``exc`` in the rows its meeting steps read, no ``d``).
     """
 
     def __init__(self, strokes: list[ResampledStroke], size: float, p: CTParams):
@@ -57,13 +60,20 @@ class CoarsePolyline:
         else:
             q, s = np.concatenate([st.q for st in strokes]), np.concatenate([st.s for st in strokes])
         (self.v, self.vx, self.vy, self.s, self.k, first, last, self.seg_v, self.a, self.b, self.sk, self.s0, self.s1,
-         seg_len, self.d, self.exc, *ends) = coarse_polyline_kernel(
+         seg_len, *ends) = coarse_polyline_kernel(
             np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(s, dtype=float),
             np.array(starts, dtype=np.int64), np.array(strides, dtype=np.int64), np.array(ks, dtype=np.int64))
         self.seg_len = float(seg_len)
         self.segment_ends: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] = tuple(ends)
         self.first: dict[int, int] = dict(zip(ks, first.tolist()))
         self.last: dict[int, int] = dict(zip(ks, last.tolist()))
+        self._runs = (first, last)
+        self.d: np.ndarray | None = None
+        self.exc: np.ndarray = np.zeros((0, 0))
+
+    def fill_matrices(self) -> None:
+        """Computes :attr:`d` and :attr:`exc` (:func:`~shapeshaper.ct.meeting_kernels.coarse_matrices`)."""
+        self.d, self.exc = coarse_matrices(self.vx, self.vy, *self._runs)
 
     def vertex_at(self, k: int, s_val: float) -> int:
         """The vertex of stroke ``k`` nearest to arc position ``s_val``."""

@@ -21,6 +21,7 @@ __all__ = [
     "reach_far",
     "any_close",
     "reach_close",
+    "quiet_reach_rows",
     "nearest_segment",
     "nearest_segment_below",
     "nearest_segments_below",
@@ -188,15 +189,15 @@ def coarse_matrices(vx, vy, first, last):
 
 @njit(cache=True)
 def coarse_polyline_kernel(q, s, starts, strides, ks):
-    """The whole :class:`~shapeshaper.ct.coarse.CoarsePolyline` of strokes ``ks`` whose points
-    ``q`` (n, 2) at arc positions ``s`` are rows ``starts[r] .. starts[r + 1] - 1``, every
-    ``strides[r]``-th point kept (:func:`coarse_vertices`, :func:`coarse_segments`,
-    :func:`coarse_matrices` in turn).
+    """The vertices and segments of the :class:`~shapeshaper.ct.coarse.CoarsePolyline` of
+    strokes ``ks`` whose points ``q`` (n, 2) at arc positions ``s`` are rows ``starts[r] ..
+    starts[r + 1] - 1``, every ``strides[r]``-th point kept (:func:`coarse_vertices`,
+    :func:`coarse_segments`).
 
-    Returns ``(v, vx, vy, vs, vk, first, last, seg_v, a, b, sk, s0, s1, seg_len, d, exc, ax, ay,
-    bx, by)``: the vertices, their coordinates, arc positions and strokes, each run's first and
-    last vertex, :func:`coarse_segments`' values, the distances and excursions, and the segments'
-    ends as coordinate arrays."""
+    Returns ``(v, vx, vy, vs, vk, first, last, seg_v, a, b, sk, s0, s1, seg_len, ax, ay, bx,
+    by)``: the vertices, their coordinates, arc positions and strokes, each run's first and last
+    vertex, :func:`coarse_segments`' values and the segments' ends as coordinate arrays (the
+    distances and excursions are :func:`coarse_matrices`')."""
     n_runs = ks.shape[0]
     counts = np.empty(n_runs, dtype=np.int64)
     total = 0
@@ -224,8 +225,7 @@ def coarse_polyline_kernel(q, s, starts, strides, ks):
     seg_v, a, b, sk, s0, s1, seg_len = coarse_segments(v, vs, vk)
     vx = np.ascontiguousarray(v[:, 0])
     vy = np.ascontiguousarray(v[:, 1])
-    d, exc = coarse_matrices(vx, vy, first, last)
-    return (v, vx, vy, vs, vk, first, last, seg_v, a, b, sk, s0, s1, seg_len, d, exc,
+    return (v, vx, vy, vs, vk, first, last, seg_v, a, b, sk, s0, s1, seg_len,
             np.ascontiguousarray(a[:, 0]), np.ascontiguousarray(a[:, 1]), np.ascontiguousarray(b[:, 0]),
             np.ascontiguousarray(b[:, 1]))
 
@@ -254,16 +254,7 @@ def reach_far(k, s, vx, vy, exc, away, meet, tip_k, tip_s, tip_x, tip_y):
     if nt >= 256:
         _cusp_branches_mod256(far, k, s, vx, vy, exc, meet, tip_k, tip_s, tip_x, tip_y)
         return far
-    # per vertex: the tips of its stroke before its arc position, and up to it
-    before = np.zeros(n, dtype=np.int64)
-    upto = np.zeros(n, dtype=np.int64)
-    for i in range(n):
-        for c in range(nt):
-            if tip_k[c] == k[i]:
-                if tip_s[c] < s[i]:
-                    before[i] += 1
-                if tip_s[c] <= s[i]:
-                    upto[i] += 1
+    before, upto = _tips_passed(k, s, tip_k, tip_s)
     j0 = 0
     j1 = -1
     for i in range(n):
@@ -272,56 +263,83 @@ def reach_far(k, s, vx, vy, exc, away, meet, tip_k, tip_s, tip_x, tip_y):
             j1 = i
             while j1 + 1 < n and k[j1 + 1] == k[i]:
                 j1 += 1
-        # the first tip passed going on (the nearest at or after s[i]) and going back
-        cf = -1
-        cb = -1
-        for c in range(nt):
-            if tip_k[c] != k[i]:
-                continue
-            if tip_s[c] >= s[i] and (cf < 0 or tip_s[c] < tip_s[cf]):
-                cf = c
-            if tip_s[c] <= s[i] and (cb < 0 or tip_s[c] > tip_s[cb]):
-                cb = c
-        if cf >= 0:
-            lim = 1.25 * math.hypot(vx[i] - tip_x[cf], vy[i] - tip_y[cf]) + 2 * meet
-            # no tip lies between v and the vertices before the first one at or past the tip
-            lo, hi = i + 1, j1 + 1
-            while lo < hi:
-                mid = (lo + hi) // 2
-                if s[mid] < tip_s[cf]:
-                    lo = mid + 1
-                else:
-                    hi = mid
-            # past the tip every vertex has exactly that one tip between it and v until the first
-            # one past a second tip or beyond the limit (both only grow along the path): the
-            # branch is the run up to there
-            a, b = lo, j1 + 1
-            while a < b:
-                mid = (a + b) // 2
-                if upto[mid] - before[i] > 1 or exc[i, mid] > lim:
-                    b = mid
-                else:
-                    a = mid + 1
-            far[i, lo:a] = False
-        if cb >= 0:
-            lim = 1.25 * math.hypot(vx[i] - tip_x[cb], vy[i] - tip_y[cb]) + 2 * meet
-            lo, hi = j0, i  # the first vertex before v past the tip (going back) is lo - 1
-            while lo < hi:
-                mid = (lo + hi) // 2
-                if s[mid] <= tip_s[cb]:
-                    lo = mid + 1
-                else:
-                    hi = mid
-            # the same going back from lo - 1: a is the last vertex at or beyond the first break
-            a, b = j0 - 1, lo - 1
-            while a < b:
-                mid = (a + b + 1) // 2
-                if upto[i] - before[mid] > 1 or exc[i, mid] > lim:
-                    a = mid
-                else:
-                    b = mid - 1
-            far[i, a + 1 : lo] = False
+        _cusp_branches_row(far[i], exc[i], i, j0, j1, k, s, vx, vy, meet, tip_k, tip_s, tip_x, tip_y, before, upto)
     return far
+
+
+@njit(cache=True)
+def _tips_passed(k, s, tip_k, tip_s):
+    """Per vertex (of strokes ``k`` at arc positions ``s``): the tips of its stroke before its arc
+    position, and up to it, ``(before, upto)``."""
+    n = k.shape[0]
+    before = np.zeros(n, dtype=np.int64)
+    upto = np.zeros(n, dtype=np.int64)
+    for i in range(n):
+        for c in range(tip_k.shape[0]):
+            if tip_k[c] == k[i]:
+                if tip_s[c] < s[i]:
+                    before[i] += 1
+                if tip_s[c] <= s[i]:
+                    upto[i] += 1
+    return before, upto
+
+
+@njit(cache=True)
+def _cusp_branches_row(far_row, exc_row, i, j0, j1, k, s, vx, vy, meet, tip_k, tip_s, tip_x, tip_y, before, upto):
+    """The cusp exception of :func:`reach_far` (fewer than 256 tips) in row ``i`` (a vertex of
+    the stroke whose vertices are ``j0 .. j1``): clears ``far_row`` over the branch beyond the
+    first tip passed each way (``exc_row``: the excursions from ``i``; ``before``, ``upto``:
+    :func:`_tips_passed`)."""
+    nt = tip_k.shape[0]
+    # the first tip passed going on (the nearest at or after s[i]) and going back
+    cf = -1
+    cb = -1
+    for c in range(nt):
+        if tip_k[c] != k[i]:
+            continue
+        if tip_s[c] >= s[i] and (cf < 0 or tip_s[c] < tip_s[cf]):
+            cf = c
+        if tip_s[c] <= s[i] and (cb < 0 or tip_s[c] > tip_s[cb]):
+            cb = c
+    if cf >= 0:
+        lim = 1.25 * math.hypot(vx[i] - tip_x[cf], vy[i] - tip_y[cf]) + 2 * meet
+        # no tip lies between v and the vertices before the first one at or past the tip
+        lo, hi = i + 1, j1 + 1
+        while lo < hi:
+            mid = (lo + hi) // 2
+            if s[mid] < tip_s[cf]:
+                lo = mid + 1
+            else:
+                hi = mid
+        # past the tip every vertex has exactly that one tip between it and v until the first
+        # one past a second tip or beyond the limit (both only grow along the path): the
+        # branch is the run up to there
+        a, b = lo, j1 + 1
+        while a < b:
+            mid = (a + b) // 2
+            if upto[mid] - before[i] > 1 or exc_row[mid] > lim:
+                b = mid
+            else:
+                a = mid + 1
+        far_row[lo:a] = False
+    if cb >= 0:
+        lim = 1.25 * math.hypot(vx[i] - tip_x[cb], vy[i] - tip_y[cb]) + 2 * meet
+        lo, hi = j0, i  # the first vertex before v past the tip (going back) is lo - 1
+        while lo < hi:
+            mid = (lo + hi) // 2
+            if s[mid] <= tip_s[cb]:
+                lo = mid + 1
+            else:
+                hi = mid
+        # the same going back from lo - 1: a is the last vertex at or beyond the first break
+        a, b = j0 - 1, lo - 1
+        while a < b:
+            mid = (a + b + 1) // 2
+            if upto[i] - before[mid] > 1 or exc_row[mid] > lim:
+                a = mid
+            else:
+                b = mid - 1
+        far_row[a + 1 : lo] = False
 
 
 @njit(cache=True)
@@ -376,6 +394,125 @@ def reach_close(k, s, vx, vy, exc, d, away, meet, seg_len, tip_k, tip_s, tip_x, 
     far = reach_far(k, s, vx, vy, exc, away, meet, tip_k, tip_s, tip_x, tip_y)
     reach = (meet if meet >= seg_len else seg_len) * 1.01
     return far, any_close(far, d, reach)
+
+
+@njit(cache=True, inline="always")
+def _vertex_distance(vx, vy, i, j):
+    """``d[i, j]`` of :func:`coarse_matrices`, computed as it computes it."""
+    dx = vx[i] - vx[j]
+    dy = vy[i] - vy[j]
+    return math.sqrt(dx * dx + dy * dy)
+
+
+@njit(cache=True)
+def _excursion_row(exc_row, vx, vy, i, a0, a1):
+    """Row ``i`` of :func:`coarse_matrices`' excursions (a vertex of the stroke whose vertices are
+    ``a0 .. a1 - 1``): the running maximum of the distances from ``i`` going on and going back."""
+    run = 0.0
+    for j in range(i, a1):
+        v = _vertex_distance(vx, vy, i, j)
+        run = v if v > run else run
+        exc_row[j] = run
+    run = 0.0
+    for j in range(i, a0 - 1, -1):
+        v = _vertex_distance(vx, vy, i, j)
+        run = v if v > run else run
+        exc_row[j] = run
+
+
+@njit(cache=True)
+def quiet_reach_rows(k, s, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip_y):
+    """:func:`reach_close` of a drawing of one stroke, without its (V, V) matrices where it can
+    tell that no two parts come close (``close_any`` false).
+
+    A pair of vertices within ``1.01 max(meet, seg_len)`` can meet only if the path between them
+    went beyond ``away``; it cannot where the polyline between them is shorter than that (with a
+    margin of 1e-6 far beyond any rounding), and elsewhere their excursions tell. Where one
+    could, or for 256 tips or more, or lengths whose squares could underflow or overflow, it
+    hands the question back (``quiet`` false, nothing else computed).
+
+    Returns ``(quiet, exc, far)``: ``exc`` (:func:`coarse_matrices`) and ``far``
+    (:func:`reach_far`) in the rows the meeting steps of such a drawing read, the stroke's ends
+    and the vertex nearest each tip's arc position (the first of equals), and zero (nothing can
+    meet) in every other row."""
+    n = k.shape[0]
+    nt = tip_k.shape[0]
+    reach = (meet if meet >= seg_len else seg_len) * 1.01
+    empty_f = np.zeros((0, 0))
+    empty_b = np.zeros((0, 0), dtype=np.bool_)
+    if nt >= 256 or not (1e-100 < reach < 1e100) or not (1e-100 < away < 1e100):
+        return False, empty_f, empty_b
+    r2 = reach * reach * (1.0 + 1e-6)
+    short = away * (1.0 - 1e-6)
+    arc = np.empty(n)
+    arc[0] = 0.0
+    for i in range(1, n):
+        arc[i] = arc[i - 1] + _vertex_distance(vx, vy, i, i - 1)
+    exc = np.zeros((n, n))
+    known = np.zeros(n, dtype=np.bool_)
+    j0 = 0
+    for i in range(n):
+        # the arc only grows along the path: the vertices farther along it than short form a suffix
+        j0 = max(j0, i + 1)
+        while j0 < n and arc[j0] - arc[i] <= short:
+            j0 += 1
+        xi = vx[i]
+        yi = vy[i]
+        # over slices from 0: the loop vectorises
+        xs = vx[j0:]
+        ys = vy[j0:]
+        near = 0
+        for j in range(xs.shape[0]):
+            dx = xi - xs[j]
+            dy = yi - ys[j]
+            near += dx * dx + dy * dy <= r2
+        if near == 0:
+            continue
+        for j in range(j0, n):
+            dx = xi - vx[j]
+            dy = yi - vy[j]
+            if dx * dx + dy * dy > r2:
+                continue
+            for v in (i, j):
+                if not known[v]:
+                    _excursion_row(exc[v], vx, vy, v, 0, n)
+                    known[v] = True
+            if exc[i, j] > away or exc[j, i] > away:
+                return False, empty_f, empty_b
+    rows = np.empty(2 + nt, dtype=np.int64)
+    rows[0] = 0
+    rows[1] = n - 1
+    for c in range(nt):
+        v = 0
+        best = math.inf
+        for w in range(n):
+            dd = abs(s[w] - tip_s[c])
+            if dd < best:
+                best = dd
+                v = w
+        rows[2 + c] = v
+    far = np.zeros((n, n), dtype=np.bool_)
+    before, upto = _tips_passed(k, s, tip_k, tip_s)
+    for r in range(rows.shape[0]):
+        i = rows[r]
+        if not known[i]:
+            _excursion_row(exc[i], vx, vy, i, 0, n)
+            known[i] = True
+        for j in range(n):
+            far[i, j] = exc[i, j] > away
+        if nt:
+            _cusp_branches_row(far[i], exc[i], i, 0, n - 1, k, s, vx, vy, meet, tip_k, tip_s, tip_x, tip_y, before,
+                               upto)
+    # the rows of vertices whose excursions were only needed to decide: as every other row
+    for i in range(n):
+        if known[i]:
+            is_row = False
+            for r in range(rows.shape[0]):
+                if rows[r] == i:
+                    is_row = True
+            if not is_row:
+                exc[i, :] = 0.0
+    return True, exc, far
 
 
 @njit(cache=True, inline="always")

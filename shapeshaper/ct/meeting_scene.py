@@ -15,7 +15,7 @@ import numpy as np
 
 from shapeshaper.ct.coarse import CoarsePolyline
 from shapeshaper.ct.kernels import chord_kernel, interp_one
-from shapeshaper.ct.meeting_kernels import reach_close, reach_far
+from shapeshaper.ct.meeting_kernels import quiet_reach_rows, reach_close, reach_far
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.sizes import pair_sizes
 from shapeshaper.ct.stroke import ResampledStroke
@@ -65,7 +65,10 @@ class MeetingScene:
         size: the shape size; ``meet``: ``meet_frac`` of it; ``nonloc``: ``nonlocal_frac`` of it;
             ``ez``: the end zone (``end_zone_frac``, at least 2 ``meet``); ``away``: 2.5 ``meet``,
             how far the path must go for one stroke to meet itself (all input units).
-        co: the coarse polyline; ``far``: :func:`reach_matrix`.
+        co: the coarse polyline; ``far``: :func:`reach_matrix` (where ``close_any`` is false for
+            a drawing of one stroke, only in the rows of its ends and of the vertices nearest its
+            cusp tips, the ones the meeting steps then read; False elsewhere, and ``co.exc`` the
+            same: :func:`~shapeshaper.ct.meeting_kernels.quiet_reach_rows`).
         pair: :func:`~shapeshaper.ct.sizes.pair_sizes`; ``ez_frac``: the end zone as a fraction.
         close_any: whether any two non-local parts come within a segment length at all (a segment
             crossing another has a vertex that close): most single strokes never do.
@@ -82,9 +85,21 @@ class MeetingScene:
         self.away = 2.5 * self.meet
         self.co = co = CoarsePolyline(live, size, p)
         cusp_tips = {st.k: [(st.s[c], st.cusp_tips[c]) for c in st.cusps] for st in live}
-        # reach_matrix, and whether a pair it lets meet is within a segment (or meet) at all
-        far, close_any = reach_close(co.k, co.s, co.vx, co.vy, co.exc, co.d, float(self.away), float(self.meet),
-                                     co.seg_len, *_tip_arrays(cusp_tips))
+        tips = _tip_arrays(cusp_tips)
+        # one stroke whose parts never come close: only the rows of far and exc the meeting steps
+        # then read (its ends and cusps; quiet_reach_rows)
+        quiet = False
+        if len(live) == 1:
+            quiet, exc, far = quiet_reach_rows(co.k, co.s, co.vx, co.vy, float(self.away), float(self.meet),
+                                               co.seg_len, *tips)
+        if quiet:
+            co.exc = exc
+            close_any = False
+        else:
+            co.fill_matrices()
+            # reach_matrix, and whether a pair it lets meet is within a segment (or meet) at all
+            far, close_any = reach_close(co.k, co.s, co.vx, co.vy, co.exc, co.d, float(self.away), float(self.meet),
+                                         co.seg_len, *tips)
         self.far = far
         self.close_any = bool(close_any)
         self.pair = pair_sizes(live)

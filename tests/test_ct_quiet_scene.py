@@ -1,0 +1,47 @@
+"""A one-stroke drawing whose parts never come close gets the rows of far and exc its meeting
+steps read without the (V, V) matrices, and they are the full computation's."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from shapeshaper.ct.meeting_kernels import coarse_matrices, quiet_reach_rows, reach_close
+
+
+def _polyline(rng, n):
+    """A random smooth-ish path of ``n`` vertices and its arc positions."""
+    turn = np.cumsum(rng.normal(scale=0.35, size=n))
+    step = 0.5 + rng.random(n)
+    vx, vy = np.cumsum(step * np.cos(turn)), np.cumsum(step * np.sin(turn))
+    s = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(vx), np.diff(vy)))))
+    return vx, vy, s
+
+
+def test_quiet_rows_are_the_full_ones():
+    rng = np.random.default_rng(5)
+    quiet_seen = loud_seen = 0
+    for _ in range(300):
+        n = int(rng.integers(3, 120))
+        vx, vy, s = _polyline(rng, n)
+        k = np.zeros(n, dtype=np.int64)
+        nt = int(rng.integers(0, 4))
+        tip_s = np.sort(rng.random(nt) * s[-1])
+        tip_k = np.zeros(nt, dtype=np.int64)
+        tip_x, tip_y = np.interp(tip_s, s, vx), np.interp(tip_s, s, vy)
+        seg_len = float(np.hypot(np.diff(vx), np.diff(vy)).max())
+        away, meet = float(rng.uniform(1.0, 8.0)), float(rng.uniform(0.2, 2.0))
+        quiet, exc_q, far_q = quiet_reach_rows(k, s, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip_y)
+        d, exc = coarse_matrices(vx, vy, np.array([0]), np.array([n - 1]))
+        far, close = reach_close(k, s, vx, vy, exc, d, away, meet, seg_len, tip_k, tip_s, tip_x, tip_y)
+        if not quiet:
+            loud_seen += 1
+            continue
+        quiet_seen += 1
+        assert not close
+        rows = {0, n - 1} | {int(np.abs(s - t).argmin()) for t in tip_s}
+        for r in range(n):
+            if r in rows:
+                assert (exc_q[r] == exc[r]).all() and (far_q[r] == far[r]).all()
+            else:
+                assert not exc_q[r].any() and not far_q[r].any()
+    assert quiet_seen > 30 and loud_seen > 30
