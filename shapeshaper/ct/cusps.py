@@ -9,6 +9,7 @@ tip's sample is the one farthest along the cusp.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 
@@ -56,10 +57,14 @@ def chord_args(h: float, size: float, p: CTParams, spacing: float) -> tuple[int,
     return k, math.cos(math.radians(p.cusp_prefilter_deg)), float(wlen), float(max(0.7 * wlen, 0.5 * spacing)), 8 * k
 
 
+@functools.lru_cache(maxsize=16)
 def speed_tiers(p: CTParams) -> np.ndarray:
-    """The (turn in degrees, relative pen speed) tiers of a cusp where the pen slows."""
-    return np.array([[p.cusp_turn_mid_deg, p.cusp_speed_mid_ratio], [p.cusp_turn_slow_deg, p.cusp_speed_ratio]],
-                    dtype=float)
+    """The (turn in degrees, relative pen speed) tiers of a cusp where the pen slows (read-only,
+    one array per ``p``)."""
+    tiers = np.array([[p.cusp_turn_mid_deg, p.cusp_speed_mid_ratio], [p.cusp_turn_slow_deg, p.cusp_speed_ratio]],
+                     dtype=float)
+    tiers.setflags(write=False)
+    return tiers
 
 
 def turn_cusps(

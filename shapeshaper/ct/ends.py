@@ -129,17 +129,18 @@ def mark_pecks(scene: MeetingScene, cps: list[CriticalPoint], anchors: Anchors) 
         st = scene.by_k[cp.stroke]
         if st.k not in cusp_at:
             cusp_at[st.k] = st.idx[st.cusps].tolist()
-        at = cusp_at[st.k]
-        c_idx = st.cusps[min(range(len(at)), key=lambda r: abs(at[r] - cp.index))]
+        # the cusp whose sample is nearest the CP's (the first of equals)
+        gaps = [abs(a - cp.index) for a in cusp_at[st.k]]
+        c_idx = st.cusps[gaps.index(min(gaps))]
         pecks.append((ci, cp, st, st.s[c_idx], st.cusp_tips.get(c_idx, cp.pos)))
     if not pecks:
         return
+    tips = np.array([tip for *_, tip in pecks], dtype=float).reshape(-1, 2)
     js, ds, ts = nearest_nonlocal_segments(
         co.s, np.array([co.first[st.k] for _, _, st, _, _ in pecks], dtype=np.int64),
         np.array([co.last[st.k] for _, _, st, _, _ in pecks], dtype=np.int64),
-        np.array([float(s_c) for _, _, _, s_c, _ in pecks]),
-        np.array([float(tip[0]) for *_, tip in pecks]), np.array([float(tip[1]) for *_, tip in pecks]),
-        scene.far, co.seg_v, *scene.segment_ends())
+        np.array([s_c for _, _, _, s_c, _ in pecks], dtype=float), np.ascontiguousarray(tips[:, 0]),
+        np.ascontiguousarray(tips[:, 1]), scene.far, co.seg_v, *scene.segment_ends())
     for (ci, cp, st, s_c, _), j, dj, tj in zip(pecks, js.tolist(), ds.tolist(), ts.tolist()):
         if dj < scene.meet:
             s_b = co.point_on_segment(j, tj)

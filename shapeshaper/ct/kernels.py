@@ -39,6 +39,7 @@ __all__ = [
     "resample_kernel",
     "persistent_extrema_kernel",
     "smooth_columns_kernel",
+    "gauss_columns_kernel",
     "median_kernel",
     "gradient_kernel",
     "unwrap_kernel",
@@ -444,6 +445,13 @@ def smooth_columns_kernel(q, w):
     out[:, 0] = smooth_odd_reflect_kernel(np.ascontiguousarray(q[:, 0]), w)
     out[:, 1] = smooth_odd_reflect_kernel(np.ascontiguousarray(q[:, 1]), w)
     return out
+
+
+@njit(cache=True)
+def gauss_columns_kernel(q, e):
+    """:func:`smooth_columns_kernel` of ``q`` by the weights ``e`` normalised
+    (:func:`normalise_kernel`; ``e``: numpy's ``exp`` of :func:`gauss_exponent_kernel`)."""
+    return smooth_columns_kernel(q, normalise_kernel(e))
 
 
 @njit(cache=True)
@@ -1254,16 +1262,18 @@ def cusp_sample_kernel(raw, idx, i, tx, ty):
 
 
 @njit(cache=True)
-def nearest_samples_kernel(raw, idx, ii, px, py, tx, ty):
+def nearest_samples_kernel(raw, idx, ii, pos, tips):
     """:func:`~shapeshaper.ct.stroke.nearest_sample` of many points of one stroke: of point ``r``
-    at ``(px[r], py[r])`` around resampled point ``ii[r]``, :func:`cusp_sample_kernel` where its
-    tip direction ``(tx[r], ty[r])`` is not zero (its -1 and -2 handed back: left to numpy), else
+    at ``pos[r]`` (n, 2) around resampled point ``ii[r]``, :func:`cusp_sample_kernel` where its
+    tip direction ``tips[r]`` (n, 2) is not zero (its -1 and -2 handed back: left to numpy), else
     :func:`nearest_sample_kernel`. An array of input sample indices."""
     n = ii.shape[0]
     out = np.empty(n, dtype=np.int64)
     for r in range(n):
-        if tx[r] != 0 or ty[r] != 0:
-            out[r] = cusp_sample_kernel(raw, idx, ii[r], tx[r], ty[r])
+        tx = tips[r, 0]
+        ty = tips[r, 1]
+        if tx != 0 or ty != 0:
+            out[r] = cusp_sample_kernel(raw, idx, ii[r], tx, ty)
         else:
-            out[r] = nearest_sample_kernel(raw, idx, ii[r], px[r], py[r])
+            out[r] = nearest_sample_kernel(raw, idx, ii[r], pos[r, 0], pos[r, 1])
     return out

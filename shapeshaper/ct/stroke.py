@@ -17,6 +17,7 @@ import numpy as np
 from shapeshaper.ct.kernels import (
     arc_kernel,
     cusp_sample_kernel,
+    gauss_columns_kernel,
     gauss_exponent_kernel,
     median_kernel,
     middle_of_least_kernel,
@@ -75,6 +76,10 @@ def gauss_smooth(q: np.ndarray, sigma_pts: float) -> np.ndarray:
     (unchanged below 0.3 samples or for fewer than 3 points)."""
     if sigma_pts < 0.3 or len(q) < 3:
         return q
+    r = int(math.ceil(3.0 * sigma_pts))
+    if 2 * r + 1 <= 128 and r < len(q):  # gauss_kernel's weights, normalised in the smoothing kernel
+        e = np.exp(gauss_exponent_kernel(r, float(sigma_pts)))
+        return gauss_columns_kernel(np.ascontiguousarray(q, dtype=float), e)
     w = gauss_kernel(sigma_pts)
     if len(w) // 2 < len(q):
         return smooth_columns_kernel(np.ascontiguousarray(q, dtype=float), w)
@@ -192,16 +197,19 @@ def resample_stroke(k: int, raw: np.ndarray, size: float, p: CTParams,
     return ResampledStroke(k, raw, s, q0, q, idx, total, sigma, spacing, PenSpeed(raw, spacing), box=box)
 
 
+_NO_TIP = (0.0, 0.0)
+"""The tip direction of a point that is not a cusp's tip, for :func:`nearest_samples`."""
+
+
 def nearest_samples(st: ResampledStroke, ii: list[int], pos: list[np.ndarray],
                     tipdirs: list[np.ndarray | None]) -> list[int]:
     """:func:`nearest_sample` of every resampled point ``ii[r]`` at ``pos[r]`` (tip direction
     ``tipdirs[r]`` or ``None``), in one kernel call."""
     if not ii:
         return []
-    tips = [(0.0, 0.0) if t is None else (float(t[0]), float(t[1])) for t in tipdirs]
+    tips = np.array([_NO_TIP if t is None else t for t in tipdirs], dtype=float).reshape(-1, 2)
     js = nearest_samples_kernel(st.raw, st.idx, np.array(ii, dtype=np.int64),
-                                np.array([float(x[0]) for x in pos]), np.array([float(x[1]) for x in pos]),
-                                np.array([t[0] for t in tips]), np.array([t[1] for t in tips])).tolist()
+                                np.array(pos, dtype=float).reshape(-1, 2), tips).tolist()
     # a tip too close to call (or without samples) is left to nearest_sample's numpy
     return [j if j >= 0 else nearest_sample(st, i, x, t) for j, i, x, t in zip(js, ii, pos, tipdirs)]
 
