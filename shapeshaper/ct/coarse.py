@@ -37,7 +37,8 @@ class CoarsePolyline:
         v, s, k: vertices ``(V, 2)``, their arc positions in their stroke, their stroke numbers;
             ``vx``, ``vy``: the vertices' coordinates as contiguous arrays.
         first, last: stroke number -> index of its first and last vertex.
-        seg_v: index of the first vertex of each segment; ``a``, ``b``: the segments' ends;
+        seg_v: index of the first vertex of each segment; ``a``, ``b``: the segments' ends (built
+            when asked for, as ``v``);
             ``sk``: their stroke; ``s0``, ``s1``: arc positions of their ends; ``segment_ends``:
             the ends as contiguous coordinate arrays ``(ax, ay, bx, by)``.
         d: ``(V, V)`` distances between vertices; ``seg_len``: the longest segment.
@@ -59,17 +60,38 @@ class CoarsePolyline:
             q, s = strokes[0].q, strokes[0].s
         else:
             q, s = np.concatenate([st.q for st in strokes]), np.concatenate([st.s for st in strokes])
-        (self.v, self.vx, self.vy, self.s, self.k, first, last, self.seg_v, self.a, self.b, self.sk, self.s0, self.s1,
-         seg_len, *ends) = coarse_polyline_kernel(
+        fv, fs, ints, seg_len = coarse_polyline_kernel(
             np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(s, dtype=float),
             np.array(starts, dtype=np.int64), np.array(strides, dtype=np.int64), np.array(ks, dtype=np.int64))
+        n_v, n_s, n_r = fv.shape[1], fs.shape[1], len(ks)
+        self.vx, self.vy, self.s = fv[0], fv[1], fv[2]
+        self.segment_ends: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] = (fs[0], fs[1], fs[2], fs[3])
+        self.s0, self.s1 = fs[4], fs[5]
+        self.k = ints[:n_v]
+        self.seg_v = ints[n_v : n_v + n_s]
+        self.sk = ints[n_v + n_s : n_v + 2 * n_s]
+        first, last = ints[n_v + 2 * n_s : n_v + 2 * n_s + n_r], ints[n_v + 2 * n_s + n_r :]
         self.seg_len = float(seg_len)
-        self.segment_ends: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] = tuple(ends)
         self.first: dict[int, int] = dict(zip(ks, first.tolist()))
         self.last: dict[int, int] = dict(zip(ks, last.tolist()))
         self._runs = (first, last)
         self.d: np.ndarray | None = None
         self.exc: np.ndarray = np.zeros((0, 0))
+
+    @property
+    def v(self) -> np.ndarray:
+        """The vertices, ``(V, 2)``."""
+        return np.column_stack((self.vx, self.vy))
+
+    @property
+    def a(self) -> np.ndarray:
+        """The segments' first ends, ``(S, 2)``."""
+        return np.column_stack(self.segment_ends[:2])
+
+    @property
+    def b(self) -> np.ndarray:
+        """The segments' second ends, ``(S, 2)``."""
+        return np.column_stack(self.segment_ends[2:])
 
     def fill_matrices(self) -> None:
         """Computes :attr:`d` and :attr:`exc` (:func:`~shapeshaper.ct.meeting_kernels.coarse_matrices`)."""

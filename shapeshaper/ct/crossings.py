@@ -21,17 +21,18 @@ __all__ = ["segment_crossings", "touches", "interior_meetings"]
 def segment_crossings(scene: MeetingScene) -> list[Meeting]:
     """Every crossing of two non-local segments of the coarse polyline, with its angle."""
     co = scene.co
-    n = len(co.a)
+    n = len(co.seg_v)
     events: list[Meeting] = []
     if n < 2 or not scene.close_any:
         return events
     hit_a, hit_b, hit_t, hit_u = segment_hits(*scene.segment_ends(), np.ascontiguousarray(co.seg_v, dtype=np.int64),
                                               scene.far)
+    seg_a, seg_b = co.a, co.b
     for ii, jj, tt, uu in zip(hit_a.tolist(), hit_b.tolist(), hit_t.tolist(), hit_u.tolist()):
         k1, k2 = int(co.sk[ii]), int(co.sk[jj])
         s1 = co.point_on_segment(ii, tt)
         s2 = co.point_on_segment(jj, uu)
-        pt = co.a[ii] + tt * (co.b[ii] - co.a[ii])
+        pt = seg_a[ii] + tt * (seg_b[ii] - seg_a[ii])
         ang = scene.meeting_angle((k1, float(s1)), (k2, float(s2)))
         events.append(Meeting("cross", pt, (k1, float(s1)), (k2, float(s2)), ang))
     return events
@@ -42,10 +43,12 @@ def touches(scene: MeetingScene) -> list[Meeting]:
     part's interior; of each run of such vertices along a stroke, the closest one."""
     co = scene.co
     contacts = []
-    if len(co.a) and scene.close_any:
+    verts = np.zeros((0, 2))
+    if len(co.seg_v) and scene.close_any:
         # vertices whose path from an end of their stroke stayed within ez are near that end; a
         # segment next to an end of its stroke at both its ends is the end's business (T, A)
-        hv, hj, hd, ht = touch_candidates(co.v, np.ascontiguousarray(co.k, dtype=np.int64), co.exc, float(scene.ez),
+        verts = co.v
+        hv, hj, hd, ht = touch_candidates(verts, np.ascontiguousarray(co.k, dtype=np.int64), co.exc, float(scene.ez),
                                           scene.far, co.seg_v, *scene.segment_ends(), float(scene.meet))
         for v, j, d, t in zip(hv.tolist(), hj.tolist(), hd.tolist(), ht.tolist()):
             s_b = co.point_on_segment(j, t)
@@ -63,7 +66,7 @@ def touches(scene: MeetingScene) -> list[Meeting]:
             continue
         if run:
             _, v, va, vb, _j = min(run, key=lambda r: r[0])
-            events.append(Meeting("touch", co.v[v], va, vb, scene.meeting_angle(va, vb)))
+            events.append(Meeting("touch", verts[v], va, vb, scene.meeting_angle(va, vb)))
         run = [c] if c is not None else []
     return events
 

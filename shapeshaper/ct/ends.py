@@ -42,7 +42,7 @@ def ends_near_parts(scene: MeetingScene) -> dict[tuple[int, int], EndHit]:
     non-local segment: the nearest such segment's point."""
     co, p = scene.co, scene.p
     end_hit: dict[tuple[int, int], EndHit] = {}
-    if len(co.a):
+    if len(co.seg_v):
         ends = scene.segment_ends()
         for st in scene.live:
             k = st.k
@@ -119,7 +119,7 @@ def mark_pecks(scene: MeetingScene, cps: list[CriticalPoint], anchors: Anchors) 
     """Turn every cusp (C) of ``cps`` whose tip lies within ``meet`` of a non-local part into a P
     (edits ``cps`` in place); records the P in ``anchors``."""
     co = scene.co
-    if not len(co.a):
+    if not len(co.seg_v):
         return
     pecks = []  # (index in cps, the cusp, its stroke, arc position, tip)
     cusp_at: dict[int, list[float]] = {}  # stroke -> input sample index of each of its cusps

@@ -194,10 +194,12 @@ def coarse_polyline_kernel(q, s, starts, strides, ks):
     starts[r + 1] - 1``, every ``strides[r]``-th point kept (:func:`coarse_vertices`,
     :func:`coarse_segments`).
 
-    Returns ``(v, vx, vy, vs, vk, first, last, seg_v, a, b, sk, s0, s1, seg_len, ax, ay, bx,
-    by)``: the vertices, their coordinates, arc positions and strokes, each run's first and last
-    vertex, :func:`coarse_segments`' values and the segments' ends as coordinate arrays (the
-    distances and excursions are :func:`coarse_matrices`')."""
+    Returns ``(fv, fs, ints, seg_len)``, packed (one array boxed for Python is dearer than its
+    views): ``fv`` (3, V), the vertices' coordinates and arc positions; ``fs`` (6, S), the
+    segments' ends ``ax, ay, bx, by`` and their arc positions ``s0, s1``; ``ints``, the vertices'
+    strokes (V), :func:`coarse_segments`' ``seg_v`` and ``sk`` (S each), and each run's first and
+    last vertex (R each), one after the other; and the longest segment's length (the distances
+    and excursions are :func:`coarse_matrices`')."""
     n_runs = ks.shape[0]
     counts = np.empty(n_runs, dtype=np.int64)
     total = 0
@@ -223,11 +225,25 @@ def coarse_polyline_kernel(q, s, starts, strides, ks):
             vk[at + i] = ks[r]
         at += counts[r]
     seg_v, a, b, sk, s0, s1, seg_len = coarse_segments(v, vs, vk)
-    vx = np.ascontiguousarray(v[:, 0])
-    vy = np.ascontiguousarray(v[:, 1])
-    return (v, vx, vy, vs, vk, first, last, seg_v, a, b, sk, s0, s1, seg_len,
-            np.ascontiguousarray(a[:, 0]), np.ascontiguousarray(a[:, 1]), np.ascontiguousarray(b[:, 0]),
-            np.ascontiguousarray(b[:, 1]))
+    fv = np.empty((3, total))
+    fv[0] = v[:, 0]
+    fv[1] = v[:, 1]
+    fv[2] = vs
+    n_seg = seg_v.shape[0]
+    fs = np.empty((6, n_seg))
+    fs[0] = a[:, 0]
+    fs[1] = a[:, 1]
+    fs[2] = b[:, 0]
+    fs[3] = b[:, 1]
+    fs[4] = s0
+    fs[5] = s1
+    ints = np.empty(total + 2 * n_seg + 2 * n_runs, dtype=np.int64)
+    ints[:total] = vk
+    ints[total : total + n_seg] = seg_v
+    ints[total + n_seg : total + 2 * n_seg] = sk
+    ints[total + 2 * n_seg : total + 2 * n_seg + n_runs] = first
+    ints[total + 2 * n_seg + n_runs :] = last
+    return fv, fs, ints, seg_len
 
 
 @njit(cache=True)
