@@ -116,7 +116,12 @@ def _smoothed_scan(st: ResampledStroke, q: np.ndarray, q0: np.ndarray, h: float,
     n = len(q)
     if sl >= 0.3 and sw >= 0.3 and n >= 3 and rl <= 63 and rw <= 63 and rl < n and rw < n:
         e = np.exp(gauss_exponents_pair_kernel(rl, sl, rw, sw))
-        return smooth_scan_kernel(q, q0, e, rl, st.q0, *scan_args)
+        q_light, cosv, g, tip, bools, ints = smooth_scan_kernel(q, q0, e, rl, st.q0, *scan_args)
+        nc = len(tip)
+        good = bools[2 * n :].reshape(2, nc)
+        plateaus = ints[3 * nc :].reshape(4, -1)
+        return (q_light, bools[:n], bools[n : 2 * n], ints[:nc], ints[nc : 2 * nc], ints[2 * nc : 3 * nc], cosv, good,
+                tip, plateaus, g)
     q_light = np.ascontiguousarray(gauss_smooth(q0, sl), dtype=float)
     qw = np.ascontiguousarray(gauss_smooth(q, sw), dtype=float)
     return (q_light, *curve_scan_kernel(q, q0, q_light, qw, st.q0[[0, -1]], *scan_args))
@@ -137,23 +142,31 @@ def _fused_cps(st: ResampledStroke, q: np.ndarray, q0: np.ndarray, idx: np.ndarr
     if len(cand):
         # where the turn is smaller, the pen's slowest speed between the chords' far ends decides
         tiers = speed_tiers(p)
-        speed_done, turn, ok, tipdir, slow_ang, ask, a0s, a1s = slow_turns_kernel(
-            len(q_light), cand, np.degrees(np.arccos(cosv)), good, tip, ib, jf, np.ascontiguousarray(idx, dtype=float),
+        mx, nc = len(q_light), len(cand)
+        speed_done, floats, ok, ints = slow_turns_kernel(
+            mx, cand, np.degrees(np.arccos(cosv)), good, tip, ib, jf, np.ascontiguousarray(idx, dtype=float),
             float(p.cusp_turn_deg), float(p.cusp_turn_slow_deg), st.speed.raw, _SPEED_W, float(st.speed.med), tiers)
+        turn, tipdir = floats[:mx], floats[mx + nc :].reshape(mx, 2)
         if not speed_done:
-            slow_cusps_kernel(ok, cand, ask, slow_ang, st.speed.window_mins_array(a0s, a1s), tiers)
+            na = len(ints) // 3
+            slow_cusps_kernel(ok, cand, ints[:na], floats[mx : mx + nc],
+                              st.speed.window_mins_array(ints[na : 2 * na], ints[2 * na :]), tiers)
     else:
         turn, ok, tipdir = np.zeros(0), np.zeros(0, dtype=bool), np.zeros((0, 2))
     merge = p.cusp_merge_frac * size / h
-    done, cusps, dirs, has_dir, b_index, b_axis, b_kind, wiggles = curve_cps_kernel(
+    res = curve_cps_kernel(
         q, q_light, far, far_w, off, m, p.end_zone_frac * size / h, plateaus, ok, turn, tipdir, float(merge),
         float(p.cusp_merge_frac * size), np.arctan2(g[:, 1], g[:, 0]), *wiggle_args(h, size, p, merge))
-    if not done:
+    if not res[0]:
         found, cusp_dir = curve_cps(q, q_light, st.speed, idx, far, h, size, p, off, m, st.sigma, st.spacing, far_w)
         return found, cusp_dir, q_light
-    cl = cusps.tolist()
+    ints_l, dirs = res[1].tolist(), res[2]
+    n_c, n_b = ints_l[0], ints_l[1]
+    cl, has_dir = ints_l[3 : 3 + n_c], ints_l[3 + n_c : 3 + 2 * n_c]
+    b0 = 3 + 2 * n_c
     out: list[tuple[str, int, str | None]] = [("C", c - off, None) for c in cl]
-    out += [("B", i - off, BUMP_NAMES[ax][kind > 0]) for i, ax, kind in zip(b_index.tolist(), b_axis.tolist(),
-                                                                            b_kind.tolist())]
-    out += [("W", i - off, None) for i in wiggles.tolist()]
+    out += [("B", i - off, BUMP_NAMES[ax][kind > 0])
+            for i, ax, kind in zip(ints_l[b0 : b0 + n_b], ints_l[b0 + n_b : b0 + 2 * n_b],
+                                   ints_l[b0 + 2 * n_b : b0 + 3 * n_b])]
+    out += [("W", i - off, None) for i in ints_l[b0 + 3 * n_b :]]
     return out, {c - off: dirs[r] for r, c in enumerate(cl) if has_dir[r]}, q_light

@@ -92,7 +92,10 @@ def smooth_scan_kernel(q, q0, e, r_light, stroke_q0, ez, ew, k, cos_pre, l1, l2,
     :func:`~shapeshaper.ct.kernels.gauss_exponents_pair_kernel`); the ends are the first and last
     rows of ``stroke_q0``, the stroke's own unsmoothed points.
 
-    Returns ``(q_light, far, far_w, cand, ib, jf, cosv, good, tip, plateaus, g)``."""
+    Returns ``(q_light, cosv, g, tip, bools, ints)``: the arrays Python reads, and the rest of
+    :func:`curve_scan_kernel`'s packed (a boxed array costs more than views of one): ``bools``
+    is ``far``, ``far_w`` and ``good`` (flattened) one after the other, ``ints`` is ``cand``,
+    ``ib``, ``jf`` and ``plateaus`` (flattened)."""
     n_light = 2 * r_light + 1
     q_light = smooth_columns_kernel(q0, normalise_kernel(e[:n_light].copy()))
     qw = smooth_columns_kernel(q, normalise_kernel(e[n_light:].copy()))
@@ -104,7 +107,18 @@ def smooth_scan_kernel(q, q0, e, r_light, stroke_q0, ez, ew, k, cos_pre, l1, l2,
     ends[1, 1] = stroke_q0[last, 1]
     far, far_w, cand, ib, jf, cosv, good, tip, plateaus, g = curve_scan_kernel(q, q0, q_light, qw, ends, ez, ew, k,
                                                                                cos_pre, l1, l2, kk, eps, tol)
-    return q_light, far, far_w, cand, ib, jf, cosv, good, tip, plateaus, g
+    n = far.shape[0]
+    nc = cand.shape[0]
+    bools = np.empty(2 * n + 2 * nc, dtype=np.bool_)
+    bools[:n] = far
+    bools[n : 2 * n] = far_w
+    bools[2 * n :] = good.ravel()
+    ints = np.empty(3 * nc + plateaus.size, dtype=np.int64)
+    ints[:nc] = cand
+    ints[nc : 2 * nc] = ib
+    ints[2 * nc : 3 * nc] = jf
+    ints[3 * nc :] = plateaus.ravel()
+    return q_light, cosv, g, tip, bools, ints
 
 
 @njit(cache=True, inline="always")
@@ -152,17 +166,15 @@ def curve_cps_kernel(q, q_light, far, far_w, off, m, ez, plateaus, ok, turn, tip
             :func:`~shapeshaper.ct.kernels.wiggles_kernel` (:func:`~shapeshaper.ct.wiggles.wiggle_args`).
 
     Returns:
-        ``(done, cusps, dirs, has_dir, b_index, b_axis, b_kind, wiggles)``: not ``done`` where a
-        tip is too close to call without numpy (nothing else is set then); the cusps' indices in
-        ``q_light`` (merged, sorted) and the direction each tip points to (``has_dir``: whether it
-        has one, it is a tip of a turn); the bumps kept (index, axis, kind +1 maximum / -1
-        minimum) in their order; the wiggles' indices. Indices are of ``q`` (subtract ``off`` for
-        the stroke's own).
+        ``(done, ints, dirs)``: not ``done`` where a tip is too close to call without numpy
+        (nothing else is set then); ``ints``: the numbers of cusps, bumps kept and wiggles, then
+        the cusps' indices in ``q_light`` (merged, sorted), whether each has a tip direction (1,
+        it is a tip of a turn, or 0), the bumps kept (indices, axes, kinds +1 maximum / -1
+        minimum, in their order) and the wiggles' indices, one after the other; ``dirs``: the
+        direction each cusp's tip points to. Indices are of ``q`` (subtract ``off`` for the
+        stroke's own).
     """
-    empty_i = np.empty(0, dtype=np.int64)
-    empty_f = np.empty((0, 2))
-    empty_b = np.empty(0, dtype=np.bool_)
-    fail = (False, empty_i, empty_f, empty_b, empty_i, empty_i, empty_i, empty_i)
+    fail = (False, np.zeros(3, dtype=np.int64), np.empty((0, 2)))
     # B: extrema whose whole plateau lies inside, at the plateau's middle
     nb_all = plateaus.shape[1]
     bi = np.empty(nb_all, dtype=np.int64)
@@ -212,7 +224,7 @@ def curve_cps_kernel(q, q_light, far, far_w, off, m, ez, plateaus, ok, turn, tip
     all_c = np.empty(tc.shape[0] + n_both, dtype=np.int64)
     all_c[: tc.shape[0]] = tc
     all_c[tc.shape[0] :] = both[:n_both]
-    cusps = empty_i
+    cusps = np.empty(0, dtype=np.int64)
     if all_c.shape[0]:
         cusps = merge_cusps_kernel(_sorted_distinct(all_c), q_light, merge, merge_dist)
     dirs = np.zeros((cusps.shape[0], 2))
@@ -244,4 +256,19 @@ def curve_cps_kernel(q, q_light, far, far_w, off, m, ez, plateaus, ok, turn, tip
         if _inside(i, off, m, ez, far):
             wig[n_w] = i
             n_w += 1
-    return True, cusps, dirs, has_dir, bi[keep], ba[keep], bk[keep], wig[:n_w]
+    nc = cusps.shape[0]
+    nk = keep.shape[0]
+    out = np.empty(3 + 2 * nc + 3 * nk + n_w, dtype=np.int64)
+    out[0] = nc
+    out[1] = nk
+    out[2] = n_w
+    out[3 : 3 + nc] = cusps
+    for c in range(nc):
+        out[3 + nc + c] = 1 if has_dir[c] else 0
+    at = 3 + 2 * nc
+    for r in range(nk):
+        out[at + r] = bi[keep[r]]
+        out[at + nk + r] = ba[keep[r]]
+        out[at + 2 * nk + r] = bk[keep[r]]
+    out[at + 3 * nk :] = wig[:n_w]
+    return True, out, dirs

@@ -894,19 +894,33 @@ def slow_turns_kernel(mx, cand, ang, good, tip, ib, jf, idx, turn_deg, slow_deg,
     samples ``raw`` with the weights ``speed_w`` and the median step ``med``) and
     :func:`slow_cusps_kernel` with ``tiers``.
 
-    Returns ``(speed_done, turn, ok, tipdir, slow_ang, ask, a0s, a1s)``: not ``speed_done`` where
-    the speed is for numpy to read (``med <= 0``, fewer than 3 samples, or a window the kernel
-    leaves): ``ok`` is then :func:`cusp_turns_kernel`'s, for :func:`slow_cusps_kernel` to finish."""
+    Returns ``(speed_done, floats, ok, ints)``, :func:`cusp_turns_kernel`'s arrays packed (a
+    boxed array costs more than views of one): ``floats`` is ``turn`` (mx), ``slow_ang`` (one
+    per candidate) and ``tipdir`` (mx, 2, flattened), ``ints`` is ``ask``, ``a0s`` and ``a1s``,
+    one after the other. Not ``speed_done`` where the speed is for numpy to read (``med <= 0``,
+    fewer than 3 samples, or a window the kernel leaves): ``ok`` is then
+    :func:`cusp_turns_kernel`'s, for :func:`slow_cusps_kernel` to finish."""
     turn, ok, tipdir, slow_ang, ask, a0s, a1s = cusp_turns_kernel(mx, cand, ang, good, tip, ib, jf, idx, turn_deg,
                                                                   slow_deg)
+    done = True
     if ask.shape[0]:
         if not (med > 0 and raw.shape[0] >= 3):
-            return False, turn, ok, tipdir, slow_ang, ask, a0s, a1s
-        done, vmin = window_speed_mins_kernel(raw, speed_w, med, a0s, a1s)
-        if not done:
-            return False, turn, ok, tipdir, slow_ang, ask, a0s, a1s
-        slow_cusps_kernel(ok, cand, ask, slow_ang, vmin, tiers)
-    return True, turn, ok, tipdir, slow_ang, ask, a0s, a1s
+            done = False
+        else:
+            done, vmin = window_speed_mins_kernel(raw, speed_w, med, a0s, a1s)
+            if done:
+                slow_cusps_kernel(ok, cand, ask, slow_ang, vmin, tiers)
+    nc = slow_ang.shape[0]
+    floats = np.empty(mx + nc + 2 * mx)
+    floats[:mx] = turn
+    floats[mx : mx + nc] = slow_ang
+    floats[mx + nc :] = tipdir.ravel()
+    na = ask.shape[0]
+    ints = np.empty(3 * na, dtype=np.int64)
+    ints[:na] = ask
+    ints[na : 2 * na] = a0s
+    ints[2 * na :] = a1s
+    return done, floats, ok, ints
 
 
 @njit(cache=True)
