@@ -48,10 +48,11 @@ def ends_near_parts(scene: MeetingScene) -> dict[tuple[int, int], EndHit]:
             k = st.k
             lim = p.end_meet_frac * scene.pair[k][co.sk]
             pts = (st.q[0], st.q[-1])
-            js, ds, ts = nearest_segments_below(np.array([pts[0][0], pts[1][0]]), np.array([pts[0][1], pts[1][1]]),
-                                                np.array([co.first[k], co.last[k]], dtype=np.int64), scene.far,
-                                                co.seg_v, *ends, lim)
-            for which, pt, j, dj, tj in zip((0, 1), pts, js.tolist(), ds.tolist(), ts.tolist()):
+            js, dt = nearest_segments_below(np.array([pts[0][0], pts[1][0]]), np.array([pts[0][1], pts[1][1]]),
+                                            np.array([co.first[k], co.last[k]], dtype=np.int64), scene.far,
+                                            co.seg_v, *ends, lim)
+            ds, ts = dt.tolist()
+            for which, pt, j, dj, tj in zip((0, 1), pts, js.tolist(), ds, ts):
                 if j < 0:
                     continue
                 s_b = co.point_on_segment(j, tj)
@@ -136,12 +137,13 @@ def mark_pecks(scene: MeetingScene, cps: list[CriticalPoint], anchors: Anchors) 
     if not pecks:
         return
     tips = np.array([tip for *_, tip in pecks], dtype=float).reshape(-1, 2)
-    js, ds, ts = nearest_nonlocal_segments(
+    js, dt = nearest_nonlocal_segments(
         co.s, np.array([co.first[st.k] for _, _, st, _, _ in pecks], dtype=np.int64),
         np.array([co.last[st.k] for _, _, st, _, _ in pecks], dtype=np.int64),
         np.array([s_c for _, _, _, s_c, _ in pecks], dtype=float), np.ascontiguousarray(tips[:, 0]),
         np.ascontiguousarray(tips[:, 1]), scene.far, co.seg_v, *scene.segment_ends())
-    for (ci, cp, st, s_c, _), j, dj, tj in zip(pecks, js.tolist(), ds.tolist(), ts.tolist()):
+    ds, ts = dt.tolist()
+    for (ci, cp, st, s_c, _), j, dj, tj in zip(pecks, js.tolist(), ds, ts):
         if dj < scene.meet:
             s_b = co.point_on_segment(j, tj)
             first, second = sorted(((cp.stroke, cp.index), scene.visit(int(co.sk[j]), float(s_b))))

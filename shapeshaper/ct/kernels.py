@@ -1089,18 +1089,21 @@ def arc_kernel(x, y, size_eps, h):
     samples ``(x, y)`` (:func:`resample_kernel`, runs within ``size_eps`` of one position
     collapsed) at ``m = max(ceil(total / h) + 1, 9)`` uniformly spaced arc positions.
 
-    Returns ``(s, q0, idx, total, spacing)``: the arc positions, the points ``(m, 2)``, their input
-    sample index (the middle of a resting run), the arc length and the median step (of every
-    ``len // 256``-th step longer than ``size_eps``; 0 if none)."""
+    Returns ``(s_idx, q0, total, spacing)``: the arc positions and their points' input sample
+    index (the middle of a resting run) as the rows of one (2, m) array, the points ``(m, 2)``,
+    the arc length and the median step (of every ``len // 256``-th step longer than
+    ``size_eps``; 0 if none)."""
     d, nz, xs, ys, mid, s_u = resample_kernel(x, y, size_eps)
     total = s_u[s_u.shape[0] - 1]
     dm = d[nz]
     sub = dm[:: max(1, dm.shape[0] // 256)]
     spacing = median_kernel(sub) if sub.shape[0] else 0.0
     m = max(int(math.ceil(total / h)) + 1, 9)
-    s = linspace_kernel(total, m)
+    s_idx = np.empty((2, m))
+    s_idx[0] = linspace_kernel(total, m)
+    s = s_idx[0]
     q0 = np.empty((m, 2))
-    idx = np.empty(m)
+    idx = s_idx[1]
     # interp_kernel of xs, ys and mid at once: the same interval of s_u for all three
     n = s_u.shape[0]
     j = 0
@@ -1119,7 +1122,7 @@ def arc_kernel(x, y, size_eps, h):
         q0[i, 0] = _interp_in(xv, s_u, xs, j)
         q0[i, 1] = _interp_in(xv, s_u, ys, j)
         idx[i] = _interp_in(xv, s_u, mid, j)
-    return s, q0, idx, total, spacing
+    return s_idx, q0, total, spacing
 
 
 @njit(cache=True)

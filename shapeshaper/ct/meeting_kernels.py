@@ -589,18 +589,17 @@ def nearest_segment_below(px, py, ax, ay, bx, by, ok, lim):
 @njit(cache=True)
 def nearest_segments_below(px, py, vs, far, seg_v, ax, ay, bx, by, lim):
     """:func:`nearest_segment_below` for every point ``(px[r], py[r])`` at coarse vertex ``vs[r]``
-    over the segments (first vertices ``seg_v``) that ``far`` lets that vertex meet: arrays of the
-    index (-1 if none), distance and segment parameter."""
+    over the segments (first vertices ``seg_v``) that ``far`` lets that vertex meet: the indices
+    (-1 if none), and the distances and segment parameters as the rows of one (2, n) array."""
     n = px.shape[0]
     jb = np.empty(n, dtype=np.int64)
-    db = np.empty(n)
-    tb = np.empty(n)
+    dt = np.empty((2, n))
     ok = np.empty(seg_v.shape[0], dtype=np.bool_)
     for r in range(n):
         for j in range(seg_v.shape[0]):
             ok[j] = far[vs[r], seg_v[j]]
-        jb[r], db[r], tb[r] = nearest_segment_below(px[r], py[r], ax, ay, bx, by, ok, lim)
-    return jb, db, tb
+        jb[r], dt[0, r], dt[1, r] = nearest_segment_below(px[r], py[r], ax, ay, bx, by, ok, lim)
+    return jb, dt
 
 
 @njit(cache=True)
@@ -608,12 +607,11 @@ def nearest_nonlocal_segments(s, v0s, v1s, s_at, px, py, far, seg_v, ax, ay, bx,
     """For each point ``(px[r], py[r])`` of a stroke whose vertices are ``v0s[r] .. v1s[r]``, seen
     from the vertex of that stroke nearest to arc position ``s_at[r]`` (``s``: the vertices' arc
     positions; the first of equals), :func:`nearest_segment` over the segments (first vertices
-    ``seg_v``) that ``far`` lets that vertex meet: arrays of the index (-1 if none), distance and
-    segment parameter."""
+    ``seg_v``) that ``far`` lets that vertex meet: the indices (-1 if none), and the distances and
+    segment parameters as the rows of one (2, n) array."""
     n = s_at.shape[0]
     jb = np.empty(n, dtype=np.int64)
-    db = np.empty(n)
-    tb = np.empty(n)
+    dt = np.empty((2, n))
     ok = np.empty(seg_v.shape[0], dtype=np.bool_)
     for r in range(n):
         v = v0s[r]
@@ -625,8 +623,8 @@ def nearest_nonlocal_segments(s, v0s, v1s, s_at, px, py, far, seg_v, ax, ay, bx,
                 v = w
         for j in range(seg_v.shape[0]):
             ok[j] = far[v, seg_v[j]]
-        jb[r], db[r], tb[r] = nearest_segment(px[r], py[r], ax, ay, bx, by, ok)
-    return jb, db, tb
+        jb[r], dt[0, r], dt[1, r] = nearest_segment(px[r], py[r], ax, ay, bx, by, ok)
+    return jb, dt
 
 
 @njit(cache=True)

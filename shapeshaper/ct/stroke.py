@@ -188,7 +188,7 @@ def resample_stroke(k: int, raw: np.ndarray, size: float, p: CTParams,
     stroke's bounding box, if known (kept on the stroke)."""
     # runs of samples at one position: map the collapsed arc point to the run's middle sample; the
     # median step of a subsample is plenty
-    s, q0, idx, total, spacing = arc_kernel(np.ascontiguousarray(raw[:, 0]), np.ascontiguousarray(raw[:, 1]),
+    (s, idx), q0, total, spacing = arc_kernel(np.ascontiguousarray(raw[:, 0]), np.ascontiguousarray(raw[:, 1]),
                                             1e-9 * size, size / p.resolution)
     total, spacing = float(total), float(spacing)
     sigma = max(p.smooth_frac * size, p.smooth_spacing * spacing)
