@@ -645,6 +645,7 @@ def nearest_segments(px, py, vi, far, seg_v, inner, ax, ay, bx, by, cut):
     x_hi = np.empty(m)
     y_lo = np.empty(m)
     y_hi = np.empty(m)
+    width = 0.0
     for j in range(m):
         abx[j] = bx[j] - ax[j]
         aby[j] = by[j] - ay[j]
@@ -654,6 +655,11 @@ def nearest_segments(px, py, vi, far, seg_v, inner, ax, ay, bx, by, cut):
         x_hi[j] = max(ax[j], bx[j])
         y_lo[j] = min(ay[j], by[j])
         y_hi[j] = max(ay[j], by[j])
+        width = max(width, x_hi[j] - x_lo[j])
+    # the segments by the left of their boxes: those whose box can reach a point lie in a window
+    # of that order, a little wider than the test below (which decides)
+    order = np.argsort(x_lo, kind="mergesort")
+    lo_sorted = x_lo[order]
     jb = np.empty(n, dtype=np.int64)
     db = np.empty(n)
     tb = np.empty(n)
@@ -661,11 +667,15 @@ def nearest_segments(px, py, vi, far, seg_v, inner, ax, ay, bx, by, cut):
         x = px[r]
         y = py[r]
         reach = cut * (1.0 + 1e-6) + 1e-12 * (abs(x) + abs(y))
+        slack = 1e-9 * (abs(x) + reach + width)
+        w0 = np.searchsorted(lo_sorted, x - reach - width - slack)
+        w1 = np.searchsorted(lo_sorted, x + reach + slack, side="right")
         best = math.inf
         jr = -1
         tr = 0.0
         row = far[vi[r]]
-        for j in range(m):
+        for w in range(w0, w1):
+            j = order[w]
             if x < x_lo[j] - reach or x > x_hi[j] + reach or y < y_lo[j] - reach or y > y_hi[j] + reach:
                 continue
             if not (row[seg_v[j]] and inner[j]):
@@ -677,7 +687,8 @@ def nearest_segments(px, py, vi, far, seg_v, inner, ax, ay, bx, by, cut):
             dx = apx - t * abx[j]
             dy = apy - t * aby[j]
             d = math.sqrt(dx * dx + dy * dy)
-            if d < best:
+            # the first of equals in the segments' order, as a scan in that order keeps
+            if d < best or (d == best and j < jr):
                 best = d
                 jr = j
                 tr = t
