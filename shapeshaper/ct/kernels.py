@@ -61,6 +61,8 @@ __all__ = [
     "merge_cusps_kernel",
     "cusp_sample_kernel",
     "nearest_samples_kernel",
+    "chord_pair_kernel",
+    "near_end_kernel",
     "near_cusps_kernel",
     "end_distance_kernel",
     "interp_kernel",
@@ -1294,3 +1296,27 @@ def nearest_samples_kernel(raw, idx, ii, pos, tips):
         else:
             out[r] = nearest_sample_kernel(raw, idx, ii[r], pos[r, 0], pos[r, 1])
     return out
+
+
+@njit(cache=True)
+def chord_pair_kernel(s1, q1, a1, b1, s2, q2, a2, b2):
+    """:func:`chord_kernel` of two curves at once (``q1`` at arc positions ``s1`` from ``a1`` to
+    ``b1``, ``q2`` likewise): their chords as the rows of one (2, 2) array."""
+    out = np.empty((2, 2))
+    out[0] = chord_kernel(s1, q1, a1, b1)
+    out[1] = chord_kernel(s2, q2, a2, b2)
+    return out
+
+
+@njit(cache=True)
+def near_end_kernel(s_val, s, exc, v0, v1, zone):
+    """:meth:`~shapeshaper.ct.meeting_scene.MeetingScene.near_end` of arc position ``s_val`` on the
+    stroke whose coarse vertices are ``v0 .. v1`` (arc positions ``s``, excursions ``exc``): 0 if
+    the excursion from its first vertex there (:func:`interp_one`) is within ``zone``, 1 if the
+    one from its last vertex is, else -1."""
+    ss = s[v0 : v1 + 1]
+    if interp_one(s_val, ss, exc[v0, v0 : v1 + 1]) <= zone:
+        return 0
+    if interp_one(s_val, ss, exc[v1, v0 : v1 + 1]) <= zone:
+        return 1
+    return -1

@@ -14,7 +14,7 @@ from typing import NamedTuple
 import numpy as np
 
 from shapeshaper.ct.coarse import CoarsePolyline
-from shapeshaper.ct.kernels import chord_kernel, interp_one
+from shapeshaper.ct.kernels import chord_kernel, chord_pair_kernel, interp_one, near_end_kernel
 from shapeshaper.ct.meeting_kernels import quiet_reach_rows, reach_close, reach_far
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.sizes import pair_sizes
@@ -117,7 +117,11 @@ class MeetingScene:
 
     def meeting_angle(self, va: ArcPoint, vb: ArcPoint) -> float:
         """Acute angle between two strokes where they meet, degrees."""
-        t1, t2 = self.tangent(*va), self.tangent(*vb)
+        # the two tangents (as tangent gives them) in one kernel call
+        sa, sb = self.by_k[va[0]], self.by_k[vb[0]]
+        d = 0.04 * self.size
+        t1, t2 = chord_pair_kernel(sa.s, sa.q, float(va[1] - d), float(va[1] + d), sb.s, sb.q, float(vb[1] - d),
+                                   float(vb[1] + d))
         cosang = abs(float(t1 @ t2)) / max(float(np.hypot(*t1) * np.hypot(*t2)), 1e-300)
         return math.degrees(math.acos(min(1.0, cosang)))
 
@@ -132,13 +136,7 @@ class MeetingScene:
         if zone is None:
             zone = self.ez
         co = self.co
-        v0, v1 = co.first[k], co.last[k]
-        ss = co.s[v0 : v1 + 1]
-        if float(interp_one(float(s_val), ss, co.exc[v0, v0 : v1 + 1])) <= zone:
-            return 0
-        if float(interp_one(float(s_val), ss, co.exc[v1, v0 : v1 + 1])) <= zone:
-            return 1
-        return -1
+        return int(near_end_kernel(float(s_val), co.s, co.exc, co.first[k], co.last[k], float(zone)))
 
     def end_zone(self, k: int, j: int) -> float:
         """The end zone of stroke ``k`` where it meets stroke ``j``: ``ez`` on their scale."""
