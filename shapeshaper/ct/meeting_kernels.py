@@ -22,6 +22,7 @@ __all__ = [
     "any_close",
     "reach_close",
     "quiet_reach_rows",
+    "lone_stroke_kernel",
     "nearest_segment",
     "nearest_segment_below",
     "nearest_segments_below",
@@ -813,3 +814,54 @@ def segment_hits(ax, ay, bx, by, seg_v, far):
             hu[m] = u
             m += 1
     return hi_[:m].copy(), hj[:m].copy(), ht[:m].copy(), hu[:m].copy()
+
+
+@njit(cache=True)
+def lone_stroke_kernel(q, s, stride, stroke, lo, hi, end_meet_frac, away, meet, tip_s, tip_x, tip_y):
+    """Whether the meeting steps find nothing but its two end points (E) in a drawing of the one
+    stroke ``stroke`` (smoothed points ``q`` (n, 2) at arc positions ``s``, bounding box ``lo``,
+    ``hi``; cusp tips at arc positions ``tip_s``, at ``(tip_x, tip_y)``): its coarse polyline
+    (every ``stride``-th point, :func:`coarse_polyline_kernel`) is quiet
+    (:func:`quiet_reach_rows`), neither end is within ``end_meet_frac`` of the stroke's size
+    (:func:`~shapeshaper.ct.kernels.pair_sizes_kernel`) of a segment it can meet
+    (:func:`nearest_segments_below`) and no tip is within ``meet`` of one
+    (:func:`nearest_nonlocal_segments`), all as the meeting steps compute them. False where
+    anything might meet (the steps then run)."""
+    n = q.shape[0]
+    starts = np.array([0, n], dtype=np.int64)
+    fv, fs, ints, seg_len = coarse_polyline_kernel(q, s, starts, np.array([stride], dtype=np.int64),
+                                                   np.array([stroke], dtype=np.int64))
+    nv = fv.shape[1]
+    ns = fs.shape[1]
+    if ns == 0:
+        return True
+    vx = fv[0].copy()
+    vy = fv[1].copy()
+    vs = fv[2].copy()
+    vk = ints[:nv].copy()
+    seg_v = ints[nv : nv + ns].copy()
+    ax = fs[0].copy()
+    ay = fs[1].copy()
+    bx = fs[2].copy()
+    by = fs[3].copy()
+    nt = tip_s.shape[0]
+    tip_k = np.full(nt, stroke, dtype=np.int64)
+    quiet, _, far = quiet_reach_rows(vk, vs, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip_y)
+    if not quiet:
+        return False
+    ex = max(hi[0], hi[0]) - min(lo[0], lo[0])
+    ey = max(hi[1], hi[1]) - min(lo[1], lo[1])
+    lim = np.full(ns, end_meet_frac * math.hypot(ex, ey))
+    px = np.array([q[0, 0], q[n - 1, 0]])
+    py = np.array([q[0, 1], q[n - 1, 1]])
+    jb, _ = nearest_segments_below(px, py, np.array([0, nv - 1], dtype=np.int64), far, seg_v, ax, ay, bx, by, lim)
+    if jb[0] >= 0 or jb[1] >= 0:
+        return False
+    if nt:
+        v0s = np.zeros(nt, dtype=np.int64)
+        v1s = np.full(nt, nv - 1, dtype=np.int64)
+        _, dt = nearest_nonlocal_segments(vs, v0s, v1s, tip_s, tip_x, tip_y, far, seg_v, ax, ay, bx, by)
+        for c in range(nt):
+            if dt[0, c] < meet:
+                return False
+    return True

@@ -14,13 +14,13 @@ from typing import NamedTuple
 import numpy as np
 
 from shapeshaper.ct.coarse import CoarsePolyline
-from shapeshaper.ct.kernels import chord_kernel, chord_pair_kernel, interp_one, near_end_kernel
-from shapeshaper.ct.meeting_kernels import quiet_reach_rows, reach_close, reach_far
+from shapeshaper.ct.kernels import bbox_kernel, chord_kernel, chord_pair_kernel, interp_one, near_end_kernel
+from shapeshaper.ct.meeting_kernels import lone_stroke_kernel, quiet_reach_rows, reach_close, reach_far
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.sizes import pair_sizes
 from shapeshaper.ct.stroke import ResampledStroke
 
-__all__ = ["ArcPoint", "Meeting", "MeetingScene", "reach_matrix"]
+__all__ = ["ArcPoint", "Meeting", "MeetingScene", "reach_matrix", "lone_stroke_meets_nothing"]
 
 ArcPoint = tuple[int, float]
 """A point of the drawing as (stroke number, arc position in that stroke, input units)."""
@@ -54,6 +54,23 @@ def reach_matrix(co: CoarsePolyline, cusp_tips: dict[int, list[tuple[float, np.n
     stroke -> [(arc position, tip position)]) lies between them and the path goes no farther than
     to its tip and back (1.25 times the distance to the tip plus 2 ``meet``)."""
     return reach_far(co.k, co.s, co.vx, co.vy, co.exc, float(away), float(meet), *_tip_arrays(cusp_tips))
+
+
+def lone_stroke_meets_nothing(st: ResampledStroke, size: float, p: CTParams) -> bool:
+    """Whether, in a drawing of the one stroke ``st`` (``size``: the shape size, input units),
+    the meeting steps would find nothing but its two end points: no part comes close to another
+    (:attr:`MeetingScene.close_any` false), no end near a part, no cusp tip near one. Told in one
+    kernel call (:func:`~shapeshaper.ct.meeting_kernels.lone_stroke_kernel`), from the
+    values :class:`MeetingScene` and the steps would compute; false where something might meet."""
+    stride = max(1, int(round((size / p.coarse_resolution) / (st.s[1] - st.s[0])))) if len(st.q) > 1 else 1
+    lo, hi = st.box if st.box is not None else bbox_kernel(np.ascontiguousarray(st.raw))
+    meet = p.meet_frac * size
+    tips = [st.cusp_tips[c] for c in st.cusps]
+    return bool(lone_stroke_kernel(
+        np.ascontiguousarray(st.q, dtype=float), np.ascontiguousarray(st.s, dtype=float), stride, st.k,
+        np.asarray(lo, dtype=float), np.asarray(hi, dtype=float), float(p.end_meet_frac), float(2.5 * meet),
+        float(meet), np.array([st.s[c] for c in st.cusps], dtype=float), np.array([t[0] for t in tips], dtype=float),
+        np.array([t[1] for t in tips], dtype=float)))
 
 
 class MeetingScene:

@@ -9,7 +9,7 @@ from __future__ import annotations
 from shapeshaper.ct.crossings import interior_meetings, segment_crossings, touches
 from shapeshaper.ct.ends import Anchors, crossings_away_from_ends, end_meetings, ends_near_parts, mark_pecks
 from shapeshaper.ct.graph import CriticalPoint
-from shapeshaper.ct.meeting_scene import MeetingScene
+from shapeshaper.ct.meeting_scene import MeetingScene, lone_stroke_meets_nothing
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.stroke import ResampledStroke
 
@@ -20,6 +20,11 @@ def meetings(live: list[ResampledStroke], size: float, p: CTParams, cps: list[Cr
     """E, T, A, X, Co and S of the strokes ``live`` (not dots; ``size``: the shape size, input
     units), in that order; turns the cusps of ``cps`` that lie on another part into P (edits
     ``cps``)."""
+    if len(live) == 1 and lone_stroke_meets_nothing(live[0], size, p):
+        # one stroke meeting nothing: its two end points are E
+        st = live[0]
+        return [CriticalPoint._trusted("E", st.raw[0], st.k, 0),
+                CriticalPoint._trusted("E", st.raw[len(st.raw) - 1], st.k, len(st.raw) - 1)]
     scene = MeetingScene(live, size, p)
     if not scene.close_any:
         # no two non-local parts come within a segment: no crossings, touches, X, Co or S
