@@ -15,9 +15,9 @@ def test_lone_stroke_check_agrees_with_the_meeting_steps(monkeypatch):
 
     def both(live, size, p, cps):
         if len(live) == 1:
-            quiet = lone_stroke_meets_nothing(live[0], size, p)
+            quiet = lone_stroke_meets_nothing(live[0], size, p)[0]
             # the steps themselves, the check turned off
-            monkeypatch.setattr(meetings_mod, "lone_stroke_meets_nothing", lambda *a: False)
+            monkeypatch.setattr(meetings_mod, "lone_stroke_meets_nothing", lambda *a: (False, False))
             mine = list(cps)
             out = steps(live, size, p, mine)
             monkeypatch.setattr(meetings_mod, "lone_stroke_meets_nothing", lone_stroke_meets_nothing)

@@ -825,8 +825,10 @@ def lone_stroke_kernel(q, s, stride, stroke, lo, hi, end_meet_frac, away, meet, 
     (:func:`quiet_reach_rows`), neither end is within ``end_meet_frac`` of the stroke's size
     (:func:`~shapeshaper.ct.kernels.pair_sizes_kernel`) of a segment it can meet
     (:func:`nearest_segments_below`) and no tip is within ``meet`` of one
-    (:func:`nearest_nonlocal_segments`), all as the meeting steps compute them. False where
-    anything might meet (the steps then run)."""
+    (:func:`nearest_nonlocal_segments`), all as the meeting steps compute them.
+
+    Returns 2 if nothing meets, 1 if the polyline is quiet but an end or a tip is near a part, 0
+    if it is not quiet (two parts may come close)."""
     n = q.shape[0]
     starts = np.array([0, n], dtype=np.int64)
     fv, fs, ints, seg_len = coarse_polyline_kernel(q, s, starts, np.array([stride], dtype=np.int64),
@@ -834,7 +836,7 @@ def lone_stroke_kernel(q, s, stride, stroke, lo, hi, end_meet_frac, away, meet, 
     nv = fv.shape[1]
     ns = fs.shape[1]
     if ns == 0:
-        return True
+        return 2
     vx = fv[0].copy()
     vy = fv[1].copy()
     vs = fv[2].copy()
@@ -848,7 +850,7 @@ def lone_stroke_kernel(q, s, stride, stroke, lo, hi, end_meet_frac, away, meet, 
     tip_k = np.full(nt, stroke, dtype=np.int64)
     quiet, _, far = quiet_reach_rows(vk, vs, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip_y)
     if not quiet:
-        return False
+        return 0
     ex = max(hi[0], hi[0]) - min(lo[0], lo[0])
     ey = max(hi[1], hi[1]) - min(lo[1], lo[1])
     lim = np.full(ns, end_meet_frac * math.hypot(ex, ey))
@@ -856,12 +858,12 @@ def lone_stroke_kernel(q, s, stride, stroke, lo, hi, end_meet_frac, away, meet, 
     py = np.array([q[0, 1], q[n - 1, 1]])
     jb, _ = nearest_segments_below(px, py, np.array([0, nv - 1], dtype=np.int64), far, seg_v, ax, ay, bx, by, lim)
     if jb[0] >= 0 or jb[1] >= 0:
-        return False
+        return 1
     if nt:
         v0s = np.zeros(nt, dtype=np.int64)
         v1s = np.full(nt, nv - 1, dtype=np.int64)
         _, dt = nearest_nonlocal_segments(vs, v0s, v1s, tip_s, tip_x, tip_y, far, seg_v, ax, ay, bx, by)
         for c in range(nt):
             if dt[0, c] < meet:
-                return False
-    return True
+                return 1
+    return 2

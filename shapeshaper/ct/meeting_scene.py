@@ -56,21 +56,23 @@ def reach_matrix(co: CoarsePolyline, cusp_tips: dict[int, list[tuple[float, np.n
     return reach_far(co.k, co.s, co.vx, co.vy, co.exc, float(away), float(meet), *_tip_arrays(cusp_tips))
 
 
-def lone_stroke_meets_nothing(st: ResampledStroke, size: float, p: CTParams) -> bool:
+def lone_stroke_meets_nothing(st: ResampledStroke, size: float, p: CTParams) -> tuple[bool, bool]:
     """Whether, in a drawing of the one stroke ``st`` (``size``: the shape size, input units),
     the meeting steps would find nothing but its two end points: no part comes close to another
     (:attr:`MeetingScene.close_any` false), no end near a part, no cusp tip near one. Told in one
-    kernel call (:func:`~shapeshaper.ct.meeting_kernels.lone_stroke_kernel`), from the
-    values :class:`MeetingScene` and the steps would compute; false where something might meet."""
+    kernel call (:func:`~shapeshaper.ct.meeting_kernels.lone_stroke_kernel`), from the values
+    :class:`MeetingScene` and the steps would compute: ``(nothing, quiet)``, whether nothing
+    meets and whether no two parts come close (false where they might)."""
     stride = max(1, int(round((size / p.coarse_resolution) / (st.s[1] - st.s[0])))) if len(st.q) > 1 else 1
     lo, hi = st.box if st.box is not None else bbox_kernel(np.ascontiguousarray(st.raw))
     meet = p.meet_frac * size
     tips = [st.cusp_tips[c] for c in st.cusps]
-    return bool(lone_stroke_kernel(
+    status = int(lone_stroke_kernel(
         np.ascontiguousarray(st.q, dtype=float), np.ascontiguousarray(st.s, dtype=float), stride, st.k,
         np.asarray(lo, dtype=float), np.asarray(hi, dtype=float), float(p.end_meet_frac), float(2.5 * meet),
         float(meet), np.array([st.s[c] for c in st.cusps], dtype=float), np.array([t[0] for t in tips], dtype=float),
         np.array([t[1] for t in tips], dtype=float)))
+    return status == 2, status > 0
 
 
 class MeetingScene:
@@ -89,9 +91,12 @@ class MeetingScene:
         pair: :func:`~shapeshaper.ct.sizes.pair_sizes`; ``ez_frac``: the end zone as a fraction.
         close_any: whether any two non-local parts come within a segment length at all (a segment
             crossing another has a vertex that close): most single strokes never do.
+
+    ``loud``: the drawing is known not to be quiet (:func:`lone_stroke_meets_nothing`), so
+    ``far`` and the excursions are computed whole straight away.
     """
 
-    def __init__(self, live: list[ResampledStroke], size: float, p: CTParams):
+    def __init__(self, live: list[ResampledStroke], size: float, p: CTParams, loud: bool = False):
         self.live = live
         self.p = p
         self.size = size
@@ -106,7 +111,7 @@ class MeetingScene:
         # one stroke whose parts never come close: only the rows of far and exc the meeting steps
         # then read (its ends and cusps; quiet_reach_rows)
         quiet = False
-        if len(live) == 1:
+        if len(live) == 1 and not loud:
             quiet, exc, far = quiet_reach_rows(co.k, co.s, co.vx, co.vy, float(self.away), float(self.meet),
                                                co.seg_len, *tips)
         if quiet:

@@ -20,12 +20,14 @@ def meetings(live: list[ResampledStroke], size: float, p: CTParams, cps: list[Cr
     """E, T, A, X, Co and S of the strokes ``live`` (not dots; ``size``: the shape size, input
     units), in that order; turns the cusps of ``cps`` that lie on another part into P (edits
     ``cps``)."""
-    if len(live) == 1 and lone_stroke_meets_nothing(live[0], size, p):
-        # one stroke meeting nothing: its two end points are E
-        st = live[0]
-        return [CriticalPoint._trusted("E", st.raw[0], st.k, 0),
-                CriticalPoint._trusted("E", st.raw[len(st.raw) - 1], st.k, len(st.raw) - 1)]
-    scene = MeetingScene(live, size, p)
+    quiet = False
+    if len(live) == 1:
+        nothing, quiet = lone_stroke_meets_nothing(live[0], size, p)
+        if nothing:  # one stroke meeting nothing: its two end points are E
+            st = live[0]
+            return [CriticalPoint._trusted("E", st.raw[0], st.k, 0),
+                    CriticalPoint._trusted("E", st.raw[len(st.raw) - 1], st.k, len(st.raw) - 1)]
+    scene = MeetingScene(live, size, p, loud=len(live) == 1 and not quiet)
     if not scene.close_any:
         # no two non-local parts come within a segment: no crossings, touches, X, Co or S
         anchors = Anchors()
