@@ -133,6 +133,9 @@ def dot_if_tiny(stroke_mm: np.ndarray, dot_mm: float = DOT_MM) -> np.ndarray:
     """A stroke whose extent on the paper is below ``dot_mm`` is a dot: its points collapse to their
     mean (the stereo reconstruction knows the metric size; shape analysis alone is scale-free and
     cannot tell a dot drawn alone from a tiny shape)."""
-    if np.hypot(*np.ptp(stroke_mm, axis=0)) < dot_mm:
+    # the extent per axis from the contiguous columns (numpy reduces a (N, 2) array along its
+    # first axis ~10 times slower than a row; the same maxima and minima)
+    cols = np.ascontiguousarray(np.asarray(stroke_mm).T)
+    if np.hypot(*(cols.max(axis=1) - cols.min(axis=1))) < dot_mm:
         return np.repeat(stroke_mm.mean(axis=0, keepdims=True), len(stroke_mm), axis=0)
     return stroke_mm
