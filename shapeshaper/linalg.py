@@ -18,7 +18,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-__all__ = ["damped_least_squares", "levenberg_marquardt", "LeastSquaresFit"]
+__all__ = ["damped_least_squares", "levenberg_marquardt", "LeastSquaresFit", "forward_difference_jacobian"]
 
 
 def damped_least_squares(jac: np.ndarray, err: np.ndarray, damping: float,

@@ -6,8 +6,6 @@ A stroke whose ends meet is analysed periodically. All lengths are fractions of 
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from shapeshaper.ct.curve_kernels import curve_cps_kernel, curve_scan_kernel, smooth_scan_kernel
@@ -15,7 +13,7 @@ from shapeshaper.ct.cusps import chord_args, coincident_extrema_cusps, merge_cus
 from shapeshaper.ct.extrema import BUMP_NAMES, find_bumps
 from shapeshaper.ct.kernels import gauss_exponents_pair_kernel, near_cusps_kernel, slow_cusps_kernel, slow_turns_kernel
 from shapeshaper.ct.params import CTParams
-from shapeshaper.ct.stroke import _SPEED_W, PenSpeed, ResampledStroke, gauss_smooth
+from shapeshaper.ct.stroke import SPEED_WEIGHTS, PenSpeed, ResampledStroke, compiled_gauss_radius, gauss_smooth
 from shapeshaper.ct.wiggles import find_wiggles, wiggle_args, wiggle_extra
 
 __all__ = ["stroke_cps", "curve_cps"]
@@ -110,11 +108,11 @@ def _smoothed_scan(st: ResampledStroke, q: np.ndarray, q0: np.ndarray, h: float,
     ``exp``) unless a smoothing is one of :func:`~shapeshaper.ct.stroke.gauss_smooth`'s edge cases
     (too narrow, too wide, longer than the curve)."""
     sl, sw = light / h, wiggle_extra(st.sigma, size, p) / h
-    rl, rw = math.ceil(3.0 * sl), math.ceil(3.0 * sw)
+    n = len(q)
+    rl, rw = compiled_gauss_radius(sl, n), compiled_gauss_radius(sw, n)
     scan_args = (float(p.end_zone_frac * size), float(p.wiggle_end_frac * size), *chord_args(h, size, p, st.spacing),
                  float(p.prominence_frac * size), float(p.plateau_frac * size))
-    n = len(q)
-    if sl >= 0.3 and sw >= 0.3 and n >= 3 and rl <= 63 and rw <= 63 and rl < n and rw < n:
+    if rl >= 0 and rw >= 0:
         e = np.exp(gauss_exponents_pair_kernel(rl, sl, rw, sw))
         q_light, cosv, g, tip, bools, ints = smooth_scan_kernel(q, q0, e, rl, st.q0, *scan_args)
         nc = len(tip)
@@ -145,7 +143,8 @@ def _fused_cps(st: ResampledStroke, q: np.ndarray, q0: np.ndarray, idx: np.ndarr
         mx, nc = len(q_light), len(cand)
         speed_done, floats, ok, ints = slow_turns_kernel(
             mx, cand, np.degrees(np.arccos(cosv)), good, tip, ib, jf, np.ascontiguousarray(idx, dtype=float),
-            float(p.cusp_turn_deg), float(p.cusp_turn_slow_deg), st.speed.raw, _SPEED_W, float(st.speed.med), tiers)
+            float(p.cusp_turn_deg), float(p.cusp_turn_slow_deg), st.speed.raw, SPEED_WEIGHTS, float(st.speed.med),
+            tiers)
         turn, tipdir = floats[:mx], floats[mx + nc :].reshape(mx, 2)
         if not speed_done:
             na = len(ints) // 3

@@ -249,8 +249,8 @@ def coarse_polyline_kernel(q, s, starts, strides, ks):
 
 @njit(cache=True)
 def reach_far(k, s, vx, vy, exc, away, meet, tip_k, tip_s, tip_x, tip_y):
-    """``far[v, w]`` of :func:`~shapeshaper.ct.meeting_scene.reach_matrix`: vertices ``(vx, vy)``
-    of strokes ``k`` (each stroke's vertices consecutive, arc positions ``s`` increasing) can meet
+    """``far[v, w]``: can coarse vertex ``v`` meet the segment starting at vertex ``w``? Vertices
+    ``(vx, vy)`` of strokes ``k`` (each stroke's vertices consecutive, arc positions ``s`` increasing) can meet
     across strokes, or within one where the path went beyond ``away`` (``exc``: the excursions),
     except for the two branches of one cusp: exactly one cusp tip of their stroke lies between
     them (tips ``tip_k``, at arc position ``tip_s``, at ``(tip_x, tip_y)``; a tip at either
@@ -851,9 +851,8 @@ def lone_stroke_kernel(q, s, stride, stroke, lo, hi, end_meet_frac, away, meet, 
     quiet, _, far = quiet_reach_rows(vk, vs, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip_y)
     if not quiet:
         return 0
-    ex = max(hi[0], hi[0]) - min(lo[0], lo[0])
-    ey = max(hi[1], hi[1]) - min(lo[1], lo[1])
-    lim = np.full(ns, end_meet_frac * math.hypot(ex, ey))
+    # the stroke's size against itself (pair_sizes_kernel of one stroke: its box's diagonal)
+    lim = np.full(ns, end_meet_frac * math.hypot(hi[0] - lo[0], hi[1] - lo[1]))
     px = np.array([q[0, 0], q[n - 1, 0]])
     py = np.array([q[0, 1], q[n - 1, 1]])
     jb, _ = nearest_segments_below(px, py, np.array([0, nv - 1], dtype=np.int64), far, seg_v, ax, ay, bx, by, lim)

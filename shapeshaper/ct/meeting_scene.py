@@ -14,13 +14,13 @@ from typing import NamedTuple
 import numpy as np
 
 from shapeshaper.ct.coarse import CoarsePolyline
-from shapeshaper.ct.kernels import bbox_kernel, chord_kernel, chord_pair_kernel, interp_one, near_end_kernel
-from shapeshaper.ct.meeting_kernels import lone_stroke_kernel, quiet_reach_rows, reach_close, reach_far
+from shapeshaper.ct.kernels import bbox_kernel, chord_pair_kernel, interp_one, near_end_kernel
+from shapeshaper.ct.meeting_kernels import lone_stroke_kernel, quiet_reach_rows, reach_close
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.sizes import pair_sizes
 from shapeshaper.ct.stroke import ResampledStroke
 
-__all__ = ["ArcPoint", "Meeting", "MeetingScene", "reach_matrix", "lone_stroke_meets_nothing"]
+__all__ = ["ArcPoint", "Meeting", "MeetingScene", "lone_stroke_meets_nothing"]
 
 ArcPoint = tuple[int, float]
 """A point of the drawing as (stroke number, arc position in that stroke, input units)."""
@@ -43,17 +43,6 @@ def _tip_arrays(cusp_tips: dict[int, list[tuple[float, np.ndarray]]]) -> tuple[n
     tips = [(k, s_c, tip) for k, ts in cusp_tips.items() for s_c, tip in ts]
     return (np.array([t[0] for t in tips], dtype=np.int64), np.array([t[1] for t in tips], dtype=float),
             np.array([t[2][0] for t in tips], dtype=float), np.array([t[2][1] for t in tips], dtype=float))
-
-
-def reach_matrix(co: CoarsePolyline, cusp_tips: dict[int, list[tuple[float, np.ndarray]]], meet: float,
-                 away: float) -> np.ndarray:
-    """``far[v, w]``: can coarse vertex ``v`` meet the segment starting at vertex ``w``?
-
-    Yes across strokes; within a stroke when the path between them went more than ``away`` (input
-    units) from ``v``, unless they are the two branches of one cusp: the cusp (``cusp_tips``:
-    stroke -> [(arc position, tip position)]) lies between them and the path goes no farther than
-    to its tip and back (1.25 times the distance to the tip plus 2 ``meet``)."""
-    return reach_far(co.k, co.s, co.vx, co.vy, co.exc, float(away), float(meet), *_tip_arrays(cusp_tips))
 
 
 def lone_stroke_meets_nothing(st: ResampledStroke, size: float, p: CTParams) -> tuple[bool, bool]:
@@ -84,10 +73,13 @@ class MeetingScene:
         size: the shape size; ``meet``: ``meet_frac`` of it; ``nonloc``: ``nonlocal_frac`` of it;
             ``ez``: the end zone (``end_zone_frac``, at least 2 ``meet``); ``away``: 2.5 ``meet``,
             how far the path must go for one stroke to meet itself (all input units).
-        co: the coarse polyline; ``far``: :func:`reach_matrix` (where ``close_any`` is false for
-            a drawing of one stroke, only in the rows of its ends and of the vertices nearest its
-            cusp tips, the ones the meeting steps then read; False elsewhere, and ``co.exc`` the
-            same: :func:`~shapeshaper.ct.meeting_kernels.quiet_reach_rows`).
+        co: the coarse polyline; ``far``: which vertices can meet which segments
+            (:func:`~shapeshaper.ct.meeting_kernels.reach_far`: across strokes, or within one
+            where the path between them went beyond ``away``, never the two branches of one cusp;
+            where ``close_any`` is false for a drawing of one stroke, only in the rows of its ends
+            and of the vertices nearest its cusp tips, the ones the meeting steps then read; False
+            elsewhere, and ``co.exc`` the same:
+            :func:`~shapeshaper.ct.meeting_kernels.quiet_reach_rows`).
         pair: :func:`~shapeshaper.ct.sizes.pair_sizes`; ``ez_frac``: the end zone as a fraction.
         close_any: whether any two non-local parts come within a segment length at all (a segment
             crossing another has a vertex that close): most single strokes never do.
@@ -119,7 +111,7 @@ class MeetingScene:
             close_any = False
         else:
             co.fill_matrices()
-            # reach_matrix, and whether a pair it lets meet is within a segment (or meet) at all
+            # reach_far, and whether a pair it lets meet is within a segment (or meet) at all
             far, close_any = reach_close(co.k, co.s, co.vx, co.vy, co.exc, co.d, float(self.away), float(self.meet),
                                          co.seg_len, *tips)
         self.far = far
@@ -131,15 +123,9 @@ class MeetingScene:
         """The coarse segments' ends as contiguous coordinate arrays ``(ax, ay, bx, by)``."""
         return self.co.segment_ends
 
-    def tangent(self, k: int, s_val: float) -> np.ndarray:
-        """Direction of stroke k at arc s, over a chord of +-4 % of the size (noise-proof)."""
-        st = self.by_k[k]
-        d = 0.04 * self.size
-        return chord_kernel(st.s, st.q, float(s_val - d), float(s_val + d))
-
     def meeting_angle(self, va: ArcPoint, vb: ArcPoint) -> float:
         """Acute angle between two strokes where they meet, degrees."""
-        # the two tangents (as tangent gives them) in one kernel call
+        # each stroke's direction over a chord of +-4 % of the size (noise-proof), both in one call
         sa, sb = self.by_k[va[0]], self.by_k[vb[0]]
         d = 0.04 * self.size
         t1, t2 = chord_pair_kernel(sa.s, sa.q, float(va[1] - d), float(va[1] + d), sb.s, sb.q, float(vb[1] - d),

@@ -34,6 +34,8 @@ __all__ = [
     "ResampledStroke",
     "PenSpeed",
     "gauss_kernel",
+    "SPEED_WEIGHTS",
+    "compiled_gauss_radius",
     "smooth_odd_reflect",
     "gauss_smooth",
     "relative_speed",
@@ -53,9 +55,19 @@ def gauss_kernel(sigma_pts: float) -> np.ndarray:
     return normalise_kernel(np.exp(gauss_exponent_kernel(r, float(sigma_pts))))
 
 
-_SPEED_W = gauss_kernel(0.7)
-_SPEED_W.setflags(write=False)
+SPEED_WEIGHTS = gauss_kernel(0.7)
+SPEED_WEIGHTS.setflags(write=False)
 """The weights that smooth the pen's path in time before its speed is read (0.7 samples)."""
+
+
+def compiled_gauss_radius(sigma_pts: float, n: int) -> int:
+    """The radius (samples) of :func:`gauss_smooth`'s Gaussian of ``sigma_pts`` samples over ``n``
+    points when its compiled path applies (at least 0.3 samples and 3 points, at most 128 taps,
+    a radius shorter than the curve), else -1."""
+    if sigma_pts < 0.3 or n < 3:
+        return -1
+    r = int(math.ceil(3.0 * sigma_pts))
+    return r if 2 * r + 1 <= 128 and r < n else -1
 
 
 def smooth_odd_reflect(f: np.ndarray, w: np.ndarray) -> np.ndarray:
@@ -76,8 +88,8 @@ def gauss_smooth(q: np.ndarray, sigma_pts: float) -> np.ndarray:
     (unchanged below 0.3 samples or for fewer than 3 points)."""
     if sigma_pts < 0.3 or len(q) < 3:
         return q
-    r = int(math.ceil(3.0 * sigma_pts))
-    if 2 * r + 1 <= 128 and r < len(q):  # gauss_kernel's weights, normalised in the smoothing kernel
+    r = compiled_gauss_radius(sigma_pts, len(q))
+    if r >= 0:  # gauss_kernel's weights, normalised in the smoothing kernel
         e = np.exp(gauss_exponent_kernel(r, float(sigma_pts)))
         return gauss_columns_kernel(np.ascontiguousarray(q, dtype=float), e)
     w = gauss_kernel(sigma_pts)
@@ -92,7 +104,7 @@ def relative_speed(raw: np.ndarray, median_step: float | None = None) -> np.ndar
     n = len(raw)
     if n < 3:
         return np.ones(n)
-    x, y = smooth_odd_reflect(raw[:, 0], _SPEED_W), smooth_odd_reflect(raw[:, 1], _SPEED_W)
+    x, y = smooth_odd_reflect(raw[:, 0], SPEED_WEIGHTS), smooth_odd_reflect(raw[:, 1], SPEED_WEIGHTS)
     step = np.hypot(np.diff(x), np.diff(y))
     v = np.empty(n)
     v[1:-1] = 0.5 * (step[1:] + step[:-1])
@@ -119,7 +131,7 @@ class PenSpeed:
         if not len(a0v):
             return np.empty(0)
         if self.med > 0 and n >= 3:
-            ok, mins = window_speed_mins_kernel(self.raw, _SPEED_W, float(self.med), a0v, a1v)
+            ok, mins = window_speed_mins_kernel(self.raw, SPEED_WEIGHTS, float(self.med), a0v, a1v)
             if ok:
                 return mins
         if self.med <= 0 or n < 3 or bool((a0v >= a1v).any()):
