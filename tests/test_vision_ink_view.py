@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -305,6 +307,49 @@ def test_smoothing_keeps_a_corners_apex():
     assert np.allclose(out[5:15], p[5:15])  # a straight stretch stays put
     whole = np.column_stack([np.convolve(np.pad(p[:, j], 3, mode="edge"), np.ones(7) / 7, "valid") for j in (0, 1)])
     assert whole[k, 1] < 22.0  # what averaging across the turn would have done
+
+
+def _tapering_band(shape, p0, p1, w0, w1):
+    """A mask (rows, cols) of a straight line from ``p0`` to ``p1`` (col, row) whose round brush
+    widens from ``w0`` to ``w1`` cells (a stroke pressed harder as it goes)."""
+    import cv2
+
+    m = np.zeros(shape, np.uint8)
+    for s in np.linspace(0.0, 1.0, 80):
+        c, r = p0 + s * (p1 - p0), 0.5 * (w0 + s * (w1 - w0))
+        cv2.circle(m, tuple(int(v) for v in np.rint(c * 16)), int(round(r * 16)), 1, -1, lineType=cv2.LINE_AA, shift=4)
+    return m.astype(bool)
+
+
+def test_a_diagonal_end_eroded_by_thinning_is_seen_where_the_brush_started():
+    """Zhang-Suen thinning erodes some diagonal lines from their free end (a two-cell staircase
+    losing a cell at every sub-iteration): of these 18 lines at 45 +- 3 deg, six skeletons end 23
+    to 47 cells short of where the brush started. Followed along the ink's centre line, every
+    seen end is within a cell of the brush's centre; sought along the staircase's own heading
+    alone, one missed it by 10 cells."""
+    import cv2
+
+    from shapeshaper.vision.ink_view import _extend_ends, _free_ends
+
+    eroded, errs, errs_straight = [], [], []
+    widths, offsets = ((8, 9), (8, 10), (9, 11)), ((0.0, 0.5), (0.6, 0.0))
+    for ang, (w0, w1), (ox, oy) in itertools.product((42, 45, 48), widths, offsets):
+        d = np.array([np.cos(np.radians(ang)), np.sin(np.radians(ang))])
+        p0 = np.array([40.0 + ox, 40.0 + oy])
+        mask = _tapering_band((140, 140), p0, p0 + 70.0 * d, w0, w1)
+        sk = thin(mask)
+        rows, cols = np.nonzero(sk)
+        eroded.append(float(((np.column_stack([cols, rows]) - p0) @ d).min()))
+        dark = cv2.GaussianBlur(mask.astype(np.float32), (0, 0), 1.0)
+        w = mask.sum() / sk.sum()
+        depth = cv2.distanceTransform(mask.astype(np.uint8), cv2.DIST_L2, 5)
+        (poly,) = skeleton_polylines(sk, spur_cells=6, min_cells=4, merge_cells=2.0 * w)
+        for out, dep in ((errs, depth), (errs_straight, None)):
+            c = _extend_ends(poly, dark, w, w0 / 2, _free_ends(sk), dep)
+            out.append(min(np.linalg.norm(c[0] - p0), np.linalg.norm(c[-1] - p0)))
+    assert sum(e > 8.0 for e in eroded) >= 4 and max(eroded) > 30.0
+    assert max(errs) < 1.0
+    assert max(errs_straight) > 5.0
 
 
 def test_seen_stroke_ends_are_where_the_brush_centre_was(room):

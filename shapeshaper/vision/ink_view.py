@@ -385,12 +385,13 @@ def _strokes(dark: np.ndarray, seen: np.ndarray, cfg: InkViewConfig, pl: PaperPl
         ext = _half_max_reach(dark, tip, t, 0.5 * core, 4.0 * width_cells) - radius_cells
         return tip + t * ext if ext > 0.25 else tip
 
+    depth = cv2.distanceTransform(mask.astype(np.uint8), cv2.DIST_L2, 5)
     cells = skeleton_polylines(sk, spur_cells=cfg.spur_mm / cfg.resolution_mm,
                                min_cells=2.0 / cfg.resolution_mm, merge_cells=2.0 * width_cells,
                                band_cells=BAND_WIDTHS * width_cells,
-                               depth=cv2.distanceTransform(mask.astype(np.uint8), cv2.DIST_L2, 5), tip_out=tip_out)
+                               depth=depth, tip_out=tip_out)
     free = _free_ends(sk)
-    cells = [_extend_ends(c, dark, width_cells, radius_cells, free) for c in cells]
+    cells = [_extend_ends(c, dark, width_cells, radius_cells, free, depth) for c in cells]
     cells = _corner_tails(cells, dark, width_cells, radius_cells)
     half = int(round(cfg.smooth_mm / cfg.resolution_mm))
     strokes_mm = [_smooth(_cells_to_mm(c, cfg, x0, y1), half) for c in cells]
@@ -435,8 +436,48 @@ def _free_ends(sk: np.ndarray) -> set[tuple[int, int]]:
     return {(int(c), int(r)) for r, c in zip(rows, cols)}
 
 
+def _follow_ridge(depth: np.ndarray, trail: np.ndarray, width_cells: float,
+                  limit: float) -> tuple[list[np.ndarray], np.ndarray]:
+    """From a skeleton's free end, the last of the (col, row) cells ``trail`` leading to it,
+    follow the ink's centre line on while it stays as deep as the line (``depth``: the ink mask's
+    distance transform, cells): (the centres reached beyond the end, the heading at the last).
+
+    Zhang-Suen thinning erodes a diagonal band from its free end as a staircase two cells thick,
+    which goes on losing a cell at every sub-iteration after the rest of the skeleton is done:
+    such an end stops up to several line widths inside the ink, and heads off the band's own line
+    (the staircase lies along one side of it). Each step goes one cell on and moves across the
+    heading to the deepest point within half a line width (the band's centre, to a quarter
+    cell); the heading is the chord from the point two line widths back (along the trail, then
+    the centres). Where the line's round
+    end begins, the depth falls a cell per cell: the walk stops where it is a cell shallower than
+    at the skeleton's end, and at most ``limit`` cells on. A skeleton that ends where the ink's
+    end begins (thinning's usual end) moves at most a cell."""
+    path = [np.asarray(q, float) for q in trail]
+    start = len(path)
+    ref = _bilinear(depth, path[-1])
+    half = 0.5 * width_cells
+    offsets = np.arange(-half, half + 1e-9, 0.25)
+    back = int(max(2, round(2.0 * width_cells)))
+
+    def heading_at() -> np.ndarray:
+        d = path[-1] - path[max(0, len(path) - 1 - back)]
+        return d / max(float(np.hypot(*d)), 1e-12)
+
+    heading = heading_at()
+    while len(path) - start < limit:
+        c = path[-1] + heading
+        n = np.array([-heading[1], heading[0]])
+        vals = [_bilinear(depth, c + o * n) for o in offsets]
+        c = c + offsets[int(np.argmax(vals))] * n
+        if _bilinear(depth, c) < ref - 1.0:
+            break
+        path.append(c)
+        heading = heading_at()
+    return path[start:], heading
+
+
 def _extend_ends(cells: np.ndarray, dark: np.ndarray, width_cells: float, radius_cells: float,
-                 free: set[tuple[int, int]] | None = None) -> np.ndarray:
+                 free: set[tuple[int, int]] | None = None, depth: np.ndarray | None = None) -> np.ndarray:
     """A polyline of (col, row) cells with each end moved out to where the brush's centre was.
 
     Thinning stops short of a line's end: the skeleton ends about a line's width inside the ink's
@@ -446,6 +487,9 @@ def _extend_ends(cells: np.ndarray, dark: np.ndarray, width_cells: float, radius
     more than along it, so the radius is the brush's, not measured); the end moves out to the tip
     less the radius. Only the skeleton's own ends move (``free``: (col, row) cells; None: both
     ends): an end at a junction, where another line goes on, and a closed stroke stay as they are.
+    Given the ink mask's distance transform (``depth``, cells), an end first follows the ink's
+    centre line on (``_follow_ridge``) to where its round end begins, and the tip is sought from
+    there, along the heading followed.
     """
     c = np.asarray(cells, float)
     if len(c) < 3 or np.allclose(c[0], c[-1]) or width_cells <= 0:
@@ -464,10 +508,18 @@ def _extend_ends(cells: np.ndarray, dark: np.ndarray, width_cells: float, radius
             continue
         t = d / norm
         core = max(_bilinear(dark, p), _bilinear(dark, q))
-        ext = _half_max_reach(dark, p, t, 0.5 * core, 4.0 * width_cells) - radius_cells
-        ends.append(p + t * ext if ext > 0.25 else None)
+        on: list[np.ndarray] = []
+        t0 = t
+        if depth is not None:
+            on, t = _follow_ridge(depth, e[reach::-1] if len(e) > reach else e[::-1], width_cells, 8.0 * width_cells)
+            p = on[-1] if on else p
+        end = p + t * (_half_max_reach(dark, p, t, 0.5 * core, 4.0 * width_cells) - radius_cells)
+        if float((end - e[0]) @ t0) <= 0.25:  # the brush's centre not beyond the skeleton's end
+            ends.append(None)
+            continue
+        ends.append(np.array([o for o in on if float((end - o) @ t) > 0.0] + [end]))
     head, tail = ends
-    parts = ([head[None]] if head is not None else []) + [c] + ([tail[None]] if tail is not None else [])
+    parts = ([head[::-1]] if head is not None else []) + [c] + ([tail] if tail is not None else [])
     return np.vstack(parts)
 
 
