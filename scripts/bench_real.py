@@ -6,7 +6,8 @@ Per lesson: the demonstration's and the ink's stroke counts, whether the strokes
 demonstrated order and direction, the two-way mean and worst distance between the ink and the
 demonstration (paper mm, simulator truth: evaluation only), Eq. 7 and the robot's judgement of its
 imagined drawing and of its ink, mental simulations (exploration and line following), strokes whose
-learning ended below S_TG (budget spent), wall time (the home's calibration is learned first and
+learning ended below S_TG (budget spent), the ink's free ends fused with another line's ink
+(`fused_ends`: in a picture they meet it), wall time (the home's calibration is learned first and
 timed apart, so each lesson runs with it cached, as every `teach` after the first). With `movement-primitives` installed
 (`pip install -e ".[baseline]"`), the DMP imitation baseline on the same LASA demonstrations
 (`scripts/dmp_baseline.py`) beside it.
@@ -70,6 +71,33 @@ def ink_vs_demo_mm(shape, scale: float, ink_trace) -> tuple[float, float]:
     return two_way_mm(demo_mm, ink_paper_mm(ink_trace, scale))
 
 
+def fused_ends(ink_mm: list[np.ndarray], width_mm: float | None = None) -> int:
+    """The ink's stroke ends that Eq. 7's analysis of its centre lines leaves free (an E: no other
+    stroke within ``end_meet_frac`` of the two strokes' size, the diagonal of their joint bounding
+    box) though their ink overlaps another stroke's (its centre line nearer than the line's width,
+    ``width_mm``, default the brush's): in a picture of the ink the two lines are one blot, which
+    the eyes can only read as the end meeting that stroke (a T or an A)."""
+    from shapeshaper.ct.params import DEFAULT_PARAMS
+    from shapeshaper.metrics import distances_to_polylines
+    from shapeshaper.world.ink import InkConfig
+
+    width = InkConfig().brush_width_mm if width_mm is None else width_mm
+    strokes = [np.asarray(s, float) for s in ink_mm if len(s) >= 2]
+    n = 0
+    for i, s in enumerate(strokes):
+        for end in (s[0], s[-1]):
+            near = meets = False
+            for j, o in enumerate(strokes):
+                if j == i:
+                    continue
+                d = float(distances_to_polylines(end[None], [o])[0])
+                pair = float(np.hypot(*np.ptp(np.vstack([s, o]), axis=0)))
+                meets |= d < DEFAULT_PARAMS.end_meet_frac * pair
+                near |= d < width
+            n += near and not meets
+    return n
+
+
 def lesson_row(name: str, shape, summary) -> dict:
     """The figures of one lesson (``shape``: what the teacher drew, in its own mm)."""
     from shapeshaper.lesson.draw import ink_trace_mm
@@ -86,7 +114,8 @@ def lesson_row(name: str, shape, summary) -> dict:
             "ink_eq7": j["ink_score"], "ink_judgement": j["ink_judgement"],
             "seen_eq7": j["visual_score"], "seen_judgement": j["visual_judgement"],
             "mental_sims": j["mental_simulations"], "line_sims": j["line_simulations"],
-            "budget_hits": j["strokes_not_learned"], "wall_s": round(j["wall_s"], 1), "scale": round(pl.scale, 3)}
+            "budget_hits": j["strokes_not_learned"], "wall_s": round(j["wall_s"], 1), "scale": round(pl.scale, 3),
+            "fused_ends": fused_ends(ink_mm)}
 
 
 def _names(arg: str | None, all_names, kind: str) -> list[str]:
@@ -133,6 +162,12 @@ def summarise(kind: str, rows: list[dict]) -> str:
             f"worst mm median "
             f"{statistics.median(r['worst_mm'] for r in rows):.2f} max {max(r['worst_mm'] for r in rows):.2f}; "
             f"wall s median {statistics.median(walls):.1f} max {max(walls):.1f}")
+    good_ink = [r for r in within if (r["ink_eq7"] or -1) >= 0.86]
+    for label, group in (("none", [r for r in good_ink if not r.get("fused_ends")]),
+                         ("one or more", [r for r in good_ink if r.get("fused_ends")])):
+        passed = sum((r.get("seen_eq7") or -1) >= 0.86 for r in group)
+        line += (f"; of those with ink Eq. 7 >= S_TG and {label} of the ink's free ends fused with another "
+                 f"line's ink: {len(group)}, seen Eq. 7 >= S_TG {passed}")
     dmps = [r["dmp"] for r in rows if r.get("dmp")]
     if dmps:
         line += (f"; DMP baseline: mean mm median {statistics.median(d['mean_mm'] for d in dmps):.2f}, worst mm "
