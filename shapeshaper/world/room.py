@@ -33,6 +33,14 @@ _FATAL_WARNINGS = (
 _FATAL_INDEX = [int(w) for w in _FATAL_WARNINGS]
 
 
+def _as_slice(index: np.ndarray) -> slice | np.ndarray:
+    """``index`` (int array) as the slice it equals when its entries run on by one, else itself."""
+    index = np.asarray(index)
+    if len(index) and np.array_equal(index, np.arange(index[0], index[0] + len(index))):
+        return slice(int(index[0]), int(index[0]) + len(index))
+    return index
+
+
 def check_warnings(data: mujoco.MjData, *, strict: bool = False) -> None:
     """Raise :class:`SimulationError` if MuJoCo flagged a divergence (or, if ``strict``, any warning).
 
@@ -81,6 +89,10 @@ class DrawingRoom:
         self.actuator_ids = np.array([self.model.actuator(n).id for n in self.joint_names])
         self.q_min = self.model.jnt_range[jids, 0].copy()
         self.q_max = self.model.jnt_range[jids, 1].copy()
+        # the same indices as slices where they run on one by one (the iCub's do): a step's
+        # command and readings then cost a view, not a gather
+        self._ctrl_at = _as_slice(self.actuator_ids)
+        self._qpos_at = _as_slice(self.qpos_adr)
         self.ctrl_min = self.model.actuator_ctrlrange[self.actuator_ids, 0].copy()
         self.ctrl_max = self.model.actuator_ctrlrange[self.actuator_ids, 1].copy()
         self._pen_mocap = self.model.body_mocapid[self.model.body("teacher_pen").id]
@@ -156,15 +168,17 @@ class DrawingRoom:
         k = len(q)
         q_read = np.empty((k if readings else 0, len(self.joint_names)))
         tau = np.empty_like(q_read)
-        model, data, ids, adr = self.model, self.data, self.actuator_ids, self.qpos_adr
+        model, data, ids, adr = self.model, self.data, self._ctrl_at, self._qpos_at
+        ctrl, qpos, force = data.ctrl, data.qpos, data.actuator_force  # views of data's own buffers
+        step = mujoco.mj_step
         for i in range(k):
-            data.ctrl[ids] = q[i]
-            mujoco.mj_step(model, data)
+            ctrl[ids] = q[i]
+            step(model, data)
             if after_step is not None:
                 after_step(data)
             if readings:
-                q_read[i] = data.qpos[adr]
-                tau[i] = data.actuator_force[ids]
+                q_read[i] = qpos[adr]
+                tau[i] = force[ids]
         check_warnings(self.data)
         return (q_read, tau) if readings else None
 
