@@ -249,9 +249,11 @@ class Ink:
     def world_to_paper_mm(self, data: mujoco.MjData, p_world: np.ndarray) -> np.ndarray:
         """Paper coordinates (mm) of world points (3,) or (N, 3), m, with the sheet where it is now."""
         R = data.geom_xmat[self._paper].reshape(3, 3)
-        p_local = (np.atleast_2d(p_world) - data.geom_xpos[self._paper]) @ R  # R^T (p - x)
-        out = 1000.0 * p_local[:, [0, 2]]
-        return out[0] if np.ndim(p_world) == 1 else out
+        if np.ndim(p_world) == 1:  # one point (every contact step): no batch indexing
+            local = (p_world - data.geom_xpos[self._paper]) @ R  # R^T (p - x)
+            return np.array((1000.0 * local[0], 1000.0 * local[2]))
+        p_local = (np.asarray(p_world) - data.geom_xpos[self._paper]) @ R
+        return 1000.0 * p_local[:, [0, 2]]
 
     def paper_mm_to_world(self, data: mujoco.MjData, xy_mm: np.ndarray) -> np.ndarray:
         """World points (N, 3), m, on the paper's front surface at paper coordinates (N, 2), mm."""
