@@ -105,20 +105,24 @@ def brush_paper_contact(model: mujoco.MjModel, data: mujoco.MjData, tip_id: int,
                         force6: np.ndarray | None = None) -> tuple[float, np.ndarray | None]:
     """Total normal force (N) of the contacts between geoms ``tip_id`` and ``paper_id``, and their
     force-weighted world contact point (m; None without a pressing contact)."""
+    n = data.ncon
+    if n == 0:  # the brush in the air: most steps
+        return 0.0, None
     f6 = np.zeros(6) if force6 is None else force6
+    contacts = data.contact  # one view of all contacts' fields, not a struct per contact
+    geoms, efc, pos = contacts.geom.tolist(), contacts.efc_address, contacts.pos
     total, p = 0.0, np.zeros(3)
-    for i in range(data.ncon):
-        c = data.contact[i]
-        g1, g2 = int(c.geom[0]), int(c.geom[1])
+    for i in range(n):
+        g1, g2 = geoms[i]
         if not ((g1 == tip_id and g2 == paper_id) or (g1 == paper_id and g2 == tip_id)):
             continue
-        if c.efc_address < 0:
+        if efc[i] < 0:
             continue
         mujoco.mj_contactForce(model, data, i, f6)
         fn = float(f6[0])
         if fn > 0.0:
             total += fn
-            p += fn * c.pos
+            p += fn * pos[i]
     return total, (p / total if total > 0.0 else None)
 
 
