@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from shapeshaper import config
+from shapeshaper.errors import InvalidArgumentError
 from shapeshaper.shapes.placement import DrawingArea, Placement, place
 from shapeshaper.shapes.timing import PenTimeline, demonstrate
 
@@ -84,26 +85,37 @@ class Demonstration:
 
 
 def record_demonstration(room, shape, *, scale: float | None = None, size_mm: float | None = None,
-                         rate_hz: float = config.DEMO_FPS, arm_out_of_view: bool = False) -> Demonstration:
+                         rate_hz: float = config.DEMO_FPS, arm_out_of_view: bool = False,
+                         posture: np.ndarray | None = None) -> Demonstration:
     """The teacher draws ``shape`` (a :class:`~shapeshaper.shapes.library.Shape`) in ``room``, at
     ``scale`` (default 1) or at ``size_mm`` (the drawing's longest side, mm; not both), placed by
     :func:`~shapeshaper.shapes.placement.place`.
 
     The robot holds its home pose (its eyes still; with ``arm_out_of_view`` the arm at the look
-    pose, trunk at home) and both eyes render every frame.
+    pose, trunk at home), or ``posture`` (the driven joints, rad: e.g. the trunk leaned in,
+    :func:`~shapeshaper.world.gaze.with_trunk`), and both eyes render every frame.
     """
+    import mujoco
+
     from shapeshaper.world.model import joint_addresses
     from shapeshaper.world.poses import look_pose
+
+    if arm_out_of_view and posture is not None:
+        raise InvalidArgumentError("give arm_out_of_view or a posture, not both")
 
     t0 = time.perf_counter()
     placement = place(shape.trace, drawing_area(room.model), scale, size_mm=size_mm)
     timeline = demonstrate(shape.trace, rate_hz=rate_hz)
     p = timeline.p_world(placement)
     room.reset()
-    if arm_out_of_view:  # the arm held at the look pose (no physics runs while the teacher draws)
-        q_watch = look_pose(room.model)
+    q_watch = look_pose(room.model) if arm_out_of_view else posture
+    if q_watch is not None:  # held there: no physics runs while the teacher draws
         room.data.qpos[joint_addresses(room.model).qpos_adr] = q_watch
         room.data.ctrl[room.actuator_ids] = q_watch
+        if posture is not None:
+            # the eyes ride on the trunk: their poses anew (set_pen's kinematics leaves the cameras)
+            mujoco.mj_kinematics(room.model, room.data)
+            mujoco.mj_camlight(room.model, room.data)
     n = len(p)
     left = np.empty((n, room.renderer.height, room.renderer.width, 3), np.uint8)
     right = np.empty_like(left)
