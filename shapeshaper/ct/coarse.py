@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from shapeshaper.ct.meeting_kernels import coarse_matrices, coarse_polyline_kernel
+from shapeshaper.ct.meeting_kernels import coarse_matrices, coarse_polyline_kernel, nearest_arc_vertex
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.stroke import ResampledStroke
 
@@ -99,8 +99,7 @@ class CoarsePolyline:
 
     def vertex_at(self, k: int, s_val: float) -> int:
         """The vertex of stroke ``k`` nearest to arc position ``s_val``."""
-        v0, v1 = self.first[k], self.last[k]
-        return v0 + int(np.abs(self.s[v0 : v1 + 1] - s_val).argmin())
+        return int(nearest_arc_vertex(self.s, self.first[k], self.last[k], float(s_val)))
 
     def point_on_segment(self, j: int, t: float) -> float:
         """Arc position of the point at parameter ``t`` of segment ``j``."""

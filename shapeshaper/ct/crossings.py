@@ -121,15 +121,17 @@ def interior_meetings(
     out: list[CriticalPoint] = []
     for evs in groups.values():
         branches: list[ArcPoint] = []
+        at: list[int] = []  # the coarse vertex nearest each branch's arc point
         for ev in evs:
             for kb, sb in (ev.a, ev.b):
                 # one branch: same stroke and the path between the two visits stayed close
                 vb = co.vertex_at(kb, sb)
                 if not any(
-                    kb == k0 and (abs(sb - s0) <= nonloc or co.exc[vb, co.vertex_at(k0, s0)] <= scene.away)
-                    for k0, s0 in branches
+                    kb == k0 and (abs(sb - s0) <= nonloc or co.exc[vb, v0] <= scene.away)
+                    for (k0, s0), v0 in zip(branches, at)
                 ):
                     branches.append((kb, sb))
+                    at.append(vb)
         pos = np.mean([ev.pos for ev in evs], axis=0)
         visits = sorted(scene.visit(k, s) for k, s in branches)
         crosses = [ev for ev in evs if ev.kind == "cross"]

@@ -61,7 +61,7 @@ __all__ = [
     "merge_cusps_kernel",
     "cusp_sample_kernel",
     "nearest_samples_kernel",
-    "chord_pair_kernel",
+    "chord_cos_pair_kernel",
     "near_end_kernel",
     "near_cusps_kernel",
     "end_distance_kernel",
@@ -1299,13 +1299,15 @@ def nearest_samples_kernel(raw, idx, ii, pos, tips):
 
 
 @njit(cache=True)
-def chord_pair_kernel(s1, q1, a1, b1, s2, q2, a2, b2):
-    """:func:`chord_kernel` of two curves at once (``q1`` at arc positions ``s1`` from ``a1`` to
-    ``b1``, ``q2`` likewise): their chords as the rows of one (2, 2) array."""
-    out = np.empty((2, 2))
-    out[0] = chord_kernel(s1, q1, a1, b1)
-    out[1] = chord_kernel(s2, q2, a2, b2)
-    return out
+def chord_cos_pair_kernel(s1, q1, a1, b1, s2, q2, a2, b2):
+    """The cosine's magnitude of the angle between the chords of two curves (:func:`chord_kernel`
+    of ``q1`` at arc positions ``s1`` from ``a1`` to ``b1``, of ``q2`` likewise): the chords' dot
+    product over the product of their lengths (at least 1e-300), unitless."""
+    t1 = chord_kernel(s1, q1, a1, b1)
+    t2 = chord_kernel(s2, q2, a2, b2)
+    dot = t1[0] * t2[0] + t1[1] * t2[1]
+    lengths = math.hypot(t1[0], t1[1]) * math.hypot(t2[0], t2[1])
+    return abs(dot) / max(lengths, 1e-300)
 
 
 @njit(cache=True)

@@ -23,6 +23,7 @@ __all__ = [
     "reach_close",
     "quiet_reach_rows",
     "lone_stroke_kernel",
+    "nearest_arc_vertex",
     "nearest_segment",
     "nearest_segment_below",
     "nearest_segments_below",
@@ -530,6 +531,20 @@ def quiet_reach_rows(k, s, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip
             if not is_row:
                 exc[i, :] = 0.0
     return True, exc, far
+
+
+@njit(cache=True)
+def nearest_arc_vertex(s, v0, v1, s_val):
+    """Of the coarse vertices ``v0 .. v1`` (arc positions ``s``), the one whose arc position is
+    nearest to ``s_val`` (the first of equals)."""
+    v = v0
+    best = math.inf
+    for w in range(v0, v1 + 1):
+        dd = abs(s[w] - s_val)
+        if dd < best:
+            best = dd
+            v = w
+    return v
 
 
 @njit(cache=True, inline="always")

@@ -14,7 +14,7 @@ from typing import NamedTuple
 import numpy as np
 
 from shapeshaper.ct.coarse import CoarsePolyline
-from shapeshaper.ct.kernels import bbox_kernel, chord_pair_kernel, interp_one, near_end_kernel
+from shapeshaper.ct.kernels import bbox_kernel, chord_cos_pair_kernel, interp_one, near_end_kernel
 from shapeshaper.ct.meeting_kernels import lone_stroke_kernel, quiet_reach_rows, reach_close
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.sizes import pair_sizes
@@ -128,9 +128,8 @@ class MeetingScene:
         # each stroke's direction over a chord of +-4 % of the size (noise-proof), both in one call
         sa, sb = self.by_k[va[0]], self.by_k[vb[0]]
         d = 0.04 * self.size
-        t1, t2 = chord_pair_kernel(sa.s, sa.q, float(va[1] - d), float(va[1] + d), sb.s, sb.q, float(vb[1] - d),
-                                   float(vb[1] + d))
-        cosang = abs(float(t1 @ t2)) / max(float(np.hypot(*t1) * np.hypot(*t2)), 1e-300)
+        cosang = chord_cos_pair_kernel(sa.s, sa.q, float(va[1] - d), float(va[1] + d), sb.s, sb.q,
+                                       float(vb[1] - d), float(vb[1] + d))
         return math.degrees(math.acos(min(1.0, cosang)))
 
     def visit(self, k: int, s_val: float) -> tuple[int, int]:
