@@ -33,11 +33,11 @@ def test_quiet_rows_are_the_full_ones():
         quiet, exc_q, far_q = quiet_reach_rows(k, s, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip_y)
         d, exc = coarse_matrices(vx, vy, np.array([0]), np.array([n - 1]))
         far, close = reach_close(k, s, vx, vy, exc, d, away, meet, seg_len, tip_k, tip_s, tip_x, tip_y)
+        assert quiet == (not close)
         if not quiet:
             loud_seen += 1
             continue
         quiet_seen += 1
-        assert not close
         rows = {0, n - 1} | {int(np.abs(s - t).argmin()) for t in tip_s}
         for r in range(n):
             if r in rows:
@@ -45,3 +45,34 @@ def test_quiet_rows_are_the_full_ones():
             else:
                 assert not exc_q[r].any() and not far_q[r].any()
     assert quiet_seen > 30 and loud_seen > 30
+
+
+def test_the_branches_of_a_narrow_cusp_leave_a_stroke_quiet():
+    """A hairpin whose branches stay within a segment of each other well beyond ``away``: quiet
+    only because the two branches of one cusp never meet; without the tip, loud."""
+    rng = np.random.default_rng(8)
+    seen = 0
+    for _ in range(100):
+        m = int(rng.integers(10, 40))
+        gap = float(rng.uniform(0.05, 0.4))
+        out = np.arange(m, dtype=float)
+        vx = np.concatenate((out, out[::-1][1:]))
+        vy = np.concatenate((np.zeros(m), gap * np.minimum(1.0, out[::-1][1:] / 3.0)))
+        vx, vy = vx + rng.normal(scale=0.01, size=len(vx)), vy + rng.normal(scale=0.01, size=len(vy))
+        n = len(vx)
+        s = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(vx), np.diff(vy)))))
+        k = np.zeros(n, dtype=np.int64)
+        seg_len = float(np.hypot(np.diff(vx), np.diff(vy)).max())
+        away, meet = float(rng.uniform(2.0, 5.0)), 0.5
+        d, exc = coarse_matrices(vx, vy, np.array([0]), np.array([n - 1]))
+        for tip in (np.array([s[m - 1]]), np.zeros(0)):
+            tips = (np.zeros(len(tip), dtype=np.int64), tip, vx[m - 1 : m - 1 + len(tip)], vy[m - 1 : m - 1 + len(tip)])
+            quiet, exc_q, far_q = quiet_reach_rows(k, s, vx, vy, away, meet, seg_len, *tips)
+            far, close = reach_close(k, s, vx, vy, exc, d, away, meet, seg_len, *tips)
+            assert quiet == (not close)
+            assert quiet == bool(len(tip))
+            if quiet:
+                seen += 1
+                for r in {0, n - 1, m - 1}:
+                    assert (exc_q[r] == exc[r]).all() and (far_q[r] == far[r]).all()
+    assert seen > 50

@@ -439,15 +439,28 @@ def _excursion_row(exc_row, vx, vy, i, a0, a1):
 
 
 @njit(cache=True)
+def _quiet_far_row(far_row, exc_row, i, k, s, vx, vy, away, meet, tip_k, tip_s, tip_x, tip_y, before, upto):
+    """Row ``i`` of :func:`reach_far` in a drawing of one stroke (fewer than 256 tips;
+    ``exc_row``: the excursions from ``i``; ``before``, ``upto``: :func:`_tips_passed`)."""
+    n = far_row.shape[0]
+    for j in range(n):
+        far_row[j] = exc_row[j] > away
+    if tip_k.shape[0]:
+        _cusp_branches_row(far_row, exc_row, i, 0, n - 1, k, s, vx, vy, meet, tip_k, tip_s, tip_x, tip_y, before, upto)
+
+
+@njit(cache=True)
 def quiet_reach_rows(k, s, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip_y):
     """:func:`reach_close` of a drawing of one stroke, without its (V, V) matrices where it can
     tell that no two parts come close (``close_any`` false).
 
     A pair of vertices within ``1.01 max(meet, seg_len)`` can meet only if the path between them
-    went beyond ``away``; it cannot where the polyline between them is shorter than that (with a
-    margin of 1e-6 far beyond any rounding), and elsewhere their excursions tell. Where one
-    could, or for 256 tips or more, or lengths whose squares could underflow or overflow, it
-    hands the question back (``quiet`` false, nothing else computed).
+    went beyond ``away`` and they are not the two branches of one cusp (:func:`reach_far`); it
+    cannot where the polyline between them is shorter than that (with a margin of 1e-6 far beyond
+    any rounding), and elsewhere their excursions tell, and where those went beyond ``away``,
+    their rows of ``far``. Where one could, or for 256 tips or more, or lengths whose squares
+    could underflow or overflow, it hands the question back (``quiet`` false, nothing else
+    computed).
 
     Returns ``(quiet, exc, far)``: ``exc`` (:func:`coarse_matrices`) and ``far``
     (:func:`reach_far`) in the rows the meeting steps of such a drawing read, the stroke's ends
@@ -468,6 +481,9 @@ def quiet_reach_rows(k, s, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip
         arc[i] = arc[i - 1] + _vertex_distance(vx, vy, i, i - 1)
     exc = np.zeros((n, n))
     known = np.zeros(n, dtype=np.bool_)
+    before, upto = _tips_passed(k, s, tip_k, tip_s)
+    far_rows = np.zeros((0, 0), dtype=np.bool_)  # rows of far, allocated when first needed
+    far_known = np.zeros(n, dtype=np.bool_)
     j0 = 0
     for i in range(n):
         # the arc only grows along the path: the vertices farther along it than short form a suffix
@@ -489,13 +505,25 @@ def quiet_reach_rows(k, s, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip
         for j in range(j0, n):
             dx = xi - vx[j]
             dy = yi - vy[j]
-            if dx * dx + dy * dy > r2:
+            if dx * dx + dy * dy > r2 or _vertex_distance(vx, vy, i, j) > reach:
                 continue
             for v in (i, j):
                 if not known[v]:
                     _excursion_row(exc[v], vx, vy, v, 0, n)
                     known[v] = True
-            if exc[i, j] > away or exc[j, i] > away:
+            if exc[i, j] <= away and exc[j, i] <= away:
+                continue
+            if nt == 0:
+                return False, empty_f, empty_b
+            # beyond away both ways but maybe the two branches of one cusp: their rows of far tell
+            if far_rows.shape[0] == 0:
+                far_rows = np.zeros((n, n), dtype=np.bool_)
+            for v in (i, j):
+                if not far_known[v]:
+                    _quiet_far_row(far_rows[v], exc[v], v, k, s, vx, vy, away, meet, tip_k, tip_s, tip_x, tip_y,
+                                   before, upto)
+                    far_known[v] = True
+            if far_rows[i, j] or far_rows[j, i]:
                 return False, empty_f, empty_b
     rows = np.empty(2 + nt, dtype=np.int64)
     rows[0] = 0
@@ -510,17 +538,12 @@ def quiet_reach_rows(k, s, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip
                 v = w
         rows[2 + c] = v
     far = np.zeros((n, n), dtype=np.bool_)
-    before, upto = _tips_passed(k, s, tip_k, tip_s)
     for r in range(rows.shape[0]):
         i = rows[r]
         if not known[i]:
             _excursion_row(exc[i], vx, vy, i, 0, n)
             known[i] = True
-        for j in range(n):
-            far[i, j] = exc[i, j] > away
-        if nt:
-            _cusp_branches_row(far[i], exc[i], i, 0, n - 1, k, s, vx, vy, meet, tip_k, tip_s, tip_x, tip_y, before,
-                               upto)
+        _quiet_far_row(far[i], exc[i], i, k, s, vx, vy, away, meet, tip_k, tip_s, tip_x, tip_y, before, upto)
     # the rows of vertices whose excursions were only needed to decide: as every other row
     for i in range(n):
         if known[i]:
