@@ -439,14 +439,23 @@ def _excursion_row(exc_row, vx, vy, i, a0, a1):
 
 
 @njit(cache=True)
-def _quiet_far_row(far_row, exc_row, i, k, s, vx, vy, away, meet, tip_k, tip_s, tip_x, tip_y, before, upto):
-    """Row ``i`` of :func:`reach_far` in a drawing of one stroke (fewer than 256 tips;
-    ``exc_row``: the excursions from ``i``; ``before``, ``upto``: :func:`_tips_passed`)."""
-    n = far_row.shape[0]
-    for j in range(n):
-        far_row[j] = exc_row[j] > away
-    if tip_k.shape[0]:
-        _cusp_branches_row(far_row, exc_row, i, 0, n - 1, k, s, vx, vy, meet, tip_k, tip_s, tip_x, tip_y, before, upto)
+def _far_pair(i, j, exc_ij, k, s, vx, vy, away, meet, tip_k, tip_s, tip_x, tip_y):
+    """``far[i, j]`` of :func:`reach_far` for two vertices of one stroke (fewer than 256 tips),
+    by its definition: the path between them went beyond ``away`` (``exc_ij``: its excursion
+    from ``i``) and they are not the two branches of one cusp."""
+    if not exc_ij > away:
+        return False
+    lo = s[i] if s[i] < s[j] else s[j]
+    hi = s[j] if s[i] < s[j] else s[i]
+    c1 = -1
+    between = 0
+    for c in range(tip_s.shape[0]):
+        if tip_k[c] == k[i] and lo <= tip_s[c] <= hi:
+            between += 1
+            c1 = c
+    if between != 1:
+        return True
+    return not exc_ij <= 1.25 * math.hypot(vx[i] - tip_x[c1], vy[i] - tip_y[c1]) + 2 * meet
 
 
 @njit(cache=True)
@@ -457,8 +466,8 @@ def quiet_reach_rows(k, s, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip
     A pair of vertices within ``1.01 max(meet, seg_len)`` can meet only if the path between them
     went beyond ``away`` and they are not the two branches of one cusp (:func:`reach_far`); it
     cannot where the polyline between them is shorter than that (with a margin of 1e-6 far beyond
-    any rounding), and elsewhere their excursions tell, and where those went beyond ``away``,
-    their rows of ``far``. Where one could, or for 256 tips or more, or lengths whose squares
+    any rounding), and elsewhere their excursions and the tips between them tell
+    (:func:`_far_pair`). Where one could, or for 256 tips or more, or lengths whose squares
     could underflow or overflow, it hands the question back (``quiet`` false, nothing else
     computed).
 
@@ -481,9 +490,6 @@ def quiet_reach_rows(k, s, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip
         arc[i] = arc[i - 1] + _vertex_distance(vx, vy, i, i - 1)
     exc = np.zeros((n, n))
     known = np.zeros(n, dtype=np.bool_)
-    before, upto = _tips_passed(k, s, tip_k, tip_s)
-    far_rows = np.zeros((0, 0), dtype=np.bool_)  # rows of far, allocated when first needed
-    far_known = np.zeros(n, dtype=np.bool_)
     j0 = 0
     for i in range(n):
         # the arc only grows along the path: the vertices farther along it than short form a suffix
@@ -511,19 +517,8 @@ def quiet_reach_rows(k, s, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip
                 if not known[v]:
                     _excursion_row(exc[v], vx, vy, v, 0, n)
                     known[v] = True
-            if exc[i, j] <= away and exc[j, i] <= away:
-                continue
-            if nt == 0:
-                return False, empty_f, empty_b
-            # beyond away both ways but maybe the two branches of one cusp: their rows of far tell
-            if far_rows.shape[0] == 0:
-                far_rows = np.zeros((n, n), dtype=np.bool_)
-            for v in (i, j):
-                if not far_known[v]:
-                    _quiet_far_row(far_rows[v], exc[v], v, k, s, vx, vy, away, meet, tip_k, tip_s, tip_x, tip_y,
-                                   before, upto)
-                    far_known[v] = True
-            if far_rows[i, j] or far_rows[j, i]:
+            if _far_pair(i, j, exc[i, j], k, s, vx, vy, away, meet, tip_k, tip_s, tip_x, tip_y) or _far_pair(
+                    j, i, exc[j, i], k, s, vx, vy, away, meet, tip_k, tip_s, tip_x, tip_y):
                 return False, empty_f, empty_b
     rows = np.empty(2 + nt, dtype=np.int64)
     rows[0] = 0
@@ -538,12 +533,17 @@ def quiet_reach_rows(k, s, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip
                 v = w
         rows[2 + c] = v
     far = np.zeros((n, n), dtype=np.bool_)
+    before, upto = _tips_passed(k, s, tip_k, tip_s)
     for r in range(rows.shape[0]):
         i = rows[r]
         if not known[i]:
             _excursion_row(exc[i], vx, vy, i, 0, n)
             known[i] = True
-        _quiet_far_row(far[i], exc[i], i, k, s, vx, vy, away, meet, tip_k, tip_s, tip_x, tip_y, before, upto)
+        for j in range(n):
+            far[i, j] = exc[i, j] > away
+        if nt:
+            _cusp_branches_row(far[i], exc[i], i, 0, n - 1, k, s, vx, vy, meet, tip_k, tip_s, tip_x, tip_y, before,
+                               upto)
     # the rows of vertices whose excursions were only needed to decide: as every other row
     for i in range(n):
         if known[i]:
