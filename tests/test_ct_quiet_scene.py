@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from shapeshaper.ct.meeting_kernels import coarse_matrices, quiet_reach_rows, reach_close
+from shapeshaper.ct.meeting_kernels import _far_pair, coarse_matrices, quiet_reach_rows, reach_close, reach_far
 
 
 def _polyline(rng, n):
@@ -76,3 +76,22 @@ def test_the_branches_of_a_narrow_cusp_leave_a_stroke_quiet():
                 for r in {0, n - 1, m - 1}:
                     assert (exc_q[r] == exc[r]).all() and (far_q[r] == far[r]).all()
     assert seen > 50
+
+
+def test_far_of_one_pair_is_reach_far():
+    rng = np.random.default_rng(12)
+    for _ in range(60):
+        n = int(rng.integers(3, 60))
+        vx, vy, s = _polyline(rng, n)
+        k = np.zeros(n, dtype=np.int64)
+        nt = int(rng.integers(0, 5))
+        # some tips exactly at a vertex's arc position
+        tip_s = np.sort([rng.choice(s) if rng.random() < 0.3 else rng.random() * s[-1] for _ in range(nt)])
+        tip_k = np.zeros(nt, dtype=np.int64)
+        tip_x, tip_y = np.interp(tip_s, s, vx), np.interp(tip_s, s, vy)
+        away, meet = float(rng.uniform(0.5, 6.0)), float(rng.uniform(0.2, 2.0))
+        _, exc = coarse_matrices(vx, vy, np.array([0]), np.array([n - 1]))
+        far = reach_far(k, s, vx, vy, exc, away, meet, tip_k, tip_s, tip_x, tip_y)
+        for i in range(n):
+            for j in range(n):
+                assert _far_pair(i, j, exc[i, j], k, s, vx, vy, away, meet, tip_k, tip_s, tip_x, tip_y) == far[i, j]
