@@ -34,11 +34,11 @@ class CoarsePolyline:
     """Coarse polyline of all non-dot strokes, with the arc position of every vertex.
 
     Attributes:
-        v, s, k: vertices ``(V, 2)``, their arc positions in their stroke, their stroke numbers;
-            ``vx``, ``vy``: the vertices' coordinates as contiguous arrays.
+        vx, vy, s, k: the vertices' coordinates (contiguous arrays), their arc positions in their
+            stroke, their stroke numbers.
         first, last: stroke number -> index of its first and last vertex.
-        seg_v: index of the first vertex of each segment; ``a``, ``b``: the segments' ends (built
-            when asked for, as ``v``);
+        seg_v: index of the first vertex of each segment; ``a``, ``b``: the segments' ends
+            ``(S, 2)`` (built when asked for);
             ``sk``: their stroke; ``s0``, ``s1``: arc positions of their ends; ``segment_ends``:
             the ends as contiguous coordinate arrays ``(ax, ay, bx, by)``.
         d: ``(V, V)`` distances between vertices; ``seg_len``: the longest segment.
@@ -77,11 +77,6 @@ class CoarsePolyline:
         self._runs = (first, last)
         self.d: np.ndarray | None = None
         self.exc: np.ndarray = np.zeros((0, 0))
-
-    @property
-    def v(self) -> np.ndarray:
-        """The vertices, ``(V, 2)``."""
-        return np.column_stack((self.vx, self.vy))
 
     @property
     def a(self) -> np.ndarray:

@@ -43,13 +43,12 @@ def touches(scene: MeetingScene) -> list[Meeting]:
     part's interior; of each run of such vertices along a stroke, the closest one."""
     co = scene.co
     contacts = []
-    verts = np.zeros((0, 2))
     if len(co.seg_v) and scene.close_any:
         # vertices whose path from an end of their stroke stayed within ez are near that end; a
         # segment next to an end of its stroke at both its ends is the end's business (T, A)
-        verts = co.v
-        hv, hj, hd, ht = touch_candidates(verts, np.ascontiguousarray(co.k, dtype=np.int64), co.exc, float(scene.ez),
-                                          scene.far, co.seg_v, *scene.segment_ends(), float(scene.meet))
+        hv, hj, hd, ht = touch_candidates(co.vx, co.vy, np.ascontiguousarray(co.k, dtype=np.int64), co.exc,
+                                          float(scene.ez), scene.far, co.seg_v, *scene.segment_ends(),
+                                          float(scene.meet))
         for v, j, d, t in zip(hv.tolist(), hj.tolist(), hd.tolist(), ht.tolist()):
             s_b = co.point_on_segment(j, t)
             kb = int(co.sk[j])
@@ -66,7 +65,7 @@ def touches(scene: MeetingScene) -> list[Meeting]:
             continue
         if run:
             _, v, va, vb, _j = min(run, key=lambda r: r[0])
-            events.append(Meeting("touch", verts[v], va, vb, scene.meeting_angle(va, vb)))
+            events.append(Meeting("touch", np.array((co.vx[v], co.vy[v])), va, vb, scene.meeting_angle(va, vb)))
         run = [c] if c is not None else []
     return events
 
@@ -132,7 +131,9 @@ def interior_meetings(
                 ):
                     branches.append((kb, sb))
                     at.append(vb)
-        pos = np.mean([ev.pos for ev in evs], axis=0)
+        # the mean position as np.mean computes it (the sum from zero, so a zero comes out
+        # positive, over the count), without its wrapper
+        pos = evs[0].pos + 0.0 if len(evs) == 1 else np.add.reduce(np.array([ev.pos for ev in evs]), axis=0) / len(evs)
         visits = sorted(scene.visit(k, s) for k, s in branches)
         crosses = [ev for ev in evs if ev.kind == "cross"]
         if len(branches) >= 3:

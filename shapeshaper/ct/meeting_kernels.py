@@ -738,9 +738,9 @@ def nearest_segments(px, py, vi, far, seg_v, inner, ax, ay, bx, by, cut):
 
 
 @njit(cache=True)
-def touch_candidates(v, k, exc, ez, far, seg_v, ax, ay, bx, by, meet):
+def touch_candidates(vx, vy, k, exc, ez, far, seg_v, ax, ay, bx, by, meet):
     """The vertices of :func:`~shapeshaper.ct.crossings.touches` within ``meet`` of a segment they
-    can meet: vertices ``v`` (V, 2) of strokes ``k`` (each stroke's consecutive) whose path from
+    can meet: vertices ``(vx, vy)`` of strokes ``k`` (each stroke's consecutive) whose path from
     either end of their stroke went beyond ``ez`` (``exc``: the excursions), and their nearest
     segment (:func:`nearest_segments`) of those ``far`` lets them meet (first vertices ``seg_v``,
     ends ``a -> b``) that are not next to an end of their stroke at both ends. Arrays of the
@@ -772,8 +772,8 @@ def touch_candidates(v, k, exc, ez, far, seg_v, ax, ay, bx, by, meet):
     px = np.empty(cnt)
     py = np.empty(cnt)
     for r in range(cnt):
-        px[r] = v[vi[r], 0]
-        py[r] = v[vi[r], 1]
+        px[r] = vx[vi[r]]
+        py[r] = vy[vi[r]]
     jb, db, tb = nearest_segments(px, py, vi, far, seg_v, inner, ax, ay, bx, by, meet)
     nh = 0
     for r in range(cnt):
