@@ -51,7 +51,7 @@ class CoarsePolyline:
 
     def __init__(self, strokes: list[ResampledStroke], size: float, p: CTParams):
         ks = [st.k for st in strokes]
-        strides = [max(1, int(round((size / p.coarse_resolution) / (st.s[1] - st.s[0])))) if len(st.q) > 1 else 1
+        strides = [max(1, int(round((size / p.coarse_resolution) / float(st.s[1] - st.s[0])))) if len(st.q) > 1 else 1
                    for st in strokes]
         starts = [0]
         for st in strokes:

@@ -27,6 +27,8 @@ def segment_crossings(scene: MeetingScene) -> list[Meeting]:
         return events
     hit_a, hit_b, hit_t, hit_u = segment_hits(*scene.segment_ends(), np.ascontiguousarray(co.seg_v, dtype=np.int64),
                                               scene.far)
+    if not len(hit_a):
+        return events
     seg_a, seg_b = co.a, co.b
     for ii, jj, tt, uu in zip(hit_a.tolist(), hit_b.tolist(), hit_t.tolist(), hit_u.tolist()):
         k1, k2 = int(co.sk[ii]), int(co.sk[jj])

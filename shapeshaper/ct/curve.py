@@ -29,7 +29,7 @@ def stroke_cps(st: ResampledStroke, size: float, p: CTParams) -> list[tuple[str,
     m = len(st.q)
     if st.length <= 0 or m < 5:
         return []
-    h = st.s[1] - st.s[0]
+    h = float(st.s[1] - st.s[0])
     closed = float(np.hypot(*(st.q0[0] - st.q0[-1]))) < p.meet_frac * size and st.length > 4 * p.meet_frac * size
     w = m // 3 if closed else 0
     if closed:

@@ -52,7 +52,7 @@ def lone_stroke_meets_nothing(st: ResampledStroke, size: float, p: CTParams) -> 
     kernel call (:func:`~shapeshaper.ct.meeting_kernels.lone_stroke_kernel`), from the values
     :class:`MeetingScene` and the steps would compute: ``(nothing, quiet)``, whether nothing
     meets and whether no two parts come close (false where they might)."""
-    stride = max(1, int(round((size / p.coarse_resolution) / (st.s[1] - st.s[0])))) if len(st.q) > 1 else 1
+    stride = max(1, int(round((size / p.coarse_resolution) / float(st.s[1] - st.s[0])))) if len(st.q) > 1 else 1
     lo, hi = st.box if st.box is not None else bbox_kernel(np.ascontiguousarray(st.raw))
     meet = p.meet_frac * size
     tips = [st.cusp_tips[c] for c in st.cusps]

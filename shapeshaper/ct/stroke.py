@@ -204,7 +204,7 @@ def resample_stroke(k: int, raw: np.ndarray, size: float, p: CTParams,
                                             1e-9 * size, size / p.resolution)
     total, spacing = float(total), float(spacing)
     sigma = max(p.smooth_frac * size, p.smooth_spacing * spacing)
-    hh = s[1] - s[0] if total > 0 else 1.0
+    hh = float(s[1] - s[0]) if total > 0 else 1.0
     q = gauss_smooth(q0, sigma / hh if total > 0 else 0.0)
     return ResampledStroke(k, raw, s, q0, q, idx, total, sigma, spacing, PenSpeed(raw, spacing), box=box)
 
