@@ -459,7 +459,20 @@ def _far_pair(i, j, exc_ij, k, s, vx, vy, away, meet, tip_k, tip_s, tip_x, tip_y
 
 
 @njit(cache=True)
-def quiet_reach_rows(k, s, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip_y):
+def _stored_excursion_row(store, slot, used, v, vx, vy):
+    """:func:`_excursion_row` of vertex ``v`` of a drawing of one stroke, into the next free row
+    of ``store`` (grown as needed; ``slot[v]`` set to it): ``(store, used)``, the rows in use."""
+    if used == store.shape[0]:
+        grown = np.empty((2 * used, store.shape[1]))
+        grown[:used] = store
+        store = grown
+    _excursion_row(store[used], vx, vy, v, 0, vx.shape[0])
+    slot[v] = used
+    return store, used + 1
+
+
+@njit(cache=True)
+def quiet_reach_rows(k, s, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip_y, want_exc=True):
     """:func:`reach_close` of a drawing of one stroke, without its (V, V) matrices where it can
     tell that no two parts come close (``close_any`` false).
 
@@ -474,7 +487,8 @@ def quiet_reach_rows(k, s, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip
     Returns ``(quiet, exc, far)``: ``exc`` (:func:`coarse_matrices`) and ``far``
     (:func:`reach_far`) in the rows the meeting steps of such a drawing read, the stroke's ends
     and the vertex nearest each tip's arc position (the first of equals), and zero (nothing can
-    meet) in every other row."""
+    meet) in every other row; without ``want_exc``, ``exc`` is empty (the rows are kept only while
+    they are needed)."""
     n = k.shape[0]
     nt = tip_k.shape[0]
     reach = (meet if meet >= seg_len else seg_len) * 1.01
@@ -488,8 +502,10 @@ def quiet_reach_rows(k, s, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip
     arc[0] = 0.0
     for i in range(1, n):
         arc[i] = arc[i - 1] + _vertex_distance(vx, vy, i, i - 1)
-    exc = np.zeros((n, n))
-    known = np.zeros(n, dtype=np.bool_)
+    # the excursion rows computed, slot[v] the one of vertex v (-1: none yet)
+    store = np.empty((8, n))
+    slot = np.full(n, -1, dtype=np.int64)
+    used = 0
     j0 = 0
     for i in range(n):
         # the arc only grows along the path: the vertices farther along it than short form a suffix
@@ -514,11 +530,10 @@ def quiet_reach_rows(k, s, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip
             if dx * dx + dy * dy > r2 or _vertex_distance(vx, vy, i, j) > reach:
                 continue
             for v in (i, j):
-                if not known[v]:
-                    _excursion_row(exc[v], vx, vy, v, 0, n)
-                    known[v] = True
-            if _far_pair(i, j, exc[i, j], k, s, vx, vy, away, meet, tip_k, tip_s, tip_x, tip_y) or _far_pair(
-                    j, i, exc[j, i], k, s, vx, vy, away, meet, tip_k, tip_s, tip_x, tip_y):
+                if slot[v] < 0:
+                    store, used = _stored_excursion_row(store, slot, used, v, vx, vy)
+            if _far_pair(i, j, store[slot[i], j], k, s, vx, vy, away, meet, tip_k, tip_s, tip_x, tip_y) or _far_pair(
+                    j, i, store[slot[j], i], k, s, vx, vy, away, meet, tip_k, tip_s, tip_x, tip_y):
                 return False, empty_f, empty_b
     rows = np.empty(2 + nt, dtype=np.int64)
     rows[0] = 0
@@ -536,23 +551,19 @@ def quiet_reach_rows(k, s, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip
     before, upto = _tips_passed(k, s, tip_k, tip_s)
     for r in range(rows.shape[0]):
         i = rows[r]
-        if not known[i]:
-            _excursion_row(exc[i], vx, vy, i, 0, n)
-            known[i] = True
+        if slot[i] < 0:
+            store, used = _stored_excursion_row(store, slot, used, i, vx, vy)
+        row = store[slot[i]]
         for j in range(n):
-            far[i, j] = exc[i, j] > away
+            far[i, j] = row[j] > away
         if nt:
-            _cusp_branches_row(far[i], exc[i], i, 0, n - 1, k, s, vx, vy, meet, tip_k, tip_s, tip_x, tip_y, before,
-                               upto)
+            _cusp_branches_row(far[i], row, i, 0, n - 1, k, s, vx, vy, meet, tip_k, tip_s, tip_x, tip_y, before, upto)
+    if not want_exc:
+        return True, empty_f, far
     # the rows of vertices whose excursions were only needed to decide: as every other row
-    for i in range(n):
-        if known[i]:
-            is_row = False
-            for r in range(rows.shape[0]):
-                if rows[r] == i:
-                    is_row = True
-            if not is_row:
-                exc[i, :] = 0.0
+    exc = np.zeros((n, n))
+    for r in range(rows.shape[0]):
+        exc[rows[r]] = store[slot[rows[r]]]
     return True, exc, far
 
 
@@ -886,7 +897,7 @@ def lone_stroke_kernel(q, s, stride, stroke, lo, hi, end_meet_frac, away, meet, 
     by = fs[3].copy()
     nt = tip_s.shape[0]
     tip_k = np.full(nt, stroke, dtype=np.int64)
-    quiet, _, far = quiet_reach_rows(vk, vs, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip_y)
+    quiet, _, far = quiet_reach_rows(vk, vs, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip_y, False)
     if not quiet:
         return 0
     # the stroke's size against itself (pair_sizes_kernel of one stroke: its box's diagonal)
