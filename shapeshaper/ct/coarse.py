@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from shapeshaper.ct.meeting_kernels import coarse_matrices, coarse_polyline_kernel
+from shapeshaper.ct.meeting_kernels import coarse_matrices, coarse_polyline_kernel, nearest_arc_vertex
 from shapeshaper.ct.params import CTParams
 from shapeshaper.ct.stroke import ResampledStroke
 
@@ -34,11 +34,11 @@ class CoarsePolyline:
     """Coarse polyline of all non-dot strokes, with the arc position of every vertex.
 
     Attributes:
-        v, s, k: vertices ``(V, 2)``, their arc positions in their stroke, their stroke numbers;
-            ``vx``, ``vy``: the vertices' coordinates as contiguous arrays.
+        vx, vy, s, k: the vertices' coordinates (contiguous arrays), their arc positions in their
+            stroke, their stroke numbers.
         first, last: stroke number -> index of its first and last vertex.
-        seg_v: index of the first vertex of each segment; ``a``, ``b``: the segments' ends (built
-            when asked for, as ``v``);
+        seg_v: index of the first vertex of each segment; ``a``, ``b``: the segments' ends
+            ``(S, 2)`` (built when asked for);
             ``sk``: their stroke; ``s0``, ``s1``: arc positions of their ends; ``segment_ends``:
             the ends as contiguous coordinate arrays ``(ax, ay, bx, by)``.
         d: ``(V, V)`` distances between vertices; ``seg_len``: the longest segment.
@@ -51,7 +51,7 @@ class CoarsePolyline:
 
     def __init__(self, strokes: list[ResampledStroke], size: float, p: CTParams):
         ks = [st.k for st in strokes]
-        strides = [max(1, int(round((size / p.coarse_resolution) / (st.s[1] - st.s[0])))) if len(st.q) > 1 else 1
+        strides = [max(1, int(round((size / p.coarse_resolution) / float(st.s[1] - st.s[0])))) if len(st.q) > 1 else 1
                    for st in strokes]
         starts = [0]
         for st in strokes:
@@ -79,11 +79,6 @@ class CoarsePolyline:
         self.exc: np.ndarray = np.zeros((0, 0))
 
     @property
-    def v(self) -> np.ndarray:
-        """The vertices, ``(V, 2)``."""
-        return np.column_stack((self.vx, self.vy))
-
-    @property
     def a(self) -> np.ndarray:
         """The segments' first ends, ``(S, 2)``."""
         return np.column_stack(self.segment_ends[:2])
@@ -99,8 +94,7 @@ class CoarsePolyline:
 
     def vertex_at(self, k: int, s_val: float) -> int:
         """The vertex of stroke ``k`` nearest to arc position ``s_val``."""
-        v0, v1 = self.first[k], self.last[k]
-        return v0 + int(np.abs(self.s[v0 : v1 + 1] - s_val).argmin())
+        return int(nearest_arc_vertex(self.s, self.first[k], self.last[k], float(s_val)))
 
     def point_on_segment(self, j: int, t: float) -> float:
         """Arc position of the point at parameter ``t`` of segment ``j``."""

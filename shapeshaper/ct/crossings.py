@@ -27,6 +27,8 @@ def segment_crossings(scene: MeetingScene) -> list[Meeting]:
         return events
     hit_a, hit_b, hit_t, hit_u = segment_hits(*scene.segment_ends(), np.ascontiguousarray(co.seg_v, dtype=np.int64),
                                               scene.far)
+    if not len(hit_a):
+        return events
     seg_a, seg_b = co.a, co.b
     for ii, jj, tt, uu in zip(hit_a.tolist(), hit_b.tolist(), hit_t.tolist(), hit_u.tolist()):
         k1, k2 = int(co.sk[ii]), int(co.sk[jj])
@@ -43,13 +45,12 @@ def touches(scene: MeetingScene) -> list[Meeting]:
     part's interior; of each run of such vertices along a stroke, the closest one."""
     co = scene.co
     contacts = []
-    verts = np.zeros((0, 2))
     if len(co.seg_v) and scene.close_any:
         # vertices whose path from an end of their stroke stayed within ez are near that end; a
         # segment next to an end of its stroke at both its ends is the end's business (T, A)
-        verts = co.v
-        hv, hj, hd, ht = touch_candidates(verts, np.ascontiguousarray(co.k, dtype=np.int64), co.exc, float(scene.ez),
-                                          scene.far, co.seg_v, *scene.segment_ends(), float(scene.meet))
+        hv, hj, hd, ht = touch_candidates(co.vx, co.vy, np.ascontiguousarray(co.k, dtype=np.int64), co.exc,
+                                          float(scene.ez), scene.far, co.seg_v, *scene.segment_ends(),
+                                          float(scene.meet))
         for v, j, d, t in zip(hv.tolist(), hj.tolist(), hd.tolist(), ht.tolist()):
             s_b = co.point_on_segment(j, t)
             kb = int(co.sk[j])
@@ -66,7 +67,7 @@ def touches(scene: MeetingScene) -> list[Meeting]:
             continue
         if run:
             _, v, va, vb, _j = min(run, key=lambda r: r[0])
-            events.append(Meeting("touch", verts[v], va, vb, scene.meeting_angle(va, vb)))
+            events.append(Meeting("touch", np.array((co.vx[v], co.vy[v])), va, vb, scene.meeting_angle(va, vb)))
         run = [c] if c is not None else []
     return events
 
@@ -121,16 +122,20 @@ def interior_meetings(
     out: list[CriticalPoint] = []
     for evs in groups.values():
         branches: list[ArcPoint] = []
+        at: list[int] = []  # the coarse vertex nearest each branch's arc point
         for ev in evs:
             for kb, sb in (ev.a, ev.b):
                 # one branch: same stroke and the path between the two visits stayed close
                 vb = co.vertex_at(kb, sb)
                 if not any(
-                    kb == k0 and (abs(sb - s0) <= nonloc or co.exc[vb, co.vertex_at(k0, s0)] <= scene.away)
-                    for k0, s0 in branches
+                    kb == k0 and (abs(sb - s0) <= nonloc or co.exc[vb, v0] <= scene.away)
+                    for (k0, s0), v0 in zip(branches, at)
                 ):
                     branches.append((kb, sb))
-        pos = np.mean([ev.pos for ev in evs], axis=0)
+                    at.append(vb)
+        # the mean position as np.mean computes it (the sum from zero, so a zero comes out
+        # positive, over the count), without its wrapper
+        pos = evs[0].pos + 0.0 if len(evs) == 1 else np.add.reduce(np.array([ev.pos for ev in evs]), axis=0) / len(evs)
         visits = sorted(scene.visit(k, s) for k, s in branches)
         crosses = [ev for ev in evs if ev.kind == "cross"]
         if len(branches) >= 3:

@@ -23,6 +23,7 @@ __all__ = [
     "reach_close",
     "quiet_reach_rows",
     "lone_stroke_kernel",
+    "nearest_arc_vertex",
     "nearest_segment",
     "nearest_segment_below",
     "nearest_segments_below",
@@ -438,20 +439,56 @@ def _excursion_row(exc_row, vx, vy, i, a0, a1):
 
 
 @njit(cache=True)
-def quiet_reach_rows(k, s, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip_y):
+def _far_pair(i, j, exc_ij, k, s, vx, vy, away, meet, tip_k, tip_s, tip_x, tip_y):
+    """``far[i, j]`` of :func:`reach_far` for two vertices of one stroke (fewer than 256 tips),
+    by its definition: the path between them went beyond ``away`` (``exc_ij``: its excursion
+    from ``i``) and they are not the two branches of one cusp."""
+    if not exc_ij > away:
+        return False
+    lo = s[i] if s[i] < s[j] else s[j]
+    hi = s[j] if s[i] < s[j] else s[i]
+    c1 = -1
+    between = 0
+    for c in range(tip_s.shape[0]):
+        if tip_k[c] == k[i] and lo <= tip_s[c] <= hi:
+            between += 1
+            c1 = c
+    if between != 1:
+        return True
+    return not exc_ij <= 1.25 * math.hypot(vx[i] - tip_x[c1], vy[i] - tip_y[c1]) + 2 * meet
+
+
+@njit(cache=True)
+def _stored_excursion_row(store, slot, used, v, vx, vy):
+    """:func:`_excursion_row` of vertex ``v`` of a drawing of one stroke, into the next free row
+    of ``store`` (grown as needed; ``slot[v]`` set to it): ``(store, used)``, the rows in use."""
+    if used == store.shape[0]:
+        grown = np.empty((2 * used, store.shape[1]))
+        grown[:used] = store
+        store = grown
+    _excursion_row(store[used], vx, vy, v, 0, vx.shape[0])
+    slot[v] = used
+    return store, used + 1
+
+
+@njit(cache=True)
+def quiet_reach_rows(k, s, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip_y, want_exc=True):
     """:func:`reach_close` of a drawing of one stroke, without its (V, V) matrices where it can
     tell that no two parts come close (``close_any`` false).
 
     A pair of vertices within ``1.01 max(meet, seg_len)`` can meet only if the path between them
-    went beyond ``away``; it cannot where the polyline between them is shorter than that (with a
-    margin of 1e-6 far beyond any rounding), and elsewhere their excursions tell. Where one
-    could, or for 256 tips or more, or lengths whose squares could underflow or overflow, it
-    hands the question back (``quiet`` false, nothing else computed).
+    went beyond ``away`` and they are not the two branches of one cusp (:func:`reach_far`); it
+    cannot where the polyline between them is shorter than that (with a margin of 1e-6 far beyond
+    any rounding), and elsewhere their excursions and the tips between them tell
+    (:func:`_far_pair`). Where one could, or for 256 tips or more, or lengths whose squares
+    could underflow or overflow, it hands the question back (``quiet`` false, nothing else
+    computed).
 
     Returns ``(quiet, exc, far)``: ``exc`` (:func:`coarse_matrices`) and ``far``
     (:func:`reach_far`) in the rows the meeting steps of such a drawing read, the stroke's ends
     and the vertex nearest each tip's arc position (the first of equals), and zero (nothing can
-    meet) in every other row."""
+    meet) in every other row; without ``want_exc``, ``exc`` is empty (the rows are kept only while
+    they are needed)."""
     n = k.shape[0]
     nt = tip_k.shape[0]
     reach = (meet if meet >= seg_len else seg_len) * 1.01
@@ -465,8 +502,10 @@ def quiet_reach_rows(k, s, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip
     arc[0] = 0.0
     for i in range(1, n):
         arc[i] = arc[i - 1] + _vertex_distance(vx, vy, i, i - 1)
-    exc = np.zeros((n, n))
-    known = np.zeros(n, dtype=np.bool_)
+    # the excursion rows computed, slot[v] the one of vertex v (-1: none yet)
+    store = np.empty((8, n))
+    slot = np.full(n, -1, dtype=np.int64)
+    used = 0
     j0 = 0
     for i in range(n):
         # the arc only grows along the path: the vertices farther along it than short form a suffix
@@ -488,13 +527,13 @@ def quiet_reach_rows(k, s, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip
         for j in range(j0, n):
             dx = xi - vx[j]
             dy = yi - vy[j]
-            if dx * dx + dy * dy > r2:
+            if dx * dx + dy * dy > r2 or _vertex_distance(vx, vy, i, j) > reach:
                 continue
             for v in (i, j):
-                if not known[v]:
-                    _excursion_row(exc[v], vx, vy, v, 0, n)
-                    known[v] = True
-            if exc[i, j] > away or exc[j, i] > away:
+                if slot[v] < 0:
+                    store, used = _stored_excursion_row(store, slot, used, v, vx, vy)
+            if _far_pair(i, j, store[slot[i], j], k, s, vx, vy, away, meet, tip_k, tip_s, tip_x, tip_y) or _far_pair(
+                    j, i, store[slot[j], i], k, s, vx, vy, away, meet, tip_k, tip_s, tip_x, tip_y):
                 return False, empty_f, empty_b
     rows = np.empty(2 + nt, dtype=np.int64)
     rows[0] = 0
@@ -512,24 +551,34 @@ def quiet_reach_rows(k, s, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip
     before, upto = _tips_passed(k, s, tip_k, tip_s)
     for r in range(rows.shape[0]):
         i = rows[r]
-        if not known[i]:
-            _excursion_row(exc[i], vx, vy, i, 0, n)
-            known[i] = True
+        if slot[i] < 0:
+            store, used = _stored_excursion_row(store, slot, used, i, vx, vy)
+        row = store[slot[i]]
         for j in range(n):
-            far[i, j] = exc[i, j] > away
+            far[i, j] = row[j] > away
         if nt:
-            _cusp_branches_row(far[i], exc[i], i, 0, n - 1, k, s, vx, vy, meet, tip_k, tip_s, tip_x, tip_y, before,
-                               upto)
+            _cusp_branches_row(far[i], row, i, 0, n - 1, k, s, vx, vy, meet, tip_k, tip_s, tip_x, tip_y, before, upto)
+    if not want_exc:
+        return True, empty_f, far
     # the rows of vertices whose excursions were only needed to decide: as every other row
-    for i in range(n):
-        if known[i]:
-            is_row = False
-            for r in range(rows.shape[0]):
-                if rows[r] == i:
-                    is_row = True
-            if not is_row:
-                exc[i, :] = 0.0
+    exc = np.zeros((n, n))
+    for r in range(rows.shape[0]):
+        exc[rows[r]] = store[slot[rows[r]]]
     return True, exc, far
+
+
+@njit(cache=True)
+def nearest_arc_vertex(s, v0, v1, s_val):
+    """Of the coarse vertices ``v0 .. v1`` (arc positions ``s``), the one whose arc position is
+    nearest to ``s_val`` (the first of equals)."""
+    v = v0
+    best = math.inf
+    for w in range(v0, v1 + 1):
+        dd = abs(s[w] - s_val)
+        if dd < best:
+            best = dd
+            v = w
+    return v
 
 
 @njit(cache=True, inline="always")
@@ -700,9 +749,9 @@ def nearest_segments(px, py, vi, far, seg_v, inner, ax, ay, bx, by, cut):
 
 
 @njit(cache=True)
-def touch_candidates(v, k, exc, ez, far, seg_v, ax, ay, bx, by, meet):
+def touch_candidates(vx, vy, k, exc, ez, far, seg_v, ax, ay, bx, by, meet):
     """The vertices of :func:`~shapeshaper.ct.crossings.touches` within ``meet`` of a segment they
-    can meet: vertices ``v`` (V, 2) of strokes ``k`` (each stroke's consecutive) whose path from
+    can meet: vertices ``(vx, vy)`` of strokes ``k`` (each stroke's consecutive) whose path from
     either end of their stroke went beyond ``ez`` (``exc``: the excursions), and their nearest
     segment (:func:`nearest_segments`) of those ``far`` lets them meet (first vertices ``seg_v``,
     ends ``a -> b``) that are not next to an end of their stroke at both ends. Arrays of the
@@ -734,8 +783,8 @@ def touch_candidates(v, k, exc, ez, far, seg_v, ax, ay, bx, by, meet):
     px = np.empty(cnt)
     py = np.empty(cnt)
     for r in range(cnt):
-        px[r] = v[vi[r], 0]
-        py[r] = v[vi[r], 1]
+        px[r] = vx[vi[r]]
+        py[r] = vy[vi[r]]
     jb, db, tb = nearest_segments(px, py, vi, far, seg_v, inner, ax, ay, bx, by, meet)
     nh = 0
     for r in range(cnt):
@@ -848,7 +897,7 @@ def lone_stroke_kernel(q, s, stride, stroke, lo, hi, end_meet_frac, away, meet, 
     by = fs[3].copy()
     nt = tip_s.shape[0]
     tip_k = np.full(nt, stroke, dtype=np.int64)
-    quiet, _, far = quiet_reach_rows(vk, vs, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip_y)
+    quiet, _, far = quiet_reach_rows(vk, vs, vx, vy, away, meet, seg_len, tip_k, tip_s, tip_x, tip_y, False)
     if not quiet:
         return 0
     # the stroke's size against itself (pair_sizes_kernel of one stroke: its box's diagonal)
