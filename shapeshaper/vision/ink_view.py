@@ -464,7 +464,7 @@ def _follow_ridge(depth: np.ndarray, trail: np.ndarray, width_cells: float,
         return d / max(float(np.hypot(*d)), 1e-12)
 
     heading = heading_at()
-    while len(path) - start < limit:
+    while len(path) - start < limit and np.any(heading):  # no heading: nowhere to go on
         c = path[-1] + heading
         n = np.array([-heading[1], heading[0]])
         vals = [_bilinear(depth, c + o * n) for o in offsets]
