@@ -172,11 +172,9 @@ def _visit_keys(points) -> list[list[tuple[int, int, int]]]:
     return keys
 
 
-def _edges_from_visits(points: tuple[CriticalPoint, ...],
-                       keys: list[list[tuple[int, int, int]]] | None = None) -> tuple[Edge, ...]:
-    """The pen's steps between consecutive visits (``keys``: :func:`_visit_keys` of ``points``)."""
-    if keys is None:
-        keys = _visit_keys(points)
+def _edges_from_visits(keys: list[list[tuple[int, int, int]]]) -> tuple[Edge, ...]:
+    """The pen's steps between consecutive visits of the points (``keys``: their
+    :func:`_visit_keys`, in the points' order)."""
     # (key, point) of every visit; a visit's stroke is its key's first value
     visits = sorted((key, i) for i, ks in enumerate(keys) for key in ks)
     return tuple(_edge(i0, i1, "stroke" if v0[0] == v1[0] else "pen")
@@ -210,7 +208,7 @@ class ShapeGraph:
         pts = tuple([self.points[i] for i in order])
         object.__setattr__(self, "points", pts)
         if self.edges is None:
-            object.__setattr__(self, "edges", _edges_from_visits(pts, [keys[i] for i in order]))
+            object.__setattr__(self, "edges", _edges_from_visits([keys[i] for i in order]))
 
     def __len__(self) -> int:
         return len(self.points)
