@@ -17,6 +17,7 @@ Not the lessons' way of watching (they watch from home): a measurement for issue
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import tempfile
 import time
@@ -43,8 +44,6 @@ def main() -> None:
     ap.add_argument("--shapes", default=None, help="comma-separated built-ins (default: all)")
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
-
-    import dataclasses
 
     from shapeshaper.lesson.calibrate import felt_paper_plane, get_calibration, square_pixel_paper_dlt
     from shapeshaper.lesson.demonstration import drawing_area, record_demonstration
@@ -76,8 +75,10 @@ def main() -> None:
 
         area = drawing_area(room.model)
         e1, e2 = paper.basis()
+        centre = np.array([area.center_m[0], area.y_m, area.center_m[1]])
+        centre = centre - float(paper.distance(centre)[0]) * paper.normal  # the area's centre on the felt paper
         hx, hz = 1000.0 * area.half_extents_m[0], 1000.0 * area.half_extents_m[1]
-        whole = np.array([paper.point + (a * e1 + b * e2) / 1000.0
+        whole = np.array([centre + (a * e1 + b * e2) / 1000.0
                           for a in np.linspace(-hx, hx, 3) for b in np.linspace(-hz, hz, 3)])
         g_whole = gaze_over(whole)
         for name in names:
@@ -85,7 +86,8 @@ def main() -> None:
             demo = record_demonstration(room, shape)
             obs = observe(demo, calib)
             strokes = [s for s in obs.cmg.strokes_world if len(s)]
-            gazes = {"region": gaze_over(drawing_region(paper, strokes, 10.0)), "whole area": g_whole}
+            region = drawing_region(paper, strokes, 10.0)
+            gazes = {"region": gaze_over(region), "whole area": g_whole}
             row: dict = {}
             truth, rms, d2 = truth_and_error(shape, demo, obs)
             row["home"] = {"cmg": "".join(obs.cmg.types), "rms_mm": rms, "notes": list(obs.notes)}
@@ -102,8 +104,7 @@ def main() -> None:
                 d = record_demonstration(room, shape, posture=q)
                 o = observe(d, cal)
                 _, rms, d2 = truth_and_error(shape, d, o)
-                centre = drawing_region(paper, strokes, 10.0)[4]
-                res = [resolution_on_plane(L, paper, centre) for L in (cal.left, cal.right)]
+                res = [resolution_on_plane(L, paper, region[4]) for L in (cal.left, cal.right)]
                 row[label] = {"cmg": "".join(o.cmg.types), "rms_mm": rms, "notes": list(o.notes),
                               "trunk_rad": [round(float(v), 3) for v in g.trunk],
                               "mm_per_px": [[round(float(v), 2) for v in r] for r in res]}

@@ -209,7 +209,8 @@ def _read_corner(polys, width=8, shape=(140, 160)):
     sk = thin(mask)
     w = mask.sum() / sk.sum()
     free = _free_ends(sk)
-    cells = [_extend_ends(c, dark, w, width / 2, free)
+    depth = cv2.distanceTransform(mask.astype(np.uint8), cv2.DIST_L2, 5)
+    cells = [_extend_ends(c, dark, depth, w, width / 2, free)
              for c in skeleton_polylines(sk, spur_cells=6, min_cells=4, merge_cells=2.0 * w)]
     return cells, _corner_tails(cells, dark, w, width / 2)
 
@@ -324,14 +325,14 @@ def _tapering_band(shape, p0, p1, w0, w1):
 def test_a_diagonal_end_eroded_by_thinning_is_seen_where_the_brush_started():
     """Zhang-Suen thinning erodes some diagonal lines from their free end (a two-cell staircase
     losing a cell at every sub-iteration): of these 18 lines at 45 +- 3 deg, six skeletons end 23
-    to 47 cells short of where the brush started. Followed along the ink's centre line, every
-    seen end is within a cell of the brush's centre; sought along the staircase's own heading
-    alone, one missed it by 10 cells."""
+    to 47 cells short of where the brush started, their last cells heading off the line (the
+    tip sought along that heading alone missed one by 10 cells). Followed along the ink's centre
+    line, every seen end is within a cell of the brush's centre."""
     import cv2
 
     from shapeshaper.vision.ink_view import _extend_ends, _free_ends
 
-    eroded, errs, errs_straight = [], [], []
+    eroded, errs = [], []
     widths, offsets = ((8, 9), (8, 10), (9, 11)), ((0.0, 0.5), (0.6, 0.0))
     for ang, (w0, w1), (ox, oy) in itertools.product((42, 45, 48), widths, offsets):
         d = np.array([np.cos(np.radians(ang)), np.sin(np.radians(ang))])
@@ -344,12 +345,10 @@ def test_a_diagonal_end_eroded_by_thinning_is_seen_where_the_brush_started():
         w = mask.sum() / sk.sum()
         depth = cv2.distanceTransform(mask.astype(np.uint8), cv2.DIST_L2, 5)
         (poly,) = skeleton_polylines(sk, spur_cells=6, min_cells=4, merge_cells=2.0 * w)
-        for out, dep in ((errs, depth), (errs_straight, None)):
-            c = _extend_ends(poly, dark, w, w0 / 2, _free_ends(sk), dep)
-            out.append(min(np.linalg.norm(c[0] - p0), np.linalg.norm(c[-1] - p0)))
+        c = _extend_ends(poly, dark, depth, w, w0 / 2, _free_ends(sk))
+        errs.append(min(np.linalg.norm(c[0] - p0), np.linalg.norm(c[-1] - p0)))
     assert sum(e > 8.0 for e in eroded) >= 4 and max(eroded) > 30.0
     assert max(errs) < 1.0
-    assert max(errs_straight) > 5.0
 
 
 def test_seen_stroke_ends_are_where_the_brush_centre_was(room):

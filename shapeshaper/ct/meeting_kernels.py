@@ -302,6 +302,14 @@ def _tips_passed(k, s, tip_k, tip_s):
     return before, upto
 
 
+@njit(cache=True, inline="always")
+def _branch_reach(vx, vy, i, tip_x, tip_y, c, meet):
+    """How far the path from vertex ``i`` may go and still be on a branch of the cusp whose tip
+    is ``c`` (:func:`reach_far`'s exception): 1.25 times the vertex's distance from the tip plus
+    2 ``meet``, input units."""
+    return 1.25 * math.hypot(vx[i] - tip_x[c], vy[i] - tip_y[c]) + 2 * meet
+
+
 @njit(cache=True)
 def _cusp_branches_row(far_row, exc_row, i, j0, j1, k, s, vx, vy, meet, tip_k, tip_s, tip_x, tip_y, before, upto):
     """The cusp exception of :func:`reach_far` (fewer than 256 tips) in row ``i`` (a vertex of
@@ -320,7 +328,7 @@ def _cusp_branches_row(far_row, exc_row, i, j0, j1, k, s, vx, vy, meet, tip_k, t
         if tip_s[c] <= s[i] and (cb < 0 or tip_s[c] > tip_s[cb]):
             cb = c
     if cf >= 0:
-        lim = 1.25 * math.hypot(vx[i] - tip_x[cf], vy[i] - tip_y[cf]) + 2 * meet
+        lim = _branch_reach(vx, vy, i, tip_x, tip_y, cf, meet)
         # no tip lies between v and the vertices before the first one at or past the tip
         lo, hi = i + 1, j1 + 1
         while lo < hi:
@@ -341,7 +349,7 @@ def _cusp_branches_row(far_row, exc_row, i, j0, j1, k, s, vx, vy, meet, tip_k, t
                 a = mid + 1
         far_row[lo:a] = False
     if cb >= 0:
-        lim = 1.25 * math.hypot(vx[i] - tip_x[cb], vy[i] - tip_y[cb]) + 2 * meet
+        lim = _branch_reach(vx, vy, i, tip_x, tip_y, cb, meet)
         lo, hi = j0, i  # the first vertex before v past the tip (going back) is lo - 1
         while lo < hi:
             mid = (lo + hi) // 2
@@ -367,18 +375,16 @@ def _cusp_branches_mod256(far, k, s, vx, vy, exc, meet, tip_k, tip_s, tip_x, tip
     n = k.shape[0]
     n_between = np.zeros((n, n), dtype=np.int8)
     branch = np.zeros((n, n), dtype=np.bool_)
-    dv = np.empty(n)
     side = np.empty(n)
     for c in range(tip_k.shape[0]):
         kc = tip_k[c]
         for i in range(n):
             ds = s[i] - tip_s[c]
             side[i] = 1.0 if ds > 0 else (-1.0 if ds < 0 else 0.0)
-            dv[i] = math.hypot(vx[i] - tip_x[c], vy[i] - tip_y[c])
         for i in range(n):
             if k[i] != kc:
                 continue
-            lim = 1.25 * dv[i] + 2 * meet
+            lim = _branch_reach(vx, vy, i, tip_x, tip_y, c, meet)
             for j in range(n):
                 if k[j] != kc or side[i] * side[j] > 0:
                     continue
@@ -455,7 +461,7 @@ def _far_pair(i, j, exc_ij, k, s, vx, vy, away, meet, tip_k, tip_s, tip_x, tip_y
             c1 = c
     if between != 1:
         return True
-    return not exc_ij <= 1.25 * math.hypot(vx[i] - tip_x[c1], vy[i] - tip_y[c1]) + 2 * meet
+    return not exc_ij <= _branch_reach(vx, vy, i, tip_x, tip_y, c1, meet)
 
 
 @njit(cache=True)

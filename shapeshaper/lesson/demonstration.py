@@ -95,9 +95,6 @@ def record_demonstration(room, shape, *, scale: float | None = None, size_mm: fl
     pose, trunk at home), or ``posture`` (the driven joints, rad: e.g. the trunk leaned in,
     :func:`~shapeshaper.world.gaze.with_trunk`), and both eyes render every frame.
     """
-    import mujoco
-
-    from shapeshaper.world.model import joint_addresses
     from shapeshaper.world.poses import look_pose
 
     if arm_out_of_view and posture is not None:
@@ -110,12 +107,7 @@ def record_demonstration(room, shape, *, scale: float | None = None, size_mm: fl
     room.reset()
     q_watch = look_pose(room.model) if arm_out_of_view else posture
     if q_watch is not None:  # held there: no physics runs while the teacher draws
-        room.data.qpos[joint_addresses(room.model).qpos_adr] = q_watch
-        room.data.ctrl[room.actuator_ids] = q_watch
-        if posture is not None:
-            # the eyes ride on the trunk: their poses anew (set_pen's kinematics leaves the cameras)
-            mujoco.mj_kinematics(room.model, room.data)
-            mujoco.mj_camlight(room.model, room.data)
+        room.hold(q_watch)
     n = len(p)
     left = np.empty((n, room.renderer.height, room.renderer.width, 3), np.uint8)
     right = np.empty_like(left)

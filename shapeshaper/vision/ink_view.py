@@ -391,7 +391,7 @@ def _strokes(dark: np.ndarray, seen: np.ndarray, cfg: InkViewConfig, pl: PaperPl
                                band_cells=BAND_WIDTHS * width_cells,
                                depth=depth, tip_out=tip_out)
     free = _free_ends(sk)
-    cells = [_extend_ends(c, dark, width_cells, radius_cells, free, depth) for c in cells]
+    cells = [_extend_ends(c, dark, depth, width_cells, radius_cells, free) for c in cells]
     cells = _corner_tails(cells, dark, width_cells, radius_cells)
     half = int(round(cfg.smooth_mm / cfg.resolution_mm))
     strokes_mm = [_smooth(_cells_to_mm(c, cfg, x0, y1), half) for c in cells]
@@ -448,10 +448,10 @@ def _follow_ridge(depth: np.ndarray, trail: np.ndarray, width_cells: float,
     (the staircase lies along one side of it). Each step goes one cell on and moves across the
     heading to the deepest point within half a line width (the band's centre, to a quarter
     cell); the heading is the chord from the point two line widths back (along the trail, then
-    the centres). Where the line's round
-    end begins, the depth falls a cell per cell: the walk stops where it is a cell shallower than
-    at the skeleton's end, and at most ``limit`` cells on. A skeleton that ends where the ink's
-    end begins (thinning's usual end) moves at most a cell."""
+    the centres). Where the line's round end begins, the depth falls a cell per cell: the walk
+    stops where it is a cell shallower than at the skeleton's end, and at most ``limit`` steps
+    on. From a skeleton that ends where the ink's end begins (thinning's usual end) it goes a
+    step or two into the round end, which :func:`_extend_ends` takes back to the brush's centre."""
     path = [np.asarray(q, float) for q in trail]
     start = len(path)
     ref = _bilinear(depth, path[-1])
@@ -476,20 +476,19 @@ def _follow_ridge(depth: np.ndarray, trail: np.ndarray, width_cells: float,
     return path[start:], heading
 
 
-def _extend_ends(cells: np.ndarray, dark: np.ndarray, width_cells: float, radius_cells: float,
-                 free: set[tuple[int, int]] | None = None, depth: np.ndarray | None = None) -> np.ndarray:
+def _extend_ends(cells: np.ndarray, dark: np.ndarray, depth: np.ndarray, width_cells: float, radius_cells: float,
+                 free: set[tuple[int, int]] | None = None) -> np.ndarray:
     """A polyline of (col, row) cells with each end moved out to where the brush's centre was.
 
     Thinning stops short of a line's end: the skeleton ends about a line's width inside the ink's
-    tip, but a round brush leaves its centre one brush radius (``radius_cells``) inside it. At
-    each end, along the stroke's own direction there (over two widths), the ink's tip is where the
-    darkness falls to half the line's (a blurred edge's own place; across the line the eyes blur
-    more than along it, so the radius is the brush's, not measured); the end moves out to the tip
-    less the radius. Only the skeleton's own ends move (``free``: (col, row) cells; None: both
+    tip, but a round brush leaves its centre one brush radius (``radius_cells``) inside it. Each
+    end first follows the ink's centre line on (:func:`_follow_ridge`; ``depth``: the ink mask's
+    distance transform, cells) to where its round end begins. From there, along the heading
+    followed (the stroke's own direction over two widths where it did not move), the ink's tip
+    is where the darkness falls to half the line's (a blurred edge's own place; across the line
+    the eyes blur more than along it, so the radius is the brush's, not measured); the end moves
+    out to the tip less the radius. Only the skeleton's own ends move (``free``: (col, row) cells; None: both
     ends): an end at a junction, where another line goes on, and a closed stroke stay as they are.
-    Given the ink mask's distance transform (``depth``, cells), an end first follows the ink's
-    centre line on (``_follow_ridge``) to where its round end begins, and the tip is sought from
-    there, along the heading followed.
     """
     c = np.asarray(cells, float)
     if len(c) < 3 or np.allclose(c[0], c[-1]) or width_cells <= 0:
@@ -508,11 +507,9 @@ def _extend_ends(cells: np.ndarray, dark: np.ndarray, width_cells: float, radius
             continue
         t = d / norm
         core = max(_bilinear(dark, p), _bilinear(dark, q))
-        on: list[np.ndarray] = []
         t0 = t
-        if depth is not None:
-            on, t = _follow_ridge(depth, e[reach::-1] if len(e) > reach else e[::-1], width_cells, 8.0 * width_cells)
-            p = on[-1] if on else p
+        on, t = _follow_ridge(depth, e[reach::-1] if len(e) > reach else e[::-1], width_cells, 8.0 * width_cells)
+        p = on[-1] if on else p
         end = p + t * (_half_max_reach(dark, p, t, 0.5 * core, 4.0 * width_cells) - radius_cells)
         if float((end - e[0]) @ t0) <= 0.25:  # the brush's centre not beyond the skeleton's end
             ends.append(None)

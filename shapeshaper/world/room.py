@@ -117,6 +117,16 @@ class DrawingRoom:
         self.data.mocap_pos[self._pen_mocap] = self._pen_rest
         mujoco.mj_forward(self.model, self.data)
 
+    def hold(self, q: np.ndarray) -> None:
+        """Put the driven joints at ``q`` (n,), rad, and command them there, without running the
+        physics (the robot holding a posture while the teacher draws); bodies, eyes and lights
+        are placed anew (the pen's :meth:`set_pen` moves bodies only)."""
+        q = np.asarray(q, float).reshape(len(self.joint_names))
+        self.data.qpos[self.qpos_adr] = q
+        self.data.ctrl[self.actuator_ids] = q
+        mujoco.mj_kinematics(self.model, self.data)
+        mujoco.mj_camlight(self.model, self.data)
+
     @property
     def q_home(self) -> np.ndarray:
         """Driven joint angles of the ``home`` keyframe (n,), rad."""
